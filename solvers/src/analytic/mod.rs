@@ -1,0 +1,14 @@
+//! The analytic rung: Janssen and EN 1991-4 wall and hopper pressures, flow pattern, discharge
+//! rate, Drucker–Prager matching and wall membrane stresses. Microseconds per scene.
+
+pub mod discharge_rate;
+pub mod drucker_prager;
+pub mod en1991;
+pub mod flow_pattern;
+pub mod hopper;
+pub mod janssen;
+mod profile;
+pub mod report;
+pub mod wall_stress;
+
+pub use profile::{AnalyticModel, HopperModel, Region, WallPoint};

@@ -1,0 +1,164 @@
+//! `Snapshot`: what a running solver shows the world — cheap to clone at the UI's frame rate.
+//!
+//! Every rung (analytic, FEM, DEM) fills the same structure; the UI and the headless writers read
+//! only this. SI units inside (m, Pa, s, kg).
+
+use serde::Serialize;
+
+/// Which rung of the model ladder produced a snapshot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Rung {
+    Analytic,
+    Fem,
+    Dem,
+}
+
+impl Rung {
+    pub fn name(self) -> &'static str {
+        match self {
+            Rung::Analytic => "analytic",
+            Rung::Fem => "fem",
+            Rung::Dem => "dem",
+        }
+    }
+}
+
+/// The stage of a silo's life a simulation is in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Stage {
+    Filling,
+    Storage,
+    Discharge,
+    /// The run reached its end (discharged to the requested fraction, or the analytic rung).
+    Done,
+}
+
+impl Stage {
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Filling => "filling",
+            Stage::Storage => "storage",
+            Stage::Discharge => "discharge",
+            Stage::Done => "done",
+        }
+    }
+}
+
+/// Wall loads at one height.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WallSample {
+    /// Height above the outlet plane, m.
+    pub z_m: f64,
+    /// Wall normal pressure, Pa (compression positive).
+    pub p_normal_pa: f64,
+    /// Wall shear traction, Pa.
+    pub p_shear_pa: f64,
+}
+
+/// Wall loads along the wall, ordered by height.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct WallProfile {
+    pub samples: Vec<WallSample>,
+}
+
+/// Speed of the solid on a regular (r, z) grid, cell centres from 0 to `r_max` and 0 to `z_max`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct VelocityGrid {
+    pub nr: usize,
+    pub nz: usize,
+    /// Extent of the grid, m.
+    pub r_max: f64,
+    pub z_max: f64,
+    /// Radial and vertical velocity, m/s, row-major by z then r (index `iz * nr + ir`); NaN where
+    /// there is no material.
+    pub v_r: Vec<f64>,
+    pub v_z: Vec<f64>,
+}
+
+/// One particle projected onto the (r, z) half-plane for drawing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ParticleDot {
+    pub r_m: f64,
+    pub z_m: f64,
+    pub radius_m: f64,
+    pub speed_m_s: f64,
+}
+
+/// The material as the solver holds it, for drawing.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub enum Material {
+    #[default]
+    None,
+    /// DEM particles.
+    Particles(Vec<ParticleDot>),
+    /// FEM mesh: node positions (r, z) in m, quadrilaterals as node indices, speed per element m/s.
+    Mesh { nodes: Vec<[f64; 2]>, quads: Vec<[u32; 4]>, speed_m_s: Vec<f64> },
+}
+
+/// Everything a front end needs to draw one frame of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Snapshot {
+    pub rung: Rung,
+    /// The scene's name.
+    pub preset: String,
+    pub stage: Stage,
+    /// Simulated time, s.
+    pub time_s: f64,
+    /// Solver steps taken.
+    pub steps: u64,
+    /// Wall-clock time spent in the solver, s.
+    pub wall_time_s: f64,
+    /// Recent solver steps per wall-clock second.
+    pub steps_per_s: f64,
+    /// Current time step, s (0 for the analytic rung).
+    pub time_step_s: f64,
+    /// Discharged mass fraction, 0–1.
+    pub discharged_fraction: f64,
+    /// Total mass of solid when the silo was full, kg.
+    pub mass_total_kg: f64,
+    /// Wall loads now.
+    pub wall_now: WallProfile,
+    /// Wall loads at the end of storage (kept for comparison once discharge starts).
+    pub wall_filling: Option<WallProfile>,
+    /// Wall loads averaged over the recent discharge window.
+    pub wall_discharge_avg: Option<WallProfile>,
+    pub velocity: Option<VelocityGrid>,
+    pub material: Material,
+    /// Flow channel boundary as an (r, z) polyline, m, bottom to top.
+    pub flow_channel: Vec<[f64; 2]>,
+    /// Height where the flow channel boundary meets the wall, m.
+    pub fcb_wall_z_m: Option<f64>,
+    /// Mass out against time: (t s, kg).
+    pub discharge_series: Vec<(f64, f64)>,
+    /// Numerical trouble, in words (clamped time step, jammed outlet, distorted mesh, ...).
+    pub warnings: Vec<String>,
+}
+
+impl Snapshot {
+    /// An empty snapshot of a rung for a scene, at time zero.
+    pub fn empty(rung: Rung, preset: &str) -> Self {
+        Snapshot {
+            rung,
+            preset: preset.to_string(),
+            stage: Stage::Filling,
+            time_s: 0.0,
+            steps: 0,
+            wall_time_s: 0.0,
+            steps_per_s: 0.0,
+            time_step_s: 0.0,
+            discharged_fraction: 0.0,
+            mass_total_kg: 0.0,
+            wall_now: WallProfile::default(),
+            wall_filling: None,
+            wall_discharge_avg: None,
+            velocity: None,
+            material: Material::None,
+            flow_channel: Vec::new(),
+            fcb_wall_z_m: None,
+            discharge_series: Vec::new(),
+            warnings: Vec::new(),
+        }
+    }
+}

@@ -1,0 +1,6 @@
+//! siloscope-solvers: the scene model and the rungs of the model ladder (analytic now; FEM and DEM
+//! as they land). Knows nothing of any user interface.
+
+pub mod analytic;
+pub mod engine;
+pub mod scene;

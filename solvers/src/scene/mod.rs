@@ -1,0 +1,388 @@
+//! `Scene`: the silo, its bulk solid, its particles and the numerics, as read from a preset TOML.
+//!
+//! Every rung (analytic, FEM, DEM) reads a `Scene`. Units are SI throughout (m, Pa, N/m³, kg/m³,
+//! degrees for angles as they appear in the papers). Heights `z` are measured up from the outlet
+//! plane: the flat floor of a flat-bottomed silo, or the outlet (the truncated hopper tip) of a
+//! hopper silo.
+
+mod load;
+mod presets;
+mod validate;
+
+pub use load::{SceneError, load_scene, parse_scene, preset_names, resolve_preset};
+
+use serde::{Deserialize, Serialize};
+
+/// A whole silo scene: geometry, materials, measurement levels and numerics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Short name (the preset's file stem).
+    pub name: String,
+    /// One line a student can read: what silo this is.
+    pub description: String,
+    /// The paper or source the parameters come from.
+    #[serde(default)]
+    pub source: String,
+    pub geometry: Geometry,
+    pub bulk: BulkMaterial,
+    /// Particle material for the DEM rung (optional: analytic and FEM scenes may omit it).
+    #[serde(default)]
+    pub particles: Option<ParticleMaterial>,
+    /// The silo wall as a structure (optional: only needed for wall membrane stresses).
+    #[serde(default)]
+    pub wall: Option<Wall>,
+    /// Named measurement levels (pressure cells), heights above the outlet plane.
+    #[serde(default)]
+    pub levels: Vec<Level>,
+    #[serde(default)]
+    pub numerics: Numerics,
+}
+
+/// Silo geometry: a vertical cylinder over a flat floor or a conical hopper, with an optional insert.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Geometry {
+    /// Cylinder (vertical-walled section) internal radius, m.
+    pub radius_m: f64,
+    /// Height of the vertical-walled section, m (from the transition, or the floor, to the top).
+    pub cylinder_height_m: f64,
+    /// Height of the level-filled solid above the transition (or the floor), m.
+    /// Defaults to the cylinder height (silo full to the brim).
+    #[serde(default)]
+    pub fill_height_m: Option<f64>,
+    pub bottom: Bottom,
+    #[serde(default)]
+    pub insert: Option<Insert>,
+}
+
+/// The bottom of the silo.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Bottom {
+    /// A flat floor with a central circular outlet.
+    Flat {
+        /// Outlet diameter, m.
+        outlet_diameter_m: f64,
+    },
+    /// A conical hopper with a central circular outlet at its (truncated) tip.
+    Hopper {
+        /// Hopper apex half-angle measured from the vertical, degrees (EN 1991-4 β).
+        half_angle_deg: f64,
+        /// Outlet diameter, m.
+        outlet_diameter_m: f64,
+    },
+}
+
+/// Shape of a flow-correcting insert.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InsertKind {
+    /// An inverted cone: a conical roof with its widest section at the bottom (open or flat below).
+    InvertedCone,
+    /// Cone top over a truncated-cone bottom (CTC, seed 000): a double cone whose lower cone is cut
+    /// off at `bottom_diameter_m`.
+    ConeTopTruncatedBottom,
+}
+
+/// A centred, axisymmetric flow-correcting insert.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Insert {
+    pub kind: InsertKind,
+    /// Diameter of the widest section, m.
+    pub diameter_m: f64,
+    /// Height of the widest section above the outlet plane, m.
+    pub height_m: f64,
+    /// Inclination of the upper cone surface to the horizontal, degrees.
+    pub top_angle_deg: f64,
+    /// Inclination of the lower (truncated) cone surface to the horizontal, degrees (CTC only).
+    #[serde(default)]
+    pub bottom_angle_deg: Option<f64>,
+    /// Diameter of the flat underside of the truncated lower cone, m (CTC only; 0 = full cone).
+    #[serde(default)]
+    pub bottom_diameter_m: Option<f64>,
+}
+
+/// The bulk solid as a continuum (for the analytic and FEM rungs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BulkMaterial {
+    /// Bulk unit weight γ, N/m³. Give this or `density_kg_m3`.
+    #[serde(default)]
+    pub unit_weight_n_m3: Option<f64>,
+    /// Bulk density ρ_b, kg/m³. Give this or `unit_weight_n_m3`.
+    #[serde(default)]
+    pub density_kg_m3: Option<f64>,
+    /// Young's modulus E, Pa.
+    pub youngs_modulus_pa: f64,
+    /// Poisson's ratio ν.
+    pub poisson_ratio: f64,
+    /// Angle of internal friction φ_i (Mohr–Coulomb), degrees.
+    pub friction_angle_deg: f64,
+    /// Dilation angle ψ (Drucker–Prager, in the p–q plane), degrees.
+    #[serde(default)]
+    pub dilation_angle_deg: f64,
+    /// Cohesion c, Pa (a small value keeps the DP apex regular).
+    #[serde(default)]
+    pub cohesion_pa: f64,
+    /// Lateral pressure ratio K for filling; default EN 1991-4 (4.7): K = 1.1 (1 − sin φ_i).
+    #[serde(default)]
+    pub lateral_pressure_ratio: Option<f64>,
+    /// Lateral pressure ratio during discharge, if the source gives one (seed 002: 0.724).
+    #[serde(default)]
+    pub lateral_pressure_ratio_discharge: Option<f64>,
+    /// Wall friction coefficient μ on the vertical wall during filling and storage.
+    pub wall_friction_filling: f64,
+    /// Wall friction coefficient μ on the vertical wall during discharge.
+    pub wall_friction_discharge: f64,
+    /// Wall friction coefficient on the hopper wall; defaults to `wall_friction_filling`.
+    #[serde(default)]
+    pub hopper_wall_friction: Option<f64>,
+    /// Angle of repose φ_r, degrees; defaults to φ_i (EN 1991-4 squat-silo surface).
+    #[serde(default)]
+    pub repose_angle_deg: Option<f64>,
+    /// Representative grain diameter, m (Beverloo / Oldal; volume-equivalent for clumps).
+    pub grain_diameter_m: f64,
+    /// EN 1991-4 Annex E patch load reference factor C_op (wheat 0.5, maize 0.9, sand 0.4).
+    #[serde(default)]
+    pub patch_load_factor: Option<f64>,
+}
+
+impl BulkMaterial {
+    /// Unit weight γ, N/m³ (γ = ρ_b g when only the density is given).
+    pub fn unit_weight(&self) -> f64 {
+        match (self.unit_weight_n_m3, self.density_kg_m3) {
+            (Some(g), _) => g,
+            (None, Some(rho)) => rho * GRAVITY,
+            (None, None) => f64::NAN,
+        }
+    }
+    /// Bulk density ρ_b, kg/m³.
+    pub fn density(&self) -> f64 {
+        match (self.density_kg_m3, self.unit_weight_n_m3) {
+            (Some(rho), _) => rho,
+            (None, Some(g)) => g / GRAVITY,
+            (None, None) => f64::NAN,
+        }
+    }
+    /// Lateral pressure ratio K for filling.
+    pub fn k_filling(&self) -> f64 {
+        self.lateral_pressure_ratio
+            .unwrap_or_else(|| crate::analytic::janssen::k_from_friction(self.friction_angle_deg))
+    }
+    /// Hopper wall friction coefficient μ_h.
+    pub fn mu_hopper(&self) -> f64 {
+        self.hopper_wall_friction.unwrap_or(self.wall_friction_filling)
+    }
+    /// Angle of repose, degrees.
+    pub fn repose_angle(&self) -> f64 {
+        self.repose_angle_deg.unwrap_or(self.friction_angle_deg)
+    }
+}
+
+/// Standard gravity, m/s².
+pub const GRAVITY: f64 = 9.81;
+
+/// One sphere of a particle: centre (x, y, z) in the particle's frame and radius, all in m.
+pub type ClumpSphere = [f64; 4];
+
+/// Particle shape for the DEM rung.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ParticleShape {
+    Sphere {
+        /// Sphere radius, m.
+        radius_m: f64,
+    },
+    /// A rigid multi-sphere clump, spheres given as `[x, y, z, r]` in m.
+    Clump { spheres: Vec<ClumpSphere> },
+}
+
+/// Contact parameters of one pair (particle–particle or particle–wall).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactPair {
+    /// Coefficient of restitution e (0, 1].
+    pub restitution: f64,
+    /// Coefficient of sliding (static) friction μ_s.
+    pub sliding_friction: f64,
+    /// Coefficient of rolling friction μ_r.
+    pub rolling_friction: f64,
+}
+
+/// Particle material for the DEM rung.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticleMaterial {
+    pub shape: ParticleShape,
+    /// Particle (solid) density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Particle shear modulus G, Pa.
+    pub shear_modulus_pa: f64,
+    /// Particle Poisson's ratio ν.
+    pub poisson_ratio: f64,
+    /// Wall shear modulus G, Pa.
+    pub wall_shear_modulus_pa: f64,
+    /// Wall Poisson's ratio ν.
+    pub wall_poisson_ratio: f64,
+    pub particle_particle: ContactPair,
+    pub particle_wall: ContactPair,
+    /// Number of particles to fill with (before any wedge reduction).
+    #[serde(default)]
+    pub count: Option<u64>,
+    /// Factor by which the moduli above are already reduced from the real material (1 = real).
+    #[serde(default = "one")]
+    pub stiffness_reduction: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// The silo wall as a structure (for membrane stresses).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Wall {
+    /// Wall thickness t, m.
+    pub thickness_m: f64,
+    /// Wall Young's modulus, Pa.
+    #[serde(default)]
+    pub youngs_modulus_pa: Option<f64>,
+}
+
+/// A named measurement level (pressure cell).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Level {
+    pub name: String,
+    /// Height above the outlet plane, m.
+    pub z_m: f64,
+}
+
+/// Mesh or particle resolution level.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Resolution {
+    #[default]
+    Coarse,
+    Medium,
+    Fine,
+}
+
+/// Numerical settings shared by the simulated rungs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Numerics {
+    #[serde(default)]
+    pub resolution: Resolution,
+    /// DEM coarse-graining factor f ≥ 1 (particle radius × f).
+    #[serde(default = "one")]
+    pub coarse_grain_factor: f64,
+    /// Time step as a fraction of the stability limit (CFL for FEM, Rayleigh for DEM), (0, 1].
+    #[serde(default = "default_dt_fraction")]
+    pub time_step_fraction: f64,
+    /// Requested fixed time step, s (clamped to the stability limit and reported if above it).
+    #[serde(default)]
+    pub time_step_s: Option<f64>,
+    /// DEM sector angle, degrees (360 = full circle; 30, 60, 90 use a periodic wedge).
+    #[serde(default = "full_circle")]
+    pub sector_angle_deg: f64,
+    /// Random seed for filling.
+    #[serde(default)]
+    pub seed: u64,
+    /// Number of filling layers (FEM).
+    #[serde(default = "default_layers")]
+    pub fill_layers: u32,
+    /// Velocity-ratio criterion threshold for the flow channel boundary (seed 001: 0.001).
+    #[serde(default = "default_rcv")]
+    pub rcv: f64,
+}
+
+fn default_dt_fraction() -> f64 {
+    0.25
+}
+fn full_circle() -> f64 {
+    360.0
+}
+fn default_layers() -> u32 {
+    8
+}
+fn default_rcv() -> f64 {
+    0.001
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            resolution: Resolution::Coarse,
+            coarse_grain_factor: 1.0,
+            time_step_fraction: default_dt_fraction(),
+            time_step_s: None,
+            sector_angle_deg: full_circle(),
+            seed: 0,
+            fill_layers: default_layers(),
+            rcv: default_rcv(),
+        }
+    }
+}
+
+impl Geometry {
+    /// Internal diameter d_c of the cylinder, m.
+    pub fn diameter(&self) -> f64 {
+        2.0 * self.radius_m
+    }
+    /// Outlet diameter, m.
+    pub fn outlet_diameter(&self) -> f64 {
+        match self.bottom {
+            Bottom::Flat { outlet_diameter_m } | Bottom::Hopper { outlet_diameter_m, .. } => {
+                outlet_diameter_m
+            }
+        }
+    }
+    /// Hopper half-angle β from the vertical in degrees, or `None` for a flat bottom.
+    pub fn hopper_half_angle(&self) -> Option<f64> {
+        match self.bottom {
+            Bottom::Flat { .. } => None,
+            Bottom::Hopper { half_angle_deg, .. } => Some(half_angle_deg),
+        }
+    }
+    /// Height of the hopper from the outlet plane to the transition, m (0 for a flat bottom).
+    pub fn hopper_height(&self) -> f64 {
+        match self.bottom {
+            Bottom::Flat { .. } => 0.0,
+            Bottom::Hopper { half_angle_deg, outlet_diameter_m } => {
+                (self.radius_m - 0.5 * outlet_diameter_m) / half_angle_deg.to_radians().tan()
+            }
+        }
+    }
+    /// Height of the transition (cylinder bottom) above the outlet plane, m.
+    pub fn transition_z(&self) -> f64 {
+        self.hopper_height()
+    }
+    /// Height of the level solid surface above the outlet plane, m.
+    pub fn surface_z(&self) -> f64 {
+        self.transition_z() + self.fill_height()
+    }
+    /// Height of the top of the cylinder above the outlet plane, m.
+    pub fn top_z(&self) -> f64 {
+        self.transition_z() + self.cylinder_height_m
+    }
+    /// Fill height above the transition, m.
+    pub fn fill_height(&self) -> f64 {
+        self.fill_height_m.unwrap_or(self.cylinder_height_m)
+    }
+    /// Wall radius at height z above the outlet plane, m.
+    pub fn wall_radius_at(&self, z: f64) -> f64 {
+        match self.bottom {
+            Bottom::Flat { .. } => self.radius_m,
+            Bottom::Hopper { half_angle_deg, outlet_diameter_m } => {
+                if z >= self.transition_z() {
+                    self.radius_m
+                } else {
+                    0.5 * outlet_diameter_m + z.max(0.0) * half_angle_deg.to_radians().tan()
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! siloscope-ui
