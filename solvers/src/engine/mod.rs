@@ -5,4 +5,4 @@ mod snapshot;
 mod solver;
 
 pub use snapshot::{Material, ParticleDot, Rung, Snapshot, Stage, VelocityGrid, WallProfile, WallSample};
-pub use solver::Solver;
+pub use solver::{RunOptions, Solver};

@@ -3,6 +3,8 @@
 //! Every rung (analytic, FEM, DEM) fills the same structure; the UI and the headless writers read
 //! only this. SI units inside (m, Pa, s, kg).
 
+use std::collections::BTreeMap;
+
 use serde::Serialize;
 
 /// Which rung of the model ladder produced a snapshot.
@@ -134,6 +136,11 @@ pub struct Snapshot {
     pub discharge_series: Vec<(f64, f64)>,
     /// Numerical trouble, in words (clamped time step, jammed outlet, distorted mesh, ...).
     pub warnings: Vec<String>,
+    /// True when the outlet is open but nothing has flowed out for the jam time.
+    pub jammed: bool,
+    /// Rung-specific figures for `summary.json`, by their stable names (e.g. `elements`,
+    /// `element_steps_per_s`, `particles`, `particle_steps_per_s`, `bulk_density_kg_m3`).
+    pub metrics: BTreeMap<String, f64>,
 }
 
 impl Snapshot {
@@ -159,6 +166,8 @@ impl Snapshot {
             fcb_wall_z_m: None,
             discharge_series: Vec::new(),
             warnings: Vec::new(),
+            jammed: false,
+            metrics: BTreeMap::new(),
         }
     }
 }

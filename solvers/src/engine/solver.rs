@@ -13,3 +13,18 @@ pub trait Solver: Send {
     /// True once the run has reached its end; `advance` then does nothing.
     fn finished(&self) -> bool;
 }
+
+/// How far and how finely to run a simulated rung.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOptions {
+    /// Overrides the scene's resolution level.
+    pub resolution: Option<crate::scene::Resolution>,
+    /// Stop once this discharged mass fraction is reached (0: filling and storage only).
+    pub until_fraction: f64,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions { resolution: None, until_fraction: 1.0 }
+    }
+}
