@@ -4,9 +4,11 @@
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use siloscope_solvers::analytic::AnalyticModel;
+use siloscope_solvers::engine::Rung;
 use siloscope_solvers::scene::{preset_names, resolve_preset};
+use siloscope_ui::tui::{HeadlessOptions, TerminalOptions, no_tty_reason, run_headless, run_terminal};
 
 /// siloscope — silo filling and discharge, from the textbook formula to a particle simulation.
 ///
@@ -21,6 +23,9 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The terminal UI (the default command): the silo, wall pressure against height, mass out
+    /// against time; move the insert, switch rung and watch the run restart. Press ? for the keys.
+    Tui(TuiArgs),
     /// List the built-in scenes (presets), one line each.
     Presets,
     /// Print the theory for a scene: Janssen and EN 1991-4 wall and hopper pressures at the
@@ -36,6 +41,124 @@ enum Command {
         #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u16).range(2..=2000))]
         grid: u16,
     },
+}
+
+/// The rung to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Solver {
+    Analytic,
+    Fem,
+    Dem,
+}
+
+impl From<Solver> for Rung {
+    fn from(s: Solver) -> Rung {
+        match s {
+            Solver::Analytic => Rung::Analytic,
+            Solver::Fem => Rung::Fem,
+            Solver::Dem => Rung::Dem,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Args)]
+struct TuiArgs {
+    /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
+    #[arg(long, short, default_value = "classroom")]
+    preset: String,
+    /// The rung to start on.
+    #[arg(long, short, value_enum, default_value = "analytic")]
+    solver: Solver,
+    /// Draw on an in-memory terminal and print the frames as text (no terminal needed).
+    #[arg(long)]
+    headless: bool,
+    /// Number of frames to print with --headless.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    frames: u32,
+    /// Size of the headless terminal, COLUMNSxROWS.
+    #[arg(long, default_value = "120x40", value_parser = parse_size)]
+    size: (u16, u16),
+    /// Milliseconds the simulation runs between two headless frames.
+    #[arg(long, default_value_t = 100)]
+    frame_ms: u64,
+    /// With --headless: print the time to the first frame and the draw time per frame to stderr.
+    #[arg(long)]
+    timing: bool,
+}
+
+impl Default for TuiArgs {
+    fn default() -> Self {
+        TuiArgs {
+            preset: "classroom".into(),
+            solver: Solver::Analytic,
+            headless: false,
+            frames: 1,
+            size: (120, 40),
+            frame_ms: 100,
+            timing: false,
+        }
+    }
+}
+
+fn parse_size(text: &str) -> Result<(u16, u16), String> {
+    let (w, h) = text.split_once(['x', 'X', '×']).ok_or("expected COLUMNSxROWS, e.g. 120x40")?;
+    let w: u16 = w.trim().parse().map_err(|_| format!("bad column count {w:?}"))?;
+    let h: u16 = h.trim().parse().map_err(|_| format!("bad row count {h:?}"))?;
+    if !(1..=1000).contains(&w) || !(1..=1000).contains(&h) {
+        return Err("size must be between 1x1 and 1000x1000".into());
+    }
+    Ok((w, h))
+}
+
+fn headless(args: &TuiArgs, frames: usize) -> ExitCode {
+    let opts = HeadlessOptions {
+        frames,
+        size: args.size,
+        preset: args.preset.clone(),
+        rung: args.solver.into(),
+        frame_period: std::time::Duration::from_millis(args.frame_ms),
+    };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    match run_headless(&opts, &mut out) {
+        Ok(stats) => {
+            if args.timing {
+                let ms: Vec<f64> = stats.draw_times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
+                let max = ms.iter().copied().fold(0.0, f64::max);
+                let mean = ms.iter().sum::<f64>() / ms.len().max(1) as f64;
+                eprintln!(
+                    "first frame {:.1} ms after start; draw time per frame: mean {mean:.2} ms, max {max:.2} ms over {} frames",
+                    stats.first_frame.as_secs_f64() * 1e3,
+                    ms.len()
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(e),
+    }
+}
+
+fn tui(args: &TuiArgs) -> ExitCode {
+    if args.headless {
+        return headless(args, args.frames as usize);
+    }
+    if let Err(e) = resolve_preset(&args.preset) {
+        return fail(e);
+    }
+    if let Some(reason) = no_tty_reason() {
+        println!(
+            "siloscope: no terminal ({reason}); printing one headless frame instead (siloscope tui --headless --frames N for more)"
+        );
+        return headless(args, 1);
+    }
+    match run_terminal(&TerminalOptions { preset: args.preset.clone(), rung: args.solver.into() }) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.starts_with("cannot set up the terminal") => {
+            println!("siloscope: {e}; printing one headless frame instead");
+            headless(args, 1)
+        }
+        Err(e) => fail(e),
+    }
 }
 
 fn fail(message: impl std::fmt::Display) -> ExitCode {
@@ -63,7 +186,8 @@ fn analytic(preset: &str, json: bool, grid: usize) -> ExitCode {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        None => analytic("classroom", false, 21),
+        None => tui(&TuiArgs::default()),
+        Some(Command::Tui(args)) => tui(&args),
         Some(Command::Presets) => {
             for name in preset_names() {
                 match resolve_preset(name) {

@@ -1,0 +1,86 @@
+//! `AnalyticSolver`: the analytic rung as a `Solver`, so the engine always has something to run.
+//! It is done at once: its wall profile is the EN 1991-4 filling curve (the discharge curve as the
+//! time-averaged discharge profile), its flow channel the kinematic one.
+
+use std::time::Duration;
+
+use super::kinematic_stand_in as kin;
+use super::snapshot::{Rung, Snapshot, Stage, WallProfile, WallSample};
+use super::solver::Solver;
+use crate::analytic::AnalyticModel;
+use crate::scene::Scene;
+
+/// Number of heights of the analytic wall profiles.
+const PROFILE_POINTS: usize = 121;
+
+/// The analytic rung wrapped as a finished simulation.
+pub struct AnalyticSolver {
+    snapshot: Snapshot,
+}
+
+impl AnalyticSolver {
+    pub fn new(scene: &Scene) -> Self {
+        let model = AnalyticModel::new(scene);
+        let heights = model.grid_heights(PROFILE_POINTS);
+        let profile = |f: &dyn Fn(&crate::analytic::WallPoint) -> (f64, f64)| WallProfile {
+            samples: heights
+                .iter()
+                .map(|&z| {
+                    let (n, t) = f(&model.at(z));
+                    WallSample { z_m: z, p_normal_pa: n, p_shear_pa: t }
+                })
+                .collect(),
+        };
+        let filling = profile(&|p| (p.en_fill, p.en_fill_friction));
+        let discharge = profile(&|p| (kin::kinematic_discharge(&model, p.z), p.en_discharge_friction));
+        let g = &scene.geometry;
+        let volume = silo_solid_volume(scene);
+        let mut s = Snapshot::empty(Rung::Analytic, &scene.name);
+        s.stage = Stage::Done;
+        s.mass_total_kg = volume * scene.bulk.density();
+        s.wall_now = filling.clone();
+        s.wall_filling = Some(filling);
+        s.wall_discharge_avg = Some(discharge);
+        s.flow_channel = kin::flow_channel(&model);
+        s.fcb_wall_z_m = kin::effective_transition_z(&model);
+        // Beverloo's steady rate until the silo is empty.
+        let t_empty = if model.beverloo_kg_s > 0.0 { s.mass_total_kg / model.beverloo_kg_s } else { 0.0 };
+        s.discharge_series = (0..=20)
+            .map(|i| {
+                let t = t_empty * i as f64 / 20.0;
+                (t, model.beverloo_kg_s * t)
+            })
+            .collect();
+        s.warnings = model.warnings.clone();
+        s.metrics.insert("beverloo_kg_s".into(), model.beverloo_kg_s);
+        s.metrics.insert("surface_z_m".into(), g.surface_z());
+        AnalyticSolver { snapshot: s }
+    }
+}
+
+/// Volume of the solid in the silo when full, m³ (hopper frustum plus cylinder to the surface,
+/// less the insert's cone).
+pub fn silo_solid_volume(scene: &Scene) -> f64 {
+    let g = &scene.geometry;
+    let pi = std::f64::consts::PI;
+    let r = g.radius_m;
+    let r_o = 0.5 * g.outlet_diameter();
+    let h_h = g.transition_z();
+    let hopper = pi * h_h / 3.0 * (r * r + r * r_o + r_o * r_o);
+    let cylinder = pi * r * r * g.fill_height();
+    let insert = g.insert.as_ref().map_or(0.0, |i| {
+        let ri = 0.5 * i.diameter_m;
+        pi * ri * ri * ri * i.top_angle_deg.to_radians().tan() / 3.0
+    });
+    (hopper + cylinder - insert).max(0.0)
+}
+
+impl Solver for AnalyticSolver {
+    fn advance(&mut self, _budget: Duration) {}
+    fn snapshot(&self) -> Snapshot {
+        self.snapshot.clone()
+    }
+    fn finished(&self) -> bool {
+        true
+    }
+}

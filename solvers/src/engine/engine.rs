@@ -1,0 +1,359 @@
+//! `Engine`: runs one `Solver` on its own thread and talks to a front end over channels.
+//!
+//! The front end sends [`Command`]s; the engine sends [`Update`]s (a `Snapshot` plus the engine's
+//! state) at most once per frame period, latest wins: the channel holds one update, and a newer
+//! one replaces an unread older one. Neither side ever waits for the other. A changed parameter
+//! (insert, rung, scene) restarts the run; the new solver is built on a helper thread so that the
+//! engine keeps answering commands meanwhile. [`Engine::quit`] (or dropping the engine) joins the
+//! thread within one solver `advance` budget.
+
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use crossbeam_channel::{Receiver, Sender, TryRecvError, bounded, unbounded};
+
+use super::factory::make_solver;
+use super::insert_edit;
+use super::snapshot::{Rung, Snapshot};
+use super::solver::{RunOptions, Solver};
+use crate::scene::{Insert, Scene};
+
+/// What a front end can ask of the engine.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    Pause,
+    Resume,
+    /// Starts the run again from the beginning with the current parameters.
+    Restart,
+    /// Moves the insert's widest section to this height, m (clamped to fit; no-op without insert).
+    SetInsertHeight(f64),
+    /// Sets the insert's widest diameter, m (clamped to fit; no-op without insert).
+    SetInsertDiameter(f64),
+    /// Switches the insert on (the scene's, the last one used, or a default one) or off.
+    SetInsertEnabled(bool),
+    /// Runs another rung of the ladder.
+    SetRung(Rung),
+    /// Replaces the whole scene (another preset, or a scene edited by the front end).
+    SetScene(Box<Scene>),
+    /// Stops the thread.
+    Quit,
+}
+
+/// What the engine tells the front end, at most once per frame period.
+#[derive(Debug, Clone)]
+pub struct Update {
+    /// Counts restarts: every new run has a larger number.
+    pub generation: u64,
+    pub rung: Rung,
+    pub paused: bool,
+    /// True while the new run's solver is being built.
+    pub starting: bool,
+    /// Why the rung could not run (e.g. "the FEM rung is not built yet").
+    pub error: Option<String>,
+    /// The scene being run (with the insert as the engine clamped it).
+    pub scene: Scene,
+    pub snapshot: Snapshot,
+}
+
+/// Settings of an engine.
+#[derive(Debug, Clone)]
+pub struct EngineConfig {
+    pub rung: Rung,
+    pub options: RunOptions,
+    /// Shortest time between two updates (the front end's frame period).
+    pub frame_period: Duration,
+    /// Wall-clock budget of one solver `advance`: the engine looks at its commands between two.
+    pub advance_budget: Duration,
+}
+
+impl Default for EngineConfig {
+    fn default() -> Self {
+        EngineConfig {
+            rung: Rung::Analytic,
+            options: RunOptions::default(),
+            frame_period: Duration::from_millis(33),
+            advance_budget: Duration::from_millis(15),
+        }
+    }
+}
+
+/// A solver running on a background thread.
+pub struct Engine {
+    commands: Sender<Command>,
+    updates: Receiver<Update>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl Engine {
+    /// Starts the thread and the first run of `scene` on `config.rung`.
+    pub fn start(scene: Scene, config: EngineConfig) -> Engine {
+        Engine::start_with(scene, config, make_solver)
+    }
+
+    /// Like [`Engine::start`], with another solver factory (for tests and tools).
+    pub fn start_with(scene: Scene, config: EngineConfig, factory: Factory) -> Engine {
+        let (cmd_tx, cmd_rx) = unbounded();
+        let (up_tx, up_rx) = bounded(1);
+        let drop_rx = up_rx.clone();
+        let thread = std::thread::Builder::new()
+            .name("siloscope-engine".into())
+            .spawn(move || {
+                let mut worker = Worker::new(scene, config, factory, up_tx, drop_rx);
+                worker.run(&cmd_rx);
+            })
+            .expect("spawn the engine thread");
+        Engine { commands: cmd_tx, updates: up_rx, thread: Some(thread) }
+    }
+
+    /// Sends a command; never blocks.
+    pub fn send(&self, command: Command) {
+        let _ = self.commands.send(command);
+    }
+
+    /// The newest update since the last call, if any; never blocks.
+    pub fn latest(&self) -> Option<Update> {
+        let mut last = None;
+        while let Ok(u) = self.updates.try_recv() {
+            last = Some(u);
+        }
+        last
+    }
+
+    /// Waits up to `timeout` for an update (for headless runs and tests).
+    pub fn wait(&self, timeout: Duration) -> Option<Update> {
+        self.updates.recv_timeout(timeout).ok()
+    }
+
+    /// Stops the thread and waits for it; returns how long that took.
+    pub fn quit(mut self) -> Duration {
+        self.stop()
+    }
+
+    fn stop(&mut self) -> Duration {
+        let t0 = Instant::now();
+        let _ = self.commands.send(Command::Quit);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+        t0.elapsed()
+    }
+}
+
+impl Drop for Engine {
+    fn drop(&mut self) {
+        self.stop();
+    }
+}
+
+/// Builds a solver for a rung and scene (see [`make_solver`]).
+pub type Factory = fn(Rung, &Scene, &RunOptions) -> Result<Box<dyn Solver>, String>;
+
+type Built = Result<Box<dyn Solver>, String>;
+
+struct Worker {
+    scene: Scene,
+    config: EngineConfig,
+    factory: Factory,
+    remembered_insert: Option<Insert>,
+    paused: bool,
+    generation: u64,
+    solver: Option<Box<dyn Solver>>,
+    error: Option<String>,
+    /// The solver being built on a helper thread, for `generation`.
+    building: Option<Receiver<Built>>,
+    dirty: bool,
+    last_sent: Option<Instant>,
+    out: Sender<Update>,
+    drop_rx: Receiver<Update>,
+}
+
+impl Worker {
+    fn new(
+        scene: Scene,
+        config: EngineConfig,
+        factory: Factory,
+        out: Sender<Update>,
+        drop_rx: Receiver<Update>,
+    ) -> Self {
+        let mut w = Worker {
+            scene,
+            config,
+            factory,
+            remembered_insert: None,
+            paused: false,
+            generation: 0,
+            solver: None,
+            error: None,
+            building: None,
+            dirty: true,
+            last_sent: None,
+            out,
+            drop_rx,
+        };
+        w.restart();
+        w
+    }
+
+    fn restart(&mut self) {
+        self.generation += 1;
+        self.solver = None;
+        self.error = None;
+        let (tx, rx) = bounded(1);
+        let (rung, scene, options, factory) =
+            (self.config.rung, self.scene.clone(), self.config.options.clone(), self.factory);
+        let spawned = std::thread::Builder::new().name("siloscope-build".into()).spawn(move || {
+            let _ = tx.send(factory(rung, &scene, &options));
+        });
+        match spawned {
+            Ok(_) => self.building = Some(rx),
+            Err(e) => {
+                self.building = None;
+                self.error = Some(format!("cannot start the solver: {e}"));
+            }
+        }
+        self.dirty = true;
+        self.last_sent = None; // a new run shows at once
+    }
+
+    /// Applies one command; returns false on quit.
+    fn apply(&mut self, c: Command, restart: &mut bool) -> bool {
+        match c {
+            Command::Quit => return false,
+            Command::Pause => self.paused = true,
+            Command::Resume => self.paused = false,
+            Command::Restart => *restart = true,
+            Command::SetInsertHeight(z) => *restart |= insert_edit::set_insert_height(&mut self.scene, z),
+            Command::SetInsertDiameter(d) => {
+                *restart |= insert_edit::set_insert_diameter(&mut self.scene, d)
+            }
+            Command::SetInsertEnabled(on) => {
+                let had = self.scene.geometry.insert.is_some();
+                insert_edit::set_insert_enabled(&mut self.scene, on, &mut self.remembered_insert);
+                *restart |= had != self.scene.geometry.insert.is_some();
+            }
+            Command::SetRung(r) => {
+                *restart |= r != self.config.rung;
+                self.config.rung = r;
+            }
+            Command::SetScene(s) => {
+                self.scene = *s;
+                self.remembered_insert = None;
+                *restart = true;
+            }
+        }
+        self.dirty = true;
+        true
+    }
+
+    fn running(&self) -> bool {
+        !self.paused && self.solver.as_ref().is_some_and(|s| !s.finished())
+    }
+
+    fn run(&mut self, commands: &Receiver<Command>) {
+        loop {
+            // How long we may sleep waiting for a command.
+            let wait = if self.running() {
+                Duration::ZERO
+            } else if self.dirty {
+                self.until_due()
+            } else if self.building.is_some() {
+                Duration::from_millis(2)
+            } else {
+                Duration::from_millis(100)
+            };
+            let first = if wait.is_zero() {
+                match commands.try_recv() {
+                    Ok(c) => Some(c),
+                    Err(TryRecvError::Empty) => None,
+                    Err(TryRecvError::Disconnected) => return,
+                }
+            } else {
+                match commands.recv_timeout(wait) {
+                    Ok(c) => Some(c),
+                    Err(crossbeam_channel::RecvTimeoutError::Timeout) => None,
+                    Err(crossbeam_channel::RecvTimeoutError::Disconnected) => return,
+                }
+            };
+            let mut restart = false;
+            if let Some(c) = first {
+                if !self.apply(c, &mut restart) {
+                    return;
+                }
+                // Take every command already queued before acting (one restart for many moves).
+                while let Ok(c) = commands.try_recv() {
+                    if !self.apply(c, &mut restart) {
+                        return;
+                    }
+                }
+            }
+            if restart {
+                self.restart();
+            }
+            if let Some(rx) = &self.building {
+                match rx.try_recv() {
+                    Ok(Ok(s)) => {
+                        self.solver = Some(s);
+                        self.building = None;
+                        self.dirty = true;
+                    }
+                    Ok(Err(e)) => {
+                        self.error = Some(e);
+                        self.building = None;
+                        self.dirty = true;
+                    }
+                    Err(TryRecvError::Empty) => {}
+                    Err(TryRecvError::Disconnected) => {
+                        self.error = Some("the solver could not be built (it panicked)".into());
+                        self.building = None;
+                        self.dirty = true;
+                    }
+                }
+            }
+            if self.running() {
+                if let Some(s) = self.solver.as_mut() {
+                    s.advance(self.config.advance_budget);
+                }
+                self.dirty = true;
+            }
+            if self.dirty && self.until_due().is_zero() {
+                self.send();
+            }
+        }
+    }
+
+    fn until_due(&self) -> Duration {
+        match self.last_sent {
+            None => Duration::ZERO,
+            Some(t) => self.config.frame_period.saturating_sub(t.elapsed()),
+        }
+    }
+
+    fn send(&mut self) {
+        let snapshot = match &self.solver {
+            Some(s) => s.snapshot(),
+            None => Snapshot::empty(self.config.rung, &self.scene.name),
+        };
+        let mut update = Update {
+            generation: self.generation,
+            rung: self.config.rung,
+            paused: self.paused,
+            starting: self.building.is_some(),
+            error: self.error.clone(),
+            scene: self.scene.clone(),
+            snapshot,
+        };
+        // Latest wins: drop an unread older update to make room.
+        loop {
+            match self.out.try_send(update) {
+                Ok(()) => break,
+                Err(crossbeam_channel::TrySendError::Full(u)) => {
+                    let _ = self.drop_rx.try_recv();
+                    update = u;
+                }
+                Err(crossbeam_channel::TrySendError::Disconnected(_)) => break,
+            }
+        }
+        self.dirty = false;
+        self.last_sent = Some(Instant::now());
+    }
+}

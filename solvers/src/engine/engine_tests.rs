@@ -1,0 +1,149 @@
+//! Tests of the engine thread: quitting promptly in every state, latest-wins updates, restarts.
+
+use std::time::{Duration, Instant};
+
+use super::*;
+use crate::scene::{Scene, resolve_preset};
+
+/// A solver that takes 50 ms of wall-clock time per `advance`, whatever the budget.
+struct SlowSolver {
+    snapshot: Snapshot,
+}
+
+impl Solver for SlowSolver {
+    fn advance(&mut self, _budget: Duration) {
+        std::thread::sleep(Duration::from_millis(50));
+        self.snapshot.steps += 1;
+        self.snapshot.time_s += 0.001;
+    }
+    fn snapshot(&self) -> Snapshot {
+        self.snapshot.clone()
+    }
+    fn finished(&self) -> bool {
+        false
+    }
+}
+
+fn slow_factory(rung: Rung, scene: &Scene, _o: &RunOptions) -> Result<Box<dyn Solver>, String> {
+    Ok(Box::new(SlowSolver { snapshot: Snapshot::empty(rung, &scene.name) }))
+}
+
+/// A factory that takes 2 s to build its solver (a big FEM mesh, say).
+fn slow_build_factory(rung: Rung, scene: &Scene, o: &RunOptions) -> Result<Box<dyn Solver>, String> {
+    std::thread::sleep(Duration::from_secs(2));
+    slow_factory(rung, scene, o)
+}
+
+fn classroom() -> Scene {
+    resolve_preset("classroom").unwrap()
+}
+
+fn config() -> EngineConfig {
+    EngineConfig { rung: Rung::Fem, ..EngineConfig::default() }
+}
+
+fn wait_for(engine: &Engine, pred: impl Fn(&Update) -> bool) -> Update {
+    let t0 = Instant::now();
+    loop {
+        if let Some(u) = engine.wait(Duration::from_millis(50)) {
+            if pred(&u) {
+                return u;
+            }
+        }
+        assert!(t0.elapsed() < Duration::from_secs(5), "no matching update in 5 s");
+    }
+}
+
+#[test]
+fn quit_joins_under_200_ms_while_running_a_slow_solver() {
+    let engine = Engine::start_with(classroom(), config(), slow_factory);
+    wait_for(&engine, |u| u.snapshot.steps >= 2);
+    let took = engine.quit();
+    assert!(took < Duration::from_millis(200), "quit took {took:?}");
+}
+
+#[test]
+fn quit_joins_under_200_ms_when_paused_idle_or_building() {
+    // Paused.
+    let engine = Engine::start_with(classroom(), config(), slow_factory);
+    engine.send(Command::Pause);
+    wait_for(&engine, |u| u.paused);
+    let took = engine.quit();
+    assert!(took < Duration::from_millis(200), "paused: quit took {took:?}");
+    // Finished (the analytic rung is done at once).
+    let engine = Engine::start(classroom(), EngineConfig::default());
+    wait_for(&engine, |u| u.snapshot.stage == Stage::Done);
+    std::thread::sleep(Duration::from_millis(150));
+    let took = engine.quit();
+    assert!(took < Duration::from_millis(200), "idle: quit took {took:?}");
+    // While the solver is still being built.
+    let engine = Engine::start_with(classroom(), config(), slow_build_factory);
+    wait_for(&engine, |u| u.starting);
+    let took = engine.quit();
+    assert!(took < Duration::from_millis(200), "building: quit took {took:?}");
+    // Dropping without quit joins too.
+    let t0 = Instant::now();
+    drop(Engine::start_with(classroom(), config(), slow_factory));
+    assert!(t0.elapsed() < Duration::from_millis(250));
+}
+
+#[test]
+fn updates_arrive_at_most_at_the_frame_rate_and_latest_wins() {
+    let cfg = EngineConfig {
+        frame_period: Duration::from_millis(100),
+        advance_budget: Duration::from_millis(1),
+        ..config()
+    };
+    let engine = Engine::start_with(classroom(), cfg, slow_factory);
+    wait_for(&engine, |u| u.snapshot.steps >= 1);
+    // Don't read for a while: the engine must not block, and only the newest update is kept.
+    std::thread::sleep(Duration::from_millis(600));
+    let u = engine.latest().expect("an update");
+    assert!(u.snapshot.steps >= 8, "the solver kept running while unread: {} steps", u.snapshot.steps);
+    assert!(engine.latest().is_none(), "only one update is kept");
+    let t0 = Instant::now();
+    let mut n = 0;
+    while t0.elapsed() < Duration::from_millis(1000) {
+        if engine.wait(Duration::from_millis(20)).is_some() {
+            n += 1;
+        }
+    }
+    assert!(n <= 12, "{n} updates in 1 s at a 100 ms frame period");
+}
+
+#[test]
+fn unbuilt_rungs_report_why_and_analytic_runs() {
+    let engine = Engine::start(classroom(), config());
+    let u = wait_for(&engine, |u| u.error.is_some());
+    assert_eq!(u.error.as_deref(), Some("the FEM rung is not built yet"));
+    engine.send(Command::SetRung(Rung::Analytic));
+    let u = wait_for(&engine, |u| u.rung == Rung::Analytic && !u.starting);
+    assert!(u.error.is_none());
+    assert_eq!(u.snapshot.stage, Stage::Done);
+    assert!(!u.snapshot.wall_now.samples.is_empty());
+    engine.send(Command::SetRung(Rung::Dem));
+    let u = wait_for(&engine, |u| u.error.is_some());
+    assert_eq!(u.error.as_deref(), Some("the DEM rung is not built yet"));
+}
+
+#[test]
+fn insert_commands_restart_the_run_with_a_valid_scene() {
+    let engine = Engine::start(classroom(), EngineConfig::default());
+    let first = wait_for(&engine, |u| !u.starting);
+    assert!(first.scene.geometry.insert.is_none());
+    engine.send(Command::SetInsertEnabled(true));
+    let u = wait_for(&engine, |u| u.scene.geometry.insert.is_some() && !u.starting);
+    assert!(u.generation > first.generation);
+    let h0 = u.scene.geometry.insert.as_ref().unwrap().height_m;
+    engine.send(Command::SetInsertHeight(h0 + 0.05));
+    engine.send(Command::SetInsertDiameter(0.08));
+    let u = wait_for(&engine, |u| {
+        u.scene.geometry.insert.as_ref().is_some_and(|i| (i.diameter_m - 0.08).abs() < 1e-9) && !u.starting
+    });
+    let ins = u.scene.geometry.insert.as_ref().unwrap();
+    assert!((ins.height_m - (h0 + 0.05)).abs() < 1e-9);
+    assert!(insert_edit::scene_is_valid(&u.scene));
+    engine.send(Command::SetInsertHeight(1e6));
+    let u = wait_for(&engine, |u| u.scene.geometry.insert.as_ref().is_some_and(|i| i.height_m > h0 + 0.06));
+    assert!(insert_edit::scene_is_valid(&u.scene), "a huge height is clamped");
+}

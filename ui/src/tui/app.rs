@@ -1,0 +1,379 @@
+//! `App`: the whole state of the terminal UI, and `handle`, the one place where input changes it.
+//!
+//! The app keeps its own copy of the scene: an insert move changes that copy and redraws the
+//! analytic curves at once, and sends the same move to the engine, which restarts the simulation in
+//! the background. What the engine last sent is in `update`.
+
+use std::time::Duration;
+
+use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind};
+use ratatui::layout::{Position, Rect};
+use siloscope_solvers::engine::{Command, Engine, EngineConfig, Rung, Update, insert_edit};
+use siloscope_solvers::scene::{Insert, Scene, preset_names, resolve_preset};
+
+use super::curves::Curves;
+use super::layout::{Areas, slider_bar};
+
+/// What the event loop should do after an event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Action {
+    None,
+    Redraw,
+    Quit,
+}
+
+/// A window drawn over the main view.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Overlay {
+    None,
+    Help,
+    /// The preset picker, with the highlighted row.
+    Presets { selected: usize },
+}
+
+/// The three rungs in switching order.
+pub const RUNGS: [Rung; 3] = [Rung::Analytic, Rung::Fem, Rung::Dem];
+
+/// The terminal UI's state.
+pub struct App {
+    /// The scene as the user has edited it (insert moves applied).
+    pub scene: Scene,
+    /// Analytic curves of `scene`.
+    pub curves: Curves,
+    pub rung: Rung,
+    pub paused: bool,
+    /// The insert last switched off, restored when switched on again.
+    pub remembered_insert: Option<Insert>,
+    /// What the engine last sent.
+    pub update: Option<Update>,
+    pub overlay: Overlay,
+    /// A line for the status bar from the UI itself (e.g. why a key did nothing).
+    pub note: Option<String>,
+    /// Terminal size, columns × rows (for the mouse).
+    pub size: (u16, u16),
+    engine: Option<Engine>,
+}
+
+impl App {
+    /// An app on `scene` and `rung` with its engine started.
+    pub fn new(scene: Scene, rung: Rung) -> App {
+        let engine = Engine::start(scene.clone(), EngineConfig { rung, ..EngineConfig::default() });
+        let mut app = App::without_engine(scene, rung);
+        app.engine = Some(engine);
+        app
+    }
+
+    /// An app with no engine (drawing only; commands are not sent anywhere).
+    pub fn without_engine(scene: Scene, rung: Rung) -> App {
+        App {
+            curves: Curves::of(&scene),
+            scene,
+            rung,
+            paused: false,
+            remembered_insert: None,
+            update: None,
+            overlay: Overlay::None,
+            note: None,
+            size: (80, 24),
+            engine: None,
+        }
+    }
+
+    /// Takes the engine's newest update, if any; never blocks. Returns true if there was one.
+    pub fn poll_engine(&mut self) -> bool {
+        match self.engine.as_ref().and_then(|e| e.latest()) {
+            Some(u) => {
+                self.update = Some(u);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Waits up to `timeout` for an update of the current run (rung and scene as the app has them).
+    pub fn wait_for_engine(&mut self, timeout: Duration) -> bool {
+        let Some(engine) = self.engine.as_ref() else { return false };
+        let t0 = std::time::Instant::now();
+        while t0.elapsed() < timeout {
+            if let Some(u) = engine.wait(Duration::from_millis(5)) {
+                let current = u.rung == self.rung && u.scene == self.scene && !u.starting;
+                self.update = Some(u);
+                if current {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// The engine's update if it belongs to the run now shown (same rung and scene).
+    pub fn current_update(&self) -> Option<&Update> {
+        self.update.as_ref().filter(|u| u.rung == self.rung && u.scene.name == self.scene.name)
+    }
+
+    fn send(&self, c: Command) {
+        if let Some(e) = &self.engine {
+            e.send(c);
+        }
+    }
+
+    /// Stops the engine, joining its thread.
+    pub fn shutdown(&mut self) -> Option<Duration> {
+        self.engine.take().map(Engine::quit)
+    }
+
+    fn scene_changed(&mut self) {
+        self.curves = Curves::of(&self.scene);
+    }
+
+    /// Height step of the insert slider, m.
+    pub fn height_step(&self) -> f64 {
+        self.scene.geometry.surface_z() / 50.0
+    }
+
+    /// Diameter step of the insert slider, m.
+    pub fn diameter_step(&self) -> f64 {
+        self.scene.geometry.diameter() / 40.0
+    }
+
+    fn no_insert(&mut self) {
+        self.note = Some("no insert: press i to add one".into());
+    }
+
+    /// Moves the insert to height z (clamped), m.
+    pub fn set_insert_height(&mut self, z: f64) {
+        if self.scene.geometry.insert.is_none() {
+            return self.no_insert();
+        }
+        if insert_edit::set_insert_height(&mut self.scene, z) {
+            self.note = None;
+            self.scene_changed();
+            self.send(Command::SetInsertHeight(z));
+        }
+    }
+
+    /// Sets the insert's diameter (clamped), m.
+    pub fn set_insert_diameter(&mut self, d: f64) {
+        if self.scene.geometry.insert.is_none() {
+            return self.no_insert();
+        }
+        if insert_edit::set_insert_diameter(&mut self.scene, d) {
+            self.note = None;
+            self.scene_changed();
+            self.send(Command::SetInsertDiameter(d));
+        }
+    }
+
+    pub fn move_insert(&mut self, steps: f64) {
+        if let Some(z) = self.scene.geometry.insert.as_ref().map(|i| i.height_m) {
+            self.set_insert_height(z + steps * self.height_step());
+        } else {
+            self.no_insert();
+        }
+    }
+
+    pub fn widen_insert(&mut self, steps: f64) {
+        if let Some(d) = self.scene.geometry.insert.as_ref().map(|i| i.diameter_m) {
+            self.set_insert_diameter(d + steps * self.diameter_step());
+        } else {
+            self.no_insert();
+        }
+    }
+
+    pub fn toggle_insert(&mut self) {
+        let on = self.scene.geometry.insert.is_none();
+        let had_remembered = self.remembered_insert.is_some();
+        if insert_edit::set_insert_enabled(&mut self.scene, on, &mut self.remembered_insert) {
+            self.note = match (on, had_remembered) {
+                (true, false) => Some("insert on: a default inverted cone at the transition".into()),
+                (true, true) => Some("insert on".into()),
+                (false, _) => Some("insert off".into()),
+            };
+            self.scene_changed();
+            self.send(Command::SetInsertEnabled(on));
+        } else {
+            self.note = Some("no insert fits in this silo".into());
+        }
+    }
+
+    pub fn set_rung(&mut self, rung: Rung) {
+        self.rung = rung;
+        self.note = None;
+        self.send(Command::SetRung(rung));
+    }
+
+    pub fn next_rung(&mut self) {
+        let i = RUNGS.iter().position(|r| *r == self.rung).unwrap_or(0);
+        self.set_rung(RUNGS[(i + 1) % RUNGS.len()]);
+    }
+
+    pub fn toggle_pause(&mut self) {
+        self.paused = !self.paused;
+        self.send(if self.paused { Command::Pause } else { Command::Resume });
+    }
+
+    pub fn restart(&mut self) {
+        self.note = Some("restarted".into());
+        self.send(Command::Restart);
+    }
+
+    /// Loads preset `name` (replacing the edited scene).
+    pub fn load_preset(&mut self, name: &str) {
+        match resolve_preset(name) {
+            Ok(s) => {
+                self.scene = s;
+                self.remembered_insert = None;
+                self.note = Some(format!("preset {name}"));
+                self.scene_changed();
+                self.send(Command::SetScene(Box::new(self.scene.clone())));
+            }
+            Err(e) => self.note = Some(e.to_string()),
+        }
+    }
+}
+
+fn is_ctrl_c(k: &KeyEvent) -> bool {
+    k.modifiers.contains(KeyModifiers::CONTROL) && matches!(k.code, KeyCode::Char('c') | KeyCode::Char('C'))
+}
+
+/// Applies one input event to the app.
+pub fn handle(app: &mut App, event: Event) -> Action {
+    match event {
+        Event::Key(k) if k.kind != KeyEventKind::Release => handle_key(app, k),
+        Event::Mouse(m) => handle_mouse(app, m),
+        Event::Resize(w, h) => {
+            app.size = (w, h);
+            Action::Redraw
+        }
+        _ => Action::None,
+    }
+}
+
+fn handle_key(app: &mut App, k: KeyEvent) -> Action {
+    if is_ctrl_c(&k) {
+        return Action::Quit;
+    }
+    match app.overlay {
+        Overlay::Help => {
+            match k.code {
+                KeyCode::Char('q') => return Action::Quit,
+                _ => app.overlay = Overlay::None,
+            }
+            return Action::Redraw;
+        }
+        Overlay::Presets { selected } => {
+            let names = preset_names();
+            match k.code {
+                KeyCode::Up | KeyCode::Char('k') => {
+                    app.overlay = Overlay::Presets { selected: selected.saturating_sub(1) }
+                }
+                KeyCode::Down | KeyCode::Char('j') => {
+                    app.overlay = Overlay::Presets { selected: (selected + 1).min(names.len().saturating_sub(1)) }
+                }
+                KeyCode::Enter => {
+                    app.overlay = Overlay::None;
+                    if let Some(name) = names.get(selected) {
+                        app.load_preset(name);
+                    }
+                }
+                KeyCode::Char('q') => return Action::Quit,
+                _ => app.overlay = Overlay::None,
+            }
+            return Action::Redraw;
+        }
+        Overlay::None => {}
+    }
+    let big = if k.modifiers.contains(KeyModifiers::SHIFT) { 5.0 } else { 1.0 };
+    match k.code {
+        KeyCode::Char('q') | KeyCode::Esc => return Action::Quit,
+        KeyCode::Char('?') | KeyCode::F(1) => app.overlay = Overlay::Help,
+        KeyCode::Up | KeyCode::Char('k') => app.move_insert(big),
+        KeyCode::Down | KeyCode::Char('j') => app.move_insert(-big),
+        KeyCode::PageUp => app.move_insert(5.0),
+        KeyCode::PageDown => app.move_insert(-5.0),
+        KeyCode::Right | KeyCode::Char('l') | KeyCode::Char('+') => app.widen_insert(big),
+        KeyCode::Left | KeyCode::Char('h') | KeyCode::Char('-') => app.widen_insert(-big),
+        KeyCode::Char('i') => app.toggle_insert(),
+        KeyCode::Char('r') | KeyCode::Tab => app.next_rung(),
+        KeyCode::Char('1') | KeyCode::Char('a') => app.set_rung(Rung::Analytic),
+        KeyCode::Char('2') | KeyCode::Char('f') => app.set_rung(Rung::Fem),
+        KeyCode::Char('3') | KeyCode::Char('d') => app.set_rung(Rung::Dem),
+        KeyCode::Char('p') => {
+            let selected = preset_names().iter().position(|n| *n == app.scene.name).unwrap_or(0);
+            app.overlay = Overlay::Presets { selected };
+        }
+        KeyCode::Char(' ') => app.toggle_pause(),
+        KeyCode::Char('R') | KeyCode::F(5) => app.restart(),
+        _ => return Action::None,
+    }
+    Action::Redraw
+}
+
+/// Value (0–1) of a click at column x on a slider drawn in `row`.
+fn slider_fraction(row: Rect, x: u16) -> Option<f64> {
+    let bar = slider_bar(row);
+    if bar.width < 2 || x < bar.x || x >= bar.x + bar.width {
+        return None;
+    }
+    Some((x - bar.x) as f64 / (bar.width - 1) as f64)
+}
+
+fn handle_mouse(app: &mut App, m: MouseEvent) -> Action {
+    let areas = Areas::of(Rect::new(0, 0, app.size.0, app.size.1));
+    let pos = Position::new(m.column, m.row);
+    match m.kind {
+        MouseEventKind::Down(MouseButton::Left) | MouseEventKind::Drag(MouseButton::Left) => {
+            if app.overlay != Overlay::None {
+                app.overlay = Overlay::None;
+                return Action::Redraw;
+            }
+            if areas.height_slider.contains(pos) {
+                if let Some(f) = slider_fraction(areas.height_slider, m.column) {
+                    let (lo, hi) = app.height_range();
+                    app.set_insert_height(lo + f * (hi - lo));
+                    return Action::Redraw;
+                }
+            } else if areas.diameter_slider.contains(pos) {
+                if let Some(f) = slider_fraction(areas.diameter_slider, m.column) {
+                    let (lo, hi) = app.diameter_range();
+                    app.set_insert_diameter(lo + f * (hi - lo));
+                    return Action::Redraw;
+                }
+            } else if areas.insert_toggle.contains(pos) && matches!(m.kind, MouseEventKind::Down(_)) {
+                app.toggle_insert();
+                return Action::Redraw;
+            }
+            Action::None
+        }
+        MouseEventKind::ScrollUp if areas.silo.contains(pos) => {
+            app.move_insert(1.0);
+            Action::Redraw
+        }
+        MouseEventKind::ScrollDown if areas.silo.contains(pos) => {
+            app.move_insert(-1.0);
+            Action::Redraw
+        }
+        _ => Action::None,
+    }
+}
+
+impl App {
+    /// Range of the height slider, m.
+    pub fn height_range(&self) -> (f64, f64) {
+        match &self.scene.geometry.insert {
+            Some(i) => insert_edit::insert_height_range(&self.scene, i),
+            None => (0.0, self.scene.geometry.surface_z()),
+        }
+    }
+
+    /// Range of the diameter slider, m.
+    pub fn diameter_range(&self) -> (f64, f64) {
+        (insert_edit::min_insert_diameter(&self.scene), insert_edit::max_insert_diameter(&self.scene))
+    }
+}
+
+impl Drop for App {
+    fn drop(&mut self) {
+        self.shutdown();
+    }
+}

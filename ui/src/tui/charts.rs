@@ -1,0 +1,166 @@
+//! The two charts: wall normal pressure against height (analytic curves and the live simulated
+//! profiles), and mass discharged against time with the Beverloo line.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Style};
+use ratatui::symbols::Marker;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType};
+use siloscope_solvers::engine::{Rung, Stage, WallProfile};
+
+use super::app::App;
+
+pub const JANSSEN: Color = Color::Blue;
+pub const EN_FILL: Color = Color::Cyan;
+pub const EN_DISCHARGE: Color = Color::Red;
+pub const KINEMATIC: Color = Color::LightMagenta;
+pub const SIM_NOW: Color = Color::Yellow;
+pub const SIM_AVG: Color = Color::Green;
+pub const SIM_FILL: Color = Color::Gray;
+pub const BEVERLOO: Color = Color::Cyan;
+
+/// Three axis labels from 0 to `max` with `decimals` decimals.
+fn labels(max: f64, decimals: usize) -> Vec<Line<'static>> {
+    [0.0, 0.5 * max, max].iter().map(|v| Line::from(format!("{v:.decimals$}"))).collect()
+}
+
+/// Decimals that show a value of this size with about three significant digits.
+fn decimals_for(max: f64) -> usize {
+    match max {
+        m if m >= 100.0 => 0,
+        m if m >= 10.0 => 1,
+        m if m >= 1.0 => 2,
+        _ => 3,
+    }
+}
+
+fn profile_kpa(p: &WallProfile) -> Vec<(f64, f64)> {
+    p.samples.iter().filter(|s| s.p_normal_pa.is_finite()).map(|s| (s.p_normal_pa * 1e-3, s.z_m)).collect()
+}
+
+fn legend(items: &[(&'static str, Color)]) -> Line<'static> {
+    let mut spans = vec![Span::raw(" ")];
+    for (name, c) in items {
+        spans.push(Span::styled("━", Style::new().fg(*c)));
+        spans.push(Span::raw(format!("{name} ")));
+    }
+    Line::from(spans)
+}
+
+/// Wall normal pressure (kPa) against height (m).
+pub fn draw_pressure(frame: &mut Frame, area: Rect, app: &App) {
+    let c = &app.curves;
+    let sim = app.current_update().filter(|u| u.rung != Rung::Analytic).map(|u| &u.snapshot);
+    let now = sim.map(|s| profile_kpa(&s.wall_now)).unwrap_or_default();
+    let avg = sim.and_then(|s| s.wall_discharge_avg.as_ref()).map(profile_kpa).unwrap_or_default();
+    let discharging = sim.is_some_and(|s| matches!(s.stage, Stage::Discharge | Stage::Done));
+    let kept = sim
+        .filter(|_| discharging)
+        .and_then(|s| s.wall_filling.as_ref())
+        .map(profile_kpa)
+        .unwrap_or_default();
+    let p_max = [&now, &avg, &kept]
+        .iter()
+        .flat_map(|v| v.iter().map(|p| p.0))
+        .filter(|p| p.is_finite())
+        .fold(c.p_max_kpa, f64::max)
+        .max(1e-3)
+        * 1.05;
+    let z_max = app.scene.geometry.top_z();
+    let all: [(&'static str, &[(f64, f64)], Color); 7] = [
+        ("Janssen", &c.janssen, JANSSEN),
+        ("EN fill", &c.en_fill, EN_FILL),
+        ("EN disch", &c.en_discharge, EN_DISCHARGE),
+        ("kinematic", &c.kinematic, KINEMATIC),
+        ("sim fill", &kept, SIM_FILL),
+        ("sim avg", &avg, SIM_AVG),
+        ("sim now", &now, SIM_NOW),
+    ];
+    let datasets: Vec<Dataset> = all
+        .iter()
+        .filter(|(_, d, _)| !d.is_empty())
+        .map(|(n, d, col)| {
+            Dataset::default()
+                .name(*n)
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(Style::new().fg(*col))
+                .data(d)
+        })
+        .collect();
+    let shown: Vec<(&'static str, Color)> =
+        all.iter().filter(|(_, d, _)| !d.is_empty()).map(|(n, _, col)| (*n, *col)).collect();
+    let block = Block::bordered().title(" wall normal pressure ").title_bottom(legend(&shown));
+    let chart = Chart::new(datasets)
+        .block(block)
+        .legend_position(None)
+        .x_axis(
+            Axis::default()
+                .title("kPa")
+                .bounds([0.0, p_max])
+                .labels(labels(p_max, decimals_for(p_max)))
+                .style(Style::new().dark_gray()),
+        )
+        .y_axis(
+            Axis::default()
+                .title("z m")
+                .bounds([0.0, z_max])
+                .labels(labels(z_max, decimals_for(z_max)))
+                .style(Style::new().dark_gray()),
+        );
+    frame.render_widget(chart, area);
+}
+
+/// Mass discharged (kg) against time (s), with the Beverloo line.
+pub fn draw_discharge(frame: &mut Frame, area: Rect, app: &App) {
+    let c = &app.curves;
+    let series: Vec<(f64, f64)> = app
+        .current_update()
+        .filter(|u| u.rung != Rung::Analytic)
+        .map(|u| u.snapshot.discharge_series.clone())
+        .unwrap_or_default();
+    let t_max = series.last().map_or(0.0, |p| p.0).max(c.t_empty_s).max(1e-3);
+    let m_max = series.iter().map(|p| p.1).fold(c.mass_total_kg, f64::max).max(1e-6) * 1.05;
+    let beverloo = [(0.0, 0.0), (c.t_empty_s, c.mass_total_kg)];
+    let mut datasets = vec![
+        Dataset::default()
+            .name("Beverloo")
+            .marker(Marker::Braille)
+            .graph_type(GraphType::Line)
+            .style(Style::new().fg(BEVERLOO))
+            .data(&beverloo),
+    ];
+    let mut shown = vec![("Beverloo", BEVERLOO)];
+    if !series.is_empty() {
+        datasets.push(
+            Dataset::default()
+                .name("sim")
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(Style::new().fg(SIM_NOW))
+                .data(&series),
+        );
+        shown.push(("sim", SIM_NOW));
+    }
+    let title = format!(" mass out · Beverloo {:.3} kg/s ", c.beverloo_kg_s);
+    let block = Block::bordered().title(title).title_bottom(legend(&shown));
+    let chart = Chart::new(datasets)
+        .block(block)
+        .legend_position(None)
+        .x_axis(
+            Axis::default()
+                .title("t s")
+                .bounds([0.0, t_max])
+                .labels(labels(t_max, decimals_for(t_max)))
+                .style(Style::new().dark_gray()),
+        )
+        .y_axis(
+            Axis::default()
+                .title("kg")
+                .bounds([0.0, m_max])
+                .labels(labels(m_max, decimals_for(m_max)))
+                .style(Style::new().dark_gray()),
+        );
+    frame.render_widget(chart, area);
+}

@@ -1,0 +1,100 @@
+//! `draw`: one frame as a pure function of the `App`, plus the help overlay, the preset picker and
+//! the "enlarge the terminal" message.
+
+use ratatui::Frame;
+use ratatui::layout::{Alignment, Constraint, Flex, Layout, Rect};
+use ratatui::style::{Color, Style, Stylize};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
+use siloscope_solvers::scene::{preset_names, resolve_preset};
+
+use super::app::{App, Overlay};
+use super::charts::{draw_discharge, draw_pressure};
+use super::layout::{Areas, MIN_SIZE};
+use super::silo_view::draw_silo;
+use super::status::{draw_controls, draw_status};
+
+/// Draws one frame.
+pub fn draw(frame: &mut Frame, app: &App) {
+    let area = frame.area();
+    if area.width < MIN_SIZE.0 || area.height < MIN_SIZE.1 {
+        return draw_too_small(frame, area);
+    }
+    let areas = Areas::of(area);
+    draw_silo(frame, areas.silo, app);
+    draw_pressure(frame, areas.pressure, app);
+    draw_discharge(frame, areas.discharge, app);
+    draw_controls(frame, &areas, app);
+    draw_status(frame, areas.status, app);
+    match app.overlay {
+        Overlay::None => {}
+        Overlay::Help => draw_help(frame, area),
+        Overlay::Presets { selected } => draw_presets(frame, area, selected),
+    }
+}
+
+fn draw_too_small(frame: &mut Frame, area: Rect) {
+    let text = vec![
+        Line::from("enlarge the terminal".bold()),
+        Line::from(format!("siloscope needs {}×{}; this one is {}×{}", MIN_SIZE.0, MIN_SIZE.1, area.width, area.height)),
+        Line::from("q quits".dark_gray()),
+    ];
+    let [mid] = Layout::vertical([Constraint::Length(3)]).flex(Flex::Center).areas(area);
+    frame.render_widget(Paragraph::new(text).alignment(Alignment::Center).wrap(Wrap { trim: true }), mid);
+}
+
+fn centered(area: Rect, w: u16, h: u16) -> Rect {
+    let [row] = Layout::vertical([Constraint::Length(h.min(area.height))]).flex(Flex::Center).areas(area);
+    let [cell] = Layout::horizontal([Constraint::Length(w.min(area.width))]).flex(Flex::Center).areas(row);
+    cell
+}
+
+const KEYS: &[(&str, &str)] = &[
+    ("↑ ↓  k j", "move the insert up / down (Shift: 5 steps, PgUp/PgDn too)"),
+    ("← →  h l", "insert narrower / wider"),
+    ("i", "insert on / off (none in the scene: adds an inverted cone,"),
+    ("", "  ¼ of the silo diameter, at the transition, top angle 60°)"),
+    ("r  Tab", "next rung: analytic → fem → dem   (1 2 3: pick one)"),
+    ("p", "preset picker (↑ ↓ Enter)"),
+    ("Space", "pause / resume"),
+    ("R  F5", "restart the run"),
+    ("mouse", "drag the sliders; wheel over the silo moves the insert"),
+    ("?", "this help (any key closes it)"),
+    ("q Esc ^C", "quit"),
+];
+
+fn draw_help(frame: &mut Frame, area: Rect) {
+    let mut lines: Vec<Line> = KEYS
+        .iter()
+        .map(|(k, what)| {
+            Line::from(vec![Span::styled(format!(" {k:<10}"), Style::new().fg(Color::Yellow).bold()), Span::raw(*what)])
+        })
+        .collect();
+    lines.push(Line::from(""));
+    lines.push(Line::from(" Pressures in kPa, heights in m above the outlet plane.".dark_gray()));
+    lines.push(Line::from(" Curves: Janssen, EN 1991-4 filling / discharge, kinematic (insert-aware);".dark_gray()));
+    lines.push(Line::from(" sim now / avg / fill: the running FEM or DEM.".dark_gray()));
+    let h = lines.len() as u16 + 2;
+    let rect = centered(area, 76, h);
+    frame.render_widget(Clear, rect);
+    frame.render_widget(Paragraph::new(lines).block(Block::bordered().title(" siloscope — keys ").title_alignment(Alignment::Center)), rect);
+}
+
+fn draw_presets(frame: &mut Frame, area: Rect, selected: usize) {
+    let names = preset_names();
+    let lines: Vec<Line> = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            let desc = resolve_preset(n).map(|s| s.description).unwrap_or_default();
+            let style = if i == selected { Style::new().fg(Color::Black).bg(Color::Yellow) } else { Style::new() };
+            Line::from(vec![Span::styled(format!(" {n:<16}"), style.bold()), Span::styled(format!(" {desc}"), style)])
+        })
+        .collect();
+    let rect = centered(area, area.width.saturating_sub(4).min(110), names.len() as u16 + 2);
+    frame.render_widget(Clear, rect);
+    frame.render_widget(
+        Paragraph::new(lines).block(Block::bordered().title(" preset: ↑ ↓ Enter, Esc cancels ")),
+        rect,
+    );
+}

@@ -1,0 +1,24 @@
+//! The terminal UI: a silo view, wall pressure and discharge charts, a status bar and controls,
+//! drawn with ratatui from the engine's snapshots.
+//!
+//! - [`App`] holds the state, [`handle`] turns input into changes, [`draw`] draws a frame as a pure
+//!   function of the app;
+//! - [`run_terminal`] runs it on a real terminal (crossterm), restoring the terminal on every exit
+//!   path; [`run_headless`] runs it on ratatui's `TestBackend` and returns the frames as text.
+
+mod app;
+mod charts;
+mod curves;
+mod draw;
+mod headless;
+mod layout;
+mod silo_view;
+mod status;
+mod terminal;
+
+pub use app::{Action, App, Overlay, RUNGS, handle};
+pub use curves::Curves;
+pub use draw::draw;
+pub use headless::{HeadlessOptions, buffer_text, render_app, run_headless};
+pub use layout::{Areas, MIN_SIZE};
+pub use terminal::{TerminalOptions, no_tty_reason, run_terminal};

@@ -1,0 +1,131 @@
+//! The controls row (insert toggle and sliders) and the two-line status bar.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Style, Stylize};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Paragraph;
+use siloscope_solvers::engine::{Rung, Stage};
+
+use super::app::App;
+use super::layout::{Areas, SLIDER_LABEL, SLIDER_VALUE, slider_bar};
+
+fn slider(frame: &mut Frame, row: Rect, label: &str, value: Option<f64>, range: (f64, f64)) {
+    let bar = slider_bar(row);
+    let w = bar.width as usize;
+    let mut spans = vec![Span::styled(format!("{label:<w$}", w = SLIDER_LABEL as usize), Style::new().bold())];
+    match value {
+        Some(v) if w >= 2 => {
+            let f = if range.1 > range.0 { ((v - range.0) / (range.1 - range.0)).clamp(0.0, 1.0) } else { 0.0 };
+            let knob = (f * (w - 1) as f64).round() as usize;
+            spans.push(Span::styled("━".repeat(knob), Style::new().fg(Color::LightMagenta)));
+            spans.push(Span::styled("●", Style::new().fg(Color::White).bold()));
+            spans.push(Span::styled("─".repeat(w - 1 - knob), Style::new().dark_gray()));
+            spans.push(Span::raw(format!("{:>w$}", format!("{v:.3} m"), w = SLIDER_VALUE as usize)));
+        }
+        _ => {
+            spans.push(Span::styled("─".repeat(w), Style::new().dark_gray()));
+            spans.push(Span::styled(format!("{:>w$}", "—", w = SLIDER_VALUE as usize), Style::new().dark_gray()));
+        }
+    }
+    frame.render_widget(Paragraph::new(Line::from(spans)), row);
+}
+
+/// The controls row.
+pub fn draw_controls(frame: &mut Frame, areas: &Areas, app: &App) {
+    let ins = app.scene.geometry.insert.as_ref();
+    let toggle = match ins {
+        Some(_) => Line::from(vec![" insert ".bold(), "ON ".fg(Color::LightMagenta).bold()]),
+        None => Line::from(vec![" insert ".bold(), "off".dark_gray()]),
+    };
+    frame.render_widget(Paragraph::new(toggle), areas.insert_toggle);
+    slider(frame, areas.height_slider, " height↕", ins.map(|i| i.height_m), app.height_range());
+    slider(frame, areas.diameter_slider, " diam ↔", ins.map(|i| i.diameter_m), app.diameter_range());
+    frame.render_widget(
+        Paragraph::new(Line::from(vec![" ".into(), "?".bold().fg(Color::Yellow), " help ".into()])),
+        areas.hint,
+    );
+}
+
+fn field(text: String) -> Span<'static> {
+    Span::raw(text)
+}
+
+/// The status bar: figures on the first line, warnings on the second.
+pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
+    let upd = app.current_update();
+    let snap = upd.map(|u| &u.snapshot);
+    let sep = || Span::styled(" │ ", Style::new().dark_gray());
+    let stage = match (upd, snap) {
+        (Some(u), _) if u.starting => "starting".to_string(),
+        (Some(u), _) if u.error.is_some() => "not running".to_string(),
+        (_, Some(s)) if app.paused && s.stage != Stage::Done => format!("{} (paused)", s.stage.name()),
+        (_, Some(s)) => s.stage.name().to_string(),
+        (_, None) => "starting".to_string(),
+    };
+    let simulated = app.rung != Rung::Analytic && snap.is_some();
+    let mut first = vec![
+        Span::styled(format!(" {} ", app.scene.name), Style::new().bold().fg(Color::Black).bg(Color::Cyan)),
+        Span::styled(format!(" {} ", app.rung.name()), Style::new().bold().fg(Color::Black).bg(Color::Yellow)),
+        Span::raw(" "),
+        Span::styled(stage, Style::new().bold()),
+    ];
+    let s = snap.filter(|_| simulated);
+    first.push(sep());
+    first.push(field(match s {
+        Some(s) => format!("t {:.3} s", s.time_s),
+        None => "t —".into(),
+    }));
+    first.push(sep());
+    first.push(field(match s {
+        Some(s) => format!("{:.1} % out", 100.0 * s.discharged_fraction),
+        None => "— % out".into(),
+    }));
+    first.push(sep());
+    first.push(field(match s {
+        Some(s) => format!("{:.0} steps/s", s.steps_per_s),
+        None => "— steps/s".into(),
+    }));
+    first.push(sep());
+    first.push(field(match s {
+        Some(s) if s.time_step_s > 0.0 => format!("dt {:.2e} s", s.time_step_s),
+        _ => "dt —".into(),
+    }));
+    first.push(sep());
+    first.push(field(format!("{} flow", app.curves.flow_pattern.name())));
+    if let Some(z) = app.curves.effective_transition_z {
+        first.push(sep());
+        first.push(field(format!("eff. transition {z:.3} m")));
+    }
+
+    let mut warnings: Vec<(String, Color)> = Vec::new();
+    if let Some(e) = upd.and_then(|u| u.error.as_ref()) {
+        warnings.push((e.clone(), Color::LightRed));
+    }
+    if let Some(n) = &app.note {
+        warnings.push((n.clone(), Color::LightCyan));
+    }
+    if let Some(s) = s {
+        if s.jammed {
+            warnings.push(("jammed outlet".into(), Color::LightRed));
+        }
+    }
+    if let Some(s) = snap {
+        for w in &s.warnings {
+            warnings.push((w.clone(), Color::Yellow));
+        }
+    }
+    let second = if warnings.is_empty() {
+        Line::from(Span::styled(" no warnings", Style::new().dark_gray()))
+    } else {
+        let mut spans = vec![Span::styled(" ⚠ ", Style::new().fg(Color::Yellow).bold())];
+        for (i, (w, c)) in warnings.into_iter().enumerate() {
+            if i > 0 {
+                spans.push(Span::styled(" · ", Style::new().dark_gray()));
+            }
+            spans.push(Span::styled(w, Style::new().fg(c)));
+        }
+        Line::from(spans)
+    };
+    frame.render_widget(Paragraph::new(vec![Line::from(first), second]), area);
+}

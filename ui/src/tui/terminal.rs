@@ -1,0 +1,112 @@
+//! Running the app on a real terminal (crossterm): raw mode, alternate screen, mouse; the terminal
+//! is restored on every exit path — normal quit, error, or panic.
+
+use std::io::{IsTerminal, Stdout, stdout};
+use std::time::{Duration, Instant};
+
+use ratatui::Terminal;
+use ratatui::backend::CrosstermBackend;
+use ratatui::crossterm::event::{self, DisableMouseCapture, EnableMouseCapture};
+use ratatui::crossterm::execute;
+use ratatui::crossterm::terminal::{EnterAlternateScreen, LeaveAlternateScreen, disable_raw_mode, enable_raw_mode};
+use siloscope_solvers::engine::Rung;
+use siloscope_solvers::scene::resolve_preset;
+
+use super::app::{Action, App, handle};
+use super::draw::draw;
+
+/// What to run on the terminal.
+#[derive(Debug, Clone)]
+pub struct TerminalOptions {
+    pub preset: String,
+    pub rung: Rung,
+}
+
+/// Time between two frames.
+const FRAME: Duration = Duration::from_millis(33);
+
+/// Why there is no usable terminal here (piped, CI, dumb terminal), or None if there is one.
+pub fn no_tty_reason() -> Option<String> {
+    if !stdout().is_terminal() {
+        return Some("standard output is not a terminal".into());
+    }
+    if !std::io::stdin().is_terminal() {
+        return Some("standard input is not a terminal".into());
+    }
+    match std::env::var("TERM") {
+        Ok(t) if t == "dumb" => Some("the terminal is dumb (TERM=dumb)".into()),
+        Err(_) if cfg!(unix) => Some("TERM is not set".into()),
+        _ => None,
+    }
+}
+
+fn restore() {
+    let _ = disable_raw_mode();
+    let _ = execute!(stdout(), DisableMouseCapture, LeaveAlternateScreen, ratatui::crossterm::cursor::Show);
+}
+
+/// Restores the terminal when dropped (covers `?` returns and unwinding).
+struct Restore;
+
+impl Drop for Restore {
+    fn drop(&mut self) {
+        restore();
+    }
+}
+
+fn setup() -> std::io::Result<Terminal<CrosstermBackend<Stdout>>> {
+    enable_raw_mode()?;
+    execute!(stdout(), EnterAlternateScreen, EnableMouseCapture)?;
+    let mut t = Terminal::new(CrosstermBackend::new(stdout()))?;
+    t.hide_cursor()?;
+    t.clear()?;
+    Ok(t)
+}
+
+/// Opens the terminal UI and runs it until the user quits. Errors before the UI is up (no terminal
+/// could be set up) come back as `Err` with the terminal left as it was.
+pub fn run_terminal(opts: &TerminalOptions) -> Result<(), String> {
+    let scene = resolve_preset(&opts.preset).map_err(|e| e.to_string())?;
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        restore();
+        previous(info);
+    }));
+    let _restore = Restore;
+    let mut terminal = setup().map_err(|e| format!("cannot set up the terminal: {e}"))?;
+    let mut app = App::new(scene, opts.rung);
+    let result = event_loop(&mut terminal, &mut app);
+    app.shutdown();
+    result.map_err(|e| format!("terminal error: {e}"))
+}
+
+fn event_loop(terminal: &mut Terminal<CrosstermBackend<Stdout>>, app: &mut App) -> std::io::Result<()> {
+    let mut dirty = true;
+    let mut next_frame = Instant::now();
+    loop {
+        if app.poll_engine() {
+            dirty = true;
+        }
+        if dirty && Instant::now() >= next_frame {
+            let size = terminal.size()?;
+            app.size = (size.width, size.height);
+            terminal.draw(|f| draw(f, app))?;
+            dirty = false;
+            next_frame = Instant::now() + FRAME;
+        }
+        let wait = next_frame.saturating_duration_since(Instant::now()).max(Duration::from_millis(5));
+        if event::poll(wait)? {
+            // Take every pending event before drawing again.
+            loop {
+                match handle(app, event::read()?) {
+                    Action::Quit => return Ok(()),
+                    Action::Redraw => dirty = true,
+                    Action::None => {}
+                }
+                if !event::poll(Duration::ZERO)? {
+                    break;
+                }
+            }
+        }
+    }
+}
