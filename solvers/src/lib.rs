@@ -3,4 +3,5 @@
 
 pub mod analytic;
 pub mod engine;
+pub mod probes;
 pub mod scene;

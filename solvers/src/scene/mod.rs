@@ -11,6 +11,11 @@ mod validate;
 
 pub use load::{SceneError, load_scene, parse_scene, preset_names, resolve_preset};
 
+/// Checks an edited scene by the same rules as a loaded one (the first problem found).
+pub fn validate_scene(scene: &Scene) -> Result<(), SceneError> {
+    validate::validate(scene)
+}
+
 use serde::{Deserialize, Serialize};
 
 /// A whole silo scene: geometry, materials, measurement levels and numerics.

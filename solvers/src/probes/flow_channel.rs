@@ -1,0 +1,74 @@
+//! The flow channel boundary by the velocity-ratio criterion (RCV, seed 001 §4: a point flows if
+//! |v| / v_ref ≥ RCV, v_ref the largest speed at the same level — the centre-line speed).
+
+use crate::engine::VelocityGrid;
+
+/// The flow channel found in a velocity grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlowChannel {
+    /// Boundary (r, z) m, one point per grid row that holds material, bottom to top.
+    pub boundary: Vec<[f64; 2]>,
+    /// Lowest height where the flowing zone reaches the outermost cell with material, m.
+    pub wall_intersection_z: Option<f64>,
+    /// Volume of material that does not flow, m³ (full circle).
+    pub stagnant_volume_m3: f64,
+}
+
+/// Applies the RCV criterion row by row. `min_ref_speed` (m/s) ignores rows that barely move.
+pub fn flow_channel(grid: &VelocityGrid, rcv: f64, min_ref_speed: f64) -> FlowChannel {
+    let dr = grid.r_max / grid.nr as f64;
+    let dz = grid.z_max / grid.nz as f64;
+    let mut boundary = Vec::new();
+    let mut wall_z = None;
+    let mut stagnant = 0.0;
+    for iz in 0..grid.nz {
+        let row = iz * grid.nr..(iz + 1) * grid.nr;
+        let speed: Vec<f64> =
+            row.clone().map(|k| (grid.v_r[k].powi(2) + grid.v_z[k].powi(2)).sqrt()).collect();
+        let v_ref = speed.iter().copied().filter(|s| s.is_finite()).fold(0.0, f64::max);
+        let last_material = speed.iter().rposition(|s| s.is_finite());
+        let Some(last) = last_material else { continue };
+        let z = (iz as f64 + 0.5) * dz;
+        let ring = |ir: usize| 2.0 * std::f64::consts::PI * (ir as f64 + 0.5) * dr * dr * dz;
+        if v_ref < min_ref_speed {
+            stagnant += (0..=last).filter(|&ir| speed[ir].is_finite()).map(ring).sum::<f64>();
+            continue;
+        }
+        // Outermost flowing cell (the channel is taken as connected to the axis).
+        let outer = speed.iter().rposition(|s| s.is_finite() && *s >= rcv * v_ref).unwrap_or(0);
+        boundary.push([(outer as f64 + 1.0) * dr, z]);
+        if outer >= last && wall_z.is_none() {
+            wall_z = Some(z - 0.5 * dz);
+        }
+        stagnant += (outer + 1..=last)
+            .filter(|&ir| speed[ir].is_finite() && speed[ir] < rcv * v_ref)
+            .map(ring)
+            .sum::<f64>();
+    }
+    FlowChannel { boundary, wall_intersection_z: wall_z, stagnant_volume_m3: stagnant }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A plug of speed 1 m/s for r < 0.15 m inside a bin of radius 0.5 m: the boundary lies at 0.15 m
+    /// in every row, nothing reaches the wall, and the stagnant annulus has volume π (0.5² − 0.15²) h.
+    #[test]
+    fn a_central_plug_gives_its_radius_and_the_annulus_volume() {
+        let (nr, nz) = (10, 4);
+        let mut v_z = vec![0.0; nr * nz];
+        for iz in 0..nz {
+            for ir in 0..3 {
+                v_z[iz * nr + ir] = -1.0;
+            }
+        }
+        let grid = VelocityGrid { nr, nz, r_max: 0.5, z_max: 1.0, v_r: vec![0.0; nr * nz], v_z };
+        let fc = flow_channel(&grid, 0.001, 1e-9);
+        assert_eq!(fc.boundary.len(), 4);
+        assert!(fc.boundary.iter().all(|p| (p[0] - 0.15).abs() < 1e-12));
+        assert_eq!(fc.wall_intersection_z, None);
+        let expected = std::f64::consts::PI * (0.25 - 0.0225) * 1.0;
+        assert!((fc.stagnant_volume_m3 - expected).abs() < 1e-9 * expected.max(1.0));
+    }
+}
