@@ -7,6 +7,7 @@ pub mod en1991;
 pub mod flow_pattern;
 pub mod hopper;
 pub mod janssen;
+pub mod kinematic;
 mod profile;
 pub mod report;
 pub mod wall_stress;

@@ -9,6 +9,7 @@ use super::en1991::{self, DischargeFactors, PatchLoads, Slenderness};
 use super::flow_pattern::{self, FlowPattern};
 use super::hopper::{self, HopperClass, HopperState};
 use super::janssen::{self, JanssenPressures};
+use super::kinematic;
 use super::wall_stress::{self, MembraneStress};
 use crate::scene::Scene;
 
@@ -44,6 +45,10 @@ pub struct WallPoint {
     pub p_v: f64,
     /// Wall membrane stresses under the EN discharge pressure, where the scene gives a wall.
     pub wall_stress: Option<MembraneStress>,
+    /// Insert-aware discharge pressure from the kinematic flow channel, Pa: the EN discharge
+    /// pressure where the channel touches the wall (above the effective transition), the filling
+    /// pressure where stagnant solid shields the wall.
+    pub kinematic_discharge: f64,
 }
 
 /// The hopper part of the analytic model.
@@ -85,6 +90,12 @@ pub struct AnalyticModel {
     pub oldal_kg_s: f64,
     pub drucker_prager: DruckerPrager,
     pub patch: Option<PatchLoads>,
+    /// Kinematic-model flow channel boundary (r, z), m, bottom to top.
+    pub flow_channel: Vec<[f64; 2]>,
+    /// Where the kinematic flow channel meets the wall, m (the effective transition).
+    pub effective_transition: Option<f64>,
+    /// Kinematic constant B used, m.
+    pub kinematic_b: f64,
     pub warnings: Vec<String>,
 }
 
@@ -163,7 +174,28 @@ impl AnalyticModel {
                 en1991::wall_filling(slenderness, a_over_u, gamma, k, mu, d_c, b.repose_angle(), z_p).p_hf;
             en1991::patch_loads(c_op, hc_over_dc, 0.0, d_c, p_hf, factors.c_h * p_hf)
         });
+        let kinematic_b = kinematic::B_PER_GRAIN_DIAMETER * d;
+        let (flow_channel, effective_transition) = if pattern == FlowPattern::Mass {
+            // Mass flow: the whole hopper and cylinder flow; the channel is the wall itself.
+            let top = g.surface_z();
+            let line = (0..=40).map(|i| top * i as f64 / 40.0).map(|z| [g.wall_radius_at(z), z]).collect();
+            (line, Some(0.0))
+        } else {
+            let insert = g.insert.as_ref().map(|i| (0.5 * i.diameter_m, i.height_m));
+            kinematic::flow_channel(
+                |z| g.wall_radius_at(z),
+                0.5 * d0,
+                g.surface_z(),
+                kinematic_b,
+                scene.numerics.rcv,
+                insert,
+                81,
+            )
+        };
         AnalyticModel {
+            flow_channel,
+            effective_transition,
+            kinematic_b,
             scene: scene.clone(),
             gamma,
             a_over_u,
@@ -205,6 +237,7 @@ impl AnalyticModel {
                 en_discharge_friction: 0.0,
                 p_v: 0.0,
                 wall_stress: wall.map(|_| MembraneStress { hoop: 0.0, axial: 0.0 }),
+                kinematic_discharge: 0.0,
             };
         }
         if z >= transition || self.hopper.is_none() {
@@ -237,6 +270,7 @@ impl AnalyticModel {
                 p_v: en.p_vf,
                 wall_stress: wall
                     .map(|w| wall_stress::membrane(p_he, self.factors.c_w * n_z, g.radius_m, w.thickness_m)),
+                kinematic_discharge: if self.flows_against_wall(z) { p_he } else { en.p_hf },
             };
         }
         let h = self.hopper.as_ref().expect("hopper present below the transition");
@@ -259,7 +293,24 @@ impl AnalyticModel {
                 hoop: dis.p_n * r / (w.thickness_m * h.beta_deg.to_radians().cos()),
                 axial: f64::NAN,
             }),
+            kinematic_discharge: if self.flows_against_wall(z) { dis.p_n } else { fill.p_n },
         }
+    }
+
+    /// Whether the kinematic flow channel touches the wall at height z (above the effective
+    /// transition).
+    pub fn flows_against_wall(&self, z: f64) -> bool {
+        self.effective_transition.is_some_and(|zt| z >= zt)
+    }
+
+    /// Kinematic-model flow channel boundary (r, z), m, bottom to top.
+    pub fn flow_channel(&self) -> Vec<[f64; 2]> {
+        self.flow_channel.clone()
+    }
+
+    /// Where the kinematic flow channel meets the wall, m.
+    pub fn effective_transition_z(&self) -> Option<f64> {
+        self.effective_transition
     }
 
     /// Evenly spaced heights from the outlet plane to the solid surface (n ≥ 2 points).

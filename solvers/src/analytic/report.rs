@@ -32,6 +32,7 @@ fn point_json(name: Option<&str>, p: &WallPoint) -> Value {
             "p_discharge_friction_kpa": kpa(p.en_discharge_friction),
             "p_v_kpa": kpa(p.p_v),
         },
+        "kinematic_discharge_kpa": kpa(p.kinematic_discharge),
     });
     if let Some(w) = p.wall_stress {
         v["wall_stress_mpa"] = json!({
@@ -94,6 +95,8 @@ impl AnalyticModel {
             "drucker_prager": {"match": "plane strain with dilation", "beta_deg": self.drucker_prager.beta_deg,
                                "d_kpa": kpa(self.drucker_prager.d)},
             "patch_loads": patch,
+            "kinematic_flow_channel": {"b_m": self.kinematic_b, "rcv": s.numerics.rcv,
+                                       "effective_transition_m": self.effective_transition},
             "warnings": self.warnings,
         })
     }
