@@ -122,6 +122,17 @@ pub(crate) fn validate(s: &Scene) -> Check {
                     format!("the lower cone reaches below the outlet plane (to {bottom:.3} m)"),
                 ));
             }
+            // The lower cone must stay clear of the hopper wall all the way down.
+            for i in 0..=20 {
+                let z = bottom + (ins.height_m - bottom) * i as f64 / 20.0;
+                let radius = rb + (z - bottom) / b.to_radians().tan();
+                if radius >= g.wall_radius_at(z) {
+                    return Err(SceneError::new(
+                        "geometry.insert.bottom_angle_deg",
+                        format!("the lower cone touches the hopper wall at {z:.3} m"),
+                    ));
+                }
+            }
         }
     }
 
