@@ -1,0 +1,205 @@
+//! The files `siloscope run` writes: `summary.json`, `wall_pressure.csv`, `discharge.csv`
+//! (names and columns are the stable interface of DESIGN.md).
+//!
+//! Files are written into a temporary folder beside the target and renamed into place at the end,
+//! so an interrupted run never leaves an output folder that looks complete.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use serde_json::{Value, json};
+
+use super::snapshot::{Snapshot, WallProfile};
+use crate::analytic::AnalyticModel;
+use crate::probes::steady_rate;
+use crate::scene::Scene;
+
+/// Linear interpolation of the normal pressure of a profile at height z, Pa.
+pub fn normal_pressure_at(profile: &WallProfile, z: f64) -> Option<f64> {
+    let s = &profile.samples;
+    if s.is_empty() {
+        return None;
+    }
+    if z <= s[0].z_m {
+        return Some(s[0].p_normal_pa);
+    }
+    for w in s.windows(2) {
+        if z <= w[1].z_m {
+            let t = (z - w[0].z_m) / (w[1].z_m - w[0].z_m);
+            return Some(w[0].p_normal_pa + t * (w[1].p_normal_pa - w[0].p_normal_pa));
+        }
+    }
+    s.last().map(|x| x.p_normal_pa)
+}
+
+fn kpa(p: Option<f64>) -> Value {
+    match p {
+        Some(v) if v.is_finite() => json!((v * 1e-3 * 1e4).round() / 1e4),
+        _ => Value::Null,
+    }
+}
+
+fn peak(p: Option<&WallProfile>) -> Option<f64> {
+    p.and_then(|p| p.samples.iter().map(|s| s.p_normal_pa).filter(|v| v.is_finite()).reduce(f64::max))
+}
+
+/// The `summary.json` object of a finished (or stopped) run.
+pub fn summary_json(scene: &Scene, snap: &Snapshot) -> Value {
+    let rate = steady_rate(&snap.discharge_series, snap.mass_total_kg, 0.2, 0.8);
+    let g = &scene.geometry;
+    let flow_pattern = match snap.fcb_wall_z_m {
+        _ if snap.discharged_fraction <= 0.0 => Value::Null,
+        Some(z) if z <= g.transition_z() + 0.05 * g.radius_m => json!("mass"),
+        _ if snap.flow_channel.is_empty() => Value::Null,
+        _ => json!("funnel"),
+    };
+    let levels: Vec<Value> = scene
+        .levels
+        .iter()
+        .map(|l| {
+            json!({
+                "name": l.name,
+                "z_m": l.z_m,
+                "p_fill_kpa": kpa(snap.wall_filling.as_ref().and_then(|p| normal_pressure_at(p, l.z_m))),
+                "p_discharge_kpa": kpa(snap.wall_discharge_avg.as_ref().and_then(|p| normal_pressure_at(p, l.z_m))),
+            })
+        })
+        .collect();
+    let mut v = json!({
+        "preset": scene.name,
+        "solver": snap.rung.name(),
+        "wall_time_s": snap.wall_time_s,
+        "simulated_time_s": snap.time_s,
+        "steps": snap.steps,
+        "time_step_s": snap.time_step_s,
+        "stage": snap.stage.name(),
+        "discharged_fraction": snap.discharged_fraction,
+        "mass_total_kg": snap.mass_total_kg,
+        "discharge_rate_kg_s": rate.map(|r| r.rate_kg_s),
+        "discharge_rate_r_squared": rate.map(|r| r.r_squared),
+        "peak_wall_pressure_kpa": {
+            "filling": kpa(peak(snap.wall_filling.as_ref())),
+            "discharge": kpa(peak(snap.wall_discharge_avg.as_ref())),
+        },
+        "flow_pattern": flow_pattern,
+        "fcb_wall_intersection_m": snap.fcb_wall_z_m,
+        "jammed": snap.jammed,
+        "warnings": snap.warnings,
+        "levels": levels,
+    });
+    for (k, x) in &snap.metrics {
+        v[k.as_str()] = if x.is_finite() { json!(x) } else { Value::Null };
+    }
+    v
+}
+
+/// `wall_pressure.csv`: `stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa`, with rows for
+/// the end of storage (`filling`), the discharge average (`discharge`) and the last state (`final`).
+pub fn wall_pressure_csv(scene: &Scene, snap: &Snapshot) -> String {
+    let model = AnalyticModel::new(scene);
+    let mut out = String::from("stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa\n");
+    let stages = [
+        ("filling", snap.wall_filling.as_ref()),
+        ("discharge", snap.wall_discharge_avg.as_ref()),
+        ("final", Some(&snap.wall_now)),
+    ];
+    for (stage, profile) in stages {
+        let Some(p) = profile else { continue };
+        for s in &p.samples {
+            let a = model.at(s.z_m);
+            let janssen = a.janssen.map(|j| format!("{:.4}", j.p_hf * 1e-3)).unwrap_or_default();
+            let en = if stage == "discharge" { a.en_discharge } else { a.en_fill };
+            let _ = writeln!(
+                out,
+                "{stage},{:.4},{:.4},{:.4},{janssen},{:.4}",
+                s.z_m,
+                s.p_normal_pa * 1e-3,
+                s.p_shear_pa * 1e-3,
+                en * 1e-3
+            );
+        }
+    }
+    out
+}
+
+/// `discharge.csv`: `t_s,mass_out_kg`.
+pub fn discharge_csv(snap: &Snapshot) -> String {
+    let mut out = String::from("t_s,mass_out_kg\n");
+    for (t, m) in &snap.discharge_series {
+        let _ = writeln!(out, "{t:.6},{m:.6}");
+    }
+    out
+}
+
+/// Writes the three files into `dir` (created if needed), atomically per file: each is written to a
+/// `.part` file and renamed, and `summary.json` — the file that marks a complete run — comes last.
+pub fn write_run_outputs(dir: &Path, scene: &Scene, snap: &Snapshot) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    // A stale summary from an earlier run must not make a partial new run look complete.
+    let summary = dir.join("summary.json");
+    if summary.exists() {
+        std::fs::remove_file(&summary)?;
+    }
+    let put = |name: &str, text: &str| -> std::io::Result<()> {
+        let part = dir.join(format!("{name}.part"));
+        std::fs::write(&part, text)?;
+        std::fs::rename(part, dir.join(name))
+    };
+    put("wall_pressure.csv", &wall_pressure_csv(scene, snap))?;
+    put("discharge.csv", &discharge_csv(snap))?;
+    let text = serde_json::to_string_pretty(&summary_json(scene, snap)).map_err(std::io::Error::other)?;
+    put("summary.json", &text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::{Rung, Stage, WallSample};
+    use crate::scene::resolve_preset;
+
+    fn profile(p: f64) -> WallProfile {
+        WallProfile {
+            samples: (0..5)
+                .map(|i| WallSample { z_m: i as f64, p_normal_pa: p * i as f64, p_shear_pa: 0.0 })
+                .collect(),
+        }
+    }
+
+    /// A straight mass–time line of 2 kg/s gives that rate; the level pressures are interpolated from
+    /// the profiles; the stable keys are all there.
+    #[test]
+    fn summary_reports_rate_levels_and_peaks() {
+        let scene = resolve_preset("edinburgh-flat").unwrap();
+        let mut snap = Snapshot::empty(Rung::Fem, "edinburgh-flat");
+        snap.stage = Stage::Done;
+        snap.mass_total_kg = 100.0;
+        snap.discharged_fraction = 0.9;
+        snap.discharge_series = (0..=45).map(|i| (i as f64, 2.0 * i as f64)).collect();
+        snap.wall_filling = Some(profile(1000.0));
+        snap.wall_discharge_avg = Some(profile(1200.0));
+        snap.metrics.insert("elements".into(), 42.0);
+        let v = summary_json(&scene, &snap);
+        assert!((v["discharge_rate_kg_s"].as_f64().unwrap() - 2.0).abs() < 1e-9);
+        assert_eq!(v["solver"], "fem");
+        assert_eq!(v["elements"], 42.0);
+        assert!((v["peak_wall_pressure_kpa"]["filling"].as_f64().unwrap() - 4.0).abs() < 1e-9);
+        assert!((v["peak_wall_pressure_kpa"]["discharge"].as_f64().unwrap() - 4.8).abs() < 1e-9);
+        // A5 at 0.35 m: 0.35 × 1000 Pa = 0.35 kPa
+        assert!((v["levels"][0]["p_fill_kpa"].as_f64().unwrap() - 0.35).abs() < 1e-9);
+        for k in [
+            "preset",
+            "wall_time_s",
+            "simulated_time_s",
+            "steps",
+            "discharged_fraction",
+            "flow_pattern",
+            "fcb_wall_intersection_m",
+            "warnings",
+        ] {
+            assert!(v.get(k).is_some(), "{k}");
+        }
+        let csv = wall_pressure_csv(&scene, &snap);
+        assert!(csv.starts_with("stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa\n"));
+        assert_eq!(csv.lines().filter(|l| l.starts_with("filling,")).count(), 5);
+    }
+}
