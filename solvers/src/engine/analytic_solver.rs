@@ -4,7 +4,6 @@
 
 use std::time::Duration;
 
-use super::kinematic_stand_in as kin;
 use super::snapshot::{Rung, Snapshot, Stage, WallProfile, WallSample};
 use super::solver::Solver;
 use crate::analytic::AnalyticModel;
@@ -32,7 +31,7 @@ impl AnalyticSolver {
                 .collect(),
         };
         let filling = profile(&|p| (p.en_fill, p.en_fill_friction));
-        let discharge = profile(&|p| (kin::kinematic_discharge(&model, p.z), p.en_discharge_friction));
+        let discharge = profile(&|p| (p.kinematic_discharge, p.en_discharge_friction));
         let g = &scene.geometry;
         let volume = silo_solid_volume(scene);
         let mut s = Snapshot::empty(Rung::Analytic, &scene.name);
@@ -41,8 +40,8 @@ impl AnalyticSolver {
         s.wall_now = filling.clone();
         s.wall_filling = Some(filling);
         s.wall_discharge_avg = Some(discharge);
-        s.flow_channel = kin::flow_channel(&model);
-        s.fcb_wall_z_m = kin::effective_transition_z(&model);
+        s.flow_channel = model.flow_channel();
+        s.fcb_wall_z_m = model.effective_transition_z();
         // Beverloo's steady rate until the silo is empty.
         let t_empty = if model.beverloo_kg_s > 0.0 { s.mass_total_kg / model.beverloo_kg_s } else { 0.0 };
         s.discharge_series = (0..=20)

@@ -223,9 +223,7 @@ impl Worker {
             Command::Resume => self.paused = false,
             Command::Restart => *restart = true,
             Command::SetInsertHeight(z) => *restart |= insert_edit::set_insert_height(&mut self.scene, z),
-            Command::SetInsertDiameter(d) => {
-                *restart |= insert_edit::set_insert_diameter(&mut self.scene, d)
-            }
+            Command::SetInsertDiameter(d) => *restart |= insert_edit::set_insert_diameter(&mut self.scene, d),
             Command::SetInsertEnabled(on) => {
                 let had = self.scene.geometry.insert.is_some();
                 insert_edit::set_insert_enabled(&mut self.scene, on, &mut self.remembered_insert);

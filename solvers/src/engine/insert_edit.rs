@@ -25,16 +25,7 @@ pub fn default_insert(scene: &Scene) -> Insert {
 
 /// True when the scene passes validation.
 pub fn scene_is_valid(scene: &Scene) -> bool {
-    validate_stand_in(scene)
-}
-
-// STAND-IN until main exposes `scene::validate_scene`: round-trip through TOML and `parse_scene`,
-// which runs the same validation.
-fn validate_stand_in(scene: &Scene) -> bool {
-    match toml::to_string(scene) {
-        Ok(text) => crate::scene::parse_scene(&text, &scene.name).is_ok(),
-        Err(_) => false,
-    }
+    crate::scene::validate_scene(scene).is_ok()
 }
 
 /// Gap kept between the insert and the wall or the surface, m.

@@ -6,7 +6,9 @@
 
 use std::time::Duration;
 
-use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind};
+use ratatui::crossterm::event::{
+    Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
+};
 use ratatui::layout::{Position, Rect};
 use siloscope_solvers::engine::{Command, Engine, EngineConfig, Rung, Update, insert_edit};
 use siloscope_solvers::scene::{Insert, Scene, preset_names, resolve_preset};
@@ -28,7 +30,9 @@ pub enum Overlay {
     None,
     Help,
     /// The preset picker, with the highlighted row.
-    Presets { selected: usize },
+    Presets {
+        selected: usize,
+    },
 }
 
 /// The three rungs in switching order.
@@ -268,7 +272,8 @@ fn handle_key(app: &mut App, k: KeyEvent) -> Action {
                     app.overlay = Overlay::Presets { selected: selected.saturating_sub(1) }
                 }
                 KeyCode::Down | KeyCode::Char('j') => {
-                    app.overlay = Overlay::Presets { selected: (selected + 1).min(names.len().saturating_sub(1)) }
+                    app.overlay =
+                        Overlay::Presets { selected: (selected + 1).min(names.len().saturating_sub(1)) }
                 }
                 KeyCode::Enter => {
                     app.overlay = Overlay::None;

@@ -5,7 +5,6 @@
 
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::analytic::flow_pattern::FlowPattern;
-use siloscope_solvers::engine::kinematic_stand_in as kin;
 use siloscope_solvers::engine::silo_solid_volume;
 use siloscope_solvers::scene::Scene;
 
@@ -46,7 +45,7 @@ impl Curves {
         let janssen = points.iter().filter_map(|p| p.janssen.map(|j| (j.p_hf * kpa, p.z))).collect();
         let en_fill: Vec<_> = points.iter().map(|p| (p.en_fill * kpa, p.z)).collect();
         let en_discharge: Vec<_> = points.iter().map(|p| (p.en_discharge * kpa, p.z)).collect();
-        let kinematic: Vec<_> = heights.iter().map(|&z| (kin::kinematic_discharge(&model, z) * kpa, z)).collect();
+        let kinematic: Vec<_> = points.iter().map(|p| (p.kinematic_discharge * kpa, p.z)).collect();
         let p_max_kpa = en_fill
             .iter()
             .chain(&en_discharge)
@@ -61,8 +60,8 @@ impl Curves {
             en_fill,
             en_discharge,
             kinematic,
-            flow_channel: kin::flow_channel(&model),
-            effective_transition_z: kin::effective_transition_z(&model),
+            flow_channel: model.flow_channel(),
+            effective_transition_z: model.effective_transition_z(),
             flow_pattern: model.flow_pattern,
             beverloo_kg_s: model.beverloo_kg_s,
             mass_total_kg,

@@ -36,7 +36,10 @@ pub fn draw(frame: &mut Frame, app: &App) {
 fn draw_too_small(frame: &mut Frame, area: Rect) {
     let text = vec![
         Line::from("enlarge the terminal".bold()),
-        Line::from(format!("siloscope needs {}×{}; this one is {}×{}", MIN_SIZE.0, MIN_SIZE.1, area.width, area.height)),
+        Line::from(format!(
+            "siloscope needs {}×{}; this one is {}×{}",
+            MIN_SIZE.0, MIN_SIZE.1, area.width, area.height
+        )),
         Line::from("q quits".dark_gray()),
     ];
     let [mid] = Layout::vertical([Constraint::Length(3)]).flex(Flex::Center).areas(area);
@@ -67,17 +70,26 @@ fn draw_help(frame: &mut Frame, area: Rect) {
     let mut lines: Vec<Line> = KEYS
         .iter()
         .map(|(k, what)| {
-            Line::from(vec![Span::styled(format!(" {k:<10}"), Style::new().fg(Color::Yellow).bold()), Span::raw(*what)])
+            Line::from(vec![
+                Span::styled(format!(" {k:<10}"), Style::new().fg(Color::Yellow).bold()),
+                Span::raw(*what),
+            ])
         })
         .collect();
     lines.push(Line::from(""));
     lines.push(Line::from(" Pressures in kPa, heights in m above the outlet plane.".dark_gray()));
-    lines.push(Line::from(" Curves: Janssen, EN 1991-4 filling / discharge, kinematic (insert-aware);".dark_gray()));
+    lines.push(Line::from(
+        " Curves: Janssen, EN 1991-4 filling / discharge, kinematic (insert-aware);".dark_gray(),
+    ));
     lines.push(Line::from(" sim now / avg / fill: the running FEM or DEM.".dark_gray()));
     let h = lines.len() as u16 + 2;
     let rect = centered(area, 76, h);
     frame.render_widget(Clear, rect);
-    frame.render_widget(Paragraph::new(lines).block(Block::bordered().title(" siloscope — keys ").title_alignment(Alignment::Center)), rect);
+    frame.render_widget(
+        Paragraph::new(lines)
+            .block(Block::bordered().title(" siloscope — keys ").title_alignment(Alignment::Center)),
+        rect,
+    );
 }
 
 fn draw_presets(frame: &mut Frame, area: Rect, selected: usize) {
@@ -87,8 +99,12 @@ fn draw_presets(frame: &mut Frame, area: Rect, selected: usize) {
         .enumerate()
         .map(|(i, n)| {
             let desc = resolve_preset(n).map(|s| s.description).unwrap_or_default();
-            let style = if i == selected { Style::new().fg(Color::Black).bg(Color::Yellow) } else { Style::new() };
-            Line::from(vec![Span::styled(format!(" {n:<16}"), style.bold()), Span::styled(format!(" {desc}"), style)])
+            let style =
+                if i == selected { Style::new().fg(Color::Black).bg(Color::Yellow) } else { Style::new() };
+            Line::from(vec![
+                Span::styled(format!(" {n:<16}"), style.bold()),
+                Span::styled(format!(" {desc}"), style),
+            ])
         })
         .collect();
     let rect = centered(area, area.width.saturating_sub(4).min(110), names.len() as u16 + 2);

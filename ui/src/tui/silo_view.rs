@@ -8,8 +8,8 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Style, Stylize};
 use ratatui::symbols::Marker;
 use ratatui::text::Line as TextLine;
-use ratatui::widgets::canvas::{Canvas, Context, Line, Points};
 use ratatui::widgets::Block;
+use ratatui::widgets::canvas::{Canvas, Context, Line, Points};
 use siloscope_solvers::engine::Material;
 use siloscope_solvers::scene::{Geometry, InsertKind};
 
@@ -191,29 +191,38 @@ fn draw_insert(ctx: &mut Context, g: &Geometry) {
 pub fn draw_silo(frame: &mut Frame, area: Rect, app: &App) {
     let g = &app.scene.geometry;
     let title = format!(" silo {:.2} × {:.2} m ", g.diameter(), g.top_z());
-    let block = Block::bordered().title(title).title_bottom(
-        TextLine::from(vec![" ".into(), "━".fg(CHANNEL), " flow channel ".into(), "▒".fg(STAGNANT), " stagnant ".into()])
-    );
+    let block = Block::bordered().title(title).title_bottom(TextLine::from(vec![
+        " ".into(),
+        "━".fg(CHANNEL),
+        " flow channel ".into(),
+        "▒".fg(STAGNANT),
+        " stagnant ".into(),
+    ]));
     let inner = block.inner(area);
     let (xb, yb, s) = view_bounds(g, inner);
     // The simulated flow channel when the run has one, else the analytic one.
     let sim = app.current_update().map(|u| &u.snapshot.flow_channel).filter(|f| f.len() >= 2);
     let channel: Vec<[f64; 2]> = sim.cloned().unwrap_or_else(|| app.curves.flow_channel.clone());
-    let canvas = Canvas::default().block(block).marker(Marker::Braille).x_bounds(xb).y_bounds(yb).paint(|ctx| {
-        draw_material(ctx, app, &channel, s);
-        ctx.layer();
-        for w in channel.windows(2) {
-            mirrored_line(ctx, w[0], w[1], CHANNEL);
-        }
-        ctx.layer();
-        draw_walls(ctx, g);
-        draw_insert(ctx, g);
-        ctx.layer();
-        for l in &app.scene.levels {
-            let r = g.wall_radius_at(l.z_m);
-            ctx.draw(&Line::new(r, l.z_m, r + 3.0 * s, l.z_m, Color::LightBlue));
-            ctx.print(r + 4.0 * s, l.z_m, TextLine::styled(l.name.clone(), Style::new().fg(Color::LightBlue)));
-        }
-    });
+    let canvas =
+        Canvas::default().block(block).marker(Marker::Braille).x_bounds(xb).y_bounds(yb).paint(|ctx| {
+            draw_material(ctx, app, &channel, s);
+            ctx.layer();
+            for w in channel.windows(2) {
+                mirrored_line(ctx, w[0], w[1], CHANNEL);
+            }
+            ctx.layer();
+            draw_walls(ctx, g);
+            draw_insert(ctx, g);
+            ctx.layer();
+            for l in &app.scene.levels {
+                let r = g.wall_radius_at(l.z_m);
+                ctx.draw(&Line::new(r, l.z_m, r + 3.0 * s, l.z_m, Color::LightBlue));
+                ctx.print(
+                    r + 4.0 * s,
+                    l.z_m,
+                    TextLine::styled(l.name.clone(), Style::new().fg(Color::LightBlue)),
+                );
+            }
+        });
     frame.render_widget(canvas, area);
 }

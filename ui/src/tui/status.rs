@@ -13,10 +13,12 @@ use super::layout::{Areas, SLIDER_LABEL, SLIDER_VALUE, slider_bar};
 fn slider(frame: &mut Frame, row: Rect, label: &str, value: Option<f64>, range: (f64, f64)) {
     let bar = slider_bar(row);
     let w = bar.width as usize;
-    let mut spans = vec![Span::styled(format!("{label:<w$}", w = SLIDER_LABEL as usize), Style::new().bold())];
+    let mut spans =
+        vec![Span::styled(format!("{label:<w$}", w = SLIDER_LABEL as usize), Style::new().bold())];
     match value {
         Some(v) if w >= 2 => {
-            let f = if range.1 > range.0 { ((v - range.0) / (range.1 - range.0)).clamp(0.0, 1.0) } else { 0.0 };
+            let f =
+                if range.1 > range.0 { ((v - range.0) / (range.1 - range.0)).clamp(0.0, 1.0) } else { 0.0 };
             let knob = (f * (w - 1) as f64).round() as usize;
             spans.push(Span::styled("━".repeat(knob), Style::new().fg(Color::LightMagenta)));
             spans.push(Span::styled("●", Style::new().fg(Color::White).bold()));
@@ -25,7 +27,10 @@ fn slider(frame: &mut Frame, row: Rect, label: &str, value: Option<f64>, range: 
         }
         _ => {
             spans.push(Span::styled("─".repeat(w), Style::new().dark_gray()));
-            spans.push(Span::styled(format!("{:>w$}", "—", w = SLIDER_VALUE as usize), Style::new().dark_gray()));
+            spans.push(Span::styled(
+                format!("{:>w$}", "—", w = SLIDER_VALUE as usize),
+                Style::new().dark_gray(),
+            ));
         }
     }
     frame.render_widget(Paragraph::new(Line::from(spans)), row);
@@ -66,7 +71,10 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
     let simulated = app.rung != Rung::Analytic && snap.is_some();
     let mut first = vec![
         Span::styled(format!(" {} ", app.scene.name), Style::new().bold().fg(Color::Black).bg(Color::Cyan)),
-        Span::styled(format!(" {} ", app.rung.name()), Style::new().bold().fg(Color::Black).bg(Color::Yellow)),
+        Span::styled(
+            format!(" {} ", app.rung.name()),
+            Style::new().bold().fg(Color::Black).bg(Color::Yellow),
+        ),
         Span::raw(" "),
         Span::styled(stage, Style::new().bold()),
     ];
