@@ -91,7 +91,13 @@ pub fn draw_pressure(frame: &mut Frame, area: Rect, app: &App) {
         .collect();
     let shown: Vec<(&'static str, Color)> =
         all.iter().filter(|(_, d, _)| !d.is_empty()).map(|(n, _, col)| (*n, *col)).collect();
-    let block = Block::bordered().title(" wall normal pressure ").title_bottom(legend(&shown));
+    let title = match c.effective_transition_z {
+        Some(z) => {
+            format!(" wall normal pressure · {} flow · eff. transition {z:.2} m ", c.flow_pattern.name())
+        }
+        None => format!(" wall normal pressure · {} flow ", c.flow_pattern.name()),
+    };
+    let block = Block::bordered().title(title).title_bottom(legend(&shown));
     let chart = Chart::new(datasets)
         .block(block)
         .legend_position(None)

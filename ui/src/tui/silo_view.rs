@@ -194,7 +194,7 @@ pub fn draw_silo(frame: &mut Frame, area: Rect, app: &App) {
     let block = Block::bordered().title(title).title_bottom(TextLine::from(vec![
         " ".into(),
         "━".fg(CHANNEL),
-        " flow channel ".into(),
+        " channel ".into(),
         "▒".fg(STAGNANT),
         " stagnant ".into(),
     ]));

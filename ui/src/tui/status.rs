@@ -99,12 +99,6 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         Some(s) if s.time_step_s > 0.0 => format!("dt {:.2e} s", s.time_step_s),
         _ => "dt —".into(),
     }));
-    first.push(sep());
-    first.push(field(format!("{} flow", app.curves.flow_pattern.name())));
-    if let Some(z) = app.curves.effective_transition_z {
-        first.push(sep());
-        first.push(field(format!("eff. transition {z:.3} m")));
-    }
 
     let mut warnings: Vec<(String, Color)> = Vec::new();
     if let Some(e) = upd.and_then(|u| u.error.as_ref()) {

@@ -1,0 +1,9 @@
+#!/bin/sh
+# Regenerates the README's TUI screenshots from real runs of the app (engine thread included),
+# drawn from ratatui's TestBackend buffer with its colours (see examples/screenshot.rs).
+set -e
+cd "$(dirname "$0")/.."
+cargo run --release --example screenshot -- --preset classroom --size 120x40 \
+    --keys i,Up,Up,Up --out screenshots/tui-classroom.png
+cargo run --release --example screenshot -- --preset edinburgh-flat --size 120x40 \
+    --keys i,Up,Up,Up,Up,Up,Up,Right,Right --out screenshots/tui-edinburgh-insert.png

@@ -1,0 +1,123 @@
+//! Key events drive the UI: moving the insert redraws the analytic (insert-aware) curve at once and
+//! restarts the engine's run; the rung switch and quit keys do what the help says.
+
+use std::time::Duration;
+
+use siloscope_solvers::engine::Rung;
+use siloscope_solvers::scene::resolve_preset;
+use siloscope_ui::ratatui::buffer::Buffer;
+use siloscope_ui::ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
+use siloscope_ui::ratatui::layout::Rect;
+use siloscope_ui::tui::{Action, App, Areas, handle, render_app};
+
+fn key(code: KeyCode) -> Event {
+    Event::Key(KeyEvent::new(code, KeyModifiers::NONE))
+}
+
+fn region_text(buf: &Buffer, r: Rect) -> String {
+    let mut s = String::new();
+    for y in r.y..r.y + r.height {
+        for x in r.x..r.x + r.width {
+            s.push_str(buf[(x, y)].symbol());
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn app() -> App {
+    app_on("classroom")
+}
+
+fn app_on(preset: &str) -> App {
+    let mut app = App::new(resolve_preset(preset).unwrap(), Rung::Analytic);
+    assert!(app.wait_for_engine(Duration::from_secs(5)));
+    app
+}
+
+#[test]
+fn insert_up_and_down_change_the_drawn_analytic_curve() {
+    // The flat-bottomed Edinburgh silo: funnel flow, so the insert moves the effective transition
+    // (in the classroom hopper the kinematic channel fills the hopper whatever the insert does).
+    let mut app = app_on("edinburgh-flat");
+    let areas = Areas::of(Rect::new(0, 0, 120, 40));
+    assert_eq!(handle(&mut app, key(KeyCode::Char('i'))), Action::Redraw);
+    let z0 = app.scene.geometry.insert.as_ref().expect("insert on").height_m;
+    let curve0 = app.curves.kinematic.clone();
+    let flow0 = app.curves.flow_channel.clone();
+    let chart0 = region_text(&render_app(&app, 120, 40), areas.pressure);
+    let silo0 = region_text(&render_app(&app, 120, 40), areas.silo);
+
+    for _ in 0..4 {
+        handle(&mut app, key(KeyCode::Up));
+    }
+    let z1 = app.scene.geometry.insert.as_ref().unwrap().height_m;
+    assert!(z1 > z0, "Up raises the insert ({z0} → {z1})");
+    assert_ne!(app.curves.kinematic, curve0, "the insert-aware discharge curve follows the insert");
+    assert_ne!(app.curves.flow_channel, flow0, "so does the flow channel");
+    let buf = render_app(&app, 120, 40);
+    assert_ne!(region_text(&buf, areas.pressure), chart0, "the drawn pressure chart changed at once");
+    assert_ne!(region_text(&buf, areas.silo), silo0, "the drawn silo changed at once");
+
+    for _ in 0..4 {
+        handle(&mut app, key(KeyCode::Down));
+    }
+    let z2 = app.scene.geometry.insert.as_ref().unwrap().height_m;
+    assert!((z2 - z0).abs() < 1e-9, "Down brings it back ({z0} vs {z2})");
+    assert_eq!(app.curves.kinematic, curve0);
+    assert_eq!(region_text(&render_app(&app, 120, 40), areas.pressure), chart0);
+
+    // The engine restarted with the same insert.
+    assert!(app.wait_for_engine(Duration::from_secs(5)), "the engine caught up");
+    let u = app.current_update().unwrap();
+    assert_eq!(u.scene.geometry.insert, app.scene.geometry.insert);
+}
+
+#[test]
+fn insert_wider_and_narrower_and_clamped() {
+    let mut app = app();
+    handle(&mut app, key(KeyCode::Char('i')));
+    let d0 = app.scene.geometry.insert.as_ref().unwrap().diameter_m;
+    handle(&mut app, key(KeyCode::Right));
+    let d1 = app.scene.geometry.insert.as_ref().unwrap().diameter_m;
+    assert!(d1 > d0);
+    for _ in 0..200 {
+        handle(&mut app, key(KeyCode::Up));
+        handle(&mut app, key(KeyCode::Right));
+    }
+    assert!(
+        siloscope_solvers::scene::validate_scene(&app.scene).is_ok(),
+        "clamped moves keep the scene valid"
+    );
+    for _ in 0..400 {
+        handle(&mut app, key(KeyCode::Down));
+        handle(&mut app, key(KeyCode::Left));
+    }
+    assert!(siloscope_solvers::scene::validate_scene(&app.scene).is_ok());
+}
+
+#[test]
+fn rung_switch_shows_why_fem_is_not_there_and_back() {
+    let mut app = app();
+    handle(&mut app, key(KeyCode::Char('r')));
+    assert_eq!(app.rung, Rung::Fem);
+    assert!(app.wait_for_engine(Duration::from_secs(5)));
+    let u = app.current_update().unwrap();
+    if let Some(e) = &u.error {
+        let text = siloscope_ui::tui::buffer_text(&render_app(&app, 120, 40));
+        assert!(text.contains(e.as_str()), "the status bar shows {e:?}");
+    }
+    handle(&mut app, key(KeyCode::Char('1')));
+    assert_eq!(app.rung, Rung::Analytic);
+}
+
+#[test]
+fn quit_keys() {
+    let mut app = app();
+    assert_eq!(handle(&mut app, key(KeyCode::Char('q'))), Action::Quit);
+    assert_eq!(handle(&mut app, key(KeyCode::Esc)), Action::Quit);
+    let ctrl_c = Event::Key(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL));
+    assert_eq!(handle(&mut app, ctrl_c), Action::Quit);
+    let took = app.shutdown().unwrap();
+    assert!(took < Duration::from_millis(200), "{took:?}");
+}
