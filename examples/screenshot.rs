@@ -54,8 +54,9 @@ fn blend(img: &mut RgbImage, x: i32, y: i32, c: [u8; 3], a: f32) {
         return;
     }
     let p = img.get_pixel_mut(x as u32, y as u32);
-    for k in 0..3 {
-        p.0[k] = (p.0[k] as f32 * (1.0 - a.min(1.0)) + c[k] as f32 * a.min(1.0)).round() as u8;
+    let a = a.min(1.0);
+    for (ch, new) in p.0.iter_mut().zip(c) {
+        *ch = (*ch as f32 * (1.0 - a) + new as f32 * a).round() as u8;
     }
 }
 

@@ -45,10 +45,10 @@ fn config() -> EngineConfig {
 fn wait_for(engine: &Engine, pred: impl Fn(&Update) -> bool) -> Update {
     let t0 = Instant::now();
     loop {
-        if let Some(u) = engine.wait(Duration::from_millis(50)) {
-            if pred(&u) {
-                return u;
-            }
+        if let Some(u) = engine.wait(Duration::from_millis(50))
+            && pred(&u)
+        {
+            return u;
         }
         assert!(t0.elapsed() < Duration::from_secs(5), "no matching update in 5 s");
     }

@@ -10,7 +10,9 @@ use ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
 use ratatui::layout::{Position, Rect};
-use siloscope_solvers::engine::{Command, Engine, EngineConfig, Rung, Update, insert_edit};
+use siloscope_solvers::engine::{
+    Command, Engine, EngineConfig, Factory, Rung, Update, insert_edit, make_solver,
+};
 use siloscope_solvers::scene::{Insert, Scene, preset_names, resolve_preset};
 
 use super::curves::Curves;
@@ -61,7 +63,13 @@ pub struct App {
 impl App {
     /// An app on `scene` and `rung` with its engine started.
     pub fn new(scene: Scene, rung: Rung) -> App {
-        let engine = Engine::start(scene.clone(), EngineConfig { rung, ..EngineConfig::default() });
+        App::with_factory(scene, rung, make_solver)
+    }
+
+    /// An app whose engine builds its solvers with `factory` (tools and tests; see `make_solver`).
+    pub fn with_factory(scene: Scene, rung: Rung, factory: Factory) -> App {
+        let engine =
+            Engine::start_with(scene.clone(), EngineConfig { rung, ..EngineConfig::default() }, factory);
         let mut app = App::without_engine(scene, rung);
         app.engine = Some(engine);
         app

@@ -20,6 +20,9 @@ pub const SIM_AVG: Color = Color::Green;
 pub const SIM_FILL: Color = Color::Gray;
 pub const BEVERLOO: Color = Color::Cyan;
 
+/// A named, coloured curve of (x, y) points.
+type Curve<'a> = (&'static str, &'a [(f64, f64)], Color);
+
 /// Three axis labels from 0 to `max` with `decimals` decimals.
 fn labels(max: f64, decimals: usize) -> Vec<Line<'static>> {
     [0.0, 0.5 * max, max].iter().map(|v| Line::from(format!("{v:.decimals$}"))).collect()
@@ -68,7 +71,7 @@ pub fn draw_pressure(frame: &mut Frame, area: Rect, app: &App) {
         .max(1e-3)
         * 1.05;
     let z_max = app.scene.geometry.top_z();
-    let all: [(&'static str, &[(f64, f64)], Color); 7] = [
+    let all: [Curve; 7] = [
         ("Janssen", &c.janssen, JANSSEN),
         ("EN fill", &c.en_fill, EN_FILL),
         ("EN disch", &c.en_discharge, EN_DISCHARGE),

@@ -72,7 +72,7 @@ fn mirrored_line(ctx: &mut Context, a: [f64; 2], b: [f64; 2], color: Color) {
 }
 
 fn speed_bin(v: f64, v_max: f64) -> usize {
-    if !(v_max > 0.0) || !v.is_finite() {
+    if v_max.is_nan() || v_max <= 0.0 || !v.is_finite() {
         return 0;
     }
     ((v / v_max * SPEED.len() as f64) as usize).min(SPEED.len() - 1)

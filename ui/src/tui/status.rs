@@ -107,10 +107,8 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
     if let Some(n) = &app.note {
         warnings.push((n.clone(), Color::LightCyan));
     }
-    if let Some(s) = s {
-        if s.jammed {
-            warnings.push(("jammed outlet".into(), Color::LightRed));
-        }
+    if s.is_some_and(|s| s.jammed) {
+        warnings.push(("jammed outlet".into(), Color::LightRed));
     }
     if let Some(s) = snap {
         for w in &s.warnings {
