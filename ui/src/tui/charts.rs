@@ -94,11 +94,18 @@ pub fn draw_pressure(frame: &mut Frame, area: Rect, app: &App) {
         .collect();
     let shown: Vec<(&'static str, Color)> =
         all.iter().filter(|(_, d, _)| !d.is_empty()).map(|(n, _, col)| (*n, *col)).collect();
+    let pattern = c.flow_pattern.name();
+    let room = area.width.saturating_sub(4) as usize;
     let title = match c.effective_transition_z {
-        Some(z) => {
-            format!(" wall normal pressure · {} flow · eff. transition {z:.2} m ", c.flow_pattern.name())
-        }
-        None => format!(" wall normal pressure · {} flow ", c.flow_pattern.name()),
+        Some(z) => [
+            format!(" wall normal pressure · {pattern} flow · eff. transition {z:.2} m "),
+            format!(" wall pressure · {pattern} flow · eff. transition {z:.2} m "),
+            format!(" wall pressure · eff. transition {z:.2} m "),
+        ]
+        .into_iter()
+        .find(|t| t.chars().count() <= room)
+        .unwrap_or_else(|| " wall pressure ".into()),
+        None => format!(" wall normal pressure · {pattern} flow "),
     };
     let block = Block::bordered().title(title).title_bottom(legend(&shown));
     let chart = Chart::new(datasets)
