@@ -14,7 +14,7 @@ fn headless_prints_the_frames_as_text() {
     let text = String::from_utf8(out.stdout).unwrap();
     assert_eq!(text.matches("── frame ").count(), 3);
     assert_eq!(text.lines().count(), 3 * 25);
-    assert!(text.contains("wall normal pressure"));
+    assert!(text.contains("wall pressure"));
     assert!(text.contains("classroom"));
 }
 

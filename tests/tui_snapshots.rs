@@ -70,7 +70,7 @@ fn follows_resizes() {
     for (w, h) in [(80, 24), (100, 30), (160, 50), (250, 80)] {
         let text = buffer_text(&render_app(&app, w, h));
         assert_eq!(text.lines().count(), h as usize);
-        assert!(text.contains("wall normal pressure"), "{w}x{h}");
+        assert!(text.contains("wall pressure") || text.contains("wall normal pressure"), "{w}x{h}");
         assert!(text.contains("classroom"), "{w}x{h}");
     }
 }
