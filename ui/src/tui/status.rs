@@ -78,7 +78,7 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         Span::raw(" "),
         Span::styled(stage, Style::new().bold()),
     ];
-    let s = snap.filter(|_| simulated);
+    let s = snap.filter(|_| simulated && upd.is_some_and(|u| u.error.is_none()));
     first.push(sep());
     first.push(field(match s {
         Some(s) => format!("t {:.3} s", s.time_s),
