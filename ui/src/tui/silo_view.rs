@@ -97,7 +97,9 @@ fn draw_material(ctx: &mut Context, app: &App, flow_channel: &[[f64; 2]], s: f64
         Some(Material::Mesh { nodes, quads, speed_m_s }) => {
             let v_max = speed_m_s.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
             let node = |i: u32| nodes.get(i as usize).copied().unwrap_or([0.0, 0.0]);
-            if quads.len() <= 6000 {
+            // Edges where a quad spans a few dots; its centre dot where the mesh is finer than that.
+            let area_dots = 2.0 * g.radius_m * g.surface_z() / (s * s);
+            if (quads.len() as f64) * 12.0 <= area_dots {
                 for (q, v) in quads.iter().zip(speed_m_s) {
                     let c = SPEED[speed_bin(*v, v_max)];
                     for k in 0..4 {
