@@ -149,8 +149,20 @@ pub(crate) fn validate(s: &Scene) -> Check {
         89.0,
         "dilation angle must lie in [0, 89] degrees",
     )?;
-    if b.dilation_angle_deg > b.friction_angle_deg {
-        return Err(SceneError::new("bulk.dilation_angle_deg", "must not exceed the friction angle"));
+    // ψ is the Drucker–Prager dilation angle in the p–q plane, φ_i the Mohr–Coulomb friction angle, so
+    // they are compared through the plane-strain MC dilation that ψ implies (theory.md §4.2):
+    // sin ψ_MC = √3 tan ψ / √(9 − tan²ψ) must exist (tan ψ < 3) and ψ_MC must not exceed φ_i.
+    // (Seed 000: ψ = 30° with φ = 23° is admissible, ψ_MC = 19.9°.)
+    let tan_psi = b.dilation_angle_deg.to_radians().tan();
+    let psi_mc = crate::analytic::drucker_prager::mc_dilation_from_dp(b.dilation_angle_deg);
+    if tan_psi >= 3.0 || !psi_mc.is_finite() || psi_mc > b.friction_angle_deg {
+        return Err(SceneError::new(
+            "bulk.dilation_angle_deg",
+            format!(
+                "the Drucker–Prager dilation angle {}° implies a Mohr–Coulomb dilation above the friction angle {}° (need ψ_MC ≤ φ_i)",
+                b.dilation_angle_deg, b.friction_angle_deg
+            ),
+        ));
     }
     non_negative("bulk.cohesion_pa", b.cohesion_pa)?;
     if let Some(k) = b.lateral_pressure_ratio {
