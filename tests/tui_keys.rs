@@ -121,3 +121,34 @@ fn quit_keys() {
     let took = app.shutdown().unwrap();
     assert!(took < Duration::from_millis(200), "{took:?}");
 }
+
+#[test]
+fn mouse_drags_the_height_slider_and_preset_picker_loads_a_preset() {
+    use siloscope_ui::ratatui::crossterm::event::{MouseButton, MouseEvent, MouseEventKind};
+    let mut app = app();
+    handle(&mut app, Event::Resize(120, 40));
+    handle(&mut app, key(KeyCode::Char('i')));
+    let areas = Areas::of(Rect::new(0, 0, 120, 40));
+    let click = |col: u16| {
+        Event::Mouse(MouseEvent {
+            kind: MouseEventKind::Down(MouseButton::Left),
+            column: col,
+            row: areas.height_slider.y,
+            modifiers: KeyModifiers::NONE,
+        })
+    };
+    let right_end = areas.height_slider.x + areas.height_slider.width - 10;
+    handle(&mut app, click(right_end));
+    let high = app.scene.geometry.insert.as_ref().unwrap().height_m;
+    handle(&mut app, click(areas.height_slider.x + 10));
+    let low = app.scene.geometry.insert.as_ref().unwrap().height_m;
+    assert!(high > low, "clicking the right end of the slider puts the insert higher ({high} vs {low})");
+
+    handle(&mut app, key(KeyCode::Char('p')));
+    handle(&mut app, key(KeyCode::Down));
+    handle(&mut app, key(KeyCode::Enter));
+    let second = siloscope_solvers::scene::preset_names()[1];
+    assert_eq!(app.scene.name, second);
+    assert!(app.wait_for_engine(Duration::from_secs(5)), "the engine runs the new preset");
+    assert_eq!(app.current_update().unwrap().scene.name, second);
+}

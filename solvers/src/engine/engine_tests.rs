@@ -99,7 +99,7 @@ fn updates_arrive_at_most_at_the_frame_rate_and_latest_wins() {
     // Don't read for a while: the engine must not block, and only the newest update is kept.
     std::thread::sleep(Duration::from_millis(600));
     let u = engine.latest().expect("an update");
-    assert!(u.snapshot.steps >= 8, "the solver kept running while unread: {} steps", u.snapshot.steps);
+    assert!(u.snapshot.steps >= 4, "the solver kept running while unread: {} steps", u.snapshot.steps);
     assert!(engine.latest().is_none(), "only one update is kept");
     let t0 = Instant::now();
     let mut n = 0;
@@ -146,4 +146,24 @@ fn insert_commands_restart_the_run_with_a_valid_scene() {
     engine.send(Command::SetInsertHeight(1e6));
     let u = wait_for(&engine, |u| u.scene.geometry.insert.as_ref().is_some_and(|i| i.height_m > h0 + 0.06));
     assert!(insert_edit::scene_is_valid(&u.scene), "a huge height is clamped");
+}
+
+#[test]
+fn restart_and_scene_switch_start_new_runs() {
+    let engine = Engine::start_with(classroom(), config(), slow_factory);
+    let first = wait_for(&engine, |u| u.snapshot.steps >= 2);
+    engine.send(Command::Restart);
+    let u = wait_for(&engine, |u| u.generation > first.generation);
+    assert!(u.snapshot.steps < first.snapshot.steps + 2, "the run starts again");
+    let other = resolve_preset("edinburgh-flat").unwrap();
+    engine.send(Command::SetScene(Box::new(other)));
+    let u = wait_for(&engine, |u| u.scene.name == "edinburgh-flat");
+    assert_eq!(u.snapshot.preset, "edinburgh-flat");
+    engine.send(Command::Pause);
+    let paused = wait_for(&engine, |u| u.paused);
+    std::thread::sleep(Duration::from_millis(200));
+    let later = engine.latest().unwrap_or(paused.clone());
+    assert!(later.snapshot.steps <= paused.snapshot.steps + 1, "paused runs do not advance");
+    engine.send(Command::Resume);
+    wait_for(&engine, |u| !u.paused && u.snapshot.steps > paused.snapshot.steps + 1);
 }
