@@ -156,12 +156,13 @@ fn main() -> Result<(), String> {
     times.sort_by(f64::total_cmp);
     let mean = times.iter().sum::<f64>() / times.len() as f64;
     println!(
-        "{} ({}), {}x{}: frame time mean {mean:.2} ms, median {:.2} ms, max {:.2} ms over {frames} frames",
+        "{} ({}), {}x{}: frame time mean {mean:.2} ms, median {:.2} ms, p90 {:.2} ms, max {:.2} ms over {frames} frames",
         if particles { "particles" } else { "mesh" },
         if particles { format!("{PARTICLES} dots") } else { format!("{} quads", NR * NZ) },
         size.0,
         size.1,
         times[times.len() / 2],
+        times[times.len() * 9 / 10],
         times[times.len() - 1],
     );
     app.shutdown();
