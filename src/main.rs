@@ -2,12 +2,14 @@
 //!
 //! The command line is the headless surface that scripts and tests rely on (see `--help`).
 
+mod run;
+
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::engine::Rung;
-use siloscope_solvers::scene::{preset_names, resolve_preset};
+use siloscope_solvers::engine::{RunOptions, Rung, make_solver};
+use siloscope_solvers::scene::{Resolution, preset_names, resolve_preset};
 use siloscope_ui::tui::{HeadlessOptions, TerminalOptions, no_tty_reason, run_headless, run_terminal};
 
 /// siloscope — silo filling and discharge, from the textbook formula to a particle simulation.
@@ -41,6 +43,84 @@ enum Command {
         #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u16).range(2..=2000))]
         grid: u16,
     },
+    /// Run one simulated rung headless (filling, storage, discharge) and write summary.json,
+    /// wall_pressure.csv and discharge.csv into an output folder.
+    Run(RunArgs),
+}
+
+#[derive(Debug, Clone, Args)]
+struct RunArgs {
+    /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
+    #[arg(long, short, default_value = "classroom")]
+    preset: String,
+    /// The rung to run.
+    #[arg(long, short, value_enum)]
+    solver: Solver,
+    /// Mesh or particle resolution (overrides the scene's).
+    #[arg(long, value_enum)]
+    resolution: Option<ResolutionArg>,
+    /// Height of the insert's widest section above the outlet plane, m (moves the scene's insert).
+    #[arg(long)]
+    insert_height: Option<f64>,
+    /// Stop once this fraction of the mass has been discharged (0: filling and storage only).
+    #[arg(long, default_value_t = 0.3, value_parser = parse_fraction)]
+    until: f64,
+    /// Output folder (created if needed).
+    #[arg(long)]
+    out: std::path::PathBuf,
+}
+
+/// Resolution level on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ResolutionArg {
+    Coarse,
+    Medium,
+    Fine,
+}
+
+impl From<ResolutionArg> for Resolution {
+    fn from(r: ResolutionArg) -> Resolution {
+        match r {
+            ResolutionArg::Coarse => Resolution::Coarse,
+            ResolutionArg::Medium => Resolution::Medium,
+            ResolutionArg::Fine => Resolution::Fine,
+        }
+    }
+}
+
+fn parse_fraction(text: &str) -> Result<f64, String> {
+    let f: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
+    if !(0.0..=1.0).contains(&f) {
+        return Err(format!("the fraction must lie in [0, 1], got {f}"));
+    }
+    Ok(f)
+}
+
+fn run(args: &RunArgs) -> ExitCode {
+    if let Some(h) = args.insert_height
+        && !h.is_finite()
+    {
+        return fail(format!("--insert-height: must be a finite number, got {h}"));
+    }
+    let scene = match resolve_preset(&args.preset)
+        .and_then(|s| run::apply_overrides(s, args.resolution.map(Into::into), args.insert_height))
+    {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let rung: Rung = args.solver.into();
+    let opts = RunOptions { resolution: args.resolution.map(Into::into), until_fraction: args.until };
+    let solver = match make_solver(rung, &scene, &opts) {
+        Ok(s) => s,
+        Err(e) => return fail(format!("--solver {}: {e}", rung.name())),
+    };
+    match run::run_to_end(&scene, rung, solver, &opts, &args.out) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
 }
 
 /// The rung to run.
@@ -198,5 +278,6 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Some(Command::Analytic { preset, json, grid }) => analytic(&preset, json, grid as usize),
+        Some(Command::Run(args)) => run(&args),
     }
 }

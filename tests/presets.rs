@@ -230,7 +230,7 @@ fn corn_hopper_insert_is_the_same_silo_with_the_ctc_insert() {
     let rep = analytic("corn-hopper-insert");
     let warned =
         rep["warnings"].as_array().unwrap().iter().any(|w| w.as_str().unwrap_or("").contains("insert"));
-    assert!(warned, "the analytic rung should say it ignores the insert");
+    assert!(warned, "the analytic rung should say what it does with the insert");
 }
 
 /// Seed 002 and theory.md §5(c): the León silo and its wheat.

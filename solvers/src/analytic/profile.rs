@@ -160,7 +160,10 @@ impl AnalyticModel {
                 .push("silo diameter < 2.5 outlet diameters: Beverloo's wall-free assumption fails".into());
         }
         if g.insert.is_some() {
-            warnings.push("the analytic rung ignores the insert (EN 1991-4 has no insert loads)".into());
+            warnings.push(
+                "EN 1991-4 has no insert loads: the insert moves only the kinematic flow-channel curve"
+                    .into(),
+            );
         }
         let drucker_prager = drucker_prager::from_mohr_coulomb(
             b.friction_angle_deg,

@@ -1,0 +1,91 @@
+//! `siloscope run`: the output folder of DESIGN.md, and clear refusals of bad arguments.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("run_cli").join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn siloscope(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().expect("run siloscope")
+}
+
+/// The analytic rung through `run`: the three files with their stable headers and keys.
+#[test]
+fn run_writes_the_three_files() {
+    let dir = out_dir("analytic");
+    let out = siloscope(&[
+        "run",
+        "--preset",
+        "edinburgh-flat",
+        "--solver",
+        "analytic",
+        "--until",
+        "0",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("wall_pressure.csv")).unwrap();
+    assert!(csv.starts_with("stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa\n"));
+    assert!(std::fs::read_to_string(dir.join("discharge.csv")).unwrap().starts_with("t_s,mass_out_kg\n"));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(v["preset"], "edinburgh-flat");
+    assert_eq!(v["solver"], "analytic");
+    assert_eq!(v["levels"].as_array().unwrap().len(), 7);
+    for k in [
+        "wall_time_s",
+        "simulated_time_s",
+        "steps",
+        "discharged_fraction",
+        "discharge_rate_kg_s",
+        "peak_wall_pressure_kpa",
+        "warnings",
+    ] {
+        assert!(v.get(k).is_some(), "{k} missing");
+    }
+}
+
+#[test]
+fn moving_an_insert_that_is_not_there_is_refused() {
+    let dir = out_dir("no_insert");
+    let out = siloscope(&[
+        "run",
+        "--preset",
+        "edinburgh-flat",
+        "--solver",
+        "analytic",
+        "--insert-height",
+        "1.0",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--insert-height") && err.contains("no insert"), "{err}");
+    assert!(!dir.join("summary.json").exists());
+}
+
+#[test]
+fn an_insert_moved_out_of_the_silo_is_refused() {
+    let dir = out_dir("insert_out");
+    let out = siloscope(&[
+        "run",
+        "--preset",
+        "corn-hopper-insert",
+        "--solver",
+        "analytic",
+        "--insert-height",
+        "5.0",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("geometry.insert.height_m"), "{err}");
+    assert!(!dir.join("summary.json").exists());
+}
