@@ -2,6 +2,7 @@
 //!
 //! The command line is the headless surface that scripts and tests rely on (see `--help`).
 
+mod bench;
 mod run;
 
 use std::process::ExitCode;
@@ -42,6 +43,16 @@ enum Command {
         /// Number of points of the height grid.
         #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u16).range(2..=2000))]
         grid: u16,
+    },
+    /// Speed against error: every rung on the scenes with a reference; a table, bench.csv and
+    /// bench.svg (wall time against error).
+    Bench {
+        /// Only the quick cases (coarse FEM filling, classroom DEM).
+        #[arg(long)]
+        quick: bool,
+        /// Folder for bench.csv and bench.svg.
+        #[arg(long, default_value = "target/bench")]
+        out: std::path::PathBuf,
     },
     /// Run one simulated rung headless (filling, storage, discharge) and write summary.json,
     /// wall_pressure.csv and discharge.csv into an output folder.
@@ -279,5 +290,12 @@ fn main() -> ExitCode {
         }
         Some(Command::Analytic { preset, json, grid }) => analytic(&preset, json, grid as usize),
         Some(Command::Run(args)) => run(&args),
+        Some(Command::Bench { quick, out }) => match bench::bench(quick, &out) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(1)
+            }
+        },
     }
 }

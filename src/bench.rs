@@ -1,0 +1,210 @@
+//! `siloscope bench`: speed against error for every rung on the scenes that have a reference —
+//! a table on stdout, `bench.csv` and a log–log plot `bench.svg` (wall time against error).
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use plotters::prelude::*;
+use siloscope_solvers::analytic::AnalyticModel;
+use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, make_solver};
+use siloscope_solvers::probes::steady_rate;
+use siloscope_solvers::scene::{Resolution, Scene, resolve_preset};
+
+/// One benchmark case: a rung on a scene at a resolution, run to a discharged fraction.
+struct Case {
+    preset: &'static str,
+    rung: Rung,
+    resolution: Resolution,
+    until: f64,
+}
+
+/// What a case cost and how far it was from its reference.
+struct Row {
+    label: String,
+    wall_s: f64,
+    steps: u64,
+    work_per_s: Option<f64>,
+    error: Option<f64>,
+    reference: &'static str,
+    note: String,
+}
+
+fn cases(quick: bool) -> Vec<Case> {
+    use Resolution::*;
+    let mut v = vec![
+        Case { preset: "edinburgh-flat", rung: Rung::Fem, resolution: Coarse, until: 0.0 },
+        Case { preset: "classroom", rung: Rung::Dem, resolution: Coarse, until: 0.6 },
+    ];
+    if !quick {
+        v.push(Case { preset: "edinburgh-flat", rung: Rung::Fem, resolution: Medium, until: 0.0 });
+        v.push(Case { preset: "edinburgh-flat", rung: Rung::Fem, resolution: Coarse, until: 0.1 });
+        v.push(Case { preset: "spheres-200-30", rung: Rung::Dem, resolution: Coarse, until: 0.8 });
+    }
+    v
+}
+
+/// Largest relative deviation of the simulated filling pressure from Janssen between 25 % and 75 %
+/// of the cylinder's fill height (edinburgh-flat: 1.0–3.0 m, issue 3's band).
+fn filling_error(scene: &Scene, snap: &Snapshot) -> Option<f64> {
+    let model = AnalyticModel::new(scene);
+    let g = &scene.geometry;
+    let (lo, hi) = (g.transition_z() + 0.25 * g.fill_height(), g.transition_z() + 0.75 * g.fill_height());
+    snap.wall_filling
+        .as_ref()?
+        .samples
+        .iter()
+        .filter(|s| s.z_m >= lo && s.z_m <= hi)
+        .filter_map(|s| model.at(s.z_m).janssen.map(|j| (s.p_normal_pa / j.p_hf - 1.0).abs()))
+        .reduce(f64::max)
+}
+
+fn run_case(c: &Case) -> Result<Row, String> {
+    let mut scene = resolve_preset(c.preset).map_err(|e| e.to_string())?;
+    scene.numerics.resolution = c.resolution;
+    let opts = RunOptions { resolution: Some(c.resolution), until_fraction: c.until };
+    let mut solver = make_solver(c.rung, &scene, &opts)?;
+    let start = Instant::now();
+    while !solver.finished() {
+        solver.advance(Duration::from_millis(200));
+    }
+    let wall_s = start.elapsed().as_secs_f64();
+    let snap = solver.snapshot();
+    let label = format!(
+        "{} {} {:?}{}",
+        c.rung.name(),
+        c.preset,
+        c.resolution,
+        if c.until > 0.0 { format!(" to {:.0} %", 100.0 * c.until) } else { String::new() }
+    );
+    let metric = |k: &str| snap.metrics.get(k).copied();
+    let (work_per_s, error, reference, note) = match c.rung {
+        Rung::Fem => (
+            metric("element_steps_per_s"),
+            filling_error(&scene, &snap),
+            "Janssen (filling, 25–75 % of the fill height)",
+            format!("{} elements", metric("elements").unwrap_or(f64::NAN)),
+        ),
+        Rung::Dem => {
+            let model = AnalyticModel::new(&scene);
+            let fit = steady_rate(&snap.discharge_series, snap.mass_total_kg, 0.2, 0.8);
+            let err = fit.map(|f| (f.rate_kg_s / model.beverloo_kg_s - 1.0).abs());
+            (
+                metric("particle_steps_per_s"),
+                err,
+                "Beverloo (C 0.58, k 1.5, Rose–Tanaka)",
+                format!(
+                    "{} particles, {:.3} kg/s vs {:.3}",
+                    metric("particles").unwrap_or(f64::NAN),
+                    fit.map_or(f64::NAN, |f| f.rate_kg_s),
+                    model.beverloo_kg_s
+                ),
+            )
+        }
+        Rung::Analytic => (None, None, "—", String::new()),
+    };
+    Ok(Row { label, wall_s, steps: snap.steps, work_per_s, error, reference, note })
+}
+
+/// The analytic rung: evaluations of the whole wall profile per second on each preset.
+fn analytic_rows() -> Vec<Row> {
+    let mut rows = Vec::new();
+    for name in ["edinburgh-flat", "leon-wheat"] {
+        let Ok(scene) = resolve_preset(name) else { continue };
+        let model = AnalyticModel::new(&scene);
+        let heights = model.grid_heights(101);
+        let n = 2000;
+        let start = Instant::now();
+        let mut sink = 0.0;
+        for _ in 0..n {
+            for &z in &heights {
+                sink += model.at(z).en_fill;
+            }
+        }
+        let wall = start.elapsed().as_secs_f64();
+        std::hint::black_box(sink);
+        rows.push(Row {
+            label: format!("analytic {name} 101-point profile"),
+            wall_s: wall / n as f64,
+            steps: 1,
+            work_per_s: Some(n as f64 * heights.len() as f64 / wall),
+            error: None,
+            reference: "is the reference",
+            note: "points per second in the work column".into(),
+        });
+    }
+    rows
+}
+
+fn plot(rows: &[Row], path: &Path) -> Result<(), String> {
+    let pts: Vec<(f64, f64, &str)> = rows
+        .iter()
+        .filter_map(|r| r.error.map(|e| (r.wall_s.max(1e-6), e.max(1e-4), r.label.as_str())))
+        .collect();
+    if pts.is_empty() {
+        return Ok(());
+    }
+    let root = SVGBackend::new(path, (800, 500)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let x_max = pts.iter().map(|p| p.0).fold(1.0, f64::max) * 3.0;
+    let mut chart = ChartBuilder::on(&root)
+        .caption("siloscope bench: wall time against error", ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d((1e-3..x_max).log_scale(), (1e-4..1.0).log_scale())
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("wall time [s]")
+        .y_desc("relative error against the reference")
+        .draw()
+        .map_err(|e| e.to_string())?;
+    chart
+        .draw_series(pts.iter().map(|(x, y, _)| Circle::new((*x, *y), 5, BLUE.filled())))
+        .map_err(|e| e.to_string())?;
+    chart
+        .draw_series(pts.iter().map(|(x, y, l)| Text::new(l.to_string(), (*x, *y), ("sans-serif", 12))))
+        .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())
+}
+
+/// Runs the benchmark and writes `bench.csv` and `bench.svg` into `out`.
+pub fn bench(quick: bool, out: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut rows = analytic_rows();
+    for c in cases(quick) {
+        match run_case(&c) {
+            Ok(r) => rows.push(r),
+            Err(e) => eprintln!("skipped {} {}: {e}", c.rung.name(), c.preset),
+        }
+    }
+    let mut csv = String::from("case,wall_time_s,steps,work_per_s,error,reference,note\n");
+    println!(
+        "{:<44} {:>10} {:>9} {:>12} {:>9}  reference / note",
+        "case", "wall [s]", "steps", "work/s", "error"
+    );
+    for r in &rows {
+        let err = r.error.map_or("—".to_string(), |e| format!("{:.2} %", 100.0 * e));
+        let work = r.work_per_s.map_or("—".to_string(), |w| format!("{w:.3e}"));
+        println!(
+            "{:<44} {:>10.3e} {:>9} {:>12} {:>9}  {}; {}",
+            r.label, r.wall_s, r.steps, work, err, r.reference, r.note
+        );
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{}",
+            r.label,
+            r.wall_s,
+            r.steps,
+            r.work_per_s.map_or(String::new(), |w| w.to_string()),
+            r.error.map_or(String::new(), |e| e.to_string()),
+            r.reference,
+            r.note.replace(',', ";")
+        );
+    }
+    std::fs::write(out.join("bench.csv"), csv).map_err(|e| e.to_string())?;
+    plot(&rows, &out.join("bench.svg"))?;
+    eprintln!("wrote {} and {}", out.join("bench.csv").display(), out.join("bench.svg").display());
+    Ok(())
+}
