@@ -3,5 +3,6 @@
 
 pub mod analytic;
 pub mod engine;
+pub mod fem;
 pub mod probes;
 pub mod scene;

@@ -52,6 +52,34 @@ impl WallBands {
         self.shear[i] += f_shear;
     }
 
+    /// Adds a wall contact force that acts over the wall between heights `z_lo` and `z_hi` (a
+    /// node's tributary segment), split among the bands in proportion to the overlap, N. Falls
+    /// back to `add` at the midpoint for a zero-length segment.
+    pub fn add_spread(&mut self, z_lo: f64, z_hi: f64, f_normal: f64, f_shear: f64) {
+        let (lo, hi) = (z_lo.min(z_hi), z_lo.max(z_hi));
+        if !(lo.is_finite() && hi.is_finite()) {
+            return;
+        }
+        if hi - lo <= 0.0 {
+            self.add(lo, f_normal, f_shear);
+            return;
+        }
+        let top = *self.edges.last().unwrap_or(&1.0);
+        let (c_lo, c_hi) = (lo.max(0.0), hi.min(top));
+        if c_hi <= c_lo {
+            return;
+        }
+        let n = self.normal.len();
+        let i0 = ((c_lo / top * n as f64) as usize).min(n - 1);
+        let i1 = ((c_hi / top * n as f64) as usize).min(n - 1);
+        for i in i0..=i1 {
+            let overlap = (c_hi.min(self.edges[i + 1]) - c_lo.max(self.edges[i])).max(0.0);
+            let w = overlap / (hi - lo);
+            self.normal[i] += w * f_normal;
+            self.shear[i] += w * f_shear;
+        }
+    }
+
     /// Pressure per band (force over area), at band centres.
     pub fn profile(&self) -> WallProfile {
         let samples = self
@@ -108,5 +136,25 @@ impl WallAverage {
     /// Number of profiles averaged.
     pub fn count(&self) -> usize {
         self.count
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A force spread over exactly one band's height gives that band's pressure; spread over two
+    /// half bands it splits evenly; nothing is lost inside the wall's height.
+    #[test]
+    fn a_spread_force_splits_by_overlap_and_sums_to_the_whole() {
+        let g = crate::scene::resolve_preset("edinburgh-flat").unwrap().geometry;
+        let mut b = WallBands::new(&g, 4, 1.0);
+        b.add_spread(1.5, 2.5, 10.0, 4.0);
+        let p = b.profile();
+        let area = 2.0 * std::f64::consts::PI * 0.35 * 1.0;
+        assert!((p.samples[1].p_normal_pa * area - 5.0).abs() < 1e-9);
+        assert!((p.samples[2].p_normal_pa * area - 5.0).abs() < 1e-9);
+        assert!((p.samples[2].p_shear_pa * area - 2.0).abs() < 1e-9);
+        assert_eq!(p.samples[0].p_normal_pa, 0.0);
     }
 }

@@ -1,0 +1,161 @@
+//! Long validation runs of the FEM rung against Janssen / EN 1991-4 and the seed papers.
+//!
+//! `cargo run --release -p siloscope-solvers --example fem_validate -- <preset> [coarse|medium|fine] [until]`
+//!
+//! Prints the filling and discharge wall pressure at the preset's levels and on a height grid
+//! next to Janssen and EN 1991-4, the flow channel's wall intersection, mass balance and timings.
+
+use std::time::{Duration, Instant};
+
+use siloscope_solvers::analytic::AnalyticModel;
+use siloscope_solvers::engine::{RunOptions, Solver, WallProfile};
+use siloscope_solvers::fem::FemSolver;
+use siloscope_solvers::scene::{Resolution, resolve_preset};
+
+fn at(p: &WallProfile, z: f64) -> f64 {
+    // linear interpolation between band centres, kPa
+    let s = &p.samples;
+    if s.is_empty() {
+        return f64::NAN;
+    }
+    for w in s.windows(2) {
+        if z >= w[0].z_m && z <= w[1].z_m {
+            let t = (z - w[0].z_m) / (w[1].z_m - w[0].z_m);
+            return 1e-3 * (w[0].p_normal_pa + t * (w[1].p_normal_pa - w[0].p_normal_pa));
+        }
+    }
+    1e-3 * if z < s[0].z_m { s[0].p_normal_pa } else { s[s.len() - 1].p_normal_pa }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let preset = args.get(1).map(String::as_str).unwrap_or("edinburgh-flat");
+    let res = match args.get(2).map(String::as_str) {
+        Some("medium") => Resolution::Medium,
+        Some("fine") => Resolution::Fine,
+        _ => Resolution::Coarse,
+    };
+    let until: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0.1);
+    let mut scene = resolve_preset(preset).unwrap_or_else(|e| panic!("{e}"));
+    // optional overrides: phi=…, mu=…, E×=…, dt=…, insert_h=…
+    for a in args.iter().skip(4) {
+        if let Some(v) = a.strip_prefix("phi_dp=") {
+            // seed 001's parametric φ_DP: invert the plane-strain match for the MC angle
+            let dp = siloscope_solvers::analytic::drucker_prager::DruckerPrager {
+                beta_deg: v.parse().unwrap(),
+                d: 0.0,
+            };
+            let (phi, _) = siloscope_solvers::analytic::drucker_prager::to_mohr_coulomb_plane_strain(
+                dp,
+                scene.bulk.dilation_angle_deg,
+            );
+            scene.bulk.friction_angle_deg = phi;
+        } else if let Some(v) = a.strip_prefix("mu=") {
+            let mu: f64 = v.parse().unwrap();
+            scene.bulk.wall_friction_filling = mu;
+            scene.bulk.wall_friction_discharge = mu;
+        } else if let Some(v) = a.strip_prefix("E_factor=") {
+            scene.bulk.youngs_modulus_pa *= v.parse::<f64>().unwrap();
+        } else if let Some(v) = a.strip_prefix("dt_factor=") {
+            // a requested step this many times the stability limit of the initial mesh
+            let rho = scene.bulk.density();
+            let b = &scene.bulk;
+            let m = b.youngs_modulus_pa * (1.0 - b.poisson_ratio)
+                / ((1.0 + b.poisson_ratio) * (1.0 - 2.0 * b.poisson_ratio));
+            scene.numerics.time_step_s = Some(v.parse::<f64>().unwrap() * 0.01 / (m / rho).sqrt());
+        } else if let Some(v) = a.strip_prefix("insert_h=") {
+            let d0 = scene.geometry.outlet_diameter();
+            if let Some(ins) = scene.geometry.insert.as_mut() {
+                ins.height_m = v.parse::<f64>().unwrap() * d0;
+            }
+        }
+    }
+    let model = AnalyticModel::new(&scene);
+    let opts = RunOptions { resolution: Some(res), until_fraction: until };
+    let t0 = Instant::now();
+    let mut fem = FemSolver::new(&scene, &opts).unwrap_or_else(|e| panic!("{e}"));
+    let mut last_print = Instant::now();
+    while !fem.finished() {
+        fem.advance(Duration::from_millis(500));
+        if last_print.elapsed() > Duration::from_secs(10) {
+            let s = fem.snapshot();
+            eprintln!(
+                "  t = {:.2} s stage {} steps {} dt {:.2e} discharged {:.1} %",
+                s.time_s,
+                s.stage.name(),
+                s.steps,
+                s.time_step_s,
+                100.0 * s.discharged_fraction
+            );
+            last_print = Instant::now();
+        }
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let s = fem.snapshot();
+    println!("# {} ({:?}), until {:.0} %", scene.name, res, 100.0 * until);
+    println!(
+        "elements {}  steps {}  simulated {:.2} s  wall {:.2} s  element-steps/s {:.3e}  dt {:.3e} s (limit {:.3e}, safety {})",
+        s.metrics["elements"],
+        s.steps,
+        s.time_s,
+        wall,
+        s.metrics["element_steps_per_s"],
+        s.time_step_s,
+        s.metrics["time_step_limit_s"],
+        s.metrics["time_step_safety"]
+    );
+    println!(
+        "mass total {:.1} kg, out {:.1} kg ({:.1} %), mass balance error {:.2e}, hourglass/elastic energy {:.3}",
+        s.mass_total_kg,
+        s.metrics["mass_out_kg"],
+        100.0 * s.discharged_fraction,
+        s.metrics.get("mass_balance_error").copied().unwrap_or(f64::NAN),
+        s.metrics["hourglass_energy_ratio"]
+    );
+    println!("\n  z (m) | fill FEM | Janssen | err %  | EN fill | disch FEM (avg) | EN disch | disch/fill");
+    let fill = s.wall_filling.clone().unwrap_or_default();
+    let dis = s.wall_discharge_avg.clone();
+    let mut heights: Vec<(String, f64)> = scene.levels.iter().map(|l| (l.name.clone(), l.z_m)).collect();
+    let top = scene.geometry.surface_z();
+    for k in 1..=8 {
+        heights.push((String::new(), top * k as f64 / 9.0));
+    }
+    heights.sort_by(|a, b| a.1.total_cmp(&b.1));
+    for (name, z) in heights {
+        let a = model.at(z);
+        let j = a.janssen.map_or(f64::NAN, |j| 1e-3 * j.p_hf);
+        let pf = at(&fill, z);
+        let pd = dis.as_ref().map_or(f64::NAN, |d| at(d, z));
+        println!(
+            "{name:>3} {z:5.2} | {pf:8.2} | {j:7.2} | {:6.1} | {:7.2} | {pd:15.2} | {:8.2} | {:6.2}",
+            100.0 * (pf - j) / j,
+            1e-3 * a.en_fill,
+            1e-3 * a.en_discharge,
+            pd / pf
+        );
+    }
+    println!(
+        "\nflow channel meets the wall at {:?} m (RCV {}, reference speed {:.3e} m/s: row maximum = centre-line speed)",
+        s.fcb_wall_z_m, scene.numerics.rcv, s.metrics["rcv_reference_speed_m_s"]
+    );
+    println!("stagnant volume {:.4} m³", s.metrics["stagnant_volume_m3"]);
+    if let Some(last) = s.discharge_series.last() {
+        println!(
+            "discharge: {:.1} kg in {:.1} s ({:.2} kg/s mean)",
+            last.1,
+            last.0,
+            last.1 / last.0.max(1e-9)
+        );
+    }
+    println!(
+        "flow channel boundary (r, z): {:?}",
+        s.flow_channel
+            .iter()
+            .step_by(4)
+            .map(|p| (format!("{:.3}", p[0]), format!("{:.2}", p[1])))
+            .collect::<Vec<_>>()
+    );
+    for w in &s.warnings {
+        println!("warning: {w}");
+    }
+}

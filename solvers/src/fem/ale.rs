@@ -1,0 +1,279 @@
+//! Uncoupled ALE (Benson 1992, CMAME 99:235; seed 000 §4, seed 001 §3): after Lagrangian steps the
+//! mesh is smoothed back towards the regular structured mesh — interior nodes to the regular map,
+//! wall nodes sliding along the wall, the free surface Lagrangian, the outlet Eulerian — and the
+//! element fields are remapped by the volume each element face swept (donor cell plus a
+//! minmod-limited MUSCL slope: conservative, monotone, second order), nodal velocities by linear
+//! interpolation in the upwind element.
+
+use super::element::Kinematics;
+use super::mesh::Mesh;
+
+/// Number of remapped element fields: density, σ_rr, σ_zz, σ_θθ, σ_rz, equivalent plastic strain.
+pub const FIELDS: usize = 6;
+
+/// First moment ∫ r dA (volume per radian, m³/rad) of a polygon, signed (counter-clockwise positive):
+/// (1/6) Σ (r_i + r_{i+1}) (r_i z_{i+1} − r_{i+1} z_i).
+#[inline]
+pub fn polygon_moment(p: &[[f64; 2]]) -> f64 {
+    let n = p.len();
+    let mut s = 0.0;
+    for k in 0..n {
+        let a = p[k];
+        let b = p[(k + 1) % n];
+        s += (a[0] + b[0]) * (a[0] * b[1] - b[0] * a[1]);
+    }
+    s / 6.0
+}
+
+/// Exact volume per radian of element e for node positions x.
+#[inline]
+pub fn element_volume(mesh: &Mesh, x: &[[f64; 2]], e: usize) -> f64 {
+    let q = mesh.quad(e);
+    polygon_moment(&[x[q[0]], x[q[1]], x[q[2]], x[q[3]]])
+}
+
+/// Growth of the element on the left of the directed edge a→b when the edge moves from
+/// (a0, b0) to (a1, b1): −∫ r dA of the swept quadrilateral (a0, b0, b1, a1), m³/rad.
+#[inline]
+fn edge_growth(a0: [f64; 2], b0: [f64; 2], a1: [f64; 2], b1: [f64; 2]) -> f64 {
+    -polygon_moment(&[a0, b0, b1, a1])
+}
+
+fn minmod(a: f64, b: f64) -> f64 {
+    if a * b <= 0.0 {
+        0.0
+    } else if a.abs() < b.abs() {
+        a
+    } else {
+        b
+    }
+}
+
+/// What one remap did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RemapReport {
+    /// Mass that left through the outlet faces, kg/rad.
+    pub mass_out: f64,
+    /// Largest |swept volume| / donor volume over all faces (the remap Courant number).
+    pub courant: f64,
+}
+
+/// Remaps element fields `q` (per element: [ρ kg/m³, σ_rr, σ_zz, σ_θθ, σ_rz Pa, ε̄ᵖ]) from the mesh
+/// `x_old` to `x_new` (same topology). `outlet_face[i]` marks the bottom face of element (i, 0) as
+/// an outflow face. Faces on the other boundaries exchange nothing (the content stays in its
+/// element). Returns the outflow and the Courant number.
+pub fn remap(
+    mesh: &Mesh,
+    x_old: &[[f64; 2]],
+    x_new: &[[f64; 2]],
+    q: &mut [[f64; FIELDS]],
+    outlet_face: &[bool],
+) -> RemapReport {
+    let (nr, nz) = (mesh.nr, mesh.nz);
+    let ne = mesh.n_elements();
+    let v_old: Vec<f64> = (0..ne).map(|e| element_volume(mesh, x_old, e)).collect();
+    let v_new: Vec<f64> = (0..ne).map(|e| element_volume(mesh, x_new, e)).collect();
+    // limited slopes in the i and j directions
+    let mut si = vec![[0.0; FIELDS]; ne];
+    let mut sj = vec![[0.0; FIELDS]; ne];
+    for j in 0..nz {
+        for i in 0..nr {
+            let e = mesh.element(i, j);
+            for f in 0..FIELDS {
+                if i > 0 && i + 1 < nr {
+                    si[e][f] = minmod(q[e + 1][f] - q[e][f], q[e][f] - q[e - 1][f]);
+                }
+                if j > 0 && j + 1 < nz {
+                    sj[e][f] = minmod(q[e + nr][f] - q[e][f], q[e][f] - q[e - nr][f]);
+                }
+            }
+        }
+    }
+    // integrated content Q = q V
+    let mut content: Vec<[f64; FIELDS]> = (0..ne).map(|e| q[e].map(|v| v * v_old[e])).collect();
+    let mut report = RemapReport::default();
+    let node = |i: usize, j: usize| mesh.node(i, j);
+    // vertical faces: left element L = (i−1, j), right element R = (i, j); the face is R's left
+    // edge, directed (i, j+1) → (i, j)
+    for j in 0..nz {
+        for i in 1..nr {
+            let (a, b) = (node(i, j + 1), node(i, j));
+            let g = edge_growth(x_old[a], x_old[b], x_new[a], x_new[b]);
+            let (r_el, l_el) = (mesh.element(i, j), mesh.element(i - 1, j));
+            // g > 0: R grows, takes from L through L's right face; g < 0: L takes from R's left face
+            let (donor, face_sign) = if g > 0.0 { (l_el, 1.0) } else { (r_el, -1.0) };
+            let c = (g.abs() / v_old[donor].max(1e-300)).min(1.0);
+            report.courant = report.courant.max(c);
+            for f in 0..FIELDS {
+                let val = q[donor][f] + face_sign * 0.5 * si[donor][f] * (1.0 - c);
+                content[r_el][f] += g * val;
+                content[l_el][f] -= g * val;
+            }
+        }
+    }
+    // horizontal faces: below B = (i, j−1), above A = (i, j); the face is A's bottom edge,
+    // directed (i, j) → (i+1, j)
+    for j in 0..nz {
+        for i in 0..nr {
+            let (a, b) = (node(i, j), node(i + 1, j));
+            let g = edge_growth(x_old[a], x_old[b], x_new[a], x_new[b]);
+            let a_el = mesh.element(i, j);
+            if j == 0 {
+                // outflow: the bottom edge moved up into the element (g < 0) over material that left
+                if outlet_face[i] && g < 0.0 {
+                    let c = (-g / v_old[a_el].max(1e-300)).min(1.0);
+                    report.courant = report.courant.max(c);
+                    let rho = q[a_el][0] - 0.5 * sj[a_el][0] * (1.0 - c);
+                    let out = -g * rho;
+                    report.mass_out += out;
+                    for f in 0..FIELDS {
+                        let val = q[a_el][f] - 0.5 * sj[a_el][f] * (1.0 - c);
+                        content[a_el][f] += g * val;
+                    }
+                }
+                continue;
+            }
+            let b_el = mesh.element(i, j - 1);
+            let (donor, face_sign) = if g > 0.0 { (b_el, 1.0) } else { (a_el, -1.0) };
+            let c = (g.abs() / v_old[donor].max(1e-300)).min(1.0);
+            report.courant = report.courant.max(c);
+            for f in 0..FIELDS {
+                let val = q[donor][f] + face_sign * 0.5 * sj[donor][f] * (1.0 - c);
+                content[a_el][f] += g * val;
+                content[b_el][f] -= g * val;
+            }
+        }
+    }
+    for e in 0..ne {
+        if v_new[e] > 0.0 {
+            for f in 0..FIELDS {
+                q[e][f] = content[e][f] / v_new[e];
+            }
+        }
+    }
+    report
+}
+
+/// Nodal velocities at the new node positions: v(x_new) = v + ∇v · (x_new − x_old), with the
+/// velocity gradient of the adjacent element that lies furthest in the direction of the move.
+pub fn remap_velocity(mesh: &Mesh, x_old: &[[f64; 2]], x_new: &[[f64; 2]], v: &mut [[f64; 2]]) {
+    let (nr, nz) = (mesh.nr, mesh.nz);
+    let ne = mesh.n_elements();
+    let mut grad = vec![[0.0; 4]; ne];
+    let mut centre = vec![[0.0; 2]; ne];
+    for (e, (gr, ce)) in grad.iter_mut().zip(centre.iter_mut()).enumerate() {
+        let qd = mesh.quad(e);
+        let r = qd.map(|n| x_old[n][0]);
+        let z = qd.map(|n| x_old[n][1]);
+        let k = Kinematics::of(&r, &z);
+        if k.area <= 0.0 {
+            continue;
+        }
+        let (mut a, mut b, mut c, mut d) = (0.0, 0.0, 0.0, 0.0);
+        for n in 0..4 {
+            let vv = v[qd[n]];
+            a += k.br[n] * vv[0];
+            b += k.bz[n] * vv[0];
+            c += k.br[n] * vv[1];
+            d += k.bz[n] * vv[1];
+        }
+        *gr = [a, b, c, d];
+        *ce = [0.25 * r.iter().sum::<f64>(), 0.25 * z.iter().sum::<f64>()];
+    }
+    let old_v = v.to_vec();
+    for j in 0..=nz {
+        for i in 0..=nr {
+            let n = mesh.node(i, j);
+            let d = [x_new[n][0] - x_old[n][0], x_new[n][1] - x_old[n][1]];
+            if d[0] == 0.0 && d[1] == 0.0 {
+                continue;
+            }
+            let mut best: Option<(f64, usize)> = None;
+            for (di, dj) in [(0usize, 0usize), (1, 0), (0, 1), (1, 1)] {
+                if i < di || j < dj || i - di >= nr || j - dj >= nz {
+                    continue;
+                }
+                let e = mesh.element(i - di, j - dj);
+                let c = centre[e];
+                let s = (c[0] - x_old[n][0]) * d[0] + (c[1] - x_old[n][1]) * d[1];
+                if best.is_none_or(|(b, _)| s > b) {
+                    best = Some((s, e));
+                }
+            }
+            if let Some((_, e)) = best {
+                let g = grad[e];
+                v[n][0] = old_v[n][0] + g[0] * d[0] + g[1] * d[1];
+                v[n][1] = old_v[n][1] + g[2] * d[0] + g[3] * d[1];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Resolution, resolve_preset};
+
+    fn mesh_and_nodes() -> (Mesh, Vec<[f64; 2]>) {
+        let s = resolve_preset("edinburgh-flat").unwrap();
+        let m = Mesh::build(&s.geometry, Resolution::Coarse, 2);
+        let mut x = vec![[0.0; 2]; m.n_nodes()];
+        for j in 0..=m.nz {
+            for i in 0..=m.nr {
+                x[m.node(i, j)] = m.reference_position(&s.geometry, i, j);
+            }
+        }
+        (m, x)
+    }
+
+    /// The swept-face fluxes are exactly the change of each element's volume, so a uniform field
+    /// stays uniform (and total content is conserved) under any interior node motion.
+    #[test]
+    fn a_uniform_field_survives_an_interior_shuffle_exactly() {
+        let (m, x0) = mesh_and_nodes();
+        let mut x1 = x0.clone();
+        for j in 1..m.nz {
+            for i in 1..m.nr {
+                let n = m.node(i, j);
+                x1[n][0] += 0.002 * ((i * 7 + j * 3) % 5) as f64 / 5.0;
+                x1[n][1] -= 0.003 * ((i * 5 + j) % 3) as f64 / 3.0;
+            }
+        }
+        let mut q = vec![[1500.0, -1.0, -2.0, -1.0, 0.1, 0.01]; m.n_elements()];
+        let rep = remap(&m, &x0, &x1, &mut q, &vec![false; m.nr]);
+        assert_eq!(rep.mass_out, 0.0);
+        for e in 0..m.n_elements() {
+            assert!((q[e][0] - 1500.0).abs() < 1e-9, "element {e}: {}", q[e][0]);
+            assert!((q[e][2] + 2.0).abs() < 1e-12);
+        }
+    }
+
+    /// Moving the outlet face up by δ at the axis removes ρ ∫ r dA of the swept triangle
+    /// (δ r_o² / 6) through the outlet, and
+    /// the remapped density stays within the old range (monotone).
+    #[test]
+    fn lifting_the_outlet_face_sends_the_swept_mass_out_and_stays_monotone() {
+        let (m, x_new) = mesh_and_nodes();
+        let mut x_old = x_new.clone();
+        let delta = 0.002;
+        // the Lagrangian mesh had moved down by δ at the axis node; the rim node (i = 1) sits on
+        // the floor edge
+        x_old[m.node(0, 0)][1] -= delta;
+        let mut q: Vec<[f64; FIELDS]> =
+            (0..m.n_elements()).map(|e| [1400.0 + (e % 3) as f64 * 10.0, 0.0, 0.0, 0.0, 0.0, 0.0]).collect();
+        let before: Vec<f64> = q.iter().map(|v| v[0]).collect();
+        let mut outlet = vec![false; m.nr];
+        outlet[0] = true;
+        let rep = remap(&m, &x_old, &x_new, &mut q, &outlet);
+        let r_out = x_new[m.node(1, 0)][0];
+        let strip = r_out * r_out * delta / 6.0;
+        assert!(rep.mass_out > 0.0);
+        assert!(
+            (rep.mass_out / (before[0] * strip) - 1.0).abs() < 0.05,
+            "{}",
+            rep.mass_out / (before[0] * strip)
+        );
+        let (lo, hi) = (1400.0, 1420.0);
+        assert!(q.iter().all(|v| v[0] >= lo - 1e-9 && v[0] <= hi + 1e-9));
+    }
+}

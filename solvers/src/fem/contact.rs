@@ -1,0 +1,147 @@
+//! Rigid walls — the cylinder, the hopper cone, the flat floor and the outlet gate — and
+//! node-to-surface kinematic contact with Coulomb friction (NUMERICS.md, contact): a penetrating
+//! node is put back on the wall with the momentum that takes, the tangential impulse is capped at
+//! μ times the normal one, and a node whose contact force would pull separates (no tie).
+
+use crate::scene::{Bottom, Geometry};
+
+/// The side wall as a polyline in (r, z) from the outlet rim up past the top of the cylinder;
+/// the solid lies at r < R_wall(z).
+#[derive(Debug, Clone)]
+pub struct SideWall {
+    /// Polyline vertices (r, z), m, bottom to top.
+    pub points: Vec<[f64; 2]>,
+    /// Height of the transition (0 for a flat bottom), m.
+    pub transition_z: f64,
+}
+
+/// The result of one contact correction on one node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactForce {
+    /// Normal force on the wall, N/rad (compression positive).
+    pub normal: f64,
+    /// Tangential (friction) force on the wall, N/rad, signed along the wall's upward tangent.
+    pub shear: f64,
+}
+
+impl SideWall {
+    pub fn of(g: &Geometry) -> SideWall {
+        let top = g.top_z() + g.radius_m;
+        let mut points = Vec::new();
+        if let Bottom::Hopper { .. } = g.bottom {
+            points.push([g.wall_radius_at(0.0), 0.0]);
+            // extend the cone a little below the outlet plane so outlet rim nodes see a wall
+            let tz = g.transition_z();
+            let below = [g.wall_radius_at(0.0) - (g.radius_m - g.wall_radius_at(0.0)) * 0.1, -0.1 * tz];
+            points.insert(0, below);
+        } else {
+            points.push([g.radius_m, -g.radius_m]);
+        }
+        points.push([g.radius_m, g.transition_z()]);
+        points.push([g.radius_m, top]);
+        SideWall { points, transition_z: g.transition_z() }
+    }
+
+    /// Closest point on the polyline to x, the outward unit normal there (pointing from the solid
+    /// into the wall) and the signed gap (positive inside the solid, negative = penetration), m.
+    pub fn closest(&self, x: [f64; 2]) -> ([f64; 2], [f64; 2], f64) {
+        let mut best = (f64::INFINITY, [0.0; 2], [1.0, 0.0]);
+        for w in self.points.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let t = [b[0] - a[0], b[1] - a[1]];
+            let len2 = t[0] * t[0] + t[1] * t[1];
+            let s = (((x[0] - a[0]) * t[0] + (x[1] - a[1]) * t[1]) / len2).clamp(0.0, 1.0);
+            let c = [a[0] + s * t[0], a[1] + s * t[1]];
+            let d2 = (x[0] - c[0]).powi(2) + (x[1] - c[1]).powi(2);
+            if d2 < best.0 {
+                // outward normal of a segment going upwards with the solid on its left (r smaller)
+                let l = len2.sqrt();
+                best = (d2, c, [t[1] / l, -t[0] / l]);
+            }
+        }
+        let (_, c, n) = best;
+        let gap = (c[0] - x[0]) * n[0] + (c[1] - x[1]) * n[1];
+        (c, n, gap)
+    }
+
+    /// Wall radius at height z, m (the polyline read as r(z)).
+    pub fn radius_at(&self, z: f64) -> f64 {
+        for w in self.points.windows(2) {
+            if z <= w[1][1] {
+                let s = ((z - w[0][1]) / (w[1][1] - w[0][1])).clamp(0.0, 1.0);
+                return w[0][0] + s * (w[1][0] - w[0][0]);
+            }
+        }
+        self.points.last().map_or(0.0, |p| p[0])
+    }
+}
+
+/// Kinematic contact of one node (mass m per radian, kg/rad) against a plane through `on` with
+/// outward normal `n`, given its predicted velocity `v` (m/s) for the step `dt` from position `x`.
+/// Corrects `v` so the node ends on the wall if it would penetrate, with friction coefficient μ.
+#[inline]
+pub fn kinematic_contact(
+    x: [f64; 2],
+    v: &mut [f64; 2],
+    m: f64,
+    dt: f64,
+    on: [f64; 2],
+    n: [f64; 2],
+    mu: f64,
+) -> Option<ContactForce> {
+    // predicted gap after the step (positive = inside the solid, off the wall)
+    let xp = [x[0] + dt * v[0], x[1] + dt * v[1]];
+    let gap = (on[0] - xp[0]) * n[0] + (on[1] - xp[1]) * n[1];
+    if gap >= 0.0 {
+        return None;
+    }
+    // normal velocity change that puts the node on the wall: Δv_n = gap / dt (inwards)
+    let dvn = gap / dt;
+    v[0] += dvn * n[0];
+    v[1] += dvn * n[1];
+    let f_n = -m * dvn / dt;
+    // tangential: stick if the impulse to stop sliding is within the friction cone
+    let t = [-n[1], n[0]];
+    let vt = v[0] * t[0] + v[1] * t[1];
+    let f_stick = m * vt.abs() / dt;
+    let f_cap = mu * f_n;
+    let (dvt, f_t) = if f_stick <= f_cap {
+        (-vt, m * vt / dt)
+    } else {
+        (-vt.signum() * f_cap * dt / m, vt.signum() * f_cap)
+    };
+    v[0] += dvt * t[0];
+    v[1] += dvt * t[1];
+    // the force on the wall along the upward tangent t' (t' points up for the side wall)
+    let up = if t[1] >= 0.0 { 1.0 } else { -1.0 };
+    Some(ContactForce { normal: f_n, shear: up * f_t })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_node_pressed_into_a_wall_is_stopped_and_a_node_pulled_away_separates() {
+        let mut v = [1.0, -0.1];
+        let f = kinematic_contact([0.999, 1.0], &mut v, 2.0, 0.01, [1.0, 0.0], [1.0, 0.0], 0.5).unwrap();
+        // ends exactly on the wall
+        assert!((0.999 + 0.01 * v[0] - 1.0).abs() < 1e-12);
+        assert!(f.normal > 0.0);
+        // sliding down: friction on the wall points down, at most μ F_n
+        assert!(f.shear.abs() <= 0.5 * f.normal + 1e-12);
+        let mut v2 = [-1.0, 0.0];
+        assert!(kinematic_contact([1.0, 1.0], &mut v2, 2.0, 0.01, [1.0, 0.0], [1.0, 0.0], 0.5).is_none());
+        assert_eq!(v2, [-1.0, 0.0]);
+    }
+
+    #[test]
+    fn the_hopper_wall_normal_points_out_of_the_solid() {
+        let g = crate::scene::resolve_preset("classroom").unwrap().geometry;
+        let w = SideWall::of(&g);
+        let z = 0.5 * g.transition_z();
+        let (_, n, gap) = w.closest([0.0, z]);
+        assert!(gap > 0.0 && n[0] > 0.0 && n[1] < 0.0, "n = {n:?}");
+        assert!((w.radius_at(z) - g.wall_radius_at(z)).abs() < 1e-12);
+    }
+}

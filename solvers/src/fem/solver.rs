@@ -1,0 +1,1040 @@
+//! `FemSolver`: the explicit axisymmetric continuum rung — layered filling, storage to a
+//! quasi-static state, discharge through the released outlet with uncoupled ALE — driving the
+//! shared probes and filling a `Snapshot`.
+
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::time::{Duration, Instant};
+
+use super::ale;
+use super::contact::{SideWall, kinematic_contact};
+use super::element::{Kinematics, bulk_viscosity, critical_step};
+use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_step};
+use super::material::{DruckerPragerMaterial, Stress};
+use super::mesh::Mesh;
+use crate::engine::{Material, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile};
+use crate::probes::{VelocityAccumulator, WallAverage, WallBands, flow_channel};
+use crate::scene::{Bottom, GRAVITY, Scene};
+
+const AXIS: u8 = 1;
+const WALL: u8 = 2;
+const FLOOR: u8 = 4;
+const OUTLET: u8 = 8;
+
+/// Numerical knobs of the FEM rung beyond the scene's `numerics` (defaults are what the TUI runs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FemOptions {
+    /// Flanagan–Belytschko hourglass stiffness coefficient κ.
+    pub hourglass: f64,
+    /// Linear and quadratic bulk viscosity coefficients b₁, b₂.
+    pub bulk_viscosity: (f64, f64),
+    /// Inertia (mass) scaling factor ≥ 1; 1 = none. Gravity always acts on the true mass.
+    pub mass_scaling: f64,
+    /// Time-step safety factor α on the stable step; `None` = the scene's `time_step_fraction`.
+    pub safety: Option<f64>,
+    /// Lagrangian steps between ALE remaps during discharge.
+    pub ale_interval: u64,
+    /// Kinetic/elastic energy ratio that ends a filling layer and the storage.
+    pub layer_ke_ratio: f64,
+    pub storage_ke_ratio: f64,
+    /// Damping ratio of the fundamental mode kept during discharge (0 = none).
+    pub discharge_damping: f64,
+    /// Window over which the velocity field is averaged for the flow channel, s.
+    pub fcb_window_s: f64,
+    /// Give up the discharge after this much simulated time, s.
+    pub max_discharge_time_s: f64,
+}
+
+impl Default for FemOptions {
+    fn default() -> Self {
+        FemOptions {
+            hourglass: 0.05,
+            bulk_viscosity: (0.06, 1.2),
+            mass_scaling: 1.0,
+            safety: None,
+            ale_interval: 5,
+            layer_ke_ratio: 1e-3,
+            storage_ke_ratio: 1e-4,
+            discharge_damping: 0.0,
+            fcb_window_s: 2.0,
+            max_discharge_time_s: 3000.0,
+        }
+    }
+}
+
+/// Sub-stage of the end of storage: averaging the wall loads before the outlet opens.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Phase {
+    Filling { layer: usize, since: f64 },
+    Settling { since: f64 },
+    Capturing { until_step: u64 },
+    Discharging { since: f64 },
+    Done,
+}
+
+/// The FEM rung (see the module docs of `fem`).
+pub struct FemSolver {
+    scene: Scene,
+    opts: FemOptions,
+    until_fraction: f64,
+    mat: DruckerPragerMaterial,
+    mesh: Mesh,
+    wall: SideWall,
+    quads: Vec<[usize; 4]>,
+    // nodes
+    x: Vec<[f64; 2]>,
+    v: Vec<[f64; 2]>,
+    f: Vec<[f64; 2]>,
+    mass: Vec<f64>,
+    role: Vec<u8>,
+    // elements (per radian)
+    active: Vec<bool>,
+    layer: Vec<usize>,
+    emass: Vec<f64>,
+    stress: Vec<Stress>,
+    eps_p: Vec<f64>,
+    hg: Vec<[f64; 2]>,
+    gravity_scale: Vec<f64>,
+    layer_start: Vec<f64>,
+    layer_ramp: Vec<f64>,
+    outlet_face: Vec<bool>,
+    // state
+    phase: Phase,
+    outlet_open: bool,
+    t: f64,
+    steps: u64,
+    element_steps: u64,
+    dt: f64,
+    dt_limit: f64,
+    requested_dt: Option<f64>,
+    safety: f64,
+    damping: f64,
+    wall_time: Duration,
+    recent_rate: f64,
+    inverted: u64,
+    // probes
+    acc_n: Vec<f64>,
+    acc_s: Vec<f64>,
+    acc_count: u64,
+    floor_force: f64,
+    wall_now: WallProfile,
+    wall_filling: Option<WallProfile>,
+    capture: WallAverage,
+    discharge_avg: WallAverage,
+    velocity_window: VelocityAccumulator,
+    velocity_window_start: f64,
+    velocity: Option<VelocityGrid>,
+    flow_channel: Vec<[f64; 2]>,
+    fcb_wall_z: Option<f64>,
+    stagnant_volume: f64,
+    rcv_reference_speed: f64,
+    mass_total: f64,
+    mass_out: f64,
+    discharge_series: Vec<(f64, f64)>,
+    last_outflow_t: f64,
+    max_courant: f64,
+    warnings: Vec<String>,
+    tracers: Vec<[f64; 2]>,
+}
+
+impl FemSolver {
+    /// Sets up the rung for a validated scene with the default numerical options.
+    pub fn new(scene: &Scene, opts: &RunOptions) -> Result<FemSolver, String> {
+        Self::with_options(scene, opts, FemOptions::default())
+    }
+
+    /// Sets up the rung with explicit numerical options.
+    pub fn with_options(scene: &Scene, run: &RunOptions, opts: FemOptions) -> Result<FemSolver, String> {
+        crate::scene::validate_scene(scene).map_err(|e| e.to_string())?;
+        let g = &scene.geometry;
+        let res = run.resolution.unwrap_or(scene.numerics.resolution);
+        let layers = scene.numerics.fill_layers.max(1) as usize;
+        let mesh = Mesh::build(g, res, layers);
+        let mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
+        let mut warnings = Vec::new();
+        if g.insert.is_some() {
+            warnings.push(
+                "the FEM mesh does not model the insert yet: results are for the silo without it".to_string(),
+            );
+        }
+        if opts.mass_scaling > 1.0 {
+            warnings
+                .push(format!("mass scaling ×{} on inertia (gravity on the true mass)", opts.mass_scaling));
+        }
+        let nn = mesh.n_nodes();
+        let ne = mesh.n_elements();
+        let mut x = vec![[0.0; 2]; nn];
+        let mut role = vec![0u8; nn];
+        let r_out = 0.5 * g.outlet_diameter();
+        for j in 0..=mesh.nz {
+            for i in 0..=mesh.nr {
+                let n = mesh.node(i, j);
+                x[n] = mesh.reference_position(g, i, j);
+                if i == 0 {
+                    role[n] |= AXIS;
+                }
+                if i == mesh.nr {
+                    role[n] |= WALL;
+                }
+                if j == 0 {
+                    match g.bottom {
+                        Bottom::Flat { .. } => {
+                            role[n] |= if x[n][0] < r_out - 1e-9 { OUTLET } else { FLOOR };
+                        }
+                        Bottom::Hopper { .. } => role[n] |= OUTLET,
+                    }
+                }
+            }
+        }
+        let outlet_face = (0..mesh.nr)
+            .map(|i| {
+                let a = role[mesh.node(i, 0)];
+                let b = role[mesh.node(i + 1, 0)];
+                (a & OUTLET != 0) || (b & OUTLET != 0 && b & FLOOR == 0)
+            })
+            .collect();
+        let quads = (0..ne).map(|e| mesh.quad(e)).collect();
+        let layer = (0..ne).map(|e| mesh.layer_of_row(e / mesh.nr)).collect();
+        let safety = opts.safety.unwrap_or(scene.numerics.time_step_fraction).clamp(1e-3, 1.0);
+        let r_grid = g.radius_m;
+        let z_grid = g.top_z().max(g.surface_z());
+        let nr_g = (2 * mesh.nr).max(10);
+        let nz_g = ((z_grid / r_grid * nr_g as f64) / 2.0).round().max(20.0) as usize;
+        let mut s = FemSolver {
+            scene: scene.clone(),
+            until_fraction: run.until_fraction,
+            mat,
+            wall: SideWall::of(g),
+            quads,
+            x,
+            v: vec![[0.0; 2]; nn],
+            f: vec![[0.0; 2]; nn],
+            mass: vec![0.0; nn],
+            role,
+            active: vec![false; ne],
+            layer,
+            emass: vec![0.0; ne],
+            stress: vec![[0.0; 4]; ne],
+            eps_p: vec![0.0; ne],
+            hg: vec![[0.0; 2]; ne],
+            gravity_scale: vec![0.0; layers],
+            layer_start: vec![0.0; layers],
+            layer_ramp: vec![1.0; layers],
+            outlet_face,
+            phase: Phase::Filling { layer: 0, since: 0.0 },
+            outlet_open: false,
+            t: 0.0,
+            steps: 0,
+            element_steps: 0,
+            dt: 0.0,
+            dt_limit: 0.0,
+            requested_dt: scene.numerics.time_step_s,
+            safety,
+            damping: 0.0,
+            wall_time: Duration::ZERO,
+            recent_rate: 0.0,
+            inverted: 0,
+            acc_n: vec![0.0; mesh.nz + 1],
+            acc_s: vec![0.0; mesh.nz + 1],
+            acc_count: 0,
+            floor_force: 0.0,
+            wall_now: WallProfile::default(),
+            wall_filling: None,
+            capture: WallAverage::default(),
+            discharge_avg: WallAverage::default(),
+            velocity_window: VelocityAccumulator::new(nr_g, nz_g, r_grid, z_grid),
+            velocity_window_start: 0.0,
+            velocity: None,
+            flow_channel: Vec::new(),
+            fcb_wall_z: None,
+            stagnant_volume: 0.0,
+            rcv_reference_speed: 0.0,
+            mass_total: 0.0,
+            mass_out: 0.0,
+            discharge_series: Vec::new(),
+            last_outflow_t: 0.0,
+            max_courant: 0.0,
+            warnings,
+            tracers: Vec::new(),
+            mesh,
+            opts,
+        };
+        s.activate_layer(0);
+        s.dt = s.stable_step_from_mesh();
+        Ok(s)
+    }
+
+    fn wave_speed(&self, rho: f64) -> f64 {
+        (self.mat.p_wave_modulus() / (rho * self.opts.mass_scaling)).sqrt()
+    }
+
+    /// The stable step of the current mesh at rest, s (before the first step).
+    fn stable_step_from_mesh(&mut self) -> f64 {
+        let rho = self.scene.bulk.density();
+        let c = self.wave_speed(rho);
+        let mut dt = f64::INFINITY;
+        for e in 0..self.quads.len() {
+            if !self.active[e] {
+                continue;
+            }
+            let (r, z) = self.coords(e);
+            let k = Kinematics::of(&r, &z);
+            dt = dt.min(k.characteristic_length(&r, &z) / c);
+        }
+        self.dt_limit = self.safety * dt;
+        self.choose_dt(self.dt_limit)
+    }
+
+    fn choose_dt(&mut self, limit: f64) -> f64 {
+        match self.requested_dt {
+            Some(req) if req > limit => {
+                self.warn(format!(
+                    "requested time step {req:.3e} s is above the stability limit {limit:.3e} s: clamped"
+                ));
+                limit
+            }
+            Some(req) => req,
+            None => limit,
+        }
+    }
+
+    fn warn(&mut self, w: String) {
+        let key: String = w.chars().take(24).collect();
+        if !self.warnings.iter().any(|x| x.starts_with(&key)) {
+            self.warnings.push(w);
+        }
+    }
+
+    #[inline]
+    fn coords(&self, e: usize) -> ([f64; 4], [f64; 4]) {
+        let q = self.quads[e];
+        (
+            [self.x[q[0]][0], self.x[q[1]][0], self.x[q[2]][0], self.x[q[3]][0]],
+            [self.x[q[0]][1], self.x[q[1]][1], self.x[q[2]][1], self.x[q[3]][1]],
+        )
+    }
+
+    /// Activates filling layer k stress-free on top of the settled ones: its nodes are placed on
+    /// the current top of the solid with their reference spacing.
+    fn activate_layer(&mut self, k: usize) {
+        let g = self.scene.geometry.clone();
+        let (j0, j1) = (self.mesh.layer_rows[k], self.mesh.layer_rows[k + 1]);
+        for j in (j0 + 1)..=j1 {
+            for i in 0..=self.mesh.nr {
+                let n = self.mesh.node(i, j);
+                let base = self.x[self.mesh.node(i, j0)];
+                let rb = self.mesh.reference_position(&g, i, j0);
+                let rj = self.mesh.reference_position(&g, i, j);
+                self.x[n] = [base[0] + rj[0] - rb[0], base[1] + rj[1] - rb[1]];
+                if i == self.mesh.nr {
+                    self.x[n][0] = self.wall.radius_at(self.x[n][1]);
+                }
+                self.v[n] = [0.0; 2];
+            }
+        }
+        let rho = self.scene.bulk.density();
+        for j in j0..j1 {
+            for i in 0..self.mesh.nr {
+                let e = self.mesh.element(i, j);
+                self.active[e] = true;
+                self.stress[e] = [0.0; 4];
+                self.eps_p[e] = 0.0;
+                self.hg[e] = [0.0; 2];
+                let (r, z) = self.coords(e);
+                self.emass[e] = rho * Kinematics::of(&r, &z).volume();
+            }
+        }
+        self.recompute_nodal_mass();
+        let height = self.x[self.mesh.node(0, j1)][1].max(1e-3);
+        let c = self.wave_speed(rho);
+        self.layer_start[k] = self.t;
+        self.layer_ramp[k] = ramp_time(height, c).max(0.02);
+        self.damping = critical_damping_rate(height, c);
+        self.phase = Phase::Filling { layer: k, since: self.t };
+    }
+
+    fn recompute_nodal_mass(&mut self) {
+        self.mass.iter_mut().for_each(|m| *m = 0.0);
+        for e in 0..self.quads.len() {
+            if self.active[e] {
+                for n in self.quads[e] {
+                    self.mass[n] += 0.25 * self.emass[e];
+                }
+            }
+        }
+    }
+
+    fn wall_mu(&self, z: f64) -> f64 {
+        let b = &self.scene.bulk;
+        let hopper = self.scene.geometry.hopper_half_angle().is_some() && z < self.wall.transition_z;
+        if hopper {
+            b.mu_hopper()
+        } else if self.outlet_open {
+            b.wall_friction_discharge
+        } else {
+            b.wall_friction_filling
+        }
+    }
+
+    /// One explicit central-difference step (NUMERICS.md, time integration).
+    fn step(&mut self) {
+        let dt = self.dt;
+        for f in self.f.iter_mut() {
+            *f = [0.0; 2];
+        }
+        let (b1, b2) = self.opts.bulk_viscosity;
+        let m_mod = self.mat.p_wave_modulus();
+        let kappa = self.opts.hourglass;
+        let ms = self.opts.mass_scaling;
+        let mut dt_min = f64::INFINITY;
+        let mut n_active = 0u64;
+        for l in 0..self.gravity_scale.len() {
+            self.gravity_scale[l] = if self.layer_ramp[l] > 0.0 && self.active_layer(l) {
+                smooth_step((self.t - self.layer_start[l]) / self.layer_ramp[l])
+            } else {
+                0.0
+            };
+        }
+        for e in 0..self.quads.len() {
+            if !self.active[e] {
+                continue;
+            }
+            n_active += 1;
+            let q = self.quads[e];
+            let r = [self.x[q[0]][0], self.x[q[1]][0], self.x[q[2]][0], self.x[q[3]][0]];
+            let z = [self.x[q[0]][1], self.x[q[1]][1], self.x[q[2]][1], self.x[q[3]][1]];
+            let vr = [self.v[q[0]][0], self.v[q[1]][0], self.v[q[2]][0], self.v[q[3]][0]];
+            let vz = [self.v[q[0]][1], self.v[q[1]][1], self.v[q[2]][1], self.v[q[3]][1]];
+            let k = Kinematics::of(&r, &z);
+            if k.area <= 0.0 || k.r_bar <= 0.0 {
+                self.inverted += 1;
+                continue;
+            }
+            let vol = k.volume();
+            let rho = self.emass[e] / vol;
+            let (d, w) = k.rates(&vr, &vz);
+            // Jaumann rate: σ̇ = C:D + Wσ − σW
+            let s = &mut self.stress[e];
+            let (srr, szz, srz) = (s[0], s[1], s[3]);
+            s[0] += dt * 2.0 * w * srz;
+            s[1] -= dt * 2.0 * w * srz;
+            s[3] += dt * w * (szz - srr);
+            let de = [d[0] * dt, d[1] * dt, d[2] * dt, d[3] * dt];
+            let (dl, _) = self.mat.update(s, &de);
+            self.eps_p[e] += dl;
+            let c = (m_mod / (rho * ms)).sqrt();
+            let le = k.characteristic_length(&r, &z);
+            let dkk = d[0] + d[1] + d[2];
+            let qbv = bulk_viscosity(rho, le, c, dkk, b1, b2);
+            let sig = [s[0] - qbv, s[1] - qbv, s[2] - qbv, s[3]];
+            let (mut fr, mut fz) = k.internal_forces(&sig);
+            // Flanagan–Belytschko stiffness hourglass control: Q̇ = k q, f_a = −Q γ_a
+            let gam = k.hourglass_gamma(&r, &z);
+            let mut qr = 0.0;
+            let mut qz = 0.0;
+            for a in 0..4 {
+                qr += gam[a] * vr[a];
+                qz += gam[a] * vz[a];
+            }
+            let kh = k.hourglass_stiffness(kappa, m_mod);
+            let h = &mut self.hg[e];
+            h[0] += dt * kh * qr;
+            h[1] += dt * kh * qz;
+            let wg = 0.25 * self.emass[e] * GRAVITY * self.gravity_scale[self.layer[e]];
+            for a in 0..4 {
+                fr[a] -= h[0] * gam[a];
+                fz[a] -= h[1] * gam[a] + wg;
+                let n = q[a];
+                self.f[n][0] += fr[a];
+                self.f[n][1] += fz[a];
+            }
+            dt_min = dt_min.min(critical_step(le, c, dkk, b1, b2));
+        }
+        self.element_steps += n_active;
+        // nodes: velocity, damping, contact, position
+        let damp = 1.0 / (1.0 + self.damping * dt);
+        let mu_floor = self.wall_mu(self.wall.transition_z + 1.0);
+        let nz = self.mesh.nz;
+        let stride = self.mesh.nr + 1;
+        let mut floor_force = 0.0;
+        for n in 0..self.x.len() {
+            let m = self.mass[n];
+            if m <= 0.0 {
+                continue;
+            }
+            let mi = m * ms;
+            let mut vn = [
+                (self.v[n][0] + dt * self.f[n][0] / mi) * damp,
+                (self.v[n][1] + dt * self.f[n][1] / mi) * damp,
+            ];
+            let role = self.role[n];
+            if role & AXIS != 0 {
+                vn[0] = 0.0;
+            }
+            if role & FLOOR != 0 || (role & OUTLET != 0 && !self.outlet_open) {
+                if let Some(cf) =
+                    kinematic_contact(self.x[n], &mut vn, mi, dt, [0.0, 0.0], [0.0, -1.0], mu_floor)
+                {
+                    floor_force += cf.normal;
+                }
+            }
+            if role & WALL != 0 {
+                let xp = [self.x[n][0] + dt * vn[0], self.x[n][1] + dt * vn[1]];
+                let (c, nrm, _) = self.wall.closest(xp);
+                let mu = self.wall_mu(self.x[n][1]);
+                if let Some(cf) = kinematic_contact(self.x[n], &mut vn, mi, dt, c, nrm, mu) {
+                    let j = n / stride;
+                    if j <= nz {
+                        self.acc_n[j] += cf.normal;
+                        // friction on the wall, positive downwards (the solid drags the wall down)
+                        self.acc_s[j] -= cf.shear;
+                    }
+                }
+            }
+            if role & AXIS != 0 {
+                vn[0] = 0.0;
+            }
+            self.v[n] = vn;
+            self.x[n][0] += dt * vn[0];
+            self.x[n][1] += dt * vn[1];
+        }
+        self.floor_force += floor_force;
+        self.acc_count += 1;
+        self.t += dt;
+        self.steps += 1;
+        if dt_min.is_finite() {
+            self.dt_limit = self.safety * dt_min;
+            self.dt = self.choose_dt(self.dt_limit);
+        }
+    }
+
+    fn active_layer(&self, l: usize) -> bool {
+        let e = self.mesh.element(0, self.mesh.layer_rows[l]);
+        self.active[e]
+    }
+
+    /// Kinetic and elastic strain energy, J (full ring).
+    fn energies(&self) -> (f64, f64, f64) {
+        let ke: f64 =
+            self.v.iter().zip(&self.mass).map(|(v, m)| 0.5 * m * (v[0] * v[0] + v[1] * v[1])).sum::<f64>();
+        let mut el = 0.0;
+        let mut hg = 0.0;
+        let m_mod = self.mat.p_wave_modulus();
+        for e in 0..self.quads.len() {
+            if !self.active[e] {
+                continue;
+            }
+            let (r, z) = self.coords(e);
+            let k = Kinematics::of(&r, &z);
+            el += k.volume().max(0.0) * self.mat.elastic_energy_density(&self.stress[e]);
+            let kh = k.hourglass_stiffness(self.opts.hourglass, m_mod);
+            if kh > 0.0 {
+                hg += 0.5 * (self.hg[e][0].powi(2) + self.hg[e][1].powi(2)) / kh;
+            }
+        }
+        (2.0 * PI * ke * self.opts.mass_scaling, 2.0 * PI * el, 2.0 * PI * hg)
+    }
+
+    /// Turns the accumulated wall contact forces into a wall pressure profile (full ring).
+    fn sample_wall(&mut self) {
+        if self.acc_count == 0 {
+            return;
+        }
+        let g = &self.scene.geometry;
+        let n_bands = ((g.top_z() / (0.5 * g.radius_m)).round() as usize).clamp(8, 120);
+        let mut bands = WallBands::new(g, n_bands, 1.0);
+        let nz = self.mesh.nz;
+        let nr = self.mesh.nr;
+        let zs: Vec<f64> = (0..=nz).map(|j| self.x[self.mesh.node(nr, j)][1]).collect();
+        let inv = 2.0 * PI / self.acc_count as f64;
+        for j in 0..=nz {
+            if self.mass[self.mesh.node(nr, j)] <= 0.0 {
+                continue;
+            }
+            let lo = if j == 0 { zs[0] } else { 0.5 * (zs[j - 1] + zs[j]) };
+            let hi = if j == nz { zs[nz] } else { 0.5 * (zs[j] + zs[j + 1]) };
+            bands.add_spread(lo, hi, self.acc_n[j] * inv, self.acc_s[j] * inv);
+        }
+        // only bands below the solid surface at the wall carry a pressure
+        let top = self.top_wall_z();
+        let mut p = bands.profile();
+        p.samples.retain(|s| s.z_m <= top + 1e-9 || s.p_normal_pa != 0.0);
+        self.wall_now = p;
+        self.floor_force *= 2.0 * PI / self.acc_count as f64;
+        self.acc_n.iter_mut().for_each(|x| *x = 0.0);
+        self.acc_s.iter_mut().for_each(|x| *x = 0.0);
+        self.acc_count = 0;
+        self.floor_force = 0.0;
+    }
+
+    fn top_wall_z(&self) -> f64 {
+        let nr = self.mesh.nr;
+        (0..=self.mesh.nz)
+            .rev()
+            .map(|j| self.mesh.node(nr, j))
+            .find(|&n| self.mass[n] > 0.0)
+            .map_or(0.0, |n| self.x[n][1])
+    }
+
+    fn sample_velocity(&mut self) {
+        const PTS: [f64; 3] = [-2.0 / 3.0, 0.0, 2.0 / 3.0];
+        let xi = [-1.0, 1.0, 1.0, -1.0];
+        let eta = [-1.0, -1.0, 1.0, 1.0];
+        for e in 0..self.quads.len() {
+            if !self.active[e] {
+                continue;
+            }
+            let q = self.quads[e];
+            let w = self.emass[e] / 9.0;
+            for &a in &PTS {
+                for &b in &PTS {
+                    let mut p = [0.0; 4];
+                    for n in 0..4 {
+                        let sh = 0.25 * (1.0 + a * xi[n]) * (1.0 + b * eta[n]);
+                        p[0] += sh * self.x[q[n]][0];
+                        p[1] += sh * self.x[q[n]][1];
+                        p[2] += sh * self.v[q[n]][0];
+                        p[3] += sh * self.v[q[n]][1];
+                    }
+                    self.velocity_window.add(p[0], p[1], p[2], p[3], w);
+                }
+            }
+        }
+    }
+
+    fn close_velocity_window(&mut self) {
+        let grid = self.velocity_window.grid();
+        let fc = flow_channel(&grid, self.scene.numerics.rcv, 1e-7);
+        self.fcb_wall_z = fc.wall_intersection_z;
+        self.stagnant_volume = fc.stagnant_volume_m3;
+        self.flow_channel = fc.boundary;
+        // reference: the centre-line (row-maximum) speed in the row where the boundary meets the
+        // wall, or the lowest row with material
+        let dz = grid.z_max / grid.nz as f64;
+        let row = self.fcb_wall_z.map_or(0, |z| ((z / dz) as usize).min(grid.nz - 1));
+        self.rcv_reference_speed = (0..grid.nr)
+            .map(|i| {
+                let k = row * grid.nr + i;
+                (grid.v_r[k].powi(2) + grid.v_z[k].powi(2)).sqrt()
+            })
+            .filter(|s| s.is_finite())
+            .fold(0.0, f64::max);
+        self.velocity = Some(grid);
+        let g = &self.scene.geometry;
+        let z_grid = g.top_z().max(g.surface_z());
+        let nr_g = (2 * self.mesh.nr).max(10);
+        let nz_g = ((z_grid / g.radius_m * nr_g as f64) / 2.0).round().max(20.0) as usize;
+        self.velocity_window = VelocityAccumulator::new(nr_g, nz_g, g.radius_m, z_grid);
+        self.velocity_window_start = self.t;
+    }
+
+    /// The regular target mesh of the ALE smoothing step (see `ale`).
+    fn ale_targets(&self) -> Vec<[f64; 2]> {
+        let m = &self.mesh;
+        let (nr, nz) = (m.nr, m.nz);
+        let x = &self.x;
+        let mut t = x.clone();
+        // wall nodes keep their (horizontal) gap to the wall: they slide along it
+        let gap: Vec<f64> = (0..=nz)
+            .map(|j| {
+                let p = x[m.node(nr, j)];
+                (self.wall.radius_at(p[1]) - p[0]).max(0.0)
+            })
+            .collect();
+        // free surface: Lagrangian heights, read at the regular radii
+        let mut surf: Vec<[f64; 2]> = (0..=nr).map(|i| x[m.node(i, nz)]).collect();
+        surf.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        let interp = |r: f64| -> f64 {
+            if r <= surf[0][0] {
+                return surf[0][1];
+            }
+            for w in surf.windows(2) {
+                if r <= w[1][0] {
+                    let s = if w[1][0] > w[0][0] { (r - w[0][0]) / (w[1][0] - w[0][0]) } else { 0.0 };
+                    return w[0][1] + s * (w[1][1] - w[0][1]);
+                }
+            }
+            surf[surf.len() - 1][1]
+        };
+        let z_wall_top = x[m.node(nr, nz)][1];
+        let r_wall_top = self.wall.radius_at(z_wall_top) - gap[nz];
+        let z_top: Vec<f64> =
+            (0..=nr).map(|i| if i == nr { z_wall_top } else { interp(m.xi[i] * r_wall_top) }).collect();
+        let h_ref = m.z_ref[nz];
+        let z_min_top = z_top.iter().copied().fold(f64::INFINITY, f64::min);
+        let z_fix = (0.25 * h_ref).min(0.5 * z_min_top).max(0.0);
+        for j in 0..=nz {
+            for i in 0..=nr {
+                let n = m.node(i, j);
+                let zeta = m.z_ref[j];
+                let mut z = if j == nz {
+                    z_top[i]
+                } else if zeta <= z_fix {
+                    zeta
+                } else {
+                    z_fix + (zeta - z_fix) * (z_top[i] - z_fix) / (h_ref - z_fix)
+                };
+                if j == 0 {
+                    // the outlet is Eulerian; the floor keeps the solid's height (it may lift off)
+                    z = if self.role[n] & OUTLET != 0 { 0.0 } else { x[n][1].max(0.0) };
+                }
+                let r_w = self.wall.radius_at(z) - gap[j];
+                t[n] = [m.xi[i] * r_w, z];
+            }
+        }
+        t
+    }
+
+    fn ale_step(&mut self) {
+        let target = self.ale_targets();
+        let ne = self.quads.len();
+        let mut q: Vec<[f64; ale::FIELDS]> = (0..ne)
+            .map(|e| {
+                let vol = ale::element_volume(&self.mesh, &self.x, e).max(1e-300);
+                let s = self.stress[e];
+                [self.emass[e] / vol, s[0], s[1], s[2], s[3], self.eps_p[e]]
+            })
+            .collect();
+        let rep = ale::remap(&self.mesh, &self.x, &target, &mut q, &self.outlet_face);
+        ale::remap_velocity(&self.mesh, &self.x, &target, &mut self.v);
+        self.advect_tracers(&target);
+        self.x = target;
+        for e in 0..ne {
+            let vol = ale::element_volume(&self.mesh, &self.x, e);
+            if q[e][0].is_finite() && vol > 0.0 {
+                self.emass[e] = q[e][0].max(0.0) * vol;
+                self.stress[e] = [q[e][1], q[e][2], q[e][3], q[e][4]];
+                self.eps_p[e] = q[e][5];
+            }
+        }
+        self.recompute_nodal_mass();
+        if rep.mass_out > 0.0 {
+            self.last_outflow_t = self.t;
+        }
+        self.mass_out += 2.0 * PI * rep.mass_out;
+        self.max_courant = self.max_courant.max(rep.courant);
+        if rep.courant > 0.5 {
+            self.warn(format!("ALE remap Courant number {:.2} > 0.5: remap more often", rep.courant));
+        }
+    }
+
+    /// Tracer points ride with the material: moved by the material displacement between remaps.
+    fn advect_tracers(&mut self, _target: &[[f64; 2]]) {
+        if self.tracers.is_empty() {
+            return;
+        }
+        let dt_ale = self.dt * self.opts.ale_interval as f64;
+        let grid = {
+            let mut acc = VelocityAccumulator::new(
+                self.mesh.nr.max(4),
+                self.mesh.nz.max(4),
+                self.scene.geometry.radius_m,
+                self.scene.geometry.top_z(),
+            );
+            for (n, p) in self.x.iter().enumerate() {
+                if self.mass[n] > 0.0 {
+                    acc.add(p[0], p[1], self.v[n][0], self.v[n][1], self.mass[n]);
+                }
+            }
+            acc.grid()
+        };
+        let (dr, dz) = (grid.r_max / grid.nr as f64, grid.z_max / grid.nz as f64);
+        for p in self.tracers.iter_mut() {
+            let ir = ((p[0] / dr) as usize).min(grid.nr - 1);
+            let iz = ((p[1].max(0.0) / dz) as usize).min(grid.nz - 1);
+            let k = iz * grid.nr + ir;
+            if grid.v_r[k].is_finite() {
+                p[0] = (p[0] + dt_ale * grid.v_r[k]).max(0.0);
+                p[1] += dt_ale * grid.v_z[k];
+            }
+        }
+        self.tracers.retain(|p| p[1] > 0.0);
+    }
+
+    fn seed_tracers(&mut self) {
+        let g = &self.scene.geometry;
+        let (nr, nz) = (8, 16);
+        let top = g.surface_z();
+        for j in 0..nz {
+            for i in 0..nr {
+                let z = (j as f64 + 0.5) / nz as f64 * top;
+                let r = (i as f64 + 0.5) / nr as f64 * g.wall_radius_at(z);
+                self.tracers.push([r, z]);
+            }
+        }
+    }
+
+    /// Stage logic, checked every few steps.
+    fn control(&mut self) {
+        let rho = self.scene.bulk.density();
+        match self.phase {
+            Phase::Filling { layer, since } => {
+                let elapsed = self.t - since;
+                let ramp = self.layer_ramp[layer];
+                if elapsed < ramp {
+                    return;
+                }
+                let (ke, el, _) = self.energies();
+                if is_quasi_static(ke, el, self.opts.layer_ke_ratio) || elapsed > 6.0 * ramp {
+                    if layer + 1 < self.layer_ramp.len() {
+                        self.activate_layer(layer + 1);
+                    } else {
+                        self.phase = Phase::Settling { since: self.t };
+                    }
+                }
+            }
+            Phase::Settling { since } => {
+                let (ke, el, _) = self.energies();
+                let h = self.top_wall_z().max(1e-3);
+                let t1 = 4.0 * h / self.wave_speed(rho);
+                let elapsed = self.t - since;
+                if (elapsed > t1 && is_quasi_static(ke, el, self.opts.storage_ke_ratio))
+                    || elapsed > 20.0 * t1
+                {
+                    if elapsed > 20.0 * t1 {
+                        self.warn(format!(
+                            "storage ended by time before the kinetic-energy criterion (KE/E_el = {:.1e})",
+                            ke / el.max(1e-300)
+                        ));
+                    }
+                    let n = ((t1 / self.dt).ceil() as u64).clamp(50, 5000);
+                    self.sample_wall();
+                    self.capture = WallAverage::default();
+                    self.phase = Phase::Capturing { until_step: self.steps + n };
+                }
+            }
+            Phase::Capturing { until_step } => {
+                if self.steps >= until_step {
+                    self.wall_filling = self.capture.mean();
+                    self.mass_total = 2.0 * PI * self.emass.iter().sum::<f64>();
+                    if self.until_fraction <= 0.0 {
+                        self.phase = Phase::Done;
+                    } else {
+                        self.open_outlet();
+                    }
+                }
+            }
+            Phase::Discharging { since } => {
+                let frac = self.discharged_fraction();
+                if frac >= self.until_fraction {
+                    self.finish();
+                } else if self.t - since > self.opts.max_discharge_time_s {
+                    self.warn(format!(
+                        "discharge stopped after {:.0} s simulated at {:.1} % discharged",
+                        self.opts.max_discharge_time_s,
+                        100.0 * frac
+                    ));
+                    self.finish();
+                } else if self.t - self.last_outflow_t > 20.0 && self.t - since > 20.0 {
+                    self.warn("no outflow for 20 s: the outlet is jammed (arch)".to_string());
+                    self.finish();
+                }
+            }
+            Phase::Done => {}
+        }
+    }
+
+    fn open_outlet(&mut self) {
+        self.outlet_open = true;
+        let h = self.top_wall_z().max(1e-3);
+        let c = self.wave_speed(self.scene.bulk.density());
+        self.damping = self.opts.discharge_damping * critical_damping_rate(h, c);
+        self.phase = Phase::Discharging { since: self.t };
+        self.last_outflow_t = self.t;
+        self.discharge_series.push((0.0, 0.0));
+        self.velocity_window_start = self.t;
+        self.seed_tracers();
+    }
+
+    fn finish(&mut self) {
+        if self.velocity_window.grid().v_r.iter().any(|v| v.is_finite()) {
+            self.close_velocity_window();
+        }
+        self.phase = Phase::Done;
+    }
+
+    fn discharged_fraction(&self) -> f64 {
+        if self.mass_total > 0.0 { self.mass_out / self.mass_total } else { 0.0 }
+    }
+
+    fn every_sample(&mut self) {
+        self.sample_wall();
+        match self.phase {
+            Phase::Capturing { .. } => self.capture.add(&self.wall_now.clone()),
+            Phase::Discharging { since } => {
+                self.discharge_avg.add(&self.wall_now.clone());
+                self.discharge_series.push((self.t - since, self.mass_out));
+                self.sample_velocity();
+                if self.t - self.velocity_window_start >= self.opts.fcb_window_s {
+                    self.close_velocity_window();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn healthy(&mut self) -> bool {
+        let bad = self.x.iter().chain(self.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()));
+        if bad {
+            self.warn("the solution turned NaN/infinite: run stopped".to_string());
+            self.phase = Phase::Done;
+        }
+        if self.inverted > 0 {
+            self.warn(format!("{} inverted element-steps (skipped): mesh distorted", self.inverted));
+        }
+        !bad
+    }
+
+    /// The current stage.
+    pub fn stage(&self) -> Stage {
+        match self.phase {
+            Phase::Filling { .. } => Stage::Filling,
+            Phase::Settling { .. } | Phase::Capturing { .. } => Stage::Storage,
+            Phase::Discharging { .. } => Stage::Discharge,
+            Phase::Done => Stage::Done,
+        }
+    }
+
+    /// Runs until the end (for tests and the validation example).
+    pub fn run_to_end(&mut self) {
+        while !self.finished() {
+            self.advance(Duration::from_secs(3600));
+        }
+    }
+
+    /// Tracer points (r, z), m, advected with the flow since the outlet opened.
+    pub fn tracers(&self) -> &[[f64; 2]] {
+        &self.tracers
+    }
+
+    /// Number of elements in the mesh.
+    pub fn elements(&self) -> usize {
+        self.quads.len()
+    }
+
+    /// Mass in the mesh now, kg (full ring).
+    pub fn mass_in_mesh(&self) -> f64 {
+        2.0 * PI * self.emass.iter().zip(&self.active).filter(|(_, a)| **a).map(|(m, _)| m).sum::<f64>()
+    }
+
+    /// Stresses and positions of element centroids: (r, z, σ) for inspection and tests.
+    pub fn element_states(&self) -> Vec<([f64; 2], Stress)> {
+        (0..self.quads.len())
+            .filter(|&e| self.active[e])
+            .map(|e| {
+                let (r, z) = self.coords(e);
+                ([0.25 * r.iter().sum::<f64>(), 0.25 * z.iter().sum::<f64>()], self.stress[e])
+            })
+            .collect()
+    }
+}
+
+impl Solver for FemSolver {
+    fn advance(&mut self, budget: Duration) {
+        if self.finished() {
+            return;
+        }
+        let start = Instant::now();
+        let steps0 = self.steps;
+        const CONTROL_EVERY: u64 = 20;
+        const SAMPLE_EVERY: u64 = 40;
+        loop {
+            self.step();
+            if matches!(self.phase, Phase::Discharging { .. }) && self.steps % self.opts.ale_interval == 0 {
+                self.ale_step();
+            }
+            if self.steps % SAMPLE_EVERY == 0 {
+                self.every_sample();
+            }
+            if self.steps % CONTROL_EVERY == 0 {
+                self.control();
+                if self.steps % (CONTROL_EVERY * 50) == 0 && !self.healthy() {
+                    break;
+                }
+            }
+            if self.finished() {
+                self.healthy();
+                break;
+            }
+            if self.steps % 64 == 0 && start.elapsed() >= budget {
+                break;
+            }
+        }
+        let el = start.elapsed();
+        self.wall_time += el;
+        if el.as_secs_f64() > 0.0 {
+            self.recent_rate = (self.steps - steps0) as f64 / el.as_secs_f64();
+        }
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        let mut s = Snapshot::empty(Rung::Fem, &self.scene.name);
+        s.stage = self.stage();
+        s.time_s = self.t;
+        s.steps = self.steps;
+        s.wall_time_s = self.wall_time.as_secs_f64();
+        s.steps_per_s = self.recent_rate;
+        s.time_step_s = self.dt;
+        s.discharged_fraction = self.discharged_fraction();
+        s.mass_total_kg = if self.mass_total > 0.0 { self.mass_total } else { self.mass_in_mesh() };
+        s.wall_now = self.wall_now.clone();
+        s.wall_filling = self.wall_filling.clone();
+        s.wall_discharge_avg = self.discharge_avg.mean();
+        s.velocity = self.velocity.clone();
+        let quads: Vec<[u32; 4]> = (0..self.quads.len())
+            .filter(|&e| self.active[e])
+            .map(|e| self.quads[e].map(|n| n as u32))
+            .collect();
+        let speed = (0..self.quads.len())
+            .filter(|&e| self.active[e])
+            .map(|e| {
+                let q = self.quads[e];
+                let (a, b) = q
+                    .iter()
+                    .fold((0.0, 0.0), |(a, b), &n| (a + 0.25 * self.v[n][0], b + 0.25 * self.v[n][1]));
+                (a * a + b * b).sqrt()
+            })
+            .collect();
+        s.material = Material::Mesh { nodes: self.x.clone(), quads, speed_m_s: speed };
+        s.flow_channel = self.flow_channel.clone();
+        s.fcb_wall_z_m = self.fcb_wall_z;
+        s.discharge_series = self.discharge_series.clone();
+        s.warnings = self.warnings.clone();
+        s.jammed = self.warnings.iter().any(|w| w.contains("jammed"));
+        let wall = self.wall_time.as_secs_f64();
+        let (ke, el, hg) = self.energies();
+        let mut m = BTreeMap::new();
+        m.insert("elements".to_string(), self.quads.len() as f64);
+        m.insert("element_steps".to_string(), self.element_steps as f64);
+        m.insert(
+            "element_steps_per_s".to_string(),
+            if wall > 0.0 { self.element_steps as f64 / wall } else { 0.0 },
+        );
+        m.insert("stagnant_volume_m3".to_string(), self.stagnant_volume);
+        m.insert("rcv_reference_speed_m_s".to_string(), self.rcv_reference_speed);
+        m.insert("rcv".to_string(), self.scene.numerics.rcv);
+        m.insert("time_step_limit_s".to_string(), self.dt_limit);
+        m.insert("time_step_safety".to_string(), self.safety);
+        m.insert("mass_scaling".to_string(), self.opts.mass_scaling);
+        m.insert("kinetic_energy_j".to_string(), ke);
+        m.insert("elastic_energy_j".to_string(), el);
+        m.insert("hourglass_energy_ratio".to_string(), if el > 0.0 { hg / el } else { 0.0 });
+        m.insert("mass_in_mesh_kg".to_string(), self.mass_in_mesh());
+        m.insert("mass_out_kg".to_string(), self.mass_out);
+        if self.mass_total > 0.0 {
+            m.insert(
+                "mass_balance_error".to_string(),
+                (self.mass_in_mesh() + self.mass_out - self.mass_total) / self.mass_total,
+            );
+        }
+        m.insert("remap_courant_max".to_string(), self.max_courant);
+        m.insert("inverted_element_steps".to_string(), self.inverted as f64);
+        m.insert("tracers".to_string(), self.tracers.len() as f64);
+        s.metrics = m;
+        s
+    }
+
+    fn finished(&self) -> bool {
+        matches!(self.phase, Phase::Done)
+    }
+}
