@@ -5,7 +5,6 @@
 //! minmod-limited MUSCL slope: conservative, monotone, second order), nodal velocities by linear
 //! interpolation in the upwind element.
 
-use super::element::Kinematics;
 use super::mesh::Mesh;
 
 /// Number of remapped element fields: density, σ_rr, σ_zz, σ_θθ, σ_rz, equivalent plastic strain.
@@ -154,32 +153,12 @@ pub fn remap(
     report
 }
 
-/// Nodal velocities at the new node positions: v(x_new) = v + ∇v · (x_new − x_old), with the
-/// velocity gradient of the adjacent element that lies furthest in the direction of the move.
+/// Nodal velocities at the new node positions by first-order upwind interpolation along the grid
+/// lines: v(x_new) = v + c_i (v_up,i − v) + c_j (v_up,j − v), the upwind neighbours taken in the
+/// direction of the move and c the fraction of the grid spacing moved (clamped to [0, 1]), so the
+/// remapped velocities stay within their neighbours' range (monotone).
 pub fn remap_velocity(mesh: &Mesh, x_old: &[[f64; 2]], x_new: &[[f64; 2]], v: &mut [[f64; 2]]) {
     let (nr, nz) = (mesh.nr, mesh.nz);
-    let ne = mesh.n_elements();
-    let mut grad = vec![[0.0; 4]; ne];
-    let mut centre = vec![[0.0; 2]; ne];
-    for (e, (gr, ce)) in grad.iter_mut().zip(centre.iter_mut()).enumerate() {
-        let qd = mesh.quad(e);
-        let r = qd.map(|n| x_old[n][0]);
-        let z = qd.map(|n| x_old[n][1]);
-        let k = Kinematics::of(&r, &z);
-        if k.area <= 0.0 {
-            continue;
-        }
-        let (mut a, mut b, mut c, mut d) = (0.0, 0.0, 0.0, 0.0);
-        for n in 0..4 {
-            let vv = v[qd[n]];
-            a += k.br[n] * vv[0];
-            b += k.bz[n] * vv[0];
-            c += k.br[n] * vv[1];
-            d += k.bz[n] * vv[1];
-        }
-        *gr = [a, b, c, d];
-        *ce = [0.25 * r.iter().sum::<f64>(), 0.25 * z.iter().sum::<f64>()];
-    }
     let old_v = v.to_vec();
     for j in 0..=nz {
         for i in 0..=nr {
@@ -188,23 +167,31 @@ pub fn remap_velocity(mesh: &Mesh, x_old: &[[f64; 2]], x_new: &[[f64; 2]], v: &m
             if d[0] == 0.0 && d[1] == 0.0 {
                 continue;
             }
-            let mut best: Option<(f64, usize)> = None;
-            for (di, dj) in [(0usize, 0usize), (1, 0), (0, 1), (1, 1)] {
-                if i < di || j < dj || i - di >= nr || j - dj >= nz {
-                    continue;
+            let mut acc = [0.0; 2];
+            // along the grid line in i and in j: the neighbour that lies on the side of the move
+            for (lo, hi) in [
+                ((i > 0).then(|| mesh.node(i - 1, j)), (i < nr).then(|| mesh.node(i + 1, j))),
+                ((j > 0).then(|| mesh.node(i, j - 1)), (j < nz).then(|| mesh.node(i, j + 1))),
+            ] {
+                let mut best: Option<(f64, usize)> = None;
+                for m in [lo, hi].into_iter().flatten() {
+                    let e = [x_old[m][0] - x_old[n][0], x_old[m][1] - x_old[n][1]];
+                    let len2 = e[0] * e[0] + e[1] * e[1];
+                    if len2 <= 0.0 {
+                        continue;
+                    }
+                    let c = (d[0] * e[0] + d[1] * e[1]) / len2;
+                    if c > 0.0 && best.is_none_or(|(b, _)| c > b) {
+                        best = Some((c, m));
+                    }
                 }
-                let e = mesh.element(i - di, j - dj);
-                let c = centre[e];
-                let s = (c[0] - x_old[n][0]) * d[0] + (c[1] - x_old[n][1]) * d[1];
-                if best.is_none_or(|(b, _)| s > b) {
-                    best = Some((s, e));
+                if let Some((c, m)) = best {
+                    let c = c.min(1.0);
+                    acc[0] += c * (old_v[m][0] - old_v[n][0]);
+                    acc[1] += c * (old_v[m][1] - old_v[n][1]);
                 }
             }
-            if let Some((_, e)) = best {
-                let g = grad[e];
-                v[n][0] = old_v[n][0] + g[0] * d[0] + g[1] * d[1];
-                v[n][1] = old_v[n][1] + g[2] * d[0] + g[3] * d[1];
-            }
+            v[n] = [old_v[n][0] + acc[0], old_v[n][1] + acc[1]];
         }
     }
 }

@@ -76,6 +76,54 @@ impl SideWall {
     }
 }
 
+/// The open outlet as an Eulerian outflow boundary with the free-fall arch of Oldal et al. (2012)
+/// (theory.md §3.3): over the effective outlet of diameter D_e = D − d_p, grains fall freely from a
+/// paraboloid arch of apex height δ D_e, so the outlet-plane speed is v(r) = √(2 g h(r)),
+/// h(r) = δ D_e [1 − (2r/D_e)²]. A continuum mesh whose elements are as big as the outlet holds a
+/// spurious element-scale arch over a stress-free outlet (the one-point element carries shear at
+/// the free face); prescribing this speed on the outlet nodes replaces the unresolved free-fall
+/// zone, so the outflow rate is Oldal's by construction and the FEM answers the pressures and the
+/// flow pattern above it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FreeFallOutlet {
+    /// Effective outlet diameter D − d_p, m.
+    pub effective_diameter: f64,
+    /// Arch height factor δ.
+    pub delta: f64,
+}
+
+impl FreeFallOutlet {
+    /// Volume flux of the arch, ∫ v 2π r dr = 2π v₀ (D_e/2)² / 3, m³/s (v₀ the centre speed).
+    pub fn flux(&self) -> f64 {
+        let a = 0.5 * self.effective_diameter;
+        2.0 * std::f64::consts::PI * self.speed_at(0.0) * a * a / 3.0
+    }
+
+    /// The factor that makes the piecewise-linear flux through outlet nodes at radii `r` (sorted,
+    /// axis first, the rim last) equal the arch's flux.
+    pub fn nodal_scale(&self, r: &[f64]) -> f64 {
+        let mut f = 0.0;
+        for w in r.windows(2) {
+            let (r0, r1) = (w[0], w[1]);
+            let (v0, v1) = (self.speed_at(r0), self.speed_at(r1));
+            // 2π ∫ (v0 + Δv s)(r0 + h s) h ds over s ∈ [0, 1] = 2π h [v0 r0 + (v0 h + Δv r0)/2 + Δv h/3]
+            let (h, dv) = (r1 - r0, v1 - v0);
+            f += 2.0 * std::f64::consts::PI * h * (v0 * r0 + 0.5 * (v0 * h + dv * r0) + dv * h / 3.0);
+        }
+        if f > 0.0 { self.flux() / f } else { 1.0 }
+    }
+
+    /// Downward outlet-plane speed at radius r, m/s (≥ 0).
+    pub fn speed_at(&self, r: f64) -> f64 {
+        let de = self.effective_diameter;
+        if de <= 0.0 {
+            return 0.0;
+        }
+        let h = self.delta * de * (1.0 - (2.0 * r / de).powi(2));
+        if h > 0.0 { (2.0 * crate::scene::GRAVITY * h).sqrt() } else { 0.0 }
+    }
+}
+
 /// Kinematic contact of one node (mass m per radian, kg/rad) against a plane through `on` with
 /// outward normal `n`, given its predicted velocity `v` (m/s) for the step `dt` from position `x`.
 /// Corrects `v` so the node ends on the wall if it would penetrate, with friction coefficient μ.
@@ -133,6 +181,28 @@ mod tests {
         let mut v2 = [-1.0, 0.0];
         assert!(kinematic_contact([1.0, 1.0], &mut v2, 2.0, 0.01, [1.0, 0.0], [1.0, 0.0], 0.5).is_none());
         assert_eq!(v2, [-1.0, 0.0]);
+    }
+
+    /// The scaled piecewise-linear flux through the outlet nodes equals the arch's flux, and the
+    /// arch's flux times the bulk density is Oldal's rate (theory.md §3.3).
+    #[test]
+    fn the_outlet_nodes_pass_the_oldal_flux() {
+        let o = FreeFallOutlet { effective_diameter: 0.0395, delta: 0.614 };
+        let rho = 1448.0;
+        let oldal = crate::analytic::discharge_rate::oldal(0.614, rho, 0.04, 0.0005);
+        assert!((o.flux() * rho / oldal - 1.0).abs() < 1e-9);
+        let r = [0.0, 0.01, 0.02];
+        let s = o.nodal_scale(&r);
+        // numerically integrate the scaled linear interpolant
+        let mut f = 0.0;
+        let n = 20000;
+        for k in 0..n {
+            let x = (k as f64 + 0.5) / n as f64 * 0.02;
+            let (i, t) = if x < 0.01 { (0, x / 0.01) } else { (1, (x - 0.01) / 0.01) };
+            let v = s * (o.speed_at(r[i]) * (1.0 - t) + o.speed_at(r[i + 1]) * t);
+            f += 2.0 * std::f64::consts::PI * x * v * 0.02 / n as f64;
+        }
+        assert!((f / o.flux() - 1.0).abs() < 1e-6, "{}", f / o.flux());
     }
 
     #[test]

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
 use super::ale;
-use super::contact::{SideWall, kinematic_contact};
+use super::contact::{FreeFallOutlet, SideWall, kinematic_contact};
 use super::element::{Kinematics, bulk_viscosity, critical_step};
 use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_step};
 use super::material::{DruckerPragerMaterial, Stress};
@@ -30,13 +30,20 @@ pub struct FemOptions {
     pub bulk_viscosity: (f64, f64),
     /// Inertia (mass) scaling factor ≥ 1; 1 = none. Gravity always acts on the true mass.
     pub mass_scaling: f64,
-    /// Time-step safety factor α on the stable step; `None` = the scene's `time_step_fraction`.
+    /// Time-step safety factor α on the stable step L_e / c (L_e = area / longest diagonal, bulk
+    /// viscosity included); `None` = the scene's `time_step_fraction` (0.25 by default, a DEM
+    /// Rayleigh-step figure). Default 0.8, within the 0.6–0.9 of NUMERICS.md.
     pub safety: Option<f64>,
-    /// Lagrangian steps between ALE remaps during discharge.
+    /// Lagrangian steps between ALE remaps during discharge, at most ten times this.
     pub ale_interval: u64,
+    /// Remap once the fastest outlet node has moved this fraction of the bottom row height.
+    pub ale_fraction: f64,
     /// Kinetic/elastic energy ratio that ends a filling layer and the storage.
     pub layer_ke_ratio: f64,
     pub storage_ke_ratio: f64,
+    /// Time scaling of the discharge (on request only, reported): the outlet's free-fall speed is
+    /// multiplied by this factor, so the silo empties this many times faster. 1 = none.
+    pub time_scaling: f64,
     /// Damping ratio of the fundamental mode kept during discharge (0 = none).
     pub discharge_damping: f64,
     /// Window over which the velocity field is averaged for the flow channel, s.
@@ -48,18 +55,24 @@ pub struct FemOptions {
 impl Default for FemOptions {
     fn default() -> Self {
         FemOptions {
-            hourglass: 0.05,
+            hourglass: env_or("FEM_HG", 0.05),
             bulk_viscosity: (0.06, 1.2),
             mass_scaling: 1.0,
-            safety: None,
+            safety: Some(0.8),
             ale_interval: 5,
+            ale_fraction: env_or("FEM_ALE", 0.03),
             layer_ke_ratio: 1e-3,
             storage_ke_ratio: 1e-4,
-            discharge_damping: 0.0,
+            time_scaling: env_or("FEM_TIME_SCALING", 1.0),
+            discharge_damping: env_or("FEM_DDAMP", 0.0),
             fcb_window_s: 2.0,
             max_discharge_time_s: 3000.0,
         }
     }
+}
+
+fn env_or(name: &str, default: f64) -> f64 {
+    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
 }
 
 /// Sub-stage of the end of storage: averaging the wall loads before the outlet opens.
@@ -80,6 +93,11 @@ pub struct FemSolver {
     mat: DruckerPragerMaterial,
     mesh: Mesh,
     wall: SideWall,
+    outlet: FreeFallOutlet,
+    outlet_scale: f64,
+    ale_due: f64,
+    max_speed_estimate: f64,
+    min_row_height: f64,
     quads: Vec<[usize; 4]>,
     // nodes
     x: Vec<[f64; 2]>,
@@ -157,6 +175,12 @@ impl FemSolver {
                 "the FEM mesh does not model the insert yet: results are for the silo without it".to_string(),
             );
         }
+        if opts.time_scaling != 1.0 {
+            warnings.push(format!(
+                "time scaling ×{}: the outlet speed is {}× the free-fall arch speed, the discharge runs that much faster",
+                opts.time_scaling, opts.time_scaling
+            ));
+        }
         if opts.mass_scaling > 1.0 {
             warnings
                 .push(format!("mass scaling ×{} on inertia (gravity on the true mass)", opts.mass_scaling));
@@ -166,6 +190,7 @@ impl FemSolver {
         let mut x = vec![[0.0; 2]; nn];
         let mut role = vec![0u8; nn];
         let r_out = 0.5 * g.outlet_diameter();
+        let rim_tol: f64 = std::env::var("FEM_RIM").ok().and_then(|v| v.parse().ok()).unwrap_or(-1e-9);
         for j in 0..=mesh.nz {
             for i in 0..=mesh.nr {
                 let n = mesh.node(i, j);
@@ -179,7 +204,7 @@ impl FemSolver {
                 if j == 0 {
                     match g.bottom {
                         Bottom::Flat { .. } => {
-                            role[n] |= if x[n][0] < r_out - 1e-9 { OUTLET } else { FLOOR };
+                            role[n] |= if x[n][0] < r_out + rim_tol { OUTLET } else { FLOOR };
                         }
                         Bottom::Hopper { .. } => role[n] |= OUTLET,
                     }
@@ -205,6 +230,14 @@ impl FemSolver {
             until_fraction: run.until_fraction,
             mat,
             wall: SideWall::of(g),
+            outlet: FreeFallOutlet {
+                effective_diameter: (g.outlet_diameter() - scene.bulk.grain_diameter_m).max(0.0),
+                delta: crate::analytic::discharge_rate::OLDAL_DELTA,
+            },
+            outlet_scale: 1.0,
+            ale_due: 0.0,
+            max_speed_estimate: 0.0,
+            min_row_height: 0.0,
             quads,
             x,
             v: vec![[0.0; 2]; nn],
@@ -457,6 +490,7 @@ impl FemSolver {
         let nz = self.mesh.nz;
         let stride = self.mesh.nr + 1;
         let mut floor_force = 0.0;
+        let mut vmax2: f64 = 0.0;
         for n in 0..self.x.len() {
             let m = self.mass[n];
             if m <= 0.0 {
@@ -478,6 +512,10 @@ impl FemSolver {
                     floor_force += cf.normal;
                 }
             }
+            if role & OUTLET != 0 && self.outlet_open {
+                // Eulerian outflow face: the free-fall arch speed (see `FreeFallOutlet`)
+                vn[1] = -self.outlet_scale * self.outlet.speed_at(self.x[n][0]);
+            }
             if role & WALL != 0 {
                 let xp = [self.x[n][0] + dt * vn[0], self.x[n][1] + dt * vn[1]];
                 let (c, nrm, _) = self.wall.closest(xp);
@@ -494,11 +532,13 @@ impl FemSolver {
             if role & AXIS != 0 {
                 vn[0] = 0.0;
             }
+            vmax2 = vmax2.max(vn[0] * vn[0] + vn[1] * vn[1]);
             self.v[n] = vn;
             self.x[n][0] += dt * vn[0];
             self.x[n][1] += dt * vn[1];
         }
         self.floor_force += floor_force;
+        self.max_speed_estimate = vmax2.sqrt();
         self.acc_count += 1;
         self.t += dt;
         self.steps += 1;
@@ -836,6 +876,16 @@ impl FemSolver {
 
     fn open_outlet(&mut self) {
         self.outlet_open = true;
+        let mut r: Vec<f64> = (0..=self.mesh.nr)
+            .map(|i| self.mesh.node(i, 0))
+            .filter(|&n| self.role[n] & OUTLET != 0)
+            .map(|n| self.x[n][0])
+            .collect();
+        if let Some(&rim) = (0..=self.mesh.nr).map(|i| self.mesh.node(i, 0)).find(|&n| self.role[n] & OUTLET == 0).map(|n| self.x[n][0]).as_ref() {
+            r.push(rim);
+        }
+        self.outlet_scale = self.outlet.nodal_scale(&r) * self.opts.time_scaling.max(1e-6);
+        self.min_row_height = self.mesh.z_ref[1] - self.mesh.z_ref[0];
         let h = self.top_wall_z().max(1e-3);
         let c = self.wave_speed(self.scene.bulk.density());
         self.damping = self.opts.discharge_damping * critical_damping_rate(h, c);
@@ -907,6 +957,25 @@ impl FemSolver {
         &self.tracers
     }
 
+    /// Positions and velocities of the nodes of row j (i = 0 … nr), for inspection.
+    pub fn node_row(&self, j: usize) -> Vec<([f64; 2], [f64; 2])> {
+        if j > self.mesh.nz {
+            return Vec::new();
+        }
+        (0..=self.mesh.nr).map(|i| {
+            let n = self.mesh.node(i, j);
+            (self.x[n], self.v[n])
+        }).collect()
+    }
+
+    /// Density of the elements of row j, kg/m³, for inspection.
+    pub fn density_row(&self, j: usize) -> Vec<f64> {
+        (0..self.mesh.nr).map(|i| {
+            let e = self.mesh.element(i, j);
+            self.emass[e] / ale::element_volume(&self.mesh, &self.x, e).max(1e-300)
+        }).collect()
+    }
+
     /// Number of elements in the mesh.
     pub fn elements(&self) -> usize {
         self.quads.len()
@@ -940,8 +1009,14 @@ impl Solver for FemSolver {
         const SAMPLE_EVERY: u64 = 40;
         loop {
             self.step();
-            if matches!(self.phase, Phase::Discharging { .. }) && self.steps % self.opts.ale_interval == 0 {
-                self.ale_step();
+            if matches!(self.phase, Phase::Discharging { .. }) {
+                // remap when the fastest node has moved `ale_fraction` of the bottom row height, or
+                // after `ale_interval` × 10 steps
+                self.ale_due += self.dt * self.max_speed_estimate;
+                if self.ale_due >= self.opts.ale_fraction * self.min_row_height || self.steps % (10 * self.opts.ale_interval) == 0 {
+                    self.ale_step();
+                    self.ale_due = 0.0;
+                }
             }
             if self.steps % SAMPLE_EVERY == 0 {
                 self.every_sample();
