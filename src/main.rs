@@ -2,11 +2,16 @@
 //!
 //! The command line is the headless surface that scripts and tests rely on (see `--help`).
 
+mod bench;
+mod run;
+
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::scene::{preset_names, resolve_preset};
+use siloscope_solvers::engine::{RunOptions, Rung, make_solver};
+use siloscope_solvers::scene::{Resolution, preset_names, resolve_preset};
+use siloscope_ui::tui::{HeadlessOptions, TerminalOptions, no_tty_reason, run_headless, run_terminal};
 
 /// siloscope — silo filling and discharge, from the textbook formula to a particle simulation.
 ///
@@ -21,6 +26,9 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The terminal UI (the default command): the silo, wall pressure against height, mass out
+    /// against time; move the insert, switch rung and watch the run restart. Press ? for the keys.
+    Tui(TuiArgs),
     /// List the built-in scenes (presets), one line each.
     Presets,
     /// Print the theory for a scene: Janssen and EN 1991-4 wall and hopper pressures at the
@@ -36,6 +44,212 @@ enum Command {
         #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u16).range(2..=2000))]
         grid: u16,
     },
+    /// Speed against error: every rung on the scenes with a reference; a table, bench.csv and
+    /// bench.svg (wall time against error).
+    Bench {
+        /// Only the quick cases (coarse FEM filling, classroom DEM).
+        #[arg(long)]
+        quick: bool,
+        /// Folder for bench.csv and bench.svg.
+        #[arg(long, default_value = "target/bench")]
+        out: std::path::PathBuf,
+    },
+    /// Run one simulated rung headless (filling, storage, discharge) and write summary.json,
+    /// wall_pressure.csv and discharge.csv into an output folder.
+    Run(RunArgs),
+}
+
+#[derive(Debug, Clone, Args)]
+struct RunArgs {
+    /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
+    #[arg(long, short, default_value = "classroom")]
+    preset: String,
+    /// The rung to run.
+    #[arg(long, short, value_enum)]
+    solver: Solver,
+    /// Mesh or particle resolution (overrides the scene's).
+    #[arg(long, value_enum)]
+    resolution: Option<ResolutionArg>,
+    /// Height of the insert's widest section above the outlet plane, m (moves the scene's insert).
+    #[arg(long)]
+    insert_height: Option<f64>,
+    /// Stop once this fraction of the mass has been discharged (0: filling and storage only).
+    #[arg(long, default_value_t = 0.3, value_parser = parse_fraction)]
+    until: f64,
+    /// Output folder (created if needed).
+    #[arg(long)]
+    out: std::path::PathBuf,
+}
+
+/// Resolution level on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ResolutionArg {
+    Coarse,
+    Medium,
+    Fine,
+}
+
+impl From<ResolutionArg> for Resolution {
+    fn from(r: ResolutionArg) -> Resolution {
+        match r {
+            ResolutionArg::Coarse => Resolution::Coarse,
+            ResolutionArg::Medium => Resolution::Medium,
+            ResolutionArg::Fine => Resolution::Fine,
+        }
+    }
+}
+
+fn parse_fraction(text: &str) -> Result<f64, String> {
+    let f: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
+    if !(0.0..=1.0).contains(&f) {
+        return Err(format!("the fraction must lie in [0, 1], got {f}"));
+    }
+    Ok(f)
+}
+
+fn run(args: &RunArgs) -> ExitCode {
+    if let Some(h) = args.insert_height
+        && !h.is_finite()
+    {
+        return fail(format!("--insert-height: must be a finite number, got {h}"));
+    }
+    let scene = match resolve_preset(&args.preset)
+        .and_then(|s| run::apply_overrides(s, args.resolution.map(Into::into), args.insert_height))
+    {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let rung: Rung = args.solver.into();
+    let opts = RunOptions { resolution: args.resolution.map(Into::into), until_fraction: args.until };
+    let solver = match make_solver(rung, &scene, &opts) {
+        Ok(s) => s,
+        Err(e) => return fail(format!("--solver {}: {e}", rung.name())),
+    };
+    match run::run_to_end(&scene, rung, solver, &opts, &args.out) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// The rung to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Solver {
+    Analytic,
+    Fem,
+    Dem,
+}
+
+impl From<Solver> for Rung {
+    fn from(s: Solver) -> Rung {
+        match s {
+            Solver::Analytic => Rung::Analytic,
+            Solver::Fem => Rung::Fem,
+            Solver::Dem => Rung::Dem,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Args)]
+struct TuiArgs {
+    /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
+    #[arg(long, short, default_value = "classroom")]
+    preset: String,
+    /// The rung to start on.
+    #[arg(long, short, value_enum, default_value = "analytic")]
+    solver: Solver,
+    /// Draw on an in-memory terminal and print the frames as text (no terminal needed).
+    #[arg(long)]
+    headless: bool,
+    /// Number of frames to print with --headless.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    frames: u32,
+    /// Size of the headless terminal, COLUMNSxROWS.
+    #[arg(long, default_value = "120x40", value_parser = parse_size)]
+    size: (u16, u16),
+    /// Milliseconds the simulation runs between two headless frames.
+    #[arg(long, default_value_t = 100)]
+    frame_ms: u64,
+    /// With --headless: print the time to the first frame and the draw time per frame to stderr.
+    #[arg(long)]
+    timing: bool,
+}
+
+impl Default for TuiArgs {
+    fn default() -> Self {
+        TuiArgs {
+            preset: "classroom".into(),
+            solver: Solver::Analytic,
+            headless: false,
+            frames: 1,
+            size: (120, 40),
+            frame_ms: 100,
+            timing: false,
+        }
+    }
+}
+
+fn parse_size(text: &str) -> Result<(u16, u16), String> {
+    let (w, h) = text.split_once(['x', 'X', '×']).ok_or("expected COLUMNSxROWS, e.g. 120x40")?;
+    let w: u16 = w.trim().parse().map_err(|_| format!("bad column count {w:?}"))?;
+    let h: u16 = h.trim().parse().map_err(|_| format!("bad row count {h:?}"))?;
+    if !(1..=1000).contains(&w) || !(1..=1000).contains(&h) {
+        return Err("size must be between 1x1 and 1000x1000".into());
+    }
+    Ok((w, h))
+}
+
+fn headless(args: &TuiArgs, frames: usize) -> ExitCode {
+    let opts = HeadlessOptions {
+        frames,
+        size: args.size,
+        preset: args.preset.clone(),
+        rung: args.solver.into(),
+        frame_period: std::time::Duration::from_millis(args.frame_ms),
+    };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    match run_headless(&opts, &mut out) {
+        Ok(stats) => {
+            if args.timing {
+                let ms: Vec<f64> = stats.draw_times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
+                let max = ms.iter().copied().fold(0.0, f64::max);
+                let mean = ms.iter().sum::<f64>() / ms.len().max(1) as f64;
+                eprintln!(
+                    "first frame {:.1} ms after start; draw time per frame: mean {mean:.2} ms, max {max:.2} ms over {} frames",
+                    stats.first_frame.as_secs_f64() * 1e3,
+                    ms.len()
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(e),
+    }
+}
+
+fn tui(args: &TuiArgs) -> ExitCode {
+    if args.headless {
+        return headless(args, args.frames as usize);
+    }
+    if let Err(e) = resolve_preset(&args.preset) {
+        return fail(e);
+    }
+    if let Some(reason) = no_tty_reason() {
+        println!(
+            "siloscope: no terminal ({reason}); printing one headless frame instead (siloscope tui --headless --frames N for more)"
+        );
+        return headless(args, 1);
+    }
+    match run_terminal(&TerminalOptions { preset: args.preset.clone(), rung: args.solver.into() }) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.starts_with("cannot set up the terminal") => {
+            println!("siloscope: {e}; printing one headless frame instead");
+            headless(args, 1)
+        }
+        Err(e) => fail(e),
+    }
 }
 
 fn fail(message: impl std::fmt::Display) -> ExitCode {
@@ -63,7 +277,8 @@ fn analytic(preset: &str, json: bool, grid: usize) -> ExitCode {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        None => analytic("classroom", false, 21),
+        None => tui(&TuiArgs::default()),
+        Some(Command::Tui(args)) => tui(&args),
         Some(Command::Presets) => {
             for name in preset_names() {
                 match resolve_preset(name) {
@@ -74,5 +289,13 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Some(Command::Analytic { preset, json, grid }) => analytic(&preset, json, grid as usize),
+        Some(Command::Run(args)) => run(&args),
+        Some(Command::Bench { quick, out }) => match bench::bench(quick, &out) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(1)
+            }
+        },
     }
 }
