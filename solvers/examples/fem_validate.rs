@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::engine::{RunOptions, Solver, WallProfile};
-use siloscope_solvers::fem::FemSolver;
+use siloscope_solvers::fem::{FemOptions, FemSolver};
 use siloscope_solvers::scene::{Resolution, resolve_preset};
 
 fn at(p: &WallProfile, z: f64) -> f64 {
@@ -70,10 +70,20 @@ fn main() {
             }
         }
     }
+    let mut fem_opts = FemOptions::default();
+    for a in args.iter().skip(4) {
+        if let Some(v) = a.strip_prefix("time_scaling=") {
+            fem_opts.time_scaling = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("mass_scaling=") {
+            fem_opts.mass_scaling = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("safety=") {
+            fem_opts.safety = Some(v.parse().unwrap());
+        }
+    }
     let model = AnalyticModel::new(&scene);
     let opts = RunOptions { resolution: Some(res), until_fraction: until };
     let t0 = Instant::now();
-    let mut fem = FemSolver::new(&scene, &opts).unwrap_or_else(|e| panic!("{e}"));
+    let mut fem = FemSolver::with_options(&scene, &opts, fem_opts).unwrap_or_else(|e| panic!("{e}"));
     let mut last_print = Instant::now();
     while !fem.finished() {
         fem.advance(Duration::from_millis(500));

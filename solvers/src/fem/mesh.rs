@@ -52,10 +52,7 @@ pub struct Mesh {
 impl Mesh {
     /// Builds the grid for a geometry at a resolution with `layers` filling layers.
     pub fn build(g: &Geometry, res: Resolution, layers: usize) -> Mesh {
-        let mut s = MeshSizes::of(res);
-        if let Some(n) = std::env::var("FEM_NOUT").ok().and_then(|v| v.parse().ok()) {
-            s.outlet_elements = n;
-        }
+        let s = MeshSizes::of(res);
         let radius = g.radius_m;
         let r_out = 0.5 * g.outlet_diameter();
         let dr_max = s.dr_max_frac * radius;

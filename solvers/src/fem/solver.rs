@@ -55,24 +55,20 @@ pub struct FemOptions {
 impl Default for FemOptions {
     fn default() -> Self {
         FemOptions {
-            hourglass: env_or("FEM_HG", 0.05),
+            hourglass: 0.05,
             bulk_viscosity: (0.06, 1.2),
             mass_scaling: 1.0,
             safety: Some(0.8),
             ale_interval: 5,
-            ale_fraction: env_or("FEM_ALE", 0.03),
+            ale_fraction: 0.03,
             layer_ke_ratio: 1e-3,
             storage_ke_ratio: 1e-4,
-            time_scaling: env_or("FEM_TIME_SCALING", 1.0),
-            discharge_damping: env_or("FEM_DDAMP", 0.0),
+            time_scaling: 1.0,
+            discharge_damping: 0.0,
             fcb_window_s: 2.0,
             max_discharge_time_s: 3000.0,
         }
     }
-}
-
-fn env_or(name: &str, default: f64) -> f64 {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
 }
 
 /// Sub-stage of the end of storage: averaging the wall loads before the outlet opens.
@@ -190,7 +186,6 @@ impl FemSolver {
         let mut x = vec![[0.0; 2]; nn];
         let mut role = vec![0u8; nn];
         let r_out = 0.5 * g.outlet_diameter();
-        let rim_tol: f64 = std::env::var("FEM_RIM").ok().and_then(|v| v.parse().ok()).unwrap_or(-1e-9);
         for j in 0..=mesh.nz {
             for i in 0..=mesh.nr {
                 let n = mesh.node(i, j);
@@ -204,7 +199,7 @@ impl FemSolver {
                 if j == 0 {
                     match g.bottom {
                         Bottom::Flat { .. } => {
-                            role[n] |= if x[n][0] < r_out + rim_tol { OUTLET } else { FLOOR };
+                            role[n] |= if x[n][0] < r_out - 1e-9 { OUTLET } else { FLOOR };
                         }
                         Bottom::Hopper { .. } => role[n] |= OUTLET,
                     }
@@ -881,7 +876,12 @@ impl FemSolver {
             .filter(|&n| self.role[n] & OUTLET != 0)
             .map(|n| self.x[n][0])
             .collect();
-        if let Some(&rim) = (0..=self.mesh.nr).map(|i| self.mesh.node(i, 0)).find(|&n| self.role[n] & OUTLET == 0).map(|n| self.x[n][0]).as_ref() {
+        if let Some(&rim) = (0..=self.mesh.nr)
+            .map(|i| self.mesh.node(i, 0))
+            .find(|&n| self.role[n] & OUTLET == 0)
+            .map(|n| self.x[n][0])
+            .as_ref()
+        {
             r.push(rim);
         }
         self.outlet_scale = self.outlet.nodal_scale(&r) * self.opts.time_scaling.max(1e-6);
@@ -962,18 +962,22 @@ impl FemSolver {
         if j > self.mesh.nz {
             return Vec::new();
         }
-        (0..=self.mesh.nr).map(|i| {
-            let n = self.mesh.node(i, j);
-            (self.x[n], self.v[n])
-        }).collect()
+        (0..=self.mesh.nr)
+            .map(|i| {
+                let n = self.mesh.node(i, j);
+                (self.x[n], self.v[n])
+            })
+            .collect()
     }
 
     /// Density of the elements of row j, kg/m³, for inspection.
     pub fn density_row(&self, j: usize) -> Vec<f64> {
-        (0..self.mesh.nr).map(|i| {
-            let e = self.mesh.element(i, j);
-            self.emass[e] / ale::element_volume(&self.mesh, &self.x, e).max(1e-300)
-        }).collect()
+        (0..self.mesh.nr)
+            .map(|i| {
+                let e = self.mesh.element(i, j);
+                self.emass[e] / ale::element_volume(&self.mesh, &self.x, e).max(1e-300)
+            })
+            .collect()
     }
 
     /// Number of elements in the mesh.
@@ -1013,7 +1017,9 @@ impl Solver for FemSolver {
                 // remap when the fastest node has moved `ale_fraction` of the bottom row height, or
                 // after `ale_interval` × 10 steps
                 self.ale_due += self.dt * self.max_speed_estimate;
-                if self.ale_due >= self.opts.ale_fraction * self.min_row_height || self.steps % (10 * self.opts.ale_interval) == 0 {
+                if self.ale_due >= self.opts.ale_fraction * self.min_row_height
+                    || self.steps % (10 * self.opts.ale_interval) == 0
+                {
                     self.ale_step();
                     self.ale_due = 0.0;
                 }

@@ -1,0 +1,141 @@
+//! FEM rung regression tests: each pins a closed form or a property that broke, or could break,
+//! in the explicit axisymmetric solver. Tiny meshes and short runs (the long validation runs are
+//! in `examples/fem_validate.rs`).
+
+use siloscope_solvers::analytic::AnalyticModel;
+use siloscope_solvers::engine::{RunOptions, Solver, Stage};
+use siloscope_solvers::fem::{FemOptions, FemSolver};
+use siloscope_solvers::scene::{GRAVITY, Resolution, Scene, parse_scene, resolve_preset};
+
+fn column(mu: f64, e: f64, layers: u32) -> Scene {
+    let toml = format!(
+        r#"
+name = "column"
+description = "a short frictionless column"
+[geometry]
+radius_m = 0.1
+cylinder_height_m = 0.4
+bottom = {{ kind = "flat", outlet_diameter_m = 0.04 }}
+[bulk]
+density_kg_m3 = 1500.0
+youngs_modulus_pa = {e}
+poisson_ratio = 0.3
+friction_angle_deg = 50.0
+dilation_angle_deg = 0.0
+cohesion_pa = 1.0
+lateral_pressure_ratio = 0.43
+wall_friction_filling = {mu}
+wall_friction_discharge = {mu}
+grain_diameter_m = 0.001
+[numerics]
+fill_layers = {layers}
+"#
+    );
+    parse_scene(&toml, "column").unwrap()
+}
+
+fn fill_only(scene: &Scene) -> FemSolver {
+    let mut f =
+        FemSolver::new(scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.0 })
+            .unwrap();
+    f.run_to_end();
+    f
+}
+
+/// The oedometer: a column filled between frictionless walls on a rough floor carries
+/// σ_zz = −ρ g (H − z) and σ_rr = ν/(1 − ν) σ_zz (laterally constrained, elastic). This broke
+/// whenever the hoop term, the r-weighting of the internal forces or the gravity lumping were off.
+#[test]
+fn a_frictionless_column_carries_the_oedometric_stress() {
+    // μ = 1e-6: the scene rules ask for a positive friction coefficient
+    let scene = column(1e-6, 2.0e6, 1);
+    let f = fill_only(&scene);
+    let h = 0.4;
+    let rho = 1500.0;
+    let nu: f64 = 0.3;
+    let mut checked = 0;
+    for (c, s) in f.element_states() {
+        let (r, z) = (c[0], c[1]);
+        if !(0.1..=0.3).contains(&z) || r < 0.02 {
+            continue;
+        }
+        let szz = -rho * GRAVITY * (h - z);
+        assert!((s[1] - szz).abs() < 0.06 * szz.abs(), "σ_zz {} vs {szz} at ({r:.3}, {z:.3})", s[1]);
+        let srr = nu / (1.0 - nu) * szz;
+        assert!((s[0] - srr).abs() < 0.1 * srr.abs(), "σ_rr {} vs {srr} at ({r:.3}, {z:.3})", s[0]);
+        assert!(s[3].abs() < 0.05 * szz.abs());
+        checked += 1;
+    }
+    assert!(checked > 5);
+}
+
+/// Layered filling of the Edinburgh silo at the coarse level reproduces Janssen (the scene's K
+/// and μ) within 15 % between 1 and 3 m (issue 3, item 1). Broke when wall contact forces were
+/// taken at the wrong sign or height.
+#[test]
+fn edinburgh_coarse_filling_matches_janssen_within_15_percent() {
+    let scene = resolve_preset("edinburgh-flat").unwrap();
+    let f = fill_only(&scene);
+    let snap = f.snapshot();
+    assert_eq!(snap.stage, Stage::Done);
+    let model = AnalyticModel::new(&scene);
+    let fill = snap.wall_filling.expect("the filling profile is recorded at the end of storage");
+    let mut n = 0;
+    for s in fill.samples.iter().filter(|s| (1.0..=3.0).contains(&s.z_m)) {
+        let j = model.at(s.z_m).janssen.unwrap().p_hf;
+        assert!((s.p_normal_pa - j).abs() < 0.15 * j, "z {:.2}: {} vs Janssen {j}", s.z_m, s.p_normal_pa);
+        // the wall friction is mobilised: shear ≈ μ p
+        assert!(s.p_shear_pa > 0.0 && s.p_shear_pa <= 0.6 * s.p_normal_pa * 1.05);
+        n += 1;
+    }
+    assert!(n >= 5);
+    assert!(snap.metrics["element_steps_per_s"] > 0.0);
+}
+
+/// A requested time step ten times the stability limit is clamped to the limit and reported;
+/// before clamping the run blew up within a few steps.
+#[test]
+fn a_requested_step_above_the_limit_is_clamped_and_reported() {
+    let mut scene = column(0.3, 2.0e6, 1);
+    scene.numerics.time_step_s = Some(1.0);
+    let mut f = FemSolver::new(&scene, &RunOptions { resolution: None, until_fraction: 0.0 }).unwrap();
+    f.advance(std::time::Duration::from_millis(50));
+    let s = f.snapshot();
+    assert!(s.time_step_s < 1e-2 && s.time_step_s > 0.0);
+    assert!(s.warnings.iter().any(|w| w.contains("clamped")), "{:?}", s.warnings);
+    assert!(s.time_step_s <= s.metrics["time_step_limit_s"] * (1.0 + 1e-12));
+}
+
+/// Stiff material (E × 100) on the coarse mesh: a tenfold smaller stable step, the filling still
+/// ends quasi-static with no NaN (issue 3, item 5).
+#[test]
+fn a_stiff_column_fills_without_nan() {
+    let scene = column(0.4, 2.0e8, 2);
+    let f = fill_only(&scene);
+    let s = f.snapshot();
+    assert!(s.wall_now.samples.iter().all(|w| w.p_normal_pa.is_finite()));
+    assert!(!s.warnings.iter().any(|w| w.contains("NaN")), "{:?}", s.warnings);
+    // the stable step scales with 1/c ∝ 1/√E: a tenth of the soft column's
+    let soft = FemSolver::new(&column(0.4, 2.0e6, 2), &RunOptions { resolution: None, until_fraction: 0.0 })
+        .unwrap()
+        .snapshot()
+        .time_step_s;
+    assert!(s.time_step_s < 0.15 * soft, "{} vs soft {soft}", s.time_step_s);
+}
+
+/// Discharge through the outlet conserves mass: mass in the mesh plus mass out equals the mass
+/// filled (the ALE remap is conservative), the mesh does not invert, and material leaves.
+#[test]
+fn a_short_discharge_conserves_mass_and_keeps_the_mesh_valid() {
+    let scene = column(0.4, 2.0e6, 2);
+    let opts = FemOptions { max_discharge_time_s: 0.4, ..FemOptions::default() };
+    let mut f =
+        FemSolver::with_options(&scene, &RunOptions { resolution: None, until_fraction: 0.5 }, opts).unwrap();
+    f.run_to_end();
+    let s = f.snapshot();
+    assert!(s.metrics["mass_out_kg"] > 0.0, "nothing flowed out");
+    assert!(s.metrics["mass_balance_error"].abs() < 1e-9, "{}", s.metrics["mass_balance_error"]);
+    assert_eq!(s.metrics["inverted_element_steps"], 0.0);
+    assert!(s.discharge_series.windows(2).all(|w| w[1].1 >= w[0].1 && w[1].0 >= w[0].0));
+    assert!(matches!(s.material, siloscope_solvers::engine::Material::Mesh { .. }));
+}
