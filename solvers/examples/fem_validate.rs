@@ -76,6 +76,16 @@ fn main() {
             fem_opts.time_scaling = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("mass_scaling=") {
             fem_opts.mass_scaling = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("dilation_cutoff=") {
+            fem_opts.dilation_cutoff_strain = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("ale_fraction=") {
+            fem_opts.ale_fraction = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("hg_visc=") {
+            fem_opts.hourglass_viscous = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("stiffness_damping=") {
+            fem_opts.stiffness_damping = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("max_discharge_s=") {
+            fem_opts.max_discharge_time_s = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("safety=") {
             fem_opts.safety = Some(v.parse().unwrap());
         }
@@ -89,13 +99,24 @@ fn main() {
         fem.advance(Duration::from_millis(500));
         if last_print.elapsed() > Duration::from_secs(10) {
             let s = fem.snapshot();
+            let d = s.wall_discharge_avg.as_ref();
+            let f = s.wall_filling.as_ref();
+            let ratio = |z: f64| match (d, f) {
+                (Some(d), Some(f)) => at(d, z) / at(f, z),
+                _ => f64::NAN,
+            };
             eprintln!(
-                "  t = {:.2} s stage {} steps {} dt {:.2e} discharged {:.1} %",
+                "  t = {:.2} s stage {} steps {} dt {:.2e} discharged {:.2} % wall {:.0} s fcb {:?} disch/fill at 0.35/1.05/2.1 m: {:.2} {:.2} {:.2}",
                 s.time_s,
                 s.stage.name(),
                 s.steps,
                 s.time_step_s,
-                100.0 * s.discharged_fraction
+                100.0 * s.discharged_fraction,
+                t0.elapsed().as_secs_f64(),
+                s.fcb_wall_z_m.map(|z| (z * 100.0).round() / 100.0),
+                ratio(0.35),
+                ratio(1.05),
+                ratio(2.1)
             );
             last_print = Instant::now();
         }

@@ -25,6 +25,10 @@ pub struct DruckerPragerMaterial {
     pub d: f64,
     /// Tension cut-off: the mean stress never falls below −p_t, Pa (p_t ≥ 0).
     pub tension_cutoff: f64,
+    /// Dilation cut-off: ψ acts until the equivalent plastic strain reaches this value, then the
+    /// flow is isochoric (critical state; FLAC's dilation cut-off). Without it, dilatant flow in
+    /// the confined silo raises the pressure without bound.
+    pub dilation_cutoff_strain: f64,
 }
 
 /// What the return mapping did to a trial stress.
@@ -63,6 +67,7 @@ impl DruckerPragerMaterial {
             tan_psi: tan_psi.min(tan_beta),
             d: d.max(0.0),
             tension_cutoff,
+            dilation_cutoff_strain: 0.1,
         }
     }
 
@@ -87,6 +92,12 @@ impl DruckerPragerMaterial {
     /// (tensor shear), then the return mapping. Returns the plastic multiplier Δλ
     /// (equivalent plastic strain increment) and what happened.
     pub fn update(&self, s: &mut Stress, de: &[f64; 4]) -> (f64, Return) {
+        self.update_at(s, de, 0.0)
+    }
+
+    /// As `update`, for material that has already accumulated the equivalent plastic strain
+    /// `eps_p` (dilation switched off beyond the cut-off).
+    pub fn update_at(&self, s: &mut Stress, de: &[f64; 4], eps_p: f64) -> (f64, Return) {
         let lambda = self.bulk - 2.0 / 3.0 * self.shear;
         let tr = de[0] + de[1] + de[2];
         let g2 = 2.0 * self.shear;
@@ -94,6 +105,10 @@ impl DruckerPragerMaterial {
         s[1] += lambda * tr + g2 * de[1];
         s[2] += lambda * tr + g2 * de[2];
         s[3] += g2 * de[3];
+        if eps_p >= self.dilation_cutoff_strain && self.tan_psi != 0.0 {
+            let m = DruckerPragerMaterial { tan_psi: 0.0, ..*self };
+            return m.return_map(s);
+        }
         self.return_map(s)
     }
 
@@ -185,6 +200,17 @@ mod tests {
         let (p, q) = p_q(&s);
         assert!(p >= -m.tension_cutoff - 1e-12);
         assert!(m.yield_value(&s) <= 1e-9, "F = {} p = {p} q = {q}", m.yield_value(&s));
+    }
+
+    /// Past the dilation cut-off the return keeps the mean stress (isochoric flow).
+    #[test]
+    fn past_the_dilation_cut_off_plastic_flow_keeps_the_pressure() {
+        let m = sand();
+        let mut s = [-10e3, -10e3, -10e3, 0.0];
+        m.update_at(&mut s, &[0.0, 0.0, 0.0, 0.02], 1.0);
+        let (p, _) = p_q(&s);
+        assert!((p - 10e3).abs() < 1e-6);
+        assert!(m.yield_value(&s).abs() < 1e-6 * 10e3);
     }
 
     #[test]

@@ -26,6 +26,11 @@ const OUTLET: u8 = 8;
 pub struct FemOptions {
     /// Flanagan–Belytschko hourglass stiffness coefficient κ.
     pub hourglass: f64,
+    /// Stiffness-proportional damping during discharge, as a fraction ξ of critical damping at
+    /// each element's highest frequency (0 = none).
+    pub stiffness_damping: f64,
+    /// Viscous hourglass coefficient ε_v (Flanagan–Belytschko viscous form).
+    pub hourglass_viscous: f64,
     /// Linear and quadratic bulk viscosity coefficients b₁, b₂.
     pub bulk_viscosity: (f64, f64),
     /// Inertia (mass) scaling factor ≥ 1; 1 = none. Gravity always acts on the true mass.
@@ -41,6 +46,8 @@ pub struct FemOptions {
     /// Kinetic/elastic energy ratio that ends a filling layer and the storage.
     pub layer_ke_ratio: f64,
     pub storage_ke_ratio: f64,
+    /// Equivalent plastic strain beyond which the flow is isochoric (dilation cut-off).
+    pub dilation_cutoff_strain: f64,
     /// Time scaling of the discharge (on request only, reported): the outlet's free-fall speed is
     /// multiplied by this factor, so the silo empties this many times faster. 1 = none.
     pub time_scaling: f64,
@@ -56,6 +63,8 @@ impl Default for FemOptions {
     fn default() -> Self {
         FemOptions {
             hourglass: 0.05,
+            hourglass_viscous: 0.0,
+            stiffness_damping: 0.1,
             bulk_viscosity: (0.06, 1.2),
             mass_scaling: 1.0,
             safety: Some(0.8),
@@ -64,6 +73,7 @@ impl Default for FemOptions {
             layer_ke_ratio: 1e-3,
             storage_ke_ratio: 1e-4,
             time_scaling: 1.0,
+            dilation_cutoff_strain: f64::INFINITY,
             discharge_damping: 0.0,
             fcb_window_s: 2.0,
             max_discharge_time_s: 3000.0,
@@ -164,7 +174,8 @@ impl FemSolver {
         let res = run.resolution.unwrap_or(scene.numerics.resolution);
         let layers = scene.numerics.fill_layers.max(1) as usize;
         let mesh = Mesh::build(g, res, layers);
-        let mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
+        let mut mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
+        mat.dilation_cutoff_strain = opts.dilation_cutoff_strain;
         let mut warnings = Vec::new();
         if g.insert.is_some() {
             warnings.push(
@@ -413,9 +424,15 @@ impl FemSolver {
         let (b1, b2) = self.opts.bulk_viscosity;
         let m_mod = self.mat.p_wave_modulus();
         let kappa = self.opts.hourglass;
+        let hg_visc = self.opts.hourglass_viscous;
+        let g2 = 2.0 * self.mat.shear;
+        let xi_k = if self.outlet_open { self.opts.stiffness_damping } else { 0.0 };
+        // the stable step with stiffness damping ξ: Δt ≤ (2/ω)(√(1 + ξ²) − ξ) (Belytschko et al.)
+        let damp_dt = (1.0 + xi_k * xi_k).sqrt() - xi_k;
         let ms = self.opts.mass_scaling;
         let mut dt_min = f64::INFINITY;
         let mut n_active = 0u64;
+        let rho_bulk = self.scene.bulk.density();
         for l in 0..self.gravity_scale.len() {
             self.gravity_scale[l] = if self.layer_ramp[l] > 0.0 && self.active_layer(l) {
                 smooth_step((self.t - self.layer_start[l]) / self.layer_ramp[l])
@@ -439,7 +456,8 @@ impl FemSolver {
                 continue;
             }
             let vol = k.volume();
-            let rho = self.emass[e] / vol;
+            // an element emptied at the outlet keeps a floor on its density for the wave speed
+            let rho = (self.emass[e] / vol).max(0.05 * rho_bulk);
             let (d, w) = k.rates(&vr, &vz);
             // Jaumann rate: σ̇ = C:D + Wσ − σW
             let s = &mut self.stress[e];
@@ -448,13 +466,23 @@ impl FemSolver {
             s[1] -= dt * 2.0 * w * srz;
             s[3] += dt * w * (szz - srr);
             let de = [d[0] * dt, d[1] * dt, d[2] * dt, d[3] * dt];
-            let (dl, _) = self.mat.update(s, &de);
+            let (dl, _) = self.mat.update_at(s, &de, self.eps_p[e]);
             self.eps_p[e] += dl;
             let c = (m_mod / (rho * ms)).sqrt();
             let le = k.characteristic_length(&r, &z);
             let dkk = d[0] + d[1] + d[2];
             let qbv = bulk_viscosity(rho, le, c, dkk, b1, b2);
-            let sig = [s[0] - qbv, s[1] - qbv, s[2] - qbv, s[3]];
+            // stiffness-proportional (Rayleigh β) damping stress β C:D, β = ξ L / c (ξ of critical
+            // at the element's own frequency ω ≈ 2c/L): damps element-scale noise, not the flow
+            let beta = xi_k * le / c;
+            let lam_d = beta * (m_mod - 2.0 * g2) * dkk;
+            let g2d = beta * g2;
+            let sig = [
+                s[0] - qbv + lam_d + g2d * d[0],
+                s[1] - qbv + lam_d + g2d * d[1],
+                s[2] - qbv + lam_d + g2d * d[2],
+                s[3] + g2d * d[3],
+            ];
             let (mut fr, mut fz) = k.internal_forces(&sig);
             // Flanagan–Belytschko stiffness hourglass control: Q̇ = k q, f_a = −Q γ_a
             let gam = k.hourglass_gamma(&r, &z);
@@ -468,15 +496,18 @@ impl FemSolver {
             let h = &mut self.hg[e];
             h[0] += dt * kh * qr;
             h[1] += dt * kh * qz;
+            // viscous part (Flanagan–Belytschko viscous form, no state): ε_v ρ c r̄ L per radian
+            let cv = hg_visc * rho * c * k.r_bar * le;
+            let (hr, hz) = (h[0] + cv * qr, h[1] + cv * qz);
             let wg = 0.25 * self.emass[e] * GRAVITY * self.gravity_scale[self.layer[e]];
             for a in 0..4 {
-                fr[a] -= h[0] * gam[a];
-                fz[a] -= h[1] * gam[a] + wg;
+                fr[a] -= hr * gam[a];
+                fz[a] -= hz * gam[a] + wg;
                 let n = q[a];
                 self.f[n][0] += fr[a];
                 self.f[n][1] += fz[a];
             }
-            dt_min = dt_min.min(critical_step(le, c, dkk, b1, b2));
+            dt_min = dt_min.min(damp_dt * critical_step(le, c, dkk, b1, b2));
         }
         self.element_steps += n_active;
         // nodes: velocity, damping, contact, position
@@ -537,7 +568,7 @@ impl FemSolver {
         self.acc_count += 1;
         self.t += dt;
         self.steps += 1;
-        if dt_min.is_finite() {
+        if dt_min.is_finite() && dt_min > 0.0 {
             self.dt_limit = self.safety * dt_min;
             self.dt = self.choose_dt(self.dt_limit);
         }
