@@ -29,6 +29,9 @@ pub struct FemOptions {
     /// Stiffness-proportional damping during discharge, as a fraction ξ of critical damping at
     /// each element's highest frequency (0 = none).
     pub stiffness_damping: f64,
+    /// During discharge, the largest hourglass energy of an element as a fraction of its elastic
+    /// energy (NUMERICS.md: keep it under ~10 %).
+    pub hourglass_energy_cap: f64,
     /// Viscous hourglass coefficient ε_v (Flanagan–Belytschko viscous form).
     pub hourglass_viscous: f64,
     /// Linear and quadratic bulk viscosity coefficients b₁, b₂.
@@ -64,6 +67,7 @@ impl Default for FemOptions {
         FemOptions {
             hourglass: 0.05,
             hourglass_viscous: 0.0,
+            hourglass_energy_cap: 0.1,
             stiffness_damping: 0.1,
             bulk_viscosity: (0.06, 1.2),
             mass_scaling: 1.0,
@@ -156,6 +160,8 @@ pub struct FemSolver {
     mass_out: f64,
     discharge_series: Vec<(f64, f64)>,
     last_outflow_t: f64,
+    /// (time, mass out) at the last jam check.
+    jam_check: (f64, f64),
     max_courant: f64,
     warnings: Vec<String>,
     tracers: Vec<[f64; 2]>,
@@ -292,6 +298,7 @@ impl FemSolver {
             mass_out: 0.0,
             discharge_series: Vec::new(),
             last_outflow_t: 0.0,
+            jam_check: (0.0, 0.0),
             max_courant: 0.0,
             warnings,
             tracers: Vec::new(),
@@ -425,6 +432,7 @@ impl FemSolver {
         let m_mod = self.mat.p_wave_modulus();
         let kappa = self.opts.hourglass;
         let hg_visc = self.opts.hourglass_viscous;
+        let hg_cap = if self.outlet_open { self.opts.hourglass_energy_cap } else { f64::INFINITY };
         let g2 = 2.0 * self.mat.shear;
         let xi_k = if self.outlet_open { self.opts.stiffness_damping } else { 0.0 };
         // the stable step with stiffness damping ξ: Δt ≤ (2/ω)(√(1 + ξ²) − ξ) (Belytschko et al.)
@@ -496,6 +504,18 @@ impl FemSolver {
             let h = &mut self.hg[e];
             h[0] += dt * kh * qr;
             h[1] += dt * kh * qz;
+            // keep the hourglass energy ½|Q|²/k below `hourglass_energy_cap` of the element's
+            // elastic energy: where material streams through an Eulerian element the stiffness
+            // history would otherwise grow without bound
+            if hg_cap.is_finite() {
+                let e_el = vol * self.mat.elastic_energy_density(s) + 1e-12 * m_mod * vol * 1e-6;
+                let e_hg = 0.5 * (h[0] * h[0] + h[1] * h[1]) / kh.max(1e-300);
+                if e_hg > hg_cap * e_el {
+                    let f = (hg_cap * e_el / e_hg).sqrt();
+                    h[0] *= f;
+                    h[1] *= f;
+                }
+            }
             // viscous part (Flanagan–Belytschko viscous form, no state): ε_v ρ c r̄ L per radian
             let cv = hg_visc * rho * c * k.r_bar * le;
             let (hr, hz) = (h[0] + cv * qr, h[1] + cv * qz);
@@ -891,9 +911,18 @@ impl FemSolver {
                         100.0 * frac
                     ));
                     self.finish();
-                } else if self.t - self.last_outflow_t > 20.0 && self.t - since > 20.0 {
-                    self.warn("no outflow for 20 s: the outlet is jammed (arch)".to_string());
-                    self.finish();
+                } else if self.t - self.jam_check.0 >= 20.0 {
+                    // jammed: less than 1 % of the free-fall arch's outflow over the last 20 s
+                    let expected =
+                        self.outlet.flux() * self.scene.bulk.density() * (self.t - self.jam_check.0);
+                    if self.mass_out - self.jam_check.1 < 0.01 * expected {
+                        self.warn(format!(
+                            "outflow below 1 % of the free-fall arch rate for 20 s: the mesh holds an arch over the outlet (jammed) at {:.2} % discharged",
+                            100.0 * frac
+                        ));
+                        self.finish();
+                    }
+                    self.jam_check = (self.t, self.mass_out);
                 }
             }
             Phase::Done => {}
@@ -922,6 +951,7 @@ impl FemSolver {
         self.damping = self.opts.discharge_damping * critical_damping_rate(h, c);
         self.phase = Phase::Discharging { since: self.t };
         self.last_outflow_t = self.t;
+        self.jam_check = (self.t, 0.0);
         self.discharge_series.push((0.0, 0.0));
         self.velocity_window_start = self.t;
         self.seed_tracers();
@@ -1113,6 +1143,7 @@ impl Solver for FemSolver {
         s.discharge_series = self.discharge_series.clone();
         s.warnings = self.warnings.clone();
         s.jammed = self.warnings.iter().any(|w| w.contains("jammed"));
+        let _ = self.last_outflow_t;
         let wall = self.wall_time.as_secs_f64();
         let (ke, el, hg) = self.energies();
         let mut m = BTreeMap::new();
