@@ -107,6 +107,7 @@ pub struct FemSolver {
     outlet_scale: f64,
     ale_due: f64,
     max_speed_estimate: f64,
+    dt_initial: f64,
     min_row_height: f64,
     quads: Vec<[usize; 4]>,
     // nodes
@@ -249,6 +250,7 @@ impl FemSolver {
             outlet_scale: 1.0,
             ale_due: 0.0,
             max_speed_estimate: 0.0,
+            dt_initial: 0.0,
             min_row_height: 0.0,
             quads,
             x,
@@ -307,6 +309,7 @@ impl FemSolver {
         };
         s.activate_layer(0);
         s.dt = s.stable_step_from_mesh();
+        s.dt_initial = s.dt_limit;
         Ok(s)
     }
 
@@ -945,7 +948,9 @@ impl FemSolver {
             r.push(rim);
         }
         self.outlet_scale = self.outlet.nodal_scale(&r) * self.opts.time_scaling.max(1e-6);
-        self.min_row_height = self.mesh.z_ref[1] - self.mesh.z_ref[0];
+        // the smallest grid spacing at the outlet, vertical or radial
+        let dr0 = self.mesh.xi[1] * self.scene.geometry.wall_radius_at(0.0);
+        self.min_row_height = (self.mesh.z_ref[1] - self.mesh.z_ref[0]).min(dr0);
         let h = self.top_wall_z().max(1e-3);
         let c = self.wave_speed(self.scene.bulk.density());
         self.damping = self.opts.discharge_damping * critical_damping_rate(h, c);
@@ -985,9 +990,32 @@ impl FemSolver {
     }
 
     fn healthy(&mut self) -> bool {
-        let bad = self.x.iter().chain(self.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()));
-        if bad {
+        let nan = self.x.iter().chain(self.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()));
+        // blow-up: speeds far beyond free fall over the silo's height, or a collapsed time step
+        let h = self.scene.geometry.top_z().max(self.scene.geometry.radius_m);
+        let v_cap = 20.0 * (2.0 * GRAVITY * h).sqrt() * self.opts.time_scaling.max(1.0);
+        let fast = self.max_speed_estimate > v_cap;
+        let collapsed = self.dt_limit > 0.0 && self.dt_limit < 1e-3 * self.dt_initial;
+        let bad = nan || fast || collapsed;
+        if nan {
             self.warn("the solution turned NaN/infinite: run stopped".to_string());
+        } else if fast {
+            self.warn(format!(
+                "node speed {:.1} m/s > {v_cap:.0} m/s: the solution diverged, run stopped",
+                self.max_speed_estimate
+            ));
+        } else if collapsed {
+            self.warn(format!(
+                "stable time step collapsed to {:.2e} s: the mesh is degenerate, run stopped",
+                self.dt_limit
+            ));
+        }
+        if bad {
+            // what was averaged while the solution ran away is not a result
+            if matches!(self.phase, Phase::Discharging { .. }) {
+                self.discharge_avg = WallAverage::default();
+                self.warn("discharge results dropped: the run diverged".to_string());
+            }
             self.phase = Phase::Done;
         }
         if self.inverted > 0 {
@@ -1090,7 +1118,7 @@ impl Solver for FemSolver {
             }
             if self.steps % CONTROL_EVERY == 0 {
                 self.control();
-                if self.steps % (CONTROL_EVERY * 50) == 0 && !self.healthy() {
+                if self.steps % (CONTROL_EVERY * 5) == 0 && !self.healthy() {
                     break;
                 }
             }
@@ -1143,7 +1171,6 @@ impl Solver for FemSolver {
         s.discharge_series = self.discharge_series.clone();
         s.warnings = self.warnings.clone();
         s.jammed = self.warnings.iter().any(|w| w.contains("jammed"));
-        let _ = self.last_outflow_t;
         let wall = self.wall_time.as_secs_f64();
         let (ke, el, hg) = self.energies();
         let mut m = BTreeMap::new();
@@ -1173,6 +1200,11 @@ impl Solver for FemSolver {
         m.insert("remap_courant_max".to_string(), self.max_courant);
         m.insert("inverted_element_steps".to_string(), self.inverted as f64);
         m.insert("tracers".to_string(), self.tracers.len() as f64);
+        m.insert("last_outflow_time_s".to_string(), self.last_outflow_t);
+        m.insert(
+            "free_fall_arch_rate_kg_s".to_string(),
+            self.outlet.flux() * self.scene.bulk.density() * self.opts.time_scaling,
+        );
         s.metrics = m;
         s
     }
