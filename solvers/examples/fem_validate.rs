@@ -86,6 +86,8 @@ fn main() {
             fem_opts.stiffness_damping = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("max_discharge_s=") {
             fem_opts.max_discharge_time_s = v.parse().unwrap();
+        } else if a == "free_fall_zone" {
+            fem_opts.free_fall_zone = true;
         } else if let Some(v) = a.strip_prefix("safety=") {
             fem_opts.safety = Some(v.parse().unwrap());
         }

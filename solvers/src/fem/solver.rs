@@ -32,6 +32,8 @@ pub struct FemOptions {
     /// During discharge, the largest hourglass energy of an element as a fraction of its elastic
     /// energy (NUMERICS.md: keep it under ~10 %).
     pub hourglass_energy_cap: f64,
+    /// During discharge, the elements on the open outlet carry no stress (the free-fall zone).
+    pub free_fall_zone: bool,
     /// Viscous hourglass coefficient ε_v (Flanagan–Belytschko viscous form).
     pub hourglass_viscous: f64,
     /// Linear and quadratic bulk viscosity coefficients b₁, b₂.
@@ -67,6 +69,7 @@ impl Default for FemOptions {
         FemOptions {
             hourglass: 0.05,
             hourglass_viscous: 0.0,
+            free_fall_zone: false,
             hourglass_energy_cap: 0.1,
             stiffness_damping: 0.1,
             bulk_viscosity: (0.06, 1.2),
@@ -435,6 +438,7 @@ impl FemSolver {
         let m_mod = self.mat.p_wave_modulus();
         let kappa = self.opts.hourglass;
         let hg_visc = self.opts.hourglass_viscous;
+        let free_fall_zone = self.outlet_open && self.opts.free_fall_zone;
         let hg_cap = if self.outlet_open { self.opts.hourglass_energy_cap } else { f64::INFINITY };
         let g2 = 2.0 * self.mat.shear;
         let xi_k = if self.outlet_open { self.opts.stiffness_damping } else { 0.0 };
@@ -478,6 +482,10 @@ impl FemSolver {
             s[3] += dt * w * (szz - srr);
             let de = [d[0] * dt, d[1] * dt, d[2] * dt, d[3] * dt];
             let (dl, _) = self.mat.update_at(s, &de, self.eps_p[e]);
+            if free_fall_zone && e < self.outlet_face.len() && self.outlet_face[e] {
+                // below the free-fall arch the grains fall freely and carry no stress
+                *s = [0.0; 4];
+            }
             self.eps_p[e] += dl;
             let c = (m_mod / (rho * ms)).sqrt();
             let le = k.characteristic_length(&r, &z);
