@@ -48,7 +48,7 @@ pub struct Update {
     pub paused: bool,
     /// True while the new run's solver is being built.
     pub starting: bool,
-    /// Why the rung could not run (e.g. "the FEM rung is not built yet").
+    /// Why the rung could not run (e.g. "the scene has no particles for the DEM").
     pub error: Option<String>,
     /// The scene being run (with the insert as the engine clamped it).
     pub scene: Scene,

@@ -111,11 +111,19 @@ fn updates_arrive_at_most_at_the_frame_rate_and_latest_wins() {
     assert!(n <= 12, "{n} updates in 1 s at a 100 ms frame period");
 }
 
+/// A factory whose simulated rungs cannot run the scene (as the DEM cannot without particles).
+fn refusing_factory(rung: Rung, scene: &Scene, o: &RunOptions) -> Result<Box<dyn Solver>, String> {
+    match rung {
+        Rung::Analytic => super::make_solver(rung, scene, o),
+        _ => Err(format!("the {} rung cannot run this scene", rung.name())),
+    }
+}
+
 #[test]
-fn unbuilt_rungs_report_why_and_analytic_runs() {
-    let engine = Engine::start(classroom(), config());
+fn a_rung_that_cannot_run_reports_why_and_analytic_runs() {
+    let engine = Engine::start_with(classroom(), config(), refusing_factory);
     let u = wait_for(&engine, |u| u.error.is_some());
-    assert_eq!(u.error.as_deref(), Some("the FEM rung is not built yet"));
+    assert_eq!(u.error.as_deref(), Some("the fem rung cannot run this scene"));
     engine.send(Command::SetRung(Rung::Analytic));
     let u = wait_for(&engine, |u| u.rung == Rung::Analytic && !u.starting);
     assert!(u.error.is_none());
@@ -123,7 +131,17 @@ fn unbuilt_rungs_report_why_and_analytic_runs() {
     assert!(!u.snapshot.wall_now.samples.is_empty());
     engine.send(Command::SetRung(Rung::Dem));
     let u = wait_for(&engine, |u| u.error.is_some());
-    assert_eq!(u.error.as_deref(), Some("the DEM rung is not built yet"));
+    assert_eq!(u.error.as_deref(), Some("the dem rung cannot run this scene"));
+}
+
+/// The real FEM rung through the real factory: it builds for the classroom scene and steps.
+#[test]
+fn the_fem_rung_runs_in_the_engine() {
+    let engine = Engine::start(classroom(), config());
+    let u = wait_for(&engine, |u| u.error.is_some() || u.snapshot.steps > 0);
+    assert!(u.error.is_none(), "{:?}", u.error);
+    assert_eq!(u.rung, Rung::Fem);
+    assert!(u.snapshot.time_step_s > 0.0);
 }
 
 #[test]

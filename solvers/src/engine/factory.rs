@@ -7,10 +7,10 @@ use super::solver::{RunOptions, Solver};
 use crate::scene::Scene;
 
 /// Builds the solver of `rung` for `scene`, or says in one line why it cannot.
-pub fn make_solver(rung: Rung, scene: &Scene, _options: &RunOptions) -> Result<Box<dyn Solver>, String> {
+pub fn make_solver(rung: Rung, scene: &Scene, options: &RunOptions) -> Result<Box<dyn Solver>, String> {
     match rung {
         Rung::Analytic => Ok(Box::new(AnalyticSolver::new(scene))),
-        Rung::Fem => Err("the FEM rung is not built yet".into()),
+        Rung::Fem => Ok(Box::new(crate::fem::FemSolver::new(scene, options)?)),
         Rung::Dem => Err("the DEM rung is not built yet".into()),
     }
 }
