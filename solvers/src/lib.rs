@@ -2,6 +2,7 @@
 //! as they land). Knows nothing of any user interface.
 
 pub mod analytic;
+pub mod dem;
 pub mod engine;
 pub mod probes;
 pub mod scene;

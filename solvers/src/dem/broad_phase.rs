@@ -1,0 +1,136 @@
+//! Neighbour search: a uniform cell list (cell edge ≥ the interaction range plus the Verlet skin),
+//! rebuilt only when some body has moved more than half the skin since the last build, and a full
+//! (both-ways) Verlet neighbour list per body so the force loop gathers without writes to others.
+
+use rayon::prelude::*;
+
+use super::math::V3;
+
+/// One neighbour of a body: the other body's index and which periodic image of it (0: itself,
+/// k: rotated by k × the sector angle about the axis).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Neighbour {
+    pub index: u32,
+    pub image: u8,
+}
+
+/// A uniform grid of cubic cells over a box.
+#[derive(Debug, Clone)]
+pub struct CellGrid {
+    pub lo: V3,
+    pub cell: f64,
+    pub dims: [usize; 3],
+}
+
+impl CellGrid {
+    /// Cells of edge at least `cell` over the box `lo`..`hi` (m).
+    pub fn new(lo: V3, hi: V3, cell: f64) -> Self {
+        let ext = hi - lo;
+        let dims = [ext.x, ext.y, ext.z].map(|e| ((e / cell).floor() as usize).clamp(1, 4096));
+        // Enlarge cells so they tile the box exactly and are never smaller than asked.
+        let cell = [ext.x / dims[0] as f64, ext.y / dims[1] as f64, ext.z / dims[2] as f64]
+            .into_iter()
+            .fold(cell, f64::max);
+        CellGrid { lo, cell, dims }
+    }
+
+    /// Cell coordinates of a point (points outside the box go to the border cells, which keeps
+    /// the search complete: two points within one cell edge still land in adjacent cells).
+    #[inline]
+    pub fn coords(&self, p: V3) -> [usize; 3] {
+        let f = |x: f64, lo: f64, n: usize| (((x - lo) / self.cell).floor().max(0.0) as usize).min(n - 1);
+        [f(p.x, self.lo.x, self.dims[0]), f(p.y, self.lo.y, self.dims[1]), f(p.z, self.lo.z, self.dims[2])]
+    }
+
+    #[inline]
+    pub fn index(&self, c: [usize; 3]) -> usize {
+        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+    }
+
+    pub fn len(&self) -> usize {
+        self.dims[0] * self.dims[1] * self.dims[2]
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// Entries of the grid: (position, body index, image), bucketed by cell (counting sort).
+pub struct CellList {
+    pub start: Vec<u32>,
+    pub entries: Vec<(V3, Neighbour)>,
+}
+
+impl CellList {
+    pub fn build(grid: &CellGrid, items: &[(V3, Neighbour)]) -> Self {
+        let mut count = vec![0u32; grid.len() + 1];
+        let cells: Vec<usize> = items.iter().map(|(p, _)| grid.index(grid.coords(*p))).collect();
+        for &c in &cells {
+            count[c + 1] += 1;
+        }
+        for i in 0..grid.len() {
+            count[i + 1] += count[i];
+        }
+        let mut fill = count.clone();
+        let mut entries = vec![(V3::ZERO, Neighbour { index: 0, image: 0 }); items.len()];
+        for (item, &c) in items.iter().zip(&cells) {
+            entries[fill[c] as usize] = *item;
+            fill[c] += 1;
+        }
+        CellList { start: count, entries }
+    }
+
+    /// Full neighbour lists (CSR) of the bodies at `points`: every entry within `range` (m) of a
+    /// point, except the point itself (image 0 of the same index). Order is by cell then entry,
+    /// the same for any thread count.
+    pub fn neighbours(&self, grid: &CellGrid, points: &[V3], range: f64) -> (Vec<u32>, Vec<Neighbour>) {
+        let r2 = range * range;
+        let lists: Vec<Vec<Neighbour>> = points
+            .par_iter()
+            .enumerate()
+            .map(|(i, &p)| {
+                let c = grid.coords(p);
+                let mut out = Vec::new();
+                for dz in -1i64..=1 {
+                    let z = c[2] as i64 + dz;
+                    if z < 0 || z >= grid.dims[2] as i64 {
+                        continue;
+                    }
+                    for dy in -1i64..=1 {
+                        let y = c[1] as i64 + dy;
+                        if y < 0 || y >= grid.dims[1] as i64 {
+                            continue;
+                        }
+                        for dx in -1i64..=1 {
+                            let x = c[0] as i64 + dx;
+                            if x < 0 || x >= grid.dims[0] as i64 {
+                                continue;
+                            }
+                            let cell = grid.index([x as usize, y as usize, z as usize]);
+                            for (q, nb) in
+                                &self.entries[self.start[cell] as usize..self.start[cell + 1] as usize]
+                            {
+                                if nb.index as usize == i && nb.image == 0 {
+                                    continue;
+                                }
+                                if (*q - p).norm2() < r2 {
+                                    out.push(*nb);
+                                }
+                            }
+                        }
+                    }
+                }
+                out
+            })
+            .collect();
+        let mut start = Vec::with_capacity(points.len() + 1);
+        start.push(0u32);
+        let mut flat = Vec::with_capacity(lists.iter().map(Vec::len).sum());
+        for l in lists {
+            flat.extend_from_slice(&l);
+            start.push(flat.len() as u32);
+        }
+        (start, flat)
+    }
+}

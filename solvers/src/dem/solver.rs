@@ -1,0 +1,584 @@
+//! `DemSolver`: a scene's silo filled, stored and discharged with particles, reported through the
+//! shared probes as a `Snapshot` for the full silo.
+
+use std::time::{Duration, Instant};
+
+use super::clump::BodyTemplate;
+use super::contact::{ContactLaw, hertz_contact_time, rayleigh_time};
+use super::filling::{InsertionVolume, random_packing};
+use super::math::{Quat, V3};
+use super::system::{OverlapStats, ParticleSystem, SystemParams, Wedge};
+use super::walls::{WallKind, WallSegment};
+use crate::engine::{
+    Material, ParticleDot, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile,
+};
+use crate::probes::{VelocityAccumulator, WallAverage, WallBands, flow_channel, steady_rate};
+use crate::scene::{Bottom, GRAVITY, InsertKind, ParticleShape, Resolution, Scene};
+
+/// Requested time steps above this fraction of the Rayleigh time are clamped to it (the papers
+/// use 10–40 %, seed 002 30 %).
+pub const MAX_RAYLEIGH_FRACTION: f64 = 0.4;
+/// Outlet open and nothing out for this long (s): the outlet is jammed (an arch has formed).
+pub const JAM_TIME_S: f64 = 1.0;
+/// Storage ends when the r.m.s. body speed falls below this fraction of √(g d).
+pub const SETTLED_SPEED_RATIO: f64 = 0.01;
+
+/// Coarse-grain multiplier of a resolution level relative to `fine`.
+fn level_multiplier(r: Resolution) -> f64 {
+    match r {
+        Resolution::Fine => 1.0,
+        Resolution::Medium => 1.4,
+        Resolution::Coarse => 2.0,
+    }
+}
+
+/// Everything derived from a scene before the run: particles, laws, step, walls, volumes.
+#[derive(Debug, Clone)]
+pub struct DemSetup {
+    pub params: SystemParams,
+    pub walls: Vec<WallSegment>,
+    /// Bodies in the modelled sector.
+    pub count: usize,
+    pub insertion: InsertionVolume,
+    /// Coarse-graining factor f actually used (radius × f).
+    pub coarse_grain: f64,
+    /// Stiffness reduction the preset states (its moduli are the real ones divided by this).
+    pub stiffness_reduction: f64,
+    /// Rayleigh time of the (coarse) particles, s.
+    pub rayleigh_time_s: f64,
+    /// Modelled fraction of the full circle.
+    pub sector_fraction: f64,
+    /// Volume-equivalent particle diameter, m (coarse).
+    pub particle_diameter_m: f64,
+    pub seed: u64,
+    pub warnings: Vec<String>,
+}
+
+impl DemSetup {
+    pub fn from_scene(scene: &Scene, opts: &RunOptions) -> Result<DemSetup, String> {
+        let pm = scene
+            .particles
+            .as_ref()
+            .ok_or_else(|| format!("{}: scene has no [particles] section", scene.name))?;
+        let g = &scene.geometry;
+        let num = &scene.numerics;
+        let mut warnings = Vec::new();
+        let level = opts.resolution.unwrap_or(num.resolution);
+        let f = num.coarse_grain_factor.max(1.0) * level_multiplier(level) / level_multiplier(num.resolution);
+        let base = match &pm.shape {
+            ParticleShape::Sphere { radius_m } => BodyTemplate::sphere(*radius_m, pm.density_kg_m3),
+            ParticleShape::Clump { spheres } => {
+                if spheres.is_empty() || spheres.len() > 8 {
+                    return Err(format!("{}: particles.shape: a clump needs 1 to 8 spheres", scene.name));
+                }
+                BodyTemplate::clump(spheres, pm.density_kg_m3, 96)
+            }
+        };
+        // Coarse-graining by similarity (Thakur, Ooi & Ahmadian 2016, Powder Technol. 293:130;
+        // Nasato et al. 2015, Procedia Eng. 102:1484): radius × f with the same density, moduli,
+        // friction, rolling friction and restitution, so bulk density and the dimensionless contact
+        // behaviour are kept; each coarse body stands for f³ real ones.
+        let template = base.scaled(f);
+        let d_eq = template.volume_equivalent_diameter();
+        let e_p = 2.0 * pm.shear_modulus_pa * (1.0 + pm.poisson_ratio);
+        let e_w = 2.0 * pm.wall_shear_modulus_pa * (1.0 + pm.wall_poisson_ratio);
+        let pp = ContactLaw::new(e_p, pm.poisson_ratio, e_p, pm.poisson_ratio, &pm.particle_particle);
+        let pw = ContactLaw::new(e_p, pm.poisson_ratio, e_w, pm.wall_poisson_ratio, &pm.particle_wall);
+        let t_r =
+            rayleigh_time(template.min_radius(), pm.density_kg_m3, pm.shear_modulus_pa, pm.poisson_ratio);
+        let mut dt = match num.time_step_s {
+            // A preset's fixed step is for its own particle size; coarse bodies allow f times more.
+            Some(s) => s * f,
+            None => num.time_step_fraction * t_r,
+        };
+        if dt > MAX_RAYLEIGH_FRACTION * t_r {
+            warnings.push(format!(
+                "time step {:.3e} s clamped to {:.0} % of the Rayleigh time ({:.3e} s)",
+                dt,
+                100.0 * MAX_RAYLEIGH_FRACTION,
+                MAX_RAYLEIGH_FRACTION * t_r
+            ));
+            dt = MAX_RAYLEIGH_FRACTION * t_r;
+        }
+        let wedge = Wedge::from_degrees(num.sector_angle_deg);
+        if wedge.is_none() && num.sector_angle_deg < 359.999 {
+            warnings.push(format!(
+                "sector {:.1}° does not divide 360°: running the full circle",
+                num.sector_angle_deg
+            ));
+        }
+        let sector_fraction = wedge.map(|w| 1.0 / w.sectors as f64).unwrap_or(1.0);
+        let angle = wedge.map(|w| w.angle).unwrap_or(2.0 * std::f64::consts::PI);
+        let b = template.bounding_radius;
+        let (r_c, z_t, top) = (g.radius_m, g.transition_z(), g.top_z());
+        let r_out = 0.5 * g.outlet_diameter();
+        // Count: the preset's (full silo) or the bed of the fill height at a solid fraction of 0.6.
+        let full_count = match pm.count {
+            Some(c) => c as f64 / f.powi(3),
+            None => bed_volume(scene) * 0.6 / template.volume,
+        };
+        let count = (full_count * sector_fraction).round().max(1.0) as usize;
+        let insertion = InsertionVolume::for_count(r_c - b, angle, z_t + b, count, template.volume);
+        if g.outlet_diameter() < 6.0 * d_eq {
+            warnings.push(format!(
+                "outlet {:.1} mm is under six particle diameters ({:.2} d, d = {:.2} mm): expect arching",
+                1e3 * g.outlet_diameter(),
+                g.outlet_diameter() / d_eq,
+                1e3 * d_eq
+            ));
+        }
+        // Walls: the silo wall up to above the insertion volume (a virtual extension), the bottom.
+        let wall_top = top.max(insertion.z_hi + 2.0 * b);
+        let mut walls = vec![WallSegment::new(WallKind::Cylinder, [r_c, z_t], [r_c, wall_top])];
+        match g.bottom {
+            Bottom::Hopper { .. } => walls.push(WallSegment::new(WallKind::Hopper, [r_out, 0.0], [r_c, z_t])),
+            Bottom::Flat { .. } => walls.push(WallSegment::new(WallKind::Floor, [r_out, 0.0], [r_c, 0.0])),
+        }
+        walls.push(WallSegment::new(WallKind::Gate, [0.0, 0.0], [r_out, 0.0]));
+        if let Some(ins) = &g.insert {
+            let rw = 0.5 * ins.diameter_m;
+            let apex = ins.height_m + rw * ins.top_angle_deg.to_radians().tan();
+            walls.push(WallSegment::new(WallKind::Insert, [0.0, apex], [rw, ins.height_m]));
+            match ins.kind {
+                InsertKind::InvertedCone => {
+                    walls.push(WallSegment::new(WallKind::Insert, [0.0, ins.height_m], [rw, ins.height_m]))
+                }
+                InsertKind::ConeTopTruncatedBottom => {
+                    let rb = 0.5 * ins.bottom_diameter_m.unwrap_or(0.0);
+                    let zb =
+                        ins.height_m - (rw - rb) * ins.bottom_angle_deg.unwrap_or(45.0).to_radians().tan();
+                    walls.push(WallSegment::new(WallKind::Insert, [rw, ins.height_m], [rb, zb]));
+                    if rb > 0.0 {
+                        walls.push(WallSegment::new(WallKind::Insert, [0.0, zb], [rb, zb]));
+                    }
+                }
+            }
+        }
+        let catch_z = -(0.02f64).max(3.0 * b);
+        let skin = 0.4 * b;
+        let m = 2.0 * b + skin;
+        let params = SystemParams {
+            template: template.clone(),
+            particle_particle: pp,
+            particle_wall: pw,
+            dt,
+            gravity: V3::new(0.0, 0.0, -GRAVITY),
+            skin,
+            wedge,
+            grid_lo: V3::new(-r_c - m, -r_c - m, catch_z - m),
+            grid_hi: V3::new(r_c + m, r_c + m, wall_top + m),
+            catch_z,
+        };
+        // Check the step against the Hertz collision time at the largest fall speed.
+        let v_fall = (2.0 * GRAVITY * (insertion.z_hi - 0.0)).sqrt();
+        let t_c = hertz_contact_time(0.5 * template.mass, 0.5 * template.min_radius(), pp.e_star, v_fall);
+        if dt > t_c / 10.0 {
+            warnings.push(format!(
+                "time step {:.2e} s is over a tenth of the Hertz collision time at {:.1} m/s ({:.2e} s)",
+                dt, v_fall, t_c
+            ));
+        }
+        Ok(DemSetup {
+            params,
+            walls,
+            count,
+            insertion,
+            coarse_grain: f,
+            stiffness_reduction: pm.stiffness_reduction,
+            rayleigh_time_s: t_r,
+            sector_fraction,
+            particle_diameter_m: d_eq,
+            seed: num.seed,
+            warnings,
+        })
+    }
+
+    /// A system filled with the scene's bodies at rest in the insertion volume.
+    pub fn build_system(&self) -> ParticleSystem {
+        let mut sys = ParticleSystem::new(self.params.clone(), self.walls.clone());
+        let placed =
+            random_packing(&self.insertion, self.params.template.bounding_radius, self.count, self.seed);
+        for (p, q) in placed {
+            let q = if self.params.template.is_sphere() { Quat::IDENTITY } else { q };
+            sys.add_body(p, q, V3::ZERO, V3::ZERO);
+        }
+        sys
+    }
+}
+
+/// Volume of the bed up to the fill height (cylinder, hopper frustum, less any insert ignored), m³.
+fn bed_volume(scene: &Scene) -> f64 {
+    let g = &scene.geometry;
+    let pi = std::f64::consts::PI;
+    let r = g.radius_m;
+    let ro = 0.5 * g.outlet_diameter();
+    let h = g.transition_z();
+    pi * r * r * g.fill_height() + pi * h / 3.0 * (r * r + r * ro + ro * ro)
+}
+
+/// The particle rung on one scene.
+pub struct DemSolver {
+    setup: DemSetup,
+    scene: Scene,
+    sys: ParticleSystem,
+    stage: Stage,
+    until_fraction: f64,
+    /// Full-silo mass at the start, kg.
+    mass_total: f64,
+    sample_every: u64,
+    pour_time: f64,
+    storage_start: f64,
+    discharge_start: Option<f64>,
+    last_outflow_t: f64,
+    last_caught: u64,
+    series: Vec<(f64, f64)>,
+    bands: WallBands,
+    wall_now: WallProfile,
+    wall_filling: Option<WallProfile>,
+    wall_avg: WallAverage,
+    vel_now: VelocityGrid,
+    vel_avg: VelocityAccumulator,
+    vel_avg_samples: usize,
+    overlap: OverlapStats,
+    overlap_max_seen: f64,
+    bulk_density: Option<f64>,
+    jammed: bool,
+    finished: bool,
+    warnings: Vec<String>,
+    wall_time: Duration,
+    steps_per_s: f64,
+    ke_last: f64,
+}
+
+impl DemSolver {
+    pub fn new(scene: &Scene, opts: &RunOptions) -> Result<DemSolver, String> {
+        let setup = DemSetup::from_scene(scene, opts)?;
+        let sys = setup.build_system();
+        if sys.pos.len() < setup.count {
+            return Err(format!(
+                "{}: could place only {} of {} particles in the insertion volume",
+                scene.name,
+                sys.pos.len(),
+                setup.count
+            ));
+        }
+        let g = &scene.geometry;
+        let mass_total = sys.pos.len() as f64 * setup.params.template.mass / setup.sector_fraction;
+        let d = setup.particle_diameter_m;
+        let n_bands = ((g.top_z() / (2.0 * d)).round() as usize).clamp(8, 40);
+        let bands = WallBands::new(g, n_bands, setup.sector_fraction);
+        let (nr, nz) = velocity_grid_dims(scene);
+        let sample_every = ((0.005 / setup.params.dt).round() as u64).max(1);
+        let pour_time = (2.0 * (setup.insertion.z_hi - setup.insertion.z_lo) / GRAVITY).sqrt();
+        let warnings = setup.warnings.clone();
+        Ok(DemSolver {
+            scene: scene.clone(),
+            sys,
+            stage: Stage::Filling,
+            until_fraction: opts.until_fraction,
+            mass_total,
+            sample_every,
+            pour_time,
+            storage_start: 0.0,
+            discharge_start: None,
+            last_outflow_t: 0.0,
+            last_caught: 0,
+            series: Vec::new(),
+            bands,
+            wall_now: WallProfile::default(),
+            wall_filling: None,
+            wall_avg: WallAverage::default(),
+            vel_now: VelocityGrid::default(),
+            vel_avg: VelocityAccumulator::new(nr, nz, g.radius_m, g.top_z()),
+            vel_avg_samples: 0,
+            overlap: OverlapStats::default(),
+            overlap_max_seen: 0.0,
+            bulk_density: None,
+            jammed: false,
+            finished: false,
+            warnings,
+            wall_time: Duration::ZERO,
+            steps_per_s: 0.0,
+            ke_last: 0.0,
+            setup,
+        })
+    }
+
+    pub fn setup(&self) -> &DemSetup {
+        &self.setup
+    }
+    pub fn system(&self) -> &ParticleSystem {
+        &self.sys
+    }
+    pub fn system_mut(&mut self) -> &mut ParticleSystem {
+        &mut self.sys
+    }
+    pub fn stage(&self) -> Stage {
+        self.stage
+    }
+    /// Settled bulk density (kg/m³), once storage has ended.
+    pub fn bulk_density(&self) -> Option<f64> {
+        self.bulk_density
+    }
+    pub fn discharge_series(&self) -> &[(f64, f64)] {
+        &self.series
+    }
+    pub fn jammed(&self) -> bool {
+        self.jammed
+    }
+    /// Discharged fraction of the full mass.
+    pub fn discharged_fraction(&self) -> f64 {
+        self.sys.caught_mass / self.setup.sector_fraction / self.mass_total
+    }
+
+    /// Runs one step and the stage logic.
+    pub fn step(&mut self) {
+        if self.finished {
+            return;
+        }
+        let sample = self.sys.steps % self.sample_every == 0;
+        self.sys.sample = sample;
+        self.sys.step();
+        if sample {
+            self.after_sample();
+        }
+    }
+
+    /// Bulk density from the body centres in a measuring cylinder in the middle of the bed
+    /// (r < R − 3d, z_t + 0.2 h … z_t + 0.7 h; the same probe as the LIGGGHTS deck), kg/m³.
+    fn measure_bulk_density(&self) -> f64 {
+        let g = &self.scene.geometry;
+        let d = self.setup.particle_diameter_m;
+        let r_m = g.radius_m - 3.0 * d;
+        let (z0, z1) = (g.transition_z() + 0.2 * g.fill_height(), g.transition_z() + 0.7 * g.fill_height());
+        let n = (0..self.sys.pos.len())
+            .filter(|&i| {
+                let p = self.sys.pos[i];
+                self.sys.active[i] && p.z >= z0 && p.z <= z1 && p.x * p.x + p.y * p.y <= r_m * r_m
+            })
+            .count();
+        let vol = std::f64::consts::PI * r_m * r_m * (z1 - z0) * self.setup.sector_fraction;
+        n as f64 * self.setup.params.template.mass / vol
+    }
+
+    fn after_sample(&mut self) {
+        let (hits, stats) = self.sys.sampled();
+        self.bands.clear();
+        for h in &hits {
+            self.bands.add(h.z, h.normal, h.shear);
+        }
+        self.wall_now = self.bands.profile();
+        self.overlap.sum_ratio += stats.sum_ratio;
+        self.overlap.contacts += stats.contacts;
+        self.overlap.max_ratio = stats.max_ratio;
+        self.overlap_max_seen = self.overlap_max_seen.max(stats.max_ratio);
+        let t = self.sys.time;
+        let ke = self.sys.kinetic_energy();
+        self.ke_last = ke;
+        let (nr, nz) = velocity_grid_dims(&self.scene);
+        let g = &self.scene.geometry;
+        let mut acc = VelocityAccumulator::new(nr, nz, g.radius_m, g.top_z());
+        for i in 0..self.sys.pos.len() {
+            if !self.sys.active[i] {
+                continue;
+            }
+            let (p, v) = (self.sys.pos[i], self.sys.vel[i]);
+            let r = (p.x * p.x + p.y * p.y).sqrt();
+            let v_r = if r > 0.0 { (p.x * v.x + p.y * v.y) / r } else { 0.0 };
+            acc.add(r, p.z, v_r, v.z, 1.0);
+            if self.stage == Stage::Discharge {
+                self.vel_avg.add(r, p.z, v_r, v.z, 1.0);
+            }
+        }
+        if self.stage == Stage::Discharge {
+            self.vel_avg_samples += 1;
+        }
+        self.vel_now = acc.grid();
+        let n = self.sys.len().max(1) as f64;
+        let d = self.setup.particle_diameter_m;
+        let v_settled = SETTLED_SPEED_RATIO * (GRAVITY * d).sqrt();
+        match self.stage {
+            Stage::Filling => {
+                if t >= self.pour_time {
+                    self.stage = Stage::Storage;
+                    self.storage_start = t;
+                }
+            }
+            Stage::Storage => {
+                let v_rms = (2.0 * ke / (n * self.setup.params.template.mass)).sqrt();
+                let waited = t - self.storage_start;
+                if (v_rms < v_settled && waited > 0.05) || waited > 3.0 {
+                    if v_rms >= v_settled {
+                        self.warnings.push(format!(
+                            "bed not settled after 3 s of storage (r.m.s. speed {v_rms:.2e} m/s): discharging anyway"
+                        ));
+                    }
+                    self.bulk_density = Some(self.measure_bulk_density());
+                    self.wall_filling = Some(self.wall_now.clone());
+                    if self.until_fraction <= 0.0 {
+                        self.stage = Stage::Done;
+                        self.finished = true;
+                        return;
+                    }
+                    for w in &mut self.sys.walls {
+                        if w.kind == WallKind::Gate {
+                            w.active = false;
+                        }
+                    }
+                    self.stage = Stage::Discharge;
+                    self.discharge_start = Some(t);
+                    self.last_outflow_t = t;
+                    self.series.push((0.0, 0.0));
+                }
+            }
+            Stage::Discharge => {
+                let t0 = self.discharge_start.unwrap_or(t);
+                let out = self.sys.caught_mass / self.setup.sector_fraction;
+                self.series.push((t - t0, out));
+                if self.sys.caught > self.last_caught {
+                    self.last_caught = self.sys.caught;
+                    self.last_outflow_t = t;
+                }
+                if t - t0 > 0.2 {
+                    self.wall_avg.add(&self.wall_now);
+                }
+                let frac = self.discharged_fraction();
+                if frac >= self.until_fraction.min(1.0) - 1e-12 || self.sys.is_empty() {
+                    self.stage = Stage::Done;
+                    self.finished = true;
+                } else if t - self.last_outflow_t > JAM_TIME_S {
+                    if frac < 0.9 {
+                        self.jammed = true;
+                        self.warnings.push(format!(
+                            "jammed: no outflow for {JAM_TIME_S} s at {:.1} % discharged (an arch over the outlet)",
+                            100.0 * frac
+                        ));
+                    }
+                    self.stage = Stage::Done;
+                    self.finished = true;
+                }
+            }
+            Stage::Done => {}
+        }
+    }
+
+    /// Runs until the run is finished or `max_time_s` of simulated time has passed.
+    pub fn run_to_end(&mut self, max_time_s: f64) {
+        let start = Instant::now();
+        let s0 = self.sys.steps;
+        while !self.finished && self.sys.time < max_time_s {
+            self.step();
+        }
+        self.account(start.elapsed(), self.sys.steps - s0);
+    }
+
+    fn account(&mut self, spent: Duration, steps: u64) {
+        self.wall_time += spent;
+        if spent.as_secs_f64() > 0.0 {
+            self.steps_per_s = steps as f64 / spent.as_secs_f64();
+        }
+    }
+
+    /// The steady discharge rate fit (20–80 % discharged), if there are enough samples.
+    pub fn steady_rate(&self) -> Option<crate::probes::SteadyRate> {
+        steady_rate(&self.series, self.mass_total, 0.2, 0.8)
+    }
+}
+
+fn velocity_grid_dims(scene: &Scene) -> (usize, usize) {
+    let g = &scene.geometry;
+    let nr = 20;
+    let nz = ((nr as f64 * g.top_z() / g.radius_m).round() as usize).clamp(4, 400);
+    (nr, nz)
+}
+
+impl Solver for DemSolver {
+    fn advance(&mut self, budget: Duration) {
+        let start = Instant::now();
+        let s0 = self.sys.steps;
+        loop {
+            self.step();
+            if self.finished || ((self.sys.steps - s0) % 8 == 0 && start.elapsed() >= budget) {
+                break;
+            }
+        }
+        self.account(start.elapsed(), self.sys.steps - s0);
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        let mut s = Snapshot::empty(Rung::Dem, &self.scene.name);
+        s.stage = self.stage;
+        s.time_s = self.sys.time;
+        s.steps = self.sys.steps;
+        s.wall_time_s = self.wall_time.as_secs_f64();
+        s.steps_per_s = self.steps_per_s;
+        s.time_step_s = self.setup.params.dt;
+        s.discharged_fraction = self.discharged_fraction();
+        s.mass_total_kg = self.mass_total;
+        s.wall_now = self.wall_now.clone();
+        s.wall_filling = self.wall_filling.clone();
+        s.wall_discharge_avg = self.wall_avg.mean();
+        let grid = if self.vel_avg_samples > 0 { self.vel_avg.grid() } else { self.vel_now.clone() };
+        let fc = flow_channel(&grid, self.scene.numerics.rcv, 1e-3);
+        s.flow_channel = fc.boundary;
+        s.fcb_wall_z_m = fc.wall_intersection_z;
+        s.velocity = Some(grid);
+        let r_dot = 0.5 * self.setup.particle_diameter_m;
+        s.material = Material::Particles(
+            (0..self.sys.pos.len())
+                .filter(|&i| self.sys.active[i])
+                .map(|i| {
+                    let p = self.sys.pos[i];
+                    ParticleDot {
+                        r_m: (p.x * p.x + p.y * p.y).sqrt(),
+                        z_m: p.z,
+                        radius_m: r_dot,
+                        speed_m_s: self.sys.vel[i].norm(),
+                    }
+                })
+                .collect(),
+        );
+        s.discharge_series = self.series.clone();
+        s.warnings = self.warnings.clone();
+        let mean_overlap = if self.overlap.contacts > 0 {
+            self.overlap.sum_ratio / self.overlap.contacts as f64
+        } else {
+            0.0
+        };
+        if mean_overlap > 0.01 || self.overlap_max_seen > 0.1 {
+            s.warnings.push(format!(
+                "overlap large for the reduced stiffness: mean {:.2} %, max {:.1} % of the radius",
+                100.0 * mean_overlap,
+                100.0 * self.overlap_max_seen
+            ));
+        }
+        s.jammed = self.jammed;
+        let n = self.sys.len() as f64;
+        let m = &mut s.metrics;
+        m.insert("particles".into(), n);
+        m.insert("particles_full_silo".into(), n / self.setup.sector_fraction);
+        m.insert("particle_steps_per_s".into(), self.steps_per_s * n);
+        if let Some(b) = self.bulk_density {
+            m.insert("bulk_density_kg_m3".into(), b);
+        }
+        m.insert("particle_diameter_m".into(), self.setup.particle_diameter_m);
+        m.insert("mean_overlap_ratio".into(), mean_overlap);
+        m.insert("max_overlap_ratio".into(), self.overlap_max_seen);
+        m.insert("coarse_grain_factor".into(), self.setup.coarse_grain);
+        m.insert("stiffness_reduction".into(), self.setup.stiffness_reduction);
+        m.insert("rayleigh_time_s".into(), self.setup.rayleigh_time_s);
+        m.insert("time_step_rayleigh_fraction".into(), self.setup.params.dt / self.setup.rayleigh_time_s);
+        m.insert("sector_angle_deg".into(), 360.0 * self.setup.sector_fraction);
+        m.insert("kinetic_energy_j".into(), self.ke_last / self.setup.sector_fraction);
+        m.insert("neighbour_rebuilds".into(), self.sys.rebuilds as f64);
+        if let Some(fit) = self.steady_rate() {
+            m.insert("discharge_rate_kg_s".into(), fit.rate_kg_s);
+            m.insert("r_squared".into(), fit.r_squared);
+        }
+        s
+    }
+
+    fn finished(&self) -> bool {
+        self.finished
+    }
+}

@@ -1,0 +1,569 @@
+//! The particle system: bodies, walls, periodic wedge, contact history, and one time step
+//! (velocity Verlet, forces gathered per body in parallel).
+
+use rayon::prelude::*;
+
+use super::broad_phase::{CellGrid, CellList, Neighbour};
+use super::clump::BodyTemplate;
+use super::contact::{ContactLaw, hertz_mindlin, rolling_torque};
+use super::math::{Quat, V3};
+use super::walls::WallSegment;
+
+/// Tangential history of one contact, keyed by (partner, image, my sphere, partner sphere).
+#[derive(Debug, Clone, Copy)]
+struct History {
+    key: u64,
+    delta_t: V3,
+}
+
+const WALL_PARTNER: u64 = 0xFFFF_FFFF;
+
+#[inline]
+fn key(partner: u64, image: u8, a: usize, b: usize) -> u64 {
+    (partner << 32) | ((image as u64) << 16) | ((a as u64 & 0xFF) << 8) | (b as u64 & 0xFF)
+}
+
+/// A rotationally periodic wedge 0 ≤ azimuth < angle about the z axis (NUMERICS.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wedge {
+    /// Sector angle Θ, rad.
+    pub angle: f64,
+    /// Number of sectors in the full circle, 360° / Θ.
+    pub sectors: u8,
+}
+
+impl Wedge {
+    /// A wedge of `deg` degrees; `None` for the full circle (or an angle that does not divide 360°).
+    pub fn from_degrees(deg: f64) -> Option<Wedge> {
+        let n = (360.0 / deg).round();
+        if deg >= 359.999 || n < 2.0 || (360.0 / n - deg).abs() > 1e-6 {
+            return None;
+        }
+        Some(Wedge { angle: deg.to_radians(), sectors: n as u8 })
+    }
+    #[inline]
+    fn cos_sin(&self, k: i64) -> (f64, f64) {
+        let a = self.angle * k as f64;
+        (a.cos(), a.sin())
+    }
+    /// Distance (m) in the horizontal plane from a point to the wedge region.
+    fn distance_to_region(&self, p: V3) -> f64 {
+        let phi = p.y.atan2(p.x);
+        if phi >= 0.0 && phi <= self.angle {
+            return 0.0;
+        }
+        let ray = |a: f64| {
+            let (ux, uy) = (a.cos(), a.sin());
+            let t = p.x * ux + p.y * uy;
+            if t <= 0.0 {
+                (p.x * p.x + p.y * p.y).sqrt()
+            } else {
+                ((p.x - t * ux).powi(2) + (p.y - t * uy).powi(2)).sqrt()
+            }
+        };
+        ray(0.0).min(ray(self.angle))
+    }
+}
+
+/// Contact statistics sampled on a step with `sample` set.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OverlapStats {
+    pub sum_ratio: f64,
+    pub max_ratio: f64,
+    pub contacts: u64,
+}
+
+/// A contact with the silo wall, for the wall-pressure probe.
+#[derive(Debug, Clone, Copy)]
+pub struct WallHit {
+    /// Height of the contact point, m.
+    pub z: f64,
+    /// Normal force, N (compression positive).
+    pub normal: f64,
+    /// Tangential force magnitude, N.
+    pub shear: f64,
+}
+
+/// Per-body output of the force loop.
+#[derive(Debug, Clone, Default)]
+struct Accumulator {
+    force: V3,
+    torque: V3,
+    hist: Vec<History>,
+    wall_hits: Vec<WallHit>,
+    stats: OverlapStats,
+}
+
+/// Everything the time step needs besides the bodies.
+#[derive(Debug, Clone)]
+pub struct SystemParams {
+    pub template: BodyTemplate,
+    pub particle_particle: ContactLaw,
+    pub particle_wall: ContactLaw,
+    /// Time step, s.
+    pub dt: f64,
+    /// Gravity, m/s².
+    pub gravity: V3,
+    /// Verlet skin, m.
+    pub skin: f64,
+    pub wedge: Option<Wedge>,
+    /// Box for the cell grid, m (bodies outside are kept in its border cells).
+    pub grid_lo: V3,
+    pub grid_hi: V3,
+    /// Bodies whose centre falls below this height leave the system and are counted, m.
+    pub catch_z: f64,
+}
+
+/// The bodies and their state.
+pub struct ParticleSystem {
+    pub params: SystemParams,
+    pub walls: Vec<WallSegment>,
+    /// Persistent body ids (indices change when bodies are sorted by cell).
+    pub id: Vec<u32>,
+    pub pos: Vec<V3>,
+    pub vel: Vec<V3>,
+    /// Angular velocity in the world frame, rad/s.
+    pub omega: Vec<V3>,
+    /// Angular momentum in the world frame, kg m²/s (clumps only).
+    pub angmom: Vec<V3>,
+    pub quat: Vec<Quat>,
+    pub active: Vec<bool>,
+    acc: Vec<Accumulator>,
+    hist_old: Vec<Vec<History>>,
+    pos_at_build: Vec<V3>,
+    nb_start: Vec<u32>,
+    nb: Vec<Neighbour>,
+    wall_near: Vec<u32>,
+    grid: CellGrid,
+    next_id: u32,
+    /// Steps taken, simulated time (s), neighbour-list builds.
+    pub steps: u64,
+    pub time: f64,
+    pub rebuilds: u64,
+    /// Bodies that have left below the catch plane, and their mass (kg, modelled sector).
+    pub caught: u64,
+    pub caught_mass: f64,
+    /// Set before a step to collect wall hits and overlap statistics on it.
+    pub sample: bool,
+}
+
+impl ParticleSystem {
+    pub fn new(params: SystemParams, walls: Vec<WallSegment>) -> Self {
+        let cell = 2.0 * params.template.bounding_radius + params.skin;
+        let grid = CellGrid::new(params.grid_lo, params.grid_hi, cell);
+        ParticleSystem {
+            params,
+            walls,
+            id: Vec::new(),
+            pos: Vec::new(),
+            vel: Vec::new(),
+            omega: Vec::new(),
+            angmom: Vec::new(),
+            quat: Vec::new(),
+            active: Vec::new(),
+            acc: Vec::new(),
+            hist_old: Vec::new(),
+            pos_at_build: Vec::new(),
+            nb_start: vec![0],
+            nb: Vec::new(),
+            wall_near: Vec::new(),
+            grid,
+            next_id: 0,
+            steps: 0,
+            time: 0.0,
+            rebuilds: 0,
+            caught: 0,
+            caught_mass: 0.0,
+            sample: false,
+        }
+    }
+
+    /// Adds a body at `pos` with orientation `quat`, velocity `vel` and angular velocity `omega`.
+    pub fn add_body(&mut self, pos: V3, quat: Quat, vel: V3, omega: V3) {
+        self.id.push(self.next_id);
+        self.next_id += 1;
+        self.pos.push(pos);
+        self.vel.push(vel);
+        self.omega.push(omega);
+        let t = &self.params.template;
+        let body = quat.rotate_inv(omega);
+        let l = quat.rotate(V3::new(body.x * t.inertia.x, body.y * t.inertia.y, body.z * t.inertia.z));
+        self.angmom.push(l);
+        self.quat.push(quat);
+        self.active.push(true);
+        self.acc.push(Accumulator::default());
+        self.hist_old.push(Vec::new());
+        self.pos_at_build.push(V3::new(f64::INFINITY, 0.0, 0.0));
+    }
+
+    /// Number of bodies still in the system.
+    pub fn len(&self) -> usize {
+        self.active.iter().filter(|a| **a).count()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Kinetic energy (translation + rotation) of the bodies in the system, J.
+    pub fn kinetic_energy(&self) -> f64 {
+        let t = &self.params.template;
+        (0..self.pos.len())
+            .filter(|&i| self.active[i])
+            .map(|i| {
+                let w = self.quat[i].rotate_inv(self.omega[i]);
+                0.5 * t.mass * self.vel[i].norm2()
+                    + 0.5 * (t.inertia.x * w.x * w.x + t.inertia.y * w.y * w.y + t.inertia.z * w.z * w.z)
+            })
+            .sum()
+    }
+
+    /// Wall hits and overlap statistics of the last sampled step.
+    pub fn sampled(&self) -> (Vec<WallHit>, OverlapStats) {
+        let mut hits = Vec::new();
+        let mut s = OverlapStats::default();
+        for a in &self.acc {
+            hits.extend_from_slice(&a.wall_hits);
+            s.sum_ratio += a.stats.sum_ratio;
+            s.contacts += a.stats.contacts;
+            s.max_ratio = s.max_ratio.max(a.stats.max_ratio);
+        }
+        (hits, s)
+    }
+
+    /// Contact force currently on each body (N), for tests.
+    pub fn forces(&self) -> Vec<V3> {
+        self.acc.iter().map(|a| a.force).collect()
+    }
+
+    /// World positions of the spheres of body `i`, m.
+    pub fn sphere_centres(&self, i: usize) -> impl Iterator<Item = V3> + '_ {
+        let (p, q) = (self.pos[i], self.quat[i]);
+        self.params.template.centres.iter().map(move |c| p + q.rotate(*c))
+    }
+
+    /// Neighbour list rebuild: periodic wrap, removal of caught bodies, sort by cell, lists.
+    fn rebuild(&mut self) {
+        self.rebuilds += 1;
+        // 1. Rotational periodicity: bring every body back into [0, Θ), rotating its state.
+        if let Some(w) = self.params.wedge {
+            let mut wrap_by_id = vec![0i64; self.next_id as usize];
+            for i in 0..self.pos.len() {
+                let phi = self.pos[i].y.atan2(self.pos[i].x);
+                let k = -(phi / w.angle).floor() as i64;
+                if k != 0 && self.active[i] {
+                    let (c, s) = w.cos_sin(k);
+                    self.pos[i] = self.pos[i].rot_z(c, s);
+                    self.vel[i] = self.vel[i].rot_z(c, s);
+                    self.omega[i] = self.omega[i].rot_z(c, s);
+                    self.angmom[i] = self.angmom[i].rot_z(c, s);
+                    let qz = Quat::from_axis_angle(V3::new(0.0, 0.0, 1.0), w.angle * k as f64);
+                    self.quat[i] = qz.mul(self.quat[i]).normalized();
+                    for h in &mut self.acc[i].hist {
+                        h.delta_t = h.delta_t.rot_z(c, s);
+                    }
+                    wrap_by_id[self.id[i] as usize] = k;
+                }
+            }
+            // Contact keys follow the pair across the cut: image k' = k + w_i − w_j (mod sectors).
+            let n = w.sectors as i64;
+            for i in 0..self.pos.len() {
+                let wi = wrap_by_id[self.id[i] as usize];
+                for h in &mut self.acc[i].hist {
+                    let partner = h.key >> 32;
+                    if partner == WALL_PARTNER {
+                        continue;
+                    }
+                    let wj = wrap_by_id[partner as usize];
+                    if wi == 0 && wj == 0 {
+                        continue;
+                    }
+                    let image = ((h.key >> 16) & 0xFF) as i64;
+                    let new_image = (image + wi - wj).rem_euclid(n) as u8;
+                    h.key = key(partner, new_image, ((h.key >> 8) & 0xFF) as usize, (h.key & 0xFF) as usize);
+                }
+            }
+        }
+        // 2. Drop caught bodies; sort the rest by cell for memory locality.
+        let mut order: Vec<(usize, usize)> = (0..self.pos.len())
+            .filter(|&i| self.active[i])
+            .map(|i| (self.grid.index(self.grid.coords(self.pos[i])), i))
+            .collect();
+        order.sort_unstable();
+        let perm: Vec<usize> = order.into_iter().map(|(_, i)| i).collect();
+        macro_rules! permute {
+            ($v:expr) => {
+                $v = perm.iter().map(|&i| $v[i]).collect()
+            };
+        }
+        permute!(self.id);
+        permute!(self.pos);
+        permute!(self.vel);
+        permute!(self.omega);
+        permute!(self.angmom);
+        permute!(self.quat);
+        let mut acc = std::mem::take(&mut self.acc);
+        self.acc = perm.iter().map(|&i| std::mem::take(&mut acc[i])).collect();
+        self.hist_old = vec![Vec::new(); perm.len()];
+        self.active = vec![true; perm.len()];
+        self.pos_at_build = self.pos.clone();
+        // 3. Cell list with periodic images near the cut planes, then full neighbour lists.
+        let range = 2.0 * self.params.template.bounding_radius + self.params.skin;
+        let mut items: Vec<(V3, Neighbour)> =
+            self.pos.iter().enumerate().map(|(i, p)| (*p, Neighbour { index: i as u32, image: 0 })).collect();
+        if let Some(w) = self.params.wedge {
+            for k in 1..w.sectors as i64 {
+                let (c, s) = w.cos_sin(k);
+                for (i, p) in self.pos.iter().enumerate() {
+                    let q = p.rot_z(c, s);
+                    if w.distance_to_region(q) < range {
+                        items.push((q, Neighbour { index: i as u32, image: k as u8 }));
+                    }
+                }
+            }
+        }
+        let cells = CellList::build(&self.grid, &items);
+        let (start, nb) = cells.neighbours(&self.grid, &self.pos, range);
+        self.nb_start = start;
+        self.nb = nb;
+        // Walls within reach of each body (bit mask over the wall list).
+        let reach = self.params.template.bounding_radius + 0.5 * self.params.skin;
+        self.wall_near = self
+            .pos
+            .iter()
+            .map(|p| {
+                self.walls.iter().enumerate().fold(0u32, |m, (w, seg)| {
+                    if seg.distance(*p) < reach + 0.5 * self.params.skin { m | (1 << w) } else { m }
+                })
+            })
+            .collect();
+    }
+
+    fn needs_rebuild(&self) -> bool {
+        let half2 = (0.5 * self.params.skin).powi(2);
+        self.nb_start.len() != self.pos.len() + 1
+            || self
+                .pos
+                .par_iter()
+                .zip(&self.pos_at_build)
+                .zip(&self.active)
+                .any(|((p, b), a)| *a && (*p - *b).norm2() > half2)
+    }
+
+    /// Forces and torques on every body from contacts, walls and gravity.
+    pub fn compute_forces(&mut self) {
+        if self.needs_rebuild() {
+            self.rebuild();
+        }
+        for (a, old) in self.acc.iter_mut().zip(self.hist_old.iter_mut()) {
+            std::mem::swap(&mut a.hist, old);
+        }
+        let p = &self.params;
+        let t = &p.template;
+        let (pos, vel, omega, quat, id) = (&self.pos, &self.vel, &self.omega, &self.quat, &self.id);
+        let (nb_start, nb, walls, wall_near) = (&self.nb_start, &self.nb, &self.walls, &self.wall_near);
+        let sample = self.sample;
+        let m_pp = 0.5 * t.mass;
+        let is_sphere = t.is_sphere();
+        let rot: Vec<(f64, f64)> = p
+            .wedge
+            .map(|w| (0..w.sectors as i64).map(|k| w.cos_sin(k)).collect())
+            .unwrap_or_else(|| vec![(1.0, 0.0)]);
+        let active = &self.active;
+        self.acc.par_iter_mut().zip(self.hist_old.par_iter()).enumerate().for_each(|(i, (acc, old))| {
+            acc.hist.clear();
+            acc.wall_hits.clear();
+            acc.stats = OverlapStats::default();
+            if !active[i] {
+                acc.force = V3::ZERO;
+                acc.torque = V3::ZERO;
+                return;
+            }
+            let xi = pos[i];
+            let (vi, wi) = (vel[i], omega[i]);
+            let mut f = p.gravity * t.mass;
+            let mut tq = V3::ZERO;
+            let find = |k: u64| old.iter().find(|h| h.key == k).map(|h| h.delta_t).unwrap_or(V3::ZERO);
+            let spheres_i: [V3; 8] = std::array::from_fn(|a| {
+                if a < t.centres.len() {
+                    if is_sphere { xi } else { xi + quat[i].rotate(t.centres[a]) }
+                } else {
+                    V3::ZERO
+                }
+            });
+            let ns = t.centres.len().min(8);
+            for n in &nb[nb_start[i] as usize..nb_start[i + 1] as usize] {
+                let j = n.index as usize;
+                let (c, s) = rot[n.image as usize];
+                let xj = pos[j].rot_z(c, s);
+                let (vj, wj) = (vel[j].rot_z(c, s), omega[j].rot_z(c, s));
+                for a in 0..ns {
+                    let xa = spheres_i[a];
+                    let ra = t.radii[a];
+                    for b in 0..ns {
+                        let xb =
+                            if is_sphere { xj } else { (pos[j] + quat[j].rotate(t.centres[b])).rot_z(c, s) };
+                        let rb = t.radii[b];
+                        let d = xa - xb;
+                        let dist2 = d.norm2();
+                        let rs = ra + rb;
+                        if dist2 >= rs * rs || dist2 == 0.0 {
+                            continue;
+                        }
+                        let dist = dist2.sqrt();
+                        let nrm = d / dist;
+                        let overlap = rs - dist;
+                        // Contact point, written so both bodies compute the same point.
+                        let cp = (xa + xb) * 0.5 - nrm * (0.5 * (ra - rb));
+                        let v_rel = (vi + wi.cross(cp - xi)) - (vj + wj.cross(cp - xj));
+                        let r_eff = ra * rb / rs;
+                        let k = key(id[j] as u64, n.image, a, b);
+                        let mut dt_hist = find(k);
+                        let cf = hertz_mindlin(
+                            &p.particle_particle,
+                            r_eff,
+                            m_pp,
+                            overlap,
+                            nrm,
+                            v_rel,
+                            p.dt,
+                            &mut dt_hist,
+                        );
+                        acc.hist.push(History { key: k, delta_t: dt_hist });
+                        f += cf.force;
+                        tq += (cp - xi).cross(cf.force);
+                        tq += rolling_torque(&p.particle_particle, cf.normal_elastic, r_eff, wi - wj, nrm);
+                        if sample {
+                            let ratio = overlap / ra.min(rb);
+                            acc.stats.sum_ratio += ratio;
+                            acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
+                            acc.stats.contacts += 1;
+                        }
+                    }
+                }
+            }
+            let mask = wall_near[i];
+            if mask != 0 {
+                for (w, seg) in walls.iter().enumerate() {
+                    if mask & (1 << w) == 0 || !seg.active {
+                        continue;
+                    }
+                    for a in 0..ns {
+                        let ra = t.radii[a];
+                        let Some(touch) = seg.touch(spheres_i[a], ra) else { continue };
+                        let nrm = touch.normal;
+                        let cp = spheres_i[a] - nrm * (ra - 0.5 * touch.overlap);
+                        let v_rel = vi + wi.cross(cp - xi);
+                        let k = key(WALL_PARTNER, w as u8, a, 0);
+                        let mut dt_hist = find(k);
+                        let cf = hertz_mindlin(
+                            &p.particle_wall,
+                            ra,
+                            t.mass,
+                            touch.overlap,
+                            nrm,
+                            v_rel,
+                            p.dt,
+                            &mut dt_hist,
+                        );
+                        acc.hist.push(History { key: k, delta_t: dt_hist });
+                        f += cf.force;
+                        tq += (cp - xi).cross(cf.force);
+                        tq += rolling_torque(&p.particle_wall, cf.normal_elastic, ra, wi, nrm);
+                        if sample {
+                            let ratio = touch.overlap / ra;
+                            acc.stats.sum_ratio += ratio;
+                            acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
+                            acc.stats.contacts += 1;
+                            if seg.is_silo_wall() {
+                                acc.wall_hits.push(WallHit {
+                                    z: touch.point.z,
+                                    normal: cf.normal,
+                                    shear: cf.tangential,
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+            acc.force = f;
+            acc.torque = tq;
+        });
+    }
+
+    /// Half a velocity kick: v += dt/2 F/m, and the rotational counterpart.
+    fn half_kick(&mut self) {
+        let t = &self.params.template;
+        let h = 0.5 * self.params.dt;
+        let inv_m = 1.0 / t.mass;
+        let is_sphere = t.is_sphere();
+        let inertia = t.inertia;
+        let acc = &self.acc;
+        self.vel
+            .par_iter_mut()
+            .zip(self.omega.par_iter_mut())
+            .zip(self.angmom.par_iter_mut())
+            .zip(self.quat.par_iter())
+            .enumerate()
+            .for_each(|(i, (((v, w), l), q))| {
+                *v += acc[i].force * (h * inv_m);
+                if is_sphere {
+                    *w += acc[i].torque * (h / inertia.x);
+                } else {
+                    *l += acc[i].torque * h;
+                    let lb = q.rotate_inv(*l);
+                    *w = q.rotate(V3::new(lb.x / inertia.x, lb.y / inertia.y, lb.z / inertia.z));
+                }
+            });
+    }
+
+    /// Drift: x += dt v; orientation turned by ω dt (exact rotation about ω).
+    fn drift(&mut self) {
+        let dt = self.params.dt;
+        let is_sphere = self.params.template.is_sphere();
+        let inertia = self.params.template.inertia;
+        self.pos
+            .par_iter_mut()
+            .zip(self.vel.par_iter())
+            .zip(self.quat.par_iter_mut())
+            .zip(self.omega.par_iter_mut())
+            .zip(self.angmom.par_iter())
+            .for_each(|((((x, v), q), w), l)| {
+                *x += *v * dt;
+                if !is_sphere {
+                    // Rotate by the mid-step angular velocity (from L in the half-turned frame).
+                    let half = Quat::from_rotation_vector(*w * (0.5 * dt)).mul(*q).normalized();
+                    let lb = half.rotate_inv(*l);
+                    let wm = half.rotate(V3::new(lb.x / inertia.x, lb.y / inertia.y, lb.z / inertia.z));
+                    *q = Quat::from_rotation_vector(wm * dt).mul(*q).normalized();
+                    let lb = q.rotate_inv(*l);
+                    *w = q.rotate(V3::new(lb.x / inertia.x, lb.y / inertia.y, lb.z / inertia.z));
+                }
+            });
+    }
+
+    /// One velocity-Verlet step (as LIGGGHTS `nve/sphere`): kick, drift, forces, kick.
+    pub fn step(&mut self) {
+        if self.steps == 0 && self.nb_start.len() != self.pos.len() + 1 {
+            self.compute_forces();
+        }
+        self.half_kick();
+        self.drift();
+        // Bodies below the catch plane leave and are counted.
+        let catch = self.params.catch_z;
+        for i in 0..self.pos.len() {
+            if self.active[i] && self.pos[i].z < catch {
+                self.active[i] = false;
+                // Parked far away (no contacts) until the next rebuild drops it.
+                self.pos[i] = V3::new(0.0, 0.0, -1.0e6 - i as f64);
+                self.vel[i] = V3::ZERO;
+                self.caught += 1;
+                self.caught_mass += self.params.template.mass;
+            }
+        }
+        self.compute_forces();
+        self.half_kick();
+        self.steps += 1;
+        self.time += self.params.dt;
+    }
+}
