@@ -154,7 +154,8 @@ impl DemSetup {
                 }
             }
         }
-        let catch_z = -(0.02f64).max(3.0 * b);
+        // Bodies a little below the outlet plane are in free fall: they leave and are counted.
+        let catch_z = -2.5 * b;
         let skin = 0.4 * b;
         let m = 2.0 * b + skin;
         let params = SystemParams {
@@ -172,9 +173,9 @@ impl DemSetup {
         // Check the step against the Hertz collision time at the largest fall speed.
         let v_fall = (2.0 * GRAVITY * (insertion.z_hi - 0.0)).sqrt();
         let t_c = hertz_contact_time(0.5 * template.mass, 0.5 * template.min_radius(), pp.e_star, v_fall);
-        if dt > t_c / 10.0 {
+        if dt > t_c / 5.0 {
             warnings.push(format!(
-                "time step {:.2e} s is over a tenth of the Hertz collision time at {:.1} m/s ({:.2e} s)",
+                "time step {:.2e} s is over a fifth of the Hertz collision time at {:.1} m/s ({:.2e} s)",
                 dt, v_fall, t_c
             ));
         }

@@ -145,6 +145,7 @@ pub struct ParticleSystem {
     pub caught_mass: f64,
     /// Set before a step to collect wall hits and overlap statistics on it.
     pub sample: bool,
+    sphere_pos: Vec<V3>,
 }
 
 impl ParticleSystem {
@@ -175,6 +176,7 @@ impl ParticleSystem {
             caught: 0,
             caught_mass: 0.0,
             sample: false,
+            sphere_pos: Vec::new(),
         }
     }
 
@@ -360,7 +362,19 @@ impl ParticleSystem {
         }
         let p = &self.params;
         let t = &p.template;
-        let (pos, vel, omega, quat, id) = (&self.pos, &self.vel, &self.omega, &self.quat, &self.id);
+        let ns_all = t.centres.len();
+        // World positions of every body's spheres, once per step (clumps only).
+        if !t.is_sphere() {
+            let (pos, quat, centres) = (&self.pos, &self.quat, &t.centres);
+            self.sphere_pos.resize(pos.len() * ns_all, V3::ZERO);
+            self.sphere_pos.par_chunks_mut(ns_all).enumerate().for_each(|(i, out)| {
+                for (o, c) in out.iter_mut().zip(centres) {
+                    *o = pos[i] + quat[i].rotate(*c);
+                }
+            });
+        }
+        let sphere_pos = &self.sphere_pos;
+        let (pos, vel, omega, id) = (&self.pos, &self.vel, &self.omega, &self.id);
         let (nb_start, nb, walls, wall_near) = (&self.nb_start, &self.nb, &self.walls, &self.wall_near);
         let sample = self.sample;
         let m_pp = 0.5 * t.mass;
@@ -384,25 +398,29 @@ impl ParticleSystem {
             let mut f = p.gravity * t.mass;
             let mut tq = V3::ZERO;
             let find = |k: u64| old.iter().find(|h| h.key == k).map(|h| h.delta_t).unwrap_or(V3::ZERO);
-            let spheres_i: [V3; 8] = std::array::from_fn(|a| {
-                if a < t.centres.len() {
-                    if is_sphere { xi } else { xi + quat[i].rotate(t.centres[a]) }
-                } else {
-                    V3::ZERO
-                }
-            });
-            let ns = t.centres.len().min(8);
+            let ns = ns_all;
+            let spheres_i: &[V3] =
+                if is_sphere { std::slice::from_ref(&pos[i]) } else { &sphere_pos[i * ns..(i + 1) * ns] };
             for n in &nb[nb_start[i] as usize..nb_start[i + 1] as usize] {
                 let j = n.index as usize;
                 let (c, s) = rot[n.image as usize];
                 let xj = pos[j].rot_z(c, s);
-                let (vj, wj) = (vel[j].rot_z(c, s), omega[j].rot_z(c, s));
+                let (vj, wj) = if n.image == 0 {
+                    (vel[j], omega[j])
+                } else {
+                    (vel[j].rot_z(c, s), omega[j].rot_z(c, s))
+                };
                 for a in 0..ns {
                     let xa = spheres_i[a];
                     let ra = t.radii[a];
                     for b in 0..ns {
-                        let xb =
-                            if is_sphere { xj } else { (pos[j] + quat[j].rotate(t.centres[b])).rot_z(c, s) };
+                        let xb = if is_sphere {
+                            xj
+                        } else if n.image == 0 {
+                            sphere_pos[j * ns + b]
+                        } else {
+                            sphere_pos[j * ns + b].rot_z(c, s)
+                        };
                         let rb = t.radii[b];
                         let d = xa - xb;
                         let dist2 = d.norm2();
