@@ -81,56 +81,74 @@ impl CellList {
         CellList { start: count, entries }
     }
 
-    /// Full neighbour lists (CSR) of the bodies at `points`: every entry within `range` (m) of a
-    /// point, except the point itself (image 0 of the same index). Order is by cell then entry,
-    /// the same for any thread count.
-    pub fn neighbours(&self, grid: &CellGrid, points: &[V3], range: f64) -> (Vec<u32>, Vec<Neighbour>) {
-        let r2 = range * range;
-        let lists: Vec<Vec<Neighbour>> = points
-            .par_iter()
-            .enumerate()
-            .map(|(i, &p)| {
-                let c = grid.coords(p);
-                let mut out = Vec::new();
-                for dz in -1i64..=1 {
-                    let z = c[2] as i64 + dz;
-                    if z < 0 || z >= grid.dims[2] as i64 {
+    /// Full neighbour lists (CSR) of the active bodies at `points`: every entry within `range` (m)
+    /// of a point, except the point itself (image 0 of the same index). Order is by cell then
+    /// entry, the same for any thread count.
+    pub fn neighbours(
+        &self,
+        grid: &CellGrid,
+        points: &[V3],
+        active: &[bool],
+        range: f64,
+    ) -> (Vec<u32>, Vec<Neighbour>) {
+        let mut cap = 32;
+        loop {
+            let mut flat = vec![Neighbour { index: 0, image: 0 }; points.len() * cap];
+            let mut counts = vec![0usize; points.len()];
+            flat.par_chunks_mut(cap).zip(counts.par_iter_mut()).enumerate().for_each(|(i, (out, count))| {
+                if active[i] {
+                    *count = self.scan(grid, points[i], i, range * range, out);
+                }
+            });
+            let most = counts.iter().copied().max().unwrap_or(0);
+            if most > cap {
+                cap = most;
+                continue;
+            }
+            let mut start = Vec::with_capacity(points.len() + 1);
+            start.push(0u32);
+            let mut list = Vec::with_capacity(counts.iter().sum());
+            for (i, c) in counts.iter().enumerate() {
+                list.extend_from_slice(&flat[i * cap..i * cap + c]);
+                start.push(list.len() as u32);
+            }
+            return (start, list);
+        }
+    }
+
+    /// Writes the neighbours of point `p` (body `i`) into `out`; returns how many there are
+    /// (possibly more than `out` holds).
+    fn scan(&self, grid: &CellGrid, p: V3, i: usize, r2: f64, out: &mut [Neighbour]) -> usize {
+        let c = grid.coords(p);
+        let mut n = 0;
+        for dz in -1i64..=1 {
+            let z = c[2] as i64 + dz;
+            if z < 0 || z >= grid.dims[2] as i64 {
+                continue;
+            }
+            for dy in -1i64..=1 {
+                let y = c[1] as i64 + dy;
+                if y < 0 || y >= grid.dims[1] as i64 {
+                    continue;
+                }
+                // the three cells along x are contiguous in the cell list
+                let x0 = (c[0] as i64 - 1).max(0) as usize;
+                let x1 = (c[0] + 1).min(grid.dims[0] - 1);
+                let first = grid.index([x0, y as usize, z as usize]);
+                let last = grid.index([x1, y as usize, z as usize]);
+                for (q, nb) in &self.entries[self.start[first] as usize..self.start[last + 1] as usize] {
+                    if nb.index as usize == i && nb.image == 0 {
                         continue;
                     }
-                    for dy in -1i64..=1 {
-                        let y = c[1] as i64 + dy;
-                        if y < 0 || y >= grid.dims[1] as i64 {
-                            continue;
+                    if (*q - p).norm2() < r2 {
+                        if n < out.len() {
+                            out[n] = *nb;
                         }
-                        for dx in -1i64..=1 {
-                            let x = c[0] as i64 + dx;
-                            if x < 0 || x >= grid.dims[0] as i64 {
-                                continue;
-                            }
-                            let cell = grid.index([x as usize, y as usize, z as usize]);
-                            for (q, nb) in
-                                &self.entries[self.start[cell] as usize..self.start[cell + 1] as usize]
-                            {
-                                if nb.index as usize == i && nb.image == 0 {
-                                    continue;
-                                }
-                                if (*q - p).norm2() < r2 {
-                                    out.push(*nb);
-                                }
-                            }
-                        }
+                        n += 1;
                     }
                 }
-                out
-            })
-            .collect();
-        let mut start = Vec::with_capacity(points.len() + 1);
-        start.push(0u32);
-        let mut flat = Vec::with_capacity(lists.iter().map(Vec::len).sum());
-        for l in lists {
-            flat.extend_from_slice(&l);
-            start.push(flat.len() as u32);
+            }
         }
-        (start, flat)
+        n
     }
 }

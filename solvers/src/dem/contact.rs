@@ -119,11 +119,14 @@ pub fn hertz_mindlin(
 
 /// Rolling resistance, constant directional torque (EDEM type A, LIGGGHTS `cdt`):
 /// τ = −μᵣ Fₙ R* ω̂_rel, the component along the contact normal removed. N m.
+///
+/// (Capping it at I* |ω|/Δt to stop the sign flip at rest was tried and rejected: the cap turns
+/// the static resistance into a viscous one and settled bodies creep.)
 #[inline]
 pub fn rolling_torque(law: &ContactLaw, normal_force: f64, r_eff: f64, omega_rel: V3, n: V3) -> V3 {
     let w = omega_rel - n * omega_rel.dot(n);
     let wm = w.norm();
-    if wm <= 1e-12 || law.mu_r <= 0.0 {
+    if wm <= 0.0 || law.mu_r <= 0.0 {
         return V3::ZERO;
     }
     -(w * (law.mu_r * normal_force.abs() * r_eff / wm))

@@ -20,8 +20,11 @@ pub struct InsertionVolume {
 
 impl InsertionVolume {
     /// The volume above `z_lo` that holds `count` bodies of volume `body_volume` at `FILL_FRACTION`.
-    pub fn for_count(r_max: f64, angle: f64, z_lo: f64, count: usize, body_volume: f64) -> Self {
-        let area = 0.5 * angle * r_max * r_max;
+    /// `radius` (m) is the bodies' bounding radius: centres keep that far from the wall and the cuts.
+    pub fn for_count(r_max: f64, angle: f64, z_lo: f64, count: usize, body_volume: f64, radius: f64) -> Self {
+        let r_in = (r_max - radius).max(0.0);
+        let cuts = if angle < 6.28 { 2.0 * radius * r_in } else { 0.0 };
+        let area = (0.5 * angle * r_in * r_in - cuts).max(0.1 * r_in * r_in);
         let h = count as f64 * body_volume / FILL_FRACTION / area;
         InsertionVolume { r_max, angle, z_lo, z_hi: z_lo + h }
     }

@@ -22,6 +22,8 @@ pub const MAX_RAYLEIGH_FRACTION: f64 = 0.4;
 pub const JAM_TIME_S: f64 = 1.0;
 /// Storage ends when the r.m.s. body speed falls below this fraction of √(g d).
 pub const SETTLED_SPEED_RATIO: f64 = 0.01;
+/// ... for this long without a break, s.
+pub const SETTLED_FOR_S: f64 = 0.1;
 
 /// Coarse-grain multiplier of a resolution level relative to `fine`.
 fn level_multiplier(r: Resolution) -> f64 {
@@ -80,12 +82,25 @@ impl DemSetup {
         // behaviour are kept; each coarse body stands for f³ real ones.
         let template = base.scaled(f);
         let d_eq = template.volume_equivalent_diameter();
-        let e_p = 2.0 * pm.shear_modulus_pa * (1.0 + pm.poisson_ratio);
-        let e_w = 2.0 * pm.wall_shear_modulus_pa * (1.0 + pm.wall_poisson_ratio);
+        // Reduced stiffness (standard DEM practice while overlaps stay under ~1 % of the radius): a
+        // preset with real moduli (stiffness_reduction 1) run at the coarse or medium level gets
+        // its shear moduli divided by 100 or 10; a preset that already states a reduction is used as is.
+        let level_reduction = if pm.stiffness_reduction > 1.0 {
+            1.0
+        } else {
+            match level {
+                Resolution::Coarse => 100.0,
+                Resolution::Medium => 10.0,
+                Resolution::Fine => 1.0,
+            }
+        };
+        let g_p = pm.shear_modulus_pa / level_reduction;
+        let g_w = pm.wall_shear_modulus_pa / level_reduction;
+        let e_p = 2.0 * g_p * (1.0 + pm.poisson_ratio);
+        let e_w = 2.0 * g_w * (1.0 + pm.wall_poisson_ratio);
         let pp = ContactLaw::new(e_p, pm.poisson_ratio, e_p, pm.poisson_ratio, &pm.particle_particle);
         let pw = ContactLaw::new(e_p, pm.poisson_ratio, e_w, pm.wall_poisson_ratio, &pm.particle_wall);
-        let t_r =
-            rayleigh_time(template.min_radius(), pm.density_kg_m3, pm.shear_modulus_pa, pm.poisson_ratio);
+        let t_r = rayleigh_time(template.min_radius(), pm.density_kg_m3, g_p, pm.poisson_ratio);
         let mut dt = match num.time_step_s {
             // A preset's fixed step is for its own particle size; coarse bodies allow f times more.
             Some(s) => s * f,
@@ -118,7 +133,7 @@ impl DemSetup {
             None => bed_volume(scene) * 0.6 / template.volume,
         };
         let count = (full_count * sector_fraction).round().max(1.0) as usize;
-        let insertion = InsertionVolume::for_count(r_c - b, angle, z_t + b, count, template.volume);
+        let insertion = InsertionVolume::for_count(r_c, angle, z_t + b, count, template.volume, b);
         if g.outlet_diameter() < 6.0 * d_eq {
             warnings.push(format!(
                 "outlet {:.1} mm is under six particle diameters ({:.2} d, d = {:.2} mm): expect arching",
@@ -185,7 +200,7 @@ impl DemSetup {
             count,
             insertion,
             coarse_grain: f,
-            stiffness_reduction: pm.stiffness_reduction,
+            stiffness_reduction: pm.stiffness_reduction.max(1.0) * level_reduction,
             rayleigh_time_s: t_r,
             sector_fraction,
             particle_diameter_m: d_eq,
@@ -195,10 +210,24 @@ impl DemSetup {
     }
 
     /// A system filled with the scene's bodies at rest in the insertion volume.
-    pub fn build_system(&self) -> ParticleSystem {
+    pub fn build_system(&mut self) -> ParticleSystem {
+        let b = self.params.template.bounding_radius;
+        let mut placed = random_packing(&self.insertion, b, self.count, self.seed);
+        // Random addition can fall a little short of the target fraction: make the volume taller.
+        for _ in 0..6 {
+            if placed.len() >= self.count {
+                break;
+            }
+            self.insertion.z_hi += 0.15 * (self.insertion.z_hi - self.insertion.z_lo);
+            placed = random_packing(&self.insertion, b, self.count, self.seed);
+        }
+        for w in &mut self.walls {
+            if w.kind == WallKind::Cylinder {
+                w.b[1] = w.b[1].max(self.insertion.z_hi + 2.0 * b);
+            }
+        }
+        self.params.grid_hi.z = self.params.grid_hi.z.max(self.insertion.z_hi + 4.0 * b);
         let mut sys = ParticleSystem::new(self.params.clone(), self.walls.clone());
-        let placed =
-            random_packing(&self.insertion, self.params.template.bounding_radius, self.count, self.seed);
         for (p, q) in placed {
             let q = if self.params.template.is_sphere() { Quat::IDENTITY } else { q };
             sys.add_body(p, q, V3::ZERO, V3::ZERO);
@@ -249,11 +278,12 @@ pub struct DemSolver {
     wall_time: Duration,
     steps_per_s: f64,
     ke_last: f64,
+    settled_since: Option<f64>,
 }
 
 impl DemSolver {
     pub fn new(scene: &Scene, opts: &RunOptions) -> Result<DemSolver, String> {
-        let setup = DemSetup::from_scene(scene, opts)?;
+        let mut setup = DemSetup::from_scene(scene, opts)?;
         let sys = setup.build_system();
         if sys.pos.len() < setup.count {
             return Err(format!(
@@ -301,6 +331,7 @@ impl DemSolver {
             wall_time: Duration::ZERO,
             steps_per_s: 0.0,
             ke_last: 0.0,
+            settled_since: None,
             setup,
         })
     }
@@ -320,6 +351,11 @@ impl DemSolver {
     /// Settled bulk density (kg/m³), once storage has ended.
     pub fn bulk_density(&self) -> Option<f64> {
         self.bulk_density
+    }
+    /// Kinetic energy (J, modelled sector) below which the bed counts as settled.
+    pub fn settled_kinetic_energy(&self) -> f64 {
+        let v = SETTLED_SPEED_RATIO * (GRAVITY * self.setup.particle_diameter_m).sqrt();
+        0.5 * self.sys.len() as f64 * self.setup.params.template.mass * v * v
     }
     pub fn discharge_series(&self) -> &[(f64, f64)] {
         &self.series
@@ -408,7 +444,14 @@ impl DemSolver {
             Stage::Storage => {
                 let v_rms = (2.0 * ke / (n * self.setup.params.template.mass)).sqrt();
                 let waited = t - self.storage_start;
-                if (v_rms < v_settled && waited > 0.05) || waited > 3.0 {
+                if v_rms >= v_settled {
+                    self.settled_since = None;
+                } else if self.settled_since.is_none() {
+                    self.settled_since = Some(t);
+                }
+                // Settled: below the threshold without a break for SETTLED_FOR_S.
+                let settled = self.settled_since.is_some_and(|t0| t - t0 >= SETTLED_FOR_S);
+                if settled || waited > 3.0 {
                     if v_rms >= v_settled {
                         self.warnings.push(format!(
                             "bed not settled after 3 s of storage (r.m.s. speed {v_rms:.2e} m/s): discharging anyway"

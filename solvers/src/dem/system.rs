@@ -286,37 +286,49 @@ impl ParticleSystem {
                 }
             }
         }
-        // 2. Drop caught bodies; sort the rest by cell for memory locality.
-        let mut order: Vec<(usize, usize)> = (0..self.pos.len())
-            .filter(|&i| self.active[i])
-            .map(|i| (self.grid.index(self.grid.coords(self.pos[i])), i))
-            .collect();
-        order.sort_unstable();
-        let perm: Vec<usize> = order.into_iter().map(|(_, i)| i).collect();
-        macro_rules! permute {
-            ($v:expr) => {
-                $v = perm.iter().map(|&i| $v[i]).collect()
-            };
+        // 2. Every few builds: drop caught bodies and sort the rest by cell for memory locality.
+        if self.rebuilds % 16 == 1 {
+            let mut order: Vec<(usize, usize)> = (0..self.pos.len())
+                .filter(|&i| self.active[i])
+                .map(|i| (self.grid.index(self.grid.coords(self.pos[i])), i))
+                .collect();
+            order.sort_unstable();
+            let perm: Vec<usize> = order.into_iter().map(|(_, i)| i).collect();
+            macro_rules! permute {
+                ($v:expr) => {
+                    $v = perm.iter().map(|&i| $v[i]).collect()
+                };
+            }
+            permute!(self.id);
+            permute!(self.pos);
+            permute!(self.vel);
+            permute!(self.omega);
+            permute!(self.angmom);
+            permute!(self.quat);
+            let mut acc = std::mem::take(&mut self.acc);
+            self.acc = perm.iter().map(|&i| std::mem::take(&mut acc[i])).collect();
+            let mut old = std::mem::take(&mut self.hist_old);
+            self.hist_old = perm.iter().map(|&i| std::mem::take(&mut old[i])).collect();
+            self.active = vec![true; perm.len()];
         }
-        permute!(self.id);
-        permute!(self.pos);
-        permute!(self.vel);
-        permute!(self.omega);
-        permute!(self.angmom);
-        permute!(self.quat);
-        let mut acc = std::mem::take(&mut self.acc);
-        self.acc = perm.iter().map(|&i| std::mem::take(&mut acc[i])).collect();
-        self.hist_old = vec![Vec::new(); perm.len()];
-        self.active = vec![true; perm.len()];
         self.pos_at_build = self.pos.clone();
         // 3. Cell list with periodic images near the cut planes, then full neighbour lists.
         let range = 2.0 * self.params.template.bounding_radius + self.params.skin;
-        let mut items: Vec<(V3, Neighbour)> =
-            self.pos.iter().enumerate().map(|(i, p)| (*p, Neighbour { index: i as u32, image: 0 })).collect();
+        let active = &self.active;
+        let mut items: Vec<(V3, Neighbour)> = self
+            .pos
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| active[*i])
+            .map(|(i, p)| (*p, Neighbour { index: i as u32, image: 0 }))
+            .collect();
         if let Some(w) = self.params.wedge {
             for k in 1..w.sectors as i64 {
                 let (c, s) = w.cos_sin(k);
                 for (i, p) in self.pos.iter().enumerate() {
+                    if !active[i] {
+                        continue;
+                    }
                     let q = p.rot_z(c, s);
                     if w.distance_to_region(q) < range {
                         items.push((q, Neighbour { index: i as u32, image: k as u8 }));
@@ -325,7 +337,7 @@ impl ParticleSystem {
             }
         }
         let cells = CellList::build(&self.grid, &items);
-        let (start, nb) = cells.neighbours(&self.grid, &self.pos, range);
+        let (start, nb) = cells.neighbours(&self.grid, &self.pos, &self.active, range);
         self.nb_start = start;
         self.nb = nb;
         // Walls within reach of each body (bit mask over the wall list).
