@@ -67,6 +67,31 @@ fn main() {
         rayon::current_num_threads()
     );
     println!("setup (filling volume) {:.2} s", t0.elapsed().as_secs_f64());
+    // --bench T: time the first T s of simulated discharge (after filling and storage).
+    if let Some(window) = get("--bench").map(|b| b.parse::<f64>().unwrap()) {
+        while !dem.finished() && dem.stage() != siloscope_solvers::engine::Stage::Discharge {
+            dem.step();
+        }
+        let t_start = dem.system().time;
+        let (s0, wall0) = (dem.system().steps, Instant::now());
+        let mut psteps = 0.0;
+        while !dem.finished() && dem.system().time < t_start + window {
+            psteps += dem.system().len() as f64;
+            dem.step();
+        }
+        let w = wall0.elapsed().as_secs_f64();
+        println!(
+            "bench: {} steps, {:.3e} particle-steps in {:.2} s wall = {:.3e} particle-steps/s ({:.1} steps/s, {} threads, {:.1} % out)",
+            dem.system().steps - s0,
+            psteps,
+            w,
+            psteps / w,
+            (dem.system().steps - s0) as f64 / w,
+            rayon::current_num_threads(),
+            100.0 * dem.discharged_fraction()
+        );
+        return;
+    }
     let mut last_print = Instant::now();
     let mut stage_times = Vec::new();
     let mut last_stage = dem.stage();

@@ -54,6 +54,7 @@ fn hertz_normal_force_matches_the_closed_form_within_half_a_percent() {
         wall.compute_forces();
         let expect = 4.0 / 3.0 * e_star * (r * delta).sqrt() * delta;
         let got = wall.forces()[0].z;
+        eprintln!("Hertz wall δ/r = {ratio}: F = {got:.6e} N, closed form {expect:.6e} N");
         assert!((got / expect - 1.0).abs() < 0.005, "wall δ/r={ratio}: {got} vs {expect}");
         assert!((hertz_normal_force(e_star, r, delta) / expect - 1.0).abs() < 1e-12);
         let mut pair =
@@ -72,7 +73,7 @@ fn hertz_normal_force_matches_the_closed_form_within_half_a_percent() {
 fn head_on_restitution(e: f64, v: f64) -> f64 {
     let r = 0.003;
     let l = law(5.0e6, 0.4, e, 0.3, 0.01);
-    let mut sys = ParticleSystem::new(params(BodyTemplate::sphere(r, 1430.0), l, l, 2e-6, V3::ZERO), vec![]);
+    let mut sys = ParticleSystem::new(params(BodyTemplate::sphere(r, 1430.0), l, l, 4e-6, V3::ZERO), vec![]);
     sys.add_body(V3::new(-r - 1e-5, 0.0, 0.0), Quat::IDENTITY, V3::new(v, 0.0, 0.0), V3::ZERO);
     sys.add_body(V3::new(r + 1e-5, 0.0, 0.0), Quat::IDENTITY, V3::new(-v, 0.0, 0.0), V3::ZERO);
     let mut touched = false;
@@ -95,6 +96,7 @@ fn head_on_restitution_is_within_two_percent_for_e_03_05_09() {
     for e in [0.3, 0.5, 0.9] {
         for v in [0.1, 1.0] {
             let got = head_on_restitution(e, v);
+            eprintln!("restitution e = {e}, v = {v} m/s: measured {got:.4}");
             assert!((got / e - 1.0).abs() < 0.02, "e = {e}, v = {v} m/s: measured {got}");
         }
     }
@@ -141,6 +143,7 @@ fn a_clump_on_an_incline_slides_above_tan_theta_equal_mu_and_sticks_below() {
     let th = (crit + 5.0).to_radians();
     let a = G * (th.sin() - mu * th.cos());
     let (x_slide, v_slide) = incline_displacement(crit + 5.0, mu, t);
+    eprintln!("incline: stick x {x_stick:.2e} m; slide v {v_slide:.5} m/s vs {:.5}", a * t);
     assert!((v_slide / (a * t) - 1.0).abs() < 0.03, "slides above: v {v_slide} vs {}", a * t);
     assert!(
         (x_slide / (0.5 * a * t * t) - 1.0).abs() < 0.05,
@@ -154,7 +157,7 @@ fn a_rolling_sphere_stops_within_five_percent_of_the_rolling_friction_distance()
     // Constant directional torque μ_r F_n R on a rolling sphere: a = −(5/7) μ_r g, s = 7 v₀² / (10 μ_r g).
     let (r, mu_r, v0) = (0.004, 0.05, 0.1);
     let l = law(5.0e6, 0.3, 0.3, 0.5, mu_r);
-    let dt = 2e-6;
+    let dt = 1e-5;
     let mut sys = ParticleSystem::new(
         params(BodyTemplate::sphere(r, 2500.0), l, l, dt, V3::new(0.0, 0.0, -G)),
         floor(),
@@ -175,6 +178,7 @@ fn a_rolling_sphere_stops_within_five_percent_of_the_rolling_friction_distance()
         sys.step();
         x_max = x_max.max(sys.pos[0].x - 0.3);
     }
+    eprintln!("rolling: stopped after {x_max:.5} m, expected {expect:.5} m");
     assert!((x_max / expect - 1.0).abs() < 0.05, "stopped after {x_max} m, expected {expect} m");
     assert!(sys.vel[0].norm() < 0.01 * v0, "still moving at {} m/s", sys.vel[0].norm());
 }
@@ -184,11 +188,19 @@ fn two_sphere_clump_mass_and_inertia_match_the_hand_calculation() {
     let (r, rho) = (0.002, 1000.0);
     let pi = std::f64::consts::PI;
     // Touching spheres: M = 2 ρ 4/3 π r³; I_axis = 2/5 M r²; I_perp = 2 (2/5 (M/2) r² + (M/2) r²) = 7/5 M r².
-    let t = BodyTemplate::clump(&[[0.0, 0.0, 0.0, r], [2.0 * r, 0.0, 0.0, r]], rho, 160);
+    let t = BodyTemplate::clump(&[[0.0, 0.0, 0.0, r], [2.0 * r, 0.0, 0.0, r]], rho, 128);
     let m = 2.0 * rho * 4.0 / 3.0 * pi * r.powi(3);
     assert!((t.mass / m - 1.0).abs() < 0.005, "mass {} vs {m}", t.mass);
     let mut i = [t.inertia.x, t.inertia.y, t.inertia.z];
     i.sort_by(f64::total_cmp);
+    eprintln!(
+        "clump: m {:.5e} vs {m:.5e}; I {:.5e} / {:.5e} vs {:.5e} / {:.5e}",
+        t.mass,
+        i[0],
+        i[1],
+        0.4 * m * r * r,
+        1.4 * m * r * r
+    );
     assert!((i[0] / (0.4 * m * r * r) - 1.0).abs() < 0.01, "I_axis {} vs {}", i[0], 0.4 * m * r * r);
     assert!((i[1] / (1.4 * m * r * r) - 1.0).abs() < 0.01, "I_perp {} vs {}", i[1], 1.4 * m * r * r);
     assert!((i[2] / i[1] - 1.0).abs() < 1e-3);
@@ -199,7 +211,7 @@ fn two_sphere_clump_mass_and_inertia_match_the_hand_calculation() {
     let d = r;
     let lens = pi * (4.0 * r + d) * (2.0 * r - d).powi(2) / 12.0;
     let v_union = 2.0 * 4.0 / 3.0 * pi * r.powi(3) - lens;
-    let o = BodyTemplate::clump(&[[0.0, 0.0, 0.0, r], [d, 0.0, 0.0, r]], rho, 160);
+    let o = BodyTemplate::clump(&[[0.0, 0.0, 0.0, r], [d, 0.0, 0.0, r]], rho, 128);
     assert!((o.volume / v_union - 1.0).abs() < 0.005, "union volume {} vs {v_union}", o.volume);
     assert!((o.volume_equivalent_diameter() - (6.0 * v_union / pi).cbrt()).abs() < 0.002 * r);
 }

@@ -48,8 +48,10 @@ seed = 7
 
 fn state(dem: &DemSolver) -> Vec<[u64; 3]> {
     let s = dem.system();
-    let mut v: Vec<(u32, [u64; 3])> =
-        (0..s.pos.len()).filter(|&i| s.active[i]).map(|i| (s.id[i], [s.pos[i].x.to_bits(), s.pos[i].y.to_bits(), s.pos[i].z.to_bits()])).collect();
+    let mut v: Vec<(u32, [u64; 3])> = (0..s.pos.len())
+        .filter(|&i| s.active[i])
+        .map(|i| (s.id[i], [s.pos[i].x.to_bits(), s.pos[i].y.to_bits(), s.pos[i].z.to_bits()]))
+        .collect();
     v.sort_by_key(|(id, _)| *id);
     v.into_iter().map(|(_, p)| p).collect()
 }

@@ -53,6 +53,13 @@ def main():
     if loops:
         t, steps = loops[0]
         print(f"settle run: {steps} steps with {n0:.0f} particles in {t:.1f} s = {n0 * steps / t:.3e} particle-steps/s")
+    # speed over a window of the discharge run, from the thermo CPU column (steps x atoms / CPU s)
+    if "--window" in sys.argv:
+        t_a, t_b = (float(x) for x in sys.argv[sys.argv.index("--window") + 1].split(":"))
+        rows = [row for row in discharge if t_a <= row[1] - t0 <= t_b]
+        ps = sum(0.5 * (a[2] + b[2]) * (b[0] - a[0]) for a, b in zip(rows, rows[1:]))
+        cpu = rows[-1][6] - rows[0][6]
+        print(f"discharge {t_a}..{t_b} s: {rows[-1][0] - rows[0][0]:.0f} steps, {ps:.3e} particle-steps in {cpu:.1f} s = {ps / cpu:.3e} particle-steps/s")
     if "--csv" in sys.argv:
         with open(sys.argv[sys.argv.index("--csv") + 1], "w") as f:
             f.write("t_s,mass_out_kg\n")

@@ -7,7 +7,7 @@ The deck reproduces the scene siloscope's DEM rung runs (solvers/src/dem/): the 
 Hertz-Mindlin (LIGGGHTS `hertz tangential history`, rolling friction `cdt`), the same walls
 (cylinder as a `zcylinder` primitive, hopper cone as an STL written here, the outlet gate as a
 `zplane` primitive that is removed to start discharge), the same insertion volume (a cylinder above
-the cone top at solid fraction 0.3, particles at rest), gravity 9.81 m/s^2 and the same time step.
+the cone top at solid fraction 0.28, particles at rest), gravity 9.81 m/s^2 and the same time step.
 Particles that fall out through the bottom of the box leave the simulation ("lost" atoms) and are
 counted as discharged. Output: thermo lines with the particle count every 0.02 s.
 """
