@@ -123,6 +123,20 @@ impl DemSetup {
             ));
         }
         let sector_fraction = wedge.map(|w| 1.0 / w.sectors as f64).unwrap_or(1.0);
+        if let Some(w) = wedge {
+            // A body nearer the axis than d / (2 sin(Θ/2)) would overlap its own periodic images, so
+            // the wedge keeps an empty core there; it blocks part of the outlet when Θ is small.
+            let core = 2.0 * base.bounding_radius * f / (2.0 * (0.5 * w.angle).sin());
+            if core > 0.25 * 0.5 * g.outlet_diameter() {
+                warnings.push(format!(
+                    "{:.0}° wedge: bodies cannot come within {:.1} mm of the axis (their own periodic images), \
+                     {:.0} % of the outlet radius; expect a lower discharge rate than the full circle",
+                    w.angle.to_degrees(),
+                    1e3 * core,
+                    100.0 * core / (0.5 * g.outlet_diameter())
+                ));
+            }
+        }
         let angle = wedge.map(|w| w.angle).unwrap_or(2.0 * std::f64::consts::PI);
         let b = template.bounding_radius;
         let (r_c, z_t, top) = (g.radius_m, g.transition_z(), g.top_z());
