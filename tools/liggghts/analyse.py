@@ -39,16 +39,17 @@ def main():
     total = n0 * m
     series = [(row[1] - t0, (n0 - row[2]) * m) for row in discharge]
     pts = [(t, mo) for t, mo in series if 0.2 * total <= mo <= 0.8 * total]
-    n = len(pts)
-    mt = sum(t for t, _ in pts) / n
-    mm = sum(mo for _, mo in pts) / n
-    sxy = sum((t - mt) * (mo - mm) for t, mo in pts)
-    sxx = sum((t - mt) ** 2 for t, _ in pts)
-    syy = sum((mo - mm) ** 2 for _, mo in pts)
-    rate = sxy / sxx
-    r2 = sxy * sxy / (sxx * syy)
     print(f"particles {n0:.0f}, mass {total:.4f} kg, settled bulk density {rho_b:.1f} kg/m3")
-    print(f"steady rate {rate:.4f} kg/s (R2 {r2:.5f}, {n} samples between 20 and 80 %)")
+    if len(pts) >= 3:
+        n = len(pts)
+        mt = sum(t for t, _ in pts) / n
+        mm = sum(mo for _, mo in pts) / n
+        sxy = sum((t - mt) * (mo - mm) for t, mo in pts)
+        sxx = sum((t - mt) ** 2 for t, _ in pts)
+        syy = sum((mo - mm) ** 2 for _, mo in pts)
+        rate = sxy / sxx
+        r2 = sxy * sxy / (sxx * syy)
+        print(f"steady rate {rate:.4f} kg/s (R2 {r2:.5f}, {n} samples between 20 and 80 %)")
     # speed of the settle run (all particles present): particle-steps per second
     if loops:
         t, steps = loops[0]
