@@ -146,6 +146,11 @@ pub struct ParticleSystem {
     /// Set before a step to collect wall hits and overlap statistics on it.
     pub sample: bool,
     sphere_pos: Vec<V3>,
+    /// Half-list bookkeeping: the reverse entry of each neighbour entry, whether this side
+    /// computes the pair, and the reaction each computed pair leaves for its partner.
+    twin: Vec<u32>,
+    owner: Vec<bool>,
+    reaction: Vec<(V3, V3)>,
 }
 
 impl ParticleSystem {
@@ -177,6 +182,9 @@ impl ParticleSystem {
             caught_mass: 0.0,
             sample: false,
             sphere_pos: Vec::new(),
+            twin: Vec::new(),
+            owner: Vec::new(),
+            reaction: Vec::new(),
         }
     }
 
@@ -340,6 +348,36 @@ impl ParticleSystem {
         let (start, nb) = cells.neighbours(&self.grid, &self.pos, &self.active, range);
         self.nb_start = start;
         self.nb = nb;
+        // Each pair is computed once, by its owner (lower id; for a body and its own images the
+        // lower image), which leaves the reaction for the reverse entry to gather: half the
+        // contact work, no writes to other bodies, the same sums for any thread count.
+        let sectors = self.params.wedge.map(|w| w.sectors as u32).unwrap_or(1);
+        let (nb_start, nb_list, ids) = (&self.nb_start, &self.nb, &self.id);
+        let n_bodies = self.pos.len();
+        let pairs: Vec<(u32, bool)> = (0..n_bodies)
+            .into_par_iter()
+            .flat_map_iter(|i| {
+                (nb_start[i]..nb_start[i + 1]).map(move |e| {
+                    let n = nb_list[e as usize];
+                    let j = n.index as usize;
+                    let back = ((sectors - n.image as u32) % sectors) as u8;
+                    let twin = (nb_start[j]..nb_start[j + 1]).find(|&f| {
+                        nb_list[f as usize].index as usize == i && nb_list[f as usize].image == back
+                    });
+                    match twin {
+                        None => (u32::MAX, true),
+                        Some(t) if t == e => (t, true),
+                        Some(t) => {
+                            let own = ids[i] < ids[j] || (ids[i] == ids[j] && n.image < back);
+                            (t, own)
+                        }
+                    }
+                })
+            })
+            .collect();
+        self.twin = pairs.iter().map(|p| p.0).collect();
+        self.owner = pairs.iter().map(|p| p.1).collect();
+        self.reaction = vec![(V3::ZERO, V3::ZERO); self.nb.len()];
         // Walls within reach of each body (bit mask over the wall list).
         let reach = self.params.template.bounding_radius + 0.5 * self.params.skin;
         self.wall_near = self
@@ -396,128 +434,168 @@ impl ParticleSystem {
             .map(|w| (0..w.sectors as i64).map(|k| w.cos_sin(k)).collect())
             .unwrap_or_else(|| vec![(1.0, 0.0)]);
         let active = &self.active;
-        self.acc.par_iter_mut().zip(self.hist_old.par_iter()).enumerate().for_each(|(i, (acc, old))| {
-            acc.hist.clear();
-            acc.wall_hits.clear();
-            acc.stats = OverlapStats::default();
-            if !active[i] {
-                acc.force = V3::ZERO;
-                acc.torque = V3::ZERO;
-                return;
-            }
-            let xi = pos[i];
-            let (vi, wi) = (vel[i], omega[i]);
-            let mut f = p.gravity * t.mass;
-            let mut tq = V3::ZERO;
-            let find = |k: u64| old.iter().find(|h| h.key == k).map(|h| h.delta_t).unwrap_or(V3::ZERO);
-            let ns = ns_all;
-            let spheres_i: &[V3] =
-                if is_sphere { std::slice::from_ref(&pos[i]) } else { &sphere_pos[i * ns..(i + 1) * ns] };
-            for n in &nb[nb_start[i] as usize..nb_start[i + 1] as usize] {
-                let j = n.index as usize;
-                let (c, s) = rot[n.image as usize];
-                let xj = pos[j].rot_z(c, s);
-                let (vj, wj) = if n.image == 0 {
-                    (vel[j], omega[j])
-                } else {
-                    (vel[j].rot_z(c, s), omega[j].rot_z(c, s))
-                };
-                for a in 0..ns {
-                    let xa = spheres_i[a];
-                    let ra = t.radii[a];
-                    for b in 0..ns {
-                        let xb = if is_sphere {
-                            xj
-                        } else if n.image == 0 {
-                            sphere_pos[j * ns + b]
-                        } else {
-                            sphere_pos[j * ns + b].rot_z(c, s)
-                        };
-                        let rb = t.radii[b];
-                        let d = xa - xb;
-                        let dist2 = d.norm2();
-                        let rs = ra + rb;
-                        if dist2 >= rs * rs || dist2 == 0.0 {
-                            continue;
-                        }
-                        let dist = dist2.sqrt();
-                        let nrm = d / dist;
-                        let overlap = rs - dist;
-                        // Contact point, written so both bodies compute the same point.
-                        let cp = (xa + xb) * 0.5 - nrm * (0.5 * (ra - rb));
-                        let v_rel = (vi + wi.cross(cp - xi)) - (vj + wj.cross(cp - xj));
-                        let r_eff = ra * rb / rs;
-                        let k = key(id[j] as u64, n.image, a, b);
-                        let mut dt_hist = find(k);
-                        let cf = hertz_mindlin(
-                            &p.particle_particle,
-                            r_eff,
-                            m_pp,
-                            overlap,
-                            nrm,
-                            v_rel,
-                            p.dt,
-                            &mut dt_hist,
-                        );
-                        acc.hist.push(History { key: k, delta_t: dt_hist });
-                        f += cf.force;
-                        tq += (cp - xi).cross(cf.force);
-                        tq += rolling_torque(&p.particle_particle, cf.normal_elastic, r_eff, wi - wj, nrm);
-                        if sample {
-                            let ratio = overlap / ra.min(rb);
-                            acc.stats.sum_ratio += ratio;
-                            acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
-                            acc.stats.contacts += 1;
-                        }
-                    }
+        let owner = &self.owner;
+        let mut slices: Vec<&mut [(V3, V3)]> = Vec::with_capacity(pos.len());
+        let mut rest: &mut [(V3, V3)] = &mut self.reaction;
+        for i in 0..pos.len() {
+            let (head, tail) = rest.split_at_mut((nb_start[i + 1] - nb_start[i]) as usize);
+            slices.push(head);
+            rest = tail;
+        }
+        self.acc
+            .par_iter_mut()
+            .zip(self.hist_old.par_iter())
+            .zip(slices.into_par_iter())
+            .enumerate()
+            .for_each(|(i, ((acc, old), react))| {
+                acc.hist.clear();
+                acc.wall_hits.clear();
+                acc.stats = OverlapStats::default();
+                if !active[i] {
+                    acc.force = V3::ZERO;
+                    acc.torque = V3::ZERO;
+                    return;
                 }
-            }
-            let mask = wall_near[i];
-            if mask != 0 {
-                for (w, seg) in walls.iter().enumerate() {
-                    if mask & (1 << w) == 0 || !seg.active {
+                let xi = pos[i];
+                let (vi, wi) = (vel[i], omega[i]);
+                let mut f = p.gravity * t.mass;
+                let mut tq = V3::ZERO;
+                let find = |k: u64| old.iter().find(|h| h.key == k).map(|h| h.delta_t).unwrap_or(V3::ZERO);
+                let ns = ns_all;
+                let spheres_i: &[V3] =
+                    if is_sphere { std::slice::from_ref(&pos[i]) } else { &sphere_pos[i * ns..(i + 1) * ns] };
+                let e0 = nb_start[i] as usize;
+                for (l, n) in nb[e0..nb_start[i + 1] as usize].iter().enumerate() {
+                    react[l] = (V3::ZERO, V3::ZERO);
+                    if !owner[e0 + l] {
                         continue;
                     }
+                    let j = n.index as usize;
+                    let (c, s) = rot[n.image as usize];
+                    let (mut f_j, mut t_j) = (V3::ZERO, V3::ZERO);
+                    let xj = pos[j].rot_z(c, s);
+                    let (vj, wj) = if n.image == 0 {
+                        (vel[j], omega[j])
+                    } else {
+                        (vel[j].rot_z(c, s), omega[j].rot_z(c, s))
+                    };
                     for a in 0..ns {
+                        let xa = spheres_i[a];
                         let ra = t.radii[a];
-                        let Some(touch) = seg.touch(spheres_i[a], ra) else { continue };
-                        let nrm = touch.normal;
-                        let cp = spheres_i[a] - nrm * (ra - 0.5 * touch.overlap);
-                        let v_rel = vi + wi.cross(cp - xi);
-                        let k = key(WALL_PARTNER, w as u8, a, 0);
-                        let mut dt_hist = find(k);
-                        let cf = hertz_mindlin(
-                            &p.particle_wall,
-                            ra,
-                            t.mass,
-                            touch.overlap,
-                            nrm,
-                            v_rel,
-                            p.dt,
-                            &mut dt_hist,
-                        );
-                        acc.hist.push(History { key: k, delta_t: dt_hist });
-                        f += cf.force;
-                        tq += (cp - xi).cross(cf.force);
-                        tq += rolling_torque(&p.particle_wall, cf.normal_elastic, ra, wi, nrm);
-                        if sample {
-                            let ratio = touch.overlap / ra;
-                            acc.stats.sum_ratio += ratio;
-                            acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
-                            acc.stats.contacts += 1;
-                            if seg.is_silo_wall() {
-                                acc.wall_hits.push(WallHit {
-                                    z: touch.point.z,
-                                    normal: cf.normal,
-                                    shear: cf.tangential,
-                                });
+                        for b in 0..ns {
+                            let xb = if is_sphere {
+                                xj
+                            } else if n.image == 0 {
+                                sphere_pos[j * ns + b]
+                            } else {
+                                sphere_pos[j * ns + b].rot_z(c, s)
+                            };
+                            let rb = t.radii[b];
+                            let d = xa - xb;
+                            let dist2 = d.norm2();
+                            let rs = ra + rb;
+                            if dist2 >= rs * rs || dist2 == 0.0 {
+                                continue;
+                            }
+                            let dist = dist2.sqrt();
+                            let nrm = d / dist;
+                            let overlap = rs - dist;
+                            // Contact point, written so both bodies compute the same point.
+                            let cp = (xa + xb) * 0.5 - nrm * (0.5 * (ra - rb));
+                            let v_rel = (vi + wi.cross(cp - xi)) - (vj + wj.cross(cp - xj));
+                            let r_eff = ra * rb / rs;
+                            let k = key(id[j] as u64, n.image, a, b);
+                            let mut dt_hist = find(k);
+                            let cf = hertz_mindlin(
+                                &p.particle_particle,
+                                r_eff,
+                                m_pp,
+                                overlap,
+                                nrm,
+                                v_rel,
+                                p.dt,
+                                &mut dt_hist,
+                            );
+                            acc.hist.push(History { key: k, delta_t: dt_hist });
+                            f += cf.force;
+                            tq += (cp - xi).cross(cf.force);
+                            let roll =
+                                rolling_torque(&p.particle_particle, cf.normal_elastic, r_eff, wi - wj, nrm);
+                            tq += roll;
+                            // Reaction on the partner (in the image's frame): −F at the same point, −τ_roll.
+                            f_j -= cf.force;
+                            t_j -= (cp - xj).cross(cf.force) + roll;
+                            if sample {
+                                let ratio = overlap / ra.min(rb);
+                                acc.stats.sum_ratio += ratio;
+                                acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
+                                acc.stats.contacts += 1;
+                            }
+                        }
+                    }
+                    // Back into the partner's own frame (rotate by −image).
+                    react[l] = if n.image == 0 { (f_j, t_j) } else { (f_j.rot_z(c, -s), t_j.rot_z(c, -s)) };
+                }
+                let mask = wall_near[i];
+                if mask != 0 {
+                    for (w, seg) in walls.iter().enumerate() {
+                        if mask & (1 << w) == 0 || !seg.active {
+                            continue;
+                        }
+                        for a in 0..ns {
+                            let ra = t.radii[a];
+                            let Some(touch) = seg.touch(spheres_i[a], ra) else { continue };
+                            let nrm = touch.normal;
+                            let cp = spheres_i[a] - nrm * (ra - 0.5 * touch.overlap);
+                            let v_rel = vi + wi.cross(cp - xi);
+                            let k = key(WALL_PARTNER, w as u8, a, 0);
+                            let mut dt_hist = find(k);
+                            let cf = hertz_mindlin(
+                                &p.particle_wall,
+                                ra,
+                                t.mass,
+                                touch.overlap,
+                                nrm,
+                                v_rel,
+                                p.dt,
+                                &mut dt_hist,
+                            );
+                            acc.hist.push(History { key: k, delta_t: dt_hist });
+                            f += cf.force;
+                            tq += (cp - xi).cross(cf.force);
+                            tq += rolling_torque(&p.particle_wall, cf.normal_elastic, ra, wi, nrm);
+                            if sample {
+                                let ratio = touch.overlap / ra;
+                                acc.stats.sum_ratio += ratio;
+                                acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
+                                acc.stats.contacts += 1;
+                                if seg.is_silo_wall() {
+                                    acc.wall_hits.push(WallHit {
+                                        z: touch.point.z,
+                                        normal: cf.normal,
+                                        shear: cf.tangential,
+                                    });
+                                }
                             }
                         }
                     }
                 }
+                acc.force = f;
+                acc.torque = tq;
+            });
+        // Gather the reactions of the pairs this body does not own, in list order.
+        let (twin, reaction, owner) = (&self.twin, &self.reaction, &self.owner);
+        self.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
+            if !active[i] {
+                return;
             }
-            acc.force = f;
-            acc.torque = tq;
+            for e in nb_start[i] as usize..nb_start[i + 1] as usize {
+                if !owner[e] {
+                    let (f, t) = reaction[twin[e] as usize];
+                    acc.force += f;
+                    acc.torque += t;
+                }
+            }
         });
     }
 
