@@ -1,5 +1,5 @@
 //! `make_solver`: the one place that turns a rung name into a running solver. The FEM and DEM rungs
-//! are wired in here as they land.
+//! are wired in here.
 
 use super::analytic_solver::AnalyticSolver;
 use super::snapshot::Rung;
@@ -11,6 +11,6 @@ pub fn make_solver(rung: Rung, scene: &Scene, options: &RunOptions) -> Result<Bo
     match rung {
         Rung::Analytic => Ok(Box::new(AnalyticSolver::new(scene))),
         Rung::Fem => Ok(Box::new(crate::fem::FemSolver::new(scene, options)?)),
-        Rung::Dem => Err("the DEM rung is not built yet".into()),
+        Rung::Dem => Ok(Box::new(crate::dem::DemSolver::new(scene, options)?)),
     }
 }
