@@ -192,6 +192,7 @@ fn main() -> Result<(), String> {
     let mut size = (120u16, 40u16);
     let mut keys = String::new();
     let mut out = "screenshots/tui.png".to_string();
+    let mut run_s = 3.0_f64;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut val = || args.next().ok_or(format!("{a} needs a value"));
@@ -211,6 +212,7 @@ fn main() -> Result<(), String> {
                 size = (w.parse().map_err(|_| "bad width")?, h.parse().map_err(|_| "bad height")?);
             }
             "--keys" => keys = val()?,
+            "--run-s" => run_s = val()?.parse().map_err(|_| "--run-s takes seconds".to_string())?,
             "--out" => out = val()?,
             _ => return Err(format!("unknown argument {a}")),
         }
@@ -235,7 +237,7 @@ fn main() -> Result<(), String> {
     app.wait_for_engine(Duration::from_secs(5));
     // Let a simulated rung run for a moment so the picture shows it live.
     if rung != Rung::Analytic {
-        std::thread::sleep(Duration::from_secs(3));
+        std::thread::sleep(Duration::from_secs_f64(run_s));
         app.poll_engine();
     }
     let buf = render_app(&app, size.0, size.1);
