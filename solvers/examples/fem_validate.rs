@@ -86,8 +86,14 @@ fn main() {
             fem_opts.stiffness_damping = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("max_discharge_s=") {
             fem_opts.max_discharge_time_s = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("outlet_elements=") {
+            fem_opts.outlet_elements = Some(v.parse().unwrap());
+        } else if let Some(v) = a.strip_prefix("disconnect=") {
+            fem_opts.disconnect_density_fraction = v.parse().unwrap();
         } else if a == "free_fall_zone" {
             fem_opts.free_fall_zone = true;
+        } else if a == "no_free_fall_zone" {
+            fem_opts.free_fall_zone = false;
         } else if let Some(v) = a.strip_prefix("safety=") {
             fem_opts.safety = Some(v.parse().unwrap());
         }
@@ -124,6 +130,21 @@ fn main() {
         }
     }
     let wall = t0.elapsed().as_secs_f64();
+    if args.iter().any(|a| a == "rows") {
+        let m = fem.snapshot().metrics;
+        eprintln!(
+            "disconnected {:?} hg {:?}",
+            m.get("disconnected_elements"),
+            m.get("hourglass_energy_ratio")
+        );
+        for j in 0..4 {
+            let fmt = |p: &[f64; 2]| format!("({:.4},{:.4})", p[0], p[1]);
+            let row: Vec<String> =
+                fem.node_row(j).iter().take(5).map(|(x, v)| format!("{} v{}", fmt(x), fmt(v))).collect();
+            let rho: Vec<String> = fem.density_row(j).iter().take(4).map(|d| format!("{d:.0}")).collect();
+            eprintln!("row {j}: {} | rho {}", row.join(" "), rho.join(" "));
+        }
+    }
     let s = fem.snapshot();
     println!("# {} ({:?}), until {:.0} %", scene.name, res, 100.0 * until);
     println!(

@@ -52,7 +52,12 @@ pub struct Mesh {
 impl Mesh {
     /// Builds the grid for a geometry at a resolution with `layers` filling layers.
     pub fn build(g: &Geometry, res: Resolution, layers: usize) -> Mesh {
-        let s = MeshSizes::of(res);
+        Self::build_with(g, MeshSizes::of(res), layers)
+    }
+
+    /// Builds the grid with explicit sizes (e.g. a resolution's sizes with more elements across
+    /// the outlet).
+    pub fn build_with(g: &Geometry, s: MeshSizes, layers: usize) -> Mesh {
         let radius = g.radius_m;
         let r_out = 0.5 * g.outlet_diameter();
         let dr_max = s.dr_max_frac * radius;

@@ -9,11 +9,18 @@
 //! State of the rung (see the branch's closing note for the figures):
 //! - filling and storage are validated: the coarse, medium and fine meshes reproduce Janssen on
 //!   the Edinburgh silo within 5 % (tests/fem_physics.rs pins the coarse one within 15 %);
-//! - discharge runs without NaN on a flat floor but the outlet jams: a mesh whose elements are as
-//!   big as the outlet holds an element-scale arch over it (the one-point element carries shear at
-//!   the free face), and once hourglass energy is kept below 10 % of the elastic energy no flow
-//!   develops; the run ends with a "jammed" warning. Hopper discharges diverge within a fraction
-//!   of a second and are stopped with a warning. The insert is not meshed yet.
+//! - discharge of a flat-floored silo flows: a discharging run refines the outlet to four elements
+//!   across its radius (`FemOptions::discharge_outlet_elements`), the elements under Oldal's
+//!   free-fall arch carry no stress and only their weight (`free_fall_zone`), the outlet nodes
+//!   move at the arch's free-fall speed, and an element loosened below 80 % of the bulk density
+//!   carries no stress until compacted back (`disconnect_density_fraction`: the contact-free state
+//!   of granular matter, Dunatunga & Kamrin 2015). Each of these is named in the run's warnings.
+//!   With one element across the outlet radius, or without the disconnected state, the mesh holds
+//!   an element-scale arch (or a one-element rathole) over the outlet and the run ends "jammed".
+//!   The outflow rate is bounded by the prescribed arch speed (Oldal's rate times the density of
+//!   the outlet elements over the bulk's).
+//! - Hopper discharges diverge within a fraction of a second and are stopped with a warning. The
+//!   insert is not meshed yet.
 
 pub mod ale;
 pub mod contact;

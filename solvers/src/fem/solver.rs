@@ -32,8 +32,21 @@ pub struct FemOptions {
     /// During discharge, the largest hourglass energy of an element as a fraction of its elastic
     /// energy (NUMERICS.md: keep it under ~10 %).
     pub hourglass_energy_cap: f64,
-    /// During discharge, the elements on the open outlet carry no stress (the free-fall zone).
+    /// During discharge, the elements inside the free-fall arch of Oldal et al. (2012) over the
+    /// open outlet carry no stress (the free-fall zone: grains there fall without contacts).
     pub free_fall_zone: bool,
+    /// During discharge, an element whose density has fallen below this fraction of the bulk
+    /// density carries no stress until it is compacted back (the disconnected, contact-free state
+    /// of granular matter below its loosest packing; Dunatunga & Kamrin 2015, JFM 779:483).
+    /// 0 = off.
+    pub disconnect_density_fraction: f64,
+    /// Elements across the outlet radius on a flat floor (`None` = the resolution's own, raised to
+    /// `discharge_outlet_elements` when the run discharges).
+    pub outlet_elements: Option<usize>,
+    /// When the run discharges a flat-floored silo, at least this many elements across the outlet
+    /// radius (graded refinement towards the outlet rim): one element across holds an
+    /// element-scale arch over the outlet.
+    pub discharge_outlet_elements: usize,
     /// Viscous hourglass coefficient ε_v (Flanagan–Belytschko viscous form).
     pub hourglass_viscous: f64,
     /// Linear and quadratic bulk viscosity coefficients b₁, b₂.
@@ -69,7 +82,10 @@ impl Default for FemOptions {
         FemOptions {
             hourglass: 0.05,
             hourglass_viscous: 0.0,
-            free_fall_zone: false,
+            free_fall_zone: true,
+            outlet_elements: None,
+            discharge_outlet_elements: 4,
+            disconnect_density_fraction: 0.8,
             hourglass_energy_cap: 0.1,
             stiffness_damping: 0.1,
             bulk_viscosity: (0.06, 1.2),
@@ -130,6 +146,9 @@ pub struct FemSolver {
     layer_start: Vec<f64>,
     layer_ramp: Vec<f64>,
     outlet_face: Vec<bool>,
+    /// Elements inside the free-fall arch over the outlet (set when the outlet opens).
+    free_fall: Vec<bool>,
+    disconnected_now: u64,
     // state
     phase: Phase,
     outlet_open: bool,
@@ -183,7 +202,13 @@ impl FemSolver {
         let g = &scene.geometry;
         let res = run.resolution.unwrap_or(scene.numerics.resolution);
         let layers = scene.numerics.fill_layers.max(1) as usize;
-        let mesh = Mesh::build(g, res, layers);
+        let mut sizes = super::mesh::MeshSizes::of(res);
+        if let Some(n) = opts.outlet_elements {
+            sizes.outlet_elements = n.max(1);
+        } else if run.until_fraction > 0.0 && matches!(g.bottom, Bottom::Flat { .. }) {
+            sizes.outlet_elements = sizes.outlet_elements.max(opts.discharge_outlet_elements);
+        }
+        let mesh = Mesh::build_with(g, sizes, layers);
         let mut mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
         mat.dilation_cutoff_strain = opts.dilation_cutoff_strain;
         let mut warnings = Vec::new();
@@ -271,6 +296,8 @@ impl FemSolver {
             layer_start: vec![0.0; layers],
             layer_ramp: vec![1.0; layers],
             outlet_face,
+            free_fall: vec![false; ne],
+            disconnected_now: 0,
             phase: Phase::Filling { layer: 0, since: 0.0 },
             outlet_open: false,
             t: 0.0,
@@ -447,6 +474,7 @@ impl FemSolver {
         let ms = self.opts.mass_scaling;
         let mut dt_min = f64::INFINITY;
         let mut n_active = 0u64;
+        let mut n_disconnected = 0u64;
         let rho_bulk = self.scene.bulk.density();
         for l in 0..self.gravity_scale.len() {
             self.gravity_scale[l] = if self.layer_ramp[l] > 0.0 && self.active_layer(l) {
@@ -470,6 +498,24 @@ impl FemSolver {
                 self.inverted += 1;
                 continue;
             }
+            let disconnected = self.outlet_open
+                && self.opts.disconnect_density_fraction > 0.0
+                && self.emass[e] < self.opts.disconnect_density_fraction * rho_bulk * k.volume();
+            if disconnected {
+                n_disconnected += 1;
+            }
+            if disconnected || (free_fall_zone && self.free_fall[e]) {
+                // below the free-fall arch, or loosened below the disconnection density, the grains
+                // move without enduring contacts: no stress, no viscosity, no hourglass resistance;
+                // only their weight acts on the nodes (and they set no stable-step limit)
+                self.stress[e] = [0.0; 4];
+                self.hg[e] = [0.0; 2];
+                let wg = 0.25 * self.emass[e] * GRAVITY * self.gravity_scale[self.layer[e]];
+                for &n in &q {
+                    self.f[n][1] -= wg;
+                }
+                continue;
+            }
             let vol = k.volume();
             // an element emptied at the outlet keeps a floor on its density for the wave speed
             let rho = (self.emass[e] / vol).max(0.05 * rho_bulk);
@@ -482,10 +528,6 @@ impl FemSolver {
             s[3] += dt * w * (szz - srr);
             let de = [d[0] * dt, d[1] * dt, d[2] * dt, d[3] * dt];
             let (dl, _) = self.mat.update_at(s, &de, self.eps_p[e]);
-            if free_fall_zone && e < self.outlet_face.len() && self.outlet_face[e] {
-                // below the free-fall arch the grains fall freely and carry no stress
-                *s = [0.0; 4];
-            }
             self.eps_p[e] += dl;
             let c = (m_mod / (rho * ms)).sqrt();
             let le = k.characteristic_length(&r, &z);
@@ -541,6 +583,7 @@ impl FemSolver {
             dt_min = dt_min.min(damp_dt * critical_step(le, c, dkk, b1, b2));
         }
         self.element_steps += n_active;
+        self.disconnected_now = n_disconnected;
         // nodes: velocity, damping, contact, position
         let damp = 1.0 / (1.0 + self.damping * dt);
         let mu_floor = self.wall_mu(self.wall.transition_z + 1.0);
@@ -962,6 +1005,32 @@ impl FemSolver {
         let h = self.top_wall_z().max(1e-3);
         let c = self.wave_speed(self.scene.bulk.density());
         self.damping = self.opts.discharge_damping * critical_damping_rate(h, c);
+        if self.opts.disconnect_density_fraction > 0.0 {
+            self.warn(format!(
+                "elements below {:.0} % of the bulk density carry no stress (disconnected granular state)",
+                100.0 * self.opts.disconnect_density_fraction
+            ));
+        }
+        if self.opts.free_fall_zone {
+            // the Eulerian elements whose centroid lies below Oldal's arch z < δ D_e (1 − (2r/D_e)²),
+            // and at least those on the outlet face
+            let g = self.scene.geometry.clone();
+            let (de, delta) = (self.outlet.effective_diameter, self.outlet.delta);
+            let mut n = 0;
+            for e in 0..self.quads.len() {
+                let (i, j) = (e % self.mesh.nr, e / self.mesh.nr);
+                let a = self.mesh.reference_position(&g, i, j);
+                let b = self.mesh.reference_position(&g, i + 1, j + 1);
+                let (rc, zc) = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
+                let h = delta * de * (1.0 - (2.0 * rc / de.max(1e-12)).powi(2));
+                self.free_fall[e] = (j == 0 && self.outlet_face[i]) || zc < h;
+                n += self.free_fall[e] as usize;
+            }
+            self.warn(format!(
+                "free-fall zone: {n} elements under the Oldal arch (apex {:.1} mm) over the outlet carry no stress",
+                1e3 * delta * de
+            ));
+        }
         self.phase = Phase::Discharging { since: self.t };
         self.last_outflow_t = self.t;
         self.jam_check = (self.t, 0.0);
@@ -1208,6 +1277,7 @@ impl Solver for FemSolver {
         m.insert("remap_courant_max".to_string(), self.max_courant);
         m.insert("inverted_element_steps".to_string(), self.inverted as f64);
         m.insert("tracers".to_string(), self.tracers.len() as f64);
+        m.insert("disconnected_elements".to_string(), self.disconnected_now as f64);
         m.insert("last_outflow_time_s".to_string(), self.last_outflow_t);
         m.insert(
             "free_fall_arch_rate_kg_s".to_string(),
@@ -1219,5 +1289,63 @@ impl Solver for FemSolver {
 
     fn finished(&self) -> bool {
         matches!(self.phase, Phase::Done)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Resolution, resolve_preset};
+
+    fn edinburgh_discharging() -> FemSolver {
+        let scene = resolve_preset("edinburgh-flat").unwrap();
+        let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+        let mut s = FemSolver::with_options(&scene, &run, FemOptions::default()).unwrap();
+        s.open_outlet();
+        s
+    }
+
+    /// A discharging flat-floored run refines the outlet to four elements across its radius, and
+    /// the free-fall zone is the elements under Oldal's arch: all over the outlet, the outlet row
+    /// among them, none above the arch's apex.
+    #[test]
+    fn the_free_fall_zone_is_the_elements_under_the_oldal_arch() {
+        let s = edinburgh_discharging();
+        let r_out = 0.5 * s.scene.geometry.outlet_diameter();
+        assert!((s.mesh.xi[4] * s.scene.geometry.radius_m - r_out).abs() < 1e-12);
+        let apex = s.outlet.delta * s.outlet.effective_diameter;
+        let marked: Vec<usize> = (0..s.quads.len()).filter(|&e| s.free_fall[e]).collect();
+        assert!(marked.len() >= 4, "{marked:?}");
+        for i in 0..4 {
+            assert!(s.free_fall[s.mesh.element(i, 0)]);
+        }
+        for &e in &marked {
+            let (r, z) = s.coords(e);
+            assert!(
+                r.iter().all(|&r| r <= r_out + 1e-12) && z.iter().copied().fold(0.0, f64::max) < 2.0 * apex
+            );
+        }
+        assert!(s.warnings.iter().any(|w| w.contains("free-fall zone")));
+        assert!(s.warnings.iter().any(|w| w.contains("disconnected")));
+    }
+
+    /// An element loosened below the disconnection density carries no stress during discharge;
+    /// a dense one keeps its stress.
+    #[test]
+    fn a_loosened_element_carries_no_stress() {
+        let mut s = edinburgh_discharging();
+        for e in 0..s.quads.len() {
+            s.active[e] = true;
+            let (r, z) = s.coords(e);
+            s.emass[e] = s.scene.bulk.density() * Kinematics::of(&r, &z).volume();
+            s.stress[e] = [-1000.0, -2000.0, -1000.0, 0.0];
+        }
+        let (loose, dense) = (s.mesh.element(6, 5), s.mesh.element(7, 5));
+        s.emass[loose] *= 0.5;
+        s.recompute_nodal_mass();
+        s.step();
+        assert_eq!(s.stress[loose], [0.0; 4]);
+        assert!(s.stress[dense][1] < -1000.0);
+        assert!(s.disconnected_now >= 1);
     }
 }
