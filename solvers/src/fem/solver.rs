@@ -149,6 +149,8 @@ pub struct FemSolver {
     /// Elements inside the free-fall arch over the outlet (set when the outlet opens).
     free_fall: Vec<bool>,
     disconnected_now: u64,
+    /// Element rows of the fixed (Eulerian) lower part of the ALE mesh.
+    eulerian_rows: usize,
     // state
     phase: Phase,
     outlet_open: bool,
@@ -298,6 +300,7 @@ impl FemSolver {
             outlet_face,
             free_fall: vec![false; ne],
             disconnected_now: 0,
+            eulerian_rows: 0,
             phase: Phase::Filling { layer: 0, since: 0.0 },
             outlet_open: false,
             t: 0.0,
@@ -498,8 +501,12 @@ impl FemSolver {
                 self.inverted += 1;
                 continue;
             }
+            // only in the Eulerian lower part of the mesh (fixed control volumes, whose density is
+            // the packing's): in the Lagrangian upper part an element's density also reflects the
+            // mesh motion, and a loosened free-surface element would let its nodes fall freely
             let disconnected = self.outlet_open
                 && self.opts.disconnect_density_fraction > 0.0
+                && e / self.mesh.nr < self.eulerian_rows
                 && self.emass[e] < self.opts.disconnect_density_fraction * rho_bulk * k.volume();
             if disconnected {
                 n_disconnected += 1;
@@ -1005,10 +1012,13 @@ impl FemSolver {
         let h = self.top_wall_z().max(1e-3);
         let c = self.wave_speed(self.scene.bulk.density());
         self.damping = self.opts.discharge_damping * critical_damping_rate(h, c);
+        let z_fix = 0.25 * self.mesh.z_ref[self.mesh.nz];
+        self.eulerian_rows = (0..self.mesh.nz).take_while(|&j| self.mesh.z_ref[j + 1] <= z_fix).count();
         if self.opts.disconnect_density_fraction > 0.0 {
             self.warn(format!(
-                "elements below {:.0} % of the bulk density carry no stress (disconnected granular state)",
-                100.0 * self.opts.disconnect_density_fraction
+                "elements below {:.0} % of the bulk density in the lowest {:.2} m carry no stress (disconnected granular state)",
+                100.0 * self.opts.disconnect_density_fraction,
+                self.mesh.z_ref[self.eulerian_rows]
             ));
         }
         if self.opts.free_fall_zone {
