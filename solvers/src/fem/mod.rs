@@ -18,7 +18,12 @@
 //!   With one element across the outlet radius, or without the disconnected state, the mesh holds
 //!   an element-scale arch (or a one-element rathole) over the outlet and the run ends "jammed".
 //!   The outflow rate is bounded by the prescribed arch speed (Oldal's rate times the density of
-//!   the outlet elements over the bulk's).
+//!   the outlet elements over the bulk's). Edinburgh coarse (690 elements): 0.73 kg/s (Beverloo
+//!   0.80, Oldal 0.81), flow channel at the wall 0.5–0.7 m, discharge/filling wall pressure
+//!   1.2–1.3, hourglass/elastic energy < 0.01, mass balance 1e-14. Not yet to 30 %: near 10 %
+//!   discharged (~300 s) the stable step starts to shrink (2.8e-5 s from 7e-5 s; a first run
+//!   collapsed there with the axis nodes of the lowest rows below the outlet plane), and the run
+//!   is ~1.9 s of wall time per simulated second.
 //! - Hopper discharges diverge within a fraction of a second and are stopped with a warning. The
 //!   insert is not meshed yet.
 
