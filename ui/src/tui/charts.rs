@@ -111,20 +111,8 @@ pub fn draw_pressure(frame: &mut Frame, area: Rect, app: &App) {
     let chart = Chart::new(datasets)
         .block(block)
         .legend_position(None)
-        .x_axis(
-            Axis::default()
-                .title("kPa")
-                .bounds([0.0, p_max])
-                .labels(labels(p_max, decimals_for(p_max)))
-                .style(Style::new().dark_gray()),
-        )
-        .y_axis(
-            Axis::default()
-                .title("z m")
-                .bounds([0.0, z_max])
-                .labels(labels(z_max, decimals_for(z_max)))
-                .style(Style::new().dark_gray()),
-        );
+        .x_axis(axis("kPa", p_max))
+        .y_axis(axis("z m", z_max));
     frame.render_widget(chart, area);
 }
 
@@ -164,19 +152,16 @@ pub fn draw_discharge(frame: &mut Frame, area: Rect, app: &App) {
     let chart = Chart::new(datasets)
         .block(block)
         .legend_position(None)
-        .x_axis(
-            Axis::default()
-                .title("t s")
-                .bounds([0.0, t_max])
-                .labels(labels(t_max, decimals_for(t_max)))
-                .style(Style::new().dark_gray()),
-        )
-        .y_axis(
-            Axis::default()
-                .title("kg")
-                .bounds([0.0, m_max])
-                .labels(labels(m_max, decimals_for(m_max)))
-                .style(Style::new().dark_gray()),
-        );
+        .x_axis(axis("t s", t_max))
+        .y_axis(axis("kg", m_max));
     frame.render_widget(chart, area);
+}
+
+/// A chart axis from 0 to `max` with a unit title and evenly spaced labels.
+fn axis(title: &'static str, max: f64) -> Axis<'static> {
+    Axis::default()
+        .title(title)
+        .bounds([0.0, max])
+        .labels(labels(max, decimals_for(max)))
+        .style(Style::new().dark_gray())
 }
