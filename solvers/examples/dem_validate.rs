@@ -90,6 +90,15 @@ fn main() {
             rayon::current_num_threads(),
             100.0 * dem.discharged_fraction()
         );
+        // State digest: identical digests mean identical trajectories (refactoring check).
+        let sys = dem.system();
+        let digest = sys
+            .pos
+            .iter()
+            .zip(&sys.active)
+            .filter(|(_, a)| **a)
+            .fold(0.0, |s, (p, _)| s + p.x + 2.0 * p.y + 3.0 * p.z);
+        println!("digest {:.17e} ke {:.17e} rebuilds {}", digest, sys.kinetic_energy(), sys.rebuilds);
         return;
     }
     let mut last_print = Instant::now();

@@ -20,6 +20,10 @@ pub struct ContactLaw {
     pub mu_r: f64,
     /// Restitution coefficient e the damping was made from.
     pub restitution: f64,
+    /// Precomputed 2√(5/6)(−β)·√(2E*) and 2√(5/6)(−β)·√(8G*), so that the damping of one contact
+    /// needs the single root √(m* √(R*δ)): Pa^½.
+    pub damping_n: f64,
+    pub damping_t: f64,
 }
 
 impl ContactLaw {
@@ -34,6 +38,8 @@ impl ContactLaw {
             mu_s: pair.sliding_friction,
             mu_r: pair.rolling_friction,
             restitution: pair.restitution,
+            damping_n: damping_from_restitution(pair.restitution) * (2.0 * e_star).sqrt(),
+            damping_t: damping_from_restitution(pair.restitution) * (8.0 * g_star).sqrt(),
         }
     }
 }
@@ -66,8 +72,8 @@ pub struct ContactForce {
     pub normal: f64,
     /// Elastic normal force |4/3 E* √R* δ^{3/2}|, N (for rolling friction).
     pub normal_elastic: f64,
-    /// Tangential force magnitude, N.
-    pub tangential: f64,
+    /// Tangential force, N.
+    pub tangential: V3,
 }
 
 /// Hertz–Mindlin no-slip force on body 1 from body 2 (NUMERICS.md; EDEM theory guide;
@@ -88,13 +94,14 @@ pub fn hertz_mindlin(
     delta_t: &mut V3,
 ) -> ContactForce {
     let sqrt_rd = (r_eff * overlap).sqrt();
-    // Sₙ = 2 E* √(R* δ), Sₜ = 8 G* √(R* δ)
-    let s_n = 2.0 * law.e_star * sqrt_rd;
+    // Sₜ = 8 G* √(R* δ) (and Sₙ = 2 E* √(R* δ), inside `damping_n`)
     let s_t = 8.0 * law.g_star * sqrt_rd;
     let vn = v_rel.dot(n);
     let f_el = 4.0 / 3.0 * law.e_star * sqrt_rd * overlap;
+    // √(S m*) = √(2E* or 8G*) · √(m* √(R*δ))
+    let root = (m_eff * sqrt_rd).sqrt();
     // Fₙᵈ = −2 √(5/6) β √(Sₙ m*) vₙ
-    let f_n = f_el - law.damping * (s_n * m_eff).sqrt() * vn;
+    let f_n = f_el - law.damping_n * root * vn;
     let vt = v_rel - n * vn;
     // Tangential spring: keep the history in the current tangent plane (rotate, keep its length).
     let old = delta_t.norm2();
@@ -104,7 +111,8 @@ pub fn hertz_mindlin(
         dtv = dtv * (old / now).sqrt();
     }
     dtv += vt * dt;
-    let mut ft = -(dtv * s_t) - vt * (law.damping * (s_t * m_eff).sqrt());
+    // Fₜ = −Sₜ δₜ − 2 √(5/6) β √(Sₜ m*) vₜ
+    let mut ft = -(dtv * s_t) - vt * (law.damping_t * root);
     let ft_max = law.mu_s * f_n.abs();
     let ft_mag2 = ft.norm2();
     if ft_mag2 > ft_max * ft_max {
@@ -114,7 +122,7 @@ pub fn hertz_mindlin(
         dtv = if s_t > 0.0 { -ft / s_t } else { V3::ZERO };
     }
     *delta_t = dtv;
-    ContactForce { force: n * f_n + ft, normal: f_n, normal_elastic: f_el, tangential: ft.norm() }
+    ContactForce { force: n * f_n + ft, normal: f_n, normal_elastic: f_el, tangential: ft }
 }
 
 /// Rolling resistance, constant directional torque (EDEM type A, LIGGGHTS `cdt`):

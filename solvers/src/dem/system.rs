@@ -129,10 +129,18 @@ pub struct ParticleSystem {
     pub quat: Vec<Quat>,
     pub active: Vec<bool>,
     acc: Vec<Accumulator>,
+    /// Wall-contact histories of the previous step (pair histories live in `pair_hist`).
     hist_old: Vec<Vec<History>>,
     pos_at_build: Vec<V3>,
-    nb_start: Vec<u32>,
-    nb: Vec<Neighbour>,
+    /// Half neighbour list (CSR): the pairs each body computes, as their owner.
+    own_start: Vec<u32>,
+    own: Vec<Neighbour>,
+    /// Tangential displacement of every sphere pair of every owned pair (ns² slots per pair,
+    /// zero when the spheres do not touch), m.
+    pair_hist: Vec<V3>,
+    /// The reactions each body gathers (CSR into `reaction`), from the pairs its partners own.
+    gather_start: Vec<u32>,
+    gather: Vec<u32>,
     wall_near: Vec<u32>,
     grid: CellGrid,
     next_id: u32,
@@ -146,10 +154,7 @@ pub struct ParticleSystem {
     /// Set before a step to collect wall hits and overlap statistics on it.
     pub sample: bool,
     sphere_pos: Vec<V3>,
-    /// Half-list bookkeeping: the reverse entry of each neighbour entry, whether this side
-    /// computes the pair, and the reaction each computed pair leaves for its partner.
-    twin: Vec<u32>,
-    owner: Vec<bool>,
+    /// The force and torque each owned pair leaves for its partner (partner's frame), N, N m.
     reaction: Vec<(V3, V3)>,
 }
 
@@ -170,8 +175,11 @@ impl ParticleSystem {
             acc: Vec::new(),
             hist_old: Vec::new(),
             pos_at_build: Vec::new(),
-            nb_start: vec![0],
-            nb: Vec::new(),
+            own_start: vec![0],
+            own: Vec::new(),
+            pair_hist: Vec::new(),
+            gather_start: vec![0],
+            gather: Vec::new(),
             wall_near: Vec::new(),
             grid,
             next_id: 0,
@@ -182,8 +190,6 @@ impl ParticleSystem {
             caught_mass: 0.0,
             sample: false,
             sphere_pos: Vec::new(),
-            twin: Vec::new(),
-            owner: Vec::new(),
             reaction: Vec::new(),
         }
     }
@@ -255,6 +261,21 @@ impl ParticleSystem {
     /// Neighbour list rebuild: periodic wrap, removal of caught bodies, sort by cell, lists.
     fn rebuild(&mut self) {
         self.rebuilds += 1;
+        // 0. Pair histories from their slots into each owner's keyed list (walls are there already).
+        let ns = self.params.template.centres.len();
+        let ns2 = ns * ns;
+        for i in 0..self.own_start.len().saturating_sub(1).min(self.pos.len()) {
+            for e in self.own_start[i] as usize..self.own_start[i + 1] as usize {
+                let n = self.own[e];
+                for ab in 0..ns2 {
+                    let d = self.pair_hist[e * ns2 + ab];
+                    if d != V3::ZERO {
+                        let k = key(self.id[n.index as usize] as u64, n.image, ab / ns, ab % ns);
+                        self.acc[i].hist.push(History { key: k, delta_t: d });
+                    }
+                }
+            }
+        }
         // 1. Rotational periodicity: bring every body back into [0, Θ), rotating its state.
         if let Some(w) = self.params.wedge {
             let mut wrap_by_id = vec![0i64; self.next_id as usize];
@@ -345,15 +366,14 @@ impl ParticleSystem {
             }
         }
         let cells = CellList::build(&self.grid, &items);
-        let (start, nb) = cells.neighbours(&self.grid, &self.pos, &self.active, range);
-        self.nb_start = start;
-        self.nb = nb;
+        let (nb_start, nb_list) = cells.neighbours(&self.grid, &self.pos, &self.active, range);
         // Each pair is computed once, by its owner (lower id; for a body and its own images the
-        // lower image), which leaves the reaction for the reverse entry to gather: half the
-        // contact work, no writes to other bodies, the same sums for any thread count.
+        // lower image), which leaves the reaction for the partner to gather: half the contact
+        // work, no writes to other bodies, the same sums for any thread count.
         let sectors = self.params.wedge.map(|w| w.sectors as u32).unwrap_or(1);
-        let (nb_start, nb_list, ids) = (&self.nb_start, &self.nb, &self.id);
+        let ids = &self.id;
         let n_bodies = self.pos.len();
+        let (nb_start, nb_list) = (&nb_start, &nb_list);
         let pairs: Vec<(u32, bool)> = (0..n_bodies)
             .into_par_iter()
             .flat_map_iter(|i| {
@@ -375,9 +395,53 @@ impl ParticleSystem {
                 })
             })
             .collect();
-        self.twin = pairs.iter().map(|p| p.0).collect();
-        self.owner = pairs.iter().map(|p| p.1).collect();
-        self.reaction = vec![(V3::ZERO, V3::ZERO); self.nb.len()];
+        // Owned entries become the half list; the others gather their twin's reaction.
+        let mut own_index = vec![u32::MAX; nb_list.len()];
+        let (mut own_start, mut own) = (Vec::with_capacity(n_bodies + 1), Vec::new());
+        own_start.push(0u32);
+        for i in 0..n_bodies {
+            for e in nb_start[i] as usize..nb_start[i + 1] as usize {
+                if pairs[e].1 {
+                    own_index[e] = own.len() as u32;
+                    own.push(nb_list[e]);
+                }
+            }
+            own_start.push(own.len() as u32);
+        }
+        let (mut gather_start, mut gather) = (Vec::with_capacity(n_bodies + 1), Vec::new());
+        gather_start.push(0u32);
+        for i in 0..n_bodies {
+            for e in nb_start[i] as usize..nb_start[i + 1] as usize {
+                if !pairs[e].1 {
+                    gather.push(own_index[pairs[e].0 as usize]);
+                }
+            }
+            gather_start.push(gather.len() as u32);
+        }
+        // Pair histories back from the keyed lists into the new slots; the keyed lists keep walls.
+        let mut pair_hist = vec![V3::ZERO; own.len() * ns2];
+        for i in 0..n_bodies {
+            let hist = &mut self.acc[i].hist;
+            if hist.is_empty() {
+                continue;
+            }
+            for e in own_start[i] as usize..own_start[i + 1] as usize {
+                let n = own[e];
+                for ab in 0..ns2 {
+                    let k = key(self.id[n.index as usize] as u64, n.image, ab / ns, ab % ns);
+                    if let Some(h) = hist.iter().find(|h| h.key == k) {
+                        pair_hist[e * ns2 + ab] = h.delta_t;
+                    }
+                }
+            }
+            hist.retain(|h| h.key >> 32 == WALL_PARTNER);
+        }
+        self.reaction = vec![(V3::ZERO, V3::ZERO); own.len()];
+        self.own_start = own_start;
+        self.own = own;
+        self.pair_hist = pair_hist;
+        self.gather_start = gather_start;
+        self.gather = gather;
         // Walls within reach of each body (bit mask over the wall list).
         let reach = self.params.template.bounding_radius + 0.5 * self.params.skin;
         self.wall_near = self
@@ -393,7 +457,7 @@ impl ParticleSystem {
 
     fn needs_rebuild(&self) -> bool {
         let half2 = (0.5 * self.params.skin).powi(2);
-        self.nb_start.len() != self.pos.len() + 1
+        self.own_start.len() != self.pos.len() + 1
             || self
                 .pos
                 .par_iter()
@@ -424,177 +488,220 @@ impl ParticleSystem {
             });
         }
         let sphere_pos = &self.sphere_pos;
-        let (pos, vel, omega, id) = (&self.pos, &self.vel, &self.omega, &self.id);
-        let (nb_start, nb, walls, wall_near) = (&self.nb_start, &self.nb, &self.walls, &self.wall_near);
+        let (pos, vel, omega) = (&self.pos, &self.vel, &self.omega);
+        let (own_start, own, walls, wall_near) = (&self.own_start, &self.own, &self.walls, &self.wall_near);
         let sample = self.sample;
         let m_pp = 0.5 * t.mass;
-        let is_sphere = t.is_sphere();
         let rot: Vec<(f64, f64)> = p
             .wedge
             .map(|w| (0..w.sectors as i64).map(|k| w.cos_sin(k)).collect())
             .unwrap_or_else(|| vec![(1.0, 0.0)]);
         let active = &self.active;
-        let owner = &self.owner;
-        let mut slices: Vec<&mut [(V3, V3)]> = Vec::with_capacity(pos.len());
-        let mut rest: &mut [(V3, V3)] = &mut self.reaction;
+        // Each body's owned pairs: their reaction slots and their sphere-pair history slots.
+        let ns2 = ns_all * ns_all;
+        let mut react_slices: Vec<&mut [(V3, V3)]> = Vec::with_capacity(pos.len());
+        let mut hist_slices: Vec<&mut [V3]> = Vec::with_capacity(pos.len());
+        let (mut rest, mut hrest): (&mut [(V3, V3)], &mut [V3]) = (&mut self.reaction, &mut self.pair_hist);
         for i in 0..pos.len() {
-            let (head, tail) = rest.split_at_mut((nb_start[i + 1] - nb_start[i]) as usize);
-            slices.push(head);
+            let len = (own_start[i + 1] - own_start[i]) as usize;
+            let (head, tail) = rest.split_at_mut(len);
+            react_slices.push(head);
             rest = tail;
+            let (head, tail) = hrest.split_at_mut(len * ns2);
+            hist_slices.push(head);
+            hrest = tail;
         }
+        let body = |i: usize,
+                    acc: &mut Accumulator,
+                    old: &[History],
+                    react: &mut [(V3, V3)],
+                    hist: &mut [V3],
+                    ns: usize| {
+            acc.hist.clear();
+            acc.wall_hits.clear();
+            acc.stats = OverlapStats::default();
+            if !active[i] {
+                acc.force = V3::ZERO;
+                acc.torque = V3::ZERO;
+                return;
+            }
+            let xi = pos[i];
+            let (vi, wi) = (vel[i], omega[i]);
+            let mut f = p.gravity * t.mass;
+            let mut tq = V3::ZERO;
+            let find = |k: u64| old.iter().find(|h| h.key == k).map(|h| h.delta_t).unwrap_or(V3::ZERO);
+            let spheres_i: &[V3] =
+                if ns == 1 { std::slice::from_ref(&pos[i]) } else { &sphere_pos[i * ns..(i + 1) * ns] };
+            let e0 = own_start[i] as usize;
+            for (l, n) in own[e0..own_start[i + 1] as usize].iter().enumerate() {
+                let j = n.index as usize;
+                let (c, s) = rot[n.image as usize];
+                let (mut f_j, mut t_j) = (V3::ZERO, V3::ZERO);
+                let xj = pos[j].rot_z(c, s);
+                let (vj, wj) = if n.image == 0 {
+                    (vel[j], omega[j])
+                } else {
+                    (vel[j].rot_z(c, s), omega[j].rot_z(c, s))
+                };
+                if ns == 1 {
+                    // Spheres: the body centres are the sphere centres, so the lever arms lie along n.
+                    let (ra, rb) = (t.radii[0], t.radii[0]);
+                    let d = xi - xj;
+                    let dist2 = d.norm2();
+                    let rs = ra + rb;
+                    if dist2 >= rs * rs || dist2 == 0.0 {
+                        hist[l] = V3::ZERO;
+                        react[l] = (V3::ZERO, V3::ZERO);
+                        continue;
+                    }
+                    let dist = dist2.sqrt();
+                    let nrm = d / dist;
+                    let overlap = rs - dist;
+                    // contact point cp = xᵢ − (rₐ − δ/2) n = xⱼ + (r_b − δ/2) n
+                    let (arm_i, arm_j) = (ra - 0.5 * overlap, rb - 0.5 * overlap);
+                    let v_rel = (vi - vj) - (wi * arm_i + wj * arm_j).cross(nrm);
+                    let r_eff = ra * rb / rs;
+                    let cf = hertz_mindlin(
+                        &p.particle_particle,
+                        r_eff,
+                        m_pp,
+                        overlap,
+                        nrm,
+                        v_rel,
+                        p.dt,
+                        &mut hist[l],
+                    );
+                    let roll = rolling_torque(&p.particle_particle, cf.normal_elastic, r_eff, wi - wj, nrm);
+                    // (cp − xᵢ) × F = −arm_i n × Fₜ; the reaction's lever is +arm_j n.
+                    let nxf = nrm.cross(cf.tangential);
+                    f += cf.force;
+                    tq += roll - nxf * arm_i;
+                    let (f_j, t_j) = (-cf.force, -(nxf * arm_j) - roll);
+                    if sample {
+                        let ratio = overlap / ra;
+                        acc.stats.sum_ratio += ratio;
+                        acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
+                        acc.stats.contacts += 1;
+                    }
+                    react[l] = if n.image == 0 { (f_j, t_j) } else { (f_j.rot_z(c, -s), t_j.rot_z(c, -s)) };
+                    continue;
+                }
+                for a in 0..ns {
+                    let xa = spheres_i[a];
+                    let ra = t.radii[a];
+                    for b in 0..ns {
+                        let xb = if ns == 1 {
+                            xj
+                        } else if n.image == 0 {
+                            sphere_pos[j * ns + b]
+                        } else {
+                            sphere_pos[j * ns + b].rot_z(c, s)
+                        };
+                        let rb = t.radii[b];
+                        let d = xa - xb;
+                        let dist2 = d.norm2();
+                        let rs = ra + rb;
+                        let slot = &mut hist[l * ns * ns + a * ns + b];
+                        if dist2 >= rs * rs || dist2 == 0.0 {
+                            *slot = V3::ZERO;
+                            continue;
+                        }
+                        let dist = dist2.sqrt();
+                        let nrm = d / dist;
+                        let overlap = rs - dist;
+                        // Contact point, written so both bodies compute the same point.
+                        let cp = (xa + xb) * 0.5 - nrm * (0.5 * (ra - rb));
+                        let v_rel = (vi + wi.cross(cp - xi)) - (vj + wj.cross(cp - xj));
+                        let r_eff = ra * rb / rs;
+                        let cf =
+                            hertz_mindlin(&p.particle_particle, r_eff, m_pp, overlap, nrm, v_rel, p.dt, slot);
+                        f += cf.force;
+                        tq += (cp - xi).cross(cf.force);
+                        let roll =
+                            rolling_torque(&p.particle_particle, cf.normal_elastic, r_eff, wi - wj, nrm);
+                        tq += roll;
+                        // Reaction on the partner (in the image's frame): −F at the same point, −τ_roll.
+                        f_j -= cf.force;
+                        t_j -= (cp - xj).cross(cf.force) + roll;
+                        if sample {
+                            let ratio = overlap / ra.min(rb);
+                            acc.stats.sum_ratio += ratio;
+                            acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
+                            acc.stats.contacts += 1;
+                        }
+                    }
+                }
+                // Back into the partner's own frame (rotate by −image).
+                react[l] = if n.image == 0 { (f_j, t_j) } else { (f_j.rot_z(c, -s), t_j.rot_z(c, -s)) };
+            }
+            let mask = wall_near[i];
+            if mask != 0 {
+                for (w, seg) in walls.iter().enumerate() {
+                    if mask & (1 << w) == 0 || !seg.active {
+                        continue;
+                    }
+                    for a in 0..ns {
+                        let ra = t.radii[a];
+                        let Some(touch) = seg.touch(spheres_i[a], ra) else { continue };
+                        let nrm = touch.normal;
+                        let cp = spheres_i[a] - nrm * (ra - 0.5 * touch.overlap);
+                        let v_rel = vi + wi.cross(cp - xi);
+                        let k = key(WALL_PARTNER, w as u8, a, 0);
+                        let mut dt_hist = find(k);
+                        let cf = hertz_mindlin(
+                            &p.particle_wall,
+                            ra,
+                            t.mass,
+                            touch.overlap,
+                            nrm,
+                            v_rel,
+                            p.dt,
+                            &mut dt_hist,
+                        );
+                        acc.hist.push(History { key: k, delta_t: dt_hist });
+                        f += cf.force;
+                        tq += (cp - xi).cross(cf.force);
+                        tq += rolling_torque(&p.particle_wall, cf.normal_elastic, ra, wi, nrm);
+                        if sample {
+                            let ratio = touch.overlap / ra;
+                            acc.stats.sum_ratio += ratio;
+                            acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
+                            acc.stats.contacts += 1;
+                            if seg.is_silo_wall() {
+                                acc.wall_hits.push(WallHit {
+                                    z: touch.point.z,
+                                    normal: cf.normal,
+                                    shear: cf.tangential.norm(),
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+            acc.force = f;
+            acc.torque = tq;
+        };
         self.acc
             .par_iter_mut()
             .zip(self.hist_old.par_iter())
-            .zip(slices.into_par_iter())
+            .zip(react_slices.into_par_iter().zip(hist_slices.into_par_iter()))
             .enumerate()
-            .for_each(|(i, ((acc, old), react))| {
-                acc.hist.clear();
-                acc.wall_hits.clear();
-                acc.stats = OverlapStats::default();
-                if !active[i] {
-                    acc.force = V3::ZERO;
-                    acc.torque = V3::ZERO;
-                    return;
-                }
-                let xi = pos[i];
-                let (vi, wi) = (vel[i], omega[i]);
-                let mut f = p.gravity * t.mass;
-                let mut tq = V3::ZERO;
-                let find = |k: u64| old.iter().find(|h| h.key == k).map(|h| h.delta_t).unwrap_or(V3::ZERO);
-                let ns = ns_all;
-                let spheres_i: &[V3] =
-                    if is_sphere { std::slice::from_ref(&pos[i]) } else { &sphere_pos[i * ns..(i + 1) * ns] };
-                let e0 = nb_start[i] as usize;
-                for (l, n) in nb[e0..nb_start[i + 1] as usize].iter().enumerate() {
-                    react[l] = (V3::ZERO, V3::ZERO);
-                    if !owner[e0 + l] {
-                        continue;
-                    }
-                    let j = n.index as usize;
-                    let (c, s) = rot[n.image as usize];
-                    let (mut f_j, mut t_j) = (V3::ZERO, V3::ZERO);
-                    let xj = pos[j].rot_z(c, s);
-                    let (vj, wj) = if n.image == 0 {
-                        (vel[j], omega[j])
-                    } else {
-                        (vel[j].rot_z(c, s), omega[j].rot_z(c, s))
-                    };
-                    for a in 0..ns {
-                        let xa = spheres_i[a];
-                        let ra = t.radii[a];
-                        for b in 0..ns {
-                            let xb = if is_sphere {
-                                xj
-                            } else if n.image == 0 {
-                                sphere_pos[j * ns + b]
-                            } else {
-                                sphere_pos[j * ns + b].rot_z(c, s)
-                            };
-                            let rb = t.radii[b];
-                            let d = xa - xb;
-                            let dist2 = d.norm2();
-                            let rs = ra + rb;
-                            if dist2 >= rs * rs || dist2 == 0.0 {
-                                continue;
-                            }
-                            let dist = dist2.sqrt();
-                            let nrm = d / dist;
-                            let overlap = rs - dist;
-                            // Contact point, written so both bodies compute the same point.
-                            let cp = (xa + xb) * 0.5 - nrm * (0.5 * (ra - rb));
-                            let v_rel = (vi + wi.cross(cp - xi)) - (vj + wj.cross(cp - xj));
-                            let r_eff = ra * rb / rs;
-                            let k = key(id[j] as u64, n.image, a, b);
-                            let mut dt_hist = find(k);
-                            let cf = hertz_mindlin(
-                                &p.particle_particle,
-                                r_eff,
-                                m_pp,
-                                overlap,
-                                nrm,
-                                v_rel,
-                                p.dt,
-                                &mut dt_hist,
-                            );
-                            acc.hist.push(History { key: k, delta_t: dt_hist });
-                            f += cf.force;
-                            tq += (cp - xi).cross(cf.force);
-                            let roll =
-                                rolling_torque(&p.particle_particle, cf.normal_elastic, r_eff, wi - wj, nrm);
-                            tq += roll;
-                            // Reaction on the partner (in the image's frame): −F at the same point, −τ_roll.
-                            f_j -= cf.force;
-                            t_j -= (cp - xj).cross(cf.force) + roll;
-                            if sample {
-                                let ratio = overlap / ra.min(rb);
-                                acc.stats.sum_ratio += ratio;
-                                acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
-                                acc.stats.contacts += 1;
-                            }
-                        }
-                    }
-                    // Back into the partner's own frame (rotate by −image).
-                    react[l] = if n.image == 0 { (f_j, t_j) } else { (f_j.rot_z(c, -s), t_j.rot_z(c, -s)) };
-                }
-                let mask = wall_near[i];
-                if mask != 0 {
-                    for (w, seg) in walls.iter().enumerate() {
-                        if mask & (1 << w) == 0 || !seg.active {
-                            continue;
-                        }
-                        for a in 0..ns {
-                            let ra = t.radii[a];
-                            let Some(touch) = seg.touch(spheres_i[a], ra) else { continue };
-                            let nrm = touch.normal;
-                            let cp = spheres_i[a] - nrm * (ra - 0.5 * touch.overlap);
-                            let v_rel = vi + wi.cross(cp - xi);
-                            let k = key(WALL_PARTNER, w as u8, a, 0);
-                            let mut dt_hist = find(k);
-                            let cf = hertz_mindlin(
-                                &p.particle_wall,
-                                ra,
-                                t.mass,
-                                touch.overlap,
-                                nrm,
-                                v_rel,
-                                p.dt,
-                                &mut dt_hist,
-                            );
-                            acc.hist.push(History { key: k, delta_t: dt_hist });
-                            f += cf.force;
-                            tq += (cp - xi).cross(cf.force);
-                            tq += rolling_torque(&p.particle_wall, cf.normal_elastic, ra, wi, nrm);
-                            if sample {
-                                let ratio = touch.overlap / ra;
-                                acc.stats.sum_ratio += ratio;
-                                acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
-                                acc.stats.contacts += 1;
-                                if seg.is_silo_wall() {
-                                    acc.wall_hits.push(WallHit {
-                                        z: touch.point.z,
-                                        normal: cf.normal,
-                                        shear: cf.tangential,
-                                    });
-                                }
-                            }
-                        }
-                    }
-                }
-                acc.force = f;
-                acc.torque = tq;
+            .for_each(|(i, ((acc, old), (react, hist)))| match ns_all {
+                // the sphere and three-sphere bodies get their own compiled loops
+                1 => body(i, acc, old, react, hist, 1),
+                3 => body(i, acc, old, react, hist, 3),
+                ns => body(i, acc, old, react, hist, ns),
             });
         // Gather the reactions of the pairs this body does not own, in list order.
-        let (twin, reaction, owner) = (&self.twin, &self.reaction, &self.owner);
+        let (gather_start, gather, reaction) = (&self.gather_start, &self.gather, &self.reaction);
         self.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
             if !active[i] {
                 return;
             }
-            for e in nb_start[i] as usize..nb_start[i + 1] as usize {
-                if !owner[e] {
-                    let (f, t) = reaction[twin[e] as usize];
-                    acc.force += f;
-                    acc.torque += t;
-                }
+            for &g in &gather[gather_start[i] as usize..gather_start[i + 1] as usize] {
+                let (f, t) = reaction[g as usize];
+                acc.force += f;
+                acc.torque += t;
             }
         });
     }
@@ -652,7 +759,12 @@ impl ParticleSystem {
 
     /// One velocity-Verlet step (as LIGGGHTS `nve/sphere`): kick, drift, forces, kick.
     pub fn step(&mut self) {
-        if self.steps == 0 && self.nb_start.len() != self.pos.len() + 1 {
+        // On a pool thread the step's parallel loops start without a hand-over each.
+        rayon::scope(|_| self.step_on_worker());
+    }
+
+    fn step_on_worker(&mut self) {
+        if self.steps == 0 && self.own_start.len() != self.pos.len() + 1 {
             self.compute_forces();
         }
         self.half_kick();
