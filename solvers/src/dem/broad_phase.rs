@@ -81,15 +81,16 @@ impl CellList {
         CellList { start: count, entries }
     }
 
-    /// Full neighbour lists (CSR) of the active bodies at `points`: every entry within `range` (m)
-    /// of a point, except the point itself (image 0 of the same index). Order is by cell then
-    /// entry, the same for any thread count.
+    /// Neighbour lists (CSR) of the active bodies at `points`: every entry within `range` (m)
+    /// of point i for which `keep(i, entry)` holds, except the point itself (image 0 of the same
+    /// index). Order is by cell then entry, the same for any thread count.
     pub fn neighbours(
         &self,
         grid: &CellGrid,
         points: &[V3],
         active: &[bool],
         range: f64,
+        keep: impl Fn(usize, Neighbour) -> bool + Sync,
     ) -> (Vec<u32>, Vec<Neighbour>) {
         let mut cap = 32;
         loop {
@@ -97,7 +98,7 @@ impl CellList {
             let mut counts = vec![0usize; points.len()];
             flat.par_chunks_mut(cap).zip(counts.par_iter_mut()).enumerate().for_each(|(i, (out, count))| {
                 if active[i] {
-                    *count = self.scan(grid, points[i], i, range * range, out);
+                    *count = self.scan(grid, points[i], i, range * range, out, &keep);
                 }
             });
             let most = counts.iter().copied().max().unwrap_or(0);
@@ -118,7 +119,15 @@ impl CellList {
 
     /// Writes the neighbours of point `p` (body `i`) into `out`; returns how many there are
     /// (possibly more than `out` holds).
-    fn scan(&self, grid: &CellGrid, p: V3, i: usize, r2: f64, out: &mut [Neighbour]) -> usize {
+    fn scan(
+        &self,
+        grid: &CellGrid,
+        p: V3,
+        i: usize,
+        r2: f64,
+        out: &mut [Neighbour],
+        keep: &impl Fn(usize, Neighbour) -> bool,
+    ) -> usize {
         let c = grid.coords(p);
         let mut n = 0;
         for dz in -1i64..=1 {
@@ -140,7 +149,7 @@ impl CellList {
                     if nb.index as usize == i && nb.image == 0 {
                         continue;
                     }
-                    if (*q - p).norm2() < r2 {
+                    if (*q - p).norm2() < r2 && keep(i, *nb) {
                         if n < out.len() {
                             out[n] = *nb;
                         }

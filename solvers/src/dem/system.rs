@@ -46,10 +46,16 @@ impl Wedge {
         let a = self.angle * k as f64;
         (a.cos(), a.sin())
     }
+    /// Whether the azimuth of `p` lies in [0, Θ] (Θ ≤ 180°), without an arctangent.
+    #[inline]
+    fn contains(&self, p: V3) -> bool {
+        let (c, s) = (self.angle.cos(), self.angle.sin());
+        p.y >= 0.0 && s * p.x - c * p.y >= 0.0
+    }
+
     /// Distance (m) in the horizontal plane from a point to the wedge region.
     fn distance_to_region(&self, p: V3) -> f64 {
-        let phi = p.y.atan2(p.x);
-        if phi >= 0.0 && phi <= self.angle {
+        if self.contains(p) {
             return 0.0;
         }
         let ray = |a: f64| {
@@ -259,6 +265,7 @@ impl ParticleSystem {
     }
 
     /// Neighbour list rebuild: periodic wrap, removal of caught bodies, sort by cell, lists.
+    #[inline(never)]
     fn rebuild(&mut self) {
         self.rebuilds += 1;
         // 0. Pair histories from their slots into each owner's keyed list (walls are there already).
@@ -280,6 +287,9 @@ impl ParticleSystem {
         if let Some(w) = self.params.wedge {
             let mut wrap_by_id = vec![0i64; self.next_id as usize];
             for i in 0..self.pos.len() {
+                if w.contains(self.pos[i]) {
+                    continue;
+                }
                 let phi = self.pos[i].y.atan2(self.pos[i].x);
                 let k = -(phi / w.angle).floor() as i64;
                 if k != 0 && self.active[i] {
@@ -366,58 +376,44 @@ impl ParticleSystem {
             }
         }
         let cells = CellList::build(&self.grid, &items);
-        let (nb_start, nb_list) = cells.neighbours(&self.grid, &self.pos, &self.active, range);
         // Each pair is computed once, by its owner (lower id; for a body and its own images the
-        // lower image), which leaves the reaction for the partner to gather: half the contact
-        // work, no writes to other bodies, the same sums for any thread count.
+        // lower image, and the half-turn image by the body itself), which leaves the reaction
+        // for the partner to gather: half the contact work, no writes to other bodies, the same
+        // sums for any thread count.
         let sectors = self.params.wedge.map(|w| w.sectors as u32).unwrap_or(1);
         let ids = &self.id;
         let n_bodies = self.pos.len();
-        let (nb_start, nb_list) = (&nb_start, &nb_list);
-        let pairs: Vec<(u32, bool)> = (0..n_bodies)
-            .into_par_iter()
-            .flat_map_iter(|i| {
-                (nb_start[i]..nb_start[i + 1]).map(move |e| {
-                    let n = nb_list[e as usize];
-                    let j = n.index as usize;
-                    let back = ((sectors - n.image as u32) % sectors) as u8;
-                    let twin = (nb_start[j]..nb_start[j + 1]).find(|&f| {
-                        nb_list[f as usize].index as usize == i && nb_list[f as usize].image == back
-                    });
-                    match twin {
-                        None => (u32::MAX, true),
-                        Some(t) if t == e => (t, true),
-                        Some(t) => {
-                            let own = ids[i] < ids[j] || (ids[i] == ids[j] && n.image < back);
-                            (t, own)
-                        }
-                    }
-                })
-            })
-            .collect();
-        // Owned entries become the half list; the others gather their twin's reaction.
-        let mut own_index = vec![u32::MAX; nb_list.len()];
-        let (mut own_start, mut own) = (Vec::with_capacity(n_bodies + 1), Vec::new());
-        own_start.push(0u32);
-        for i in 0..n_bodies {
-            for e in nb_start[i] as usize..nb_start[i + 1] as usize {
-                if pairs[e].1 {
-                    own_index[e] = own.len() as u32;
-                    own.push(nb_list[e]);
+        let owns = |i: usize, n: Neighbour| {
+            let j = n.index as usize;
+            let back = ((sectors - n.image as u32) % sectors) as u8;
+            ids[i] < ids[j] || (ids[i] == ids[j] && n.image <= back)
+        };
+        let (own_start, own) = cells.neighbours(&self.grid, &self.pos, &self.active, range, owns);
+        // The partner of each owned pair gathers its reaction (not the half-turn self image,
+        // whose reaction is the periodic copy of the force itself).
+        let mut count = vec![0u32; n_bodies + 1];
+        for (i, w) in own_start.windows(2).enumerate() {
+            for n in &own[w[0] as usize..w[1] as usize] {
+                if !(n.index as usize == i && n.image as u32 * 2 == sectors) {
+                    count[n.index as usize + 1] += 1;
                 }
             }
-            own_start.push(own.len() as u32);
         }
-        let (mut gather_start, mut gather) = (Vec::with_capacity(n_bodies + 1), Vec::new());
-        gather_start.push(0u32);
         for i in 0..n_bodies {
-            for e in nb_start[i] as usize..nb_start[i + 1] as usize {
-                if !pairs[e].1 {
-                    gather.push(own_index[pairs[e].0 as usize]);
+            count[i + 1] += count[i];
+        }
+        let mut fill = count.clone();
+        let mut gather = vec![0u32; count[n_bodies] as usize];
+        for (i, w) in own_start.windows(2).enumerate() {
+            for (e, n) in own[w[0] as usize..w[1] as usize].iter().enumerate() {
+                let j = n.index as usize;
+                if !(j == i && n.image as u32 * 2 == sectors) {
+                    gather[fill[j] as usize] = w[0] + e as u32;
+                    fill[j] += 1;
                 }
             }
-            gather_start.push(gather.len() as u32);
         }
+        let gather_start = count;
         // Pair histories back from the keyed lists into the new slots; the keyed lists keep walls.
         let mut pair_hist = vec![V3::ZERO; own.len() * ns2];
         for i in 0..n_bodies {
@@ -455,6 +451,7 @@ impl ParticleSystem {
             .collect();
     }
 
+    #[inline(never)]
     fn needs_rebuild(&self) -> bool {
         let half2 = (0.5 * self.params.skin).powi(2);
         self.own_start.len() != self.pos.len() + 1
