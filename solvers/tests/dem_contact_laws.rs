@@ -7,6 +7,7 @@ use siloscope_solvers::dem::math::{Quat, V3};
 use siloscope_solvers::dem::system::{ParticleSystem, SystemParams};
 use siloscope_solvers::dem::walls::{WallKind, WallSegment};
 use siloscope_solvers::scene::ContactPair;
+use siloscope_solvers::scene::RollingModel;
 
 const G: f64 = 9.81;
 
@@ -214,4 +215,49 @@ fn two_sphere_clump_mass_and_inertia_match_the_hand_calculation() {
     let o = BodyTemplate::clump(&[[0.0, 0.0, 0.0, r], [d, 0.0, 0.0, r]], rho, 128);
     assert!((o.volume / v_union - 1.0).abs() < 0.005, "union volume {} vs {v_union}", o.volume);
     assert!((o.volume_equivalent_diameter() - (6.0 * v_union / pi).cbrt()).abs() < 0.002 * r);
+}
+
+/// A sphere on an incline (gravity tilted by θ) with enough sliding friction to roll. The EPSD
+/// rolling spring caps at μ_r R Fₙ, so the sphere holds below tan θ = μ_r and rolls above it with
+/// a = g (sin θ − μ_r cos θ) / (1 + I/(m R²)) = (5/7) g (sin θ − μ_r cos θ) (Ai et al. 2011, model C
+/// at full mobilisation, its dashpot off). Returns x at `t_end`/2, and x, v_x at `t_end`.
+fn epsd_incline(theta_deg: f64, mu_r: f64, t_end: f64) -> (f64, f64, f64) {
+    let r = 0.004;
+    let th = theta_deg.to_radians();
+    let gravity = V3::new(G * th.sin(), 0.0, -G * th.cos());
+    let l = law(5.0e6, 0.3, 0.3, 0.8, mu_r).with_rolling(RollingModel::Epsd);
+    let dt = 1e-5;
+    let template = BodyTemplate::sphere(r, 2500.0);
+    let m = template.mass;
+    let mut sys = ParticleSystem::new(params(template, l, l, dt, gravity), floor());
+    let e_star = 1.0 / (2.0 * (1.0 - 0.09) / 5.0e6);
+    let delta = (3.0 * m * G * th.cos() / (4.0 * e_star * r.sqrt())).powf(2.0 / 3.0);
+    sys.add_body(V3::new(0.3, 0.0, r - delta), Quat::IDENTITY, V3::ZERO, V3::ZERO);
+    let steps = (t_end / dt) as usize;
+    let mut x_half = 0.0;
+    for k in 0..steps {
+        sys.step();
+        if k + 1 == steps / 2 {
+            x_half = sys.pos[0].x - 0.3;
+        }
+    }
+    (x_half, sys.pos[0].x - 0.3, sys.vel[0].x)
+}
+
+#[test]
+fn an_epsd_sphere_on_an_incline_holds_below_tan_theta_equal_mu_r_and_rolls_above() {
+    let (mu_r, t): (f64, f64) = (0.1, 0.2);
+    let crit = mu_r.atan().to_degrees();
+    // Below: the springs take up the load (a few µm of elastic roll, rung down by the dashpot
+    // within 0.3 s) and then nothing creeps.
+    let (x_half, x_hold, v_hold) = epsd_incline(crit - 1.5, mu_r, 3.0 * t);
+    assert!(
+        (x_hold - x_half).abs() < 1e-8 && v_hold.abs() < 1e-5,
+        "holds below: x {x_half:.3e} → {x_hold:.3e} m, v {v_hold:.2e} m/s"
+    );
+    let th = (crit + 3.0).to_radians();
+    let a = 5.0 / 7.0 * G * (th.sin() - mu_r * th.cos());
+    let (_, _, v_roll) = epsd_incline(crit + 3.0, mu_r, t);
+    eprintln!("epsd incline: hold x {x_hold:.2e} m; roll v {v_roll:.5} m/s vs {:.5}", a * t);
+    assert!((v_roll / (a * t) - 1.0).abs() < 0.03, "rolls above: v {v_roll} vs {}", a * t);
 }

@@ -1,8 +1,9 @@
 //! Hertz–Mindlin no-slip contact (the model of EDEM and of LIGGGHTS `pair gran model hertz
-//! tangential history rolling_friction cdt`), with restitution-based damping.
+//! tangential history rolling_friction cdt`), with restitution-based damping, and rolling
+//! resistance as a constant directional torque (default) or an EPSD spring–dashpot.
 
 use super::math::V3;
-use crate::scene::ContactPair;
+use crate::scene::{ContactPair, RollingModel};
 
 /// Material constants of one kind of contact (particle–particle or particle–wall).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,6 +25,8 @@ pub struct ContactLaw {
     /// needs the single root √(m* √(R*δ)): Pa^½.
     pub damping_n: f64,
     pub damping_t: f64,
+    /// Rolling resistance model.
+    pub rolling: RollingModel,
 }
 
 impl ContactLaw {
@@ -40,9 +43,18 @@ impl ContactLaw {
             restitution: pair.restitution,
             damping_n: damping_from_restitution(pair.restitution) * (2.0 * e_star).sqrt(),
             damping_t: damping_from_restitution(pair.restitution) * (8.0 * g_star).sqrt(),
+            rolling: RollingModel::ConstantTorque,
         }
     }
+
+    /// The same law with another rolling resistance model.
+    pub fn with_rolling(self, rolling: RollingModel) -> Self {
+        ContactLaw { rolling, ..self }
+    }
 }
+
+/// Viscous damping ratio ηᵣ of the EPSD rolling dashpot (Ai et al. 2011 recommend 0.3).
+pub const EPSD_DAMPING_RATIO: f64 = 0.3;
 
 /// 2 √(5/6) (−β) with β = ln e / √(ln² e + π²) (Tsuji, Tanaka & Ishida 1992; LIGGGHTS hertz).
 /// For a Hertz contact with this damping (and no clamping of the small attractive force at the end
@@ -74,6 +86,8 @@ pub struct ContactForce {
     pub normal_elastic: f64,
     /// Tangential force, N.
     pub tangential: V3,
+    /// Normal contact stiffness Sₙ = 2 E* √(R* δ), N/m (for the EPSD rolling spring).
+    pub normal_stiffness: f64,
 }
 
 /// Hertz–Mindlin no-slip force on body 1 from body 2 (NUMERICS.md; EDEM theory guide;
@@ -122,7 +136,13 @@ pub fn hertz_mindlin(
         dtv = if s_t > 0.0 { -ft / s_t } else { V3::ZERO };
     }
     *delta_t = dtv;
-    ContactForce { force: n * f_n + ft, normal: f_n, normal_elastic: f_el, tangential: ft }
+    ContactForce {
+        force: n * f_n + ft,
+        normal: f_n,
+        normal_elastic: f_el,
+        tangential: ft,
+        normal_stiffness: 2.0 * law.e_star * sqrt_rd,
+    }
 }
 
 /// Rolling resistance, constant directional torque (EDEM type A, LIGGGHTS `cdt`):
@@ -138,6 +158,51 @@ pub fn rolling_torque(law: &ContactLaw, normal_force: f64, r_eff: f64, omega_rel
         return V3::ZERO;
     }
     -(w * (law.mu_r * normal_force.abs() * r_eff / wm))
+}
+
+/// Rolling resistance, elastic–plastic spring–dashpot (Ai, Chen, Rotter & Ooi 2011, Powder
+/// Technol. 206:269, §2.3 model C), N m. The spring torque `spring` (history, N m) follows the
+/// contact frame and grows by −kᵣ ω_rel Δt with kᵣ = 2.25 Sₙ μᵣ² R*² (their eq. 13, Sₙ the normal
+/// stiffness); it is capped at Mₘ = μᵣ R* Fₙ (eq. 14). Below the cap a dashpot −Cᵣ ω_rel,t acts with
+/// Cᵣ = 2 ηᵣ √(Iᵣ kᵣ) (eq. 16–18, ηᵣ = 0.3); at the cap it is off (their f = 0). The twisting
+/// component along n is treated alike. `inertia_r` is the
+/// equivalent rolling inertia Iᵣ = [1/(Iᵢ + mᵢ rᵢ²) + 1/(Iⱼ + mⱼ rⱼ²)]⁻¹ (eq. 17), kg m².
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn rolling_torque_epsd(
+    law: &ContactLaw,
+    normal_stiffness: f64,
+    normal_force: f64,
+    r_eff: f64,
+    inertia_r: f64,
+    omega_rel: V3,
+    n: V3,
+    dt: f64,
+    spring: &mut V3,
+) -> V3 {
+    if law.mu_r <= 0.0 {
+        *spring = V3::ZERO;
+        return V3::ZERO;
+    }
+    // Rolling and twisting alike: the whole relative rotation loads the spring (a point contact
+    // has no other resistance to spin about its normal; Luding 2008, Granular Matter 10:235,
+    // gives torsion the same spring-and-cap form). The spring is kept in world axes: the turn of
+    // the contact frame during the spring's short memory (it saturates within μᵣR*Fₙ/kᵣ of
+    // rotation) is neglected.
+    let _ = n;
+    let w = omega_rel;
+    let mut m = *spring;
+    let k_r = 2.25 * normal_stiffness * law.mu_r * law.mu_r * r_eff * r_eff;
+    m -= w * (k_r * dt);
+    let m_max = law.mu_r * r_eff * normal_force.abs();
+    let m2 = m.norm2();
+    if m2 > m_max * m_max {
+        m = m * (m_max / m2.sqrt());
+        *spring = m;
+        return m;
+    }
+    *spring = m;
+    m - w * (2.0 * EPSD_DAMPING_RATIO * (inertia_r * k_r).sqrt())
 }
 
 /// Rayleigh time step, s: T_R = π R √(ρ/G) / (0.1631 ν + 0.8766)

@@ -98,8 +98,10 @@ impl DemSetup {
         let g_w = pm.wall_shear_modulus_pa / level_reduction;
         let e_p = 2.0 * g_p * (1.0 + pm.poisson_ratio);
         let e_w = 2.0 * g_w * (1.0 + pm.wall_poisson_ratio);
-        let pp = ContactLaw::new(e_p, pm.poisson_ratio, e_p, pm.poisson_ratio, &pm.particle_particle);
-        let pw = ContactLaw::new(e_p, pm.poisson_ratio, e_w, pm.wall_poisson_ratio, &pm.particle_wall);
+        let pp = ContactLaw::new(e_p, pm.poisson_ratio, e_p, pm.poisson_ratio, &pm.particle_particle)
+            .with_rolling(pm.rolling_model);
+        let pw = ContactLaw::new(e_p, pm.poisson_ratio, e_w, pm.wall_poisson_ratio, &pm.particle_wall)
+            .with_rolling(pm.rolling_model);
         let t_r = rayleigh_time(template.min_radius(), pm.density_kg_m3, g_p, pm.poisson_ratio);
         let mut dt = match num.time_step_s {
             // A preset's fixed step is for its own particle size; coarse bodies allow f times more.

@@ -5,15 +5,47 @@ use rayon::prelude::*;
 
 use super::broad_phase::{CellGrid, CellList, Neighbour};
 use super::clump::BodyTemplate;
-use super::contact::{ContactLaw, hertz_mindlin, rolling_torque};
+use super::contact::{ContactForce, ContactLaw, hertz_mindlin, rolling_torque, rolling_torque_epsd};
 use super::math::{Quat, V3};
 use super::walls::WallSegment;
+use crate::scene::RollingModel;
+
+/// Rolling resistance of one contact under the law's model (`spring`: the EPSD history).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn rolling(
+    law: &ContactLaw,
+    cf: &ContactForce,
+    r_eff: f64,
+    inertia_r: f64,
+    omega_rel: V3,
+    n: V3,
+    dt: f64,
+    spring: &mut V3,
+) -> V3 {
+    match law.rolling {
+        RollingModel::ConstantTorque => rolling_torque(law, cf.normal_elastic, r_eff, omega_rel, n),
+        RollingModel::Epsd => rolling_torque_epsd(
+            law,
+            cf.normal_stiffness,
+            cf.normal_elastic,
+            r_eff,
+            inertia_r,
+            omega_rel,
+            n,
+            dt,
+            spring,
+        ),
+    }
+}
 
 /// Tangential history of one contact, keyed by (partner, image, my sphere, partner sphere).
 #[derive(Debug, Clone, Copy)]
 struct History {
     key: u64,
     delta_t: V3,
+    /// EPSD rolling spring torque, N m (zero for the constant-torque model).
+    m_roll: V3,
 }
 
 const WALL_PARTNER: u64 = 0xFFFF_FFFF;
@@ -144,6 +176,8 @@ pub struct ParticleSystem {
     /// Tangential displacement of every sphere pair of every owned pair (ns² slots per pair,
     /// zero when the spheres do not touch), m.
     pair_hist: Vec<V3>,
+    /// EPSD rolling spring of every slot of `pair_hist`, N m (empty for the constant-torque model).
+    pair_roll: Vec<V3>,
     /// The reactions each body gathers (CSR into `reaction`), from the pairs its partners own.
     gather_start: Vec<u32>,
     gather: Vec<u32>,
@@ -184,6 +218,7 @@ impl ParticleSystem {
             own_start: vec![0],
             own: Vec::new(),
             pair_hist: Vec::new(),
+            pair_roll: Vec::new(),
             gather_start: vec![0],
             gather: Vec::new(),
             wall_near: Vec::new(),
@@ -276,9 +311,10 @@ impl ParticleSystem {
                 let n = self.own[e];
                 for ab in 0..ns2 {
                     let d = self.pair_hist[e * ns2 + ab];
-                    if d != V3::ZERO {
+                    let m_roll = self.pair_roll.get(e * ns2 + ab).copied().unwrap_or(V3::ZERO);
+                    if d != V3::ZERO || m_roll != V3::ZERO {
                         let k = key(self.id[n.index as usize] as u64, n.image, ab / ns, ab % ns);
-                        self.acc[i].hist.push(History { key: k, delta_t: d });
+                        self.acc[i].hist.push(History { key: k, delta_t: d, m_roll });
                     }
                 }
             }
@@ -302,6 +338,7 @@ impl ParticleSystem {
                     self.quat[i] = qz.mul(self.quat[i]).normalized();
                     for h in &mut self.acc[i].hist {
                         h.delta_t = h.delta_t.rot_z(c, s);
+                        h.m_roll = h.m_roll.rot_z(c, s);
                     }
                     wrap_by_id[self.id[i] as usize] = k;
                 }
@@ -416,6 +453,8 @@ impl ParticleSystem {
         let gather_start = count;
         // Pair histories back from the keyed lists into the new slots; the keyed lists keep walls.
         let mut pair_hist = vec![V3::ZERO; own.len() * ns2];
+        let epsd = self.params.particle_particle.rolling == RollingModel::Epsd;
+        let mut pair_roll = vec![V3::ZERO; if epsd { own.len() * ns2 } else { 0 }];
         for i in 0..n_bodies {
             let hist = &mut self.acc[i].hist;
             if hist.is_empty() {
@@ -427,6 +466,9 @@ impl ParticleSystem {
                     let k = key(self.id[n.index as usize] as u64, n.image, ab / ns, ab % ns);
                     if let Some(h) = hist.iter().find(|h| h.key == k) {
                         pair_hist[e * ns2 + ab] = h.delta_t;
+                        if epsd {
+                            pair_roll[e * ns2 + ab] = h.m_roll;
+                        }
                     }
                 }
             }
@@ -436,6 +478,7 @@ impl ParticleSystem {
         self.own_start = own_start;
         self.own = own;
         self.pair_hist = pair_hist;
+        self.pair_roll = pair_roll;
         self.gather_start = gather_start;
         self.gather = gather;
         // Walls within reach of each body (bit mask over the wall list).
@@ -497,22 +540,31 @@ impl ParticleSystem {
         // Each body's owned pairs: their reaction slots and their sphere-pair history slots.
         let ns2 = ns_all * ns_all;
         let mut react_slices: Vec<&mut [(V3, V3)]> = Vec::with_capacity(pos.len());
-        let mut hist_slices: Vec<&mut [V3]> = Vec::with_capacity(pos.len());
+        let mut hist_slices: Vec<(&mut [V3], &mut [V3])> = Vec::with_capacity(pos.len());
         let (mut rest, mut hrest): (&mut [(V3, V3)], &mut [V3]) = (&mut self.reaction, &mut self.pair_hist);
+        let mut rrest: &mut [V3] = &mut self.pair_roll;
+        let epsd = !rrest.is_empty();
         for i in 0..pos.len() {
             let len = (own_start[i + 1] - own_start[i]) as usize;
             let (head, tail) = rest.split_at_mut(len);
             react_slices.push(head);
             rest = tail;
             let (head, tail) = hrest.split_at_mut(len * ns2);
-            hist_slices.push(head);
+            let (rhead, rtail) = rrest.split_at_mut(if epsd { len * ns2 } else { 0 });
+            hist_slices.push((head, rhead));
             hrest = tail;
+            rrest = rtail;
         }
+        // Equivalent rolling inertia of a sphere pair (Ai et al. 2011, eq. 17), kg m²: each body
+        // as its smallest principal moment plus m r² about the contact; a wall is immovable.
+        let i_min = t.inertia.x.min(t.inertia.y).min(t.inertia.z);
+        let i_roll = |r: f64| i_min + t.mass * r * r;
+        let inertia_pair = |ra: f64, rb: f64| 1.0 / (1.0 / i_roll(ra) + 1.0 / i_roll(rb));
         let body = |i: usize,
                     acc: &mut Accumulator,
                     old: &[History],
                     react: &mut [(V3, V3)],
-                    hist: &mut [V3],
+                    (hist, roll): (&mut [V3], &mut [V3]),
                     ns: usize| {
             acc.hist.clear();
             acc.wall_hits.clear();
@@ -526,7 +578,10 @@ impl ParticleSystem {
             let (vi, wi) = (vel[i], omega[i]);
             let mut f = p.gravity * t.mass;
             let mut tq = V3::ZERO;
-            let find = |k: u64| old.iter().find(|h| h.key == k).map(|h| h.delta_t).unwrap_or(V3::ZERO);
+            let find = |k: u64| {
+                old.iter().find(|h| h.key == k).map(|h| (h.delta_t, h.m_roll)).unwrap_or((V3::ZERO, V3::ZERO))
+            };
+            let mut no_spring = V3::ZERO;
             let spheres_i: &[V3] =
                 if ns == 1 { std::slice::from_ref(&pos[i]) } else { &sphere_pos[i * ns..(i + 1) * ns] };
             let e0 = own_start[i] as usize;
@@ -548,6 +603,9 @@ impl ParticleSystem {
                     let rs = ra + rb;
                     if dist2 >= rs * rs || dist2 == 0.0 {
                         hist[l] = V3::ZERO;
+                        if epsd {
+                            roll[l] = V3::ZERO;
+                        }
                         react[l] = (V3::ZERO, V3::ZERO);
                         continue;
                     }
@@ -568,7 +626,9 @@ impl ParticleSystem {
                         p.dt,
                         &mut hist[l],
                     );
-                    let roll = rolling_torque(&p.particle_particle, cf.normal_elastic, r_eff, wi - wj, nrm);
+                    let spring = if epsd { &mut roll[l] } else { &mut no_spring };
+                    let law = &p.particle_particle;
+                    let roll = rolling(law, &cf, r_eff, inertia_pair(ra, rb), wi - wj, nrm, p.dt, spring);
                     // (cp − xᵢ) × F = −arm_i n × Fₜ; the reaction's lever is +arm_j n.
                     let nxf = nrm.cross(cf.tangential);
                     f += cf.force;
@@ -598,9 +658,13 @@ impl ParticleSystem {
                         let d = xa - xb;
                         let dist2 = d.norm2();
                         let rs = ra + rb;
-                        let slot = &mut hist[l * ns * ns + a * ns + b];
+                        let k = l * ns * ns + a * ns + b;
+                        let slot = &mut hist[k];
                         if dist2 >= rs * rs || dist2 == 0.0 {
                             *slot = V3::ZERO;
+                            if epsd {
+                                roll[k] = V3::ZERO;
+                            }
                             continue;
                         }
                         let dist = dist2.sqrt();
@@ -614,8 +678,9 @@ impl ParticleSystem {
                             hertz_mindlin(&p.particle_particle, r_eff, m_pp, overlap, nrm, v_rel, p.dt, slot);
                         f += cf.force;
                         tq += (cp - xi).cross(cf.force);
-                        let roll =
-                            rolling_torque(&p.particle_particle, cf.normal_elastic, r_eff, wi - wj, nrm);
+                        let spring = if epsd { &mut roll[k] } else { &mut no_spring };
+                        let law = &p.particle_particle;
+                        let roll = rolling(law, &cf, r_eff, inertia_pair(ra, rb), wi - wj, nrm, p.dt, spring);
                         tq += roll;
                         // Reaction on the partner (in the image's frame): −F at the same point, −τ_roll.
                         f_j -= cf.force;
@@ -644,7 +709,7 @@ impl ParticleSystem {
                         let cp = spheres_i[a] - nrm * (ra - 0.5 * touch.overlap);
                         let v_rel = vi + wi.cross(cp - xi);
                         let k = key(WALL_PARTNER, w as u8, a, 0);
-                        let mut dt_hist = find(k);
+                        let (mut dt_hist, mut m_roll) = find(k);
                         let cf = hertz_mindlin(
                             &p.particle_wall,
                             ra,
@@ -655,10 +720,10 @@ impl ParticleSystem {
                             p.dt,
                             &mut dt_hist,
                         );
-                        acc.hist.push(History { key: k, delta_t: dt_hist });
                         f += cf.force;
                         tq += (cp - xi).cross(cf.force);
-                        tq += rolling_torque(&p.particle_wall, cf.normal_elastic, ra, wi, nrm);
+                        tq += rolling(&p.particle_wall, &cf, ra, i_roll(ra), wi, nrm, p.dt, &mut m_roll);
+                        acc.hist.push(History { key: k, delta_t: dt_hist, m_roll });
                         if sample {
                             let ratio = touch.overlap / ra;
                             acc.stats.sum_ratio += ratio;

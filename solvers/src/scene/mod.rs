@@ -239,6 +239,23 @@ pub struct ParticleMaterial {
     /// Factor by which the moduli above are already reduced from the real material (1 = real).
     #[serde(default = "one")]
     pub stiffness_reduction: f64,
+    /// Rolling resistance model (default the constant directional torque of EDEM and LIGGGHTS
+    /// `cdt`, which the seed papers and the LIGGGHTS comparison use).
+    #[serde(default)]
+    pub rolling_model: RollingModel,
+}
+
+/// How rolling resistance acts at a contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RollingModel {
+    /// τ = −μᵣ R* Fₙ ω̂_rel (EDEM type A, LIGGGHTS `cdt`): flips sign with ω at rest, so a settled
+    /// bed chatters.
+    #[default]
+    ConstantTorque,
+    /// Elastic–plastic spring–dashpot (Ai, Chen, Rotter & Ooi 2011, model C; LIGGGHTS `epsd`):
+    /// a rolling spring capped at μᵣ R* Fₙ, so a settled bed holds still.
+    Epsd,
 }
 
 fn one() -> f64 {
