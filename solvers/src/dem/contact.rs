@@ -95,7 +95,7 @@ pub struct ContactForce {
 ///
 /// `n`: unit normal from 2 towards 1; `v_rel`: velocity of 1's contact point minus 2's, m/s;
 /// `delta_t`: the contact's accumulated tangential displacement (m), updated in place.
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn hertz_mindlin(
     law: &ContactLaw,
@@ -150,7 +150,7 @@ pub fn hertz_mindlin(
 ///
 /// (Capping it at I* |ω|/Δt to stop the sign flip at rest was tried and rejected: the cap turns
 /// the static resistance into a viscous one and settled bodies creep.)
-#[inline]
+#[inline(always)]
 pub fn rolling_torque(law: &ContactLaw, normal_force: f64, r_eff: f64, omega_rel: V3, n: V3) -> V3 {
     let w = omega_rel - n * omega_rel.dot(n);
     let wm = w.norm();

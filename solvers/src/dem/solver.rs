@@ -187,7 +187,10 @@ impl DemSetup {
         }
         // Bodies a little below the outlet plane are in free fall: they leave and are counted.
         let catch_z = -2.5 * b;
-        let skin = 0.4 * b;
+        // Verlet skin: the cheapest per step measured here (spheres-200-30 90° wedge, 1 thread,
+        // first 0.1 s of discharge: 0.8 b 3.37 M particle-steps/s against 2.95 M at 0.4 b; the
+        // wheat clumps test nine sphere pairs per body pair and do best at 0.4 b).
+        let skin = if template.is_sphere() { 0.8 * b } else { 0.4 * b };
         let m = 2.0 * b + skin;
         let params = SystemParams {
             template: template.clone(),

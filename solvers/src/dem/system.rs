@@ -422,7 +422,7 @@ impl ParticleSystem {
         let n_bodies = self.pos.len();
         let owns = |i: usize, n: Neighbour| {
             let j = n.index as usize;
-            let back = ((sectors - n.image as u32) % sectors) as u8;
+            let back = if n.image == 0 { 0 } else { sectors as u8 - n.image };
             ids[i] < ids[j] || (ids[i] == ids[j] && n.image <= back)
         };
         let (own_start, own) = cells.neighbours(&self.grid, &self.pos, &self.active, range, owns);
