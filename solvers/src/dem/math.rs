@@ -82,7 +82,8 @@ impl Div<f64> for V3 {
     type Output = V3;
     #[inline]
     fn div(self, s: f64) -> V3 {
-        V3::new(self.x / s, self.y / s, self.z / s)
+        // one division, three products
+        self * (1.0 / s)
     }
 }
 impl AddAssign for V3 {

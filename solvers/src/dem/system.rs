@@ -589,7 +589,7 @@ impl ParticleSystem {
                 let j = n.index as usize;
                 let (c, s) = rot[n.image as usize];
                 let (mut f_j, mut t_j) = (V3::ZERO, V3::ZERO);
-                let xj = pos[j].rot_z(c, s);
+                let xj = if n.image == 0 { pos[j] } else { pos[j].rot_z(c, s) };
                 let (vj, wj) = if n.image == 0 {
                     (vel[j], omega[j])
                 } else {
