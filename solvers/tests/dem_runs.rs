@@ -105,8 +105,11 @@ fn a_settled_bed_with_epsd_rolling_never_gains_kinetic_energy_over_1e5_steps() {
         assert!(ke <= ke0, "step {step}: kinetic energy {ke:.3e} J above its start {ke0:.3e} J");
         block_max[step / 10_000] = block_max[step / 10_000].max(ke);
     }
+    // Once the bed is at rest to rounding (below 10⁻¹² of where it started) the blocks only
+    // compare round-off, which can tick up at the 10⁻³⁰ J level.
+    let floor = 1e-12 * ke0;
     for w in block_max.windows(2) {
-        assert!(w[1] <= w[0], "a later block peaks higher: {block_max:?}");
+        assert!(w[1] <= w[0].max(floor), "a later block peaks higher: {block_max:?}");
     }
     assert!(block_max[9] < 1e-6 * ke0, "the bed comes to rest: {block_max:?}");
     assert_eq!(sys.len(), n, "no body left the closed silo");
