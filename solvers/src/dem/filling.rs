@@ -18,12 +18,15 @@ pub struct InsertionVolume {
     pub z_hi: f64,
 }
 
+/// Sector angles below this are wedges (the full circle is 2π, rad).
+const FULL_CIRCLE: f64 = std::f64::consts::TAU - 1e-3;
+
 impl InsertionVolume {
     /// The volume above `z_lo` that holds `count` bodies of volume `body_volume` at `FILL_FRACTION`.
     /// `radius` (m) is the bodies' bounding radius: centres keep that far from the wall and the cuts.
     pub fn for_count(r_max: f64, angle: f64, z_lo: f64, count: usize, body_volume: f64, radius: f64) -> Self {
         let r_in = (r_max - radius).max(0.0);
-        let cuts = if angle < 6.28 { 2.0 * radius * r_in } else { 0.0 };
+        let cuts = if angle < FULL_CIRCLE { 2.0 * radius * r_in } else { 0.0 };
         let area = (0.5 * angle * r_in * r_in - cuts).max(0.1 * r_in * r_in);
         let h = count as f64 * body_volume / FILL_FRACTION / area;
         InsertionVolume { r_max, angle, z_lo, z_hi: z_lo + h }
@@ -49,7 +52,7 @@ pub fn random_packing(vol: &InsertionVolume, radius: f64, count: usize, seed: u6
         let z = vol.z_lo + radius + (vol.z_hi - vol.z_lo - 2.0 * radius).max(0.0) * rng.uniform();
         let p = V3::new(r * phi.cos(), r * phi.sin(), z);
         // Keep the body off the sector's cut planes so it does not overlap its own periodic image.
-        if vol.angle < 6.28 {
+        if vol.angle < FULL_CIRCLE {
             let d0 = p.y; // distance to the plane at azimuth 0 (for azimuths below 90°)
             let d1 = -(vol.angle.sin() * p.x) + vol.angle.cos() * p.y;
             if d0 < radius || -d1 < radius {
