@@ -2,7 +2,7 @@
 
 use siloscope_solvers::dem::clump::BodyTemplate;
 use siloscope_solvers::dem::contact::ContactLaw;
-use siloscope_solvers::dem::math::{Quat, V3};
+use siloscope_solvers::dem::math::{Quat, V3, V3Ext};
 use siloscope_solvers::dem::system::{ParticleSystem, SystemParams, Wedge};
 use siloscope_solvers::scene::ContactPair;
 

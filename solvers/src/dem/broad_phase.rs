@@ -4,7 +4,7 @@
 
 use rayon::prelude::*;
 
-use super::math::V3;
+use super::math::{V3, V3Ext};
 
 /// One neighbour of a body: the other body's index and which periodic image of it (0: itself,
 /// k: rotated by k × the sector angle about the axis).

@@ -4,7 +4,7 @@
 //! spheres (overlapping lenses counted once) on a fine midpoint grid, then the spheres are moved into
 //! the principal frame, so the body frame's axes are the principal axes.
 
-use super::math::{V3, quat_from_frame, symmetric_eigen};
+use super::math::{QuatExt, V3, V3Ext, quat_from_frame, symmetric_eigen};
 
 /// The shape and mass properties of one kind of rigid particle, in its principal body frame.
 #[derive(Debug, Clone, PartialEq)]

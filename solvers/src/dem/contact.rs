@@ -2,7 +2,7 @@
 //! tangential history rolling_friction cdt`), with restitution-based damping, and rolling
 //! resistance as a constant directional torque (default) or an EPSD spring–dashpot.
 
-use super::math::V3;
+use super::math::{V3, V3Ext};
 use crate::scene::{ContactPair, RollingModel};
 
 /// Material constants of one kind of contact (particle–particle or particle–wall).

@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use super::math::{Quat, SplitMix64, V3};
+use super::math::{Quat, SplitMix64, V3, V3Ext};
 
 /// Solid fraction of the insertion volume (random sequential addition stays well below its
 /// jamming limit of about 0.38 here). `tools/liggghts/make_deck.py` uses the same constant.
@@ -81,13 +81,13 @@ pub fn random_packing(vol: &InsertionVolume, radius: f64, count: usize, seed: u6
         let (u1, u2, u3) = (rng.uniform(), rng.uniform(), rng.uniform());
         let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
         let tau = 2.0 * std::f64::consts::PI;
-        let q = Quat {
-            w: a * (tau * u2).sin(),
-            x: a * (tau * u2).cos(),
-            y: b * (tau * u3).sin(),
-            z: b * (tau * u3).cos(),
-        };
-        out.push((p, q.normalized()));
+        let q = Quat::from_xyzw(
+            a * (tau * u2).cos(),
+            b * (tau * u3).sin(),
+            b * (tau * u3).cos(),
+            a * (tau * u2).sin(),
+        );
+        out.push((p, q.normalize()));
     }
     out.sort_by(|a, b| a.0.z.total_cmp(&b.0.z));
     out

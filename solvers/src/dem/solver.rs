@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 use super::clump::BodyTemplate;
 use super::contact::{ContactLaw, hertz_contact_time, rayleigh_time};
 use super::filling::{InsertionVolume, random_packing};
-use super::math::{Quat, V3};
+use super::math::{Quat, V3, V3Ext};
 use super::system::{OverlapStats, ParticleSystem, SystemParams, Wedge};
 use super::walls::{WallKind, WallSegment};
 use crate::engine::{

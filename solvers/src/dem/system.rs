@@ -6,7 +6,7 @@ use rayon::prelude::*;
 use super::broad_phase::{CellGrid, CellList, Neighbour};
 use super::clump::BodyTemplate;
 use super::contact::{ContactForce, ContactLaw, hertz_mindlin, rolling_torque, rolling_torque_epsd};
-use super::math::{Quat, V3};
+use super::math::{Quat, QuatExt, V3, V3Ext};
 use super::walls::WallSegment;
 use crate::scene::RollingModel;
 
@@ -335,7 +335,7 @@ impl ParticleSystem {
                     self.omega[i] = self.omega[i].rot_z(c, s);
                     self.angmom[i] = self.angmom[i].rot_z(c, s);
                     let qz = Quat::from_axis_angle(V3::new(0.0, 0.0, 1.0), w.angle * k as f64);
-                    self.quat[i] = qz.mul(self.quat[i]).normalized();
+                    self.quat[i] = (qz * self.quat[i]).normalize();
                     for h in &mut self.acc[i].hist {
                         h.delta_t = h.delta_t.rot_z(c, s);
                         h.m_roll = h.m_roll.rot_z(c, s);
@@ -610,7 +610,7 @@ impl ParticleSystem {
                         continue;
                     }
                     let dist = dist2.sqrt();
-                    let nrm = d / dist;
+                    let nrm = d * (1.0 / dist);
                     let overlap = rs - dist;
                     // contact point cp = xᵢ − (rₐ − δ/2) n = xⱼ + (r_b − δ/2) n
                     let (arm_i, arm_j) = (ra - 0.5 * overlap, rb - 0.5 * overlap);
@@ -668,7 +668,7 @@ impl ParticleSystem {
                             continue;
                         }
                         let dist = dist2.sqrt();
-                        let nrm = d / dist;
+                        let nrm = d * (1.0 / dist);
                         let overlap = rs - dist;
                         // Contact point, written so both bodies compute the same point.
                         let cp = (xa + xb) * 0.5 - nrm * (0.5 * (ra - rb));
@@ -809,10 +809,10 @@ impl ParticleSystem {
                 *x += *v * dt;
                 if !is_sphere {
                     // Rotate by the mid-step angular velocity (from L in the half-turned frame).
-                    let half = Quat::from_rotation_vector(*w * (0.5 * dt)).mul(*q).normalized();
+                    let half = (Quat::from_rotation_vector(*w * (0.5 * dt)) * *q).normalize();
                     let lb = half.rotate_inv(*l);
                     let wm = half.rotate(V3::new(lb.x / inertia.x, lb.y / inertia.y, lb.z / inertia.z));
-                    *q = Quat::from_rotation_vector(wm * dt).mul(*q).normalized();
+                    *q = (Quat::from_rotation_vector(wm * dt) * *q).normalize();
                     let lb = q.rotate_inv(*l);
                     *w = q.rotate(V3::new(lb.x / inertia.x, lb.y / inertia.y, lb.z / inertia.z));
                 }
