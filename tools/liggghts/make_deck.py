@@ -26,6 +26,9 @@ def main():
     preset, out = args[0], args[1]
     discharge_s = float(args[args.index("--discharge-s") + 1]) if "--discharge-s" in args else 8.0
     settle_s = float(args[args.index("--settle-s") + 1]) if "--settle-s" in args else 1.5
+    # Verlet skin as a multiple of the particle radius (0.4: the deck's standard 0.2 d; siloscope's
+    # sphere default is 0.8, measured fastest for it)
+    skin_r = float(args[args.index("--skin-r") + 1]) if "--skin-r" in args else 0.4
     with open(preset, "rb") as f:
         s = tomllib.load(f)
     g, p, num = s["geometry"], s["particles"], s.get("numerics", {})
@@ -69,7 +72,7 @@ soft_particles yes
 processors * * *
 region domain block {-R-0.005} {R+0.005} {-R-0.005} {R+0.005} {box_lo} {box_top} units box
 create_box 2 domain
-neighbor {0.4*rp} bin
+neighbor {skin_r*rp} bin
 neigh_modify delay 0
 fix m1 all property/global youngsModulus peratomtype {e_p} {e_w}
 fix m2 all property/global poissonsRatio peratomtype {nu_p} {nu_w}
