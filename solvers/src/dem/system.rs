@@ -483,12 +483,13 @@ impl ParticleSystem {
         self.gather = gather;
         // Walls within reach of each body (bit mask over the wall list).
         let reach = self.params.template.bounding_radius + 0.5 * self.params.skin;
+        let (walls, skin) = (&self.walls, self.params.skin);
         self.wall_near = self
             .pos
-            .iter()
+            .par_iter()
             .map(|p| {
-                self.walls.iter().enumerate().fold(0u32, |m, (w, seg)| {
-                    if seg.distance(*p) < reach + 0.5 * self.params.skin { m | (1 << w) } else { m }
+                walls.iter().enumerate().fold(0u32, |m, (w, seg)| {
+                    if seg.distance(*p) < reach + 0.5 * skin { m | (1 << w) } else { m }
                 })
             })
             .collect();
