@@ -74,6 +74,8 @@ fn main() {
     for a in args.iter().skip(4) {
         if let Some(v) = a.strip_prefix("time_scaling=") {
             fem_opts.time_scaling = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("mass_scaling_step=") {
+            fem_opts.mass_scaling_step_s = Some(v.parse().unwrap());
         } else if let Some(v) = a.strip_prefix("mass_scaling=") {
             fem_opts.mass_scaling = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("dilation_cutoff=") {
@@ -125,6 +127,16 @@ fn main() {
                 ratio(0.35),
                 ratio(1.05),
                 ratio(2.1)
+            );
+            let m = &s.metrics;
+            eprintln!(
+                "    dt set by element ({}, {}) rho {:.0} L {:.2e} m D_kk {:.2e} 1/s, limit {:.2e} s",
+                m["dt_element_i"],
+                m["dt_element_j"],
+                m["dt_element_density"],
+                m["dt_element_length_m"],
+                m["dt_element_dkk"],
+                m["time_step_limit_s"]
             );
             last_print = Instant::now();
         }

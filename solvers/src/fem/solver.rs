@@ -53,6 +53,11 @@ pub struct FemOptions {
     pub bulk_viscosity: (f64, f64),
     /// Inertia (mass) scaling factor ≥ 1; 1 = none. Gravity always acts on the true mass.
     pub mass_scaling: f64,
+    /// Selective (variable) mass scaling, on request only: the elements whose stable step is
+    /// below this step get their inertia raised just enough to reach it (Abaqus/Explicit
+    /// "variable mass scaling"); gravity acts on the true mass, and the added-mass fraction is
+    /// stated in the warnings. `None` = off.
+    pub mass_scaling_step_s: Option<f64>,
     /// Time-step safety factor α on the stable step L_e / c (L_e = area / longest diagonal, bulk
     /// viscosity included); `None` = the scene's `time_step_fraction` (0.25 by default, a DEM
     /// Rayleigh-step figure). Default 0.8, within the 0.6–0.9 of NUMERICS.md.
@@ -90,6 +95,7 @@ impl Default for FemOptions {
             stiffness_damping: 0.1,
             bulk_viscosity: (0.06, 1.2),
             mass_scaling: 1.0,
+            mass_scaling_step_s: None,
             safety: Some(0.8),
             ale_interval: 5,
             ale_fraction: 0.03,
@@ -134,11 +140,19 @@ pub struct FemSolver {
     v: Vec<[f64; 2]>,
     f: Vec<[f64; 2]>,
     mass: Vec<f64>,
+    /// Nodal inertial mass (the lumped mass with the elements' selective mass scaling).
+    imass: Vec<f64>,
     role: Vec<u8>,
     // elements (per radian)
     active: Vec<bool>,
     layer: Vec<usize>,
     emass: Vec<f64>,
+    /// Selective mass scaling factor of each element's inertia (1 = none).
+    mscale: Vec<f64>,
+    /// Largest added (inertial) mass of the selective scaling seen, as a fraction of the mass.
+    added_mass_max: f64,
+    /// Elements scaled when the added mass was largest.
+    scaled_elements_max: usize,
     stress: Vec<Stress>,
     eps_p: Vec<f64>,
     hg: Vec<[f64; 2]>,
@@ -165,6 +179,11 @@ pub struct FemSolver {
     wall_time: Duration,
     recent_rate: f64,
     inverted: u64,
+    /// The element that set the last stable step (for the diagnostics in the metrics).
+    dt_element: usize,
+    /// Free-surface corrections of the ALE targets steeper than the angle of repose.
+    avalanche_count: std::cell::Cell<u64>,
+    dt_element_dkk: f64,
     // probes
     acc_n: Vec<f64>,
     acc_s: Vec<f64>,
@@ -287,10 +306,14 @@ impl FemSolver {
             v: vec![[0.0; 2]; nn],
             f: vec![[0.0; 2]; nn],
             mass: vec![0.0; nn],
+            imass: vec![0.0; nn],
             role,
             active: vec![false; ne],
             layer,
             emass: vec![0.0; ne],
+            mscale: vec![1.0; ne],
+            added_mass_max: 0.0,
+            scaled_elements_max: 0,
             stress: vec![[0.0; 4]; ne],
             eps_p: vec![0.0; ne],
             hg: vec![[0.0; 2]; ne],
@@ -314,6 +337,9 @@ impl FemSolver {
             wall_time: Duration::ZERO,
             recent_rate: 0.0,
             inverted: 0,
+            dt_element: 0,
+            avalanche_count: std::cell::Cell::new(0),
+            dt_element_dkk: 0.0,
             acc_n: vec![0.0; mesh.nz + 1],
             acc_s: vec![0.0; mesh.nz + 1],
             acc_count: 0,
@@ -342,6 +368,7 @@ impl FemSolver {
         };
         s.activate_layer(0);
         s.dt = s.stable_step_from_mesh();
+        s.update_mass_scaling();
         s.dt_initial = s.dt_limit;
         Ok(s)
     }
@@ -437,11 +464,70 @@ impl FemSolver {
 
     fn recompute_nodal_mass(&mut self) {
         self.mass.iter_mut().for_each(|m| *m = 0.0);
+        self.imass.iter_mut().for_each(|m| *m = 0.0);
         for e in 0..self.quads.len() {
             if self.active[e] {
                 for n in self.quads[e] {
                     self.mass[n] += 0.25 * self.emass[e];
+                    self.imass[n] += 0.25 * self.emass[e] * self.mscale[e];
                 }
+            }
+        }
+    }
+
+    /// Selective mass scaling (on request, `FemOptions::mass_scaling_step_s`): every element whose
+    /// stable step (bulk viscosity and stiffness damping at rest included) is below the requested
+    /// step gets its inertia scaled by (Δt_req / Δt_e)² (Δt ∝ √m), 5 % beyond; the others keep
+    /// their true mass. Elements that carry no stress (free-fall, disconnected) keep their true
+    /// inertia. Re-evaluated every few steps as the ALE mesh and the densities change; the step
+    /// itself stays the true stable step of the scaled system.
+    fn update_mass_scaling(&mut self) {
+        let Some(target) = self.opts.mass_scaling_step_s else {
+            return;
+        };
+        let rho_bulk = self.scene.bulk.density();
+        let m_mod = self.mat.p_wave_modulus();
+        let xi_k = if self.outlet_open { self.opts.stiffness_damping } else { 0.0 };
+        let damp_dt = (1.0 + xi_k * xi_k).sqrt() - xi_k;
+        let (b1, _) = self.opts.bulk_viscosity;
+        let need = 1.05 * target / self.safety;
+        let (mut added, mut total) = (0.0, 0.0);
+        let mut dt_min = f64::INFINITY;
+        let mut scaled = 0;
+        for e in 0..self.quads.len() {
+            if !self.active[e] {
+                continue;
+            }
+            let (r, z) = self.coords(e);
+            let k = Kinematics::of(&r, &z);
+            let vol = k.volume();
+            if vol <= 0.0 {
+                continue;
+            }
+            let rho = (self.emass[e] / vol).max(0.05 * rho_bulk);
+            let c = (m_mod / (rho * self.opts.mass_scaling)).sqrt();
+            let dt_e = damp_dt * critical_step(k.characteristic_length(&r, &z), c, 0.0, b1, 0.0);
+            let carries_stress = !(self.outlet_open && self.opts.free_fall_zone && self.free_fall[e]);
+            let s = if carries_stress && dt_e < need { (need / dt_e).powi(2) } else { 1.0 };
+            self.mscale[e] = s;
+            scaled += (s > 1.0) as usize;
+            if carries_stress {
+                dt_min = dt_min.min(dt_e * s.sqrt());
+            }
+            added += (s - 1.0) * self.emass[e];
+            total += self.emass[e];
+        }
+        self.recompute_nodal_mass();
+        if total > 0.0 && added / total >= self.added_mass_max {
+            self.added_mass_max = added / total;
+            self.scaled_elements_max = scaled;
+        }
+        // the step taken next must be stable for the new inertia
+        if dt_min.is_finite() {
+            let limit = self.safety * dt_min;
+            if limit < self.dt_limit {
+                self.dt_limit = limit;
+                self.dt = self.choose_dt(limit);
             }
         }
     }
@@ -476,6 +562,8 @@ impl FemSolver {
         let damp_dt = (1.0 + xi_k * xi_k).sqrt() - xi_k;
         let ms = self.opts.mass_scaling;
         let mut dt_min = f64::INFINITY;
+        let mut dt_arg = 0;
+        let mut dt_dkk = 0.0;
         let mut n_active = 0u64;
         let mut n_disconnected = 0u64;
         let rho_bulk = self.scene.bulk.density();
@@ -536,7 +624,7 @@ impl FemSolver {
             let de = [d[0] * dt, d[1] * dt, d[2] * dt, d[3] * dt];
             let (dl, _) = self.mat.update_at(s, &de, self.eps_p[e]);
             self.eps_p[e] += dl;
-            let c = (m_mod / (rho * ms)).sqrt();
+            let c = (m_mod / (rho * ms * self.mscale[e])).sqrt();
             let le = k.characteristic_length(&r, &z);
             let dkk = d[0] + d[1] + d[2];
             let qbv = bulk_viscosity(rho, le, c, dkk, b1, b2);
@@ -587,8 +675,15 @@ impl FemSolver {
                 self.f[n][0] += fr[a];
                 self.f[n][1] += fz[a];
             }
-            dt_min = dt_min.min(damp_dt * critical_step(le, c, dkk, b1, b2));
+            let dt_e = damp_dt * critical_step(le, c, dkk, b1, b2);
+            if dt_e < dt_min {
+                dt_min = dt_e;
+                dt_arg = e;
+                dt_dkk = dkk;
+            }
         }
+        self.dt_element = dt_arg;
+        self.dt_element_dkk = dt_dkk;
         self.element_steps += n_active;
         self.disconnected_now = n_disconnected;
         // nodes: velocity, damping, contact, position
@@ -603,7 +698,7 @@ impl FemSolver {
             if m <= 0.0 {
                 continue;
             }
-            let mi = m * ms;
+            let mi = self.imass[n] * ms;
             let mut vn = [
                 (self.v[n][0] + dt * self.f[n][0] / mi) * damp,
                 (self.v[n][1] + dt * self.f[n][1] / mi) * damp,
@@ -663,7 +758,7 @@ impl FemSolver {
     /// Kinetic and elastic strain energy, J (full ring).
     fn energies(&self) -> (f64, f64, f64) {
         let ke: f64 =
-            self.v.iter().zip(&self.mass).map(|(v, m)| 0.5 * m * (v[0] * v[0] + v[1] * v[1])).sum::<f64>();
+            self.v.iter().zip(&self.imass).map(|(v, m)| 0.5 * m * (v[0] * v[0] + v[1] * v[1])).sum::<f64>();
         let mut el = 0.0;
         let mut hg = 0.0;
         let m_mod = self.mat.p_wave_modulus();
@@ -805,8 +900,13 @@ impl FemSolver {
         };
         let z_wall_top = x[m.node(nr, nz)][1];
         let r_wall_top = self.wall.radius_at(z_wall_top) - gap[nz];
-        let z_top: Vec<f64> =
+        let mut z_top: Vec<f64> =
             (0..=nr).map(|i| if i == nr { z_wall_top } else { interp(m.xi[i] * r_wall_top) }).collect();
+        let r_top: Vec<f64> = (0..=nr).map(|i| m.xi[i] * r_wall_top).collect();
+        let avalanches = limit_surface_slope(&r_top, &mut z_top, self.scene.bulk.repose_angle());
+        if avalanches > 0 {
+            self.avalanche_count.set(self.avalanche_count.get() + avalanches);
+        }
         let h_ref = m.z_ref[nz];
         let z_min_top = z_top.iter().copied().fold(f64::INFINITY, f64::min);
         let z_fix = (0.25 * h_ref).min(0.5 * z_min_top).max(0.0);
@@ -913,6 +1013,7 @@ impl FemSolver {
 
     /// Stage logic, checked every few steps.
     fn control(&mut self) {
+        self.update_mass_scaling();
         let rho = self.scene.bulk.density();
         match self.phase {
             Phase::Filling { layer, since } => {
@@ -1257,6 +1358,20 @@ impl Solver for FemSolver {
         s.fcb_wall_z_m = self.fcb_wall_z;
         s.discharge_series = self.discharge_series.clone();
         s.warnings = self.warnings.clone();
+        if self.avalanche_count.get() > 0 {
+            s.warnings.push(format!(
+                "free surface steeper than the angle of repose ({:.0}°) evened out by {} ALE surface corrections (volume-conserving avalanche)",
+                self.scene.bulk.repose_angle(),
+                self.avalanche_count.get()
+            ));
+        }
+        if let Some(step) = self.opts.mass_scaling_step_s {
+            s.warnings.push(format!(
+                "selective mass scaling to a {step:.1e} s step (on request): up to {:.2} % added inertia on {} elements (gravity on the true mass)",
+                100.0 * self.added_mass_max,
+                self.scaled_elements_max
+            ));
+        }
         s.jammed = self.warnings.iter().any(|w| w.contains("jammed"));
         let wall = self.wall_time.as_secs_f64();
         let (ke, el, hg) = self.energies();
@@ -1272,7 +1387,19 @@ impl Solver for FemSolver {
         m.insert("rcv".to_string(), self.scene.numerics.rcv);
         m.insert("time_step_limit_s".to_string(), self.dt_limit);
         m.insert("time_step_safety".to_string(), self.safety);
+        {
+            // where the stable step is set: the element's (i, j), density and length
+            let e = self.dt_element.min(self.quads.len() - 1);
+            let (r, z) = self.coords(e);
+            let k = Kinematics::of(&r, &z);
+            m.insert("dt_element_i".to_string(), (e % self.mesh.nr) as f64);
+            m.insert("dt_element_j".to_string(), (e / self.mesh.nr) as f64);
+            m.insert("dt_element_density".to_string(), self.emass[e] / k.volume().max(1e-300));
+            m.insert("dt_element_length_m".to_string(), k.characteristic_length(&r, &z));
+            m.insert("dt_element_dkk".to_string(), self.dt_element_dkk);
+        }
         m.insert("mass_scaling".to_string(), self.opts.mass_scaling);
+        m.insert("added_mass_fraction_max".to_string(), self.added_mass_max);
         m.insert("kinetic_energy_j".to_string(), ke);
         m.insert("elastic_energy_j".to_string(), el);
         m.insert("hourglass_energy_ratio".to_string(), if el > 0.0 { hg / el } else { 0.0 });
@@ -1285,6 +1412,7 @@ impl Solver for FemSolver {
             );
         }
         m.insert("remap_courant_max".to_string(), self.max_courant);
+        m.insert("surface_avalanches".to_string(), self.avalanche_count.get() as f64);
         m.insert("inverted_element_steps".to_string(), self.inverted as f64);
         m.insert("tracers".to_string(), self.tracers.len() as f64);
         m.insert("disconnected_elements".to_string(), self.disconnected_now as f64);
@@ -1300,6 +1428,51 @@ impl Solver for FemSolver {
     fn finished(&self) -> bool {
         matches!(self.phase, Phase::Done)
     }
+}
+
+/// Evens out a free-surface profile z(r) (nodes at radii `r`, axis first) wherever it is steeper
+/// than the angle of repose: cohesionless grains avalanche down such a slope. Each too steep
+/// segment moves its two nodes towards each other, the upper one down and the lower one up in the
+/// inverse ratio of their ring areas 2π r Δr, so the volume under the surface is kept; repeated
+/// until no segment is steeper (or 200 sweeps). A crater one element wide at the axis otherwise
+/// deepens without bound in the ALE targets and shears the thin axis column (the step collapse
+/// near 10 % discharged). Returns the number of corrections.
+fn limit_surface_slope(r: &[f64], z: &mut [f64], repose_deg: f64) -> u64 {
+    let n = r.len();
+    if n < 2 {
+        return 0;
+    }
+    let tan = repose_deg.to_radians().tan();
+    // tributary ring areas / π: (r_{i+½}² − r_{i−½}²)
+    let area: Vec<f64> = (0..n)
+        .map(|i| {
+            let lo = if i == 0 { r[0] } else { 0.5 * (r[i - 1] + r[i]) };
+            let hi = if i + 1 == n { r[n - 1] } else { 0.5 * (r[i] + r[i + 1]) };
+            (hi * hi - lo * lo).max(1e-12)
+        })
+        .collect();
+    let mut count = 0;
+    for _ in 0..200 {
+        let mut changed = false;
+        for i in 0..n - 1 {
+            let dz = z[i + 1] - z[i];
+            let max = tan * (r[i + 1] - r[i]);
+            let excess = dz.abs() - max;
+            if excess > 1e-9 * (1.0 + max) {
+                let (hi, lo) = if dz > 0.0 { (i + 1, i) } else { (i, i + 1) };
+                // A_hi δ_hi = A_lo δ_lo, δ_hi + δ_lo = excess
+                let d_hi = excess * area[lo] / (area[hi] + area[lo]);
+                z[hi] -= d_hi;
+                z[lo] += excess - d_hi;
+                changed = true;
+                count += 1;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    count
 }
 
 #[cfg(test)]
@@ -1337,6 +1510,92 @@ mod tests {
         }
         assert!(s.warnings.iter().any(|w| w.contains("free-fall zone")));
         assert!(s.warnings.iter().any(|w| w.contains("disconnected")));
+    }
+
+    /// Selective mass scaling, when requested, raises the stable step of the refined outlet mesh
+    /// to the requested one by scaling only the inertia of the small elements: the true (gravity)
+    /// mass is unchanged, the large elements keep their true inertia, and the result states the
+    /// added-mass fraction. Without the request nothing is scaled.
+    #[test]
+    fn selective_mass_scaling_reaches_the_requested_step_on_the_small_elements_only() {
+        let scene = resolve_preset("edinburgh-flat").unwrap();
+        let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+        let plain = FemSolver::with_options(&scene, &run, FemOptions::default()).unwrap();
+        let target = 3.0 * plain.dt_limit;
+        let opts = FemOptions { mass_scaling_step_s: Some(target), ..FemOptions::default() };
+        let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
+        s.step();
+        assert!(s.dt_limit >= 0.99 * target, "{} < {target}", s.dt_limit);
+        let (m_true, m_plain): (f64, f64) = (s.mass.iter().sum(), plain.mass.iter().sum());
+        assert!((m_true / m_plain - 1.0).abs() < 1e-12);
+        assert!(s.imass.iter().sum::<f64>() > m_true);
+        let scaled = s.mscale.iter().filter(|&&f| f > 1.0).count();
+        assert!(scaled > 0 && scaled < s.active.iter().filter(|&&a| a).count());
+        assert!(plain.mscale.iter().all(|&f| f == 1.0));
+        let w = s.snapshot().warnings;
+        assert!(w.iter().any(|w| w.contains("selective mass scaling")), "{w:?}");
+        assert!(!plain.snapshot().warnings.iter().any(|w| w.contains("mass scaling")));
+    }
+
+    /// Regression: the step collapse near 10 % discharged of edinburgh-flat coarse. The refined
+    /// outlet makes the axis column 5 mm wide up to the free surface; the centre line drains
+    /// fastest, so the Lagrangian surface node on the axis sank into a one-element pit that the ALE
+    /// targets kept (free-surface heights were taken as they were), the top elements of the axis
+    /// column sheared, their characteristic length fell and the stable step shrank (6.9e-5 s to
+    /// 2.8e-5 s, then "collapsed"). The targets now even out any surface slope steeper than the
+    /// angle of repose, keeping the volume under the surface.
+    #[test]
+    fn a_pit_at_the_axis_of_the_free_surface_does_not_shear_the_axis_column() {
+        let mut s = edinburgh_discharging();
+        let (nr, nz) = (s.mesh.nr, s.mesh.nz);
+        let top_axis = s.mesh.node(0, nz);
+        s.x[top_axis][1] -= 0.3;
+        let t = s.ale_targets();
+        let tan = s.scene.bulk.repose_angle().to_radians().tan();
+        let surf: Vec<[f64; 2]> = (0..=nr).map(|i| t[s.mesh.node(i, nz)]).collect();
+        for w in surf.windows(2) {
+            assert!((w[1][1] - w[0][1]).abs() <= tan * (w[1][0] - w[0][0]) * (1.0 + 1e-6) + 1e-9, "{w:?}");
+        }
+        // the pit's volume went to its neighbours: the mean surface height is the Lagrangian one
+        let vol = |p: &[[f64; 2]]| -> f64 {
+            p.windows(2).map(|w| 0.5 * (w[0][1] + w[1][1]) * (w[1][0].powi(2) - w[0][0].powi(2))).sum()
+        };
+        let lagr: Vec<[f64; 2]> = (0..=nr).map(|i| s.x[s.mesh.node(i, nz)]).collect();
+        assert!((vol(&surf) / vol(&lagr) - 1.0).abs() < 2e-3, "{} vs {}", vol(&surf), vol(&lagr));
+        // the top element of the axis column keeps (nearly) its width as characteristic length
+        let q = s.quads[s.mesh.element(0, nz - 1)];
+        let (r, z) = (q.map(|n| t[n][0]), q.map(|n| t[n][1]));
+        let width = t[s.mesh.node(1, nz)][0];
+        let le = Kinematics::of(&r, &z).characteristic_length(&r, &z);
+        assert!(le > 0.9 * width, "L = {le} for a column {width} wide");
+        assert!(s.snapshot().warnings.iter().any(|w| w.contains("angle of repose")));
+    }
+
+    /// The slope limiter keeps the ring-area-weighted surface height and leaves a gentle
+    /// surface alone.
+    #[test]
+    fn the_surface_slope_limiter_conserves_volume_and_leaves_gentle_slopes() {
+        let r = [0.0, 0.005, 0.01, 0.02, 0.05, 0.1];
+        let mut z = [3.0, 3.5, 3.5, 3.5, 3.52, 3.54];
+        let weights: Vec<f64> = (0..r.len())
+            .map(|i| {
+                let lo = if i == 0 { r[0] } else { 0.5 * (r[i - 1] + r[i]) };
+                let hi = if i + 1 == r.len() { r[r.len() - 1] } else { 0.5 * (r[i] + r[i + 1]) };
+                hi * hi - lo * lo
+            })
+            .collect();
+        let v0: f64 = z.iter().zip(&weights).map(|(z, w)| z * w).sum();
+        assert!(limit_surface_slope(&r, &mut z, 35.0) > 0);
+        let v1: f64 = z.iter().zip(&weights).map(|(z, w)| z * w).sum();
+        assert!((v1 / v0 - 1.0).abs() < 1e-12);
+        let tan = 35f64.to_radians().tan();
+        assert!(
+            z.windows(2).zip(r.windows(2)).all(|(z, r)| (z[1] - z[0]).abs() <= tan * (r[1] - r[0]) + 1e-9)
+        );
+        let mut gentle = [3.5, 3.501, 3.502, 3.5, 3.49, 3.48];
+        let before = gentle;
+        assert_eq!(limit_surface_slope(&r, &mut gentle, 35.0), 0);
+        assert_eq!(gentle, before);
     }
 
     /// An element loosened below the disconnection density carries no stress during discharge;
