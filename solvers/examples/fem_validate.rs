@@ -54,6 +54,8 @@ fn main() {
             let mu: f64 = v.parse().unwrap();
             scene.bulk.wall_friction_filling = mu;
             scene.bulk.wall_friction_discharge = mu;
+        } else if let Some(v) = a.strip_prefix("cohesion=") {
+            scene.bulk.cohesion_pa = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("E_factor=") {
             scene.bulk.youngs_modulus_pa *= v.parse::<f64>().unwrap();
         } else if let Some(v) = a.strip_prefix("dt_factor=") {
@@ -88,6 +90,8 @@ fn main() {
             fem_opts.stiffness_damping = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("max_discharge_s=") {
             fem_opts.max_discharge_time_s = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("hopper_first_row=") {
+            fem_opts.discharge_hopper_first_row = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("outlet_elements=") {
             fem_opts.outlet_elements = Some(v.parse().unwrap());
         } else if let Some(v) = a.strip_prefix("disconnect=") {

@@ -17,21 +17,36 @@ pub struct MeshSizes {
     pub dz_over_dr: f64,
     /// Size growth factor from the outlet outwards and upwards.
     pub growth: f64,
+    /// Height of the first element row over a hopper outlet, m (`None`: the resolution's rule,
+    /// at least a quarter of the largest row height).
+    pub hopper_first_row_m: Option<f64>,
 }
 
 impl MeshSizes {
     /// Coarse: about 7 elements across the radius; medium: 14; fine: 28.
     pub fn of(res: Resolution) -> Self {
         match res {
-            Resolution::Coarse => {
-                MeshSizes { outlet_elements: 1, dr_max_frac: 1.0 / 7.0, dz_over_dr: 2.0, growth: 1.35 }
-            }
-            Resolution::Medium => {
-                MeshSizes { outlet_elements: 2, dr_max_frac: 1.0 / 14.0, dz_over_dr: 2.0, growth: 1.25 }
-            }
-            Resolution::Fine => {
-                MeshSizes { outlet_elements: 3, dr_max_frac: 1.0 / 28.0, dz_over_dr: 2.0, growth: 1.15 }
-            }
+            Resolution::Coarse => MeshSizes {
+                outlet_elements: 1,
+                dr_max_frac: 1.0 / 7.0,
+                dz_over_dr: 2.0,
+                growth: 1.35,
+                hopper_first_row_m: None,
+            },
+            Resolution::Medium => MeshSizes {
+                outlet_elements: 2,
+                dr_max_frac: 1.0 / 14.0,
+                dz_over_dr: 2.0,
+                growth: 1.25,
+                hopper_first_row_m: None,
+            },
+            Resolution::Fine => MeshSizes {
+                outlet_elements: 3,
+                dr_max_frac: 1.0 / 28.0,
+                dz_over_dr: 2.0,
+                growth: 1.15,
+                hopper_first_row_m: None,
+            },
         }
     }
 }
@@ -79,7 +94,10 @@ impl Mesh {
         let dz_max = s.dz_over_dr * dr_max;
         let dz0 = match g.bottom {
             Bottom::Flat { .. } => (r_out / s.outlet_elements as f64).min(dz_max),
-            Bottom::Hopper { .. } => (2.0 * r_out / nr as f64).max(0.25 * dz_max).min(dz_max),
+            Bottom::Hopper { .. } => match s.hopper_first_row_m {
+                Some(h) => h.min(dz_max),
+                None => (2.0 * r_out / nr as f64).max(0.25 * dz_max).min(dz_max),
+            },
         };
         let top = g.surface_z();
         let layers = layers.max(1);

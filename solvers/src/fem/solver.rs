@@ -47,6 +47,10 @@ pub struct FemOptions {
     /// radius (graded refinement towards the outlet rim): one element across holds an
     /// element-scale arch over the outlet.
     pub discharge_outlet_elements: usize,
+    /// When the run discharges a hopper, the first element row over the outlet is at most this
+    /// fraction of the outlet radius high (graded upwards): a first row much taller than the
+    /// outlet holds an element-scale arch (a plate) over the emptied outlet row.
+    pub discharge_hopper_first_row: f64,
     /// Viscous hourglass coefficient ε_v (Flanagan–Belytschko viscous form).
     pub hourglass_viscous: f64,
     /// Linear and quadratic bulk viscosity coefficients b₁, b₂.
@@ -90,6 +94,7 @@ impl Default for FemOptions {
             free_fall_zone: true,
             outlet_elements: None,
             discharge_outlet_elements: 4,
+            discharge_hopper_first_row: 0.2,
             disconnect_density_fraction: 0.8,
             hourglass_energy_cap: 0.1,
             stiffness_damping: 0.1,
@@ -228,6 +233,9 @@ impl FemSolver {
             sizes.outlet_elements = n.max(1);
         } else if run.until_fraction > 0.0 && matches!(g.bottom, Bottom::Flat { .. }) {
             sizes.outlet_elements = sizes.outlet_elements.max(opts.discharge_outlet_elements);
+        }
+        if run.until_fraction > 0.0 && matches!(g.bottom, Bottom::Hopper { .. }) {
+            sizes.hopper_first_row_m = Some(opts.discharge_hopper_first_row * 0.5 * g.outlet_diameter());
         }
         let mesh = Mesh::build_with(g, sizes, layers);
         let mut mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
@@ -871,7 +879,14 @@ impl FemSolver {
     }
 
     /// The regular target mesh of the ALE smoothing step (see `ale`).
+    #[cfg(test)]
     fn ale_targets(&self) -> Vec<[f64; 2]> {
+        self.ale_targets_with(true).0
+    }
+
+    /// The ALE targets, with or without the free surface's angle-of-repose limiter, and the
+    /// number of limiter corrections.
+    fn ale_targets_with(&self, limit_slope: bool) -> (Vec<[f64; 2]>, u64) {
         let m = &self.mesh;
         let (nr, nz) = (m.nr, m.nz);
         let x = &self.x;
@@ -903,7 +918,11 @@ impl FemSolver {
         let mut z_top: Vec<f64> =
             (0..=nr).map(|i| if i == nr { z_wall_top } else { interp(m.xi[i] * r_wall_top) }).collect();
         let r_top: Vec<f64> = (0..=nr).map(|i| m.xi[i] * r_wall_top).collect();
-        let avalanches = limit_surface_slope(&r_top, &mut z_top, self.scene.bulk.repose_angle());
+        let avalanches = if limit_slope {
+            limit_surface_slope(&r_top, &mut z_top, self.scene.bulk.repose_angle())
+        } else {
+            0
+        };
         if avalanches > 0 {
             self.avalanche_count.set(self.avalanche_count.get() + avalanches);
         }
@@ -929,11 +948,11 @@ impl FemSolver {
                 t[n] = [m.xi[i] * r_w, z];
             }
         }
-        t
+        (t, avalanches)
     }
 
     fn ale_step(&mut self) {
-        let target = self.ale_targets();
+        let (target, avalanches) = self.ale_targets_with(true);
         let ne = self.quads.len();
         let mut q: Vec<[f64; ale::FIELDS]> = (0..ne)
             .map(|e| {
@@ -942,9 +961,23 @@ impl FemSolver {
                 [self.emass[e] / vol, s[0], s[1], s[2], s[3], self.eps_p[e]]
             })
             .collect();
+        // where the limiter evened out the free surface (an avalanche), the material keeps the
+        // state it has on the targets without the limiter: the fields are remapped onto those,
+        // and carried over to the limited mesh with the mass kept (see `avalanche_fields`)
+        let unlimited = if avalanches > 0 {
+            let u = self.ale_targets_with(false).0;
+            let mut qu = q.clone();
+            ale::remap(&self.mesh, &self.x, &u, &mut qu, &self.outlet_face);
+            Some((u, qu))
+        } else {
+            None
+        };
         let rep = ale::remap(&self.mesh, &self.x, &target, &mut q, &self.outlet_face);
         ale::remap_velocity(&self.mesh, &self.x, &target, &mut self.v);
         self.advect_tracers(&target);
+        if let Some((u, qu)) = unlimited {
+            avalanche_fields(&self.mesh, &target, &u, &qu, &mut q);
+        }
         self.x = target;
         for e in 0..ne {
             let vol = ale::element_volume(&self.mesh, &self.x, e);
@@ -1093,6 +1126,18 @@ impl FemSolver {
 
     fn open_outlet(&mut self) {
         self.outlet_open = true;
+        if let Some((bc, sigma_c)) = cohesive_arch_span(&self.scene) {
+            let d0 = self.scene.geometry.outlet_diameter();
+            if bc > d0 {
+                self.warn(format!(
+                    "the bulk's cohesion {:.0} Pa can hold an arch over the outlet (Jenike: unconfined strength {:.1} kPa, critical outlet {:.2} m > {:.3} m): the continuum may jam",
+                    self.scene.bulk.cohesion_pa,
+                    1e-3 * sigma_c,
+                    bc,
+                    d0
+                ));
+            }
+        }
         let mut r: Vec<f64> = (0..=self.mesh.nr)
             .map(|i| self.mesh.node(i, 0))
             .filter(|&n| self.role[n] & OUTLET != 0)
@@ -1430,10 +1475,64 @@ impl Solver for FemSolver {
     }
 }
 
+/// The widest outlet a cohesive bulk solid can bridge and its unconfined yield strength, (m, Pa):
+/// Jenike (1964, Utah Eng. Exp. Stn. Bull. 123) B_c = H(θ) σ_c / (ρ_b g) with H(θ) = 2 + θ/60
+/// (θ the hopper half-angle in degrees, 0 for a flat floor), σ_c = 2c cos φ / (1 − sin φ) the
+/// Mohr–Coulomb unconfined compressive strength. `None` without cohesion.
+fn cohesive_arch_span(scene: &Scene) -> Option<(f64, f64)> {
+    let b = &scene.bulk;
+    if b.cohesion_pa <= 0.0 {
+        return None;
+    }
+    let phi = b.friction_angle_deg.to_radians();
+    let sigma_c = 2.0 * b.cohesion_pa * phi.cos() / (1.0 - phi.sin());
+    let theta = scene.geometry.hopper_half_angle().unwrap_or(0.0);
+    Some(((2.0 + theta / 60.0) * sigma_c / (b.density() * GRAVITY), sigma_c))
+}
+
+/// A surface avalanche in the remap: the fields `q` on the mesh `limited` (the ALE targets with
+/// the free surface evened out to the angle of repose) are replaced by `qu`, the fields remapped
+/// onto the targets without the limiter (`lagrangian`), so the columns the limiter raised or
+/// lowered keep the density and stress the material has, and the density of the elements whose
+/// volume the limiter changed is scaled by one factor so that the mass is that of `qu` exactly:
+/// the material of the heights fills the pit without compacting or loosening.
+fn avalanche_fields(
+    mesh: &Mesh,
+    limited: &[[f64; 2]],
+    lagrangian: &[[f64; 2]],
+    qu: &[[f64; ale::FIELDS]],
+    q: &mut [[f64; ale::FIELDS]],
+) {
+    let ne = mesh.n_elements();
+    let (mut m_u, mut m_l, mut m_changed) = (0.0, 0.0, 0.0);
+    let mut changed = vec![false; ne];
+    for e in 0..ne {
+        let (vl, vu) = (ale::element_volume(mesh, limited, e), ale::element_volume(mesh, lagrangian, e));
+        if !qu[e][0].is_finite() || vl <= 0.0 || vu <= 0.0 {
+            continue;
+        }
+        q[e] = qu[e];
+        m_u += qu[e][0] * vu;
+        m_l += qu[e][0] * vl;
+        if (vl - vu).abs() > 1e-12 * vu {
+            changed[e] = true;
+            m_changed += qu[e][0] * vl;
+        }
+    }
+    if m_changed > 0.0 {
+        let f = (1.0 + (m_u - m_l) / m_changed).max(0.0);
+        for e in 0..ne {
+            if changed[e] {
+                q[e][0] *= f;
+            }
+        }
+    }
+}
+
 /// Evens out a free-surface profile z(r) (nodes at radii `r`, axis first) wherever it is steeper
 /// than the angle of repose: cohesionless grains avalanche down such a slope. Each too steep
 /// segment moves its two nodes towards each other, the upper one down and the lower one up in the
-/// inverse ratio of their ring areas 2π r Δr, so the volume under the surface is kept; repeated
+/// inverse ratio of their volume weights ∫ N_i r dr, so the volume under the surface is kept; repeated
 /// until no segment is steeper (or 200 sweeps). A crater one element wide at the axis otherwise
 /// deepens without bound in the ALE targets and shears the thin axis column (the step collapse
 /// near 10 % discharged). Returns the number of corrections.
@@ -1443,12 +1542,13 @@ fn limit_surface_slope(r: &[f64], z: &mut [f64], repose_deg: f64) -> u64 {
         return 0;
     }
     let tan = repose_deg.to_radians().tan();
-    // tributary ring areas / π: (r_{i+½}² − r_{i−½}²)
+    // the volume (per radian) a unit rise of node i adds under the piecewise-linear surface:
+    // ∫ N_i r dr = [(r_i − r_{i−1})(r_{i−1} + 2 r_i) + (r_{i+1} − r_i)(2 r_i + r_{i+1})] / 6
     let area: Vec<f64> = (0..n)
         .map(|i| {
-            let lo = if i == 0 { r[0] } else { 0.5 * (r[i - 1] + r[i]) };
-            let hi = if i + 1 == n { r[n - 1] } else { 0.5 * (r[i] + r[i + 1]) };
-            (hi * hi - lo * lo).max(1e-12)
+            let lo = if i == 0 { 0.0 } else { (r[i] - r[i - 1]) * (r[i - 1] + 2.0 * r[i]) };
+            let hi = if i + 1 == n { 0.0 } else { (r[i + 1] - r[i]) * (2.0 * r[i] + r[i + 1]) };
+            ((lo + hi) / 6.0).max(1e-15)
         })
         .collect();
     let mut count = 0;
@@ -1549,7 +1649,7 @@ mod tests {
         let mut s = edinburgh_discharging();
         let (nr, nz) = (s.mesh.nr, s.mesh.nz);
         let top_axis = s.mesh.node(0, nz);
-        s.x[top_axis][1] -= 0.3;
+        s.x[top_axis][1] -= 0.05;
         let t = s.ale_targets();
         let tan = s.scene.bulk.repose_angle().to_radians().tan();
         let surf: Vec<[f64; 2]> = (0..=nr).map(|i| t[s.mesh.node(i, nz)]).collect();
@@ -1569,6 +1669,20 @@ mod tests {
         let le = Kinematics::of(&r, &z).characteristic_length(&r, &z);
         assert!(le > 0.9 * width, "L = {le} for a column {width} wide");
         assert!(s.snapshot().warnings.iter().any(|w| w.contains("angle of repose")));
+        // the remap onto those targets moves the pit's neighbours' mass into it: mass conserved,
+        // and the raised axis element keeps the bulk density instead of loosening
+        let rho = s.scene.bulk.density();
+        for e in 0..s.quads.len() {
+            s.active[e] = true;
+            s.emass[e] = rho * ale::element_volume(&s.mesh, &s.x, e);
+        }
+        let m0 = s.mass_in_mesh();
+        s.ale_step();
+        let m1 = s.mass_in_mesh() + s.mass_out;
+        assert!((m1 / m0 - 1.0).abs() < 1e-12, "{m1} vs {m0}, out {}", s.mass_out);
+        let d = s.density_row(nz - 1);
+        assert!((d[0] / rho - 1.0).abs() < 0.05, "axis top density {} of {rho}", d[0]);
+        assert!(d.iter().all(|&x| x > 0.9 * rho && x < 1.1 * rho), "{d:?}");
     }
 
     /// The slope limiter keeps the ring-area-weighted surface height and leaves a gentle
@@ -1577,16 +1691,18 @@ mod tests {
     fn the_surface_slope_limiter_conserves_volume_and_leaves_gentle_slopes() {
         let r = [0.0, 0.005, 0.01, 0.02, 0.05, 0.1];
         let mut z = [3.0, 3.5, 3.5, 3.5, 3.52, 3.54];
-        let weights: Vec<f64> = (0..r.len())
-            .map(|i| {
-                let lo = if i == 0 { r[0] } else { 0.5 * (r[i - 1] + r[i]) };
-                let hi = if i + 1 == r.len() { r[r.len() - 1] } else { 0.5 * (r[i] + r[i + 1]) };
-                hi * hi - lo * lo
-            })
-            .collect();
-        let v0: f64 = z.iter().zip(&weights).map(|(z, w)| z * w).sum();
+        // ∫ z(r) r dr of the piecewise-linear profile
+        let vol = |z: &[f64]| -> f64 {
+            (0..r.len() - 1)
+                .map(|i| {
+                    (r[i + 1] - r[i]) * (z[i] * (2.0 * r[i] + r[i + 1]) + z[i + 1] * (r[i] + 2.0 * r[i + 1]))
+                        / 6.0
+                })
+                .sum()
+        };
+        let v0 = vol(&z);
         assert!(limit_surface_slope(&r, &mut z, 35.0) > 0);
-        let v1: f64 = z.iter().zip(&weights).map(|(z, w)| z * w).sum();
+        let v1 = vol(&z);
         assert!((v1 / v0 - 1.0).abs() < 1e-12);
         let tan = 35f64.to_radians().tan();
         assert!(
@@ -1596,6 +1712,19 @@ mod tests {
         let before = gentle;
         assert_eq!(limit_surface_slope(&r, &mut gentle, 35.0), 0);
         assert_eq!(gentle, before);
+    }
+
+    /// Jenike's cohesive arching criterion: the León wheat's 2 kPa cohesion bridges its 0.35 m
+    /// outlet (the FEM run jams), the Edinburgh sand's 1 Pa does not bridge 40 mm.
+    #[test]
+    fn the_cohesive_arch_criterion_flags_the_leon_cohesion_only() {
+        let leon = resolve_preset("leon-wheat").unwrap();
+        let (bc, sc) = cohesive_arch_span(&leon).unwrap();
+        // σ_c = 2 · 2000 · cos 30.17° / (1 − sin 30.17°) = 6.95 kPa; B = (2 + 34.1/60) σ_c / γ
+        assert!((sc - 6950.0).abs() < 20.0, "{sc}");
+        assert!((bc - 2.568 * sc / 8397.0).abs() < 1e-2 && bc > 0.35, "{bc}");
+        let ed = resolve_preset("edinburgh-flat").unwrap();
+        assert!(cohesive_arch_span(&ed).unwrap().0 < 0.04);
     }
 
     /// An element loosened below the disconnection density carries no stress during discharge;
