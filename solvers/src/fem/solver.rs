@@ -515,7 +515,10 @@ impl FemSolver {
             let rho = (self.emass[e] / vol).max(0.05 * rho_bulk);
             let c = (m_mod / (rho * self.opts.mass_scaling)).sqrt();
             let dt_e = damp_dt * critical_step(k.characteristic_length(&r, &z), c, 0.0, b1, 0.0);
-            let carries_stress = !(self.outlet_open && self.opts.free_fall_zone && self.free_fall[e]);
+            let carries_stress = !(self.outlet_open
+                && self.opts.free_fall_zone
+                && self.free_fall[e]
+                && self.emass[e] < rho_bulk * vol);
             let s = if carries_stress && dt_e < need { (need / dt_e).powi(2) } else { 1.0 };
             self.mscale[e] = s;
             scaled += (s > 1.0) as usize;
@@ -607,7 +610,10 @@ impl FemSolver {
             if disconnected {
                 n_disconnected += 1;
             }
-            if disconnected || (free_fall_zone && self.free_fall[e]) {
+            // a free-falling element compacted beyond the bulk density is in contact again (the
+            // grains above the arch fall onto it): it carries stress, and sets the step
+            let falling = free_fall_zone && self.free_fall[e] && self.emass[e] < rho_bulk * k.volume();
+            if disconnected || falling {
                 // below the free-fall arch, or loosened below the disconnection density, the grains
                 // move without enduring contacts: no stress, no viscosity, no hourglass resistance;
                 // only their weight acts on the nodes (and they set no stable-step limit)
