@@ -18,14 +18,22 @@
 //!   With one element across the outlet radius, or without the disconnected state, the mesh holds
 //!   an element-scale arch (or a one-element rathole) over the outlet and the run ends "jammed".
 //!   The outflow rate is bounded by the prescribed arch speed (Oldal's rate times the density of
-//!   the outlet elements over the bulk's). Edinburgh coarse (690 elements): 0.73 kg/s (Beverloo
-//!   0.80, Oldal 0.81), flow channel at the wall 0.5–0.7 m, discharge/filling wall pressure
-//!   1.2–1.3, hourglass/elastic energy < 0.01, mass balance 1e-14. Not yet to 30 %: near 10 %
-//!   discharged (~300 s) the stable step starts to shrink (2.8e-5 s from 7e-5 s; a first run
-//!   collapsed there with the axis nodes of the lowest rows below the outlet plane), and the run
-//!   is ~1.9 s of wall time per simulated second.
-//! - Hopper discharges diverge within a fraction of a second and are stopped with a warning. The
-//!   insert is not meshed yet.
+//!   the outlet elements over the bulk's).
+//! - The refined outlet makes the axis column as thin as an outlet element up to the free surface;
+//!   the centre line drains fastest, and a one-element pit at the axis of the free surface sheared
+//!   the top elements of that column until the stable step collapsed near 10 % discharged. The ALE
+//!   targets now even out any free-surface slope steeper than the angle of repose (volume kept,
+//!   the fields of the targets without the limiter carried over, so the avalanche neither
+//!   compacts nor loosens; `limit_surface_slope`, `avalanche_fields`), reported in the warnings.
+//!   FIGURES_EDINBURGH
+//! - Hoppers: a discharging hopper run grades its rows from a first row of 0.2 outlet radii
+//!   (`FemOptions::discharge_hopper_first_row`; a first row taller than the outlet held an
+//!   element-scale plate over the emptied outlet row and jammed), and a free-fall element
+//!   compacted beyond the bulk density carries stress again. FIGURES_HOPPER
+//!   A cohesion that bridges the outlet by Jenike's criterion (B_c = H(θ) σ_c / γ) is named in
+//!   the warnings: the León wheat's 2 kPa bridges 0.35 m and the continuum jams, as it should.
+//! - Speed: FIGURES_SPEED
+//! - The insert is not meshed yet.
 
 pub mod ale;
 pub mod contact;

@@ -1733,6 +1733,24 @@ mod tests {
         assert!(cohesive_arch_span(&ed).unwrap().0 < 0.04);
     }
 
+    /// Regression: corn-hopper jammed at once when the outlet opened. Its first row over the
+    /// 25 mm outlet was 34 mm tall (a quarter of the largest row), the free-fall zone emptied it,
+    /// and the 1.8 mm × 46 mm elements of the next row held as a plate over the outlet. A
+    /// discharging hopper run now grades its rows from 0.2 outlet radii; a filling-only run keeps
+    /// the coarse rows.
+    #[test]
+    fn a_discharging_hopper_mesh_starts_with_a_row_a_fraction_of_the_outlet_radius() {
+        let scene = resolve_preset("corn-hopper").unwrap();
+        let r_out = 0.5 * scene.geometry.outlet_diameter();
+        let discharging = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+        let s = FemSolver::with_options(&scene, &discharging, FemOptions::default()).unwrap();
+        // the grading's first step is the start height times the growth factor (1.35)
+        assert!(s.mesh.z_ref[1] <= 0.3 * r_out, "{} m", s.mesh.z_ref[1]);
+        let filling = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.0 };
+        let f = FemSolver::with_options(&scene, &filling, FemOptions::default()).unwrap();
+        assert!(f.mesh.z_ref[1] > r_out);
+    }
+
     /// An element loosened below the disconnection density carries no stress during discharge;
     /// a dense one keeps its stress.
     #[test]
