@@ -25,14 +25,31 @@
 //!   targets now even out any free-surface slope steeper than the angle of repose (volume kept,
 //!   the fields of the targets without the limiter carried over, so the avalanche neither
 //!   compacts nor loosens; `limit_surface_slope`, `avalanche_fields`), reported in the warnings.
-//!   FIGURES_EDINBURGH
+//!   Edinburgh coarse (690 elements) now discharges to 30 % (668 kg in 923 s, 0.72 kg/s; Beverloo
+//!   0.80, Oldal 0.81) with no NaN and no inverted element; the step stays within 5.4–7.3e-5 s
+//!   (5.6–6.4e-5 s after 10 %); mass balance 4e-13; hourglass/elastic energy 0.06 at the end.
+//!   The flow channel meets the wall at 0.47–0.70 m (median 0.54 m over the 2 s windows after
+//!   10 % discharged; seed 001: 0.7 m). Discharge/filling wall pressure averaged from the opening
+//!   to 1 % discharged: 1.24–1.29 at A5…G5 (1.39 at H5); to 10 %: 1.21–1.22 at 0.35/1.05/2.1 m;
+//!   averaged to 30 % it falls to 0.97–1.09 at A5…F5 as the fill level sinks.
 //! - Hoppers: a discharging hopper run grades its rows from a first row of 0.2 outlet radii
 //!   (`FemOptions::discharge_hopper_first_row`; a first row taller than the outlet held an
 //!   element-scale plate over the emptied outlet row and jammed), and a free-fall element
-//!   compacted beyond the bulk density carries stress again. FIGURES_HOPPER
+//!   compacted beyond the bulk density carries stress again. corn-hopper coarse (175 elements)
+//!   then flows at 0.09 kg/s over the first 20 s (Beverloo 0.080, Oldal 0.099) without NaN;
+//!   leon-wheat with the preset's c = 2 kPa jams (below); with c = 1 Pa it flows at 56 kg/s
+//!   (Beverloo 108 flat) to 10 % in 2.7 s.
 //!   A cohesion that bridges the outlet by Jenike's criterion (B_c = H(θ) σ_c / γ) is named in
 //!   the warnings: the León wheat's 2 kPa bridges 0.35 m and the continuum jams, as it should.
-//! - Speed: FIGURES_SPEED
+//! - Speed: ~7e6 element-steps/s on one core; Edinburgh coarse filling + storage + discharge to
+//!   1 % takes 50 s wall (to 10 %: see the closing note), far from 30 s. Selective mass scaling
+//!   (`FemOptions::mass_scaling_step_s`, on request, stated in the warnings) does not help: the
+//!   outflow is inertia-driven in the converging zone over the outlet, so doubling the step
+//!   (4× inertia on 68 outlet elements, 1 % of the mass) halves the rate (0.35 against
+//!   0.69 kg/s) and the wall time to 1 % is unchanged (54 s); wall pressures within 2 %, flow
+//!   channel 0.68 against 0.63 m. Scaling the outlet speed (`time_scaling`) does not change the
+//!   rate either (the supply above the arch limits it). Remapping less often
+//!   (`ale_fraction` 0.1 instead of 0.03) is 25 % faster at −4.5 % rate.
 //! - The insert is not meshed yet.
 
 pub mod ale;
