@@ -42,7 +42,8 @@
 //!   A cohesion that bridges the outlet by Jenike's criterion (B_c = H(θ) σ_c / γ) is named in
 //!   the warnings: the León wheat's 2 kPa bridges 0.35 m and the continuum jams, as it should.
 //! - Speed: ~7e6 element-steps/s on one core; Edinburgh coarse filling + storage + discharge to
-//!   1 % takes 50 s wall (to 10 %: see the closing note), far from 30 s. Selective mass scaling
+//!   1 % takes 50 s wall, to 10 % 531 s (4.87e6 steps × 690 elements, 6.3e6 element-steps/s),
+//!   far from the 30 s asked. Selective mass scaling
 //!   (`FemOptions::mass_scaling_step_s`, on request, stated in the warnings) does not help: the
 //!   outflow is inertia-driven in the converging zone over the outlet, so doubling the step
 //!   (4× inertia on 68 outlet elements, 1 % of the mass) halves the rate (0.35 against

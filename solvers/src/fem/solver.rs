@@ -186,8 +186,10 @@ pub struct FemSolver {
     inverted: u64,
     /// The element that set the last stable step (for the diagnostics in the metrics).
     dt_element: usize,
-    /// Free-surface corrections of the ALE targets steeper than the angle of repose.
+    /// ALE targets in which the free surface was steeper than the angle of repose somewhere.
     avalanche_count: std::cell::Cell<u64>,
+    /// ALE remaps done.
+    remaps: u64,
     dt_element_dkk: f64,
     // probes
     acc_n: Vec<f64>,
@@ -347,6 +349,7 @@ impl FemSolver {
             inverted: 0,
             dt_element: 0,
             avalanche_count: std::cell::Cell::new(0),
+            remaps: 0,
             dt_element_dkk: 0.0,
             acc_n: vec![0.0; mesh.nz + 1],
             acc_s: vec![0.0; mesh.nz + 1],
@@ -930,7 +933,7 @@ impl FemSolver {
             0
         };
         if avalanches > 0 {
-            self.avalanche_count.set(self.avalanche_count.get() + avalanches);
+            self.avalanche_count.set(self.avalanche_count.get() + 1);
         }
         let h_ref = m.z_ref[nz];
         let z_min_top = z_top.iter().copied().fold(f64::INFINITY, f64::min);
@@ -959,6 +962,7 @@ impl FemSolver {
 
     fn ale_step(&mut self) {
         let (target, avalanches) = self.ale_targets_with(true);
+        self.remaps += 1;
         let ne = self.quads.len();
         let mut q: Vec<[f64; ale::FIELDS]> = (0..ne)
             .map(|e| {
@@ -1411,9 +1415,10 @@ impl Solver for FemSolver {
         s.warnings = self.warnings.clone();
         if self.avalanche_count.get() > 0 {
             s.warnings.push(format!(
-                "free surface steeper than the angle of repose ({:.0}°) evened out by {} ALE surface corrections (volume-conserving avalanche)",
+                "free surface steeper than the angle of repose ({:.0}°) evened out in {} of {} ALE remaps (mass-conserving avalanche)",
                 self.scene.bulk.repose_angle(),
-                self.avalanche_count.get()
+                self.avalanche_count.get(),
+                self.remaps.max(self.avalanche_count.get())
             ));
         }
         if let Some(step) = self.opts.mass_scaling_step_s {
@@ -1463,7 +1468,8 @@ impl Solver for FemSolver {
             );
         }
         m.insert("remap_courant_max".to_string(), self.max_courant);
-        m.insert("surface_avalanches".to_string(), self.avalanche_count.get() as f64);
+        m.insert("surface_avalanche_remaps".to_string(), self.avalanche_count.get() as f64);
+        m.insert("ale_remaps".to_string(), self.remaps as f64);
         m.insert("inverted_element_steps".to_string(), self.inverted as f64);
         m.insert("tracers".to_string(), self.tracers.len() as f64);
         m.insert("disconnected_elements".to_string(), self.disconnected_now as f64);
