@@ -54,6 +54,8 @@ fn main() {
             let mu: f64 = v.parse().unwrap();
             scene.bulk.wall_friction_filling = mu;
             scene.bulk.wall_friction_discharge = mu;
+        } else if let Some(v) = a.strip_prefix("cohesion=") {
+            scene.bulk.cohesion_pa = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("E_factor=") {
             scene.bulk.youngs_modulus_pa *= v.parse::<f64>().unwrap();
         } else if let Some(v) = a.strip_prefix("dt_factor=") {
@@ -74,6 +76,8 @@ fn main() {
     for a in args.iter().skip(4) {
         if let Some(v) = a.strip_prefix("time_scaling=") {
             fem_opts.time_scaling = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("mass_scaling_step=") {
+            fem_opts.mass_scaling_step_s = Some(v.parse().unwrap());
         } else if let Some(v) = a.strip_prefix("mass_scaling=") {
             fem_opts.mass_scaling = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("dilation_cutoff=") {
@@ -86,6 +90,8 @@ fn main() {
             fem_opts.stiffness_damping = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("max_discharge_s=") {
             fem_opts.max_discharge_time_s = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("hopper_first_row=") {
+            fem_opts.discharge_hopper_first_row = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("outlet_elements=") {
             fem_opts.outlet_elements = Some(v.parse().unwrap());
         } else if let Some(v) = a.strip_prefix("disconnect=") {
@@ -125,6 +131,16 @@ fn main() {
                 ratio(0.35),
                 ratio(1.05),
                 ratio(2.1)
+            );
+            let m = &s.metrics;
+            eprintln!(
+                "    dt set by element ({}, {}) rho {:.0} L {:.2e} m D_kk {:.2e} 1/s, limit {:.2e} s",
+                m["dt_element_i"],
+                m["dt_element_j"],
+                m["dt_element_density"],
+                m["dt_element_length_m"],
+                m["dt_element_dkk"],
+                m["time_step_limit_s"]
             );
             last_print = Instant::now();
         }

@@ -18,14 +18,40 @@
 //!   With one element across the outlet radius, or without the disconnected state, the mesh holds
 //!   an element-scale arch (or a one-element rathole) over the outlet and the run ends "jammed".
 //!   The outflow rate is bounded by the prescribed arch speed (Oldal's rate times the density of
-//!   the outlet elements over the bulk's). Edinburgh coarse (690 elements): 0.73 kg/s (Beverloo
-//!   0.80, Oldal 0.81), flow channel at the wall 0.5–0.7 m, discharge/filling wall pressure
-//!   1.2–1.3, hourglass/elastic energy < 0.01, mass balance 1e-14. Not yet to 30 %: near 10 %
-//!   discharged (~300 s) the stable step starts to shrink (2.8e-5 s from 7e-5 s; a first run
-//!   collapsed there with the axis nodes of the lowest rows below the outlet plane), and the run
-//!   is ~1.9 s of wall time per simulated second.
-//! - Hopper discharges diverge within a fraction of a second and are stopped with a warning. The
-//!   insert is not meshed yet.
+//!   the outlet elements over the bulk's).
+//! - The refined outlet makes the axis column as thin as an outlet element up to the free surface;
+//!   the centre line drains fastest, and a one-element pit at the axis of the free surface sheared
+//!   the top elements of that column until the stable step collapsed near 10 % discharged. The ALE
+//!   targets now even out any free-surface slope steeper than the angle of repose (volume kept,
+//!   the fields of the targets without the limiter carried over, so the avalanche neither
+//!   compacts nor loosens; `limit_surface_slope`, `avalanche_fields`), reported in the warnings.
+//!   Edinburgh coarse (690 elements) now discharges to 30 % (668 kg in 923 s, 0.72 kg/s; Beverloo
+//!   0.80, Oldal 0.81) with no NaN and no inverted element; the step stays within 5.4–7.3e-5 s
+//!   (5.6–6.4e-5 s after 10 %); mass balance 4e-13; hourglass/elastic energy 0.06 at the end.
+//!   The flow channel meets the wall at 0.47–0.70 m (median 0.54 m over the 2 s windows after
+//!   10 % discharged; seed 001: 0.7 m). Discharge/filling wall pressure averaged from the opening
+//!   to 1 % discharged: 1.24–1.29 at A5…G5 (1.39 at H5); to 10 %: 1.21–1.22 at 0.35/1.05/2.1 m;
+//!   averaged to 30 % it falls to 0.97–1.09 at A5…F5 as the fill level sinks.
+//! - Hoppers: a discharging hopper run grades its rows from a first row of 0.2 outlet radii
+//!   (`FemOptions::discharge_hopper_first_row`; a first row taller than the outlet held an
+//!   element-scale plate over the emptied outlet row and jammed), and a free-fall element
+//!   compacted beyond the bulk density carries stress again. corn-hopper coarse (175 elements)
+//!   then flows at 0.09 kg/s over the first 20 s (Beverloo 0.080, Oldal 0.099) without NaN;
+//!   leon-wheat with the preset's c = 2 kPa jams (below); with c = 1 Pa it flows at 56 kg/s
+//!   (Beverloo 108 flat) to 10 % in 2.7 s.
+//!   A cohesion that bridges the outlet by Jenike's criterion (B_c = H(θ) σ_c / γ) is named in
+//!   the warnings: the León wheat's 2 kPa bridges 0.35 m and the continuum jams, as it should.
+//! - Speed: ~7e6 element-steps/s on one core; Edinburgh coarse filling + storage + discharge to
+//!   1 % takes 50 s wall, to 10 % 531 s (4.87e6 steps × 690 elements, 6.3e6 element-steps/s),
+//!   far from the 30 s asked. Selective mass scaling
+//!   (`FemOptions::mass_scaling_step_s`, on request, stated in the warnings) does not help: the
+//!   outflow is inertia-driven in the converging zone over the outlet, so doubling the step
+//!   (4× inertia on 68 outlet elements, 1 % of the mass) halves the rate (0.35 against
+//!   0.69 kg/s) and the wall time to 1 % is unchanged (54 s); wall pressures within 2 %, flow
+//!   channel 0.68 against 0.63 m. Scaling the outlet speed (`time_scaling`) does not change the
+//!   rate either (the supply above the arch limits it). Remapping less often
+//!   (`ale_fraction` 0.1 instead of 0.03) is 25 % faster at −4.5 % rate.
+//! - The insert is not meshed yet.
 
 pub mod ale;
 pub mod contact;
