@@ -29,6 +29,9 @@ def main():
     # Verlet skin as a multiple of the particle radius (0.4: the deck's standard 0.2 d; siloscope's
     # sphere default is 0.8, measured fastest for it)
     skin_r = float(args[args.index("--skin-r") + 1]) if "--skin-r" in args else 0.4
+    # MPI processor grid (default: LIGGGHTS chooses; it splits the tall box in z, which leaves the
+    # upper process nearly empty once the bed has settled; "2 1 1" splits across the silo)
+    grid = args[args.index("--grid") + 1] if "--grid" in args else "* * *"
     with open(preset, "rb") as f:
         s = tomllib.load(f)
     g, p, num = s["geometry"], s["particles"], s.get("numerics", {})
@@ -69,7 +72,7 @@ newton off
 communicate single vel yes
 units si
 soft_particles yes
-processors * * *
+processors {grid}
 region domain block {-R-0.005} {R+0.005} {-R-0.005} {R+0.005} {box_lo} {box_top} units box
 create_box 2 domain
 neighbor {skin_r*rp} bin

@@ -50,6 +50,33 @@ struct History {
 
 const WALL_PARTNER: u64 = 0xFFFF_FFFF;
 
+/// Mutable views of disjoint ranges of one slice, handed out to parallel tasks (each body owns
+/// the contiguous range of its pairs in the half list).
+struct Ranges<'a, T> {
+    ptr: *mut T,
+    len: usize,
+    _slice: std::marker::PhantomData<&'a mut [T]>,
+}
+
+// SAFETY: a `Ranges` only hands out `&mut [T]` for ranges its callers keep disjoint.
+unsafe impl<T: Send> Sync for Ranges<'_, T> {}
+
+impl<'a, T> Ranges<'a, T> {
+    fn new(s: &'a mut [T]) -> Self {
+        Ranges { ptr: s.as_mut_ptr(), len: s.len(), _slice: std::marker::PhantomData }
+    }
+    /// Elements `a..b`.
+    ///
+    /// # Safety
+    /// No two live views may overlap.
+    #[allow(clippy::mut_from_ref)]
+    unsafe fn range(&self, a: usize, b: usize) -> &'a mut [T] {
+        assert!(a <= b && b <= self.len, "range {a}..{b} outside 0..{}", self.len);
+        // SAFETY: in bounds (asserted), disjoint by the caller's contract.
+        unsafe { std::slice::from_raw_parts_mut(self.ptr.add(a), b - a) }
+    }
+}
+
 #[inline]
 fn key(partner: u64, image: u8, a: usize, b: usize) -> u64 {
     (partner << 32) | ((image as u64) << 16) | ((a as u64 & 0xFF) << 8) | (b as u64 & 0xFF)
@@ -306,19 +333,22 @@ impl ParticleSystem {
         // 0. Pair histories from their slots into each owner's keyed list (walls are there already).
         let ns = self.params.template.centres.len();
         let ns2 = ns * ns;
-        for i in 0..self.own_start.len().saturating_sub(1).min(self.pos.len()) {
-            for e in self.own_start[i] as usize..self.own_start[i + 1] as usize {
-                let n = self.own[e];
+        let listed = self.own_start.len().saturating_sub(1).min(self.pos.len());
+        let (own_start, own, id) = (&self.own_start, &self.own, &self.id);
+        let (pair_hist, pair_roll) = (&self.pair_hist, &self.pair_roll);
+        self.acc[..listed].par_iter_mut().enumerate().for_each(|(i, acc)| {
+            for e in own_start[i] as usize..own_start[i + 1] as usize {
+                let n = own[e];
                 for ab in 0..ns2 {
-                    let d = self.pair_hist[e * ns2 + ab];
-                    let m_roll = self.pair_roll.get(e * ns2 + ab).copied().unwrap_or(V3::ZERO);
+                    let d = pair_hist[e * ns2 + ab];
+                    let m_roll = pair_roll.get(e * ns2 + ab).copied().unwrap_or(V3::ZERO);
                     if d != V3::ZERO || m_roll != V3::ZERO {
-                        let k = key(self.id[n.index as usize] as u64, n.image, ab / ns, ab % ns);
-                        self.acc[i].hist.push(History { key: k, delta_t: d, m_roll });
+                        let k = key(id[n.index as usize] as u64, n.image, ab / ns, ab % ns);
+                        acc.hist.push(History { key: k, delta_t: d, m_roll });
                     }
                 }
             }
-        }
+        });
         // 1. Rotational periodicity: bring every body back into [0, Θ), rotating its state.
         if let Some(w) = self.params.wedge {
             let mut wrap_by_id = vec![0i64; self.next_id as usize];
@@ -455,24 +485,31 @@ impl ParticleSystem {
         let mut pair_hist = vec![V3::ZERO; own.len() * ns2];
         let epsd = self.params.particle_particle.rolling == RollingModel::Epsd;
         let mut pair_roll = vec![V3::ZERO; if epsd { own.len() * ns2 } else { 0 }];
-        for i in 0..n_bodies {
-            let hist = &mut self.acc[i].hist;
-            if hist.is_empty() {
-                continue;
-            }
-            for e in own_start[i] as usize..own_start[i + 1] as usize {
-                let n = own[e];
-                for ab in 0..ns2 {
-                    let k = key(self.id[n.index as usize] as u64, n.image, ab / ns, ab % ns);
-                    if let Some(h) = hist.iter().find(|h| h.key == k) {
-                        pair_hist[e * ns2 + ab] = h.delta_t;
-                        if epsd {
-                            pair_roll[e * ns2 + ab] = h.m_roll;
+        {
+            let (slots, rolls) = (Ranges::new(&mut pair_hist), Ranges::new(&mut pair_roll));
+            let (own_start, own, id) = (&own_start, &own, &self.id);
+            self.acc[..n_bodies].par_iter_mut().enumerate().for_each(|(i, acc)| {
+                let hist = &mut acc.hist;
+                if hist.is_empty() {
+                    return;
+                }
+                let (a, b) = (own_start[i] as usize * ns2, own_start[i + 1] as usize * ns2);
+                // SAFETY: own_start is non-decreasing, so the bodies' slot ranges are disjoint.
+                let (slot, roll) =
+                    unsafe { (slots.range(a, b), if epsd { rolls.range(a, b) } else { rolls.range(0, 0) }) };
+                for (l, n) in own[own_start[i] as usize..own_start[i + 1] as usize].iter().enumerate() {
+                    for ab in 0..ns2 {
+                        let k = key(id[n.index as usize] as u64, n.image, ab / ns, ab % ns);
+                        if let Some(h) = hist.iter().find(|h| h.key == k) {
+                            slot[l * ns2 + ab] = h.delta_t;
+                            if epsd {
+                                roll[l * ns2 + ab] = h.m_roll;
+                            }
                         }
                     }
                 }
-            }
-            hist.retain(|h| h.key >> 32 == WALL_PARTNER);
+                hist.retain(|h| h.key >> 32 == WALL_PARTNER);
+            });
         }
         self.reaction = vec![(V3::ZERO, V3::ZERO); own.len()];
         self.own_start = own_start;
@@ -512,9 +549,6 @@ impl ParticleSystem {
         if self.needs_rebuild() {
             self.rebuild();
         }
-        for (a, old) in self.acc.iter_mut().zip(self.hist_old.iter_mut()) {
-            std::mem::swap(&mut a.hist, old);
-        }
         let p = &self.params;
         let t = &p.template;
         let ns_all = t.centres.len();
@@ -540,22 +574,9 @@ impl ParticleSystem {
         let active = &self.active;
         // Each body's owned pairs: their reaction slots and their sphere-pair history slots.
         let ns2 = ns_all * ns_all;
-        let mut react_slices: Vec<&mut [(V3, V3)]> = Vec::with_capacity(pos.len());
-        let mut hist_slices: Vec<(&mut [V3], &mut [V3])> = Vec::with_capacity(pos.len());
-        let (mut rest, mut hrest): (&mut [(V3, V3)], &mut [V3]) = (&mut self.reaction, &mut self.pair_hist);
-        let mut rrest: &mut [V3] = &mut self.pair_roll;
-        let epsd = !rrest.is_empty();
-        for i in 0..pos.len() {
-            let len = (own_start[i + 1] - own_start[i]) as usize;
-            let (head, tail) = rest.split_at_mut(len);
-            react_slices.push(head);
-            rest = tail;
-            let (head, tail) = hrest.split_at_mut(len * ns2);
-            let (rhead, rtail) = rrest.split_at_mut(if epsd { len * ns2 } else { 0 });
-            hist_slices.push((head, rhead));
-            hrest = tail;
-            rrest = rtail;
-        }
+        let epsd = !self.pair_roll.is_empty();
+        let reaction = Ranges::new(&mut self.reaction);
+        let (pair_hist, pair_roll) = (Ranges::new(&mut self.pair_hist), Ranges::new(&mut self.pair_roll));
         // Equivalent rolling inertia of a sphere pair (Ai et al. 2011, eq. 17), kg m²: each body
         // as its smallest principal moment plus m r² about the contact; a wall is immovable.
         let i_min = t.inertia.x.min(t.inertia.y).min(t.inertia.z);
@@ -744,17 +765,25 @@ impl ParticleSystem {
             acc.force = f;
             acc.torque = tq;
         };
-        self.acc
-            .par_iter_mut()
-            .zip(self.hist_old.par_iter())
-            .zip(react_slices.into_par_iter().zip(hist_slices.into_par_iter()))
-            .enumerate()
-            .for_each(|(i, ((acc, old), (react, hist)))| match ns_all {
+        self.acc.par_iter_mut().zip(self.hist_old.par_iter_mut()).enumerate().for_each(|(i, (acc, old))| {
+            // last step's wall histories become `old`; this step's are written into acc.hist
+            std::mem::swap(&mut acc.hist, old);
+            let (a, b) = (own_start[i] as usize, own_start[i + 1] as usize);
+            // SAFETY: own_start is non-decreasing, so the ranges of different bodies are disjoint.
+            let (react, hist, roll) = unsafe {
+                (
+                    reaction.range(a, b),
+                    pair_hist.range(a * ns2, b * ns2),
+                    if epsd { pair_roll.range(a * ns2, b * ns2) } else { pair_roll.range(0, 0) },
+                )
+            };
+            match ns_all {
                 // the sphere and three-sphere bodies get their own compiled loops
-                1 => body(i, acc, old, react, hist, 1),
-                3 => body(i, acc, old, react, hist, 3),
-                ns => body(i, acc, old, react, hist, ns),
-            });
+                1 => body(i, acc, old, react, (hist, roll), 1),
+                3 => body(i, acc, old, react, (hist, roll), 3),
+                ns => body(i, acc, old, react, (hist, roll), ns),
+            }
+        });
         // Gather the reactions of the pairs this body does not own, in list order.
         let (gather_start, gather, reaction) = (&self.gather_start, &self.gather, &self.reaction);
         self.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
