@@ -2,7 +2,8 @@
 # Speed sitting (issue 4, item 7): LIGGGHTS and siloscope's DEM back to back on spheres-200-30, then
 # wheat-200-30 (cg 1.4, 90° wedge). Each measures particle-steps per second over the first 0.4 s
 # (wheat 0.3 s) of discharge, after the same filling and storage. LIGGGHTS runs with its deck's
-# skin (0.4 r) and with siloscope's sphere skin (0.8 r).
+# skin (0.4 r) and with siloscope's sphere skin (0.8 r); on 2 processes with LIGGGHTS' own processor
+# grid (it splits the tall box in z) and with 2 1 1 (split across the silo, balanced).
 # Usage (from the repository root): tools/liggghts/speed.sh > speed.log
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -10,9 +11,9 @@ cargo build --release -p siloscope-solvers --example dem_validate
 bin=target/release/examples/dem_validate
 P=presets/spheres-200-30.toml
 load() { echo "  [$(date -u +%T) load $(cut -d' ' -f1-3 /proc/loadavg)]"; }
-lg() { # nproc skin_r label
+lg() { # nproc skin_r label [processor grid]
   local out; out=$(mktemp -d)
-  tools/liggghts/run.sh $P "$out/lg" "$1" --settle-s 0.8 --discharge-s 0.4 --skin-r "$2"
+  tools/liggghts/run.sh $P "$out/lg" "$1" --settle-s 0.8 --discharge-s 0.4 --skin-r "$2" --grid "${4:-* * *}"
   python3 tools/liggghts/analyse.py "$out/lg/log.liggghts" $P --window 0:0.4 | tail -1 | sed "s/^/$3: /"
 }
 load
@@ -22,7 +23,9 @@ $bin spheres-200-30 --threads 1 --bench 0.4 | grep bench | sed 's/^/siloscope 1 
 load
 $bin spheres-200-30 --threads 2 --bench 0.4 | grep bench | sed 's/^/siloscope 2 threads: /'
 load
-lg 2 0.4 "LIGGGHTS 2 procs, skin 0.4 r"
+lg 2 0.4 "LIGGGHTS 2 procs, skin 0.4 r, grid chosen by LIGGGHTS (1 1 2)"
+load
+lg 2 0.4 "LIGGGHTS 2 procs, skin 0.4 r, grid 2 1 1" "2 1 1"
 load
 lg 1 0.8 "LIGGGHTS 1 proc, skin 0.8 r"
 load
