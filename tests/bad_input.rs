@@ -209,3 +209,13 @@ fn bad_command_line_arguments_exit_with_status_2() {
     let out = Command::new(env!("CARGO_BIN_EXE_siloscope")).args(["no-such-command"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// A DEM scene's rolling resistance model must be one the particle rung knows.
+#[test]
+fn an_unknown_rolling_model_is_refused_naming_its_field() {
+    let scene = include_str!("../presets/classroom.toml")
+        .replace("stiffness_reduction = 1000.0", "stiffness_reduction = 1000.0\nrolling_model = \"sticky\"");
+    assert!(scene.contains("sticky"));
+    let p = write("bad_rolling_model", &scene);
+    assert_rejected(&analytic(p.to_str().unwrap()), &["particles.rolling_model", "unknown variant `sticky`"]);
+}
