@@ -166,20 +166,19 @@ pub fn rolling_torque(law: &ContactLaw, normal_force: f64, r_eff: f64, omega_rel
 /// stiffness); it is capped at Mₘ = μᵣ R* Fₙ (eq. 14). Below the cap a dashpot −Cᵣ ω_rel,t acts with
 /// Cᵣ = 2 ηᵣ √(Iᵣ kᵣ) (eq. 16–18, ηᵣ = 0.3); at the cap it is off (their f = 0). The twisting
 /// component along n is treated alike. `inertia_r` is the
-/// equivalent rolling inertia Iᵣ = [1/(Iᵢ + mᵢ rᵢ²) + 1/(Iⱼ + mⱼ rⱼ²)]⁻¹ (eq. 17), kg m².
+/// equivalent rolling inertia Iᵣ = [1/(Iᵢ + mᵢ rᵢ²) + 1/(Iⱼ + mⱼ rⱼ²)]⁻¹ (eq. 17), kg m²; Sₙ and Fₙ
+/// come from the contact's `ContactForce`.
 #[inline]
-#[allow(clippy::too_many_arguments)]
 pub fn rolling_torque_epsd(
     law: &ContactLaw,
-    normal_stiffness: f64,
-    normal_force: f64,
+    cf: &ContactForce,
     r_eff: f64,
     inertia_r: f64,
     omega_rel: V3,
-    n: V3,
     dt: f64,
     spring: &mut V3,
 ) -> V3 {
+    let (normal_stiffness, normal_force) = (cf.normal_stiffness, cf.normal_elastic);
     if law.mu_r <= 0.0 {
         *spring = V3::ZERO;
         return V3::ZERO;
@@ -189,7 +188,6 @@ pub fn rolling_torque_epsd(
     // gives torsion the same spring-and-cap form). The spring is kept in world axes: the turn of
     // the contact frame during the spring's short memory (it saturates within μᵣR*Fₙ/kᵣ of
     // rotation) is neglected.
-    let _ = n;
     let w = omega_rel;
     let mut m = *spring;
     let k_r = 2.25 * normal_stiffness * law.mu_r * law.mu_r * r_eff * r_eff;
@@ -203,6 +201,26 @@ pub fn rolling_torque_epsd(
     }
     *spring = m;
     m - w * (2.0 * EPSD_DAMPING_RATIO * (inertia_r * k_r).sqrt())
+}
+
+/// Rolling resistance of one contact under the law's model, N m (`spring`: the EPSD history,
+/// untouched by the constant-torque model).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn rolling_resistance(
+    law: &ContactLaw,
+    cf: &ContactForce,
+    r_eff: f64,
+    inertia_r: f64,
+    omega_rel: V3,
+    n: V3,
+    dt: f64,
+    spring: &mut V3,
+) -> V3 {
+    match law.rolling {
+        RollingModel::ConstantTorque => rolling_torque(law, cf.normal_elastic, r_eff, omega_rel, n),
+        RollingModel::Epsd => rolling_torque_epsd(law, cf, r_eff, inertia_r, omega_rel, dt, spring),
+    }
 }
 
 /// Rayleigh time step, s: T_R = π R √(ρ/G) / (0.1631 ν + 0.8766)

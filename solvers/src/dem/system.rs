@@ -5,39 +5,10 @@ use rayon::prelude::*;
 
 use super::broad_phase::{CellGrid, CellList, Neighbour};
 use super::clump::BodyTemplate;
-use super::contact::{ContactForce, ContactLaw, hertz_mindlin, rolling_torque, rolling_torque_epsd};
+use super::contact::{ContactLaw, hertz_mindlin, rolling_resistance};
 use super::math::{Quat, QuatExt, V3, V3Ext};
 use super::walls::WallSegment;
 use crate::scene::RollingModel;
-
-/// Rolling resistance of one contact under the law's model (`spring`: the EPSD history).
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn rolling(
-    law: &ContactLaw,
-    cf: &ContactForce,
-    r_eff: f64,
-    inertia_r: f64,
-    omega_rel: V3,
-    n: V3,
-    dt: f64,
-    spring: &mut V3,
-) -> V3 {
-    match law.rolling {
-        RollingModel::ConstantTorque => rolling_torque(law, cf.normal_elastic, r_eff, omega_rel, n),
-        RollingModel::Epsd => rolling_torque_epsd(
-            law,
-            cf.normal_stiffness,
-            cf.normal_elastic,
-            r_eff,
-            inertia_r,
-            omega_rel,
-            n,
-            dt,
-            spring,
-        ),
-    }
-}
 
 /// Tangential history of one contact, keyed by (partner, image, my sphere, partner sphere).
 #[derive(Debug, Clone, Copy)]
@@ -650,7 +621,8 @@ impl ParticleSystem {
                     );
                     let spring = if epsd { &mut roll[l] } else { &mut no_spring };
                     let law = &p.particle_particle;
-                    let roll = rolling(law, &cf, r_eff, inertia_pair(ra, rb), wi - wj, nrm, p.dt, spring);
+                    let roll =
+                        rolling_resistance(law, &cf, r_eff, inertia_pair(ra, rb), wi - wj, nrm, p.dt, spring);
                     // (cp − xᵢ) × F = −arm_i n × Fₜ; the reaction's lever is +arm_j n.
                     let nxf = nrm.cross(cf.tangential);
                     f += cf.force;
@@ -702,7 +674,16 @@ impl ParticleSystem {
                         tq += (cp - xi).cross(cf.force);
                         let spring = if epsd { &mut roll[k] } else { &mut no_spring };
                         let law = &p.particle_particle;
-                        let roll = rolling(law, &cf, r_eff, inertia_pair(ra, rb), wi - wj, nrm, p.dt, spring);
+                        let roll = rolling_resistance(
+                            law,
+                            &cf,
+                            r_eff,
+                            inertia_pair(ra, rb),
+                            wi - wj,
+                            nrm,
+                            p.dt,
+                            spring,
+                        );
                         tq += roll;
                         // Reaction on the partner (in the image's frame): −F at the same point, −τ_roll.
                         f_j -= cf.force;
@@ -744,7 +725,16 @@ impl ParticleSystem {
                         );
                         f += cf.force;
                         tq += (cp - xi).cross(cf.force);
-                        tq += rolling(&p.particle_wall, &cf, ra, i_roll(ra), wi, nrm, p.dt, &mut m_roll);
+                        tq += rolling_resistance(
+                            &p.particle_wall,
+                            &cf,
+                            ra,
+                            i_roll(ra),
+                            wi,
+                            nrm,
+                            p.dt,
+                            &mut m_roll,
+                        );
                         acc.hist.push(History { key: k, delta_t: dt_hist, m_roll });
                         if sample {
                             let ratio = touch.overlap / ra;
