@@ -118,6 +118,7 @@ pub struct WallFilling {
 }
 
 /// EN 1991-4 §5.2.1 (slender: Janssen) or §5.3.1 (intermediate and squat: modified Reimbert).
+#[allow(clippy::too_many_arguments)]
 pub fn wall_filling(
     class: Slenderness,
     a_over_u: f64,

@@ -122,7 +122,7 @@ pub fn hertz_mindlin(
     let mut dtv = *delta_t - n * delta_t.dot(n);
     let now = dtv.norm2();
     if now > 0.0 && old > 0.0 {
-        dtv = dtv * (old / now).sqrt();
+        dtv *= (old / now).sqrt();
     }
     dtv += vt * dt;
     // Fₜ = −Sₜ δₜ − 2 √(5/6) β √(Sₜ m*) vₜ
@@ -132,7 +132,7 @@ pub fn hertz_mindlin(
     if ft_mag2 > ft_max * ft_max {
         // Coulomb slip: the force sits on the friction cone; the spring holds the same force.
         let ft_mag = ft_mag2.sqrt();
-        ft = ft * (ft_max / ft_mag);
+        ft *= ft_max / ft_mag;
         dtv = if s_t > 0.0 { -ft / s_t } else { V3::ZERO };
     }
     *delta_t = dtv;
@@ -195,7 +195,7 @@ pub fn rolling_torque_epsd(
     let m_max = law.mu_r * r_eff * normal_force.abs();
     let m2 = m.norm2();
     if m2 > m_max * m_max {
-        m = m * (m_max / m2.sqrt());
+        m *= m_max / m2.sqrt();
         *spring = m;
         return m;
     }

@@ -64,11 +64,11 @@ pub fn random_packing(vol: &InsertionVolume, radius: f64, count: usize, seed: u6
         'scan: for dx in -1..=1 {
             for dy in -1..=1 {
                 for dz in -1..=1 {
-                    if let Some(v) = grid.get(&(kx + dx, ky + dy, kz + dz)) {
-                        if v.iter().any(|q| (*q - p).norm2() < cell * cell) {
-                            free = false;
-                            break 'scan;
-                        }
+                    if let Some(v) = grid.get(&(kx + dx, ky + dy, kz + dz))
+                        && v.iter().any(|q| (*q - p).norm2() < cell * cell)
+                    {
+                        free = false;
+                        break 'scan;
                     }
                 }
             }

@@ -392,7 +392,7 @@ impl DemSolver {
         if self.finished {
             return;
         }
-        let sample = self.sys.steps % self.sample_every == 0;
+        let sample = self.sys.steps.is_multiple_of(self.sample_every);
         self.sys.sample = sample;
         self.sys.step();
         if sample {
@@ -561,7 +561,7 @@ impl Solver for DemSolver {
         let s0 = self.sys.steps;
         loop {
             self.step();
-            if self.finished || ((self.sys.steps - s0) % 8 == 0 && start.elapsed() >= budget) {
+            if self.finished || ((self.sys.steps - s0).is_multiple_of(8) && start.elapsed() >= budget) {
                 break;
             }
         }

@@ -724,12 +724,11 @@ impl FemSolver {
             if role & AXIS != 0 {
                 vn[0] = 0.0;
             }
-            if role & FLOOR != 0 || (role & OUTLET != 0 && !self.outlet_open) {
-                if let Some(cf) =
+            if (role & FLOOR != 0 || (role & OUTLET != 0 && !self.outlet_open))
+                && let Some(cf) =
                     kinematic_contact(self.x[n], &mut vn, mi, dt, [0.0, 0.0], [0.0, -1.0], mu_floor)
-                {
-                    floor_force += cf.normal;
-                }
+            {
+                floor_force += cf.normal;
             }
             if role & OUTLET != 0 && self.outlet_open {
                 // Eulerian outflow face: the free-fall arch speed (see `FreeFallOutlet`)
@@ -1350,18 +1349,18 @@ impl Solver for FemSolver {
                 // after `ale_interval` × 10 steps
                 self.ale_due += self.dt * self.max_speed_estimate;
                 if self.ale_due >= self.opts.ale_fraction * self.min_row_height
-                    || self.steps % (10 * self.opts.ale_interval) == 0
+                    || self.steps.is_multiple_of(10 * self.opts.ale_interval)
                 {
                     self.ale_step();
                     self.ale_due = 0.0;
                 }
             }
-            if self.steps % SAMPLE_EVERY == 0 {
+            if self.steps.is_multiple_of(SAMPLE_EVERY) {
                 self.every_sample();
             }
-            if self.steps % CONTROL_EVERY == 0 {
+            if self.steps.is_multiple_of(CONTROL_EVERY) {
                 self.control();
-                if self.steps % (CONTROL_EVERY * 5) == 0 && !self.healthy() {
+                if self.steps.is_multiple_of(CONTROL_EVERY * 5) && !self.healthy() {
                     break;
                 }
             }
@@ -1369,7 +1368,7 @@ impl Solver for FemSolver {
                 self.healthy();
                 break;
             }
-            if self.steps % 64 == 0 && start.elapsed() >= budget {
+            if self.steps.is_multiple_of(64) && start.elapsed() >= budget {
                 break;
             }
         }
