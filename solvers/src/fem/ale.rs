@@ -57,6 +57,29 @@ pub struct RemapReport {
     pub courant: f64,
 }
 
+/// Second-order upwind exchange through one interior face between `plus` and `minus` (the
+/// element on the face's positive and negative side along the slope direction): the face sweeps
+/// the volume `g` (m³/rad) into `plus` (g < 0: into `minus`); the donor's face value comes from its
+/// limited slope, reduced by the Courant number c (Van Leer's MUSCL donor cell). Raises `courant`.
+fn face_exchange(
+    content: &mut [[f64; FIELDS]],
+    q: &[[f64; FIELDS]],
+    slope: &[[f64; FIELDS]],
+    v_old: &[f64],
+    (plus, minus): (usize, usize),
+    g: f64,
+    courant: &mut f64,
+) {
+    let (donor, face_sign) = if g > 0.0 { (minus, 1.0) } else { (plus, -1.0) };
+    let c = (g.abs() / v_old[donor].max(1e-300)).min(1.0);
+    *courant = courant.max(c);
+    for f in 0..FIELDS {
+        let val = q[donor][f] + face_sign * 0.5 * slope[donor][f] * (1.0 - c);
+        content[plus][f] += g * val;
+        content[minus][f] -= g * val;
+    }
+}
+
 /// Remaps element fields `q` (per element: [ρ kg/m³, σ_rr, σ_zz, σ_θθ, σ_rz Pa, ε̄ᵖ]) from the mesh
 /// `x_old` to `x_new` (same topology). `outlet_face[i]` marks the bottom face of element (i, 0) as
 /// an outflow face. Faces on the other boundaries exchange nothing (the content stays in its
@@ -100,14 +123,7 @@ pub fn remap(
             let g = edge_growth(x_old[a], x_old[b], x_new[a], x_new[b]);
             let (r_el, l_el) = (mesh.element(i, j), mesh.element(i - 1, j));
             // g > 0: R grows, takes from L through L's right face; g < 0: L takes from R's left face
-            let (donor, face_sign) = if g > 0.0 { (l_el, 1.0) } else { (r_el, -1.0) };
-            let c = (g.abs() / v_old[donor].max(1e-300)).min(1.0);
-            report.courant = report.courant.max(c);
-            for f in 0..FIELDS {
-                let val = q[donor][f] + face_sign * 0.5 * si[donor][f] * (1.0 - c);
-                content[r_el][f] += g * val;
-                content[l_el][f] -= g * val;
-            }
+            face_exchange(&mut content, q, &si, &v_old, (r_el, l_el), g, &mut report.courant);
         }
     }
     // horizontal faces: below B = (i, j−1), above A = (i, j); the face is A's bottom edge,
@@ -133,14 +149,7 @@ pub fn remap(
                 continue;
             }
             let b_el = mesh.element(i, j - 1);
-            let (donor, face_sign) = if g > 0.0 { (b_el, 1.0) } else { (a_el, -1.0) };
-            let c = (g.abs() / v_old[donor].max(1e-300)).min(1.0);
-            report.courant = report.courant.max(c);
-            for f in 0..FIELDS {
-                let val = q[donor][f] + face_sign * 0.5 * sj[donor][f] * (1.0 - c);
-                content[a_el][f] += g * val;
-                content[b_el][f] -= g * val;
-            }
+            face_exchange(&mut content, q, &sj, &v_old, (a_el, b_el), g, &mut report.courant);
         }
     }
     for e in 0..ne {
