@@ -161,9 +161,9 @@ pub fn rolling_torque(law: &ContactLaw, normal_force: f64, r_eff: f64, omega_rel
 }
 
 /// Rolling resistance, elastic–plastic spring–dashpot (Ai, Chen, Rotter & Ooi 2011, Powder
-/// Technol. 206:269, §2.3 model C), N m. The spring torque `spring` (history, N m) follows the
-/// contact frame and grows by −kᵣ ω_rel Δt with kᵣ = 2.25 Sₙ μᵣ² R*² (their eq. 13, Sₙ the normal
-/// stiffness); it is capped at Mₘ = μᵣ R* Fₙ (eq. 14). Below the cap a dashpot −Cᵣ ω_rel,t acts with
+/// Technol. 206:269, §2.3 model C), N m. The spring torque `spring` (history, N m, world axes)
+/// grows by −kᵣ ω_rel Δt with kᵣ = 2.25 Sₙ μᵣ² R*² (their eq. 13, Sₙ the normal
+/// stiffness); it is capped at Mₘ = μᵣ R* Fₙ (eq. 14). Below the cap a dashpot −Cᵣ ω_rel acts with
 /// Cᵣ = 2 ηᵣ √(Iᵣ kᵣ) (eq. 16–18, ηᵣ = 0.3); at the cap it is off (their f = 0). The twisting
 /// component along n is treated alike. `inertia_r` is the
 /// equivalent rolling inertia Iᵣ = [1/(Iᵢ + mᵢ rᵢ²) + 1/(Iⱼ + mⱼ rⱼ²)]⁻¹ (eq. 17), kg m²; Sₙ and Fₙ

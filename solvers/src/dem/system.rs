@@ -429,12 +429,11 @@ impl ParticleSystem {
         let (own_start, own) = cells.neighbours(&self.grid, &self.pos, &self.active, range, owns);
         // The partner of each owned pair gathers its reaction (not the half-turn self image,
         // whose reaction is the periodic copy of the force itself).
+        let gathers = |i: usize, n: &Neighbour| !(n.index as usize == i && n.image as u32 * 2 == sectors);
         let mut count = vec![0u32; n_bodies + 1];
         for (i, w) in own_start.windows(2).enumerate() {
-            for n in &own[w[0] as usize..w[1] as usize] {
-                if !(n.index as usize == i && n.image as u32 * 2 == sectors) {
-                    count[n.index as usize + 1] += 1;
-                }
+            for n in own[w[0] as usize..w[1] as usize].iter().filter(|n| gathers(i, n)) {
+                count[n.index as usize + 1] += 1;
             }
         }
         for i in 0..n_bodies {
@@ -443,12 +442,11 @@ impl ParticleSystem {
         let mut fill = count.clone();
         let mut gather = vec![0u32; count[n_bodies] as usize];
         for (i, w) in own_start.windows(2).enumerate() {
-            for (e, n) in own[w[0] as usize..w[1] as usize].iter().enumerate() {
+            for (e, n) in own[w[0] as usize..w[1] as usize].iter().enumerate().filter(|(_, n)| gathers(i, n))
+            {
                 let j = n.index as usize;
-                if !(j == i && n.image as u32 * 2 == sectors) {
-                    gather[fill[j] as usize] = w[0] + e as u32;
-                    fill[j] += 1;
-                }
+                gather[fill[j] as usize] = w[0] + e as u32;
+                fill[j] += 1;
             }
         }
         let gather_start = count;
