@@ -187,7 +187,7 @@ pub struct FemSolver {
     /// The element that set the last stable step (for the diagnostics in the metrics).
     dt_element: usize,
     /// ALE targets in which the free surface was steeper than the angle of repose somewhere.
-    avalanche_count: u64,
+    avalanche_count: std::cell::Cell<u64>,
     /// ALE remaps done.
     remaps: u64,
     dt_element_dkk: f64,
@@ -348,7 +348,7 @@ impl FemSolver {
             recent_rate: 0.0,
             inverted: 0,
             dt_element: 0,
-            avalanche_count: 0,
+            avalanche_count: std::cell::Cell::new(0),
             remaps: 0,
             dt_element_dkk: 0.0,
             acc_n: vec![0.0; mesh.nz + 1],
@@ -931,6 +931,9 @@ impl FemSolver {
         } else {
             0
         };
+        if avalanches > 0 {
+            self.avalanche_count.set(self.avalanche_count.get() + 1);
+        }
         let h_ref = m.z_ref[nz];
         let z_min_top = z_top.iter().copied().fold(f64::INFINITY, f64::min);
         let z_fix = (0.25 * h_ref).min(0.5 * z_min_top).max(0.0);
@@ -959,7 +962,6 @@ impl FemSolver {
     fn ale_step(&mut self) {
         let (target, avalanches) = self.ale_targets_with(true);
         self.remaps += 1;
-        self.avalanche_count += (avalanches > 0) as u64;
         let ne = self.quads.len();
         let mut q: Vec<[f64; ale::FIELDS]> = (0..ne)
             .map(|e| {
@@ -1410,12 +1412,12 @@ impl Solver for FemSolver {
         s.fcb_wall_z_m = self.fcb_wall_z;
         s.discharge_series = self.discharge_series.clone();
         s.warnings = self.warnings.clone();
-        if self.avalanche_count > 0 {
+        if self.avalanche_count.get() > 0 {
             s.warnings.push(format!(
                 "free surface steeper than the angle of repose ({:.0}°) evened out in {} of {} ALE remaps (mass-conserving avalanche)",
                 self.scene.bulk.repose_angle(),
-                self.avalanche_count,
-                self.remaps
+                self.avalanche_count.get(),
+                self.remaps.max(self.avalanche_count.get())
             ));
         }
         if let Some(step) = self.opts.mass_scaling_step_s {
@@ -1465,7 +1467,7 @@ impl Solver for FemSolver {
             );
         }
         m.insert("remap_courant_max".to_string(), self.max_courant);
-        m.insert("surface_avalanche_remaps".to_string(), self.avalanche_count as f64);
+        m.insert("surface_avalanche_remaps".to_string(), self.avalanche_count.get() as f64);
         m.insert("ale_remaps".to_string(), self.remaps as f64);
         m.insert("inverted_element_steps".to_string(), self.inverted as f64);
         m.insert("tracers".to_string(), self.tracers.len() as f64);
