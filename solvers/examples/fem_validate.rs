@@ -37,7 +37,8 @@ fn main() {
     };
     let until: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0.1);
     let mut scene = resolve_preset(preset).unwrap_or_else(|e| panic!("{e}"));
-    // optional overrides: phi=…, mu=…, E×=…, dt=…, insert_h=…
+    // optional overrides: phi_dp=…, mu=…, cohesion=…, E_factor=…, dt_factor=…, insert_h=… (widest section,
+    // outlet diameters), insert_cone=… (adds an inverted cone, underside in outlet diameters)
     for a in args.iter().skip(4) {
         if let Some(v) = a.strip_prefix("phi_dp=") {
             // seed 001's parametric φ_DP: invert the plane-strain match for the MC angle
@@ -65,6 +66,19 @@ fn main() {
             let m = b.youngs_modulus_pa * (1.0 - b.poisson_ratio)
                 / ((1.0 + b.poisson_ratio) * (1.0 - 2.0 * b.poisson_ratio));
             scene.numerics.time_step_s = Some(v.parse::<f64>().unwrap() * 0.01 / (m / rho).sqrt());
+        } else if let Some(v) = a.strip_prefix("insert_cone=") {
+            // item 5's hard case: an inverted cone (D/4 wide, 45° roof) whose flat underside is
+            // this many outlet diameters above the outlet
+            let g = &mut scene.geometry;
+            g.insert = Some(siloscope_solvers::scene::Insert {
+                kind: siloscope_solvers::scene::InsertKind::InvertedCone,
+                diameter_m: 0.25 * g.diameter(),
+                height_m: v.parse::<f64>().unwrap() * g.outlet_diameter(),
+                top_angle_deg: 45.0,
+                bottom_angle_deg: None,
+                bottom_diameter_m: None,
+            });
+            siloscope_solvers::scene::validate_scene(&scene).unwrap_or_else(|e| panic!("{e}"));
         } else if let Some(v) = a.strip_prefix("insert_h=") {
             let d0 = scene.geometry.outlet_diameter();
             if let Some(ins) = scene.geometry.insert.as_mut() {
@@ -225,6 +239,12 @@ fn main() {
             .map(|p| (format!("{:.3}", p[0]), format!("{:.2}", p[1])))
             .collect::<Vec<_>>()
     );
+    if let Some(f) = s.metrics.get("insert_load_filling_n") {
+        println!(
+            "insert load (downward): filling {:.1} N, discharge mean {:.1} N",
+            f, s.metrics["insert_load_discharge_n"]
+        );
+    }
     for w in &s.warnings {
         println!("warning: {w}");
     }

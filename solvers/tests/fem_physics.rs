@@ -139,3 +139,47 @@ fn a_short_discharge_conserves_mass_and_keeps_the_mesh_valid() {
     assert!(s.discharge_series.windows(2).all(|w| w[1].1 >= w[0].1 && w[1].0 >= w[0].0));
     assert!(matches!(s.material, siloscope_solvers::engine::Material::Mesh { .. }));
 }
+
+/// The corn silo with seed 000's insert, stored: the walls, the hopper and the insert together
+/// carry the solid's weight (vertical equilibrium of the quasi-static state: the contact reactions
+/// are measured from the impulses the contacts take, independently of the weight), and the
+/// insert's share is a downward load below the weight of the solid column over its footprint
+/// (Janssen arching only lowers it). Pins the insert's contact and the void it cuts.
+#[test]
+fn the_walls_and_the_insert_carry_the_stored_weight() {
+    let scene = resolve_preset("corn-hopper-insert").unwrap();
+    let f = fill_only(&scene);
+    let m = f.snapshot().metrics;
+    let (support, weight) = (m["support_load_n"], m["weight_n"]);
+    assert!((support / weight - 1.0).abs() < 0.01, "support {support:.1} N, weight {weight:.1} N");
+    let ins = scene.geometry.insert.clone().unwrap();
+    let footprint = std::f64::consts::PI * (0.5 * ins.diameter_m).powi(2);
+    let column = scene.bulk.density() * GRAVITY * footprint * (scene.geometry.surface_z() - ins.height_m);
+    let load = m["insert_load_filling_n"];
+    eprintln!("support {support:.1} N, weight {weight:.1} N, insert {load:.1} N of column {column:.1} N");
+    assert!(load > 0.05 * column && load < column, "insert load {load:.1} N, column {column:.1} N");
+}
+
+/// A short discharge round the insert: mass is conserved (the remap exchanges nothing with the
+/// insert's void elements), no element inverts, material leaves, and no element of the solid
+/// ends inside the insert.
+#[test]
+fn the_solid_flows_round_the_insert_and_none_enters_it() {
+    let scene = resolve_preset("corn-hopper-insert").unwrap();
+    let opts = FemOptions { max_discharge_time_s: 0.3, ..FemOptions::default() };
+    let mut f = FemSolver::with_options(
+        &scene,
+        &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.5 },
+        opts,
+    )
+    .unwrap();
+    f.run_to_end();
+    let s = f.snapshot();
+    assert!(s.metrics["mass_out_kg"] > 0.0, "nothing flowed out");
+    assert!(s.metrics["mass_balance_error"].abs() < 1e-9, "{}", s.metrics["mass_balance_error"]);
+    assert_eq!(s.metrics["inverted_element_steps"], 0.0);
+    let outline = siloscope_solvers::fem::insert::InsertOutline::of(scene.geometry.insert.as_ref().unwrap());
+    for (c, _) in f.element_states() {
+        assert!(!outline.contains(c), "an element of the solid has its centre in the insert at {c:?}");
+    }
+}

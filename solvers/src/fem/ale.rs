@@ -83,7 +83,8 @@ fn face_exchange(
 /// Remaps element fields `q` (per element: [ρ kg/m³, σ_rr, σ_zz, σ_θθ, σ_rz Pa, ε̄ᵖ]) from the mesh
 /// `x_old` to `x_new` (same topology). `outlet_face[i]` marks the bottom face of element (i, 0) as
 /// an outflow face. Faces on the other boundaries exchange nothing (the content stays in its
-/// element). Returns the outflow and the Courant number.
+/// element), nor do the faces of the insert's void elements. Returns the outflow and the Courant
+/// number.
 pub fn remap(
     mesh: &Mesh,
     x_old: &[[f64; 2]],
@@ -101,11 +102,14 @@ pub fn remap(
     for j in 0..nz {
         for i in 0..nr {
             let e = mesh.element(i, j);
+            // no slope across the domain's edges, nor next to the insert's void elements
+            let slope_i = i > 0 && i + 1 < nr && !mesh.is_void(e + 1) && !mesh.is_void(e - 1);
+            let slope_j = j > 0 && j + 1 < nz && !mesh.is_void(e + nr) && !mesh.is_void(e - nr);
             for f in 0..FIELDS {
-                if i > 0 && i + 1 < nr {
+                if slope_i {
                     si[e][f] = minmod(q[e + 1][f] - q[e][f], q[e][f] - q[e - 1][f]);
                 }
-                if j > 0 && j + 1 < nz {
+                if slope_j {
                     sj[e][f] = minmod(q[e + nr][f] - q[e][f], q[e][f] - q[e - nr][f]);
                 }
             }
@@ -122,6 +126,9 @@ pub fn remap(
             let (a, b) = (node(i, j + 1), node(i, j));
             let g = edge_growth(x_old[a], x_old[b], x_new[a], x_new[b]);
             let (r_el, l_el) = (mesh.element(i, j), mesh.element(i - 1, j));
+            if mesh.is_void(r_el) || mesh.is_void(l_el) {
+                continue;
+            }
             // g > 0: R grows, takes from L through L's right face; g < 0: L takes from R's left face
             face_exchange(&mut content, q, &si, &v_old, (r_el, l_el), g, &mut report.courant);
         }
@@ -149,6 +156,9 @@ pub fn remap(
                 continue;
             }
             let b_el = mesh.element(i, j - 1);
+            if mesh.is_void(a_el) || mesh.is_void(b_el) {
+                continue;
+            }
             face_exchange(&mut content, q, &sj, &v_old, (a_el, b_el), g, &mut report.courant);
         }
     }
@@ -183,7 +193,12 @@ pub fn remap_velocity(mesh: &Mesh, x_old: &[[f64; 2]], x_new: &[[f64; 2]], v: &m
                 ((j > 0).then(|| mesh.node(i, j - 1)), (j < nz).then(|| mesh.node(i, j + 1))),
             ] {
                 let mut best: Option<(f64, usize)> = None;
-                for m in [lo, hi].into_iter().flatten() {
+                // the nodes inside the insert are fixed and massless: no upwind velocity there
+                for m in [lo, hi]
+                    .into_iter()
+                    .flatten()
+                    .filter(|&m| !mesh.inside_insert(m % (nr + 1), m / (nr + 1)))
+                {
                     let e = [x_old[m][0] - x_old[n][0], x_old[m][1] - x_old[n][1]];
                     let len2 = e[0] * e[0] + e[1] * e[1];
                     if len2 <= 0.0 {

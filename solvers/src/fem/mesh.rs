@@ -1,10 +1,48 @@
 //! The structured (r, z) mesh of the silo's solid: `nr` × `nz` axisymmetric quadrilaterals mapped
-//! onto the silo's section by r = ξ_i · R_wall(z), with rows that end on the filling layers' tops.
+//! onto the silo's section by r = ξ_i · R_wall(z), with rows that end on the filling layers' tops,
+//! the hopper's transition and the insert's corners.
 //!
 //! Node (i, j) has index `j (nr + 1) + i`, element (i, j) index `j nr + i`; element nodes run
 //! counter-clockwise in (r, z): (i, j), (i+1, j), (i+1, j+1), (i, j+1).
+//!
+//! An insert is cut out as a block of void elements (see `InsertCut`): one node column runs
+//! along its outside, two node rows along its underside and its flat top, and the map becomes
+//! r = (ξ_i / ξ_k) r_k(z) inside, r = r_k + (ξ_i − ξ_k)/(1 − ξ_k) (R_wall − r_k) outside, with
+//! r_k(z) the insert's radius over its height and ξ_k R_wall(z) elsewhere.
 
+use super::insert::InsertOutline;
 use crate::scene::{Bottom, Geometry, Resolution};
+
+/// The block of void elements an insert cuts out of the grid: elements (i, j) with
+/// i < `column` and `row_bottom` ≤ j < `row_top`.
+#[derive(Debug, Clone)]
+pub struct InsertCut {
+    pub outline: InsertOutline,
+    /// The node column along the insert's outside (ξ_k R_wall(z_underside) = underside radius).
+    pub column: usize,
+    /// The node rows of the flat underside and of the flat top.
+    pub row_bottom: usize,
+    pub row_top: usize,
+    /// Height over which column k returns from the top's rim to its regular radius ξ_k R_wall, m
+    /// (the row above the top).
+    pub blend_m: f64,
+}
+
+impl InsertCut {
+    /// Radius of node column k at height z for the local wall radius r_wall, m.
+    pub fn column_radius(&self, xi_k: f64, z: f64, r_wall: f64) -> f64 {
+        let regular = xi_k * r_wall;
+        let o = &self.outline;
+        if z < o.bottom_z() {
+            regular
+        } else if z <= o.top_z() {
+            o.radius_at(z)
+        } else {
+            let s = ((z - o.top_z()) / self.blend_m.max(1e-9)).min(1.0);
+            o.top_radius() + s * (regular - o.top_radius())
+        }
+    }
+}
 
 /// Target element sizes of a resolution level.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,6 +100,8 @@ pub struct Mesh {
     pub z_ref: Vec<f64>,
     /// For each filling layer, the first element row above it (layer k = rows layer_rows[k]..layer_rows[k+1]).
     pub layer_rows: Vec<usize>,
+    /// The insert's void block, if the geometry has an insert.
+    pub cut: Option<InsertCut>,
 }
 
 impl Mesh {
@@ -90,6 +130,16 @@ impl Mesh {
                 (0..=n).map(|i| i as f64 / n as f64).collect::<Vec<f64>>()
             }
         };
+        let outline = g.insert.as_ref().map(InsertOutline::of);
+        let mut xi = xi;
+        let column = outline.as_ref().map(|o| {
+            let target = o.bottom_radius() / g.wall_radius_at(o.bottom_z());
+            let rim = match g.bottom {
+                Bottom::Flat { .. } => Some(s.outlet_elements),
+                Bottom::Hopper { .. } => None,
+            };
+            snap_column(&mut xi, target, rim)
+        });
         let nr = xi.len() - 1;
         let dz_max = s.dz_over_dr * dr_max;
         let dz0 = match g.bottom {
@@ -101,18 +151,62 @@ impl Mesh {
         };
         let top = g.surface_z();
         let layers = layers.max(1);
+        // the rows end on the layer tops and on the insert's corners; a layer top within half a
+        // row of a corner moves onto it
+        let mut stops: Vec<(f64, bool)> =
+            (0..layers).map(|k| (top * (k + 1) as f64 / layers as f64, true)).collect();
+        // the hopper's transition is a corner of the wall: a row ends there too
+        // (unless an insert corner is within a tenth of a row of it: no sliver rows)
+        let mut corners: Vec<f64> = outline.iter().flat_map(|o| o.corner_heights()).collect();
+        let tz = g.transition_z();
+        if matches!(g.bottom, Bottom::Hopper { .. })
+            && tz < top
+            && corners.iter().all(|z| (z - tz).abs() >= 0.1 * dz_max)
+        {
+            corners.push(tz);
+        }
+        corners.sort_by(f64::total_cmp);
+        corners.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+        let mut moved = vec![false; layers];
+        for &zc in &corners {
+            let near = (0..layers - 1)
+                .filter(|&k| !moved[k])
+                .min_by(|&a, &b| (stops[a].0 - zc).abs().total_cmp(&(stops[b].0 - zc).abs()))
+                .filter(|&k| (stops[k].0 - zc).abs() < 0.5 * dz_max);
+            match near {
+                Some(k) => {
+                    stops[k].0 = zc;
+                    moved[k] = true;
+                }
+                None => stops.push((zc, false)),
+            }
+        }
+        stops.sort_by(|a, b| a.0.total_cmp(&b.0));
+        stops.dedup_by(|a, b| {
+            (a.0 - b.0).abs() < 1e-9 && {
+                b.1 |= a.1;
+                true
+            }
+        });
         let mut z_ref = vec![0.0];
         let mut layer_rows = vec![0];
-        for k in 0..layers {
-            let z1 = top * (k + 1) as f64 / layers as f64;
+        for &(z1, layer_top) in &stops {
             let h_last = if z_ref.len() > 1 { z_ref[z_ref.len() - 1] - z_ref[z_ref.len() - 2] } else { dz0 };
             let start = z_ref.len();
             graded_to(&mut z_ref, z1, h_last.min(dz_max), dz_max, s.growth);
             debug_assert!(z_ref.len() > start);
-            layer_rows.push(z_ref.len() - 1);
+            if layer_top {
+                layer_rows.push(z_ref.len() - 1);
+            }
         }
+        let row_of = |z: f64| z_ref.iter().position(|&y| (y - z).abs() < 1e-9).unwrap_or(0);
+        let cut = outline.zip(column).map(|(o, column)| {
+            let (row_bottom, row_top) = (row_of(o.bottom_z()), row_of(o.top_z()));
+            let blend_m = z_ref.get(row_top + 1).map_or(1.0, |z| z - z_ref[row_top]);
+            InsertCut { outline: o, column, row_bottom, row_top, blend_m }
+        });
         let nz = z_ref.len() - 1;
-        Mesh { nr, nz, xi, z_ref, layer_rows }
+        Mesh { nr, nz, xi, z_ref, layer_rows, cut }
     }
 
     pub fn node(&self, i: usize, j: usize) -> usize {
@@ -132,15 +226,75 @@ impl Mesh {
         let (i, j) = (e % self.nr, e / self.nr);
         [self.node(i, j), self.node(i + 1, j), self.node(i + 1, j + 1), self.node(i, j + 1)]
     }
-    /// Reference position of node (i, j): r = ξ_i R_wall(z_j).
+    /// Reference position of node (i, j): r = ξ_i R_wall(z_j) (mapped around the insert).
     pub fn reference_position(&self, g: &Geometry, i: usize, j: usize) -> [f64; 2] {
         let z = self.z_ref[j];
-        [self.xi[i] * g.wall_radius_at(z), z]
+        [self.radius_at(i, z, g.wall_radius_at(z)), z]
+    }
+    /// Radius of node column i at height z for the local wall radius `r_wall`, m.
+    pub fn radius_at(&self, i: usize, z: f64, r_wall: f64) -> f64 {
+        match &self.cut {
+            None => self.xi[i] * r_wall,
+            Some(c) => {
+                let xk = self.xi[c.column];
+                let rk = c.column_radius(xk, z, r_wall);
+                if i <= c.column {
+                    self.xi[i] / xk * rk
+                } else {
+                    rk + (self.xi[i] - xk) / (1.0 - xk) * (r_wall - rk)
+                }
+            }
+        }
+    }
+    /// Whether element e lies inside the insert (void: no material, never active).
+    pub fn is_void(&self, e: usize) -> bool {
+        let (i, j) = (e % self.nr, e / self.nr);
+        self.cut.as_ref().is_some_and(|c| i < c.column && j >= c.row_bottom && j < c.row_top)
+    }
+    /// Whether node (i, j) lies on the insert's outline.
+    pub fn on_insert(&self, i: usize, j: usize) -> bool {
+        self.cut.as_ref().is_some_and(|c| {
+            (i == c.column && j >= c.row_bottom && j <= c.row_top)
+                || (i <= c.column && (j == c.row_bottom || j == c.row_top))
+        })
+    }
+    /// Whether node (i, j) lies strictly inside the insert (fixed, massless).
+    pub fn inside_insert(&self, i: usize, j: usize) -> bool {
+        self.cut.as_ref().is_some_and(|c| i < c.column && j > c.row_bottom && j < c.row_top)
     }
     /// The filling layer an element row belongs to.
     pub fn layer_of_row(&self, j: usize) -> usize {
         self.layer_rows.windows(2).position(|w| j >= w[0] && j < w[1]).unwrap_or(0)
     }
+}
+
+/// Moves one interior node of the radial fractions `xi` onto `target` (the nearest movable one;
+/// `rim`, if any, stays where it is, as do the axis and the wall) and stretches the nodes between
+/// it and its fixed neighbours linearly. Returns its index.
+fn snap_column(xi: &mut Vec<f64>, target: f64, rim: Option<usize>) -> usize {
+    let n = xi.len() - 1;
+    let fixed = |i: usize| i == 0 || i == n || Some(i) == rim;
+    let lo_of = |k: usize| (0..k).rev().find(|&i| fixed(i)).unwrap_or(0);
+    let hi_of = |k: usize| (k + 1..=n).find(|&i| fixed(i)).unwrap_or(n);
+    let k = (1..n)
+        .filter(|&i| !fixed(i) && xi[lo_of(i)] < target && target < xi[hi_of(i)])
+        .min_by(|&a, &b| (xi[a] - target).abs().total_cmp(&(xi[b] - target).abs()));
+    let Some(k) = k else {
+        // no movable node between the fixed ones around the target: a new column there
+        let k = xi.partition_point(|&x| x < target);
+        xi.insert(k, target);
+        return k;
+    };
+    let (lo, hi) = (lo_of(k), hi_of(k));
+    let old = xi[k];
+    for i in lo + 1..k {
+        xi[i] = xi[lo] + (xi[i] - xi[lo]) * (target - xi[lo]) / (old - xi[lo]);
+    }
+    for i in k + 1..hi {
+        xi[i] = xi[hi] - (xi[hi] - xi[i]) * (xi[hi] - target) / (xi[hi] - old);
+    }
+    xi[k] = target;
+    k
 }
 
 /// Appends points to `x` (ending at its last value) up to `end`, with steps growing by `growth`
@@ -183,5 +337,71 @@ mod tests {
         assert!((m.z_ref[m.nz] - 4.0).abs() < 1e-12);
         assert!(m.z_ref.windows(2).all(|w| w[1] > w[0]));
         assert!(m.n_elements() < 800, "{} elements", m.n_elements());
+    }
+
+    /// The insert cut out of the grid: every non-void element is a valid (convex,
+    /// counter-clockwise) quadrilateral, the void block is the insert's, and the solid's reference
+    /// volume is the silo's less the meshed insert's — exactly on a flat floor (straight edges in
+    /// (r, z) make the Pappus volumes exact); in the corn hopper to 1e-5, because the insert's
+    /// widest section, 0.05 mm above the transition, takes the row the transition would have, and
+    /// the wall edge cuts that 0.05 mm corner. Storage and discharge meshes both.
+    #[test]
+    fn the_insert_is_cut_out_of_the_grid_with_the_exact_volume_left_for_the_solid() {
+        let corn = resolve_preset("corn-hopper-insert").unwrap().geometry;
+        insert_cut_volume(&corn, 1e-5);
+        let mut flat = resolve_preset("edinburgh-flat").unwrap().geometry;
+        flat.insert = Some(crate::scene::Insert {
+            kind: crate::scene::InsertKind::InvertedCone,
+            diameter_m: 0.175,
+            height_m: 0.06,
+            top_angle_deg: 45.0,
+            bottom_angle_deg: None,
+            bottom_diameter_m: None,
+        });
+        insert_cut_volume(&flat, 1e-12);
+    }
+
+    fn insert_cut_volume(g: &Geometry, tolerance: f64) {
+        use crate::fem::ale::polygon_moment;
+        let pi = std::f64::consts::PI;
+        let (r0, h) = (0.5 * g.outlet_diameter(), g.transition_z());
+        let silo = pi * g.radius_m.powi(2) * (g.surface_z() - h)
+            + pi * h * (g.radius_m.powi(2) + g.radius_m * r0 + r0 * r0) / 3.0;
+        for (first_row, outlet_elements) in [(None, 1), (Some(0.0025), 4)] {
+            let mut sizes = MeshSizes::of(Resolution::Coarse);
+            sizes.hopper_first_row_m = first_row;
+            sizes.outlet_elements = outlet_elements;
+            let m = Mesh::build_with(g, sizes, 8);
+            let c = m.cut.as_ref().expect("an insert cut");
+            assert!(c.column >= 1 && c.row_top > c.row_bottom);
+            assert_eq!(m.layer_rows.len(), 9);
+            let x: Vec<[f64; 2]> =
+                (0..m.n_nodes()).map(|n| m.reference_position(g, n % (m.nr + 1), n / (m.nr + 1))).collect();
+            let mut solid = 0.0;
+            let mut void = 0;
+            for e in 0..m.n_elements() {
+                let q = m.quad(e);
+                let v = polygon_moment(&[x[q[0]], x[q[1]], x[q[2]], x[q[3]]]);
+                if m.is_void(e) {
+                    void += 1;
+                    continue;
+                }
+                // every corner convex: the element is valid
+                for a in 0..4 {
+                    let (p, o, n) = (x[q[(a + 3) % 4]], x[q[a]], x[q[(a + 1) % 4]]);
+                    let cross = (o[0] - p[0]) * (n[1] - o[1]) - (o[1] - p[1]) * (n[0] - o[0]);
+                    assert!(cross > 0.0, "element {e} corner {a}: {p:?} {o:?} {n:?}");
+                }
+                solid += 2.0 * pi * v;
+            }
+            assert!(void >= 2, "{void} void elements");
+            let expected = silo - c.outline.volume();
+            assert!((solid / expected - 1.0).abs() < tolerance, "{solid} vs {expected}");
+            // the outline's nodes are on it
+            for j in c.row_bottom..=c.row_top {
+                let p = x[m.node(c.column, j)];
+                assert!(c.outline.closest(p).2.abs() < 1e-12, "node ({}, {j}) at {p:?}", c.column);
+            }
+        }
     }
 }

@@ -4,7 +4,7 @@
 //! (seeds 000, 001; NUMERICS.md).
 //!
 //! Modules are named after the physical thing: `mesh`, `element`, `material` (Drucker–Prager),
-//! `contact` (walls and the outlet), `filling`, `ale` (smoothing and remap), `solver`.
+//! `contact` (walls and the outlet), `insert`, `filling`, `ale` (smoothing and remap), `solver`.
 //!
 //! State of the rung (see the branch's closing note for the figures):
 //! - filling and storage are validated: the coarse, medium and fine meshes reproduce Janssen on
@@ -51,12 +51,22 @@
 //!   channel 0.68 against 0.63 m. Scaling the outlet speed (`time_scaling`) does not change the
 //!   rate either (the supply above the arch limits it). Remapping less often
 //!   (`ale_fraction` 0.1 instead of 0.03) is 25 % faster at −4.5 % rate.
-//! - The insert is not meshed yet.
+//! - The insert (`insert`) is cut out of the structured mesh as a block of void elements: one
+//!   node column runs along its outside, two node rows along its flat underside and its top (a
+//!   cone tip is flattened at a quarter of the insert's radius, stated in the warnings), the rows
+//!   end on its corners and on the hopper's transition, and its outline is a rigid frictional
+//!   surface (the hopper's μ) for the nodes on it; the remap exchanges nothing with the void, and
+//!   the rows around the insert stay Eulerian. Its load is measured from the contact impulses.
+//!   corn-hopper against corn-hopper-insert (coarse, 20 s of discharge): the discharge pressure
+//!   at T1 is 6 % lower with the insert (5.87 against 6.26 kPa), as in seed 000's experiment;
+//!   an inverted cone 1.5 outlet diameters over Edinburgh's outlet throttles the outflow to
+//!   0.40 kg/s (0.69–0.73 without) and runs 30 s of discharge without NaN or inverted elements.
 
 pub mod ale;
 pub mod contact;
 pub mod element;
 pub mod filling;
+pub mod insert;
 pub mod material;
 pub mod mesh;
 mod solver;

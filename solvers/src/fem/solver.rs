@@ -20,6 +20,8 @@ const AXIS: u8 = 1;
 const WALL: u8 = 2;
 const FLOOR: u8 = 4;
 const OUTLET: u8 = 8;
+/// On the insert's outline (rigid frictional contact).
+const INSERT: u8 = 16;
 
 /// Numerical knobs of the FEM rung beyond the scene's `numerics` (defaults are what the TUI runs).
 #[derive(Debug, Clone, PartialEq)]
@@ -133,6 +135,17 @@ pub struct FemSolver {
     mat: DruckerPragerMaterial,
     mesh: Mesh,
     wall: SideWall,
+    /// Force of the solid on the insert accumulated since the last wall sample, (r, z) N/rad.
+    insert_force: [f64; 2],
+    /// Upward force of all rigid surfaces (walls, floor, closed outlet, insert) on the solid
+    /// accumulated since the last wall sample, N/rad; and its last sample, N (full ring).
+    support_force: f64,
+    support_load_now: f64,
+    /// Downward force of the solid on the insert over the last wall sample, N (full ring).
+    insert_load_now: f64,
+    /// Sums and counts of the insert load over the filling capture and over the discharge.
+    insert_load_fill: (f64, u64),
+    insert_load_discharge: (f64, u64),
     outlet: FreeFallOutlet,
     outlet_scale: f64,
     ale_due: f64,
@@ -243,10 +256,8 @@ impl FemSolver {
         let mut mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
         mat.dilation_cutoff_strain = opts.dilation_cutoff_strain;
         let mut warnings = Vec::new();
-        if g.insert.is_some() {
-            warnings.push(
-                "the FEM mesh does not model the insert yet: results are for the silo without it".to_string(),
-            );
+        if let Some(c) = &mesh.cut {
+            warnings.extend(c.outline.simplifications.iter().cloned());
         }
         if opts.time_scaling != 1.0 {
             warnings.push(format!(
@@ -272,6 +283,9 @@ impl FemSolver {
                 }
                 if i == mesh.nr {
                     role[n] |= WALL;
+                }
+                if mesh.on_insert(i, j) {
+                    role[n] |= INSERT;
                 }
                 if j == 0 {
                     match g.bottom {
@@ -302,6 +316,12 @@ impl FemSolver {
             until_fraction: run.until_fraction,
             mat,
             wall: SideWall::of(g),
+            insert_force: [0.0; 2],
+            support_force: 0.0,
+            support_load_now: 0.0,
+            insert_load_now: 0.0,
+            insert_load_fill: (0.0, 0),
+            insert_load_discharge: (0.0, 0),
             outlet: FreeFallOutlet {
                 effective_diameter: (g.outlet_diameter() - scene.bulk.grain_diameter_m).max(0.0),
                 delta: crate::analytic::discharge_rate::OLDAL_DELTA,
@@ -446,6 +466,10 @@ impl FemSolver {
                 let rb = self.mesh.reference_position(&g, i, j0);
                 let rj = self.mesh.reference_position(&g, i, j);
                 self.x[n] = [base[0] + rj[0] - rb[0], base[1] + rj[1] - rb[1]];
+                if self.mesh.on_insert(i, j) || self.mesh.inside_insert(i, j) {
+                    // the insert does not settle with the solid under it
+                    self.x[n] = rj;
+                }
                 if i == self.mesh.nr {
                     self.x[n][0] = self.wall.radius_at(self.x[n][1]);
                 }
@@ -456,6 +480,9 @@ impl FemSolver {
         for j in j0..j1 {
             for i in 0..self.mesh.nr {
                 let e = self.mesh.element(i, j);
+                if self.mesh.is_void(e) {
+                    continue;
+                }
                 self.active[e] = true;
                 self.stress[e] = [0.0; 4];
                 self.eps_p[e] = 0.0;
@@ -709,6 +736,10 @@ impl FemSolver {
         let nz = self.mesh.nz;
         let stride = self.mesh.nr + 1;
         let mut floor_force = 0.0;
+        let mut insert_force = [0.0; 2];
+        let mut support = 0.0;
+        // the insert is taken as steel, like the hopper wall
+        let mu_insert = self.scene.bulk.mu_hopper();
         let mut vmax2: f64 = 0.0;
         for n in 0..self.x.len() {
             let m = self.mass[n];
@@ -724,6 +755,7 @@ impl FemSolver {
             if role & AXIS != 0 {
                 vn[0] = 0.0;
             }
+            let free_vz = vn[1];
             if (role & FLOOR != 0 || (role & OUTLET != 0 && !self.outlet_open))
                 && let Some(cf) =
                     kinematic_contact(self.x[n], &mut vn, mi, dt, [0.0, 0.0], [0.0, -1.0], mu_floor)
@@ -747,8 +779,23 @@ impl FemSolver {
                     }
                 }
             }
+            if role & INSERT != 0
+                && let Some(o) = self.mesh.cut.as_ref().map(|c| &c.outline)
+            {
+                let xp = [self.x[n][0] + dt * vn[0], self.x[n][1] + dt * vn[1]];
+                let (c, nrm, _) = o.closest(xp);
+                let before = vn;
+                if kinematic_contact(self.x[n], &mut vn, mi, dt, c, nrm, mu_insert).is_some() {
+                    // the insert takes what the contact takes from the node
+                    insert_force[0] -= mi * (vn[0] - before[0]) / dt;
+                    insert_force[1] -= mi * (vn[1] - before[1]) / dt;
+                }
+            }
             if role & AXIS != 0 {
                 vn[0] = 0.0;
+            }
+            if role & OUTLET == 0 || !self.outlet_open {
+                support += mi * (vn[1] - free_vz) / dt;
             }
             vmax2 = vmax2.max(vn[0] * vn[0] + vn[1] * vn[1]);
             self.v[n] = vn;
@@ -756,6 +803,9 @@ impl FemSolver {
             self.x[n][1] += dt * vn[1];
         }
         self.floor_force += floor_force;
+        self.insert_force[0] += insert_force[0];
+        self.insert_force[1] += insert_force[1];
+        self.support_force += support;
         self.max_speed_estimate = vmax2.sqrt();
         self.acc_count += 1;
         self.t += dt;
@@ -767,7 +817,8 @@ impl FemSolver {
     }
 
     fn active_layer(&self, l: usize) -> bool {
-        let e = self.mesh.element(0, self.mesh.layer_rows[l]);
+        // the wall column: never inside an insert
+        let e = self.mesh.element(self.mesh.nr - 1, self.mesh.layer_rows[l]);
         self.active[e]
     }
 
@@ -819,6 +870,10 @@ impl FemSolver {
         p.samples.retain(|s| s.z_m <= top + 1e-9 || s.p_normal_pa != 0.0);
         self.wall_now = p;
         self.floor_force *= 2.0 * PI / self.acc_count as f64;
+        self.insert_load_now = -self.insert_force[1] * inv;
+        self.insert_force = [0.0; 2];
+        self.support_load_now = self.support_force * inv;
+        self.support_force = 0.0;
         self.acc_n.iter_mut().for_each(|x| *x = 0.0);
         self.acc_s.iter_mut().for_each(|x| *x = 0.0);
         self.acc_count = 0;
@@ -923,9 +978,10 @@ impl FemSolver {
         };
         let z_wall_top = x[m.node(nr, nz)][1];
         let r_wall_top = self.wall.radius_at(z_wall_top) - gap[nz];
-        let mut z_top: Vec<f64> =
-            (0..=nr).map(|i| if i == nr { z_wall_top } else { interp(m.xi[i] * r_wall_top) }).collect();
-        let r_top: Vec<f64> = (0..=nr).map(|i| m.xi[i] * r_wall_top).collect();
+        let mut z_top: Vec<f64> = (0..=nr)
+            .map(|i| if i == nr { z_wall_top } else { interp(m.radius_at(i, z_wall_top, r_wall_top)) })
+            .collect();
+        let r_top: Vec<f64> = (0..=nr).map(|i| m.radius_at(i, z_wall_top, r_wall_top)).collect();
         let avalanches = if limit_slope {
             limit_surface_slope(&r_top, &mut z_top, self.scene.bulk.repose_angle())
         } else {
@@ -936,7 +992,7 @@ impl FemSolver {
         }
         let h_ref = m.z_ref[nz];
         let z_min_top = z_top.iter().copied().fold(f64::INFINITY, f64::min);
-        let z_fix = (0.25 * h_ref).min(0.5 * z_min_top).max(0.0);
+        let z_fix = (0.25 * h_ref).max(self.insert_fixed_z()).min(0.5 * z_min_top).max(0.0);
         for j in 0..=nz {
             for i in 0..=nr {
                 let n = m.node(i, j);
@@ -953,10 +1009,19 @@ impl FemSolver {
                     z = if self.role[n] & OUTLET != 0 { 0.0 } else { x[n][1].max(0.0) };
                 }
                 let r_w = self.wall.radius_at(z) - gap[j];
-                t[n] = [m.xi[i] * r_w, z];
+                // (the insert's outline nodes go back onto it: where the solid lifts off the
+                // insert, under its flat underside above all, the elements there lose density
+                // instead — an Eulerian cavity — and the nodes never drift into the rows below)
+                t[n] = [m.radius_at(i, z, r_w), z];
             }
         }
         (t, avalanches)
+    }
+
+    /// The height up to which the ALE mesh is Eulerian in z at least: the row above an insert's
+    /// top (the rows around the insert stay where the insert is), m.
+    fn insert_fixed_z(&self) -> f64 {
+        self.mesh.cut.as_ref().map_or(0.0, |c| self.mesh.z_ref[(c.row_top + 1).min(self.mesh.nz)] + 1e-9)
     }
 
     fn ale_step(&mut self) {
@@ -1037,6 +1102,12 @@ impl FemSolver {
                 p[1] += dt_ale * grid.v_z[k];
             }
         }
+        if let Some(c) = &self.mesh.cut {
+            // a tracer carried into the insert by the interpolated velocity goes back onto its outline
+            for p in self.tracers.iter_mut().filter(|p| c.outline.contains(**p)) {
+                *p = c.outline.closest(*p).0;
+            }
+        }
         self.tracers.retain(|p| p[1] > 0.0);
     }
 
@@ -1048,7 +1119,9 @@ impl FemSolver {
             for i in 0..nr {
                 let z = (j as f64 + 0.5) / nz as f64 * top;
                 let r = (i as f64 + 0.5) / nr as f64 * g.wall_radius_at(z);
-                self.tracers.push([r, z]);
+                if !self.mesh.cut.as_ref().is_some_and(|c| c.outline.contains([r, z])) {
+                    self.tracers.push([r, z]);
+                }
             }
         }
     }
@@ -1106,7 +1179,18 @@ impl FemSolver {
             }
             Phase::Discharging { since } => {
                 let frac = self.discharged_fraction();
+                let z_surface_min = (0..=self.mesh.nr)
+                    .map(|i| self.x[self.mesh.node(i, self.mesh.nz)][1])
+                    .fold(f64::INFINITY, f64::min);
                 if frac >= self.until_fraction {
+                    self.finish();
+                } else if self.mesh.cut.is_some() && z_surface_min < 2.0 * self.insert_fixed_z() {
+                    // the ALE map keeps the rows around the insert fixed below the surface's half
+                    self.warn(format!(
+                        "discharge stopped at {:.1} % discharged: the free surface came down to the insert ({:.2} m), which the FEM mesh cannot follow",
+                        100.0 * frac,
+                        z_surface_min
+                    ));
                     self.finish();
                 } else if self.t - since > self.opts.max_discharge_time_s {
                     self.warn(format!(
@@ -1218,9 +1302,15 @@ impl FemSolver {
     fn every_sample(&mut self) {
         self.sample_wall();
         match self.phase {
-            Phase::Capturing { .. } => self.capture.add(&self.wall_now.clone()),
+            Phase::Capturing { .. } => {
+                self.capture.add(&self.wall_now.clone());
+                self.insert_load_fill.0 += self.insert_load_now;
+                self.insert_load_fill.1 += 1;
+            }
             Phase::Discharging { since } => {
                 self.discharge_avg.add(&self.wall_now.clone());
+                self.insert_load_discharge.0 += self.insert_load_now;
+                self.insert_load_discharge.1 += 1;
                 self.discharge_series.push((self.t - since, self.mass_out));
                 self.sample_velocity();
                 if self.t - self.velocity_window_start >= self.opts.fcb_window_s {
@@ -1472,6 +1562,14 @@ impl Solver for FemSolver {
         m.insert("inverted_element_steps".to_string(), self.inverted as f64);
         m.insert("tracers".to_string(), self.tracers.len() as f64);
         m.insert("disconnected_elements".to_string(), self.disconnected_now as f64);
+        m.insert("support_load_n".to_string(), self.support_load_now);
+        m.insert("weight_n".to_string(), 2.0 * PI * GRAVITY * self.emass.iter().sum::<f64>());
+        if self.mesh.cut.is_some() {
+            let mean = |(sum, n): (f64, u64)| if n > 0 { sum / n as f64 } else { f64::NAN };
+            m.insert("insert_load_n".to_string(), self.insert_load_now);
+            m.insert("insert_load_filling_n".to_string(), mean(self.insert_load_fill));
+            m.insert("insert_load_discharge_n".to_string(), mean(self.insert_load_discharge));
+        }
         m.insert("last_outflow_time_s".to_string(), self.last_outflow_t);
         m.insert(
             "free_fall_arch_rate_kg_s".to_string(),
