@@ -83,7 +83,18 @@ fn run_case(c: &Case) -> Result<Row, String> {
             metric("element_steps_per_s"),
             filling_error(&scene, &snap),
             "Janssen (filling, 25–75 % of the fill height)",
-            format!("{} elements", metric("elements").unwrap_or(f64::NAN)),
+            if c.until > 0.0 {
+                // the discharge cases also state their mean outflow rate against Beverloo's
+                let last = snap.discharge_series.last().copied().unwrap_or((0.0, 0.0));
+                format!(
+                    "{} elements, {:.2} kg/s vs Beverloo {:.2}",
+                    metric("elements").unwrap_or(f64::NAN),
+                    last.1 / last.0.max(1e-9),
+                    AnalyticModel::new(&scene).beverloo_kg_s
+                )
+            } else {
+                format!("{} elements", metric("elements").unwrap_or(f64::NAN))
+            },
         ),
         Rung::Dem => {
             let model = AnalyticModel::new(&scene);

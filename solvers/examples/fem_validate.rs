@@ -123,8 +123,14 @@ fn main() {
     let t0 = Instant::now();
     let mut fem = FemSolver::with_options(&scene, &opts, fem_opts).unwrap_or_else(|e| panic!("{e}"));
     let mut last_print = Instant::now();
+    // instantaneous wall pressure at the scene's levels during the discharge: (t, kPa per level)
+    let mut series: Vec<(f64, Vec<f64>)> = Vec::new();
     while !fem.finished() {
-        fem.advance(Duration::from_millis(500));
+        fem.advance(Duration::from_millis(100));
+        if fem.stage() == siloscope_solvers::engine::Stage::Discharge {
+            let s = fem.snapshot();
+            series.push((s.time_s, scene.levels.iter().map(|l| at(&s.wall_now, l.z_m)).collect()));
+        }
         if last_print.elapsed() > Duration::from_secs(10) {
             let s = fem.snapshot();
             let d = s.wall_discharge_avg.as_ref();
@@ -217,6 +223,30 @@ fn main() {
             1e-3 * a.en_discharge,
             pd / pf
         );
+    }
+    if series.len() > 2 && !scene.levels.is_empty() {
+        // means over 2 s windows of simulated time after the first 2 s (start-up), and their peak
+        let t0 = series[0].0;
+        let mut windows: Vec<Vec<f64>> = Vec::new();
+        let mut k = 1;
+        loop {
+            let (a, b) = (t0 + 2.0 * k as f64, t0 + 2.0 * (k + 1) as f64);
+            let w: Vec<&Vec<f64>> = series.iter().filter(|(t, _)| *t >= a && *t < b).map(|(_, p)| p).collect();
+            if w.is_empty() {
+                break;
+            }
+            windows.push((0..scene.levels.len()).map(|i| w.iter().map(|p| p[i]).sum::<f64>() / w.len() as f64).collect());
+            k += 1;
+        }
+        if !windows.is_empty() {
+            println!("\ndischarge wall pressure at the levels, kPa, over {} windows of 2 s after the first 2 s:", windows.len());
+            println!("  level |  mean | peak of 2 s means");
+            for (i, l) in scene.levels.iter().enumerate() {
+                let mean = windows.iter().map(|w| w[i]).sum::<f64>() / windows.len() as f64;
+                let peak = windows.iter().map(|w| w[i]).fold(f64::NEG_INFINITY, f64::max);
+                println!("  {:>5} | {mean:5.2} | {peak:5.2}", l.name);
+            }
+        }
     }
     println!(
         "\nflow channel meets the wall at {:?} m (RCV {}, reference speed {:.3e} m/s: row maximum = centre-line speed)",

@@ -404,4 +404,64 @@ mod tests {
             }
         }
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Wherever the TUI's slider puts an insert (any preset, either insert kind, any height and
+        /// diameter the slider allows), the cut grid is valid: the insert's void block is not
+        /// empty, every element of the solid is convex and counter-clockwise at its reference
+        /// position, the outline's nodes lie on the outline, and the layer rows still rise.
+        #[test]
+        fn any_insert_the_slider_allows_cuts_a_valid_grid(
+            preset in 0usize..4,
+            ctc in proptest::bool::ANY,
+            height in 0.0f64..1.0,
+            diameter in 0.0f64..1.0,
+            discharge in proptest::bool::ANY,
+        ) {
+            use crate::engine::insert_edit::*;
+            let name = ["classroom", "corn-hopper", "edinburgh-flat", "leon-wheat"][preset];
+            let mut scene = resolve_preset(name).unwrap();
+            let mut ins = default_insert(&scene);
+            if ctc {
+                ins.kind = crate::scene::InsertKind::ConeTopTruncatedBottom;
+                ins.bottom_angle_deg = Some(60.0);
+                ins.bottom_diameter_m = Some(0.5 * ins.diameter_m);
+            }
+            scene.geometry.insert = Some(ins);
+            let (d_lo, d_hi) = (min_insert_diameter(&scene), max_insert_diameter(&scene));
+            set_insert_diameter(&mut scene, d_lo + diameter * (d_hi - d_lo));
+            let ins = scene.geometry.insert.clone().unwrap();
+            let (z_lo, z_hi) = insert_height_range(&scene, &ins);
+            proptest::prop_assume!(z_lo.is_finite() && z_hi > z_lo);
+            set_insert_height(&mut scene, z_lo + height * (z_hi - z_lo));
+            proptest::prop_assume!(crate::scene::validate_scene(&scene).is_ok());
+            let g = &scene.geometry;
+            let mut sizes = MeshSizes::of(Resolution::Coarse);
+            if discharge {
+                sizes.outlet_elements = 4;
+                sizes.hopper_first_row_m = Some(0.1 * g.outlet_diameter());
+            }
+            let m = Mesh::build_with(g, sizes, 8);
+            let c = m.cut.as_ref().unwrap();
+            proptest::prop_assert!(c.column >= 1 && c.row_top > c.row_bottom);
+            proptest::prop_assert!(m.layer_rows.windows(2).all(|w| w[1] > w[0]) && m.layer_rows.len() == 9);
+            proptest::prop_assert!(m.z_ref.windows(2).all(|w| w[1] > w[0]));
+            let x: Vec<[f64; 2]> = (0..m.n_nodes())
+                .map(|n| m.reference_position(g, n % (m.nr + 1), n / (m.nr + 1)))
+                .collect();
+            for e in (0..m.n_elements()).filter(|&e| !m.is_void(e)) {
+                let q = m.quad(e);
+                for a in 0..4 {
+                    let (p, o, n) = (x[q[(a + 3) % 4]], x[q[a]], x[q[(a + 1) % 4]]);
+                    let cross = (o[0] - p[0]) * (n[1] - o[1]) - (o[1] - p[1]) * (n[0] - o[0]);
+                    proptest::prop_assert!(cross > 0.0, "{name}: element {e} corner {a}: {p:?} {o:?} {n:?}");
+                }
+            }
+            for j in c.row_bottom..=c.row_top {
+                let p = x[m.node(c.column, j)];
+                proptest::prop_assert!(c.outline.closest(p).2.abs() < 1e-9);
+            }
+        }
+    }
 }

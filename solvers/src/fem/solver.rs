@@ -992,7 +992,13 @@ impl FemSolver {
         }
         let h_ref = m.z_ref[nz];
         let z_min_top = z_top.iter().copied().fold(f64::INFINITY, f64::min);
-        let z_fix = (0.25 * h_ref).max(self.insert_fixed_z()).min(0.5 * z_min_top).max(0.0);
+        // rows up to z_fix keep their reference heights (Eulerian in z), those above stretch to the
+        // surface; round an insert z_fix stays above it while the rows above keep a fifth of their
+        // reference height (see `insert_has_room`)
+        let mut z_fix = (0.25 * h_ref).min(0.5 * z_min_top).max(0.0);
+        if m.cut.is_some() {
+            z_fix = z_fix.max(self.insert_fixed_z()).min(z_min_top);
+        }
         for j in 0..=nz {
             for i in 0..=nr {
                 let n = m.node(i, j);
@@ -1022,6 +1028,14 @@ impl FemSolver {
     /// top (the rows around the insert stay where the insert is), m.
     fn insert_fixed_z(&self) -> f64 {
         self.mesh.cut.as_ref().map_or(0.0, |c| self.mesh.z_ref[(c.row_top + 1).min(self.mesh.nz)] + 1e-9)
+    }
+
+    /// Whether the rows between the insert's fixed rows and the lowest point of the free surface
+    /// `z_min_top` still have a fifth of their reference height.
+    fn insert_has_room(&self, z_min_top: f64) -> bool {
+        let z_fix = self.insert_fixed_z();
+        let h_ref = self.mesh.z_ref[self.mesh.nz];
+        self.mesh.cut.is_none() || z_min_top - z_fix >= 0.2 * (h_ref - z_fix)
     }
 
     fn ale_step(&mut self) {
@@ -1184,8 +1198,8 @@ impl FemSolver {
                     .fold(f64::INFINITY, f64::min);
                 if frac >= self.until_fraction {
                     self.finish();
-                } else if self.mesh.cut.is_some() && z_surface_min < 2.0 * self.insert_fixed_z() {
-                    // the ALE map keeps the rows around the insert fixed below the surface's half
+                } else if !self.insert_has_room(z_surface_min) {
+                    // the ALE map keeps the rows round the insert fixed; those above are squeezed
                     self.warn(format!(
                         "discharge stopped at {:.1} % discharged: the free surface came down to the insert ({:.2} m), which the FEM mesh cannot follow",
                         100.0 * frac,
