@@ -231,15 +231,23 @@ fn main() {
         let mut k = 1;
         loop {
             let (a, b) = (t0 + 2.0 * k as f64, t0 + 2.0 * (k + 1) as f64);
-            let w: Vec<&Vec<f64>> = series.iter().filter(|(t, _)| *t >= a && *t < b).map(|(_, p)| p).collect();
+            let w: Vec<&Vec<f64>> =
+                series.iter().filter(|(t, _)| *t >= a && *t < b).map(|(_, p)| p).collect();
             if w.is_empty() {
                 break;
             }
-            windows.push((0..scene.levels.len()).map(|i| w.iter().map(|p| p[i]).sum::<f64>() / w.len() as f64).collect());
+            windows.push(
+                (0..scene.levels.len())
+                    .map(|i| w.iter().map(|p| p[i]).sum::<f64>() / w.len() as f64)
+                    .collect(),
+            );
             k += 1;
         }
         if !windows.is_empty() {
-            println!("\ndischarge wall pressure at the levels, kPa, over {} windows of 2 s after the first 2 s:", windows.len());
+            println!(
+                "\ndischarge wall pressure at the levels, kPa, over {} windows of 2 s after the first 2 s:",
+                windows.len()
+            );
             println!("  level |  mean | peak of 2 s means");
             for (i, l) in scene.levels.iter().enumerate() {
                 let mean = windows.iter().map(|w| w[i]).sum::<f64>() / windows.len() as f64;

@@ -1,0 +1,291 @@
+//! The uncoupled ALE step of the rung: the regular target mesh (wall nodes sliding, free surface
+//! Lagrangian with the angle-of-repose limiter, outlet Eulerian, the rows round an insert fixed),
+//! the remap onto it, and the tracer points.
+
+use super::*;
+
+impl FemSolver {
+    /// The regular target mesh of the ALE smoothing step (see `ale`).
+    #[cfg(test)]
+    pub(super) fn ale_targets(&self) -> Vec<[f64; 2]> {
+        self.ale_targets_with(true).0
+    }
+
+    /// The ALE targets, with or without the free surface's angle-of-repose limiter, and the
+    /// number of limiter corrections.
+    pub(super) fn ale_targets_with(&self, limit_slope: bool) -> (Vec<[f64; 2]>, u64) {
+        let m = &self.mesh;
+        let (nr, nz) = (m.nr, m.nz);
+        let x = &self.x;
+        let mut t = x.clone();
+        // wall nodes keep their (horizontal) gap to the wall: they slide along it
+        let gap: Vec<f64> = (0..=nz)
+            .map(|j| {
+                let p = x[m.node(nr, j)];
+                (self.wall.radius_at(p[1]) - p[0]).max(0.0)
+            })
+            .collect();
+        // free surface: Lagrangian heights, read at the regular radii
+        let mut surf: Vec<[f64; 2]> = (0..=nr).map(|i| x[m.node(i, nz)]).collect();
+        surf.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        let interp = |r: f64| -> f64 {
+            if r <= surf[0][0] {
+                return surf[0][1];
+            }
+            for w in surf.windows(2) {
+                if r <= w[1][0] {
+                    let s = if w[1][0] > w[0][0] { (r - w[0][0]) / (w[1][0] - w[0][0]) } else { 0.0 };
+                    return w[0][1] + s * (w[1][1] - w[0][1]);
+                }
+            }
+            surf[surf.len() - 1][1]
+        };
+        let z_wall_top = x[m.node(nr, nz)][1];
+        let r_wall_top = self.wall.radius_at(z_wall_top) - gap[nz];
+        let mut z_top: Vec<f64> = (0..=nr)
+            .map(|i| if i == nr { z_wall_top } else { interp(m.radius_at(i, z_wall_top, r_wall_top)) })
+            .collect();
+        let r_top: Vec<f64> = (0..=nr).map(|i| m.radius_at(i, z_wall_top, r_wall_top)).collect();
+        let avalanches = if limit_slope {
+            limit_surface_slope(&r_top, &mut z_top, self.scene.bulk.repose_angle())
+        } else {
+            0
+        };
+        if avalanches > 0 {
+            self.avalanche_count.set(self.avalanche_count.get() + 1);
+        }
+        let h_ref = m.z_ref[nz];
+        let z_min_top = z_top.iter().copied().fold(f64::INFINITY, f64::min);
+        // rows up to z_fix keep their reference heights (Eulerian in z), those above stretch to the
+        // surface; round an insert z_fix stays above it while the rows above keep a fifth of their
+        // reference height (see `insert_has_room`)
+        let mut z_fix = (0.25 * h_ref).min(0.5 * z_min_top).max(0.0);
+        if m.cut.is_some() {
+            z_fix = z_fix.max(self.insert_fixed_z()).min(z_min_top);
+        }
+        for j in 0..=nz {
+            for i in 0..=nr {
+                let n = m.node(i, j);
+                let zeta = m.z_ref[j];
+                let mut z = if j == nz {
+                    z_top[i]
+                } else if zeta <= z_fix {
+                    zeta
+                } else {
+                    z_fix + (zeta - z_fix) * (z_top[i] - z_fix) / (h_ref - z_fix)
+                };
+                if j == 0 {
+                    // the outlet is Eulerian; the floor keeps the solid's height (it may lift off)
+                    z = if self.role[n] & OUTLET != 0 { 0.0 } else { x[n][1].max(0.0) };
+                }
+                let r_w = self.wall.radius_at(z) - gap[j];
+                // (the insert's outline nodes go back onto it: where the solid lifts off the
+                // insert, under its flat underside above all, the elements there lose density
+                // instead — an Eulerian cavity — and the nodes never drift into the rows below)
+                t[n] = [m.radius_at(i, z, r_w), z];
+            }
+        }
+        (t, avalanches)
+    }
+
+    /// The height up to which the ALE mesh is Eulerian in z at least: the row above an insert's
+    /// top (the rows around the insert stay where the insert is), m.
+    pub(super) fn insert_fixed_z(&self) -> f64 {
+        self.mesh.cut.as_ref().map_or(0.0, |c| self.mesh.z_ref[(c.row_top + 1).min(self.mesh.nz)] + 1e-9)
+    }
+
+    /// Whether the rows between the insert's fixed rows and the lowest point of the free surface
+    /// `z_min_top` still have a fifth of their reference height.
+    pub(super) fn insert_has_room(&self, z_min_top: f64) -> bool {
+        let z_fix = self.insert_fixed_z();
+        let h_ref = self.mesh.z_ref[self.mesh.nz];
+        self.mesh.cut.is_none() || z_min_top - z_fix >= 0.2 * (h_ref - z_fix)
+    }
+
+    pub(super) fn ale_step(&mut self) {
+        let (target, avalanches) = self.ale_targets_with(true);
+        self.remaps += 1;
+        let ne = self.quads.len();
+        let mut q: Vec<[f64; ale::FIELDS]> = (0..ne)
+            .map(|e| {
+                let vol = ale::element_volume(&self.mesh, &self.x, e).max(1e-300);
+                let s = self.stress[e];
+                [self.emass[e] / vol, s[0], s[1], s[2], s[3], self.eps_p[e]]
+            })
+            .collect();
+        // where the limiter evened out the free surface (an avalanche), the material keeps the
+        // state it has on the targets without the limiter: the fields are remapped onto those,
+        // and carried over to the limited mesh with the mass kept (see `avalanche_fields`)
+        let unlimited = if avalanches > 0 {
+            let u = self.ale_targets_with(false).0;
+            let mut qu = q.clone();
+            ale::remap(&self.mesh, &self.x, &u, &mut qu, &self.outlet_face);
+            Some((u, qu))
+        } else {
+            None
+        };
+        let rep = ale::remap(&self.mesh, &self.x, &target, &mut q, &self.outlet_face);
+        ale::remap_velocity(&self.mesh, &self.x, &target, &mut self.v);
+        self.advect_tracers(&target);
+        if let Some((u, qu)) = unlimited {
+            avalanche_fields(&self.mesh, &target, &u, &qu, &mut q);
+        }
+        self.x = target;
+        for e in 0..ne {
+            let vol = ale::element_volume(&self.mesh, &self.x, e);
+            if q[e][0].is_finite() && vol > 0.0 {
+                self.emass[e] = q[e][0].max(0.0) * vol;
+                self.stress[e] = [q[e][1], q[e][2], q[e][3], q[e][4]];
+                self.eps_p[e] = q[e][5];
+            }
+        }
+        self.recompute_nodal_mass();
+        if rep.mass_out > 0.0 {
+            self.last_outflow_t = self.t;
+        }
+        self.mass_out += 2.0 * PI * rep.mass_out;
+        self.max_courant = self.max_courant.max(rep.courant);
+        if rep.courant > 0.5 {
+            self.warn(format!("ALE remap Courant number {:.2} > 0.5: remap more often", rep.courant));
+        }
+    }
+
+    /// Tracer points ride with the material: moved by the material displacement between remaps.
+    pub(super) fn advect_tracers(&mut self, _target: &[[f64; 2]]) {
+        if self.tracers.is_empty() {
+            return;
+        }
+        let dt_ale = self.dt * self.opts.ale_interval as f64;
+        let grid = {
+            let mut acc = VelocityAccumulator::new(
+                self.mesh.nr.max(4),
+                self.mesh.nz.max(4),
+                self.scene.geometry.radius_m,
+                self.scene.geometry.top_z(),
+            );
+            for (n, p) in self.x.iter().enumerate() {
+                if self.mass[n] > 0.0 {
+                    acc.add(p[0], p[1], self.v[n][0], self.v[n][1], self.mass[n]);
+                }
+            }
+            acc.grid()
+        };
+        let (dr, dz) = (grid.r_max / grid.nr as f64, grid.z_max / grid.nz as f64);
+        for p in self.tracers.iter_mut() {
+            let ir = ((p[0] / dr) as usize).min(grid.nr - 1);
+            let iz = ((p[1].max(0.0) / dz) as usize).min(grid.nz - 1);
+            let k = iz * grid.nr + ir;
+            if grid.v_r[k].is_finite() {
+                p[0] = (p[0] + dt_ale * grid.v_r[k]).max(0.0);
+                p[1] += dt_ale * grid.v_z[k];
+            }
+        }
+        if let Some(c) = &self.mesh.cut {
+            // a tracer carried into the insert by the interpolated velocity goes back onto its outline
+            for p in self.tracers.iter_mut().filter(|p| c.outline.contains(**p)) {
+                *p = c.outline.closest(*p).0;
+            }
+        }
+        self.tracers.retain(|p| p[1] > 0.0);
+    }
+
+    pub(super) fn seed_tracers(&mut self) {
+        let g = &self.scene.geometry;
+        let (nr, nz) = (8, 16);
+        let top = g.surface_z();
+        for j in 0..nz {
+            for i in 0..nr {
+                let z = (j as f64 + 0.5) / nz as f64 * top;
+                let r = (i as f64 + 0.5) / nr as f64 * g.wall_radius_at(z);
+                if !self.mesh.cut.as_ref().is_some_and(|c| c.outline.contains([r, z])) {
+                    self.tracers.push([r, z]);
+                }
+            }
+        }
+    }
+}
+
+/// A surface avalanche in the remap: the fields `q` on the mesh `limited` (the ALE targets with
+/// the free surface evened out to the angle of repose) are replaced by `qu`, the fields remapped
+/// onto the targets without the limiter (`lagrangian`), so the columns the limiter raised or
+/// lowered keep the density and stress the material has, and the density of the elements whose
+/// volume the limiter changed is scaled by one factor so that the mass is that of `qu` exactly:
+/// the material of the heights fills the pit without compacting or loosening.
+pub(super) fn avalanche_fields(
+    mesh: &Mesh,
+    limited: &[[f64; 2]],
+    lagrangian: &[[f64; 2]],
+    qu: &[[f64; ale::FIELDS]],
+    q: &mut [[f64; ale::FIELDS]],
+) {
+    let ne = mesh.n_elements();
+    let (mut m_u, mut m_l, mut m_changed) = (0.0, 0.0, 0.0);
+    let mut changed = vec![false; ne];
+    for e in 0..ne {
+        let (vl, vu) = (ale::element_volume(mesh, limited, e), ale::element_volume(mesh, lagrangian, e));
+        if !qu[e][0].is_finite() || vl <= 0.0 || vu <= 0.0 {
+            continue;
+        }
+        q[e] = qu[e];
+        m_u += qu[e][0] * vu;
+        m_l += qu[e][0] * vl;
+        if (vl - vu).abs() > 1e-12 * vu {
+            changed[e] = true;
+            m_changed += qu[e][0] * vl;
+        }
+    }
+    if m_changed > 0.0 {
+        let f = (1.0 + (m_u - m_l) / m_changed).max(0.0);
+        for e in 0..ne {
+            if changed[e] {
+                q[e][0] *= f;
+            }
+        }
+    }
+}
+
+/// Evens out a free-surface profile z(r) (nodes at radii `r`, axis first) wherever it is steeper
+/// than the angle of repose: cohesionless grains avalanche down such a slope. Each too steep
+/// segment moves its two nodes towards each other, the upper one down and the lower one up in the
+/// inverse ratio of their volume weights ∫ N_i r dr, so the volume under the surface is kept; repeated
+/// until no segment is steeper (or 200 sweeps). A crater one element wide at the axis otherwise
+/// deepens without bound in the ALE targets and shears the thin axis column (the step collapse
+/// near 10 % discharged). Returns the number of corrections.
+pub(super) fn limit_surface_slope(r: &[f64], z: &mut [f64], repose_deg: f64) -> u64 {
+    let n = r.len();
+    if n < 2 {
+        return 0;
+    }
+    let tan = repose_deg.to_radians().tan();
+    // the volume (per radian) a unit rise of node i adds under the piecewise-linear surface:
+    // ∫ N_i r dr = [(r_i − r_{i−1})(r_{i−1} + 2 r_i) + (r_{i+1} − r_i)(2 r_i + r_{i+1})] / 6
+    let area: Vec<f64> = (0..n)
+        .map(|i| {
+            let lo = if i == 0 { 0.0 } else { (r[i] - r[i - 1]) * (r[i - 1] + 2.0 * r[i]) };
+            let hi = if i + 1 == n { 0.0 } else { (r[i + 1] - r[i]) * (2.0 * r[i] + r[i + 1]) };
+            ((lo + hi) / 6.0).max(1e-15)
+        })
+        .collect();
+    let mut count = 0;
+    for _ in 0..200 {
+        let mut changed = false;
+        for i in 0..n - 1 {
+            let dz = z[i + 1] - z[i];
+            let max = tan * (r[i + 1] - r[i]);
+            let excess = dz.abs() - max;
+            if excess > 1e-9 * (1.0 + max) {
+                let (hi, lo) = if dz > 0.0 { (i + 1, i) } else { (i, i + 1) };
+                // A_hi δ_hi = A_lo δ_lo, δ_hi + δ_lo = excess
+                let d_hi = excess * area[lo] / (area[hi] + area[lo]);
+                z[hi] -= d_hi;
+                z[lo] += excess - d_hi;
+                changed = true;
+                count += 1;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    count
+}

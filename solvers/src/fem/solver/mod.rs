@@ -1,0 +1,546 @@
+//! `FemSolver`: the explicit axisymmetric continuum rung — layered filling, storage to a
+//! quasi-static state, discharge through the released outlet with uncoupled ALE — driving the
+//! shared probes and filling a `Snapshot`.
+
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::time::{Duration, Instant};
+
+use super::ale;
+use super::contact::{FreeFallOutlet, SideWall, kinematic_contact};
+use super::element::{Kinematics, bulk_viscosity, critical_step};
+use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_step};
+use super::material::{DruckerPragerMaterial, Stress};
+use super::mesh::Mesh;
+use crate::engine::{Material, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile};
+use crate::probes::{VelocityAccumulator, WallAverage, WallBands, flow_channel};
+use crate::scene::{Bottom, GRAVITY, Scene};
+
+const AXIS: u8 = 1;
+const WALL: u8 = 2;
+const FLOOR: u8 = 4;
+const OUTLET: u8 = 8;
+/// On the insert's outline (rigid frictional contact).
+const INSERT: u8 = 16;
+
+mod ale_map;
+mod mass_scaling;
+mod options;
+mod sampling;
+mod stages;
+mod step;
+#[cfg(test)]
+mod tests;
+
+pub use options::FemOptions;
+
+/// Sub-stage of the end of storage: averaging the wall loads before the outlet opens.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Phase {
+    Filling { layer: usize, since: f64 },
+    Settling { since: f64 },
+    Capturing { until_step: u64 },
+    Discharging { since: f64 },
+    Done,
+}
+
+/// The FEM rung (see the module docs of `fem`).
+pub struct FemSolver {
+    scene: Scene,
+    opts: FemOptions,
+    until_fraction: f64,
+    mat: DruckerPragerMaterial,
+    mesh: Mesh,
+    wall: SideWall,
+    /// Force of the solid on the insert accumulated since the last wall sample, (r, z) N/rad.
+    insert_force: [f64; 2],
+    /// Upward force of all rigid surfaces (walls, floor, closed outlet, insert) on the solid
+    /// accumulated since the last wall sample, N/rad; and its last sample, N (full ring).
+    support_force: f64,
+    support_load_now: f64,
+    /// Downward force of the solid on the insert over the last wall sample, N (full ring).
+    insert_load_now: f64,
+    /// Sums and counts of the insert load over the filling capture and over the discharge.
+    insert_load_fill: (f64, u64),
+    insert_load_discharge: (f64, u64),
+    outlet: FreeFallOutlet,
+    outlet_scale: f64,
+    ale_due: f64,
+    max_speed_estimate: f64,
+    dt_initial: f64,
+    min_row_height: f64,
+    quads: Vec<[usize; 4]>,
+    // nodes
+    x: Vec<[f64; 2]>,
+    v: Vec<[f64; 2]>,
+    f: Vec<[f64; 2]>,
+    mass: Vec<f64>,
+    /// Nodal inertial mass (the lumped mass with the elements' selective mass scaling).
+    imass: Vec<f64>,
+    role: Vec<u8>,
+    // elements (per radian)
+    active: Vec<bool>,
+    layer: Vec<usize>,
+    emass: Vec<f64>,
+    /// Selective mass scaling factor of each element's inertia (1 = none).
+    mscale: Vec<f64>,
+    /// Largest added (inertial) mass of the selective scaling seen, as a fraction of the mass.
+    added_mass_max: f64,
+    /// Elements scaled when the added mass was largest.
+    scaled_elements_max: usize,
+    stress: Vec<Stress>,
+    eps_p: Vec<f64>,
+    hg: Vec<[f64; 2]>,
+    gravity_scale: Vec<f64>,
+    layer_start: Vec<f64>,
+    layer_ramp: Vec<f64>,
+    outlet_face: Vec<bool>,
+    /// Elements inside the free-fall arch over the outlet (set when the outlet opens).
+    free_fall: Vec<bool>,
+    disconnected_now: u64,
+    /// Element rows of the fixed (Eulerian) lower part of the ALE mesh.
+    eulerian_rows: usize,
+    // state
+    phase: Phase,
+    outlet_open: bool,
+    t: f64,
+    steps: u64,
+    element_steps: u64,
+    dt: f64,
+    dt_limit: f64,
+    requested_dt: Option<f64>,
+    safety: f64,
+    damping: f64,
+    wall_time: Duration,
+    recent_rate: f64,
+    inverted: u64,
+    /// The element that set the last stable step (for the diagnostics in the metrics).
+    dt_element: usize,
+    /// ALE targets in which the free surface was steeper than the angle of repose somewhere.
+    avalanche_count: std::cell::Cell<u64>,
+    /// ALE remaps done.
+    remaps: u64,
+    dt_element_dkk: f64,
+    // probes
+    acc_n: Vec<f64>,
+    acc_s: Vec<f64>,
+    acc_count: u64,
+    floor_force: f64,
+    wall_now: WallProfile,
+    wall_filling: Option<WallProfile>,
+    capture: WallAverage,
+    discharge_avg: WallAverage,
+    velocity_window: VelocityAccumulator,
+    velocity_window_start: f64,
+    velocity: Option<VelocityGrid>,
+    flow_channel: Vec<[f64; 2]>,
+    fcb_wall_z: Option<f64>,
+    stagnant_volume: f64,
+    rcv_reference_speed: f64,
+    mass_total: f64,
+    mass_out: f64,
+    discharge_series: Vec<(f64, f64)>,
+    last_outflow_t: f64,
+    /// (time, mass out) at the last jam check.
+    jam_check: (f64, f64),
+    max_courant: f64,
+    warnings: Vec<String>,
+    tracers: Vec<[f64; 2]>,
+}
+
+impl FemSolver {
+    /// Sets up the rung for a validated scene with the default numerical options.
+    pub fn new(scene: &Scene, opts: &RunOptions) -> Result<FemSolver, String> {
+        Self::with_options(scene, opts, FemOptions::default())
+    }
+
+    /// Sets up the rung with explicit numerical options.
+    pub fn with_options(scene: &Scene, run: &RunOptions, opts: FemOptions) -> Result<FemSolver, String> {
+        crate::scene::validate_scene(scene).map_err(|e| e.to_string())?;
+        let g = &scene.geometry;
+        let res = run.resolution.unwrap_or(scene.numerics.resolution);
+        let layers = scene.numerics.fill_layers.max(1) as usize;
+        let mut sizes = super::mesh::MeshSizes::of(res);
+        if let Some(n) = opts.outlet_elements {
+            sizes.outlet_elements = n.max(1);
+        } else if run.until_fraction > 0.0 && matches!(g.bottom, Bottom::Flat { .. }) {
+            sizes.outlet_elements = sizes.outlet_elements.max(opts.discharge_outlet_elements);
+        }
+        if run.until_fraction > 0.0 && matches!(g.bottom, Bottom::Hopper { .. }) {
+            sizes.hopper_first_row_m = Some(opts.discharge_hopper_first_row * 0.5 * g.outlet_diameter());
+        }
+        let mesh = Mesh::build_with(g, sizes, layers);
+        let mut mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
+        mat.dilation_cutoff_strain = opts.dilation_cutoff_strain;
+        let mut warnings = Vec::new();
+        if let Some(c) = &mesh.cut {
+            warnings.extend(c.outline.simplifications.iter().cloned());
+        }
+        if opts.time_scaling != 1.0 {
+            warnings.push(format!(
+                "time scaling ×{}: the outlet speed is {}× the free-fall arch speed, the discharge runs that much faster",
+                opts.time_scaling, opts.time_scaling
+            ));
+        }
+        if opts.mass_scaling > 1.0 {
+            warnings
+                .push(format!("mass scaling ×{} on inertia (gravity on the true mass)", opts.mass_scaling));
+        }
+        let nn = mesh.n_nodes();
+        let ne = mesh.n_elements();
+        let mut x = vec![[0.0; 2]; nn];
+        let mut role = vec![0u8; nn];
+        let r_out = 0.5 * g.outlet_diameter();
+        for j in 0..=mesh.nz {
+            for i in 0..=mesh.nr {
+                let n = mesh.node(i, j);
+                x[n] = mesh.reference_position(g, i, j);
+                if i == 0 {
+                    role[n] |= AXIS;
+                }
+                if i == mesh.nr {
+                    role[n] |= WALL;
+                }
+                if mesh.on_insert(i, j) {
+                    role[n] |= INSERT;
+                }
+                if j == 0 {
+                    match g.bottom {
+                        Bottom::Flat { .. } => {
+                            role[n] |= if x[n][0] < r_out - 1e-9 { OUTLET } else { FLOOR };
+                        }
+                        Bottom::Hopper { .. } => role[n] |= OUTLET,
+                    }
+                }
+            }
+        }
+        let outlet_face = (0..mesh.nr)
+            .map(|i| {
+                let a = role[mesh.node(i, 0)];
+                let b = role[mesh.node(i + 1, 0)];
+                (a & OUTLET != 0) || (b & OUTLET != 0 && b & FLOOR == 0)
+            })
+            .collect();
+        let quads = (0..ne).map(|e| mesh.quad(e)).collect();
+        let layer = (0..ne).map(|e| mesh.layer_of_row(e / mesh.nr)).collect();
+        let safety = opts.safety.unwrap_or(scene.numerics.time_step_fraction).clamp(1e-3, 1.0);
+        let r_grid = g.radius_m;
+        let z_grid = g.top_z().max(g.surface_z());
+        let nr_g = (2 * mesh.nr).max(10);
+        let nz_g = ((z_grid / r_grid * nr_g as f64) / 2.0).round().max(20.0) as usize;
+        let mut s = FemSolver {
+            scene: scene.clone(),
+            until_fraction: run.until_fraction,
+            mat,
+            wall: SideWall::of(g),
+            insert_force: [0.0; 2],
+            support_force: 0.0,
+            support_load_now: 0.0,
+            insert_load_now: 0.0,
+            insert_load_fill: (0.0, 0),
+            insert_load_discharge: (0.0, 0),
+            outlet: FreeFallOutlet {
+                effective_diameter: (g.outlet_diameter() - scene.bulk.grain_diameter_m).max(0.0),
+                delta: crate::analytic::discharge_rate::OLDAL_DELTA,
+            },
+            outlet_scale: 1.0,
+            ale_due: 0.0,
+            max_speed_estimate: 0.0,
+            dt_initial: 0.0,
+            min_row_height: 0.0,
+            quads,
+            x,
+            v: vec![[0.0; 2]; nn],
+            f: vec![[0.0; 2]; nn],
+            mass: vec![0.0; nn],
+            imass: vec![0.0; nn],
+            role,
+            active: vec![false; ne],
+            layer,
+            emass: vec![0.0; ne],
+            mscale: vec![1.0; ne],
+            added_mass_max: 0.0,
+            scaled_elements_max: 0,
+            stress: vec![[0.0; 4]; ne],
+            eps_p: vec![0.0; ne],
+            hg: vec![[0.0; 2]; ne],
+            gravity_scale: vec![0.0; layers],
+            layer_start: vec![0.0; layers],
+            layer_ramp: vec![1.0; layers],
+            outlet_face,
+            free_fall: vec![false; ne],
+            disconnected_now: 0,
+            eulerian_rows: 0,
+            phase: Phase::Filling { layer: 0, since: 0.0 },
+            outlet_open: false,
+            t: 0.0,
+            steps: 0,
+            element_steps: 0,
+            dt: 0.0,
+            dt_limit: 0.0,
+            requested_dt: scene.numerics.time_step_s,
+            safety,
+            damping: 0.0,
+            wall_time: Duration::ZERO,
+            recent_rate: 0.0,
+            inverted: 0,
+            dt_element: 0,
+            avalanche_count: std::cell::Cell::new(0),
+            remaps: 0,
+            dt_element_dkk: 0.0,
+            acc_n: vec![0.0; mesh.nz + 1],
+            acc_s: vec![0.0; mesh.nz + 1],
+            acc_count: 0,
+            floor_force: 0.0,
+            wall_now: WallProfile::default(),
+            wall_filling: None,
+            capture: WallAverage::default(),
+            discharge_avg: WallAverage::default(),
+            velocity_window: VelocityAccumulator::new(nr_g, nz_g, r_grid, z_grid),
+            velocity_window_start: 0.0,
+            velocity: None,
+            flow_channel: Vec::new(),
+            fcb_wall_z: None,
+            stagnant_volume: 0.0,
+            rcv_reference_speed: 0.0,
+            mass_total: 0.0,
+            mass_out: 0.0,
+            discharge_series: Vec::new(),
+            last_outflow_t: 0.0,
+            jam_check: (0.0, 0.0),
+            max_courant: 0.0,
+            warnings,
+            tracers: Vec::new(),
+            mesh,
+            opts,
+        };
+        s.activate_layer(0);
+        s.dt = s.stable_step_from_mesh();
+        s.update_mass_scaling();
+        s.dt_initial = s.dt_limit;
+        Ok(s)
+    }
+
+    fn wave_speed(&self, rho: f64) -> f64 {
+        (self.mat.p_wave_modulus() / (rho * self.opts.mass_scaling)).sqrt()
+    }
+
+    /// The stable step of the current mesh at rest, s (before the first step).
+    fn stable_step_from_mesh(&mut self) -> f64 {
+        let rho = self.scene.bulk.density();
+        let c = self.wave_speed(rho);
+        let mut dt = f64::INFINITY;
+        for e in 0..self.quads.len() {
+            if !self.active[e] {
+                continue;
+            }
+            let (r, z) = self.coords(e);
+            let k = Kinematics::of(&r, &z);
+            dt = dt.min(k.characteristic_length(&r, &z) / c);
+        }
+        self.dt_limit = self.safety * dt;
+        self.choose_dt(self.dt_limit)
+    }
+
+    fn choose_dt(&mut self, limit: f64) -> f64 {
+        match self.requested_dt {
+            Some(req) if req > limit => {
+                self.warn(format!(
+                    "requested time step {req:.3e} s is above the stability limit {limit:.3e} s: clamped"
+                ));
+                limit
+            }
+            Some(req) => req,
+            None => limit,
+        }
+    }
+
+    fn warn(&mut self, w: String) {
+        let key: String = w.chars().take(24).collect();
+        if !self.warnings.iter().any(|x| x.starts_with(&key)) {
+            self.warnings.push(w);
+        }
+    }
+
+    #[inline]
+    fn coords(&self, e: usize) -> ([f64; 4], [f64; 4]) {
+        let q = self.quads[e];
+        (
+            [self.x[q[0]][0], self.x[q[1]][0], self.x[q[2]][0], self.x[q[3]][0]],
+            [self.x[q[0]][1], self.x[q[1]][1], self.x[q[2]][1], self.x[q[3]][1]],
+        )
+    }
+
+    /// Activates filling layer k stress-free on top of the settled ones: its nodes are placed on
+    /// the current top of the solid with their reference spacing.
+    fn activate_layer(&mut self, k: usize) {
+        let g = self.scene.geometry.clone();
+        let (j0, j1) = (self.mesh.layer_rows[k], self.mesh.layer_rows[k + 1]);
+        for j in (j0 + 1)..=j1 {
+            for i in 0..=self.mesh.nr {
+                let n = self.mesh.node(i, j);
+                let base = self.x[self.mesh.node(i, j0)];
+                let rb = self.mesh.reference_position(&g, i, j0);
+                let rj = self.mesh.reference_position(&g, i, j);
+                self.x[n] = [base[0] + rj[0] - rb[0], base[1] + rj[1] - rb[1]];
+                if self.mesh.on_insert(i, j) || self.mesh.inside_insert(i, j) {
+                    // the insert does not settle with the solid under it
+                    self.x[n] = rj;
+                }
+                if i == self.mesh.nr {
+                    self.x[n][0] = self.wall.radius_at(self.x[n][1]);
+                }
+                self.v[n] = [0.0; 2];
+            }
+        }
+        let rho = self.scene.bulk.density();
+        for j in j0..j1 {
+            for i in 0..self.mesh.nr {
+                let e = self.mesh.element(i, j);
+                if self.mesh.is_void(e) {
+                    continue;
+                }
+                self.active[e] = true;
+                self.stress[e] = [0.0; 4];
+                self.eps_p[e] = 0.0;
+                self.hg[e] = [0.0; 2];
+                let (r, z) = self.coords(e);
+                self.emass[e] = rho * Kinematics::of(&r, &z).volume();
+            }
+        }
+        self.recompute_nodal_mass();
+        let height = self.x[self.mesh.node(0, j1)][1].max(1e-3);
+        let c = self.wave_speed(rho);
+        self.layer_start[k] = self.t;
+        self.layer_ramp[k] = ramp_time(height, c).max(0.02);
+        self.damping = critical_damping_rate(height, c);
+        self.phase = Phase::Filling { layer: k, since: self.t };
+    }
+
+    fn active_layer(&self, l: usize) -> bool {
+        // the wall column: never inside an insert
+        let e = self.mesh.element(self.mesh.nr - 1, self.mesh.layer_rows[l]);
+        self.active[e]
+    }
+
+    /// The current stage.
+    pub fn stage(&self) -> Stage {
+        match self.phase {
+            Phase::Filling { .. } => Stage::Filling,
+            Phase::Settling { .. } | Phase::Capturing { .. } => Stage::Storage,
+            Phase::Discharging { .. } => Stage::Discharge,
+            Phase::Done => Stage::Done,
+        }
+    }
+
+    /// Runs until the end (for tests and the validation example).
+    pub fn run_to_end(&mut self) {
+        while !self.finished() {
+            self.advance(Duration::from_secs(3600));
+        }
+    }
+
+    /// Tracer points (r, z), m, advected with the flow since the outlet opened.
+    pub fn tracers(&self) -> &[[f64; 2]] {
+        &self.tracers
+    }
+
+    /// Positions and velocities of the nodes of row j (i = 0 … nr), for inspection.
+    pub fn node_row(&self, j: usize) -> Vec<([f64; 2], [f64; 2])> {
+        if j > self.mesh.nz {
+            return Vec::new();
+        }
+        (0..=self.mesh.nr)
+            .map(|i| {
+                let n = self.mesh.node(i, j);
+                (self.x[n], self.v[n])
+            })
+            .collect()
+    }
+
+    /// Density of the elements of row j, kg/m³, for inspection.
+    pub fn density_row(&self, j: usize) -> Vec<f64> {
+        (0..self.mesh.nr)
+            .map(|i| {
+                let e = self.mesh.element(i, j);
+                self.emass[e] / ale::element_volume(&self.mesh, &self.x, e).max(1e-300)
+            })
+            .collect()
+    }
+
+    /// Number of elements in the mesh.
+    pub fn elements(&self) -> usize {
+        self.quads.len()
+    }
+
+    /// Mass in the mesh now, kg (full ring).
+    pub fn mass_in_mesh(&self) -> f64 {
+        2.0 * PI * self.emass.iter().zip(&self.active).filter(|(_, a)| **a).map(|(m, _)| m).sum::<f64>()
+    }
+
+    /// Stresses and positions of element centroids: (r, z, σ) for inspection and tests.
+    pub fn element_states(&self) -> Vec<([f64; 2], Stress)> {
+        (0..self.quads.len())
+            .filter(|&e| self.active[e])
+            .map(|e| {
+                let (r, z) = self.coords(e);
+                ([0.25 * r.iter().sum::<f64>(), 0.25 * z.iter().sum::<f64>()], self.stress[e])
+            })
+            .collect()
+    }
+}
+
+impl Solver for FemSolver {
+    fn advance(&mut self, budget: Duration) {
+        if self.finished() {
+            return;
+        }
+        let start = Instant::now();
+        let steps0 = self.steps;
+        const CONTROL_EVERY: u64 = 20;
+        const SAMPLE_EVERY: u64 = 40;
+        loop {
+            self.step();
+            if matches!(self.phase, Phase::Discharging { .. }) {
+                // remap when the fastest node has moved `ale_fraction` of the bottom row height, or
+                // after `ale_interval` × 10 steps
+                self.ale_due += self.dt * self.max_speed_estimate;
+                if self.ale_due >= self.opts.ale_fraction * self.min_row_height
+                    || self.steps.is_multiple_of(10 * self.opts.ale_interval)
+                {
+                    self.ale_step();
+                    self.ale_due = 0.0;
+                }
+            }
+            if self.steps.is_multiple_of(SAMPLE_EVERY) {
+                self.every_sample();
+            }
+            if self.steps.is_multiple_of(CONTROL_EVERY) {
+                self.control();
+                if self.steps.is_multiple_of(CONTROL_EVERY * 5) && !self.healthy() {
+                    break;
+                }
+            }
+            if self.finished() {
+                self.healthy();
+                break;
+            }
+            if self.steps.is_multiple_of(64) && start.elapsed() >= budget {
+                break;
+            }
+        }
+        let el = start.elapsed();
+        self.wall_time += el;
+        if el.as_secs_f64() > 0.0 {
+            self.recent_rate = (self.steps - steps0) as f64 / el.as_secs_f64();
+        }
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        self.build_snapshot()
+    }
+
+    fn finished(&self) -> bool {
+        matches!(self.phase, Phase::Done)
+    }
+}

@@ -1,0 +1,95 @@
+//! The numerical knobs of the FEM rung beyond the scene's `numerics`.
+
+/// Numerical knobs of the FEM rung beyond the scene's `numerics` (defaults are what the TUI runs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FemOptions {
+    /// Flanagan–Belytschko hourglass stiffness coefficient κ.
+    pub hourglass: f64,
+    /// Stiffness-proportional damping during discharge, as a fraction ξ of critical damping at
+    /// each element's highest frequency (0 = none).
+    pub stiffness_damping: f64,
+    /// During discharge, the largest hourglass energy of an element as a fraction of its elastic
+    /// energy (NUMERICS.md: keep it under ~10 %).
+    pub hourglass_energy_cap: f64,
+    /// During discharge, the elements inside the free-fall arch of Oldal et al. (2012) over the
+    /// open outlet carry no stress (the free-fall zone: grains there fall without contacts).
+    pub free_fall_zone: bool,
+    /// During discharge, an element whose density has fallen below this fraction of the bulk
+    /// density carries no stress until it is compacted back (the disconnected, contact-free state
+    /// of granular matter below its loosest packing; Dunatunga & Kamrin 2015, JFM 779:483).
+    /// 0 = off.
+    pub disconnect_density_fraction: f64,
+    /// Elements across the outlet radius on a flat floor (`None` = the resolution's own, raised to
+    /// `discharge_outlet_elements` when the run discharges).
+    pub outlet_elements: Option<usize>,
+    /// When the run discharges a flat-floored silo, at least this many elements across the outlet
+    /// radius (graded refinement towards the outlet rim): one element across holds an
+    /// element-scale arch over the outlet.
+    pub discharge_outlet_elements: usize,
+    /// When the run discharges a hopper, the first element row over the outlet is at most this
+    /// fraction of the outlet radius high (graded upwards): a first row much taller than the
+    /// outlet holds an element-scale arch (a plate) over the emptied outlet row.
+    pub discharge_hopper_first_row: f64,
+    /// Viscous hourglass coefficient ε_v (Flanagan–Belytschko viscous form).
+    pub hourglass_viscous: f64,
+    /// Linear and quadratic bulk viscosity coefficients b₁, b₂.
+    pub bulk_viscosity: (f64, f64),
+    /// Inertia (mass) scaling factor ≥ 1; 1 = none. Gravity always acts on the true mass.
+    pub mass_scaling: f64,
+    /// Selective (variable) mass scaling, on request only: the elements whose stable step is
+    /// below this step get their inertia raised just enough to reach it (Abaqus/Explicit
+    /// "variable mass scaling"); gravity acts on the true mass, and the added-mass fraction is
+    /// stated in the warnings. `None` = off.
+    pub mass_scaling_step_s: Option<f64>,
+    /// Time-step safety factor α on the stable step L_e / c (L_e = area / longest diagonal, bulk
+    /// viscosity included); `None` = the scene's `time_step_fraction` (0.25 by default, a DEM
+    /// Rayleigh-step figure). Default 0.8, within the 0.6–0.9 of NUMERICS.md.
+    pub safety: Option<f64>,
+    /// Lagrangian steps between ALE remaps during discharge, at most ten times this.
+    pub ale_interval: u64,
+    /// Remap once the fastest outlet node has moved this fraction of the bottom row height.
+    pub ale_fraction: f64,
+    /// Kinetic/elastic energy ratio that ends a filling layer and the storage.
+    pub layer_ke_ratio: f64,
+    pub storage_ke_ratio: f64,
+    /// Equivalent plastic strain beyond which the flow is isochoric (dilation cut-off).
+    pub dilation_cutoff_strain: f64,
+    /// Time scaling of the discharge (on request only, reported): the outlet's free-fall speed is
+    /// multiplied by this factor, so the silo empties this many times faster. 1 = none.
+    pub time_scaling: f64,
+    /// Damping ratio of the fundamental mode kept during discharge (0 = none).
+    pub discharge_damping: f64,
+    /// Window over which the velocity field is averaged for the flow channel, s.
+    pub fcb_window_s: f64,
+    /// Give up the discharge after this much simulated time, s.
+    pub max_discharge_time_s: f64,
+}
+
+impl Default for FemOptions {
+    fn default() -> Self {
+        FemOptions {
+            hourglass: 0.05,
+            hourglass_viscous: 0.0,
+            free_fall_zone: true,
+            outlet_elements: None,
+            discharge_outlet_elements: 4,
+            discharge_hopper_first_row: 0.2,
+            disconnect_density_fraction: 0.8,
+            hourglass_energy_cap: 0.1,
+            stiffness_damping: 0.1,
+            bulk_viscosity: (0.06, 1.2),
+            mass_scaling: 1.0,
+            mass_scaling_step_s: None,
+            safety: Some(0.8),
+            ale_interval: 5,
+            ale_fraction: 0.03,
+            layer_ke_ratio: 1e-3,
+            storage_ke_ratio: 1e-4,
+            time_scaling: 1.0,
+            dilation_cutoff_strain: f64::INFINITY,
+            discharge_damping: 0.0,
+            fcb_window_s: 2.0,
+            max_discharge_time_s: 3000.0,
+        }
+    }
+}

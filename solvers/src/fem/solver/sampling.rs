@@ -1,0 +1,258 @@
+//! What the rung measures: energies, the wall pressure profile from the contact forces, the
+//! velocity field and the flow channel.
+
+use super::*;
+
+impl FemSolver {
+    /// Kinetic and elastic strain energy, J (full ring).
+    pub(super) fn energies(&self) -> (f64, f64, f64) {
+        let ke: f64 =
+            self.v.iter().zip(&self.imass).map(|(v, m)| 0.5 * m * (v[0] * v[0] + v[1] * v[1])).sum::<f64>();
+        let mut el = 0.0;
+        let mut hg = 0.0;
+        let m_mod = self.mat.p_wave_modulus();
+        for e in 0..self.quads.len() {
+            if !self.active[e] {
+                continue;
+            }
+            let (r, z) = self.coords(e);
+            let k = Kinematics::of(&r, &z);
+            el += k.volume().max(0.0) * self.mat.elastic_energy_density(&self.stress[e]);
+            let kh = k.hourglass_stiffness(self.opts.hourglass, m_mod);
+            if kh > 0.0 {
+                hg += 0.5 * (self.hg[e][0].powi(2) + self.hg[e][1].powi(2)) / kh;
+            }
+        }
+        (2.0 * PI * ke * self.opts.mass_scaling, 2.0 * PI * el, 2.0 * PI * hg)
+    }
+
+    /// Turns the accumulated wall contact forces into a wall pressure profile (full ring).
+    pub(super) fn sample_wall(&mut self) {
+        if self.acc_count == 0 {
+            return;
+        }
+        let g = &self.scene.geometry;
+        let n_bands = ((g.top_z() / (0.5 * g.radius_m)).round() as usize).clamp(8, 120);
+        let mut bands = WallBands::new(g, n_bands, 1.0);
+        let nz = self.mesh.nz;
+        let nr = self.mesh.nr;
+        let zs: Vec<f64> = (0..=nz).map(|j| self.x[self.mesh.node(nr, j)][1]).collect();
+        let inv = 2.0 * PI / self.acc_count as f64;
+        for j in 0..=nz {
+            if self.mass[self.mesh.node(nr, j)] <= 0.0 {
+                continue;
+            }
+            let lo = if j == 0 { zs[0] } else { 0.5 * (zs[j - 1] + zs[j]) };
+            let hi = if j == nz { zs[nz] } else { 0.5 * (zs[j] + zs[j + 1]) };
+            bands.add_spread(lo, hi, self.acc_n[j] * inv, self.acc_s[j] * inv);
+        }
+        // only bands below the solid surface at the wall carry a pressure
+        let top = self.top_wall_z();
+        let mut p = bands.profile();
+        p.samples.retain(|s| s.z_m <= top + 1e-9 || s.p_normal_pa != 0.0);
+        self.wall_now = p;
+        self.floor_force *= 2.0 * PI / self.acc_count as f64;
+        self.insert_load_now = -self.insert_force[1] * inv;
+        self.insert_force = [0.0; 2];
+        self.support_load_now = self.support_force * inv;
+        self.support_force = 0.0;
+        self.acc_n.iter_mut().for_each(|x| *x = 0.0);
+        self.acc_s.iter_mut().for_each(|x| *x = 0.0);
+        self.acc_count = 0;
+        self.floor_force = 0.0;
+    }
+
+    pub(super) fn top_wall_z(&self) -> f64 {
+        let nr = self.mesh.nr;
+        (0..=self.mesh.nz)
+            .rev()
+            .map(|j| self.mesh.node(nr, j))
+            .find(|&n| self.mass[n] > 0.0)
+            .map_or(0.0, |n| self.x[n][1])
+    }
+
+    pub(super) fn sample_velocity(&mut self) {
+        const PTS: [f64; 3] = [-2.0 / 3.0, 0.0, 2.0 / 3.0];
+        let xi = [-1.0, 1.0, 1.0, -1.0];
+        let eta = [-1.0, -1.0, 1.0, 1.0];
+        for e in 0..self.quads.len() {
+            if !self.active[e] {
+                continue;
+            }
+            let q = self.quads[e];
+            let w = self.emass[e] / 9.0;
+            for &a in &PTS {
+                for &b in &PTS {
+                    let mut p = [0.0; 4];
+                    for n in 0..4 {
+                        let sh = 0.25 * (1.0 + a * xi[n]) * (1.0 + b * eta[n]);
+                        p[0] += sh * self.x[q[n]][0];
+                        p[1] += sh * self.x[q[n]][1];
+                        p[2] += sh * self.v[q[n]][0];
+                        p[3] += sh * self.v[q[n]][1];
+                    }
+                    self.velocity_window.add(p[0], p[1], p[2], p[3], w);
+                }
+            }
+        }
+    }
+
+    pub(super) fn close_velocity_window(&mut self) {
+        let grid = self.velocity_window.grid();
+        let fc = flow_channel(&grid, self.scene.numerics.rcv, 1e-7);
+        self.fcb_wall_z = fc.wall_intersection_z;
+        self.stagnant_volume = fc.stagnant_volume_m3;
+        self.flow_channel = fc.boundary;
+        // reference: the centre-line (row-maximum) speed in the row where the boundary meets the
+        // wall, or the lowest row with material
+        let dz = grid.z_max / grid.nz as f64;
+        let row = self.fcb_wall_z.map_or(0, |z| ((z / dz) as usize).min(grid.nz - 1));
+        self.rcv_reference_speed = (0..grid.nr)
+            .map(|i| {
+                let k = row * grid.nr + i;
+                (grid.v_r[k].powi(2) + grid.v_z[k].powi(2)).sqrt()
+            })
+            .filter(|s| s.is_finite())
+            .fold(0.0, f64::max);
+        self.velocity = Some(grid);
+        let g = &self.scene.geometry;
+        let z_grid = g.top_z().max(g.surface_z());
+        let nr_g = (2 * self.mesh.nr).max(10);
+        let nz_g = ((z_grid / g.radius_m * nr_g as f64) / 2.0).round().max(20.0) as usize;
+        self.velocity_window = VelocityAccumulator::new(nr_g, nz_g, g.radius_m, z_grid);
+        self.velocity_window_start = self.t;
+    }
+
+    pub(super) fn every_sample(&mut self) {
+        self.sample_wall();
+        match self.phase {
+            Phase::Capturing { .. } => {
+                self.capture.add(&self.wall_now.clone());
+                self.insert_load_fill.0 += self.insert_load_now;
+                self.insert_load_fill.1 += 1;
+            }
+            Phase::Discharging { since } => {
+                self.discharge_avg.add(&self.wall_now.clone());
+                self.insert_load_discharge.0 += self.insert_load_now;
+                self.insert_load_discharge.1 += 1;
+                self.discharge_series.push((self.t - since, self.mass_out));
+                self.sample_velocity();
+                if self.t - self.velocity_window_start >= self.opts.fcb_window_s {
+                    self.close_velocity_window();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// The rung's state as the front ends and the probes read it.
+    pub(super) fn build_snapshot(&self) -> Snapshot {
+        let mut s = Snapshot::empty(Rung::Fem, &self.scene.name);
+        s.stage = self.stage();
+        s.time_s = self.t;
+        s.steps = self.steps;
+        s.wall_time_s = self.wall_time.as_secs_f64();
+        s.steps_per_s = self.recent_rate;
+        s.time_step_s = self.dt;
+        s.discharged_fraction = self.discharged_fraction();
+        s.mass_total_kg = if self.mass_total > 0.0 { self.mass_total } else { self.mass_in_mesh() };
+        s.wall_now = self.wall_now.clone();
+        s.wall_filling = self.wall_filling.clone();
+        s.wall_discharge_avg = self.discharge_avg.mean();
+        s.velocity = self.velocity.clone();
+        let quads: Vec<[u32; 4]> = (0..self.quads.len())
+            .filter(|&e| self.active[e])
+            .map(|e| self.quads[e].map(|n| n as u32))
+            .collect();
+        let speed = (0..self.quads.len())
+            .filter(|&e| self.active[e])
+            .map(|e| {
+                let q = self.quads[e];
+                let (a, b) = q
+                    .iter()
+                    .fold((0.0, 0.0), |(a, b), &n| (a + 0.25 * self.v[n][0], b + 0.25 * self.v[n][1]));
+                (a * a + b * b).sqrt()
+            })
+            .collect();
+        s.material = Material::Mesh { nodes: self.x.clone(), quads, speed_m_s: speed };
+        s.flow_channel = self.flow_channel.clone();
+        s.fcb_wall_z_m = self.fcb_wall_z;
+        s.discharge_series = self.discharge_series.clone();
+        s.warnings = self.warnings.clone();
+        if self.avalanche_count.get() > 0 {
+            s.warnings.push(format!(
+                "free surface steeper than the angle of repose ({:.0}°) evened out in {} of {} ALE remaps (mass-conserving avalanche)",
+                self.scene.bulk.repose_angle(),
+                self.avalanche_count.get(),
+                self.remaps.max(self.avalanche_count.get())
+            ));
+        }
+        if let Some(step) = self.opts.mass_scaling_step_s {
+            s.warnings.push(format!(
+                "selective mass scaling to a {step:.1e} s step (on request): up to {:.2} % added inertia on {} elements (gravity on the true mass)",
+                100.0 * self.added_mass_max,
+                self.scaled_elements_max
+            ));
+        }
+        s.jammed = self.warnings.iter().any(|w| w.contains("jammed"));
+        let wall = self.wall_time.as_secs_f64();
+        let (ke, el, hg) = self.energies();
+        let mut m = BTreeMap::new();
+        m.insert("elements".to_string(), self.quads.len() as f64);
+        m.insert("element_steps".to_string(), self.element_steps as f64);
+        m.insert(
+            "element_steps_per_s".to_string(),
+            if wall > 0.0 { self.element_steps as f64 / wall } else { 0.0 },
+        );
+        m.insert("stagnant_volume_m3".to_string(), self.stagnant_volume);
+        m.insert("rcv_reference_speed_m_s".to_string(), self.rcv_reference_speed);
+        m.insert("rcv".to_string(), self.scene.numerics.rcv);
+        m.insert("time_step_limit_s".to_string(), self.dt_limit);
+        m.insert("time_step_safety".to_string(), self.safety);
+        {
+            // where the stable step is set: the element's (i, j), density and length
+            let e = self.dt_element.min(self.quads.len() - 1);
+            let (r, z) = self.coords(e);
+            let k = Kinematics::of(&r, &z);
+            m.insert("dt_element_i".to_string(), (e % self.mesh.nr) as f64);
+            m.insert("dt_element_j".to_string(), (e / self.mesh.nr) as f64);
+            m.insert("dt_element_density".to_string(), self.emass[e] / k.volume().max(1e-300));
+            m.insert("dt_element_length_m".to_string(), k.characteristic_length(&r, &z));
+            m.insert("dt_element_dkk".to_string(), self.dt_element_dkk);
+        }
+        m.insert("mass_scaling".to_string(), self.opts.mass_scaling);
+        m.insert("added_mass_fraction_max".to_string(), self.added_mass_max);
+        m.insert("kinetic_energy_j".to_string(), ke);
+        m.insert("elastic_energy_j".to_string(), el);
+        m.insert("hourglass_energy_ratio".to_string(), if el > 0.0 { hg / el } else { 0.0 });
+        m.insert("mass_in_mesh_kg".to_string(), self.mass_in_mesh());
+        m.insert("mass_out_kg".to_string(), self.mass_out);
+        if self.mass_total > 0.0 {
+            m.insert(
+                "mass_balance_error".to_string(),
+                (self.mass_in_mesh() + self.mass_out - self.mass_total) / self.mass_total,
+            );
+        }
+        m.insert("remap_courant_max".to_string(), self.max_courant);
+        m.insert("surface_avalanche_remaps".to_string(), self.avalanche_count.get() as f64);
+        m.insert("ale_remaps".to_string(), self.remaps as f64);
+        m.insert("inverted_element_steps".to_string(), self.inverted as f64);
+        m.insert("tracers".to_string(), self.tracers.len() as f64);
+        m.insert("disconnected_elements".to_string(), self.disconnected_now as f64);
+        m.insert("support_load_n".to_string(), self.support_load_now);
+        m.insert("weight_n".to_string(), 2.0 * PI * GRAVITY * self.emass.iter().sum::<f64>());
+        if self.mesh.cut.is_some() {
+            let mean = |(sum, n): (f64, u64)| if n > 0 { sum / n as f64 } else { f64::NAN };
+            m.insert("insert_load_n".to_string(), self.insert_load_now);
+            m.insert("insert_load_filling_n".to_string(), mean(self.insert_load_fill));
+            m.insert("insert_load_discharge_n".to_string(), mean(self.insert_load_discharge));
+        }
+        m.insert("last_outflow_time_s".to_string(), self.last_outflow_t);
+        m.insert(
+            "free_fall_arch_rate_kg_s".to_string(),
+            self.outlet.flux() * self.scene.bulk.density() * self.opts.time_scaling,
+        );
+        s.metrics = m;
+        s
+    }
+}

@@ -1,0 +1,229 @@
+//! The stages of a run — layered filling, storage to a quasi-static state, the wall-load capture,
+//! discharge — and the health checks that end a run that went wrong.
+
+use super::*;
+
+impl FemSolver {
+    /// Stage logic, checked every few steps.
+    pub(super) fn control(&mut self) {
+        self.update_mass_scaling();
+        let rho = self.scene.bulk.density();
+        match self.phase {
+            Phase::Filling { layer, since } => {
+                let elapsed = self.t - since;
+                let ramp = self.layer_ramp[layer];
+                if elapsed < ramp {
+                    return;
+                }
+                let (ke, el, _) = self.energies();
+                if is_quasi_static(ke, el, self.opts.layer_ke_ratio) || elapsed > 6.0 * ramp {
+                    if layer + 1 < self.layer_ramp.len() {
+                        self.activate_layer(layer + 1);
+                    } else {
+                        self.phase = Phase::Settling { since: self.t };
+                    }
+                }
+            }
+            Phase::Settling { since } => {
+                let (ke, el, _) = self.energies();
+                let h = self.top_wall_z().max(1e-3);
+                let t1 = 4.0 * h / self.wave_speed(rho);
+                let elapsed = self.t - since;
+                if (elapsed > t1 && is_quasi_static(ke, el, self.opts.storage_ke_ratio))
+                    || elapsed > 20.0 * t1
+                {
+                    if elapsed > 20.0 * t1 {
+                        self.warn(format!(
+                            "storage ended by time before the kinetic-energy criterion (KE/E_el = {:.1e})",
+                            ke / el.max(1e-300)
+                        ));
+                    }
+                    let n = ((t1 / self.dt).ceil() as u64).clamp(50, 5000);
+                    self.sample_wall();
+                    self.capture = WallAverage::default();
+                    self.phase = Phase::Capturing { until_step: self.steps + n };
+                }
+            }
+            Phase::Capturing { until_step } => {
+                if self.steps >= until_step {
+                    self.wall_filling = self.capture.mean();
+                    self.mass_total = 2.0 * PI * self.emass.iter().sum::<f64>();
+                    if self.until_fraction <= 0.0 {
+                        self.phase = Phase::Done;
+                    } else {
+                        self.open_outlet();
+                    }
+                }
+            }
+            Phase::Discharging { since } => {
+                let frac = self.discharged_fraction();
+                let z_surface_min = (0..=self.mesh.nr)
+                    .map(|i| self.x[self.mesh.node(i, self.mesh.nz)][1])
+                    .fold(f64::INFINITY, f64::min);
+                if frac >= self.until_fraction {
+                    self.finish();
+                } else if !self.insert_has_room(z_surface_min) {
+                    // the ALE map keeps the rows round the insert fixed; those above are squeezed
+                    self.warn(format!(
+                        "discharge stopped at {:.1} % discharged: the free surface came down to the insert ({:.2} m), which the FEM mesh cannot follow",
+                        100.0 * frac,
+                        z_surface_min
+                    ));
+                    self.finish();
+                } else if self.t - since > self.opts.max_discharge_time_s {
+                    self.warn(format!(
+                        "discharge stopped after {:.0} s simulated at {:.1} % discharged",
+                        self.opts.max_discharge_time_s,
+                        100.0 * frac
+                    ));
+                    self.finish();
+                } else if self.t - self.jam_check.0 >= 20.0 {
+                    // jammed: less than 1 % of the free-fall arch's outflow over the last 20 s
+                    let expected =
+                        self.outlet.flux() * self.scene.bulk.density() * (self.t - self.jam_check.0);
+                    if self.mass_out - self.jam_check.1 < 0.01 * expected {
+                        self.warn(format!(
+                            "outflow below 1 % of the free-fall arch rate for 20 s: the mesh holds an arch over the outlet (jammed) at {:.2} % discharged",
+                            100.0 * frac
+                        ));
+                        self.finish();
+                    }
+                    self.jam_check = (self.t, self.mass_out);
+                }
+            }
+            Phase::Done => {}
+        }
+    }
+
+    pub(super) fn open_outlet(&mut self) {
+        self.outlet_open = true;
+        if let Some((bc, sigma_c)) = cohesive_arch_span(&self.scene) {
+            let d0 = self.scene.geometry.outlet_diameter();
+            if bc > d0 {
+                self.warn(format!(
+                    "the bulk's cohesion {:.0} Pa can hold an arch over the outlet (Jenike: unconfined strength {:.1} kPa, critical outlet {:.2} m > {:.3} m): the continuum may jam",
+                    self.scene.bulk.cohesion_pa,
+                    1e-3 * sigma_c,
+                    bc,
+                    d0
+                ));
+            }
+        }
+        let mut r: Vec<f64> = (0..=self.mesh.nr)
+            .map(|i| self.mesh.node(i, 0))
+            .filter(|&n| self.role[n] & OUTLET != 0)
+            .map(|n| self.x[n][0])
+            .collect();
+        if let Some(&rim) = (0..=self.mesh.nr)
+            .map(|i| self.mesh.node(i, 0))
+            .find(|&n| self.role[n] & OUTLET == 0)
+            .map(|n| self.x[n][0])
+            .as_ref()
+        {
+            r.push(rim);
+        }
+        self.outlet_scale = self.outlet.nodal_scale(&r) * self.opts.time_scaling.max(1e-6);
+        // the smallest grid spacing at the outlet, vertical or radial
+        let dr0 = self.mesh.xi[1] * self.scene.geometry.wall_radius_at(0.0);
+        self.min_row_height = (self.mesh.z_ref[1] - self.mesh.z_ref[0]).min(dr0);
+        let h = self.top_wall_z().max(1e-3);
+        let c = self.wave_speed(self.scene.bulk.density());
+        self.damping = self.opts.discharge_damping * critical_damping_rate(h, c);
+        let z_fix = 0.25 * self.mesh.z_ref[self.mesh.nz];
+        self.eulerian_rows = (0..self.mesh.nz).take_while(|&j| self.mesh.z_ref[j + 1] <= z_fix).count();
+        if self.opts.disconnect_density_fraction > 0.0 {
+            self.warn(format!(
+                "elements below {:.0} % of the bulk density in the lowest {:.2} m carry no stress (disconnected granular state)",
+                100.0 * self.opts.disconnect_density_fraction,
+                self.mesh.z_ref[self.eulerian_rows]
+            ));
+        }
+        if self.opts.free_fall_zone {
+            // the Eulerian elements whose centroid lies below Oldal's arch z < δ D_e (1 − (2r/D_e)²),
+            // and at least those on the outlet face
+            let g = self.scene.geometry.clone();
+            let (de, delta) = (self.outlet.effective_diameter, self.outlet.delta);
+            let mut n = 0;
+            for e in 0..self.quads.len() {
+                let (i, j) = (e % self.mesh.nr, e / self.mesh.nr);
+                let a = self.mesh.reference_position(&g, i, j);
+                let b = self.mesh.reference_position(&g, i + 1, j + 1);
+                let (rc, zc) = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
+                let h = delta * de * (1.0 - (2.0 * rc / de.max(1e-12)).powi(2));
+                self.free_fall[e] = (j == 0 && self.outlet_face[i]) || zc < h;
+                n += self.free_fall[e] as usize;
+            }
+            self.warn(format!(
+                "free-fall zone: {n} elements under the Oldal arch (apex {:.1} mm) over the outlet carry no stress",
+                1e3 * delta * de
+            ));
+        }
+        self.phase = Phase::Discharging { since: self.t };
+        self.last_outflow_t = self.t;
+        self.jam_check = (self.t, 0.0);
+        self.discharge_series.push((0.0, 0.0));
+        self.velocity_window_start = self.t;
+        self.seed_tracers();
+    }
+
+    pub(super) fn finish(&mut self) {
+        if self.velocity_window.grid().v_r.iter().any(|v| v.is_finite()) {
+            self.close_velocity_window();
+        }
+        self.phase = Phase::Done;
+    }
+
+    pub(super) fn discharged_fraction(&self) -> f64 {
+        if self.mass_total > 0.0 { self.mass_out / self.mass_total } else { 0.0 }
+    }
+
+    pub(super) fn healthy(&mut self) -> bool {
+        let nan = self.x.iter().chain(self.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()));
+        // blow-up: speeds far beyond free fall over the silo's height, or a collapsed time step
+        let h = self.scene.geometry.top_z().max(self.scene.geometry.radius_m);
+        let v_cap = 20.0 * (2.0 * GRAVITY * h).sqrt() * self.opts.time_scaling.max(1.0);
+        let fast = self.max_speed_estimate > v_cap;
+        let collapsed = self.dt_limit > 0.0 && self.dt_limit < 1e-3 * self.dt_initial;
+        let bad = nan || fast || collapsed;
+        if nan {
+            self.warn("the solution turned NaN/infinite: run stopped".to_string());
+        } else if fast {
+            self.warn(format!(
+                "node speed {:.1} m/s > {v_cap:.0} m/s: the solution diverged, run stopped",
+                self.max_speed_estimate
+            ));
+        } else if collapsed {
+            self.warn(format!(
+                "stable time step collapsed to {:.2e} s: the mesh is degenerate, run stopped",
+                self.dt_limit
+            ));
+        }
+        if bad {
+            // what was averaged while the solution ran away is not a result
+            if matches!(self.phase, Phase::Discharging { .. }) {
+                self.discharge_avg = WallAverage::default();
+                self.warn("discharge results dropped: the run diverged".to_string());
+            }
+            self.phase = Phase::Done;
+        }
+        if self.inverted > 0 {
+            self.warn(format!("{} inverted element-steps (skipped): mesh distorted", self.inverted));
+        }
+        !bad
+    }
+}
+
+/// The widest outlet a cohesive bulk solid can bridge and its unconfined yield strength, (m, Pa):
+/// Jenike (1964, Utah Eng. Exp. Stn. Bull. 123) B_c = H(θ) σ_c / (ρ_b g) with H(θ) = 2 + θ/60
+/// (θ the hopper half-angle in degrees, 0 for a flat floor), σ_c = 2c cos φ / (1 − sin φ) the
+/// Mohr–Coulomb unconfined compressive strength. `None` without cohesion.
+pub(super) fn cohesive_arch_span(scene: &Scene) -> Option<(f64, f64)> {
+    let b = &scene.bulk;
+    if b.cohesion_pa <= 0.0 {
+        return None;
+    }
+    let phi = b.friction_angle_deg.to_radians();
+    let sigma_c = 2.0 * b.cohesion_pa * phi.cos() / (1.0 - phi.sin());
+    let theta = scene.geometry.hopper_half_angle().unwrap_or(0.0);
+    Some(((2.0 + theta / 60.0) * sigma_c / (b.density() * GRAVITY), sigma_c))
+}

@@ -1,0 +1,187 @@
+//! Regression tests of the rung's stages, ALE map and mass scaling (private API).
+
+use super::ale_map::limit_surface_slope;
+use super::stages::cohesive_arch_span;
+use super::*;
+use crate::scene::{Resolution, resolve_preset};
+
+fn edinburgh_discharging() -> FemSolver {
+    let scene = resolve_preset("edinburgh-flat").unwrap();
+    let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+    let mut s = FemSolver::with_options(&scene, &run, FemOptions::default()).unwrap();
+    s.open_outlet();
+    s
+}
+
+/// A discharging flat-floored run refines the outlet to four elements across its radius, and
+/// the free-fall zone is the elements under Oldal's arch: all over the outlet, the outlet row
+/// among them, none above the arch's apex.
+#[test]
+fn the_free_fall_zone_is_the_elements_under_the_oldal_arch() {
+    let s = edinburgh_discharging();
+    let r_out = 0.5 * s.scene.geometry.outlet_diameter();
+    assert!((s.mesh.xi[4] * s.scene.geometry.radius_m - r_out).abs() < 1e-12);
+    let apex = s.outlet.delta * s.outlet.effective_diameter;
+    let marked: Vec<usize> = (0..s.quads.len()).filter(|&e| s.free_fall[e]).collect();
+    assert!(marked.len() >= 4, "{marked:?}");
+    for i in 0..4 {
+        assert!(s.free_fall[s.mesh.element(i, 0)]);
+    }
+    for &e in &marked {
+        let (r, z) = s.coords(e);
+        assert!(r.iter().all(|&r| r <= r_out + 1e-12) && z.iter().copied().fold(0.0, f64::max) < 2.0 * apex);
+    }
+    assert!(s.warnings.iter().any(|w| w.contains("free-fall zone")));
+    assert!(s.warnings.iter().any(|w| w.contains("disconnected")));
+}
+
+/// Selective mass scaling, when requested, raises the stable step of the refined outlet mesh
+/// to the requested one by scaling only the inertia of the small elements: the true (gravity)
+/// mass is unchanged, the large elements keep their true inertia, and the result states the
+/// added-mass fraction. Without the request nothing is scaled.
+#[test]
+fn selective_mass_scaling_reaches_the_requested_step_on_the_small_elements_only() {
+    let scene = resolve_preset("edinburgh-flat").unwrap();
+    let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+    let plain = FemSolver::with_options(&scene, &run, FemOptions::default()).unwrap();
+    let target = 3.0 * plain.dt_limit;
+    let opts = FemOptions { mass_scaling_step_s: Some(target), ..FemOptions::default() };
+    let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
+    s.step();
+    assert!(s.dt_limit >= 0.99 * target, "{} < {target}", s.dt_limit);
+    let (m_true, m_plain): (f64, f64) = (s.mass.iter().sum(), plain.mass.iter().sum());
+    assert!((m_true / m_plain - 1.0).abs() < 1e-12);
+    assert!(s.imass.iter().sum::<f64>() > m_true);
+    let scaled = s.mscale.iter().filter(|&&f| f > 1.0).count();
+    assert!(scaled > 0 && scaled < s.active.iter().filter(|&&a| a).count());
+    assert!(plain.mscale.iter().all(|&f| f == 1.0));
+    let w = s.snapshot().warnings;
+    assert!(w.iter().any(|w| w.contains("selective mass scaling")), "{w:?}");
+    assert!(!plain.snapshot().warnings.iter().any(|w| w.contains("mass scaling")));
+}
+
+/// Regression: the step collapse near 10 % discharged of edinburgh-flat coarse. The refined
+/// outlet makes the axis column 5 mm wide up to the free surface; the centre line drains
+/// fastest, so the Lagrangian surface node on the axis sank into a one-element pit that the ALE
+/// targets kept (free-surface heights were taken as they were), the top elements of the axis
+/// column sheared, their characteristic length fell and the stable step shrank (6.9e-5 s to
+/// 2.8e-5 s, then "collapsed"). The targets now even out any surface slope steeper than the
+/// angle of repose, keeping the volume under the surface.
+#[test]
+fn a_pit_at_the_axis_of_the_free_surface_does_not_shear_the_axis_column() {
+    let mut s = edinburgh_discharging();
+    let (nr, nz) = (s.mesh.nr, s.mesh.nz);
+    let top_axis = s.mesh.node(0, nz);
+    s.x[top_axis][1] -= 0.05;
+    let t = s.ale_targets();
+    let tan = s.scene.bulk.repose_angle().to_radians().tan();
+    let surf: Vec<[f64; 2]> = (0..=nr).map(|i| t[s.mesh.node(i, nz)]).collect();
+    for w in surf.windows(2) {
+        assert!((w[1][1] - w[0][1]).abs() <= tan * (w[1][0] - w[0][0]) * (1.0 + 1e-6) + 1e-9, "{w:?}");
+    }
+    // the pit's volume went to its neighbours: the mean surface height is the Lagrangian one
+    let vol = |p: &[[f64; 2]]| -> f64 {
+        p.windows(2).map(|w| 0.5 * (w[0][1] + w[1][1]) * (w[1][0].powi(2) - w[0][0].powi(2))).sum()
+    };
+    let lagr: Vec<[f64; 2]> = (0..=nr).map(|i| s.x[s.mesh.node(i, nz)]).collect();
+    assert!((vol(&surf) / vol(&lagr) - 1.0).abs() < 2e-3, "{} vs {}", vol(&surf), vol(&lagr));
+    // the top element of the axis column keeps (nearly) its width as characteristic length
+    let q = s.quads[s.mesh.element(0, nz - 1)];
+    let (r, z) = (q.map(|n| t[n][0]), q.map(|n| t[n][1]));
+    let width = t[s.mesh.node(1, nz)][0];
+    let le = Kinematics::of(&r, &z).characteristic_length(&r, &z);
+    assert!(le > 0.9 * width, "L = {le} for a column {width} wide");
+    assert!(s.snapshot().warnings.iter().any(|w| w.contains("angle of repose")));
+    // the remap onto those targets moves the pit's neighbours' mass into it: mass conserved,
+    // and the raised axis element keeps the bulk density instead of loosening
+    let rho = s.scene.bulk.density();
+    for e in 0..s.quads.len() {
+        s.active[e] = true;
+        s.emass[e] = rho * ale::element_volume(&s.mesh, &s.x, e);
+    }
+    let m0 = s.mass_in_mesh();
+    s.ale_step();
+    let m1 = s.mass_in_mesh() + s.mass_out;
+    assert!((m1 / m0 - 1.0).abs() < 1e-12, "{m1} vs {m0}, out {}", s.mass_out);
+    let d = s.density_row(nz - 1);
+    assert!((d[0] / rho - 1.0).abs() < 0.05, "axis top density {} of {rho}", d[0]);
+    assert!(d.iter().all(|&x| x > 0.9 * rho && x < 1.1 * rho), "{d:?}");
+}
+
+/// The slope limiter keeps the ring-area-weighted surface height and leaves a gentle
+/// surface alone.
+#[test]
+fn the_surface_slope_limiter_conserves_volume_and_leaves_gentle_slopes() {
+    let r = [0.0, 0.005, 0.01, 0.02, 0.05, 0.1];
+    let mut z = [3.0, 3.5, 3.5, 3.5, 3.52, 3.54];
+    // ∫ z(r) r dr of the piecewise-linear profile
+    let vol = |z: &[f64]| -> f64 {
+        (0..r.len() - 1)
+            .map(|i| {
+                (r[i + 1] - r[i]) * (z[i] * (2.0 * r[i] + r[i + 1]) + z[i + 1] * (r[i] + 2.0 * r[i + 1]))
+                    / 6.0
+            })
+            .sum()
+    };
+    let v0 = vol(&z);
+    assert!(limit_surface_slope(&r, &mut z, 35.0) > 0);
+    let v1 = vol(&z);
+    assert!((v1 / v0 - 1.0).abs() < 1e-12);
+    let tan = 35f64.to_radians().tan();
+    assert!(z.windows(2).zip(r.windows(2)).all(|(z, r)| (z[1] - z[0]).abs() <= tan * (r[1] - r[0]) + 1e-9));
+    let mut gentle = [3.5, 3.501, 3.502, 3.5, 3.49, 3.48];
+    let before = gentle;
+    assert_eq!(limit_surface_slope(&r, &mut gentle, 35.0), 0);
+    assert_eq!(gentle, before);
+}
+
+/// Jenike's cohesive arching criterion: the León wheat's 2 kPa cohesion bridges its 0.35 m
+/// outlet (the FEM run jams), the Edinburgh sand's 1 Pa does not bridge 40 mm.
+#[test]
+fn the_cohesive_arch_criterion_flags_the_leon_cohesion_only() {
+    let leon = resolve_preset("leon-wheat").unwrap();
+    let (bc, sc) = cohesive_arch_span(&leon).unwrap();
+    // σ_c = 2 · 2000 · cos 30.17° / (1 − sin 30.17°) = 6.95 kPa; B = (2 + 34.1/60) σ_c / γ
+    assert!((sc - 6950.0).abs() < 20.0, "{sc}");
+    assert!((bc - 2.568 * sc / 8397.0).abs() < 1e-2 && bc > 0.35, "{bc}");
+    let ed = resolve_preset("edinburgh-flat").unwrap();
+    assert!(cohesive_arch_span(&ed).unwrap().0 < 0.04);
+}
+
+/// Regression: corn-hopper jammed at once when the outlet opened. Its first row over the
+/// 25 mm outlet was 34 mm tall (a quarter of the largest row), the free-fall zone emptied it,
+/// and the 1.8 mm × 46 mm elements of the next row held as a plate over the outlet. A
+/// discharging hopper run now grades its rows from 0.2 outlet radii; a filling-only run keeps
+/// the coarse rows.
+#[test]
+fn a_discharging_hopper_mesh_starts_with_a_row_a_fraction_of_the_outlet_radius() {
+    let scene = resolve_preset("corn-hopper").unwrap();
+    let r_out = 0.5 * scene.geometry.outlet_diameter();
+    let discharging = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+    let s = FemSolver::with_options(&scene, &discharging, FemOptions::default()).unwrap();
+    // the grading's first step is the start height times the growth factor (1.35)
+    assert!(s.mesh.z_ref[1] <= 0.3 * r_out, "{} m", s.mesh.z_ref[1]);
+    let filling = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.0 };
+    let f = FemSolver::with_options(&scene, &filling, FemOptions::default()).unwrap();
+    assert!(f.mesh.z_ref[1] > r_out);
+}
+
+/// An element loosened below the disconnection density carries no stress during discharge;
+/// a dense one keeps its stress.
+#[test]
+fn a_loosened_element_carries_no_stress() {
+    let mut s = edinburgh_discharging();
+    for e in 0..s.quads.len() {
+        s.active[e] = true;
+        let (r, z) = s.coords(e);
+        s.emass[e] = s.scene.bulk.density() * Kinematics::of(&r, &z).volume();
+        s.stress[e] = [-1000.0, -2000.0, -1000.0, 0.0];
+    }
+    let (loose, dense) = (s.mesh.element(6, 5), s.mesh.element(7, 5));
+    s.emass[loose] *= 0.5;
+    s.recompute_nodal_mass();
+    s.step();
+    assert_eq!(s.stress[loose], [0.0; 4]);
+    assert!(s.stress[dense][1] < -1000.0);
+    assert!(s.disconnected_now >= 1);
+}
