@@ -88,8 +88,8 @@ fn main() {
     }
     let mut fem_opts = FemOptions::default();
     for a in args.iter().skip(4) {
-        if let Some(v) = a.strip_prefix("time_scaling=") {
-            fem_opts.time_scaling = v.parse().unwrap();
+        if let Some(v) = a.strip_prefix("outlet_speed_factor=") {
+            fem_opts.outlet_speed_factor = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("mass_scaling_step=") {
             fem_opts.mass_scaling_step_s = Some(v.parse().unwrap());
         } else if let Some(v) = a.strip_prefix("mass_scaling=") {

@@ -190,10 +190,17 @@ impl Mesh {
         });
         let mut z_ref = vec![0.0];
         let mut layer_rows = vec![0];
+        let span = outline.as_ref().map(|o| (o.bottom_z(), o.top_z()));
         for &(z1, layer_top) in &stops {
             let h_last = if z_ref.len() > 1 { z_ref[z_ref.len() - 1] - z_ref[z_ref.len() - 2] } else { dz0 };
             let start = z_ref.len();
-            graded_to(&mut z_ref, z1, h_last.min(dz_max), dz_max, s.growth);
+            let z0 = z_ref[start - 1];
+            // along the insert, at least two rows per face between its corners
+            let h_max = match span {
+                Some((lo, hi)) if z0 >= lo - 1e-9 && z1 <= hi + 1e-9 => dz_max.min(0.5 * (z1 - z0)),
+                _ => dz_max,
+            };
+            graded_to(&mut z_ref, z1, h_last.min(h_max), h_max, s.growth);
             debug_assert!(z_ref.len() > start);
             if layer_top {
                 layer_rows.push(z_ref.len() - 1);

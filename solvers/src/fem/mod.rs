@@ -48,7 +48,7 @@
 //!   outflow is inertia-driven in the converging zone over the outlet, so doubling the step
 //!   (4× inertia on 68 outlet elements, 1 % of the mass) halves the rate (0.35 against
 //!   0.69 kg/s) and the wall time to 1 % is unchanged (54 s); wall pressures within 2 %, flow
-//!   channel 0.68 against 0.63 m. Scaling the outlet speed (`time_scaling`) does not change the
+//!   channel 0.68 against 0.63 m. Scaling the outlet speed (`outlet_speed_factor`) does not change the
 //!   rate either (the supply above the arch limits it). Remapping less often
 //!   (`ale_fraction` 0.1 instead of 0.03) is 25 % faster at −4.5 % rate.
 //! - The insert (`insert`) is cut out of the structured mesh as a block of void elements: one
@@ -57,9 +57,14 @@
 //!   end on its corners and on the hopper's transition, and its outline is a rigid frictional
 //!   surface (the hopper's μ) for the nodes on it; the remap exchanges nothing with the void, and
 //!   the rows around the insert stay Eulerian. Its load is measured from the contact impulses.
-//!   corn-hopper against corn-hopper-insert (coarse, 20 s of discharge): the discharge pressure
-//!   at T1 is 6 % lower with the insert (5.87 against 6.26 kPa), as in seed 000's experiment;
-//!   an inverted cone 1.5 outlet diameters over Edinburgh's outlet throttles the outflow to
+//!   Rows along the insert are at most half a face high (two rows per face at least): with one
+//!   row per face the coarse corn insert was two elements and its stored load 144 N against
+//!   274 N (coarse, two rows), 238 N (medium) and 328 N (fine). corn-hopper against
+//!   corn-hopper-insert, 40 s of discharge (2 s means after the first 2 s): the T1 pressure's mean
+//!   is 5–6 % higher with the insert (coarse 6.35 against 6.04 kPa, medium 6.43 against 6.05), its
+//!   peak 1–2 % lower (6.51 / 6.63, 6.60 / 6.64); the stored T1 pressure 4 % lower. Seed 000's
+//!   experiment found T1 lower with the insert during discharge: not reproduced on the mean.
+//!   An inverted cone 1.5 outlet diameters over Edinburgh's outlet throttles the outflow to
 //!   0.40 kg/s (0.69–0.73 without) and runs 30 s of discharge without NaN or inverted elements.
 
 pub mod ale;

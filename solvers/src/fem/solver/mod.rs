@@ -176,10 +176,10 @@ impl FemSolver {
         if let Some(c) = &mesh.cut {
             warnings.extend(c.outline.simplifications.iter().cloned());
         }
-        if opts.time_scaling != 1.0 {
+        if opts.outlet_speed_factor != 1.0 {
             warnings.push(format!(
-                "time scaling ×{}: the outlet speed is {}× the free-fall arch speed, the discharge runs that much faster",
-                opts.time_scaling, opts.time_scaling
+                "outlet speed factor ×{}: the outlet nodes move at {}× the free-fall arch speed (the outflow is still what the supply above delivers)",
+                opts.outlet_speed_factor, opts.outlet_speed_factor
             ));
         }
         if opts.mass_scaling > 1.0 {

@@ -54,9 +54,10 @@ pub struct FemOptions {
     pub storage_ke_ratio: f64,
     /// Equivalent plastic strain beyond which the flow is isochoric (dilation cut-off).
     pub dilation_cutoff_strain: f64,
-    /// Time scaling of the discharge (on request only, reported): the outlet's free-fall speed is
-    /// multiplied by this factor, so the silo empties this many times faster. 1 = none.
-    pub time_scaling: f64,
+    /// Factor on the outlet's prescribed free-fall speed (on request only, reported; 1 = none).
+    /// Not a time scaling: measured on Edinburgh, the outflow stays what the supply above the
+    /// arch delivers (0.77 kg/s at ×2), so the silo does not empty faster.
+    pub outlet_speed_factor: f64,
     /// Damping ratio of the fundamental mode kept during discharge (0 = none).
     pub discharge_damping: f64,
     /// Window over which the velocity field is averaged for the flow channel, s.
@@ -85,7 +86,7 @@ impl Default for FemOptions {
             ale_fraction: 0.03,
             layer_ke_ratio: 1e-3,
             storage_ke_ratio: 1e-4,
-            time_scaling: 1.0,
+            outlet_speed_factor: 1.0,
             dilation_cutoff_strain: f64::INFINITY,
             discharge_damping: 0.0,
             fcb_window_s: 2.0,

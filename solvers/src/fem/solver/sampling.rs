@@ -250,7 +250,7 @@ impl FemSolver {
         m.insert("last_outflow_time_s".to_string(), self.last_outflow_t);
         m.insert(
             "free_fall_arch_rate_kg_s".to_string(),
-            self.outlet.flux() * self.scene.bulk.density() * self.opts.time_scaling,
+            self.outlet.flux() * self.scene.bulk.density() * self.opts.outlet_speed_factor,
         );
         s.metrics = m;
         s

@@ -122,7 +122,7 @@ impl FemSolver {
         {
             r.push(rim);
         }
-        self.outlet_scale = self.outlet.nodal_scale(&r) * self.opts.time_scaling.max(1e-6);
+        self.outlet_scale = self.outlet.nodal_scale(&r) * self.opts.outlet_speed_factor.max(1e-6);
         // the smallest grid spacing at the outlet, vertical or radial
         let dr0 = self.mesh.xi[1] * self.scene.geometry.wall_radius_at(0.0);
         self.min_row_height = (self.mesh.z_ref[1] - self.mesh.z_ref[0]).min(dr0);
@@ -181,7 +181,7 @@ impl FemSolver {
         let nan = self.x.iter().chain(self.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()));
         // blow-up: speeds far beyond free fall over the silo's height, or a collapsed time step
         let h = self.scene.geometry.top_z().max(self.scene.geometry.radius_m);
-        let v_cap = 20.0 * (2.0 * GRAVITY * h).sqrt() * self.opts.time_scaling.max(1.0);
+        let v_cap = 20.0 * (2.0 * GRAVITY * h).sqrt() * self.opts.outlet_speed_factor.max(1.0);
         let fast = self.max_speed_estimate > v_cap;
         let collapsed = self.dt_limit > 0.0 && self.dt_limit < 1e-3 * self.dt_initial;
         let bad = nan || fast || collapsed;
