@@ -415,7 +415,7 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
         /// Wherever the TUI's slider puts an insert (any preset, either insert kind, any height and
-        /// diameter the slider allows), the cut grid is valid: the insert's void block is not
+        /// diameter the slider allows, cone angles 5–85°), the cut grid is valid: the insert's void block is not
         /// empty, every element of the solid is convex and counter-clockwise at its reference
         /// position, the outline's nodes lie on the outline, and the layer rows still rise.
         #[test]
@@ -425,15 +425,19 @@ mod tests {
             height in 0.0f64..1.0,
             diameter in 0.0f64..1.0,
             discharge in proptest::bool::ANY,
+            top_angle in 5.0f64..85.0,
+            bottom_angle in 20.0f64..85.0,
+            bottom_fraction in 0.0f64..0.9,
         ) {
             use crate::engine::insert_edit::*;
             let name = ["classroom", "corn-hopper", "edinburgh-flat", "leon-wheat"][preset];
             let mut scene = resolve_preset(name).unwrap();
             let mut ins = default_insert(&scene);
+            ins.top_angle_deg = top_angle;
             if ctc {
                 ins.kind = crate::scene::InsertKind::ConeTopTruncatedBottom;
-                ins.bottom_angle_deg = Some(60.0);
-                ins.bottom_diameter_m = Some(0.5 * ins.diameter_m);
+                ins.bottom_angle_deg = Some(bottom_angle);
+                ins.bottom_diameter_m = Some(bottom_fraction * ins.diameter_m);
             }
             scene.geometry.insert = Some(ins);
             let (d_lo, d_hi) = (min_insert_diameter(&scene), max_insert_diameter(&scene));
