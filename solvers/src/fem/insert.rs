@@ -39,10 +39,10 @@ impl InsertOutline {
         // upper cone cut at r = flat: z = z_w + (r_w − r) tan θ_top
         let z_top = zw + (rw - flat) * tan_top;
         simplifications.push(format!(
-            "the FEM mesh flattens the insert's tip at r = {:.0} mm (z = {:.3} m instead of {:.3} m)",
+            "the FEM mesh flattens the insert's tip at r = {:.0} mm, z = {:.3} m (the cone's top {:.1} mm cut off)",
             1e3 * flat,
             z_top,
-            zw + rw * tan_top
+            1e3 * flat * tan_top
         ));
         let mut points = vec![[0.0, z_top], [flat, z_top], [rw, zw]];
         if ins.kind == InsertKind::ConeTopTruncatedBottom {
