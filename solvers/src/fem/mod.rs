@@ -63,7 +63,9 @@
 //!   corn-hopper-insert, 40 s of discharge (2 s means after the first 2 s): the T1 pressure's mean
 //!   is 5–6 % higher with the insert (coarse 6.35 against 6.04 kPa, medium 6.43 against 6.05), its
 //!   peak 1–2 % lower (6.51 / 6.63, 6.60 / 6.64); the stored T1 pressure 4 % lower. Seed 000's
-//!   experiment found T1 lower with the insert during discharge: not reproduced on the mean.
+//!   experiment found T1 lower with the insert during discharge: not reproduced on the mean with
+//!   the preset's reading of "at the transition"; with the insert's underside at the transition
+//!   T1 is 7–13 % lower (medium 5.54 / 5.79 against 6.05 / 6.64 kPa, mean / peak).
 //!   An inverted cone 1.5 outlet diameters over Edinburgh's outlet throttles the outflow to
 //!   0.40 kg/s (0.69–0.73 without) and runs 30 s of discharge without NaN or inverted elements.
 
