@@ -99,6 +99,15 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         Some(s) if s.time_step_s > 0.0 => format!("dt {:.2e} s", s.time_step_s),
         _ => "dt —".into(),
     }));
+    // the load the solid puts on the insert (the FEM rung measures it from the contact impulses)
+    if let Some(load) = s.and_then(|s| s.metrics.get("insert_load_n")).filter(|f| f.is_finite()) {
+        first.push(sep());
+        first.push(field(if load.abs() < 1e4 {
+            format!("insert load {load:.0} N")
+        } else {
+            format!("insert load {:.1} kN", 1e-3 * load)
+        }));
+    }
 
     let mut warnings: Vec<(String, Color)> = Vec::new();
     if let Some(e) = upd.and_then(|u| u.error.as_ref()) {
