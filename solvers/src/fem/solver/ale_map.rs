@@ -42,10 +42,9 @@ impl FemSolver {
         };
         let z_wall_top = x[m.node(nr, nz)][1];
         let r_wall_top = self.wall.radius_at(z_wall_top) - gap[nz];
-        let mut z_top: Vec<f64> = (0..=nr)
-            .map(|i| if i == nr { z_wall_top } else { interp(m.radius_at(i, z_wall_top, r_wall_top)) })
-            .collect();
         let r_top: Vec<f64> = (0..=nr).map(|i| m.radius_at(i, z_wall_top, r_wall_top)).collect();
+        let mut z_top: Vec<f64> =
+            (0..=nr).map(|i| if i == nr { z_wall_top } else { interp(r_top[i]) }).collect();
         let avalanches = if limit_slope {
             limit_surface_slope(&r_top, &mut z_top, self.scene.bulk.repose_angle())
         } else {

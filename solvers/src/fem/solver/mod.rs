@@ -52,8 +52,9 @@ pub struct FemSolver {
     mat: DruckerPragerMaterial,
     mesh: Mesh,
     wall: SideWall,
-    /// Force of the solid on the insert accumulated since the last wall sample, (r, z) N/rad.
-    insert_force: [f64; 2],
+    /// Vertical force of the solid on the insert accumulated since the last wall sample, N/rad (the
+    /// radial part cancels round the ring).
+    insert_force_z: f64,
     /// Upward force of all rigid surfaces (walls, floor, closed outlet, insert) on the solid
     /// accumulated since the last wall sample, N/rad; and its last sample, N (full ring).
     support_force: f64,
@@ -233,7 +234,7 @@ impl FemSolver {
             until_fraction: run.until_fraction,
             mat,
             wall: SideWall::of(g),
-            insert_force: [0.0; 2],
+            insert_force_z: 0.0,
             support_force: 0.0,
             support_load_now: 0.0,
             insert_load_now: 0.0,

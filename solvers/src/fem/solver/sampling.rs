@@ -52,8 +52,8 @@ impl FemSolver {
         p.samples.retain(|s| s.z_m <= top + 1e-9 || s.p_normal_pa != 0.0);
         self.wall_now = p;
         self.floor_force *= 2.0 * PI / self.acc_count as f64;
-        self.insert_load_now = -self.insert_force[1] * inv;
-        self.insert_force = [0.0; 2];
+        self.insert_load_now = -self.insert_force_z * inv;
+        self.insert_force_z = 0.0;
         self.support_load_now = self.support_force * inv;
         self.support_force = 0.0;
         self.acc_n.iter_mut().for_each(|x| *x = 0.0);

@@ -168,7 +168,7 @@ impl FemSolver {
         let nz = self.mesh.nz;
         let stride = self.mesh.nr + 1;
         let mut floor_force = 0.0;
-        let mut insert_force = [0.0; 2];
+        let mut insert_force_z = 0.0;
         let mut support = 0.0;
         // the insert is taken as steel, like the hopper wall
         let mu_insert = self.scene.bulk.mu_hopper();
@@ -216,11 +216,10 @@ impl FemSolver {
             {
                 let xp = [self.x[n][0] + dt * vn[0], self.x[n][1] + dt * vn[1]];
                 let (c, nrm, _) = o.closest(xp);
-                let before = vn;
+                let vz_before = vn[1];
                 if kinematic_contact(self.x[n], &mut vn, mi, dt, c, nrm, mu_insert).is_some() {
                     // the insert takes what the contact takes from the node
-                    insert_force[0] -= mi * (vn[0] - before[0]) / dt;
-                    insert_force[1] -= mi * (vn[1] - before[1]) / dt;
+                    insert_force_z -= mi * (vn[1] - vz_before) / dt;
                 }
             }
             if role & AXIS != 0 {
@@ -235,8 +234,7 @@ impl FemSolver {
             self.x[n][1] += dt * vn[1];
         }
         self.floor_force += floor_force;
-        self.insert_force[0] += insert_force[0];
-        self.insert_force[1] += insert_force[1];
+        self.insert_force_z += insert_force_z;
         self.support_force += support;
         self.max_speed_estimate = vmax2.sqrt();
         self.acc_count += 1;
