@@ -87,13 +87,18 @@ fn run_case(c: &Case) -> Result<Row, String> {
                 // the discharge cases also state their mean outflow rate against Beverloo's
                 let last = snap.discharge_series.last().copied().unwrap_or((0.0, 0.0));
                 format!(
-                    "{} elements, {:.2} kg/s vs Beverloo {:.2}",
+                    "{} elements ({:.0} % of element-steps updated, subcycled), {:.2} kg/s vs Beverloo {:.2}",
                     metric("elements").unwrap_or(f64::NAN),
+                    100.0 * metric("element_update_fraction").unwrap_or(f64::NAN),
                     last.1 / last.0.max(1e-9),
                     AnalyticModel::new(&scene).beverloo_kg_s
                 )
             } else {
-                format!("{} elements", metric("elements").unwrap_or(f64::NAN))
+                format!(
+                    "{} elements ({:.0} % of element-steps updated, subcycled)",
+                    metric("elements").unwrap_or(f64::NAN),
+                    100.0 * metric("element_update_fraction").unwrap_or(f64::NAN)
+                )
             },
         ),
         Rung::Dem => {

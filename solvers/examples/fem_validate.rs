@@ -110,6 +110,13 @@ fn main() {
             fem_opts.outlet_elements = Some(v.parse().unwrap());
         } else if let Some(v) = a.strip_prefix("disconnect=") {
             fem_opts.disconnect_density_fraction = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("subcycle=") {
+            fem_opts.subcycle_levels = v.parse().unwrap();
+        } else if a == "no_fan" {
+            fem_opts.fan_out = None;
+        } else if let Some(v) = a.strip_prefix("fan=") {
+            let (lo, hi) = v.split_once(',').expect("fan=A,B (outlet radii)");
+            fem_opts.fan_out = Some([lo.parse().unwrap(), hi.parse().unwrap()]);
         } else if a == "free_fall_zone" {
             fem_opts.free_fall_zone = true;
         } else if a == "no_free_fall_zone" {
@@ -193,6 +200,14 @@ fn main() {
         s.time_step_s,
         s.metrics["time_step_limit_s"],
         s.metrics["time_step_safety"]
+    );
+    println!(
+        "ALE remaps {} ({} with an avalanche), element updates {:.3e} ({:.0} % of elements × steps), {} subcycle overshoots",
+        s.metrics["ale_remaps"],
+        s.metrics["surface_avalanche_remaps"],
+        s.metrics["element_steps"],
+        100.0 * s.metrics["element_steps"] / (s.metrics["elements"] * s.steps as f64),
+        s.metrics["subcycle_overshoots"]
     );
     println!(
         "mass total {:.1} kg, out {:.1} kg ({:.1} %), mass balance error {:.2e}, hourglass/elastic energy {:.3}",

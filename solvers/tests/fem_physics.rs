@@ -183,3 +183,40 @@ fn the_solid_flows_round_the_insert_and_none_enters_it() {
         assert!(!outline.contains(c), "an element of the solid has its centre in the insert at {c:?}");
     }
 }
+
+/// Subcycling (elements stepped at 2^L times the smallest stable step, by nodal partition) must
+/// not change the answer, only its cost. The short column on its refined discharge mesh (four
+/// elements across the outlet radius, the columns fanning out above it), filled, stored and
+/// discharged for 0.4 s with and without it: the same stored wall pressure (0.02 % measured), the
+/// same outflow (0.8 %), mass conserved, no inverted element, and a fifth fewer element updates.
+/// Two things broke on the way: holding a coarse element's forces between its updates diverged
+/// in the filling (a node integrated against a stale force; coarse nodes are now interpolated),
+/// and the stored wall pressure came out 2.2 % low — the settling damping multiplied the force's
+/// velocity increment too, so a wall node at rest passed only F / (1 + η h) to the wall, worse
+/// for the longer steps of coarse nodes (and 2.4 % low without subcycling on this column).
+#[test]
+fn subcycling_leaves_the_stored_pressure_and_the_outflow_unchanged() {
+    let scene = column(0.4, 2.0e6, 2);
+    let run = |levels: u8| {
+        let opts = FemOptions { max_discharge_time_s: 0.4, subcycle_levels: levels, ..FemOptions::default() };
+        let mut f =
+            FemSolver::with_options(&scene, &RunOptions { resolution: None, until_fraction: 0.5 }, opts)
+                .unwrap();
+        f.run_to_end();
+        f.snapshot()
+    };
+    let (one, sub) = (run(0), run(3));
+    let (p1, p3) = (one.wall_filling.clone().unwrap(), sub.wall_filling.clone().unwrap());
+    let mut worst: f64 = 0.0;
+    for (a, b) in p1.samples.iter().zip(&p3.samples).filter(|(a, _)| (0.05..=0.35).contains(&a.z_m)) {
+        worst = worst.max((b.p_normal_pa / a.p_normal_pa - 1.0).abs());
+    }
+    let (m1, m3) = (one.metrics["mass_out_kg"], sub.metrics["mass_out_kg"]);
+    let updates = sub.metrics["element_steps"] / (sub.metrics["elements"] * sub.steps as f64);
+    eprintln!("stored pressure worst {worst:.4}, outflow {m1:.4} vs {m3:.4} kg, updates {updates:.3}");
+    assert!(worst < 0.005, "stored wall pressure differs by {:.2} %", 100.0 * worst);
+    assert!((m3 / m1 - 1.0).abs() < 0.02, "outflow {m3} kg subcycled vs {m1} kg");
+    assert!(sub.metrics["mass_balance_error"].abs() < 1e-9);
+    assert_eq!(sub.metrics["inverted_element_steps"], 0.0);
+    assert!(updates < 0.85, "{updates}");
+}

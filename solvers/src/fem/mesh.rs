@@ -58,6 +58,9 @@ pub struct MeshSizes {
     /// Height of the first element row over a hopper outlet, m (`None`: the resolution's rule,
     /// at least a quarter of the largest row height).
     pub hopper_first_row_m: Option<f64>,
+    /// On a flat floor with at least two elements across the outlet radius, the heights between
+    /// which the columns widen above the outlet (`Mesh::xi_top`), in outlet radii; `None`: no fan.
+    pub fan_out: Option<[f64; 2]>,
 }
 
 impl MeshSizes {
@@ -70,6 +73,7 @@ impl MeshSizes {
                 dz_over_dr: 2.0,
                 growth: 1.35,
                 hopper_first_row_m: None,
+                fan_out: None,
             },
             Resolution::Medium => MeshSizes {
                 outlet_elements: 2,
@@ -77,6 +81,7 @@ impl MeshSizes {
                 dz_over_dr: 2.0,
                 growth: 1.25,
                 hopper_first_row_m: None,
+                fan_out: None,
             },
             Resolution::Fine => MeshSizes {
                 outlet_elements: 3,
@@ -84,6 +89,7 @@ impl MeshSizes {
                 dz_over_dr: 2.0,
                 growth: 1.15,
                 hopper_first_row_m: None,
+                fan_out: None,
             },
         }
     }
@@ -94,8 +100,14 @@ impl MeshSizes {
 pub struct Mesh {
     pub nr: usize,
     pub nz: usize,
-    /// Radial fractions ξ_i of the wall radius, 0 = axis … 1 = wall (nr + 1 values).
+    /// Radial fractions ξ_i of the wall radius at the floor, 0 = axis … 1 = wall (nr + 1 values).
     pub xi: Vec<f64>,
+    /// Radial fractions above the fan (see `xi_at`): on a flat floor with the outlet refined for
+    /// discharge, the narrow columns over the outlet widen upwards to even ones, so that only the
+    /// elements round the outlet need the outlet's short stable step.
+    pub xi_top: Vec<f64>,
+    /// Heights between which the columns fan out from `xi` to `xi_top`, m (equal: no fan).
+    pub fan_z: [f64; 2],
     /// Reference node heights z_j, m (nz + 1 values, 0 = outlet plane, last = fill surface).
     pub z_ref: Vec<f64>,
     /// For each filling layer, the first element row above it (layer k = rows layer_rows[k]..layer_rows[k+1]).
@@ -141,6 +153,23 @@ impl Mesh {
             snap_column(&mut xi, target, rim)
         });
         let nr = xi.len() - 1;
+        // over a refined flat outlet the columns fan out to even widths between one and four
+        // outlet diameters (the converging flow round the outlet keeps the fine columns)
+        let (xi_top, fan_z) = match g.bottom {
+            Bottom::Flat { .. } if s.outlet_elements >= 2 && s.fan_out.is_some() => {
+                let k = column.unwrap_or(0);
+                let top = (0..=nr)
+                    .map(|i| match k {
+                        0 => i as f64 / nr as f64,
+                        _ if i <= k => i as f64 / k as f64 * xi[k],
+                        _ => xi[k] + (i - k) as f64 / (nr - k) as f64 * (1.0 - xi[k]),
+                    })
+                    .collect();
+                let [a, b] = s.fan_out.unwrap_or_default();
+                (top, [a * r_out, b * r_out])
+            }
+            _ => (xi.clone(), [0.0, 0.0]),
+        };
         let dz_max = s.dz_over_dr * dr_max;
         let dz0 = match g.bottom {
             Bottom::Flat { .. } => (r_out / s.outlet_elements as f64).min(dz_max),
@@ -213,7 +242,7 @@ impl Mesh {
             InsertCut { outline: o, column, row_bottom, row_top, blend_m }
         });
         let nz = z_ref.len() - 1;
-        Mesh { nr, nz, xi, z_ref, layer_rows, cut }
+        Mesh { nr, nz, xi, xi_top, fan_z, z_ref, layer_rows, cut }
     }
 
     pub fn node(&self, i: usize, j: usize) -> usize {
@@ -238,18 +267,28 @@ impl Mesh {
         let z = self.z_ref[j];
         [self.radius_at(i, z, g.wall_radius_at(z)), z]
     }
+    /// Radial fraction of node column i at height z: `xi` below the fan, `xi_top` above it, a
+    /// smooth (C¹) blend between.
+    #[inline]
+    pub fn xi_at(&self, i: usize, z: f64) -> f64 {
+        let [a, b] = self.fan_z;
+        if b <= a || z <= a {
+            return self.xi[i];
+        }
+        let t = ((z - a) / (b - a)).min(1.0);
+        let s = t * t * (3.0 - 2.0 * t);
+        self.xi[i] + s * (self.xi_top[i] - self.xi[i])
+    }
+
     /// Radius of node column i at height z for the local wall radius `r_wall`, m.
     pub fn radius_at(&self, i: usize, z: f64, r_wall: f64) -> f64 {
+        let xi = self.xi_at(i, z);
         match &self.cut {
-            None => self.xi[i] * r_wall,
+            None => xi * r_wall,
             Some(c) => {
-                let xk = self.xi[c.column];
+                let xk = self.xi_at(c.column, z);
                 let rk = c.column_radius(xk, z, r_wall);
-                if i <= c.column {
-                    self.xi[i] / xk * rk
-                } else {
-                    rk + (self.xi[i] - xk) / (1.0 - xk) * (r_wall - rk)
-                }
+                if i <= c.column { xi / xk * rk } else { rk + (xi - xk) / (1.0 - xk) * (r_wall - rk) }
             }
         }
     }
@@ -351,7 +390,8 @@ mod tests {
     /// volume is the silo's less the meshed insert's — exactly on a flat floor (straight edges in
     /// (r, z) make the Pappus volumes exact); in the corn hopper to 1e-5, because the insert's
     /// widest section, 0.05 mm above the transition, takes the row the transition would have, and
-    /// the wall edge cuts that 0.05 mm corner. Storage and discharge meshes both.
+    /// the wall edge cuts that 0.05 mm corner. Storage and discharge meshes both, the latter with
+    /// and without the columns fanning out over the outlet.
     #[test]
     fn the_insert_is_cut_out_of_the_grid_with_the_exact_volume_left_for_the_solid() {
         let corn = resolve_preset("corn-hopper-insert").unwrap().geometry;
@@ -374,10 +414,13 @@ mod tests {
         let (r0, h) = (0.5 * g.outlet_diameter(), g.transition_z());
         let silo = pi * g.radius_m.powi(2) * (g.surface_z() - h)
             + pi * h * (g.radius_m.powi(2) + g.radius_m * r0 + r0 * r0) / 3.0;
-        for (first_row, outlet_elements) in [(None, 1), (Some(0.0025), 4)] {
+        for (first_row, outlet_elements, fan) in
+            [(None, 1, None), (Some(0.0025), 4, None), (Some(0.0025), 4, Some([4.0, 16.0]))]
+        {
             let mut sizes = MeshSizes::of(Resolution::Coarse);
             sizes.hopper_first_row_m = first_row;
             sizes.outlet_elements = outlet_elements;
+            sizes.fan_out = fan;
             let m = Mesh::build_with(g, sizes, 8);
             let c = m.cut.as_ref().expect("an insert cut");
             assert!(c.column >= 1 && c.row_top > c.row_bottom);
@@ -452,6 +495,7 @@ mod tests {
             if discharge {
                 sizes.outlet_elements = 4;
                 sizes.hopper_first_row_m = Some(0.1 * g.outlet_diameter());
+                sizes.fan_out = crate::fem::FemOptions::default().fan_out;
             }
             let m = Mesh::build_with(g, sizes, 8);
             let c = m.cut.as_ref().unwrap();

@@ -139,6 +139,7 @@ impl FemSolver {
             }
         }
         self.recompute_nodal_mass();
+        self.reset_element_history(0..ne);
         if rep.mass_out > 0.0 {
             self.last_outflow_t = self.t;
         }

@@ -15,6 +15,7 @@ use super::mesh::Mesh;
 use crate::engine::{Material, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile};
 use crate::probes::{VelocityAccumulator, WallAverage, WallBands, flow_channel};
 use crate::scene::{Bottom, GRAVITY, Scene};
+use subcycle::Subcycles;
 
 const AXIS: u8 = 1;
 const WALL: u8 = 2;
@@ -29,6 +30,7 @@ mod options;
 mod sampling;
 mod stages;
 mod step;
+mod subcycle;
 #[cfg(test)]
 mod tests;
 
@@ -68,6 +70,11 @@ pub struct FemSolver {
     outlet_scale: f64,
     ale_due: f64,
     max_speed_estimate: f64,
+    /// Fastest node of the solid (the outlet nodes left out) and fastest outlet node, m/s.
+    max_speed_solid: f64,
+    outlet_speed: f64,
+    /// Outlet nodes' travel since the last remap, m.
+    outlet_due: f64,
     dt_initial: f64,
     min_row_height: f64,
     quads: Vec<[usize; 4]>,
@@ -147,6 +154,8 @@ pub struct FemSolver {
     max_courant: f64,
     warnings: Vec<String>,
     tracers: Vec<[f64; 2]>,
+    /// Subcycling levels and the elements' held state (see `subcycle`).
+    sub: Subcycles,
 }
 
 impl FemSolver {
@@ -169,6 +178,9 @@ impl FemSolver {
         }
         if run.until_fraction > 0.0 && matches!(g.bottom, Bottom::Hopper { .. }) {
             sizes.hopper_first_row_m = Some(opts.discharge_hopper_first_row * 0.5 * g.outlet_diameter());
+        }
+        if run.until_fraction > 0.0 {
+            sizes.fan_out = opts.fan_out;
         }
         let mesh = Mesh::build_with(g, sizes, layers);
         let mut mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
@@ -225,6 +237,14 @@ impl FemSolver {
         let quads = (0..ne).map(|e| mesh.quad(e)).collect();
         let layer = (0..ne).map(|e| mesh.layer_of_row(e / mesh.nr)).collect();
         let safety = opts.safety.unwrap_or(scene.numerics.time_step_fraction).clamp(1e-3, 1.0);
+        // a requested step or selective mass scaling sets one step for all elements; a hopper's
+        // outlet elements are compressed in bursts that outrun a long cycle (corn-hopper coarse
+        // diverged after 10 s of discharge at three levels, ran 40 s at two)
+        let subcycle_levels = match g.bottom {
+            _ if scene.numerics.time_step_s.is_some() || opts.mass_scaling_step_s.is_some() => 0,
+            Bottom::Hopper { .. } => opts.subcycle_levels.min(2),
+            Bottom::Flat { .. } => opts.subcycle_levels.min(6),
+        };
         let r_grid = g.radius_m;
         let z_grid = g.top_z().max(g.surface_z());
         let nr_g = (2 * mesh.nr).max(10);
@@ -247,6 +267,9 @@ impl FemSolver {
             outlet_scale: 1.0,
             ale_due: 0.0,
             max_speed_estimate: 0.0,
+            max_speed_solid: 0.0,
+            outlet_speed: 0.0,
+            outlet_due: 0.0,
             dt_initial: 0.0,
             min_row_height: 0.0,
             quads,
@@ -312,6 +335,7 @@ impl FemSolver {
             max_courant: 0.0,
             warnings,
             tracers: Vec::new(),
+            sub: Subcycles::new(subcycle_levels, ne),
             mesh,
             opts,
         };
@@ -407,8 +431,12 @@ impl FemSolver {
                 self.hg[e] = [0.0; 2];
                 let (r, z) = self.coords(e);
                 self.emass[e] = rho * Kinematics::of(&r, &z).volume();
+                // a new element sets the fine step until it has been updated once
+                self.sub.t_last[e] = self.t;
+                self.sub.dt_stable[e] = 0.0;
             }
         }
+        self.reset_element_history(self.mesh.element(0, j0)..self.mesh.element(0, j1));
         self.recompute_nodal_mass();
         let height = self.x[self.mesh.node(0, j1)][1].max(1e-3);
         let c = self.wave_speed(rho);
@@ -501,24 +529,35 @@ impl Solver for FemSolver {
         const CONTROL_EVERY: u64 = 20;
         const SAMPLE_EVERY: u64 = 40;
         loop {
+            let before = self.steps;
             self.step();
+            // a (subcycled) step may take several fine steps: every `n` fine steps means each time
+            // the count passes a multiple of n
+            let after = self.steps;
+            let passed = |n: u64| after / n > before / n;
             if matches!(self.phase, Phase::Discharging { .. }) {
-                // remap when the fastest node has moved `ale_fraction` of the bottom row height, or
-                // after `ale_interval` × 10 steps
-                self.ale_due += self.dt * self.max_speed_estimate;
+                // remap when the fastest node of the solid has moved `ale_fraction` of the bottom
+                // row height, when the outlet nodes (which fall at the prescribed free-fall speed
+                // through the stress-free elements over the outlet) have moved a quarter of it (the
+                // outlet face's remap Courant number), or after `ale_interval` × 10 steps
+                let elapsed = self.dt * (self.steps - before) as f64;
+                self.ale_due += elapsed * self.max_speed_solid;
+                self.outlet_due += elapsed * self.outlet_speed;
                 if self.ale_due >= self.opts.ale_fraction * self.min_row_height
-                    || self.steps.is_multiple_of(10 * self.opts.ale_interval)
+                    || self.outlet_due >= 0.25 * self.min_row_height
+                    || passed(10 * self.opts.ale_interval)
                 {
                     self.ale_step();
                     self.ale_due = 0.0;
+                    self.outlet_due = 0.0;
                 }
             }
-            if self.steps.is_multiple_of(SAMPLE_EVERY) {
+            if passed(SAMPLE_EVERY) {
                 self.every_sample();
             }
-            if self.steps.is_multiple_of(CONTROL_EVERY) {
+            if passed(CONTROL_EVERY) {
                 self.control();
-                if self.steps.is_multiple_of(CONTROL_EVERY * 5) && !self.healthy() {
+                if passed(CONTROL_EVERY * 5) && !self.healthy() {
                     break;
                 }
             }
@@ -526,7 +565,7 @@ impl Solver for FemSolver {
                 self.healthy();
                 break;
             }
-            if self.steps.is_multiple_of(64) && start.elapsed() >= budget {
+            if passed(64) && start.elapsed() >= budget {
                 break;
             }
         }

@@ -64,6 +64,14 @@ pub struct FemOptions {
     pub fcb_window_s: f64,
     /// Give up the discharge after this much simulated time, s.
     pub max_discharge_time_s: f64,
+    /// Subcycling: elements whose stable step is 2, 4, … 2^L times the smallest are updated that
+    /// much less often (see `solver::subcycle`); 0 = off. Off when a time step or selective mass
+    /// scaling is requested; at most 2 in a hopper. The ALE remap comes at the end of a cycle
+    /// (2^L fine steps) at the earliest.
+    pub subcycle_levels: u8,
+    /// On a flat floor refined for discharge, the heights between which the columns widen above
+    /// the outlet (`Mesh::xi_top`), in outlet radii; `None`: no fan.
+    pub fan_out: Option<[f64; 2]>,
 }
 
 impl Default for FemOptions {
@@ -91,6 +99,8 @@ impl Default for FemOptions {
             discharge_damping: 0.0,
             fcb_window_s: 2.0,
             max_discharge_time_s: 3000.0,
+            subcycle_levels: 3,
+            fan_out: Some([4.0, 16.0]),
         }
     }
 }

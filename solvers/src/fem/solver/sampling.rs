@@ -204,6 +204,14 @@ impl FemSolver {
             "element_steps_per_s".to_string(),
             if wall > 0.0 { self.element_steps as f64 / wall } else { 0.0 },
         );
+        // subcycling (see `subcycle`): the highest level, and the element updates made as a
+        // fraction of what stepping every element at the fine step would have made
+        m.insert("subcycle_levels".to_string(), f64::from(self.sub.max_level));
+        m.insert("subcycle_overshoots".to_string(), self.sub.overshoots as f64);
+        m.insert(
+            "element_update_fraction".to_string(),
+            self.element_steps as f64 / (self.quads.len() as f64 * self.steps.max(1) as f64),
+        );
         m.insert("stagnant_volume_m3".to_string(), self.stagnant_volume);
         m.insert("rcv_reference_speed_m_s".to_string(), self.rcv_reference_speed);
         m.insert("rcv".to_string(), self.scene.numerics.rcv);

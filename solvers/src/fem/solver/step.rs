@@ -17,29 +17,10 @@ impl FemSolver {
         }
     }
 
-    /// One explicit central-difference step (NUMERICS.md, time integration).
+    /// One explicit central-difference step (NUMERICS.md, time integration); with subcycling
+    /// (`FemOptions::subcycle_levels`) one cycle of 2^L_max fine steps (see `subcycle`).
     pub(super) fn step(&mut self) {
-        let dt = self.dt;
-        for f in self.f.iter_mut() {
-            *f = [0.0; 2];
-        }
-        let (b1, b2) = self.opts.bulk_viscosity;
-        let m_mod = self.mat.p_wave_modulus();
-        let kappa = self.opts.hourglass;
-        let hg_visc = self.opts.hourglass_viscous;
-        let free_fall_zone = self.outlet_open && self.opts.free_fall_zone;
-        let hg_cap = if self.outlet_open { self.opts.hourglass_energy_cap } else { f64::INFINITY };
-        let g2 = 2.0 * self.mat.shear;
-        let xi_k = if self.outlet_open { self.opts.stiffness_damping } else { 0.0 };
-        // the stable step with stiffness damping ξ: Δt ≤ (2/ω)(√(1 + ξ²) − ξ) (Belytschko et al.)
-        let damp_dt = (1.0 + xi_k * xi_k).sqrt() - xi_k;
-        let ms = self.opts.mass_scaling;
-        let mut dt_min = f64::INFINITY;
-        let mut dt_arg = 0;
-        let mut dt_dkk = 0.0;
-        let mut n_active = 0u64;
-        let mut n_disconnected = 0u64;
-        let rho_bulk = self.scene.bulk.density();
+        let c = self.step_constants();
         for l in 0..self.gravity_scale.len() {
             self.gravity_scale[l] = if self.layer_ramp[l] > 0.0 && self.active_layer(l) {
                 smooth_step((self.t - self.layer_start[l]) / self.layer_ramp[l])
@@ -47,202 +28,402 @@ impl FemSolver {
                 0.0
             };
         }
+        let mut sums = StepSums { dt_min: f64::INFINITY, ..StepSums::default() };
+        let kmax = self.sub.max_level;
+        if kmax == 0 || self.sub.single_steps_left > 0 {
+            self.fine_step_all(&c, &mut sums);
+            if kmax > 0 {
+                self.sub.single_steps_left -= 1;
+                if self.sub.single_steps_left == 0 {
+                    self.resync_element_history();
+                }
+            }
+        } else {
+            self.assign_levels();
+            let elements = std::mem::take(&mut self.sub.elements);
+            let nodes = std::mem::take(&mut self.sub.nodes);
+            for s in 0..(1u32 << kmax) {
+                self.fine_step_levels(s, &elements, &nodes, &c, &mut sums);
+            }
+            self.sub.elements = elements;
+            self.sub.nodes = nodes;
+            if sums.dt_min < self.dt {
+                // an element's stable step fell below the step in use during the cycle (a burst of
+                // compression at the outlet): without subcycling the step follows it every step
+                self.sub.single_steps_left = SINGLE_STEPS_AFTER_OVERSHOOT;
+                self.sub.overshoots += 1;
+            }
+        }
+        self.dt_element = sums.dt_arg;
+        self.dt_element_dkk = sums.dt_dkk;
+        self.element_steps += sums.updates;
+        self.disconnected_now = sums.disconnected;
+        self.floor_force += sums.floor;
+        self.insert_force_z += sums.insert_z;
+        self.support_force += sums.support;
+        self.max_speed_estimate = sums.vmax2.max(sums.vmax2_outlet).sqrt();
+        self.max_speed_solid = sums.vmax2.sqrt();
+        self.outlet_speed = sums.vmax2_outlet.sqrt();
+        if sums.dt_min.is_finite() && sums.dt_min > 0.0 {
+            self.dt_limit = self.safety * sums.dt_min;
+            self.dt = self.choose_dt(self.dt_limit);
+        }
+    }
+
+    fn step_constants(&self) -> StepConstants {
+        let xi_k = if self.outlet_open { self.opts.stiffness_damping } else { 0.0 };
+        StepConstants {
+            bulk_viscosity: self.opts.bulk_viscosity,
+            m_mod: self.mat.p_wave_modulus(),
+            kappa: self.opts.hourglass,
+            hg_visc: self.opts.hourglass_viscous,
+            free_fall_zone: self.outlet_open && self.opts.free_fall_zone,
+            hg_cap: if self.outlet_open { self.opts.hourglass_energy_cap } else { f64::INFINITY },
+            g2: 2.0 * self.mat.shear,
+            xi_k,
+            // the stable step with stiffness damping ξ: Δt ≤ (2/ω)(√(1 + ξ²) − ξ) (Belytschko et al.)
+            damp_dt: (1.0 + xi_k * xi_k).sqrt() - xi_k,
+            ms: self.opts.mass_scaling,
+            rho_bulk: self.scene.bulk.density(),
+            mu_floor: self.wall_mu(self.wall.transition_z + 1.0),
+            // the insert is taken as steel, like the hopper wall
+            mu_insert: self.scene.bulk.mu_hopper(),
+        }
+    }
+
+    /// A fine step without subcycling: every element, then every node.
+    fn fine_step_all(&mut self, c: &StepConstants, sums: &mut StepSums) {
+        let dt = self.dt;
+        for f in self.f.iter_mut() {
+            *f = [0.0; 2];
+        }
         for e in 0..self.quads.len() {
             if !self.active[e] {
                 continue;
             }
-            n_active += 1;
             let q = self.quads[e];
-            let r = [self.x[q[0]][0], self.x[q[1]][0], self.x[q[2]][0], self.x[q[3]][0]];
-            let z = [self.x[q[0]][1], self.x[q[1]][1], self.x[q[2]][1], self.x[q[3]][1]];
             let vr = [self.v[q[0]][0], self.v[q[1]][0], self.v[q[2]][0], self.v[q[3]][0]];
             let vz = [self.v[q[0]][1], self.v[q[1]][1], self.v[q[2]][1], self.v[q[3]][1]];
-            let k = Kinematics::of(&r, &z);
-            if k.area <= 0.0 || k.r_bar <= 0.0 {
-                self.inverted += 1;
-                continue;
-            }
-            // only in the Eulerian lower part of the mesh (fixed control volumes, whose density is
-            // the packing's): in the Lagrangian upper part an element's density also reflects the
-            // mesh motion, and a loosened free-surface element would let its nodes fall freely
-            let disconnected = self.outlet_open
-                && self.opts.disconnect_density_fraction > 0.0
-                && e / self.mesh.nr < self.eulerian_rows
-                && self.emass[e] < self.opts.disconnect_density_fraction * rho_bulk * k.volume();
-            if disconnected {
-                n_disconnected += 1;
-            }
-            // a free-falling element compacted beyond the bulk density is in contact again (the
-            // grains above the arch fall onto it): it carries stress, and sets the step
-            let falling = free_fall_zone && self.free_fall[e] && self.emass[e] < rho_bulk * k.volume();
-            if disconnected || falling {
-                // below the free-fall arch, or loosened below the disconnection density, the grains
-                // move without enduring contacts: no stress, no viscosity, no hourglass resistance;
-                // only their weight acts on the nodes (and they set no stable-step limit)
-                self.stress[e] = [0.0; 4];
-                self.hg[e] = [0.0; 2];
-                let wg = 0.25 * self.emass[e] * GRAVITY * self.gravity_scale[self.layer[e]];
-                for &n in &q {
-                    self.f[n][1] -= wg;
+            let p = [self.x[q[0]], self.x[q[1]], self.x[q[2]], self.x[q[3]]];
+            if let Some((fr, fz)) = self.update_element(e, &p, dt, &vr, &vz, c, sums) {
+                for a in 0..4 {
+                    self.f[q[a]][0] += fr[a];
+                    self.f[q[a]][1] += fz[a];
                 }
-                continue;
-            }
-            let vol = k.volume();
-            // an element emptied at the outlet keeps a floor on its density for the wave speed
-            let rho = (self.emass[e] / vol).max(0.05 * rho_bulk);
-            let (d, w) = k.rates(&vr, &vz);
-            // Jaumann rate: σ̇ = C:D + Wσ − σW
-            let s = &mut self.stress[e];
-            let (srr, szz, srz) = (s[0], s[1], s[3]);
-            s[0] += dt * 2.0 * w * srz;
-            s[1] -= dt * 2.0 * w * srz;
-            s[3] += dt * w * (szz - srr);
-            let de = [d[0] * dt, d[1] * dt, d[2] * dt, d[3] * dt];
-            let (dl, _) = self.mat.update_at(s, &de, self.eps_p[e]);
-            self.eps_p[e] += dl;
-            let c = (m_mod / (rho * ms * self.mscale[e])).sqrt();
-            let le = k.characteristic_length(&r, &z);
-            let dkk = d[0] + d[1] + d[2];
-            let qbv = bulk_viscosity(rho, le, c, dkk, b1, b2);
-            // stiffness-proportional (Rayleigh β) damping stress β C:D, β = ξ L / c (ξ of critical
-            // at the element's own frequency ω ≈ 2c/L): damps element-scale noise, not the flow
-            let beta = xi_k * le / c;
-            let lam_d = beta * (m_mod - 2.0 * g2) * dkk;
-            let g2d = beta * g2;
-            let sig = [
-                s[0] - qbv + lam_d + g2d * d[0],
-                s[1] - qbv + lam_d + g2d * d[1],
-                s[2] - qbv + lam_d + g2d * d[2],
-                s[3] + g2d * d[3],
-            ];
-            let (mut fr, mut fz) = k.internal_forces(&sig);
-            // Flanagan–Belytschko stiffness hourglass control: Q̇ = k q, f_a = −Q γ_a
-            let gam = k.hourglass_gamma(&r, &z);
-            let mut qr = 0.0;
-            let mut qz = 0.0;
-            for a in 0..4 {
-                qr += gam[a] * vr[a];
-                qz += gam[a] * vz[a];
-            }
-            let kh = k.hourglass_stiffness(kappa, m_mod);
-            let h = &mut self.hg[e];
-            h[0] += dt * kh * qr;
-            h[1] += dt * kh * qz;
-            // keep the hourglass energy ½|Q|²/k below `hourglass_energy_cap` of the element's
-            // elastic energy: where material streams through an Eulerian element the stiffness
-            // history would otherwise grow without bound
-            if hg_cap.is_finite() {
-                let e_el = vol * self.mat.elastic_energy_density(s) + 1e-12 * m_mod * vol * 1e-6;
-                let e_hg = 0.5 * (h[0] * h[0] + h[1] * h[1]) / kh.max(1e-300);
-                if e_hg > hg_cap * e_el {
-                    let f = (hg_cap * e_el / e_hg).sqrt();
-                    h[0] *= f;
-                    h[1] *= f;
-                }
-            }
-            // viscous part (Flanagan–Belytschko viscous form, no state): ε_v ρ c r̄ L per radian
-            let cv = hg_visc * rho * c * k.r_bar * le;
-            let (hr, hz) = (h[0] + cv * qr, h[1] + cv * qz);
-            let wg = 0.25 * self.emass[e] * GRAVITY * self.gravity_scale[self.layer[e]];
-            for a in 0..4 {
-                fr[a] -= hr * gam[a];
-                fz[a] -= hz * gam[a] + wg;
-                let n = q[a];
-                self.f[n][0] += fr[a];
-                self.f[n][1] += fz[a];
-            }
-            let dt_e = damp_dt * critical_step(le, c, dkk, b1, b2);
-            if dt_e < dt_min {
-                dt_min = dt_e;
-                dt_arg = e;
-                dt_dkk = dkk;
             }
         }
-        self.dt_element = dt_arg;
-        self.dt_element_dkk = dt_dkk;
-        self.element_steps += n_active;
-        self.disconnected_now = n_disconnected;
-        // nodes: velocity, damping, contact, position
         let damp = 1.0 / (1.0 + self.damping * dt);
-        let mu_floor = self.wall_mu(self.wall.transition_z + 1.0);
-        let nz = self.mesh.nz;
-        let stride = self.mesh.nr + 1;
-        let mut floor_force = 0.0;
-        let mut insert_force_z = 0.0;
-        let mut support = 0.0;
-        // the insert is taken as steel, like the hopper wall
-        let mu_insert = self.scene.bulk.mu_hopper();
-        let mut vmax2: f64 = 0.0;
         for n in 0..self.x.len() {
-            let m = self.mass[n];
-            if m <= 0.0 {
-                continue;
-            }
-            let mi = self.imass[n] * ms;
-            let mut vn = [
-                (self.v[n][0] + dt * self.f[n][0] / mi) * damp,
-                (self.v[n][1] + dt * self.f[n][1] / mi) * damp,
-            ];
-            let role = self.role[n];
-            if role & AXIS != 0 {
-                vn[0] = 0.0;
-            }
-            let free_vz = vn[1];
-            if (role & FLOOR != 0 || (role & OUTLET != 0 && !self.outlet_open))
-                && let Some(cf) =
-                    kinematic_contact(self.x[n], &mut vn, mi, dt, [0.0, 0.0], [0.0, -1.0], mu_floor)
-            {
-                floor_force += cf.normal;
-            }
-            if role & OUTLET != 0 && self.outlet_open {
-                // Eulerian outflow face: the free-fall arch speed (see `FreeFallOutlet`)
-                vn[1] = -self.outlet_scale * self.outlet.speed_at(self.x[n][0]);
-            }
-            if role & WALL != 0 {
-                let xp = [self.x[n][0] + dt * vn[0], self.x[n][1] + dt * vn[1]];
-                let (c, nrm, _) = self.wall.closest(xp);
-                let mu = self.wall_mu(self.x[n][1]);
-                if let Some(cf) = kinematic_contact(self.x[n], &mut vn, mi, dt, c, nrm, mu) {
-                    let j = n / stride;
-                    if j <= nz {
-                        self.acc_n[j] += cf.normal;
-                        // friction on the wall, positive downwards (the solid drags the wall down)
-                        self.acc_s[j] -= cf.shear;
-                    }
-                }
-            }
-            if role & INSERT != 0
-                && let Some(o) = self.mesh.cut.as_ref().map(|c| &c.outline)
-            {
-                let xp = [self.x[n][0] + dt * vn[0], self.x[n][1] + dt * vn[1]];
-                let (c, nrm, _) = o.closest(xp);
-                let vz_before = vn[1];
-                if kinematic_contact(self.x[n], &mut vn, mi, dt, c, nrm, mu_insert).is_some() {
-                    // the insert takes what the contact takes from the node
-                    insert_force_z -= mi * (vn[1] - vz_before) / dt;
-                }
-            }
-            if role & AXIS != 0 {
-                vn[0] = 0.0;
-            }
-            if role & OUTLET == 0 || !self.outlet_open {
-                support += mi * (vn[1] - free_vz) / dt;
-            }
-            vmax2 = vmax2.max(vn[0] * vn[0] + vn[1] * vn[1]);
-            self.v[n] = vn;
-            self.x[n][0] += dt * vn[0];
-            self.x[n][1] += dt * vn[1];
+            self.update_node(n, dt, 1.0, damp, c, sums);
         }
-        self.floor_force += floor_force;
-        self.insert_force_z += insert_force_z;
-        self.support_force += support;
-        self.max_speed_estimate = vmax2.sqrt();
         self.acc_count += 1;
         self.t += dt;
         self.steps += 1;
-        if dt_min.is_finite() && dt_min > 0.0 {
-            self.dt_limit = self.safety * dt_min;
-            self.dt = self.choose_dt(self.dt_limit);
+    }
+
+    /// Fine step `s` of a subcycled cycle: the elements and nodes of the levels due at s. An
+    /// element due at s reads a node of a coarser level at its position interpolated to the
+    /// present time (linear: the node's velocity is constant over its step).
+    fn fine_step_levels(
+        &mut self,
+        s: u32,
+        elements: &[Vec<usize>],
+        nodes: &[Vec<usize>],
+        c: &StepConstants,
+        sums: &mut StepSums,
+    ) {
+        let dt = self.dt;
+        for f in self.f.iter_mut() {
+            *f = [0.0; 2];
+        }
+        for (k, list) in elements.iter().enumerate() {
+            if !Subcycles::due(s, k as u8) {
+                continue;
+            }
+            for &e in list {
+                let q = self.quads[e];
+                let mut p = [[0.0; 2]; 4];
+                for a in 0..4 {
+                    let n = q[a];
+                    let period = 1u32 << self.sub.node_level[n];
+                    let ahead = (period - s % period) % period;
+                    // x is the node's position at the end of its step: back to now
+                    let back = ahead as f64 * dt;
+                    p[a] = [self.x[n][0] - back * self.v[n][0], self.x[n][1] - back * self.v[n][1]];
+                }
+                let h = self.t - self.sub.t_last[e];
+                let (mut vr, mut vz) = ([0.0; 4], [0.0; 4]);
+                if h > 0.0 {
+                    // the nodes' mean velocity since the element's last update
+                    for a in 0..4 {
+                        vr[a] = (p[a][0] - self.sub.x_last[e][a][0]) / h;
+                        vz[a] = (p[a][1] - self.sub.x_last[e][a][1]) / h;
+                    }
+                }
+                let h = if h > 0.0 { h } else { dt };
+                if let Some((fr, fz)) = self.update_element(e, &p, h, &vr, &vz, c, sums) {
+                    for a in 0..4 {
+                        self.f[q[a]][0] += fr[a];
+                        self.f[q[a]][1] += fz[a];
+                    }
+                }
+                self.sub.x_last[e] = p;
+                self.sub.t_last[e] = self.t;
+            }
+        }
+        for (k, list) in nodes.iter().enumerate() {
+            if !Subcycles::due(s, k as u8) {
+                continue;
+            }
+            let w = (1u32 << k) as f64;
+            let h = w * dt;
+            let damp = 1.0 / (1.0 + self.damping * h);
+            for &n in list {
+                self.update_node(n, h, w, damp, c, sums);
+            }
+        }
+        self.acc_count += 1;
+        self.t += dt;
+        self.steps += 1;
+    }
+
+    /// Updates element e's stress over h seconds from its nodes' velocities (Jaumann rate,
+    /// Drucker–Prager return, bulk viscosity, stiffness damping, hourglass control) and returns its
+    /// nodal forces (gravity included), N/rad; `None` for an inverted element.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn update_element(
+        &mut self,
+        e: usize,
+        p: &[[f64; 2]; 4],
+        h: f64,
+        vr: &[f64; 4],
+        vz: &[f64; 4],
+        c: &StepConstants,
+        sums: &mut StepSums,
+    ) -> Option<([f64; 4], [f64; 4])> {
+        sums.updates += 1;
+        let (b1, b2) = c.bulk_viscosity;
+        let m_mod = c.m_mod;
+        let r = [p[0][0], p[1][0], p[2][0], p[3][0]];
+        let z = [p[0][1], p[1][1], p[2][1], p[3][1]];
+        let k = Kinematics::of(&r, &z);
+        if k.area <= 0.0 || k.r_bar <= 0.0 {
+            self.inverted += 1;
+            return None;
+        }
+        let rho_bulk = c.rho_bulk;
+        let wg = 0.25 * self.emass[e] * GRAVITY * self.gravity_scale[self.layer[e]];
+        // only in the Eulerian lower part of the mesh (fixed control volumes, whose density is
+        // the packing's): in the Lagrangian upper part an element's density also reflects the
+        // mesh motion, and a loosened free-surface element would let its nodes fall freely
+        let disconnected = self.outlet_open
+            && self.opts.disconnect_density_fraction > 0.0
+            && e / self.mesh.nr < self.eulerian_rows
+            && self.emass[e] < self.opts.disconnect_density_fraction * rho_bulk * k.volume();
+        if disconnected {
+            sums.disconnected += 1;
+        }
+        // a free-falling element compacted beyond the bulk density is in contact again (the
+        // grains above the arch fall onto it): it carries stress, and sets the step
+        let falling = c.free_fall_zone && self.free_fall[e] && self.emass[e] < rho_bulk * k.volume();
+        if disconnected || falling {
+            // below the free-fall arch, or loosened below the disconnection density, the grains
+            // move without enduring contacts: no stress, no viscosity, no hourglass resistance;
+            // only their weight acts on the nodes (and they set no stable-step limit)
+            self.stress[e] = [0.0; 4];
+            self.hg[e] = [0.0; 2];
+            if self.sub.max_level > 0 {
+                // it may carry stress again within the cycle: its level is that of the loosest
+                // density at which it does
+                let rho_min = self.opts.disconnect_density_fraction.clamp(0.05, 1.0) * rho_bulk;
+                let cw = (c.m_mod / (rho_min * c.ms * self.mscale[e])).sqrt();
+                let le = k.characteristic_length(&r, &z);
+                self.sub.dt_stable[e] = c.damp_dt * critical_step(le, cw, 0.0, c.bulk_viscosity.0, 0.0);
+            }
+            return Some(([0.0; 4], [-wg; 4]));
+        }
+        let vol = k.volume();
+        // an element emptied at the outlet keeps a floor on its density for the wave speed
+        let rho = (self.emass[e] / vol).max(0.05 * rho_bulk);
+        let (d, w) = k.rates(vr, vz);
+        // Jaumann rate: σ̇ = C:D + Wσ − σW
+        let s = &mut self.stress[e];
+        let (srr, szz, srz) = (s[0], s[1], s[3]);
+        s[0] += h * 2.0 * w * srz;
+        s[1] -= h * 2.0 * w * srz;
+        s[3] += h * w * (szz - srr);
+        let de = [d[0] * h, d[1] * h, d[2] * h, d[3] * h];
+        let (dl, _) = self.mat.update_at(s, &de, self.eps_p[e]);
+        self.eps_p[e] += dl;
+        let cw = (m_mod / (rho * c.ms * self.mscale[e])).sqrt();
+        let le = k.characteristic_length(&r, &z);
+        let dkk = d[0] + d[1] + d[2];
+        let qbv = bulk_viscosity(rho, le, cw, dkk, b1, b2);
+        // stiffness-proportional (Rayleigh β) damping stress β C:D, β = ξ L / c (ξ of critical
+        // at the element's own frequency ω ≈ 2c/L): damps element-scale noise, not the flow
+        let beta = c.xi_k * le / cw;
+        let lam_d = beta * (m_mod - 2.0 * c.g2) * dkk;
+        let g2d = beta * c.g2;
+        let sig = [
+            s[0] - qbv + lam_d + g2d * d[0],
+            s[1] - qbv + lam_d + g2d * d[1],
+            s[2] - qbv + lam_d + g2d * d[2],
+            s[3] + g2d * d[3],
+        ];
+        let (mut fr, mut fz) = k.internal_forces(&sig);
+        // Flanagan–Belytschko stiffness hourglass control: Q̇ = k q, f_a = −Q γ_a
+        let gam = k.hourglass_gamma(&r, &z);
+        let mut qr = 0.0;
+        let mut qz = 0.0;
+        for a in 0..4 {
+            qr += gam[a] * vr[a];
+            qz += gam[a] * vz[a];
+        }
+        let kh = k.hourglass_stiffness(c.kappa, m_mod);
+        let hgs = &mut self.hg[e];
+        hgs[0] += h * kh * qr;
+        hgs[1] += h * kh * qz;
+        // keep the hourglass energy ½|Q|²/k below `hourglass_energy_cap` of the element's
+        // elastic energy: where material streams through an Eulerian element the stiffness
+        // history would otherwise grow without bound
+        if c.hg_cap.is_finite() {
+            let e_el = vol * self.mat.elastic_energy_density(&self.stress[e]) + 1e-12 * m_mod * vol * 1e-6;
+            let e_hg = 0.5 * (hgs[0] * hgs[0] + hgs[1] * hgs[1]) / kh.max(1e-300);
+            if e_hg > c.hg_cap * e_el {
+                let f = (c.hg_cap * e_el / e_hg).sqrt();
+                hgs[0] *= f;
+                hgs[1] *= f;
+            }
+        }
+        // viscous part (Flanagan–Belytschko viscous form, no state): ε_v ρ c r̄ L per radian
+        let cv = c.hg_visc * rho * cw * k.r_bar * le;
+        let (hr, hz) = (hgs[0] + cv * qr, hgs[1] + cv * qz);
+        for a in 0..4 {
+            fr[a] -= hr * gam[a];
+            fz[a] -= hz * gam[a] + wg;
+        }
+        let dt_e = c.damp_dt * critical_step(le, cw, dkk, b1, b2);
+        self.sub_dt_stable(e, dt_e);
+        if dt_e < sums.dt_min {
+            sums.dt_min = dt_e;
+            sums.dt_arg = e;
+            sums.dt_dkk = dkk;
+        }
+        Some((fr, fz))
+    }
+
+    #[inline]
+    fn sub_dt_stable(&mut self, e: usize, dt_e: f64) {
+        if self.sub.max_level > 0 {
+            self.sub.dt_stable[e] = dt_e;
         }
     }
+
+    /// Integrates node n over h seconds (velocity, damping, contact with the walls, the floor,
+    /// the outlet and the insert, position); its contact forces count `w` fine steps.
+    #[inline]
+    fn update_node(&mut self, n: usize, dt: f64, w: f64, damp: f64, c: &StepConstants, sums: &mut StepSums) {
+        let m = self.mass[n];
+        if m <= 0.0 {
+            return;
+        }
+        let mi = self.imass[n] * c.ms;
+        // mass-proportional damping acts on the velocity the node has, not on the force's
+        // increment: at rest the contacts then take the whole force (damping the increment too
+        // measured the walls' load low by the factor 1/(1 + η h))
+        let mut vn =
+            [self.v[n][0] * damp + dt * self.f[n][0] / mi, self.v[n][1] * damp + dt * self.f[n][1] / mi];
+        let role = self.role[n];
+        if role & AXIS != 0 {
+            vn[0] = 0.0;
+        }
+        let free_vz = vn[1];
+        if (role & FLOOR != 0 || (role & OUTLET != 0 && !self.outlet_open))
+            && let Some(cf) =
+                kinematic_contact(self.x[n], &mut vn, mi, dt, [0.0, 0.0], [0.0, -1.0], c.mu_floor)
+        {
+            sums.floor += w * cf.normal;
+        }
+        if role & OUTLET != 0 && self.outlet_open {
+            // Eulerian outflow face: the free-fall arch speed (see `FreeFallOutlet`)
+            vn[1] = -self.outlet_scale * self.outlet.speed_at(self.x[n][0]);
+        }
+        if role & WALL != 0 {
+            let xp = [self.x[n][0] + dt * vn[0], self.x[n][1] + dt * vn[1]];
+            let (cp, nrm, _) = self.wall.closest(xp);
+            let mu = self.wall_mu(self.x[n][1]);
+            if let Some(cf) = kinematic_contact(self.x[n], &mut vn, mi, dt, cp, nrm, mu) {
+                let j = n / (self.mesh.nr + 1);
+                if j <= self.mesh.nz {
+                    self.acc_n[j] += w * cf.normal;
+                    // friction on the wall, positive downwards (the solid drags the wall down)
+                    self.acc_s[j] -= w * cf.shear;
+                }
+            }
+        }
+        if role & INSERT != 0
+            && let Some(o) = self.mesh.cut.as_ref().map(|c| &c.outline)
+        {
+            let xp = [self.x[n][0] + dt * vn[0], self.x[n][1] + dt * vn[1]];
+            let (cp, nrm, _) = o.closest(xp);
+            let vz_before = vn[1];
+            if kinematic_contact(self.x[n], &mut vn, mi, dt, cp, nrm, c.mu_insert).is_some() {
+                // the insert takes what the contact takes from the node
+                sums.insert_z -= w * mi * (vn[1] - vz_before) / dt;
+            }
+        }
+        if role & AXIS != 0 {
+            vn[0] = 0.0;
+        }
+        if role & OUTLET == 0 || !self.outlet_open {
+            sums.support += w * mi * (vn[1] - free_vz) / dt;
+        }
+        let v2 = vn[0] * vn[0] + vn[1] * vn[1];
+        if role & OUTLET != 0 && self.outlet_open {
+            sums.vmax2_outlet = sums.vmax2_outlet.max(v2);
+        } else {
+            sums.vmax2 = sums.vmax2.max(v2);
+        }
+        self.v[n] = vn;
+        self.x[n][0] += dt * vn[0];
+        self.x[n][1] += dt * vn[1];
+    }
+}
+
+/// Fine steps taken without subcycling after a cycle in which an element's stable step fell below
+/// the step in use.
+const SINGLE_STEPS_AFTER_OVERSHOOT: u32 = 64;
+
+/// What a step needs of the options and the material, evaluated once per step.
+struct StepConstants {
+    bulk_viscosity: (f64, f64),
+    m_mod: f64,
+    kappa: f64,
+    hg_visc: f64,
+    free_fall_zone: bool,
+    hg_cap: f64,
+    g2: f64,
+    xi_k: f64,
+    damp_dt: f64,
+    ms: f64,
+    rho_bulk: f64,
+    mu_floor: f64,
+    mu_insert: f64,
+}
+
+/// What a step accumulates over its elements and nodes.
+#[derive(Default)]
+struct StepSums {
+    dt_min: f64,
+    dt_arg: usize,
+    dt_dkk: f64,
+    updates: u64,
+    disconnected: u64,
+    floor: f64,
+    insert_z: f64,
+    support: f64,
+    /// Largest squared speed of the solid's nodes and of the (prescribed) outlet nodes, m²/s².
+    vmax2: f64,
+    vmax2_outlet: f64,
 }

@@ -6,9 +6,13 @@ use super::*;
 use crate::scene::{Resolution, resolve_preset};
 
 fn edinburgh_discharging() -> FemSolver {
+    edinburgh_discharging_with(FemOptions::default())
+}
+
+fn edinburgh_discharging_with(opts: FemOptions) -> FemSolver {
     let scene = resolve_preset("edinburgh-flat").unwrap();
     let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
-    let mut s = FemSolver::with_options(&scene, &run, FemOptions::default()).unwrap();
+    let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
     s.open_outlet();
     s
 }
@@ -66,10 +70,11 @@ fn selective_mass_scaling_reaches_the_requested_step_on_the_small_elements_only(
 /// targets kept (free-surface heights were taken as they were), the top elements of the axis
 /// column sheared, their characteristic length fell and the stable step shrank (6.9e-5 s to
 /// 2.8e-5 s, then "collapsed"). The targets now even out any surface slope steeper than the
-/// angle of repose, keeping the volume under the surface.
+/// angle of repose, keeping the volume under the surface. (The columns now fan out above the
+/// outlet by default; the narrow columns up to the surface are built here without the fan.)
 #[test]
 fn a_pit_at_the_axis_of_the_free_surface_does_not_shear_the_axis_column() {
-    let mut s = edinburgh_discharging();
+    let mut s = edinburgh_discharging_with(FemOptions { fan_out: None, ..FemOptions::default() });
     let (nr, nz) = (s.mesh.nr, s.mesh.nz);
     let top_axis = s.mesh.node(0, nz);
     s.x[top_axis][1] -= 0.05;
@@ -184,4 +189,35 @@ fn a_loosened_element_carries_no_stress() {
     assert_eq!(s.stress[loose], [0.0; 4]);
     assert!(s.stress[dense][1] < -1000.0);
     assert!(s.disconnected_now >= 1);
+}
+
+/// The subcycling levels of the discharging Edinburgh mesh: every element stepped less often
+/// than the fine step (level L > 0) keeps 2^L Δt within the safety factor of its own stable step
+/// (level 0 is the fine step, which the stress-carrying elements set as without subcycling;
+/// a stress-free element there may reconnect denser), an element runs at the level of its finest
+/// node, and the levels are used — most elements well above the outlet step at least four
+/// times less often than those round the outlet.
+#[test]
+fn subcycling_levels_keep_every_element_within_its_stable_step() {
+    let mut s = edinburgh_discharging();
+    assert_eq!(s.sub.max_level, 3);
+    // the whole silo filled (layers placed at once: the levels depend on the mesh, not the load)
+    for k in 1..s.layer_ramp.len() {
+        s.activate_layer(k);
+    }
+    for _ in 0..3 {
+        s.step();
+    }
+    s.assign_levels();
+    let mut at_level = [0usize; 4];
+    for e in (0..s.quads.len()).filter(|&e| s.active[e]) {
+        let l = s.sub.level[e];
+        let step = f64::from(1u32 << l) * s.dt;
+        assert!(l == 0 || step <= s.safety * s.sub.dt_stable[e] * (1.0 + 1e-9), "element {e} level {l}");
+        let finest = s.quads[e].iter().map(|&n| s.sub.node_level[n]).min().unwrap();
+        assert_eq!(l, finest);
+        at_level[l as usize] += 1;
+    }
+    let n: usize = at_level.iter().sum();
+    assert!(at_level[0] > 0 && at_level[2] + at_level[3] > n / 2, "{at_level:?}");
 }

@@ -1,0 +1,130 @@
+//! Subcycling by nodal partition (Belytschko, Yen & Mullen 1979, CMAME 17:259 "mixed methods for
+//! time integration"): a node whose elements all have stable steps of at least 2^L times the
+//! smallest is integrated with 2^L fine steps at once; an element is updated at the rate of its
+//! finest node, reading its coarser nodes at their positions interpolated linearly to the present
+//! (exact for central differences, whose velocity is constant over a step), so no node is ever
+//! integrated with a stale force. One `step` is a cycle of 2^L_max fine steps, at whose start
+//! every element and node is in step.
+//!
+//! An element updated after h seconds takes its strain increment from the displacement of its
+//! nodes since its last update, (x − x_last) / h: its true mean rate over its own interval.
+
+use super::*;
+
+/// Per element and node: the subcycling levels and what an element holds between its updates.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Subcycles {
+    /// Highest level of this run (0: no subcycling; every element every step).
+    pub max_level: u8,
+    /// Element levels: updated every 2^L fine steps.
+    pub level: Vec<u8>,
+    /// Node levels: the lowest level of the node's active elements.
+    pub node_level: Vec<u8>,
+    /// Active elements and nodes (with mass) of each level, rebuilt at each cycle's start.
+    pub elements: Vec<Vec<usize>>,
+    pub nodes: Vec<Vec<usize>>,
+    /// The element's node positions and the time at its last update.
+    pub x_last: Vec<[[f64; 2]; 4]>,
+    pub t_last: Vec<f64>,
+    /// The element's stable step at its last update, s (0: never updated).
+    pub dt_stable: Vec<f64>,
+    /// Fine steps still to take without subcycling, and how often a cycle overshot (an element's
+    /// stable step fell below the fine step during it).
+    pub single_steps_left: u32,
+    pub overshoots: u64,
+}
+
+impl Subcycles {
+    pub fn new(max_level: u8, elements: usize) -> Subcycles {
+        Subcycles {
+            max_level,
+            level: vec![0; elements],
+            node_level: Vec::new(),
+            elements: vec![Vec::new(); max_level as usize + 1],
+            nodes: vec![Vec::new(); max_level as usize + 1],
+            x_last: vec![[[0.0; 2]; 4]; elements],
+            t_last: vec![0.0; elements],
+            dt_stable: vec![0.0; elements],
+            single_steps_left: 0,
+            overshoots: 0,
+        }
+    }
+
+    /// Whether elements of level `k` are updated at fine step `s` of a cycle.
+    #[inline]
+    pub fn due(s: u32, k: u8) -> bool {
+        s & ((1u32 << k) - 1) == 0
+    }
+}
+
+impl FemSolver {
+    /// The subcycling levels of the next cycle: a node gets the highest L with 2^L Δt ≤ α Δt_e
+    /// for all its active elements (Δt the fine step, α the safety factor, Δt_e an element's
+    /// stable step), an element the lowest level of its nodes.
+    pub(super) fn assign_levels(&mut self) {
+        let kmax = self.sub.max_level;
+        let dt = self.dt;
+        let safety = self.safety;
+        let sub = &mut self.sub;
+        sub.node_level.clear();
+        sub.node_level.resize(self.x.len(), kmax);
+        for list in sub.elements.iter_mut().chain(sub.nodes.iter_mut()) {
+            list.clear();
+        }
+        for e in 0..self.quads.len() {
+            if !self.active[e] {
+                continue;
+            }
+            // the highest level whose step fits
+            let ratio = safety * sub.dt_stable[e] / dt;
+            let mut l = 0;
+            while l < kmax && ratio >= f64::from(2u32 << l) {
+                l += 1;
+            }
+            for n in self.quads[e] {
+                sub.node_level[n] = sub.node_level[n].min(l);
+            }
+        }
+        for e in 0..self.quads.len() {
+            if self.active[e] {
+                let l = self.quads[e].iter().map(|&n| sub.node_level[n]).min().unwrap_or(0);
+                sub.level[e] = l;
+                sub.elements[l as usize].push(e);
+            }
+        }
+        for n in 0..self.x.len() {
+            if self.mass[n] > 0.0 {
+                sub.nodes[sub.node_level[n] as usize].push(n);
+            }
+        }
+    }
+
+    /// After single steps (every element updated from its nodes' velocities over the last step),
+    /// each element's history is that last step.
+    pub(super) fn resync_element_history(&mut self) {
+        for e in 0..self.quads.len() {
+            self.sub.t_last[e] = self.t - self.dt;
+            for (a, &n) in self.quads[e].iter().enumerate() {
+                self.sub.x_last[e][a] =
+                    [self.x[n][0] - self.dt * self.v[n][0], self.x[n][1] - self.dt * self.v[n][1]];
+            }
+        }
+    }
+
+    /// After the nodes were moved other than by the integration (ALE remap, a new layer), each
+    /// element's last-update positions are set back along the nodes' present velocities, so that
+    /// its next strain increment comes from those velocities (as without subcycling).
+    pub(super) fn reset_element_history(&mut self, elements: std::ops::Range<usize>) {
+        if self.sub.max_level == 0 {
+            return;
+        }
+        for e in elements {
+            let h = (self.t - self.sub.t_last[e]).max(0.0);
+            let h = if h > 0.0 { h } else { self.dt };
+            self.sub.t_last[e] = self.t - h;
+            for (a, &n) in self.quads[e].iter().enumerate() {
+                self.sub.x_last[e][a] = [self.x[n][0] - h * self.v[n][0], self.x[n][1] - h * self.v[n][1]];
+            }
+        }
+    }
+}
