@@ -41,9 +41,19 @@
 //!   (Beverloo 108 flat) to 10 % in 2.7 s.
 //!   A cohesion that bridges the outlet by Jenike's criterion (B_c = H(θ) σ_c / γ) is named in
 //!   the warnings: the León wheat's 2 kPa bridges 0.35 m and the continuum jams, as it should.
-//! - Speed: ~7e6 element-steps/s on one core; Edinburgh coarse filling + storage + discharge to
-//!   1 % takes 50 s wall, to 10 % 531 s (4.87e6 steps × 690 elements, 6.3e6 element-steps/s),
-//!   far from the 30 s asked. Selective mass scaling
+//! - Speed: ~7e6 element updates/s on one core. The step is set by the few elements round the
+//!   outlet, so elements are subcycled (`solver::subcycle`, nodal partition: each node takes 2^L
+//!   fine steps at once where all its elements allow it, an element is updated at its finest
+//!   node's rate and reads coarser nodes interpolated; three levels on a flat floor, two in a
+//!   hopper, whose outlet elements are compressed in bursts that outran a longer cycle), and over
+//!   a refined flat outlet the columns fan out to even widths between 8 and 30 outlet radii
+//!   (`FemOptions::fan_out`; fanning out between 2 and 8 radii the mesh held an arch and jammed,
+//!   between 4 and 16 the flow channel met the wall at 0.40–0.47 m against 0.47–0.75 m without
+//!   the fan), so that only the elements round the outlet keep the outlet's step: Edinburgh
+//!   coarse updates a third of its element-steps. A cycle in which an element's stable step fell below the fine step is
+//!   followed by 64 single steps. Before subcycling, Edinburgh coarse filling + storage +
+//!   discharge to 10 % took 531 s wall (4.87e6 steps × 690 elements), far from the 30 s asked.
+//!   Selective mass scaling
 //!   (`FemOptions::mass_scaling_step_s`, on request, stated in the warnings) does not help: the
 //!   outflow is inertia-driven in the converging zone over the outlet, so doubling the step
 //!   (4× inertia on 68 outlet elements, 1 % of the mass) halves the rate (0.35 against

@@ -100,7 +100,7 @@ impl Default for FemOptions {
             fcb_window_s: 2.0,
             max_discharge_time_s: 3000.0,
             subcycle_levels: 3,
-            fan_out: Some([4.0, 16.0]),
+            fan_out: Some([8.0, 30.0]),
         }
     }
 }
