@@ -186,7 +186,7 @@ fn the_solid_flows_round_the_insert_and_none_enters_it() {
 
 /// Subcycling (elements stepped at 2^L times the smallest stable step, by nodal partition) must
 /// not change the answer, only its cost. The short column on its refined discharge mesh (four
-/// elements across the outlet radius, the columns fanning out above it), filled, stored and
+/// elements across the outlet radius, their columns up to the surface), filled, stored and
 /// discharged for 0.4 s with and without it: the same stored wall pressure (0.01 % measured), the
 /// same outflow (0.8 %), mass conserved, no inverted element, and a fifth fewer element updates.
 /// Two things broke on the way: holding a coarse element's forces between its updates diverged

@@ -458,7 +458,8 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
         /// Wherever the TUI's slider puts an insert (any preset, either insert kind, any height and
-        /// diameter the slider allows, cone angles 5–85°), the cut grid is valid: the insert's void block is not
+        /// diameter the slider allows, cone angles 5–85°, discharge meshes with and without the
+        /// columns fanning out over a flat outlet), the cut grid is valid: the insert's void block is not
         /// empty, every element of the solid is convex and counter-clockwise at its reference
         /// position, the outline's nodes lie on the outline, and the layer rows still rise.
         #[test]
@@ -468,6 +469,7 @@ mod tests {
             height in 0.0f64..1.0,
             diameter in 0.0f64..1.0,
             discharge in proptest::bool::ANY,
+            fan in proptest::bool::ANY,
             top_angle in 5.0f64..85.0,
             bottom_angle in 20.0f64..85.0,
             bottom_fraction in 0.0f64..0.9,
@@ -495,7 +497,7 @@ mod tests {
             if discharge {
                 sizes.outlet_elements = 4;
                 sizes.hopper_first_row_m = Some(0.1 * g.outlet_diameter());
-                sizes.fan_out = crate::fem::FemOptions::default().fan_out;
+                sizes.fan_out = fan.then_some([8.0, 30.0]);
             }
             let m = Mesh::build_with(g, sizes, 8);
             let c = m.cut.as_ref().unwrap();

@@ -45,14 +45,17 @@
 //!   outlet, so elements are subcycled (`solver::subcycle`, nodal partition: each node takes 2^L
 //!   fine steps at once where all its elements allow it, an element is updated at its finest
 //!   node's rate and reads coarser nodes interpolated; three levels on a flat floor, two in a
-//!   hopper, whose outlet elements are compressed in bursts that outran a longer cycle), and over
-//!   a refined flat outlet the columns fan out to even widths between 8 and 30 outlet radii
-//!   (`FemOptions::fan_out`; fanning out between 2 and 8 radii the mesh held an arch and jammed,
-//!   between 4 and 16 the flow channel met the wall at 0.40–0.47 m against 0.47–0.75 m without
-//!   the fan), so that only the elements round the outlet keep the outlet's step: Edinburgh
-//!   coarse updates a third of its element-steps. A cycle in which an element's stable step fell below the fine step is
-//!   followed by 64 single steps. Before subcycling, Edinburgh coarse filling + storage +
-//!   discharge to 10 % took 531 s wall (4.87e6 steps × 690 elements), far from the 30 s asked.
+//!   hopper, whose outlet elements are compressed in bursts that outran a longer cycle). A cycle
+//!   in which an element's stable step fell below the fine step is followed by 64 single steps.
+//!   Edinburgh coarse filling + storage + discharge to 10 %: 332 s wall against 546 s for the
+//!   same run before subcycling, side by side on this machine — still far from the 30 s asked.
+//!   On the refined flat outlet the axis columns run up to the surface, so half the elements
+//!   keep the outlet's step; letting the columns fan out above the outlet (`FemOptions::fan_out`,
+//!   on request) updates a third of the element-steps and is 2.6× faster, but biases the wall
+//!   pressure inside the fan (−11 % at 0.35 m against the medium mesh at 2 % discharged, where
+//!   the coarse mesh without it is within 2 % at all seven levels). In corn's hopper subcycling
+//!   gains nothing (the outlet's bursts keep it single-stepping: 28 s against 26 s for 10 s of
+//!   discharge); in the classroom hopper 1.4×.
 //!   Selective mass scaling
 //!   (`FemOptions::mass_scaling_step_s`, on request, stated in the warnings) does not help: the
 //!   outflow is inertia-driven in the converging zone over the outlet, so doubling the step

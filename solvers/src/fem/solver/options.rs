@@ -70,7 +70,10 @@ pub struct FemOptions {
     /// (2^L fine steps) at the earliest.
     pub subcycle_levels: u8,
     /// On a flat floor refined for discharge, the heights between which the columns widen above
-    /// the outlet (`Mesh::xi_top`), in outlet radii; `None`: no fan.
+    /// the outlet (`Mesh::xi_top`), in outlet radii; `None` (the default): no fan. On request
+    /// only: `Some([8.0, 30.0])` makes Edinburgh coarse discharge 2.6× faster with subcycling
+    /// (which then updates a third of the element-steps), but against the medium mesh without it
+    /// the coarse discharge pressure is 11 % low at 0.35 m, inside the fan (2 % without the fan).
     pub fan_out: Option<[f64; 2]>,
 }
 
@@ -100,7 +103,7 @@ impl Default for FemOptions {
             fcb_window_s: 2.0,
             max_discharge_time_s: 3000.0,
             subcycle_levels: 3,
-            fan_out: Some([8.0, 30.0]),
+            fan_out: None,
         }
     }
 }
