@@ -80,7 +80,9 @@
 //!   the preset's reading of "at the transition"; with the insert's underside at the transition
 //!   T1 is 7–13 % lower (medium 5.54 / 5.79 against 6.05 / 6.64 kPa, mean / peak).
 //!   An inverted cone 1.5 outlet diameters over Edinburgh's outlet throttles the outflow to
-//!   0.40 kg/s (0.69–0.73 without) and runs 30 s of discharge without NaN or inverted elements.
+//!   0.43–0.48 kg/s over the first 30 s (0.70 without; the mean over a start-up this short
+//!   moves by 10–15 % with the remap schedule or subcycling) and runs without NaN or inverted
+//!   elements.
 
 pub mod ale;
 pub mod contact;
