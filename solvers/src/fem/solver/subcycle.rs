@@ -102,13 +102,9 @@ impl FemSolver {
     /// After single steps (every element updated from its nodes' velocities over the last step),
     /// each element's history is that last step.
     pub(super) fn resync_element_history(&mut self) {
-        for e in 0..self.quads.len() {
-            self.sub.t_last[e] = self.t - self.dt;
-            for (a, &n) in self.quads[e].iter().enumerate() {
-                self.sub.x_last[e][a] =
-                    [self.x[n][0] - self.dt * self.v[n][0], self.x[n][1] - self.dt * self.v[n][1]];
-            }
-        }
+        let last = self.t - self.dt;
+        self.sub.t_last.iter_mut().for_each(|t| *t = last);
+        self.reset_element_history(0..self.quads.len());
     }
 
     /// After the nodes were moved other than by the integration (ALE remap, a new layer), each
