@@ -25,13 +25,12 @@
 //!   targets now even out any free-surface slope steeper than the angle of repose (volume kept,
 //!   the fields of the targets without the limiter carried over, so the avalanche neither
 //!   compacts nor loosens; `limit_surface_slope`, `avalanche_fields`), reported in the warnings.
-//!   Edinburgh coarse (690 elements) now discharges to 30 % (668 kg in 923 s, 0.72 kg/s; Beverloo
-//!   0.80, Oldal 0.81) with no NaN and no inverted element; the step stays within 5.4–7.3e-5 s
-//!   (5.6–6.4e-5 s after 10 %); mass balance 4e-13; hourglass/elastic energy 0.06 at the end.
-//!   The flow channel meets the wall at 0.47–0.70 m (median 0.54 m over the 2 s windows after
-//!   10 % discharged; seed 001: 0.7 m). Discharge/filling wall pressure averaged from the opening
-//!   to 1 % discharged: 1.24–1.29 at A5…G5 (1.39 at H5); to 10 %: 1.21–1.22 at 0.35/1.05/2.1 m;
-//!   averaged to 30 % it falls to 0.97–1.09 at A5…F5 as the fill level sinks.
+//!   Edinburgh coarse (690 elements) discharges to 30 % (668 kg in 958 s, 0.70 kg/s; Beverloo
+//!   0.80, Oldal 0.81) with no NaN and no inverted element; the step stays within 5.3–6.9e-5 s;
+//!   mass balance 2e-13; hourglass/elastic energy 0.06 at the end. The flow channel meets the
+//!   wall at 0.44–0.75 m (median 0.54 m over the 2 s windows after 10 % discharged; seed 001:
+//!   0.7 m). Discharge/filling wall pressure averaged from the opening to 10 %: 1.15–1.23 at
+//!   A5…H5; averaged to 30 % it falls to 0.85–1.10 at A5…G5 as the fill level sinks.
 //! - Hoppers: a discharging hopper run grades its rows from a first row of 0.2 outlet radii
 //!   (`FemOptions::discharge_hopper_first_row`; a first row taller than the outlet held an
 //!   element-scale plate over the emptied outlet row and jammed), and a free-fall element
