@@ -225,3 +225,36 @@ fn subcycling_levels_keep_every_element_within_its_stable_step() {
     let share = work as f64 / (8 * n) as f64;
     assert!(at_level[0] > 0 && share < 0.7, "{at_level:?}: {share:.2}");
 }
+
+/// When an element's stable step falls below the fine step during a cycle (a compression burst
+/// at the outlet; here forced by taking one cycle at three times the fine step), the next 64 steps
+/// are single steps that follow the step every step, then cycles resume; the history reset between
+/// keeps the first cycle's strain increments those of one step.
+#[test]
+fn an_overshooting_cycle_falls_back_to_single_steps() {
+    let mut s = edinburgh_discharging();
+    for k in 1..s.layer_ramp.len() {
+        s.activate_layer(k);
+    }
+    s.step();
+    assert_eq!(s.sub.overshoots, 0);
+    s.dt *= 3.0;
+    let before = s.steps;
+    s.step();
+    assert_eq!(s.steps - before, 8, "a cycle of 2^3 fine steps");
+    assert_eq!((s.sub.overshoots, s.sub.single_steps_left), (1, 64));
+    let mut last_dt = 0.0;
+    for _ in 0..64 {
+        let n = s.steps;
+        last_dt = s.dt;
+        s.step();
+        assert_eq!(s.steps - n, 1, "single steps");
+    }
+    assert_eq!(s.sub.single_steps_left, 0);
+    // resynchronised: every element's last update one (the last) step back
+    assert!(s.sub.t_last.iter().all(|&t| (s.t - t - last_dt).abs() < 1e-9 * last_dt));
+    let n = s.steps;
+    s.step();
+    assert_eq!(s.steps - n, 8, "cycles again");
+    assert!(s.x.iter().all(|p| p[0].is_finite() && p[1].is_finite()));
+}
