@@ -69,7 +69,6 @@ pub struct FemSolver {
     outlet: FreeFallOutlet,
     outlet_scale: f64,
     ale_due: f64,
-    max_speed_estimate: f64,
     /// Fastest node of the solid (the outlet nodes left out) and fastest outlet node, m/s.
     max_speed_solid: f64,
     outlet_speed: f64,
@@ -266,7 +265,6 @@ impl FemSolver {
             },
             outlet_scale: 1.0,
             ale_due: 0.0,
-            max_speed_estimate: 0.0,
             max_speed_solid: 0.0,
             outlet_speed: 0.0,
             outlet_due: 0.0,

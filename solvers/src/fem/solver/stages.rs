@@ -182,7 +182,8 @@ impl FemSolver {
         // blow-up: speeds far beyond free fall over the silo's height, or a collapsed time step
         let h = self.scene.geometry.top_z().max(self.scene.geometry.radius_m);
         let v_cap = 20.0 * (2.0 * GRAVITY * h).sqrt() * self.opts.outlet_speed_factor.max(1.0);
-        let fast = self.max_speed_estimate > v_cap;
+        let fastest = self.max_speed_solid.max(self.outlet_speed);
+        let fast = fastest > v_cap;
         let collapsed = self.dt_limit > 0.0 && self.dt_limit < 1e-3 * self.dt_initial;
         let bad = nan || fast || collapsed;
         if nan {
@@ -190,7 +191,7 @@ impl FemSolver {
         } else if fast {
             self.warn(format!(
                 "node speed {:.1} m/s > {v_cap:.0} m/s: the solution diverged, run stopped",
-                self.max_speed_estimate
+                fastest
             ));
         } else if collapsed {
             self.warn(format!(

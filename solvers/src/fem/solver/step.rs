@@ -61,7 +61,6 @@ impl FemSolver {
         self.floor_force += sums.floor;
         self.insert_force_z += sums.insert_z;
         self.support_force += sums.support;
-        self.max_speed_estimate = sums.vmax2.max(sums.vmax2_outlet).sqrt();
         self.max_speed_solid = sums.vmax2.sqrt();
         self.outlet_speed = sums.vmax2_outlet.sqrt();
         if sums.dt_min.is_finite() && sums.dt_min > 0.0 {
@@ -304,20 +303,13 @@ impl FemSolver {
             fz[a] -= hz * gam[a] + wg;
         }
         let dt_e = c.damp_dt * critical_step(le, cw, dkk, b1, b2);
-        self.sub_dt_stable(e, dt_e);
+        self.sub.dt_stable[e] = dt_e;
         if dt_e < sums.dt_min {
             sums.dt_min = dt_e;
             sums.dt_arg = e;
             sums.dt_dkk = dkk;
         }
         Some((fr, fz))
-    }
-
-    #[inline]
-    fn sub_dt_stable(&mut self, e: usize, dt_e: f64) {
-        if self.sub.max_level > 0 {
-            self.sub.dt_stable[e] = dt_e;
-        }
     }
 
     /// Integrates node n over h seconds (velocity, damping, contact with the walls, the floor,

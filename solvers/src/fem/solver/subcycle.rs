@@ -12,7 +12,7 @@
 use super::*;
 
 /// Per element and node: the subcycling levels and what an element holds between its updates.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub(super) struct Subcycles {
     /// Highest level of this run (0: no subcycling; every element every step).
     pub max_level: u8,
