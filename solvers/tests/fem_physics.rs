@@ -220,3 +220,24 @@ fn subcycling_leaves_the_stored_pressure_and_the_outflow_unchanged() {
     assert_eq!(sub.metrics["inverted_element_steps"], 0.0);
     assert!(updates < 0.85, "{updates}");
 }
+
+/// The classroom hopper discharges at Beverloo's rate. The stiffness-proportional damping of the
+/// discharge acted on the whole strain rate, β C:D: in the fast plastic flow over the outlet it
+/// was a viscous stress ξ ρ c L D of the order of the yield stress, and the coarse classroom
+/// hopper flowed at 0.72 kg/s against Beverloo's 1.67 (the DEM rung: 1.69). It now damps the
+/// elastic strain rate only (β σ̇ after the return), and plastic flow is not throttled. The
+/// tolerance is Beverloo's own scatter (C = 0.58 ± 0.05, about ±10 %).
+#[test]
+fn the_damping_does_not_throttle_the_classroom_hopper_outflow() {
+    let scene = resolve_preset("classroom").unwrap();
+    let mut f =
+        FemSolver::new(&scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.1 })
+            .unwrap();
+    f.run_to_end();
+    let s = f.snapshot();
+    let (t, out) = *s.discharge_series.last().unwrap();
+    let rate = out / t;
+    let beverloo = AnalyticModel::new(&scene).beverloo_kg_s;
+    assert!(s.discharged_fraction >= 0.1, "stopped at {:.3}", s.discharged_fraction);
+    assert!((rate / beverloo - 1.0).abs() < 0.10, "FEM {rate:.3} kg/s against Beverloo {beverloo:.3}");
+}

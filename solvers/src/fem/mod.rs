@@ -15,8 +15,9 @@
 //!   move at the arch's free-fall speed, and an element loosened below 80 % of the bulk density
 //!   carries no stress until compacted back (`disconnect_density_fraction`: the contact-free state
 //!   of granular matter, Dunatunga & Kamrin 2015). Each of these is named in the run's warnings.
-//!   With one element across the outlet radius, or without the disconnected state, the mesh holds
-//!   an element-scale arch (or a one-element rathole) over the outlet and the run ends "jammed".
+//!   With one, two or three elements across the outlet radius, or without the disconnected state,
+//!   the mesh holds an element-scale arch (or a one-element rathole) over the outlet and the run
+//!   ends "jammed".
 //!   The outflow rate is bounded by the prescribed arch speed (Oldal's rate times the density of
 //!   the outlet elements over the bulk's).
 //! - The refined outlet makes the axis column as thin as an outlet element up to the free surface;
@@ -25,34 +26,43 @@
 //!   targets now even out any free-surface slope steeper than the angle of repose (volume kept,
 //!   the fields of the targets without the limiter carried over, so the avalanche neither
 //!   compacts nor loosens; `limit_surface_slope`, `avalanche_fields`), reported in the warnings.
-//!   Edinburgh coarse (690 elements) discharges to 30 % (668 kg in 958 s, 0.70 kg/s; Beverloo
-//!   0.80, Oldal 0.81) with no NaN and no inverted element; the step stays within 5.3–6.9e-5 s;
-//!   mass balance 2e-13; hourglass/elastic energy 0.06 at the end. The flow channel meets the
-//!   wall at 0.44–0.75 m (median 0.54 m over the 2 s windows after 10 % discharged; seed 001:
-//!   0.7 m). Discharge/filling wall pressure averaged from the opening to 10 %: 1.15–1.23 at
-//!   A5…H5; averaged to 30 % it falls to 0.85–1.10 at A5…G5 as the fill level sinks.
+//!   Edinburgh coarse (690 elements) discharges to 30 % (668 kg in 941 s, 0.71 kg/s; Beverloo
+//!   0.80, Oldal 0.82) with no NaN and no inverted element; the step stays within 6.0–6.8e-5 s;
+//!   mass balance 8e-13; hourglass/elastic energy 0.06 at the end. The flow channel meets the
+//!   wall at 0.47–0.70 m (median 0.61 m over the 2 s windows sampled after 10 % discharged; seed
+//!   001: 0.7 m). Discharge/filling wall pressure averaged from the opening to 10 %: 1.18–1.21 at
+//!   A5…H5; averaged to 30 % it falls to 0.96–1.07 at A5…F5 as the fill level sinks.
 //! - Hoppers: a discharging hopper run grades its rows from a first row of 0.2 outlet radii
 //!   (`FemOptions::discharge_hopper_first_row`; a first row taller than the outlet held an
 //!   element-scale plate over the emptied outlet row and jammed), and a free-fall element
 //!   compacted beyond the bulk density carries stress again. corn-hopper coarse (175 elements)
 //!   then flows at 0.09 kg/s over the first 20 s (Beverloo 0.080, Oldal 0.099) without NaN;
-//!   leon-wheat with the preset's c = 2 kPa jams (below); with c = 1 Pa it flows at 56 kg/s
-//!   (Beverloo 108 flat) to 10 % in 2.7 s.
+//!   the classroom hopper at 1.63 kg/s to 30 % (medium 1.66; Beverloo 1.67, the DEM 1.69);
+//!   leon-wheat with the preset's c = 2 kPa jams (below); with c = 1 Pa it flows at 89 kg/s
+//!   (Oldal 110, Beverloo 125) to 10 % in 1.7 s.
 //!   A cohesion that bridges the outlet by Jenike's criterion (B_c = H(θ) σ_c / γ) is named in
 //!   the warnings: the León wheat's 2 kPa bridges 0.35 m and the continuum jams, as it should.
+//! - Damping: the stiffness-proportional damping of the discharge (`stiffness_damping`, ξ = 0.1
+//!   of critical at each element's frequency) acts on the elastic strain rate only, β σ̇. On the
+//!   whole strain rate, β C:D, it was a viscous stress ξ ρ c L D of the order of the yield stress
+//!   in the fast flow over an outlet: the classroom hopper flowed at 0.72 kg/s instead of 1.63,
+//!   leon-wheat (c = 1 Pa) at 56 kg/s instead of 89, and Edinburgh with E ×100 hardly at all
+//!   (0.01 against 0.71 kg/s over 5 s). Edinburgh's own discharge pressures moved by < 1 %.
 //! - Speed: ~7e6 element updates/s on one core. The step is set by the few elements round the
 //!   outlet, so elements are subcycled (`solver::subcycle`, nodal partition: each node takes 2^L
 //!   fine steps at once where all its elements allow it, an element is updated at its finest
 //!   node's rate and reads coarser nodes interpolated; three levels on a flat floor, two in a
 //!   hopper, whose outlet elements are compressed in bursts that outran a longer cycle). A cycle
 //!   in which an element's stable step fell below the fine step is followed by 64 single steps.
-//!   Edinburgh coarse filling + storage + discharge to 10 %: 332 s wall against 546 s for the
-//!   same run before subcycling, side by side on this machine — still far from the 30 s asked.
+//!   Edinburgh coarse filling + storage + discharge to 10 %: 300 s wall (4.95e6 fine steps of
+//!   6.2e-5 s, 2.07e9 element updates: 6.9e6 per second), against 306 s for the code before the
+//!   damping change and 546 s before subcycling, each pair side by side on this machine — still
+//!   ten times the 30 s asked.
 //!   On the refined flat outlet the axis columns run up to the surface, so half the elements
 //!   keep the outlet's step; letting the columns fan out above the outlet (`FemOptions::fan_out`,
-//!   on request) updates a third of the element-steps and is 2.6× faster, but biases the wall
-//!   pressure inside the fan (−11 % at 0.35 m against the medium mesh at 2 % discharged, where
-//!   the coarse mesh without it is within 2 % at all seven levels). In corn's hopper subcycling
+//!   on request) updates a third of the element-steps and is 1.5× faster, but lowers the wall
+//!   pressure averaged to 10 % by 5–7 % at 0.35, 0.70 and 3.5 m and the flow channel's wall
+//!   height from 0.77 to 0.47 m (see `FemOptions::fan_out`). In corn's hopper subcycling
 //!   gains nothing (the outlet's bursts keep it single-stepping: 28 s against 26 s for 10 s of
 //!   discharge); in the classroom hopper 1.4×.
 //!   Selective mass scaling
@@ -61,8 +71,11 @@
 //!   (4× inertia on 68 outlet elements, 1 % of the mass) halves the rate (0.35 against
 //!   0.69 kg/s) and the wall time to 1 % is unchanged (54 s); wall pressures within 2 %, flow
 //!   channel 0.68 against 0.63 m. Scaling the outlet speed (`outlet_speed_factor`) does not change the
-//!   rate either (the supply above the arch limits it). Remapping less often
-//!   (`ale_fraction` 0.1 instead of 0.03) is 25 % faster at −4.5 % rate.
+//!   rate either (the supply above the arch limits it). Remapping less often does not pay:
+//!   the fastest node of the solid is inside the free-fall zone and triggers a remap every
+//!   cycle, and `ale_fraction` 0.15 instead of 0.03 halves the remaps but saves under 5 % of the
+//!   wall time per simulated second, at −3 % rate (a remap costs about one sweep of element
+//!   updates, once per 8-step cycle).
 //! - The insert (`insert`) is cut out of the structured mesh as a block of void elements: one
 //!   node column runs along its outside, two node rows along its flat underside and its top (a
 //!   cone tip is flattened at a quarter of the insert's radius, stated in the warnings), the rows
@@ -79,9 +92,9 @@
 //!   the preset's reading of "at the transition"; with the insert's underside at the transition
 //!   T1 is 7–13 % lower (medium 5.54 / 5.79 against 6.05 / 6.64 kPa, mean / peak).
 //!   An inverted cone 1.5 outlet diameters over Edinburgh's outlet throttles the outflow to
-//!   0.43–0.48 kg/s over the first 30 s (0.70 without; the mean over a start-up this short
-//!   moves by 10–15 % with the remap schedule or subcycling) and runs without NaN or inverted
-//!   elements.
+//!   0.62 kg/s over the first 30 s (0.71 without; 0.43–0.48 while the damping throttled plastic
+//!   flow; the mean over a start-up this short also moves by 10–15 % with the remap schedule or
+//!   subcycling) and runs without NaN or inverted elements.
 
 pub mod ale;
 pub mod contact;

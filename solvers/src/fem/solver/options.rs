@@ -6,7 +6,8 @@ pub struct FemOptions {
     /// Flanagan–Belytschko hourglass stiffness coefficient κ.
     pub hourglass: f64,
     /// Stiffness-proportional damping during discharge, as a fraction ξ of critical damping at
-    /// each element's highest frequency (0 = none).
+    /// each element's highest frequency (0 = none). It acts on the elastic strain rate (the
+    /// stress rate after the return), not on plastic flow.
     pub stiffness_damping: f64,
     /// During discharge, the largest hourglass energy of an element as a fraction of its elastic
     /// energy (NUMERICS.md: keep it under ~10 %).
@@ -71,9 +72,11 @@ pub struct FemOptions {
     pub subcycle_levels: u8,
     /// On a flat floor refined for discharge, the heights between which the columns widen above
     /// the outlet (`Mesh::xi_top`), in outlet radii; `None` (the default): no fan. On request
-    /// only: `Some([8.0, 30.0])` makes Edinburgh coarse discharge 2.6× faster with subcycling
-    /// (which then updates a third of the element-steps), but against the medium mesh without it
-    /// the coarse discharge pressure is 11 % low at 0.35 m, inside the fan (2 % without the fan).
+    /// only: `Some([8.0, 30.0])` makes Edinburgh coarse to 10 % 1.5× faster with subcycling
+    /// (which then updates a third of the element-steps). At 2 % discharged its discharge
+    /// pressure is within 4.5 % of the medium mesh without the fan (the coarse mesh without it:
+    /// 2.5 %), but averaged to 10 % it is 5–7 % below the unfanned coarse mesh at 0.35, 0.70 and
+    /// 3.5 m, and the flow channel meets the wall at 0.47 m instead of 0.77 m.
     pub fan_out: Option<[f64; 2]>,
 }
 

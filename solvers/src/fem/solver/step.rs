@@ -78,7 +78,6 @@ impl FemSolver {
             hg_visc: self.opts.hourglass_viscous,
             free_fall_zone: self.outlet_open && self.opts.free_fall_zone,
             hg_cap: if self.outlet_open { self.opts.hourglass_energy_cap } else { f64::INFINITY },
-            g2: 2.0 * self.mat.shear,
             xi_k,
             // the stable step with stiffness damping ξ: Δt ≤ (2/ω)(√(1 + ξ²) − ξ) (Belytschko et al.)
             damp_dt: (1.0 + xi_k * xi_k).sqrt() - xi_k,
@@ -253,22 +252,23 @@ impl FemSolver {
         s[1] -= h * 2.0 * w * srz;
         s[3] += h * w * (szz - srr);
         let de = [d[0] * h, d[1] * h, d[2] * h, d[3] * h];
+        let rotated = *s;
         let (dl, _) = self.mat.update_at(s, &de, self.eps_p[e]);
         self.eps_p[e] += dl;
         let cw = (m_mod / (rho * c.ms * self.mscale[e])).sqrt();
         let le = k.characteristic_length(&r, &z);
         let dkk = d[0] + d[1] + d[2];
         let qbv = bulk_viscosity(rho, le, cw, dkk, b1, b2);
-        // stiffness-proportional (Rayleigh β) damping stress β C:D, β = ξ L / c (ξ of critical
-        // at the element's own frequency ω ≈ 2c/L): damps element-scale noise, not the flow
-        let beta = c.xi_k * le / cw;
-        let lam_d = beta * (m_mod - 2.0 * c.g2) * dkk;
-        let g2d = beta * c.g2;
+        // stiffness-proportional (Rayleigh β) damping of the elastic strain rate, β C:(D − Dᵖ) =
+        // β σ̇ (the objective stress rate after the return), β = ξ L / c (ξ of critical at the
+        // element's own frequency ω ≈ 2c/L): it damps element-scale waves but not plastic flow,
+        // where β C:D would add a viscous stress ξ ρ c L D of the order of the yield stress
+        let beta_h = c.xi_k * le / cw / h;
         let sig = [
-            s[0] - qbv + lam_d + g2d * d[0],
-            s[1] - qbv + lam_d + g2d * d[1],
-            s[2] - qbv + lam_d + g2d * d[2],
-            s[3] + g2d * d[3],
+            s[0] - qbv + beta_h * (s[0] - rotated[0]),
+            s[1] - qbv + beta_h * (s[1] - rotated[1]),
+            s[2] - qbv + beta_h * (s[2] - rotated[2]),
+            s[3] + beta_h * (s[3] - rotated[3]),
         ];
         let (mut fr, mut fz) = k.internal_forces(&sig);
         // Flanagan–Belytschko stiffness hourglass control: Q̇ = k q, f_a = −Q γ_a
@@ -395,7 +395,6 @@ struct StepConstants {
     hg_visc: f64,
     free_fall_zone: bool,
     hg_cap: f64,
-    g2: f64,
     xi_k: f64,
     damp_dt: f64,
     ms: f64,
