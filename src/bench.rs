@@ -35,6 +35,7 @@ fn cases(quick: bool) -> Vec<Case> {
     let mut v = vec![
         Case { preset: "edinburgh-flat", rung: Rung::Fem, resolution: Coarse, until: 0.0 },
         Case { preset: "classroom", rung: Rung::Dem, resolution: Coarse, until: 0.6 },
+        Case { preset: "classroom", rung: Rung::Fem, resolution: Coarse, until: 0.3 },
     ];
     if !quick {
         v.push(Case { preset: "edinburgh-flat", rung: Rung::Fem, resolution: Medium, until: 0.0 });
@@ -79,27 +80,34 @@ fn run_case(c: &Case) -> Result<Row, String> {
     );
     let metric = |k: &str| snap.metrics.get(k).copied();
     let (work_per_s, error, reference, note) = match c.rung {
+        Rung::Fem if c.until > 0.0 => {
+            // a discharge case measures its outflow: the steady rate against Beverloo's (the
+            // filling's error against Janssen goes in the note)
+            let model = AnalyticModel::new(&scene);
+            let fit = steady_rate(&snap.discharge_series, snap.mass_total_kg, 0.2 * c.until, c.until);
+            (
+                metric("element_steps_per_s"),
+                fit.map(|f| (f.rate_kg_s / model.beverloo_kg_s - 1.0).abs()),
+                "Beverloo (C 0.58, k 1.5, Rose–Tanaka)",
+                format!(
+                    "{} elements ({:.0} % of element-steps updated, subcycled), {:.3} kg/s vs {:.3}; filling {:.1} % off Janssen",
+                    metric("elements").unwrap_or(f64::NAN),
+                    100.0 * metric("element_update_fraction").unwrap_or(f64::NAN),
+                    fit.map_or(f64::NAN, |f| f.rate_kg_s),
+                    model.beverloo_kg_s,
+                    100.0 * filling_error(&scene, &snap).unwrap_or(f64::NAN)
+                ),
+            )
+        }
         Rung::Fem => (
             metric("element_steps_per_s"),
             filling_error(&scene, &snap),
             "Janssen (filling, 25–75 % of the fill height)",
-            if c.until > 0.0 {
-                // the discharge cases also state their mean outflow rate against Beverloo's
-                let last = snap.discharge_series.last().copied().unwrap_or((0.0, 0.0));
-                format!(
-                    "{} elements ({:.0} % of element-steps updated, subcycled), {:.2} kg/s vs Beverloo {:.2}",
-                    metric("elements").unwrap_or(f64::NAN),
-                    100.0 * metric("element_update_fraction").unwrap_or(f64::NAN),
-                    last.1 / last.0.max(1e-9),
-                    AnalyticModel::new(&scene).beverloo_kg_s
-                )
-            } else {
-                format!(
-                    "{} elements ({:.0} % of element-steps updated, subcycled)",
-                    metric("elements").unwrap_or(f64::NAN),
-                    100.0 * metric("element_update_fraction").unwrap_or(f64::NAN)
-                )
-            },
+            format!(
+                "{} elements ({:.0} % of element-steps updated, subcycled)",
+                metric("elements").unwrap_or(f64::NAN),
+                100.0 * metric("element_update_fraction").unwrap_or(f64::NAN)
+            ),
         ),
         Rung::Dem => {
             let model = AnalyticModel::new(&scene);

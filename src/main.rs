@@ -47,7 +47,7 @@ enum Command {
     /// Speed against error: every rung on the scenes with a reference; a table, bench.csv and
     /// bench.svg (wall time against error).
     Bench {
-        /// Only the quick cases (coarse FEM filling, classroom DEM).
+        /// Only the quick cases (coarse FEM filling, classroom DEM, classroom FEM discharge).
         #[arg(long)]
         quick: bool,
         /// Folder for bench.csv and bench.svg.
