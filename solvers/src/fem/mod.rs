@@ -86,11 +86,13 @@
 //!   row per face the coarse corn insert was two elements and its stored load 144 N against
 //!   274 N (coarse, two rows), 238 N (medium) and 328 N (fine). corn-hopper against
 //!   corn-hopper-insert, 40 s of discharge (2 s means after the first 2 s): the T1 pressure's mean
-//!   is 5–6 % higher with the insert (coarse 6.35 against 6.04 kPa, medium 6.43 against 6.05), its
-//!   peak 1–2 % lower (6.51 / 6.63, 6.60 / 6.64); the stored T1 pressure 4 % lower. Seed 000's
-//!   experiment found T1 lower with the insert during discharge: not reproduced on the mean with
-//!   the preset's reading of "at the transition"; with the insert's underside at the transition
-//!   T1 is 7–13 % lower (medium 5.54 / 5.79 against 6.05 / 6.64 kPa, mean / peak).
+//!   is 6 % higher with the insert (coarse 6.36 against 6.00 kPa, medium 6.42 against 6.04), its
+//!   peak 1 % lower (6.50 / 6.58); the stored T1 pressure 4 % lower. Seed 000's experiment found
+//!   T1 lower with the insert during discharge: not reproduced with the preset's reading of "at
+//!   the transition" (the widest section there). Swept over the insert's height (coarse), T1 is
+//!   6–9 % lower, mean and peak, wherever the insert sits wholly above the transition (underside
+//!   at the transition: 5.60 / 6.02 kPa; medium 5.54 / 5.80 against 6.04 / 6.64), not lower where
+//!   it straddles the transition, and 6 % lower on the mean only deep in the hopper.
 //!   An inverted cone 1.5 outlet diameters over Edinburgh's outlet throttles the outflow to
 //!   0.62 kg/s over the first 30 s (0.71 without; 0.43–0.48 while the damping throttled plastic
 //!   flow; the mean over a start-up this short also moves by 10–15 % with the remap schedule or
