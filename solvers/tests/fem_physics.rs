@@ -241,3 +241,23 @@ fn the_damping_does_not_throttle_the_classroom_hopper_outflow() {
     assert!(s.discharged_fraction >= 0.1, "stopped at {:.3}", s.discharged_fraction);
     assert!((rate / beverloo - 1.0).abs() < 0.10, "FEM {rate:.3} kg/s against Beverloo {beverloo:.3}");
 }
+
+/// The classroom hopper discharged to the end stops cleanly. Near the end of a hopper's
+/// discharge the solid left in the mesh loosens as a whole (below the disconnection density on
+/// average); the remap then ran away, the run turned NaN at 92.7 % and the whole discharge
+/// average was dropped. The discharge now ends, with its warning, once the mean density of what
+/// is left falls below the disconnection density, and its results stand (mass still conserved).
+#[test]
+fn a_hopper_discharged_to_the_end_stops_cleanly_when_the_rest_has_loosened() {
+    let scene = resolve_preset("classroom").unwrap();
+    let mut f =
+        FemSolver::new(&scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.99 })
+            .unwrap();
+    f.run_to_end();
+    let s = f.snapshot();
+    assert!(s.warnings.iter().any(|w| w.contains("has loosened")), "{:?}", s.warnings);
+    assert!(!s.warnings.iter().any(|w| w.contains("NaN") || w.contains("diverged")), "{:?}", s.warnings);
+    assert!(s.discharged_fraction > 0.8, "ended at {:.3}", s.discharged_fraction);
+    assert!(s.wall_discharge_avg.is_some(), "the discharge average was dropped");
+    assert!(s.metrics["mass_balance_error"].abs() < 1e-9, "{}", s.metrics["mass_balance_error"]);
+}

@@ -42,6 +42,10 @@
 //!   (Oldal 110, Beverloo 125) to 10 % in 1.7 s.
 //!   A cohesion that bridges the outlet by Jenike's criterion (B_c = H(θ) σ_c / γ) is named in
 //!   the warnings: the León wheat's 2 kPa bridges 0.35 m and the continuum jams, as it should.
+//!   Near the end of a hopper's discharge the solid left in the mesh loosens as a whole; once its
+//!   mean density is below the disconnection density (past half discharged) the discharge ends
+//!   with a warning and its results stand: classroom at 85.6 %, leon-wheat (c = 1 Pa) at 83.4 %.
+//!   Before, the remap ran away there (classroom: NaN at 92.7 %, the discharge average dropped).
 //! - Damping: the stiffness-proportional damping of the discharge (`stiffness_damping`, ξ = 0.1
 //!   of critical at each element's frequency) acts on the elastic strain rate only, β σ̇. On the
 //!   whole strain rate, β C:D, it was a viscous stress ξ ρ c L D of the order of the yield stress

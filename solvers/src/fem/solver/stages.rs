@@ -70,6 +70,18 @@ impl FemSolver {
                         z_surface_min
                     ));
                     self.finish();
+                } else if frac > 0.5
+                    && let Some(rho_mean) = self.loosened_mean_density()
+                {
+                    // near the end of a discharge the solid left in the mesh loosens as a whole
+                    // (a hopper empties into a granular gas): the continuum has nothing left to
+                    // carry stress, and its remap runs away (classroom: NaN at 92.7 %)
+                    self.warn(format!(
+                        "discharge ended at {:.1} % discharged: the solid left in the mesh has loosened to {:.0} % of the bulk density on average (disconnected), which the continuum does not model",
+                        100.0 * frac,
+                        100.0 * rho_mean / rho
+                    ));
+                    self.finish();
                 } else if self.t - since > self.opts.max_discharge_time_s {
                     self.warn(format!(
                         "discharge stopped after {:.0} s simulated at {:.1} % discharged",
@@ -93,6 +105,18 @@ impl FemSolver {
             }
             Phase::Done => {}
         }
+    }
+
+    /// The mean density of the solid left in the mesh, kg/m³, if it has fallen below the
+    /// disconnection density (`FemOptions::disconnect_density_fraction` of the bulk's).
+    fn loosened_mean_density(&self) -> Option<f64> {
+        let f = self.opts.disconnect_density_fraction;
+        let volume: f64 = (0..self.quads.len())
+            .filter(|&e| self.active[e] && !self.mesh.is_void(e))
+            .map(|e| ale::element_volume(&self.mesh, &self.x, e).max(0.0))
+            .sum();
+        let rho_mean = self.mass_in_mesh() / (2.0 * PI * volume).max(1e-300);
+        (f > 0.0 && rho_mean < f * self.scene.bulk.density()).then_some(rho_mean)
     }
 
     pub(super) fn open_outlet(&mut self) {
