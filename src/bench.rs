@@ -79,22 +79,31 @@ fn run_case(c: &Case) -> Result<Row, String> {
         if c.until > 0.0 { format!(" to {:.0} %", 100.0 * c.until) } else { String::new() }
     );
     let metric = |k: &str| snap.metrics.get(k).copied();
+    // a discharge case measures its outflow: the steady rate against Beverloo's
+    let beverloo_fit = |lo: f64, hi: f64| {
+        let beverloo = AnalyticModel::new(&scene).beverloo_kg_s;
+        let fit = steady_rate(&snap.discharge_series, snap.mass_total_kg, lo, hi).map(|f| f.rate_kg_s);
+        (fit.map(|r| (r / beverloo - 1.0).abs()), fit.unwrap_or(f64::NAN), beverloo)
+    };
+    const BEVERLOO: &str = "Beverloo (C 0.58, k 1.5, Rose–Tanaka)";
+    let mesh_note = || {
+        format!(
+            "{} elements ({:.0} % of element-steps updated, subcycled)",
+            metric("elements").unwrap_or(f64::NAN),
+            100.0 * metric("element_update_fraction").unwrap_or(f64::NAN)
+        )
+    };
     let (work_per_s, error, reference, note) = match c.rung {
         Rung::Fem if c.until > 0.0 => {
-            // a discharge case measures its outflow: the steady rate against Beverloo's (the
-            // filling's error against Janssen goes in the note)
-            let model = AnalyticModel::new(&scene);
-            let fit = steady_rate(&snap.discharge_series, snap.mass_total_kg, 0.2 * c.until, c.until);
+            // (the filling's error against Janssen goes in the note)
+            let (err, rate, beverloo) = beverloo_fit(0.2 * c.until, c.until);
             (
                 metric("element_steps_per_s"),
-                fit.map(|f| (f.rate_kg_s / model.beverloo_kg_s - 1.0).abs()),
-                "Beverloo (C 0.58, k 1.5, Rose–Tanaka)",
+                err,
+                BEVERLOO,
                 format!(
-                    "{} elements ({:.0} % of element-steps updated, subcycled), {:.3} kg/s vs {:.3}; filling {:.1} % off Janssen",
-                    metric("elements").unwrap_or(f64::NAN),
-                    100.0 * metric("element_update_fraction").unwrap_or(f64::NAN),
-                    fit.map_or(f64::NAN, |f| f.rate_kg_s),
-                    model.beverloo_kg_s,
+                    "{}, {rate:.3} kg/s vs {beverloo:.3}; filling {:.1} % off Janssen",
+                    mesh_note(),
                     100.0 * filling_error(&scene, &snap).unwrap_or(f64::NAN)
                 ),
             )
@@ -103,25 +112,17 @@ fn run_case(c: &Case) -> Result<Row, String> {
             metric("element_steps_per_s"),
             filling_error(&scene, &snap),
             "Janssen (filling, 25–75 % of the fill height)",
-            format!(
-                "{} elements ({:.0} % of element-steps updated, subcycled)",
-                metric("elements").unwrap_or(f64::NAN),
-                100.0 * metric("element_update_fraction").unwrap_or(f64::NAN)
-            ),
+            mesh_note(),
         ),
         Rung::Dem => {
-            let model = AnalyticModel::new(&scene);
-            let fit = steady_rate(&snap.discharge_series, snap.mass_total_kg, 0.2, 0.8);
-            let err = fit.map(|f| (f.rate_kg_s / model.beverloo_kg_s - 1.0).abs());
+            let (err, rate, beverloo) = beverloo_fit(0.2, 0.8);
             (
                 metric("particle_steps_per_s"),
                 err,
-                "Beverloo (C 0.58, k 1.5, Rose–Tanaka)",
+                BEVERLOO,
                 format!(
-                    "{} particles, {:.3} kg/s vs {:.3}",
-                    metric("particles").unwrap_or(f64::NAN),
-                    fit.map_or(f64::NAN, |f| f.rate_kg_s),
-                    model.beverloo_kg_s
+                    "{} particles, {rate:.3} kg/s vs {beverloo:.3}",
+                    metric("particles").unwrap_or(f64::NAN)
                 ),
             )
         }

@@ -35,9 +35,14 @@ fill_layers = {layers}
 }
 
 fn fill_only(scene: &Scene) -> FemSolver {
+    coarse_run(scene, 0.0)
+}
+
+/// The scene on the coarse mesh with default options, run to the end (filling, storage and,
+/// for `until_fraction` > 0, discharge to that fraction).
+fn coarse_run(scene: &Scene, until_fraction: f64) -> FemSolver {
     let mut f =
-        FemSolver::new(scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.0 })
-            .unwrap();
+        FemSolver::new(scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction }).unwrap();
     f.run_to_end();
     f
 }
@@ -230,11 +235,7 @@ fn subcycling_leaves_the_stored_pressure_and_the_outflow_unchanged() {
 #[test]
 fn the_damping_does_not_throttle_the_classroom_hopper_outflow() {
     let scene = resolve_preset("classroom").unwrap();
-    let mut f =
-        FemSolver::new(&scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.1 })
-            .unwrap();
-    f.run_to_end();
-    let s = f.snapshot();
+    let s = coarse_run(&scene, 0.1).snapshot();
     let (t, out) = *s.discharge_series.last().unwrap();
     let rate = out / t;
     let beverloo = AnalyticModel::new(&scene).beverloo_kg_s;
@@ -250,11 +251,7 @@ fn the_damping_does_not_throttle_the_classroom_hopper_outflow() {
 #[test]
 fn a_hopper_discharged_to_the_end_stops_cleanly_when_the_rest_has_loosened() {
     let scene = resolve_preset("classroom").unwrap();
-    let mut f =
-        FemSolver::new(&scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.99 })
-            .unwrap();
-    f.run_to_end();
-    let s = f.snapshot();
+    let s = coarse_run(&scene, 0.99).snapshot();
     assert!(s.warnings.iter().any(|w| w.contains("has loosened")), "{:?}", s.warnings);
     assert!(!s.warnings.iter().any(|w| w.contains("NaN") || w.contains("diverged")), "{:?}", s.warnings);
     assert!(s.discharged_fraction > 0.8, "ended at {:.3}", s.discharged_fraction);
