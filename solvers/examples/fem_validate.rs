@@ -130,13 +130,18 @@ fn main() {
     let t0 = Instant::now();
     let mut fem = FemSolver::with_options(&scene, &opts, fem_opts).unwrap_or_else(|e| panic!("{e}"));
     let mut last_print = Instant::now();
-    // instantaneous wall pressure at the scene's levels during the discharge: (t, kPa per level)
+    // instantaneous wall pressure at the scene's levels during the discharge, every 0.05 s of
+    // simulated time (the first sample after each mark: `advance` with a zero budget returns
+    // every 64 fine steps, so the samples do not depend on the machine's speed): (t, kPa per level)
     let mut series: Vec<(f64, Vec<f64>)> = Vec::new();
+    const SAMPLE_S: f64 = 0.05;
+    let mut next_sample = 0.0;
     while !fem.finished() {
-        fem.advance(Duration::from_millis(100));
-        if fem.stage() == siloscope_solvers::engine::Stage::Discharge {
+        fem.advance(Duration::ZERO);
+        if fem.stage() == siloscope_solvers::engine::Stage::Discharge && fem.time_s() >= next_sample {
             let s = fem.snapshot();
             series.push((s.time_s, scene.levels.iter().map(|l| at(&s.wall_now, l.z_m)).collect()));
+            next_sample = s.time_s + SAMPLE_S;
         }
         if last_print.elapsed() > Duration::from_secs(10) {
             let s = fem.snapshot();

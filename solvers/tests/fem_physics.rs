@@ -258,3 +258,42 @@ fn a_hopper_discharged_to_the_end_stops_cleanly_when_the_rest_has_loosened() {
     assert!(s.wall_discharge_avg.is_some(), "the discharge average was dropped");
     assert!(s.metrics["mass_balance_error"].abs() < 1e-9, "{}", s.metrics["mass_balance_error"]);
 }
+
+/// The TUI advances the solver in slices of one frame's wall time, scripts in one call: the
+/// result must not depend on where the slices fall (a run is a function of the scene and the
+/// options alone). Classroom hopper, coarse, to 5 %: one call against slices of 64 fine steps
+/// (`advance` with a zero budget stops at the first multiple of 64), compared bit for bit on
+/// the node positions, the outflow, the wall pressure and the flow channel.
+#[test]
+fn a_run_is_the_same_however_its_advance_calls_are_sliced() {
+    let scene = resolve_preset("classroom").unwrap();
+    let whole = coarse_run(&scene, 0.05).snapshot();
+    let mut f =
+        FemSolver::new(&scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.05 })
+            .unwrap();
+    let mut calls = 0;
+    while !f.finished() {
+        f.advance(std::time::Duration::ZERO);
+        calls += 1;
+    }
+    let sliced = f.snapshot();
+    assert!(calls > 100, "{calls} calls");
+    assert_eq!(whole.steps, sliced.steps);
+    let nodes = |s: &siloscope_solvers::engine::Snapshot| match &s.material {
+        siloscope_solvers::engine::Material::Mesh { nodes, .. } => nodes.clone(),
+        _ => panic!("a mesh"),
+    };
+    assert_eq!(nodes(&whole), nodes(&sliced));
+    assert_eq!(whole.metrics["mass_out_kg"].to_bits(), sliced.metrics["mass_out_kg"].to_bits());
+    let p = |s: &siloscope_solvers::engine::Snapshot| {
+        s.wall_discharge_avg
+            .as_ref()
+            .unwrap()
+            .samples
+            .iter()
+            .map(|w| w.p_normal_pa.to_bits())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(p(&whole), p(&sliced));
+    assert_eq!(whole.fcb_wall_z_m.map(f64::to_bits), sliced.fcb_wall_z_m.map(f64::to_bits));
+}

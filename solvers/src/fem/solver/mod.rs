@@ -460,6 +460,11 @@ impl FemSolver {
         }
     }
 
+    /// Simulated time since the first layer was placed, s.
+    pub fn time_s(&self) -> f64 {
+        self.t
+    }
+
     /// Runs until the end (for tests and the validation example).
     pub fn run_to_end(&mut self) {
         while !self.finished() {
