@@ -97,9 +97,10 @@ impl Kinematics {
     /// Characteristic length L_e = A / longest diagonal, m (NUMERICS.md).
     #[inline]
     pub fn characteristic_length(&self, r: &[f64; 4], z: &[f64; 4]) -> f64 {
-        let d1 = ((r[2] - r[0]).powi(2) + (z[2] - z[0]).powi(2)).sqrt();
-        let d2 = ((r[3] - r[1]).powi(2) + (z[3] - z[1]).powi(2)).sqrt();
-        self.area / d1.max(d2)
+        // one square root: √ is monotone and correctly rounded, so √max = max √
+        let d1 = (r[2] - r[0]).powi(2) + (z[2] - z[0]).powi(2);
+        let d2 = (r[3] - r[1]).powi(2) + (z[3] - z[1]).powi(2);
+        self.area / d1.max(d2).sqrt()
     }
 }
 
@@ -115,8 +116,13 @@ pub fn bulk_viscosity(rho: f64, length: f64, c: f64, d_kk: f64, b1: f64, b2: f64
 /// Δt = L / (Q + √(Q² + c²)), Q = b₁ c + b₂ L |D_kk| (LS-DYNA theory manual §22, bulk viscosity).
 #[inline]
 pub fn critical_step(length: f64, c: f64, d_kk: f64, b1: f64, b2: f64) -> f64 {
-    let q = if d_kk < 0.0 { b1 * c + b2 * length * (-d_kk) } else { 0.0 };
-    length / (q + (q * q + c * c).sqrt())
+    if d_kk < 0.0 {
+        let q = b1 * c + b2 * length * (-d_kk);
+        length / (q + (q * q + c * c).sqrt())
+    } else {
+        // without viscosity L / c (the same number as L / (0 + √(c²)): √(c²) = c exactly)
+        length / c
+    }
 }
 
 #[cfg(test)]
