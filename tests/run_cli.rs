@@ -13,9 +13,9 @@ fn siloscope(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().expect("run siloscope")
 }
 
-/// The analytic rung through `run`: the three files with their stable headers and keys.
+/// The analytic rung through `run`: the four files with their stable headers and keys.
 #[test]
-fn run_writes_the_three_files() {
+fn run_writes_the_four_files() {
     let dir = out_dir("analytic");
     let out = siloscope(&[
         "run",
@@ -32,6 +32,7 @@ fn run_writes_the_three_files() {
     let csv = std::fs::read_to_string(dir.join("wall_pressure.csv")).unwrap();
     assert!(csv.starts_with("stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa\n"));
     assert!(std::fs::read_to_string(dir.join("discharge.csv")).unwrap().starts_with("t_s,mass_out_kg\n"));
+    assert_eq!(std::fs::read_to_string(dir.join("tracers.csv")).unwrap(), "id,band,r_m,z_m\n");
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(v["preset"], "edinburgh-flat");
@@ -88,4 +89,30 @@ fn an_insert_moved_out_of_the_silo_is_refused() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("geometry.insert.height_m"), "{err}");
     assert!(!dir.join("summary.json").exists());
+}
+
+/// A FEM discharge through `run` leaves its material tracers in `tracers.csv`: the classroom
+/// hopper to 10 %, every tracer left inside the silo's section, fewer than were seeded (the
+/// lowest have left through the outlet) and none twice.
+#[test]
+fn a_fem_discharge_writes_its_tracers() {
+    let dir = out_dir("fem-tracers");
+    let args = ["run", "--preset", "classroom", "--solver", "fem", "--until", "0.1", "--out"];
+    let out = siloscope(&[&args[..], &[dir.to_str().unwrap()]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("tracers.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("id,band,r_m,z_m"));
+    let rows: Vec<Vec<f64>> =
+        lines.map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect()).collect();
+    // classroom: 0.1 m radius, 30° cone from a 0.03 m outlet radius, 0.25 m fill above the floor
+    let hopper = (0.1 - 0.03) / 30f64.to_radians().tan();
+    let wall = |z: f64| if z < hopper { 0.03 + z * 30f64.to_radians().tan() } else { 0.1 };
+    assert!(rows.len() > 200 && rows.len() < 480, "{} tracers", rows.len());
+    for r in &rows {
+        assert!(r[2] >= 0.0 && r[3] > 0.0 && r[2] <= wall(r[3]) + 1e-3, "tracer {r:?} outside");
+    }
+    let mut ids: Vec<u64> = rows.iter().map(|r| r[0] as u64).collect();
+    ids.dedup();
+    assert_eq!(ids.len(), rows.len());
 }

@@ -297,3 +297,36 @@ fn a_run_is_the_same_however_its_advance_calls_are_sliced() {
     assert_eq!(p(&whole), p(&sliced));
     assert_eq!(whole.fcb_wall_z_m.map(f64::to_bits), sliced.fcb_wall_z_m.map(f64::to_bits));
 }
+
+/// Tracers ride with the material. They used to be moved by the velocity averaged over coarse
+/// cells for five fine steps at each remap, however many steps the remap interval held (about
+/// eight on a flat floor): they lagged the material. Each tracer stands for the ring of solid
+/// round its seeding point (volume ∝ r R(z)); the share of that volume whose tracers have passed
+/// the outlet must be the discharged mass fraction — an independent measure, the remap's outflow
+/// — up to the dilation of the flowing solid and the tracers' spacing (20 across, 24 rows).
+/// Measured: 0.298 against 0.300; with the old five-eighths of the time, 0.192.
+#[test]
+fn the_tracers_leave_the_silo_with_the_material() {
+    let scene = resolve_preset("classroom").unwrap();
+    let mut f =
+        FemSolver::new(&scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 })
+            .unwrap();
+    while f.stage() != Stage::Discharge {
+        f.advance(std::time::Duration::ZERO);
+    }
+    let seeded = f.tracers();
+    assert!(seeded.len() > 300, "{} tracers", seeded.len());
+    let g = &scene.geometry;
+    let weight = |t: &siloscope_solvers::engine::TracerDot| t.r_m * g.wall_radius_at(t.z_m);
+    f.run_to_end();
+    let s = f.snapshot();
+    let left: std::collections::HashSet<u32> = s.tracers.iter().map(|t| t.id).collect();
+    let gone: f64 = seeded.iter().filter(|t| !left.contains(&t.id)).map(weight).sum();
+    let share = gone / seeded.iter().map(weight).sum::<f64>();
+    assert!(s.discharged_fraction >= 0.3);
+    assert!(
+        (share - s.discharged_fraction).abs() < 0.02,
+        "tracer volume gone {share:.3} against the discharged fraction {:.3}",
+        s.discharged_fraction
+    );
+}

@@ -14,8 +14,12 @@ mod solver;
 pub use analytic_solver::{AnalyticSolver, silo_solid_volume};
 pub use engine::{Command, Engine, EngineConfig, Factory, Update};
 pub use factory::make_solver;
-pub use output::{discharge_csv, normal_pressure_at, summary_json, wall_pressure_csv, write_run_outputs};
-pub use snapshot::{Material, ParticleDot, Rung, Snapshot, Stage, VelocityGrid, WallProfile, WallSample};
+pub use output::{
+    discharge_csv, normal_pressure_at, summary_json, tracers_csv, wall_pressure_csv, write_run_outputs,
+};
+pub use snapshot::{
+    Material, ParticleDot, Rung, Snapshot, Stage, TracerDot, VelocityGrid, WallProfile, WallSample,
+};
 pub use solver::{RunOptions, Solver};
 
 #[cfg(test)]

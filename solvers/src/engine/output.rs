@@ -131,7 +131,18 @@ pub fn discharge_csv(snap: &Snapshot) -> String {
     out
 }
 
-/// Writes the three files into `dir` (created if needed), atomically per file: each is written to a
+/// `tracers.csv`: where each material tracer of a FEM discharge is at the end (`id` in seeding
+/// order: rows bottom up, each from the axis out; `band` its seeding band); header only for the
+/// rungs without tracers.
+pub fn tracers_csv(snap: &Snapshot) -> String {
+    let mut out = String::from("id,band,r_m,z_m\n");
+    for t in &snap.tracers {
+        let _ = writeln!(out, "{},{},{:.6},{:.6}", t.id, t.band, t.r_m, t.z_m);
+    }
+    out
+}
+
+/// Writes the four files into `dir` (created if needed), atomically per file: each is written to a
 /// `.part` file and renamed, and `summary.json` — the file that marks a complete run — comes last.
 pub fn write_run_outputs(dir: &Path, scene: &Scene, snap: &Snapshot) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
@@ -147,6 +158,7 @@ pub fn write_run_outputs(dir: &Path, scene: &Scene, snap: &Snapshot) -> std::io:
     };
     put("wall_pressure.csv", &wall_pressure_csv(scene, snap))?;
     put("discharge.csv", &discharge_csv(snap))?;
+    put("tracers.csv", &tracers_csv(snap))?;
     let text = serde_json::to_string_pretty(&summary_json(scene, snap)).map_err(std::io::Error::other)?;
     put("summary.json", &text)
 }

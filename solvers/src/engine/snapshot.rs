@@ -79,6 +79,18 @@ pub struct VelocityGrid {
     pub v_z: Vec<f64>,
 }
 
+/// A material tracer point of a continuum run, for flow-pattern pictures: where the material
+/// that sat at the seeding point when the outlet opened is now.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TracerDot {
+    pub r_m: f64,
+    pub z_m: f64,
+    /// The horizontal band it was seeded in, counted from the bottom (for colouring layers).
+    pub band: u8,
+    /// Its index in the seeding order (rows bottom up, each from the axis out).
+    pub id: u32,
+}
+
 /// One particle projected onto the (r, z) half-plane for drawing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ParticleDot {
@@ -132,6 +144,8 @@ pub struct Snapshot {
     pub flow_channel: Vec<[f64; 2]>,
     /// Height where the flow channel boundary meets the wall, m.
     pub fcb_wall_z_m: Option<f64>,
+    /// Material tracer points (FEM discharge; empty otherwise).
+    pub tracers: Vec<TracerDot>,
     /// Mass out against time: (t s, kg).
     pub discharge_series: Vec<(f64, f64)>,
     /// Numerical trouble, in words (clamped time step, jammed outlet, distorted mesh, ...).
@@ -164,6 +178,7 @@ impl Snapshot {
             material: Material::None,
             flow_channel: Vec::new(),
             fcb_wall_z_m: None,
+            tracers: Vec::new(),
             discharge_series: Vec::new(),
             warnings: Vec::new(),
             jammed: false,

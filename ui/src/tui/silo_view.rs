@@ -1,5 +1,6 @@
 //! The silo view: walls, hopper, outlet and insert to scale on a braille canvas; the material
-//! (FEM mesh or DEM particles coloured by speed, or the analytic zones); the flow channel boundary;
+//! (FEM mesh or DEM particles coloured by speed, or the analytic zones; during a FEM discharge the
+//! left half shows the tracers' layers instead, the flow pattern); the flow channel boundary;
 //! the stagnant zone shaded; the measurement levels marked and named. A full cross-section: the
 //! axisymmetric (r, z) fields are mirrored about the axis.
 
@@ -20,6 +21,9 @@ pub const INSERT: Color = Color::LightMagenta;
 pub const CHANNEL: Color = Color::Yellow;
 pub const STAGNANT: Color = Color::DarkGray;
 pub const FLOWING: Color = Color::Rgb(194, 160, 96);
+
+/// Colours of alternate tracer bands (the flow pattern's layers).
+const TRACER_BANDS: [Color; 2] = [Color::White, Color::LightRed];
 
 /// Speed colours, slow to fast.
 const SPEED: [Color; 5] = [Color::Blue, Color::Cyan, Color::Green, Color::Yellow, Color::Red];
@@ -95,6 +99,19 @@ fn draw_material(ctx: &mut Context, app: &App, flow_channel: &[[f64; 2]], s: f64
             }
         }
         Some(Material::Mesh { nodes, quads, speed_m_s }) => {
+            // during a discharge the left half shows the tracers' layers (the flow pattern),
+            // the right half the speed
+            let tracers = app.current_update().map(|u| u.snapshot.tracers.as_slice()).unwrap_or(&[]);
+            let mirror = tracers.is_empty();
+            if !mirror {
+                let mut bands: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
+                for t in tracers {
+                    bands[usize::from(t.band % 2)].push((-t.r_m, t.z_m));
+                }
+                for (pts, c) in bands.iter().zip(TRACER_BANDS) {
+                    ctx.draw(&Points::new(pts, c));
+                }
+            }
             let v_max = speed_m_s.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
             let node = |i: u32| nodes.get(i as usize).copied().unwrap_or([0.0, 0.0]);
             // Edges where a quad spans a few dots; its centre dot where the mesh is finer than that.
@@ -103,7 +120,12 @@ fn draw_material(ctx: &mut Context, app: &App, flow_channel: &[[f64; 2]], s: f64
                 for (q, v) in quads.iter().zip(speed_m_s) {
                     let c = SPEED[speed_bin(*v, v_max)];
                     for k in 0..4 {
-                        mirrored_line(ctx, node(q[k]), node(q[(k + 1) % 4]), c);
+                        let (a, b) = (node(q[k]), node(q[(k + 1) % 4]));
+                        if mirror {
+                            mirrored_line(ctx, a, b, c);
+                        } else {
+                            ctx.draw(&Line::new(a[0], a[1], b[0], b[1], c));
+                        }
                     }
                 }
             } else {
@@ -112,7 +134,9 @@ fn draw_material(ctx: &mut Context, app: &App, flow_channel: &[[f64; 2]], s: f64
                     let c = q.iter().map(|&i| node(i)).fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]]);
                     let b = &mut bins[speed_bin(*v, v_max)];
                     b.push((0.25 * c[0], 0.25 * c[1]));
-                    b.push((-0.25 * c[0], 0.25 * c[1]));
+                    if mirror {
+                        b.push((-0.25 * c[0], 0.25 * c[1]));
+                    }
                 }
                 for (pts, c) in bins.iter().zip(SPEED) {
                     ctx.draw(&Points::new(pts, c));

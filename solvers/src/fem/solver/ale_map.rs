@@ -1,6 +1,6 @@
 //! The uncoupled ALE step of the rung: the regular target mesh (wall nodes sliding, free surface
-//! Lagrangian with the angle-of-repose limiter, outlet Eulerian, the rows round an insert fixed),
-//! the remap onto it, and the tracer points.
+//! Lagrangian with the angle-of-repose limiter, outlet Eulerian, the rows round an insert fixed)
+//! and the remap onto it.
 
 use super::*;
 
@@ -125,7 +125,6 @@ impl FemSolver {
         };
         let rep = ale::remap(&self.mesh, &self.x, &target, &mut q, &self.outlet_face);
         ale::remap_velocity(&self.mesh, &self.x, &target, &mut self.v);
-        self.advect_tracers(&target);
         if let Some((u, qu)) = unlimited {
             avalanche_fields(&self.mesh, &target, &u, &qu, &mut q);
         }
@@ -147,60 +146,6 @@ impl FemSolver {
         self.max_courant = self.max_courant.max(rep.courant);
         if rep.courant > 0.5 {
             self.warn(format!("ALE remap Courant number {:.2} > 0.5: remap more often", rep.courant));
-        }
-    }
-
-    /// Tracer points ride with the material: moved by the material displacement between remaps.
-    pub(super) fn advect_tracers(&mut self, _target: &[[f64; 2]]) {
-        if self.tracers.is_empty() {
-            return;
-        }
-        let dt_ale = self.dt * self.opts.ale_interval as f64;
-        let grid = {
-            let mut acc = VelocityAccumulator::new(
-                self.mesh.nr.max(4),
-                self.mesh.nz.max(4),
-                self.scene.geometry.radius_m,
-                self.scene.geometry.top_z(),
-            );
-            for (n, p) in self.x.iter().enumerate() {
-                if self.mass[n] > 0.0 {
-                    acc.add(p[0], p[1], self.v[n][0], self.v[n][1], self.mass[n]);
-                }
-            }
-            acc.grid()
-        };
-        let (dr, dz) = (grid.r_max / grid.nr as f64, grid.z_max / grid.nz as f64);
-        for p in self.tracers.iter_mut() {
-            let ir = ((p[0] / dr) as usize).min(grid.nr - 1);
-            let iz = ((p[1].max(0.0) / dz) as usize).min(grid.nz - 1);
-            let k = iz * grid.nr + ir;
-            if grid.v_r[k].is_finite() {
-                p[0] = (p[0] + dt_ale * grid.v_r[k]).max(0.0);
-                p[1] += dt_ale * grid.v_z[k];
-            }
-        }
-        if let Some(c) = &self.mesh.cut {
-            // a tracer carried into the insert by the interpolated velocity goes back onto its outline
-            for p in self.tracers.iter_mut().filter(|p| c.outline.contains(**p)) {
-                *p = c.outline.closest(*p).0;
-            }
-        }
-        self.tracers.retain(|p| p[1] > 0.0);
-    }
-
-    pub(super) fn seed_tracers(&mut self) {
-        let g = &self.scene.geometry;
-        let (nr, nz) = (8, 16);
-        let top = g.surface_z();
-        for j in 0..nz {
-            for i in 0..nr {
-                let z = (j as f64 + 0.5) / nz as f64 * top;
-                let r = (i as f64 + 0.5) / nr as f64 * g.wall_radius_at(z);
-                if !self.mesh.cut.as_ref().is_some_and(|c| c.outline.contains([r, z])) {
-                    self.tracers.push([r, z]);
-                }
-            }
         }
     }
 }

@@ -33,6 +33,7 @@ mod step;
 mod subcycle;
 #[cfg(test)]
 mod tests;
+mod tracers;
 
 pub use options::FemOptions;
 
@@ -152,7 +153,9 @@ pub struct FemSolver {
     jam_check: (f64, f64),
     max_courant: f64,
     warnings: Vec<String>,
-    tracers: Vec<[f64; 2]>,
+    tracers: Vec<tracers::Tracer>,
+    /// When the tracers last moved, s.
+    tracer_t: f64,
     /// Subcycling levels and the elements' held state (see `subcycle`).
     sub: Subcycles,
 }
@@ -333,6 +336,7 @@ impl FemSolver {
             max_courant: 0.0,
             warnings,
             tracers: Vec::new(),
+            tracer_t: 0.0,
             sub: Subcycles::new(subcycle_levels, ne),
             mesh,
             opts,
@@ -473,8 +477,8 @@ impl FemSolver {
     }
 
     /// Tracer points (r, z), m, advected with the flow since the outlet opened.
-    pub fn tracers(&self) -> &[[f64; 2]] {
-        &self.tracers
+    pub fn tracers(&self) -> Vec<crate::engine::TracerDot> {
+        self.tracer_dots()
     }
 
     /// Positions and velocities of the nodes of row j (i = 0 … nr), for inspection.

@@ -137,6 +137,7 @@ impl FemSolver {
                 self.insert_load_discharge.1 += 1;
                 self.discharge_series.push((self.t - since, self.mass_out));
                 self.sample_velocity();
+                self.advect_tracers();
                 if self.t - self.velocity_window_start >= self.opts.fcb_window_s {
                     self.close_velocity_window();
                 }
@@ -177,6 +178,7 @@ impl FemSolver {
         s.material = Material::Mesh { nodes: self.x.clone(), quads, speed_m_s: speed };
         s.flow_channel = self.flow_channel.clone();
         s.fcb_wall_z_m = self.fcb_wall_z;
+        s.tracers = self.tracer_dots();
         s.discharge_series = self.discharge_series.clone();
         s.warnings = self.warnings.clone();
         if self.avalanche_count.get() > 0 {
