@@ -330,3 +330,23 @@ fn the_tracers_leave_the_silo_with_the_material() {
         s.discharged_fraction
     );
 }
+
+/// Seed 000's experiment found the pressure at the transition (T1) lower with the insert. The
+/// rung's wall profile used to be read in bands half the silo's radius tall (0.2 m in the corn
+/// silo): T1, 0.05 mm above the transition, was then half the hopper wall below it, where the
+/// insert raises the pressure, and the insert seemed to do nothing (stored T1 5.34 against
+/// 5.52 kPa). Read at the height of the level (120 bands, finer than the wall's rows), the
+/// stored T1 is a third lower with the insert, as the load the insert takes off the transition
+/// implies; the hopper below it (H4) and the cylinder above (C1) change by less.
+#[test]
+fn the_insert_lowers_the_stored_pressure_at_the_transition() {
+    use siloscope_solvers::engine::normal_pressure_at;
+    let t1 = |name: &str| {
+        let scene = resolve_preset(name).unwrap();
+        let z = scene.levels.iter().find(|l| l.name == "T1").unwrap().z_m;
+        let s = fill_only(&scene).snapshot();
+        normal_pressure_at(s.wall_filling.as_ref().unwrap(), z).unwrap()
+    };
+    let (without, with) = (t1("corn-hopper"), t1("corn-hopper-insert"));
+    assert!(with < 0.85 * without, "T1 {with:.0} Pa with the insert against {without:.0} Pa without");
+}

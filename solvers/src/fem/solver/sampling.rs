@@ -26,14 +26,18 @@ impl FemSolver {
         (2.0 * PI * ke * self.opts.mass_scaling, 2.0 * PI * el, 2.0 * PI * hg)
     }
 
-    /// Turns the accumulated wall contact forces into a wall pressure profile (full ring).
+    /// Turns the accumulated wall contact forces into a wall pressure profile (full ring), in
+    /// `WALL_BANDS` bands.
     pub(super) fn sample_wall(&mut self) {
         if self.acc_count == 0 {
             return;
         }
         let g = &self.scene.geometry;
-        let n_bands = ((g.top_z() / (0.5 * g.radius_m)).round() as usize).clamp(8, 120);
-        let mut bands = WallBands::new(g, n_bands, 1.0);
+        // bands finer than the wall's rows (each wall node's force spread over its own stretch of
+        // wall), so that a level reads the pressure at its height: bands as tall as half the
+        // silo's radius averaged the transition's cylinder side with the hopper below it (corn,
+        // T1 with the insert: 6.36 kPa in 0.2 m bands, 3.12 resolved)
+        let mut bands = WallBands::new(g, WALL_BANDS, 1.0);
         let nz = self.mesh.nz;
         let nr = self.mesh.nr;
         let zs: Vec<f64> = (0..=nz).map(|j| self.x[self.mesh.node(nr, j)][1]).collect();
@@ -266,3 +270,6 @@ impl FemSolver {
         s
     }
 }
+
+/// Bands of the FEM's wall pressure profile, outlet plane to the top of the wall.
+const WALL_BANDS: usize = 120;
