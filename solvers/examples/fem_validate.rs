@@ -244,6 +244,23 @@ fn main() {
             pd / pf
         );
     }
+    // item 4: the lowest normal pressure on the wall within 0.2 m of the transition (a negative one
+    // would be a bonded, "no separation" wall), filling and discharge average
+    let tz = scene.geometry.transition_z();
+    let lowest = |p: &Option<siloscope_solvers::engine::WallProfile>| {
+        p.as_ref().map_or(f64::NAN, |p| {
+            p.samples
+                .iter()
+                .filter(|w| (w.z_m - tz).abs() <= 0.2)
+                .map(|w| 1e-3 * w.p_normal_pa)
+                .fold(f64::INFINITY, f64::min)
+        })
+    };
+    println!(
+        "lowest wall normal pressure within 0.2 m of the transition: filling {:.2} kPa, discharge average {:.2} kPa",
+        lowest(&s.wall_filling),
+        lowest(&s.wall_discharge_avg)
+    );
     if series.len() > 2 && !scene.levels.is_empty() {
         // means over 2 s windows of simulated time after the first 2 s (start-up), and their peak
         let t0 = series[0].0;
