@@ -89,14 +89,14 @@
 //!   Rows along the insert are at most half a face high (two rows per face at least): with one
 //!   row per face the coarse corn insert was two elements and its stored load 144 N against
 //!   274 N (coarse, two rows), 238 N (medium) and 328 N (fine). corn-hopper against
-//!   corn-hopper-insert, 40 s of discharge (2 s means after the first 2 s): the T1 pressure's mean
-//!   is 6 % higher with the insert (coarse 6.36 against 6.00 kPa, medium 6.42 against 6.04), its
-//!   peak 1 % lower (6.50 / 6.58); the stored T1 pressure 4 % lower. Seed 000's experiment found
-//!   T1 lower with the insert during discharge: not reproduced with the preset's reading of "at
-//!   the transition" (the widest section there). Swept over the insert's height (coarse), T1 is
-//!   6–9 % lower, mean and peak, wherever the insert sits wholly above the transition (underside
-//!   at the transition: 5.60 / 6.02 kPa; medium 5.54 / 5.80 against 6.04 / 6.64), not lower where
-//!   it straddles the transition, and 6 % lower on the mean only deep in the hopper.
+//!   corn-hopper-insert, 40 s of discharge (2 s means after the first 2 s): T1's discharge
+//!   pressure is lower with the insert, as in seed 000's experiment: mean / peak 3.12 / 4.03
+//!   against 5.13 / 5.67 kPa (coarse), 3.65 / 4.33 against 5.53 / 5.98 (medium), a third lower;
+//!   stored 3.20 against 4.70 (coarse). The insert takes load off the transition and raises the
+//!   hopper wall's pressure below it (H4 6.69 against 5.92). The wall profile used to be read in
+//!   bands half the radius tall (0.2 m here), which averaged T1, 0.05 mm above the transition,
+//!   with the hopper below it, and showed T1 6 % higher with the insert (6.36 against 6.00): it is
+//!   now read in 120 bands, finer than the wall's rows (`sampling::WALL_BANDS`).
 //!   An inverted cone 1.5 outlet diameters over Edinburgh's outlet throttles the outflow to
 //!   0.62 kg/s over the first 30 s (0.71 without; 0.43–0.48 while the damping throttled plastic
 //!   flow; the mean over a start-up this short also moves by 10–15 % with the remap schedule or
