@@ -52,21 +52,29 @@
 //!   in the fast flow over an outlet: the classroom hopper flowed at 0.72 kg/s instead of 1.63,
 //!   leon-wheat (c = 1 Pa) at 56 kg/s instead of 89, and Edinburgh with E ×100 hardly at all
 //!   (0.01 against 0.71 kg/s over 5 s). Edinburgh's own discharge pressures moved by < 1 %.
+//! - Tracers (`solver::tracers`, for flow-pattern pictures: the TUI's left half during a FEM
+//!   discharge, `tracers.csv`): seeded in 24 rows when the outlet opens and moved with the
+//!   material velocity, bilinear in the element that holds them, every 0.01 s. The volume whose
+//!   tracers have left the classroom hopper at 30 % discharged is 29.8 % (it was 19 %: they were
+//!   moved for five fine steps at each remap, however long the remap interval).
 //! - Speed: ~7e6 element updates/s on one core. The step is set by the few elements round the
 //!   outlet, so elements are subcycled (`solver::subcycle`, nodal partition: each node takes 2^L
 //!   fine steps at once where all its elements allow it, an element is updated at its finest
 //!   node's rate and reads coarser nodes interpolated; three levels on a flat floor, two in a
 //!   hopper, whose outlet elements are compressed in bursts that outran a longer cycle). A cycle
 //!   in which an element's stable step fell below the fine step is followed by 64 single steps.
-//!   Edinburgh coarse filling + storage + discharge to 10 %: 300 s wall (4.95e6 fine steps of
-//!   6.2e-5 s, 2.07e9 element updates: 6.9e6 per second), against 306 s for the code before the
-//!   damping change and 546 s before subcycling, each pair side by side on this machine — still
-//!   ten times the 30 s asked.
+//!   Edinburgh coarse filling + storage + discharge to 10 %: 278 s wall alone on one core
+//!   (4.95e6 fine steps of 6.2e-5 s, 2.07e9 element updates: 7.4e6 per second; one square root
+//!   less per element update and the tracers moved every 0.01 s instead of at every remap took
+//!   14 % off, the results bit for bit the same) — still nine times the 30 s asked. The medium
+//!   mesh (1720 elements, 934 s) agrees with it to 0.4–2.3 % at A5…G5 and 4.5 % at H5 (mean
+//!   discharge pressures to 10 %); its flow channel meets the wall at 0.56 m against 0.77 m.
 //!   On the refined flat outlet the axis columns run up to the surface, so half the elements
 //!   keep the outlet's step; letting the columns fan out above the outlet (`FemOptions::fan_out`,
 //!   on request) updates a third of the element-steps and is 1.5× faster, but lowers the wall
 //!   pressure averaged to 10 % by 5–7 % at 0.35, 0.70 and 3.5 m and the flow channel's wall
-//!   height from 0.77 to 0.47 m (see `FemOptions::fan_out`). In corn's hopper subcycling
+//!   height from 0.77 to 0.47 m (see `FemOptions::fan_out`); against the medium mesh it is
+//!   1.2–7.4 % low at A5…G5 and 11.5 % at H5. In corn's hopper subcycling
 //!   gains nothing (the outlet's bursts keep it single-stepping: 28 s against 26 s for 10 s of
 //!   discharge); in the classroom hopper 1.4×.
 //!   Selective mass scaling
@@ -74,7 +82,11 @@
 //!   outflow is inertia-driven in the converging zone over the outlet, so doubling the step
 //!   (4× inertia on 68 outlet elements, 1 % of the mass) halves the rate (0.35 against
 //!   0.69 kg/s) and the wall time to 1 % is unchanged (54 s); wall pressures within 2 %, flow
-//!   channel 0.68 against 0.63 m. Scaling the outlet speed (`outlet_speed_factor`) does not change the
+//!   channel 0.68 against 0.63 m. Scaling the inertia of the bulk instead, away from the outlet
+//!   (tried, not kept), fails too: the material over the outlet loses its support as it drains,
+//!   and mass-scaled material falls at g/S — a void opened in the axis column and the step
+//!   collapsed (at ×2000 near the axis), and even ×4 lowered the discharge pressure by 2 % for
+//!   a 1.2× gain. Scaling the outlet speed (`outlet_speed_factor`) does not change the
 //!   rate either (the supply above the arch limits it). Remapping less often does not pay:
 //!   the fastest node of the solid is inside the free-fall zone and triggers a remap every
 //!   cycle, and `ale_fraction` 0.15 instead of 0.03 halves the remaps but saves under 5 % of the
