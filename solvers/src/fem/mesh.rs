@@ -110,7 +110,7 @@ pub struct Mesh {
     pub fan_z: [f64; 2],
     /// Reference node heights z_j, m (nz + 1 values, 0 = outlet plane, last = fill surface).
     pub z_ref: Vec<f64>,
-    /// For each filling layer, the first element row above it (layer k = rows layer_rows[k]..layer_rows[k+1]).
+    /// For each filling layer, the first element row above it (layer k = rows `layer_rows[k]..layer_rows[k+1]`).
     pub layer_rows: Vec<usize>,
     /// The insert's void block, if the geometry has an insert.
     pub cut: Option<InsertCut>,
