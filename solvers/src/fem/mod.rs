@@ -67,7 +67,7 @@
 //!   (4.95e6 fine steps of 6.2e-5 s, 2.07e9 element updates: 7.4e6 per second; one square root
 //!   less per element update and the tracers moved every 0.01 s instead of at every remap took
 //!   14 % off, the results bit for bit the same) — still nine times the 30 s asked. The medium
-//!   mesh (1720 elements, 934 s) agrees with it to 0.4–2.3 % at A5…G5 and 4.5 % at H5 (mean
+//!   mesh (1720 elements, 807 s) agrees with it to 0.4–2.3 % at A5…G5 and 6 % at H5 (mean
 //!   discharge pressures to 10 %); its flow channel meets the wall at 0.56 m against 0.77 m.
 //!   On the refined flat outlet the axis columns run up to the surface, so half the elements
 //!   keep the outlet's step; letting the columns fan out above the outlet (`FemOptions::fan_out`,
