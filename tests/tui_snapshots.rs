@@ -74,3 +74,45 @@ fn follows_resizes() {
         assert!(text.contains("classroom"), "{w}x{h}");
     }
 }
+
+/// During a FEM discharge the silo view's left half shows the tracers' layers and the right half
+/// the mesh coloured by speed; before, both halves mirrored the mesh. A snapshot with a mesh of
+/// one quad and tracers of both colours: the tracers' colours appear only left of the axis, the
+/// speed colour only right of it.
+#[test]
+fn the_tracer_layers_fill_the_left_half_of_the_silo() {
+    use siloscope_solvers::engine::{Material, TracerDot};
+    use siloscope_ui::ratatui::style::Color;
+    let mut app = classroom_app();
+    let u = app.update.as_mut().expect("an update");
+    u.snapshot.material = Material::Mesh {
+        nodes: vec![[0.02, 0.2], [0.08, 0.2], [0.08, 0.3], [0.02, 0.3]],
+        quads: vec![[0, 1, 2, 3]],
+        speed_m_s: vec![0.1],
+    };
+    // one band's colour only, so that the walls are the only white there
+    u.snapshot.tracers =
+        (0..40).map(|k| TracerDot { r_m: 0.01 + 0.002 * k as f64, z_m: 0.25, band: 1, id: k }).collect();
+    let buf = render_app(&app, 120, 40);
+    // the silo panel's walls: the two columns (left of the charts) white in the most rows
+    let white = |x: u16| (0..buf.area.height).filter(|&y| buf[(x, y)].fg == Color::White).count();
+    let mut cols: Vec<u16> = (0..60).collect();
+    cols.sort_by_key(|&x| std::cmp::Reverse(white(x)));
+    let (left, right) = (cols[0].min(cols[1]), cols[0].max(cols[1]));
+    let axis = (left + right) / 2;
+    let walls = [left, right];
+    let mut seen = (0, 0, 0);
+    for y in 0..buf.area.height {
+        for x in walls[0] + 1..walls[1] {
+            match buf[(x, y)].fg {
+                Color::LightRed if x < axis => seen.0 += 1,
+                Color::LightRed => panic!("a tracer right of the axis at ({x}, {y})"),
+                Color::Red if y < 30 && x > axis => seen.1 += 1,
+                Color::Red if y < 30 => seen.2 += 1,
+                _ => {}
+            }
+        }
+    }
+    assert!(seen.0 > 0, "no tracers drawn");
+    assert!(seen.1 > 0 && seen.2 == 0, "the mesh's speed colour left {} / right {}", seen.2, seen.1);
+}
