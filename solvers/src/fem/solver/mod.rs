@@ -476,11 +476,6 @@ impl FemSolver {
         }
     }
 
-    /// Tracer points (r, z), m, advected with the flow since the outlet opened.
-    pub fn tracers(&self) -> Vec<crate::engine::TracerDot> {
-        self.tracer_dots()
-    }
-
     /// Positions and velocities of the nodes of row j (i = 0 … nr), for inspection.
     pub fn node_row(&self, j: usize) -> Vec<([f64; 2], [f64; 2])> {
         if j > self.mesh.nz {

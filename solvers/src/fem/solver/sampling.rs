@@ -182,7 +182,7 @@ impl FemSolver {
         s.material = Material::Mesh { nodes: self.x.clone(), quads, speed_m_s: speed };
         s.flow_channel = self.flow_channel.clone();
         s.fcb_wall_z_m = self.fcb_wall_z;
-        s.tracers = self.tracer_dots();
+        s.tracers = self.tracers();
         s.discharge_series = self.discharge_series.clone();
         s.warnings = self.warnings.clone();
         if self.avalanche_count.get() > 0 {

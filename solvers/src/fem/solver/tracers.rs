@@ -188,8 +188,9 @@ impl FemSolver {
         Found::In(e, local_coordinates(&[self.x[q[0]], self.x[q[1]], self.x[q[2]], self.x[q[3]]], p))
     }
 
-    /// The tracers as the snapshot carries them.
-    pub(super) fn tracer_dots(&self) -> Vec<TracerDot> {
+    /// The tracer points, carried with the material since the outlet opened, as the snapshot
+    /// carries them.
+    pub fn tracers(&self) -> Vec<TracerDot> {
         self.tracers.iter().map(|t| TracerDot { r_m: t.p[0], z_m: t.p[1], band: t.band, id: t.id }).collect()
     }
 }
