@@ -92,8 +92,25 @@ pub fn remap(
     q: &mut [[f64; FIELDS]],
     outlet_face: &[bool],
 ) -> RemapReport {
-    let (nr, nz) = (mesh.nr, mesh.nz);
-    let ne = mesh.n_elements();
+    remap_rows(mesh, x_old, x_new, q, outlet_face, mesh.nz)
+}
+
+/// As `remap`, for the lowest `rows` element rows only: the nodes of node row `rows` and above
+/// must not have moved (x_new = x_old there), so no face above those rows sweeps any volume and
+/// the elements above keep their fields. A remap of the outlet's region costs its share of the
+/// mesh.
+pub fn remap_rows(
+    mesh: &Mesh,
+    x_old: &[[f64; 2]],
+    x_new: &[[f64; 2]],
+    q: &mut [[f64; FIELDS]],
+    outlet_face: &[bool],
+    rows: usize,
+) -> RemapReport {
+    let nr = mesh.nr;
+    let nz = rows.min(mesh.nz);
+    debug_assert!(nz == mesh.nz || (nz * (nr + 1)..mesh.n_nodes()).all(|n| x_old[n] == x_new[n]));
+    let ne = nz * nr;
     let v_old: Vec<f64> = (0..ne).map(|e| element_volume(mesh, x_old, e)).collect();
     let v_new: Vec<f64> = (0..ne).map(|e| element_volume(mesh, x_new, e)).collect();
     // limited slopes in the i and j directions
@@ -104,7 +121,7 @@ pub fn remap(
             let e = mesh.element(i, j);
             // no slope across the domain's edges, nor next to the insert's void elements
             let slope_i = i > 0 && i + 1 < nr && !mesh.is_void(e + 1) && !mesh.is_void(e - 1);
-            let slope_j = j > 0 && j + 1 < nz && !mesh.is_void(e + nr) && !mesh.is_void(e - nr);
+            let slope_j = j > 0 && j + 1 < mesh.nz && !mesh.is_void(e + nr) && !mesh.is_void(e - nr);
             for f in 0..FIELDS {
                 if slope_i {
                     si[e][f] = minmod(q[e + 1][f] - q[e][f], q[e][f] - q[e - 1][f]);
@@ -257,6 +274,50 @@ mod tests {
             assert!((q[e][0] - 1500.0).abs() < 1e-9, "element {e}: {}", q[e][0]);
             assert!((q[e][2] + 2.0).abs() < 1e-12);
         }
+    }
+
+    /// The remap of the lowest rows only (`remap_rows`, the solver's remap between whole-mesh
+    /// ones) must give what the whole-mesh remap gives for the same node motion, which moves no
+    /// node of the rows above: the same fields in the rows remapped (to rounding) and the fields
+    /// above untouched, bit for bit.
+    #[test]
+    fn remapping_the_lowest_rows_only_agrees_with_the_whole_mesh_remap() {
+        let (m, x0) = mesh_and_nodes();
+        let rows = m.nz / 3;
+        let mut x1 = x0.clone();
+        for j in 1..rows {
+            for i in 1..m.nr {
+                let n = m.node(i, j);
+                x1[n][0] += 0.001 * ((i * 7 + j * 3) % 5) as f64 / 5.0;
+                x1[n][1] -= 0.0015 * ((i * 5 + j) % 3) as f64 / 3.0;
+            }
+        }
+        let mut outlet = vec![false; m.nr];
+        outlet[0] = true;
+        // the outlet face moves up at the axis: material leaves
+        x1[m.node(0, 0)][1] += 0.001;
+        let q0: Vec<[f64; FIELDS]> = (0..m.n_elements())
+            .map(|e| {
+                let f = ((e * 13) % 7) as f64;
+                [1400.0 + 10.0 * f, -1e3 - 50.0 * f, -2e3 + 30.0 * f, -1e3, 20.0 * f, 0.01 * f]
+            })
+            .collect();
+        let (mut whole, mut lower) = (q0.clone(), q0.clone());
+        let rw = remap(&m, &x0, &x1, &mut whole, &outlet);
+        let rl = remap_rows(&m, &x0, &x1, &mut lower, &outlet, rows);
+        assert!(rw.mass_out > 0.0 && rw.mass_out == rl.mass_out);
+        for e in 0..m.n_elements() {
+            for f in 0..FIELDS {
+                if e < rows * m.nr {
+                    let tol = 1e-12 * q0[e][f].abs().max(1.0);
+                    assert!((lower[e][f] - whole[e][f]).abs() <= tol, "element {e} field {f}");
+                } else {
+                    assert_eq!(lower[e][f], q0[e][f], "element {e} above the remapped rows");
+                }
+            }
+        }
+        // and the test moves something
+        assert!((0..rows * m.nr).any(|e| (lower[e][0] - q0[e][0]).abs() > 1.0));
     }
 
     /// Moving the outlet face up by δ at the axis removes ρ ∫ r dA of the swept triangle

@@ -8,12 +8,11 @@ impl FemSolver {
     /// The regular target mesh of the ALE smoothing step (see `ale`).
     #[cfg(test)]
     pub(super) fn ale_targets(&self) -> Vec<[f64; 2]> {
-        self.ale_targets_with(true).0
+        self.ale_targets_with(true).targets
     }
 
-    /// The ALE targets, with or without the free surface's angle-of-repose limiter, and the
-    /// number of limiter corrections.
-    pub(super) fn ale_targets_with(&self, limit_slope: bool) -> (Vec<[f64; 2]>, u64) {
+    /// The ALE targets, with or without the free surface's angle-of-repose limiter.
+    pub(super) fn ale_targets_with(&self, limit_slope: bool) -> AleTargets {
         let m = &self.mesh;
         let (nr, nz) = (m.nr, m.nz);
         let x = &self.x;
@@ -84,7 +83,9 @@ impl FemSolver {
                 t[n] = [m.radius_at(i, z, r_w), z];
             }
         }
-        (t, avalanches)
+        // the node rows at their reference heights: row j_fix and the rows below it
+        let eulerian_node_rows = m.z_ref.iter().take_while(|&&z| z <= z_fix).count().max(1);
+        AleTargets { targets: t, avalanches, eulerian_node_rows }
     }
 
     /// The height up to which the ALE mesh is Eulerian in z at least: the row above an insert's
@@ -101,35 +102,66 @@ impl FemSolver {
         self.mesh.cut.is_none() || z_min_top - z_fix >= 0.2 * (h_ref - z_fix)
     }
 
+    /// The ALE step of the whole mesh: smoothing onto the targets (the free surface evened out
+    /// to the angle of repose) and the remap.
     pub(super) fn ale_step(&mut self) {
-        let (target, avalanches) = self.ale_targets_with(true);
+        self.remap_onto_targets(true);
+    }
+
+    /// The ALE step of the mesh's Eulerian lower part only, the rows at their reference heights
+    /// (the outlet's region, which the fast flow at the outlet makes remap every few steps). The
+    /// nodes above keep moving with the material until the next whole-mesh step: there the
+    /// material moves a hundredth as fast, and its elements' fields stay as they are.
+    pub(super) fn ale_step_lower(&mut self) {
+        self.remap_onto_targets(false);
+    }
+
+    fn remap_onto_targets(&mut self, whole: bool) {
+        let AleTargets { targets: mut target, avalanches, eulerian_node_rows } = self.ale_targets_with(whole);
+        let (nr, nz) = (self.mesh.nr, self.mesh.nz);
+        // element rows remapped; the node row above them and all higher ones stay put
+        let rows = if whole { nz } else { eulerian_node_rows.min(nz) };
+        if rows < nz {
+            let first_kept = rows * (nr + 1);
+            target[first_kept..].copy_from_slice(&self.x[first_kept..]);
+        }
         self.remaps += 1;
         let ne = self.quads.len();
+        let ne_moved = rows * nr;
         let mut q: Vec<[f64; ale::FIELDS]> = (0..ne)
             .map(|e| {
+                if e >= ne_moved {
+                    return [0.0; ale::FIELDS];
+                }
                 let vol = ale::element_volume(&self.mesh, &self.x, e).max(1e-300);
                 let s = self.stress[e];
                 [self.emass[e] / vol, s[0], s[1], s[2], s[3], self.eps_p[e]]
             })
             .collect();
+        // the slopes of the highest remapped row read the row above it
+        for e in ne_moved..(ne_moved + nr).min(ne) {
+            let vol = ale::element_volume(&self.mesh, &self.x, e).max(1e-300);
+            let s = self.stress[e];
+            q[e] = [self.emass[e] / vol, s[0], s[1], s[2], s[3], self.eps_p[e]];
+        }
         // where the limiter evened out the free surface (an avalanche), the material keeps the
         // state it has on the targets without the limiter: the fields are remapped onto those,
         // and carried over to the limited mesh with the mass kept (see `avalanche_fields`)
         let unlimited = if avalanches > 0 {
-            let u = self.ale_targets_with(false).0;
+            let u = self.ale_targets_with(false).targets;
             let mut qu = q.clone();
             ale::remap(&self.mesh, &self.x, &u, &mut qu, &self.outlet_face);
             Some((u, qu))
         } else {
             None
         };
-        let rep = ale::remap(&self.mesh, &self.x, &target, &mut q, &self.outlet_face);
+        let rep = ale::remap_rows(&self.mesh, &self.x, &target, &mut q, &self.outlet_face, rows);
         ale::remap_velocity(&self.mesh, &self.x, &target, &mut self.v);
         if let Some((u, qu)) = unlimited {
             avalanche_fields(&self.mesh, &target, &u, &qu, &mut q);
         }
         self.x = target;
-        for e in 0..ne {
+        for e in 0..ne_moved {
             let vol = ale::element_volume(&self.mesh, &self.x, e);
             if q[e][0].is_finite() && vol > 0.0 {
                 self.emass[e] = q[e][0].max(0.0) * vol;
@@ -138,7 +170,7 @@ impl FemSolver {
             }
         }
         self.recompute_nodal_mass();
-        self.reset_element_history(0..ne);
+        self.reset_element_history(0..ne_moved);
         if rep.mass_out > 0.0 {
             self.last_outflow_t = self.t;
         }
@@ -148,6 +180,16 @@ impl FemSolver {
             self.warn(format!("ALE remap Courant number {:.2} > 0.5: remap more often", rep.courant));
         }
     }
+}
+
+/// The ALE step's target mesh.
+pub(super) struct AleTargets {
+    pub targets: Vec<[f64; 2]>,
+    /// Corrections of the free surface's angle-of-repose limiter.
+    pub avalanches: u64,
+    /// Node rows (from the outlet up) whose targets are their reference heights, independent of
+    /// the free surface.
+    pub eulerian_node_rows: usize,
 }
 
 /// A surface avalanche in the remap: the fields `q` on the mesh `limited` (the ALE targets with

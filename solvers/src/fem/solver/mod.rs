@@ -521,6 +521,10 @@ impl FemSolver {
     }
 }
 
+/// Every this many ALE steps the whole mesh is remapped, the others remap only its Eulerian lower
+/// part (see `FemSolver::ale_step_lower`).
+const WHOLE_REMAP_EVERY: u64 = 8;
+
 impl Solver for FemSolver {
     fn advance(&mut self, budget: Duration) {
         if self.finished() {
@@ -549,7 +553,12 @@ impl Solver for FemSolver {
                     || self.outlet_due >= 0.25 * self.min_row_height
                     || passed(10 * self.opts.ale_interval)
                 {
-                    self.ale_step();
+                    // the whole mesh every `WHOLE_REMAP_EVERY`-th time, else its Eulerian lower part
+                    if self.remaps.is_multiple_of(WHOLE_REMAP_EVERY) {
+                        self.ale_step();
+                    } else {
+                        self.ale_step_lower();
+                    }
                     self.ale_due = 0.0;
                     self.outlet_due = 0.0;
                 }

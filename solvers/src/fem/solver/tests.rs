@@ -258,3 +258,48 @@ fn an_overshooting_cycle_falls_back_to_single_steps() {
     assert_eq!(s.steps - n, 8, "cycles again");
     assert!(s.x.iter().all(|p| p[0].is_finite() && p[1].is_finite()));
 }
+
+/// The ALE step of the mesh's lower part (`ale_step_lower`, seven remaps in eight during
+/// discharge) must move only the nodes of the rows that sit at their reference heights: a node
+/// above them, and an element above them, keeps its position and fields bit for bit (they are
+/// remapped at the next whole-mesh step), the nodes below go to the whole-mesh targets, and the
+/// mass is conserved with the outflow counted.
+#[test]
+fn the_lower_remap_moves_only_the_eulerian_rows_and_keeps_the_mass() {
+    let mut s = edinburgh_discharging();
+    let (nr, nz) = (s.mesh.nr, s.mesh.nz);
+    let rho = s.scene.bulk.density();
+    for e in 0..s.quads.len() {
+        s.active[e] = true;
+        s.emass[e] = rho * ale::element_volume(&s.mesh, &s.x, e);
+        s.stress[e] = [-1e3, -2e3 - e as f64, -1e3, 10.0];
+    }
+    // the Lagrangian motion since the last remap: every interior node sank a little, the outlet's
+    // more
+    for j in 0..nz {
+        for i in 0..nr {
+            let n = s.mesh.node(i, j);
+            s.x[n][1] -= if j == 0 { 1e-3 } else { 2e-4 * (1 + (i + j) % 3) as f64 };
+        }
+    }
+    let rows = s.ale_targets_with(false).eulerian_node_rows;
+    assert!(rows > 4 && rows < nz, "{rows} of {nz} rows");
+    let targets = s.ale_targets();
+    let (x0, stress0) = (s.x.clone(), s.stress.clone());
+    let m0 = s.mass_in_mesh();
+    s.ale_step_lower();
+    assert!(s.mass_out > 0.0);
+    let m1 = s.mass_in_mesh() + s.mass_out;
+    assert!((m1 / m0 - 1.0).abs() < 1e-12, "{m1} vs {m0}, out {}", s.mass_out);
+    for n in 0..s.x.len() {
+        if n >= rows * (nr + 1) {
+            assert_eq!(s.x[n], x0[n], "node {n} above the Eulerian rows moved");
+        } else {
+            assert_eq!(s.x[n], targets[n], "node {n} is not on its target");
+        }
+    }
+    for e in (rows * nr)..s.quads.len() {
+        assert_eq!(s.stress[e], stress0[e], "element {e} above the Eulerian rows remapped");
+    }
+    assert!((0..rows * nr).any(|e| s.stress[e] != stress0[e]));
+}
