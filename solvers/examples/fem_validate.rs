@@ -215,6 +215,10 @@ fn main() {
         s.metrics["subcycle_overshoots"]
     );
     println!(
+        "every element at its own stable step (the floor of local time stepping on this mesh) would need {:.3e} element updates",
+        s.metrics["own_step_element_updates"]
+    );
+    println!(
         "mass total {:.1} kg, out {:.1} kg ({:.1} %), mass balance error {:.2e}, hourglass/elastic energy {:.3}",
         s.mass_total_kg,
         s.metrics["mass_out_kg"],

@@ -214,6 +214,7 @@ impl FemSolver {
         // fraction of what stepping every element at the fine step would have made
         m.insert("subcycle_levels".to_string(), f64::from(self.sub.max_level));
         m.insert("subcycle_overshoots".to_string(), self.sub.overshoots as f64);
+        m.insert("own_step_element_updates".to_string(), self.sub.own_step_updates);
         m.insert(
             "element_update_fraction".to_string(),
             self.element_steps as f64 / (self.quads.len() as f64 * self.steps.max(1) as f64),

@@ -32,6 +32,10 @@ pub(super) struct Subcycles {
     /// stable step fell below the fine step during it).
     pub single_steps_left: u32,
     pub overshoots: u64,
+    /// The element updates the subcycled cycles would have needed had every element taken its
+    /// own stable step (α Δt_e, not a power of two of the fine step): the floor of any local
+    /// time stepping on this mesh.
+    pub own_step_updates: f64,
 }
 
 impl Subcycles {
@@ -47,6 +51,7 @@ impl Subcycles {
             dt_stable: vec![0.0; elements],
             single_steps_left: 0,
             overshoots: 0,
+            own_step_updates: 0.0,
         }
     }
 
@@ -77,6 +82,9 @@ impl FemSolver {
             }
             // the highest level whose step fits
             let ratio = safety * sub.dt_stable[e] / dt;
+            if ratio > 0.0 {
+                sub.own_step_updates += f64::from(1u32 << kmax) / ratio;
+            }
             let mut l = 0;
             while l < kmax && ratio >= f64::from(2u32 << l) {
                 l += 1;
