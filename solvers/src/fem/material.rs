@@ -84,8 +84,11 @@ impl DruckerPragerMaterial {
 
     /// Elastic energy density p²/(2K) + q²/(6G), J/m³.
     pub fn elastic_energy_density(&self, s: &Stress) -> f64 {
-        let (p, q) = p_q(s);
-        p * p / (2.0 * self.bulk) + q * q / (6.0 * self.shear)
+        // q² = 3 J₂: no square root
+        let p = -(s[0] + s[1] + s[2]) * (1.0 / 3.0);
+        let (d0, d1, d2) = (s[0] + p, s[1] + p, s[2] + p);
+        let j2 = 0.5 * (d0 * d0 + d1 * d1 + d2 * d2) + s[3] * s[3];
+        p * p / (2.0 * self.bulk) + j2 / (2.0 * self.shear)
     }
 
     /// Elastic trial increment with strain increment `de = [Δε_rr, Δε_zz, Δε_θθ, Δε_rz]`
@@ -97,6 +100,7 @@ impl DruckerPragerMaterial {
 
     /// As `update`, for material that has already accumulated the equivalent plastic strain
     /// `eps_p` (dilation switched off beyond the cut-off).
+    #[inline]
     pub fn update_at(&self, s: &mut Stress, de: &[f64; 4], eps_p: f64) -> (f64, Return) {
         let lambda = self.bulk - 2.0 / 3.0 * self.shear;
         let tr = de[0] + de[1] + de[2];
@@ -115,6 +119,7 @@ impl DruckerPragerMaterial {
     /// Returns a trial stress to the admissible set (NUMERICS.md, DP return; closest point in the
     /// non-associated metric: Δλ = F / (3G + K tan β tan ψ), q = q_tr − 3G Δλ, p = p_tr + K tan ψ Δλ;
     /// the apex q = 0, p = −d/tan β when q would turn negative; then the tension cut-off p ≥ −p_t).
+    #[inline]
     pub fn return_map(&self, s: &mut Stress) -> (f64, Return) {
         let (p_tr, q_tr) = p_q(s);
         let f_tr = q_tr - p_tr * self.tan_beta - self.d;
@@ -159,8 +164,9 @@ impl DruckerPragerMaterial {
 }
 
 /// Mean pressure p = −tr σ/3 (compression positive) and Mises stress q = √(3 J₂), Pa.
+#[inline]
 pub fn p_q(s: &Stress) -> (f64, f64) {
-    let p = -(s[0] + s[1] + s[2]) / 3.0;
+    let p = -(s[0] + s[1] + s[2]) * (1.0 / 3.0);
     let d0 = s[0] + p;
     let d1 = s[1] + p;
     let d2 = s[2] + p;

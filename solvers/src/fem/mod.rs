@@ -63,10 +63,17 @@
 //!   node's rate and reads coarser nodes interpolated; three levels on a flat floor, two in a
 //!   hopper, whose outlet elements are compressed in bursts that outran a longer cycle). A cycle
 //!   in which an element's stable step fell below the fine step is followed by 64 single steps.
-//!   Edinburgh coarse filling + storage + discharge to 10 %: 278 s wall alone on one core
-//!   (4.95e6 fine steps of 6.2e-5 s, 2.07e9 element updates: 7.4e6 per second; one square root
-//!   less per element update and the tracers moved every 0.01 s instead of at every remap took
-//!   14 % off, the results bit for bit the same) — still nine times the 30 s asked. The medium
+//!   Edinburgh coarse filling + storage + discharge to 10 %: about 236 s wall on one core
+//!   (5.1e6 fine steps of 6.0–6.6e-5 s, 2.11e9 element updates: 9.0e6 per second) — still
+//!   eight times the 30 s asked. Seven ALE steps in eight remap only the mesh's Eulerian lower
+//!   part (`FemSolver::ale_step_lower`: the rows at their reference heights, up to 1 m in
+//!   Edinburgh), where the outlet's fast flow makes the remap due every cycle; the rows above,
+//!   whose material moves a hundredth as fast, and the free surface's avalanche limiter wait
+//!   for the whole-mesh step. That took 16 % off (paired, to 1 %: 30.2 → 25.4 s), and the
+//!   mean discharge pressures to 10 % at A5…H5 moved by at most 0.5 %. The floor of local time
+//!   stepping on this mesh (every element at its own stable step, counted by the solver as
+//!   `own_step_element_updates`) is 1.40e9 updates to 10 %, two thirds of the subcycled count:
+//!   the 5 mm axis columns need nearly the outlet's step all the way up. The medium
 //!   mesh (1720 elements, 807 s) agrees with it to 0.4–2.3 % at A5…G5 and 6 % at H5 (mean
 //!   discharge pressures to 10 %); its flow channel meets the wall at 0.56 m against 0.77 m.
 //!   On the refined flat outlet the axis columns run up to the surface, so half the elements

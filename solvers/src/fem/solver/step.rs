@@ -153,9 +153,10 @@ impl FemSolver {
                 let (mut vr, mut vz) = ([0.0; 4], [0.0; 4]);
                 if h > 0.0 {
                     // the nodes' mean velocity since the element's last update
+                    let inv_h = 1.0 / h;
                     for a in 0..4 {
-                        vr[a] = (p[a][0] - self.sub.x_last[e][a][0]) / h;
-                        vz[a] = (p[a][1] - self.sub.x_last[e][a][1]) / h;
+                        vr[a] = (p[a][0] - self.sub.x_last[e][a][0]) * inv_h;
+                        vz[a] = (p[a][1] - self.sub.x_last[e][a][1]) * inv_h;
                     }
                 }
                 let h = if h > 0.0 { h } else { dt };
@@ -263,7 +264,7 @@ impl FemSolver {
         // β σ̇ (the objective stress rate after the return), β = ξ L / c (ξ of critical at the
         // element's own frequency ω ≈ 2c/L): it damps element-scale waves but not plastic flow,
         // where β C:D would add a viscous stress ξ ρ c L D of the order of the yield stress
-        let beta_h = c.xi_k * le / cw / h;
+        let beta_h = c.xi_k * le / (cw * h);
         let sig = [
             s[0] - qbv + beta_h * (s[0] - rotated[0]),
             s[1] - qbv + beta_h * (s[1] - rotated[1]),
