@@ -189,6 +189,52 @@ pub fn remap_rows(
     report
 }
 
+/// Largest remap Courant number of one piece of `remap_in_pieces`.
+pub const PIECE_COURANT: f64 = 0.5;
+
+/// As `remap_rows`, with the node motion split into equal straight pieces, each remapped in turn,
+/// as many as keep every piece's Courant number at most `PIECE_COURANT` (up to 64): a face that
+/// sweeps more than its donor's volume in one remap would take more than the donor holds, and
+/// the density would turn negative (clamped: mass created) and run away. Returns the outflow
+/// summed over the pieces, the largest Courant number of a piece, and the number of pieces.
+pub fn remap_in_pieces(
+    mesh: &Mesh,
+    x_old: &[[f64; 2]],
+    x_new: &[[f64; 2]],
+    q: &mut [[f64; FIELDS]],
+    outlet_face: &[bool],
+    rows: usize,
+) -> (RemapReport, usize) {
+    let q0 = q.to_vec();
+    let mut pieces = 1usize;
+    loop {
+        let mut total = RemapReport::default();
+        let mut from = x_old.to_vec();
+        for k in 1..=pieces {
+            let to: Vec<[f64; 2]> = if k == pieces {
+                x_new.to_vec()
+            } else {
+                let t = k as f64 / pieces as f64;
+                x_old
+                    .iter()
+                    .zip(x_new)
+                    .map(|(a, b)| [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])])
+                    .collect()
+            };
+            let rep = remap_rows(mesh, &from, &to, q, outlet_face, rows);
+            total.mass_out += rep.mass_out;
+            total.courant = total.courant.max(rep.courant);
+            from = to;
+        }
+        if total.courant <= PIECE_COURANT || pieces >= 64 {
+            return (total, pieces);
+        }
+        q.copy_from_slice(&q0);
+        let more = (pieces as f64 * total.courant / PIECE_COURANT).ceil() as usize;
+        pieces = more.max(2 * pieces).min(64);
+    }
+}
+
 /// Nodal velocities at the new node positions by first-order upwind interpolation along the grid
 /// lines: v(x_new) = v + c_i (v_up,i − v) + c_j (v_up,j − v), the upwind neighbours taken in the
 /// direction of the move and c the fraction of the grid spacing moved (clamped to [0, 1]), so the
@@ -318,6 +364,45 @@ mod tests {
         }
         // and the test moves something
         assert!((0..rows * m.nr).any(|e| (lower[e][0] - q0[e][0]).abs() > 1.0));
+    }
+
+    /// Regression: corn-hopper coarse diverged after 21 s of discharge (a rounding change had
+    /// moved its trajectory): an outlet element squashed between remaps made a face sweep more
+    /// than its donor held, the density turned negative, was clamped (mass created), and the
+    /// outflow ran to 10³⁰⁰ kg. The remap now splits such a motion into pieces of Courant number
+    /// at most ½. Here node rows 1–4 rise by 1.5 bottom-row heights at once (Courant 1.1 at the
+    /// second row): split, the remap keeps the mass and the old density's bounds.
+    #[test]
+    fn a_remap_past_its_donors_volume_is_split_and_stays_monotone() {
+        let (m, x0) = mesh_and_nodes();
+        let h0 = x0[m.node(0, 1)][1] - x0[m.node(0, 0)][1];
+        let mut x1 = x0.clone();
+        for j in 1..=4 {
+            for i in 0..=m.nr {
+                x1[m.node(i, j)][1] += 1.5 * h0;
+            }
+        }
+        let q0: Vec<[f64; FIELDS]> = (0..m.n_elements())
+            .map(|e| [if (e / m.nr) % 2 == 0 { 1500.0 } else { 100.0 }, 0.0, 0.0, 0.0, 0.0, 0.0])
+            .collect();
+        let mass = |q: &[[f64; FIELDS]], x: &[[f64; 2]]| -> f64 {
+            (0..m.n_elements()).map(|e| q[e][0] * element_volume(&m, x, e)).sum()
+        };
+        let outlet = vec![false; m.nr];
+        let mut whole = q0.clone();
+        let once = remap(&m, &x0, &x1, &mut whole, &outlet);
+        // (the reported Courant number is capped at 1)
+        assert!(once.courant >= 1.0, "the motion must outrun a donor: Courant {}", once.courant);
+        let (lo, hi) = whole.iter().fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v[0]), b.max(v[0])));
+        assert!(
+            lo < 100.0 - 1e-6 || hi > 1500.0 + 1e-6,
+            "one remap stays in bounds ({lo}, {hi}): the test is moot"
+        );
+        let mut split = q0.clone();
+        let (rep, pieces) = remap_in_pieces(&m, &x0, &x1, &mut split, &outlet, m.nz);
+        assert!(pieces > 2 && rep.courant <= PIECE_COURANT, "{pieces} pieces, Courant {}", rep.courant);
+        assert!((mass(&split, &x1) / mass(&q0, &x0) - 1.0).abs() < 1e-12);
+        assert!(split.iter().all(|v| v[0] >= 100.0 - 1e-9 && v[0] <= 1500.0 + 1e-9));
     }
 
     /// Moving the outlet face up by δ at the axis removes ρ ∫ r dA of the swept triangle

@@ -155,7 +155,11 @@ impl FemSolver {
         } else {
             None
         };
-        let rep = ale::remap_rows(&self.mesh, &self.x, &target, &mut q, &self.outlet_face, rows);
+        let (rep, pieces) =
+            ale::remap_in_pieces(&self.mesh, &self.x, &target, &mut q, &self.outlet_face, rows);
+        if pieces > 1 {
+            self.split_remaps += 1;
+        }
         ale::remap_velocity(&self.mesh, &self.x, &target, &mut self.v);
         if let Some((u, qu)) = unlimited {
             avalanche_fields(&self.mesh, &target, &u, &qu, &mut q);
@@ -176,8 +180,12 @@ impl FemSolver {
         }
         self.mass_out += 2.0 * PI * rep.mass_out;
         self.max_courant = self.max_courant.max(rep.courant);
-        if rep.courant > 0.5 {
-            self.warn(format!("ALE remap Courant number {:.2} > 0.5: remap more often", rep.courant));
+        if rep.courant > ale::PIECE_COURANT {
+            self.warn(format!(
+                "ALE remap Courant number {:.2} > {} in 64 pieces: remap more often",
+                rep.courant,
+                ale::PIECE_COURANT
+            ));
         }
     }
 }

@@ -126,8 +126,9 @@ pub struct FemSolver {
     dt_element: usize,
     /// ALE targets in which the free surface was steeper than the angle of repose somewhere.
     avalanche_count: std::cell::Cell<u64>,
-    /// ALE remaps done.
+    /// ALE remaps done, and those split into pieces (a face swept more than half its donor).
     remaps: u64,
+    split_remaps: u64,
     dt_element_dkk: f64,
     // probes
     acc_n: Vec<f64>,
@@ -312,6 +313,7 @@ impl FemSolver {
             dt_element: 0,
             avalanche_count: std::cell::Cell::new(0),
             remaps: 0,
+            split_remaps: 0,
             dt_element_dkk: 0.0,
             acc_n: vec![0.0; mesh.nz + 1],
             acc_s: vec![0.0; mesh.nz + 1],
@@ -537,6 +539,12 @@ impl Solver for FemSolver {
         loop {
             let before = self.steps;
             self.step();
+            // a diverging node is caught at once, before a remap spreads it over the mesh (the
+            // full check below runs every hundred steps)
+            if !(self.max_speed_solid.max(self.outlet_speed) <= self.speed_cap()) {
+                self.healthy();
+                break;
+            }
             // a (subcycled) step may take several fine steps: every `n` fine steps means each time
             // the count passes a multiple of n
             let after = self.steps;

@@ -193,6 +193,14 @@ impl FemSolver {
                 self.remaps.max(self.avalanche_count.get())
             ));
         }
+        if self.split_remaps > 0 {
+            s.warnings.push(format!(
+                "{} of {} ALE remaps split into pieces: a face swept more than {} of its donor element (a squashed element)",
+                self.split_remaps,
+                self.remaps,
+                ale::PIECE_COURANT
+            ));
+        }
         if let Some(step) = self.opts.mass_scaling_step_s {
             s.warnings.push(format!(
                 "selective mass scaling to a {step:.1e} s step (on request): up to {:.2} % added inertia on {} elements (gravity on the true mass)",
@@ -251,6 +259,7 @@ impl FemSolver {
         m.insert("remap_courant_max".to_string(), self.max_courant);
         m.insert("surface_avalanche_remaps".to_string(), self.avalanche_count.get() as f64);
         m.insert("ale_remaps".to_string(), self.remaps as f64);
+        m.insert("ale_remaps_split".to_string(), self.split_remaps as f64);
         m.insert("inverted_element_steps".to_string(), self.inverted as f64);
         m.insert("tracers".to_string(), self.tracers.len() as f64);
         m.insert("disconnected_elements".to_string(), self.disconnected_now as f64);

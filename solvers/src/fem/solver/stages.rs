@@ -201,21 +201,40 @@ impl FemSolver {
         if self.mass_total > 0.0 { self.mass_out / self.mass_total } else { 0.0 }
     }
 
+    /// A node speed beyond which the solution has diverged: 20 times the free-fall speed over
+    /// the silo's height, m/s.
+    pub(super) fn speed_cap(&self) -> f64 {
+        let h = self.scene.geometry.top_z().max(self.scene.geometry.radius_m);
+        20.0 * (2.0 * GRAVITY * h).sqrt() * self.opts.outlet_speed_factor.max(1.0)
+    }
+
     pub(super) fn healthy(&mut self) -> bool {
         let nan = self.x.iter().chain(self.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()));
         // blow-up: speeds far beyond free fall over the silo's height, or a collapsed time step
-        let h = self.scene.geometry.top_z().max(self.scene.geometry.radius_m);
-        let v_cap = 20.0 * (2.0 * GRAVITY * h).sqrt() * self.opts.outlet_speed_factor.max(1.0);
+        let v_cap = self.speed_cap();
         let fastest = self.max_speed_solid.max(self.outlet_speed);
-        let fast = fastest > v_cap;
+        let fast = !(fastest <= v_cap);
         let collapsed = self.dt_limit > 0.0 && self.dt_limit < 1e-3 * self.dt_initial;
-        let bad = nan || fast || collapsed;
+        // the remap conserves mass to rounding: a balance off by a millionth is a remap that
+        // ran away (mass created where a density was clamped at zero)
+        let balance = if self.mass_total > 0.0 {
+            (self.mass_in_mesh() + self.mass_out - self.mass_total) / self.mass_total
+        } else {
+            0.0
+        };
+        let lost_mass = !(balance.abs() <= 1e-6);
+        let bad = nan || fast || collapsed || lost_mass;
         if nan {
             self.warn("the solution turned NaN/infinite: run stopped".to_string());
         } else if fast {
             self.warn(format!(
                 "node speed {:.1} m/s > {v_cap:.0} m/s: the solution diverged, run stopped",
                 fastest
+            ));
+        } else if lost_mass {
+            self.warn(format!(
+                "mass balance off by {:.1e} of the total: the ALE remap ran away, run stopped",
+                balance
             ));
         } else if collapsed {
             self.warn(format!(

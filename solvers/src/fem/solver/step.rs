@@ -52,6 +52,16 @@ impl FemSolver {
                 // compression at the outlet): without subcycling the step follows it every step
                 self.sub.single_steps_left = SINGLE_STEPS_AFTER_OVERSHOOT;
                 self.sub.overshoots += 1;
+                if self.sub.overshoots >= OVERSHOOTS_BEFORE_SINGLE_STEPPING {
+                    // each overshoot is a cycle run past an element's stable step: where the
+                    // bursts keep coming (corn's hopper outlet: 74 000 in 40 s, and once a
+                    // divergence), every step is a single one from here on
+                    self.sub.max_level = 0;
+                    self.warn(format!(
+                        "subcycling switched off after {} cycles overshot an element's stable step (bursts of compression at the outlet)",
+                        self.sub.overshoots
+                    ));
+                }
             }
         }
         self.dt_element = sums.dt_arg;
@@ -86,6 +96,7 @@ impl FemSolver {
             mu_floor: self.wall_mu(self.wall.transition_z + 1.0),
             // the insert is taken as steel, like the hopper wall
             mu_insert: self.scene.bulk.mu_hopper(),
+            inv_fine_dt: 1.0 / self.dt,
         }
     }
 
@@ -258,13 +269,15 @@ impl FemSolver {
         self.eps_p[e] += dl;
         let cw = (m_mod / (rho * c.ms * self.mscale[e])).sqrt();
         let le = k.characteristic_length(&r, &z);
+        // the element's transit time L / c: its stable step without bulk viscosity
+        let transit = le / cw;
         let dkk = d[0] + d[1] + d[2];
         let qbv = bulk_viscosity(rho, le, cw, dkk, b1, b2);
         // stiffness-proportional (Rayleigh β) damping of the elastic strain rate, β C:(D − Dᵖ) =
         // β σ̇ (the objective stress rate after the return), β = ξ L / c (ξ of critical at the
         // element's own frequency ω ≈ 2c/L): it damps element-scale waves but not plastic flow,
         // where β C:D would add a viscous stress ξ ρ c L D of the order of the yield stress
-        let beta_h = c.xi_k * le / (cw * h);
+        let beta_h = c.xi_k * transit / h;
         let sig = [
             s[0] - qbv + beta_h * (s[0] - rotated[0]),
             s[1] - qbv + beta_h * (s[1] - rotated[1]),
@@ -289,9 +302,11 @@ impl FemSolver {
         // history would otherwise grow without bound
         if c.hg_cap.is_finite() {
             let e_el = vol * self.mat.elastic_energy_density(&self.stress[e]) + 1e-12 * m_mod * vol * 1e-6;
-            let e_hg = 0.5 * (hgs[0] * hgs[0] + hgs[1] * hgs[1]) / kh.max(1e-300);
-            if e_hg > c.hg_cap * e_el {
-                let f = (c.hg_cap * e_el / e_hg).sqrt();
+            // ½|Q|²/k > cap e_el, multiplied out by k (k > 0 wherever Q is not zero)
+            let q2 = 0.5 * (hgs[0] * hgs[0] + hgs[1] * hgs[1]);
+            let allowed = c.hg_cap * e_el * kh;
+            if q2 > allowed {
+                let f = (allowed / q2).sqrt();
                 hgs[0] *= f;
                 hgs[1] *= f;
             }
@@ -303,7 +318,7 @@ impl FemSolver {
             fr[a] -= hr * gam[a];
             fz[a] -= hz * gam[a] + wg;
         }
-        let dt_e = c.damp_dt * critical_step(le, cw, dkk, b1, b2);
+        let dt_e = c.damp_dt * if dkk < 0.0 { critical_step(le, cw, dkk, b1, b2) } else { transit };
         self.sub.dt_stable[e] = dt_e;
         if dt_e < sums.dt_min {
             sums.dt_min = dt_e;
@@ -325,8 +340,8 @@ impl FemSolver {
         // mass-proportional damping acts on the velocity the node has, not on the force's
         // increment: at rest the contacts then take the whole force (damping the increment too
         // measured the walls' load low by the factor 1/(1 + η h))
-        let mut vn =
-            [self.v[n][0] * damp + dt * self.f[n][0] / mi, self.v[n][1] * damp + dt * self.f[n][1] / mi];
+        let dt_mi = dt / mi;
+        let mut vn = [self.v[n][0] * damp + dt_mi * self.f[n][0], self.v[n][1] * damp + dt_mi * self.f[n][1]];
         let role = self.role[n];
         if role & AXIS != 0 {
             vn[0] = 0.0;
@@ -363,14 +378,15 @@ impl FemSolver {
             let vz_before = vn[1];
             if kinematic_contact(self.x[n], &mut vn, mi, dt, cp, nrm, c.mu_insert).is_some() {
                 // the insert takes what the contact takes from the node
-                sums.insert_z -= w * mi * (vn[1] - vz_before) / dt;
+                sums.insert_z -= mi * (vn[1] - vz_before) * c.inv_fine_dt;
             }
         }
         if role & AXIS != 0 {
             vn[0] = 0.0;
         }
         if role & OUTLET == 0 || !self.outlet_open {
-            sums.support += w * mi * (vn[1] - free_vz) / dt;
+            // w / dt: 1 / (the fine step)
+            sums.support += mi * (vn[1] - free_vz) * c.inv_fine_dt;
         }
         let v2 = vn[0] * vn[0] + vn[1] * vn[1];
         if role & OUTLET != 0 && self.outlet_open {
@@ -388,6 +404,9 @@ impl FemSolver {
 /// the step in use.
 const SINGLE_STEPS_AFTER_OVERSHOOT: u32 = 64;
 
+/// Subcycle overshoots after which a run takes single steps only.
+const OVERSHOOTS_BEFORE_SINGLE_STEPPING: u64 = 100;
+
 /// What a step needs of the options and the material, evaluated once per step.
 struct StepConstants {
     bulk_viscosity: (f64, f64),
@@ -402,6 +421,8 @@ struct StepConstants {
     rho_bulk: f64,
     mu_floor: f64,
     mu_insert: f64,
+    /// 1 / the fine step, 1/s.
+    inv_fine_dt: f64,
 }
 
 /// What a step accumulates over its elements and nodes.
