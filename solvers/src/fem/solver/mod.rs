@@ -541,7 +541,8 @@ impl Solver for FemSolver {
             self.step();
             // a diverging node is caught at once, before a remap spreads it over the mesh (the
             // full check below runs every hundred steps)
-            if !(self.max_speed_solid.max(self.outlet_speed) <= self.speed_cap()) {
+            let fastest = self.max_speed_solid.max(self.outlet_speed);
+            if fastest.is_nan() || fastest > self.speed_cap() {
                 self.healthy();
                 break;
             }

@@ -213,7 +213,7 @@ impl FemSolver {
         // blow-up: speeds far beyond free fall over the silo's height, or a collapsed time step
         let v_cap = self.speed_cap();
         let fastest = self.max_speed_solid.max(self.outlet_speed);
-        let fast = !(fastest <= v_cap);
+        let fast = fastest.is_nan() || fastest > v_cap;
         let collapsed = self.dt_limit > 0.0 && self.dt_limit < 1e-3 * self.dt_initial;
         // the remap conserves mass to rounding: a balance off by a millionth is a remap that
         // ran away (mass created where a density was clamped at zero)
@@ -222,7 +222,7 @@ impl FemSolver {
         } else {
             0.0
         };
-        let lost_mass = !(balance.abs() <= 1e-6);
+        let lost_mass = balance.is_nan() || balance.abs() > 1e-6;
         let bad = nan || fast || collapsed || lost_mass;
         if nan {
             self.warn("the solution turned NaN/infinite: run stopped".to_string());
