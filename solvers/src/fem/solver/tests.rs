@@ -303,3 +303,30 @@ fn the_lower_remap_moves_only_the_eulerian_rows_and_keeps_the_mass() {
     }
     assert!((0..rows * nr).any(|e| s.stress[e] != stress0[e]));
 }
+
+/// Regression: corn-hopper coarse diverged after 21 s of discharge on a rounding change (a
+/// node ran away in a cycle that overshot its elements' stable step; the remap after that step
+/// spread it, and 10³⁰⁰ kg "discharged" was reported as a result; the speed check ran only
+/// every hundred steps). A node faster than 20 times the free fall over the silo's height now
+/// stops the run at the step it happens, before any remap: the mass balance holds, the run says
+/// why it stopped, and the discharge results are dropped.
+#[test]
+fn a_diverging_node_stops_the_run_before_a_remap_spreads_it() {
+    let scene = resolve_preset("classroom").unwrap();
+    let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+    let mut s = FemSolver::with_options(&scene, &run, FemOptions::default()).unwrap();
+    while !matches!(s.phase, Phase::Discharging { .. }) {
+        s.advance(Duration::ZERO);
+    }
+    s.advance(Duration::ZERO);
+    let n = s.mesh.node(2, 3);
+    s.v[n] = [0.0, -10.0 * s.speed_cap()];
+    let steps = s.steps;
+    s.advance(Duration::from_secs(10));
+    assert!(s.finished() && s.steps - steps <= 8, "{} steps after the kick", s.steps - steps);
+    let balance = (s.mass_in_mesh() + s.mass_out - s.mass_total) / s.mass_total;
+    assert!(balance.abs() < 1e-12, "mass balance {balance}");
+    let w = s.snapshot().warnings;
+    assert!(w.iter().any(|w| w.contains("diverged, run stopped")), "{w:?}");
+    assert!(w.iter().any(|w| w.contains("discharge results dropped")), "{w:?}");
+}
