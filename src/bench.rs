@@ -87,8 +87,13 @@ fn run_case(c: &Case) -> Result<Row, String> {
     };
     const BEVERLOO: &str = "Beverloo (C 0.58, k 1.5, Rose–Tanaka)";
     let mesh_note = || {
+        let stepping = if metric("subcycle_levels").unwrap_or(0.0) > 0.0 {
+            "subcycled"
+        } else {
+            "single steps at the end"
+        };
         format!(
-            "{} elements ({:.0} % of element-steps updated, subcycled)",
+            "{} elements ({:.0} % of element-steps updated, {stepping})",
             metric("elements").unwrap_or(f64::NAN),
             100.0 * metric("element_update_fraction").unwrap_or(f64::NAN)
         )

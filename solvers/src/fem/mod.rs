@@ -57,23 +57,34 @@
 //!   material velocity, bilinear in the element that holds them, every 0.01 s. The volume whose
 //!   tracers have left the classroom hopper at 30 % discharged is 29.8 % (it was 19 %: they were
 //!   moved for five fine steps at each remap, however long the remap interval).
-//! - Speed: ~7e6 element updates/s on one core. The step is set by the few elements round the
+//! - Speed: ~9e6 element updates/s on one core. The step is set by the few elements round the
 //!   outlet, so elements are subcycled (`solver::subcycle`, nodal partition: each node takes 2^L
 //!   fine steps at once where all its elements allow it, an element is updated at its finest
 //!   node's rate and reads coarser nodes interpolated; three levels on a flat floor, two in a
 //!   hopper, whose outlet elements are compressed in bursts that outran a longer cycle). A cycle
-//!   in which an element's stable step fell below the fine step is followed by 64 single steps.
-//!   Edinburgh coarse filling + storage + discharge to 10 %: about 236 s wall on one core
-//!   (5.1e6 fine steps of 6.0–6.6e-5 s, 2.11e9 element updates: 9.0e6 per second) — still
-//!   eight times the 30 s asked. Seven ALE steps in eight remap only the mesh's Eulerian lower
-//!   part (`FemSolver::ale_step_lower`: the rows at their reference heights, up to 1 m in
+//!   in which an element's stable step fell below the fine step is followed by 64 single steps,
+//!   and after 100 such overshoots the run single-steps to the end (stated in the warnings):
+//!   corn's hopper overshot 74 000 times in 40 s and once diverged after 21 s, on nothing more
+//!   than a rounding change. The classroom hopper reaches 100 by 3 s and its 30 % takes 1.2 s
+//!   instead of 1.0; corn single-stepped most of the time anyway.
+//!   Edinburgh coarse filling + storage + discharge to 10 %: 224 s wall alone on one core
+//!   (5.1e6 fine steps of 5.7–6.6e-5 s, 2.11e9 element updates: 9.4e6 per second; the previous
+//!   code took 332 s alone on the same machine the same day) — still seven times the 30 s asked.
+//!   Seven ALE steps in eight remap only the mesh's Eulerian lower part
+//!   (`FemSolver::ale_step_lower`: the rows at their reference heights, up to 1 m in
 //!   Edinburgh), where the outlet's fast flow makes the remap due every cycle; the rows above,
 //!   whose material moves a hundredth as fast, and the free surface's avalanche limiter wait
 //!   for the whole-mesh step. That took 16 % off (paired, to 1 %: 30.2 → 25.4 s), and the
-//!   mean discharge pressures to 10 % at A5…H5 moved by at most 0.5 %. The floor of local time
-//!   stepping on this mesh (every element at its own stable step, counted by the solver as
-//!   `own_step_element_updates`) is 1.40e9 updates to 10 %, two thirds of the subcycled count:
-//!   the 5 mm axis columns need nearly the outlet's step all the way up. The medium
+//!   mean discharge pressures to 10 % at A5…H5 moved by at most 0.5 %. A remap in which a face
+//!   would sweep more than half its donor is split into up to 64 pieces (`ale::remap_in_pieces`).
+//!   The floor of local time stepping on this mesh (every element at its own stable step,
+//!   counted by the solver as `own_step_element_updates`) is 1.40e9 updates to 10 %, two thirds
+//!   of the subcycled count: the 5 mm axis columns need nearly the outlet's step all the way up,
+//!   and even with them gone the bulk's elements at their own step would need of the order of
+//!   2.6e8 updates (an estimate: some 500 elements of stable step ≈ 6e-4 s for 318 s), 25 s at
+//!   this cost per update. From 5 % discharged the step is
+//!   set not by the outlet but by the top element of the axis column, loosened in the surface's
+//!   crater to 55 % of the bulk density (faster waves): 5.7e-5 s instead of 6.5e-5. The medium
 //!   mesh (1720 elements, 807 s) agrees with it to 0.4–2.3 % at A5…G5 and 6 % at H5 (mean
 //!   discharge pressures to 10 %); its flow channel meets the wall at 0.56 m against 0.77 m.
 //!   On the refined flat outlet the axis columns run up to the surface, so half the elements
@@ -81,9 +92,9 @@
 //!   on request) updates a third of the element-steps and is 1.5× faster, but lowers the wall
 //!   pressure averaged to 10 % by 5–7 % at 0.35, 0.70 and 3.5 m and the flow channel's wall
 //!   height from 0.77 to 0.47 m (see `FemOptions::fan_out`); against the medium mesh it is
-//!   1.2–7.4 % low at A5…G5 and 11.5 % at H5. In corn's hopper subcycling
-//!   gains nothing (the outlet's bursts keep it single-stepping: 28 s against 26 s for 10 s of
-//!   discharge); in the classroom hopper 1.4×.
+//!   1.2–7.4 % low at A5…G5 and 11.5 % at H5 (with this stop's remap, to 10 %: 162 s against
+//!   236 s paired, A5 4.61 and B5 4.89 kPa against the medium mesh's 5.09 and 5.16, and the
+//!   hourglass energy 3.3 % of the elastic against 0.3 %: the trapezoids of the fan hourglass).
 //!   Selective mass scaling
 //!   (`FemOptions::mass_scaling_step_s`, on request, stated in the warnings) does not help: the
 //!   outflow is inertia-driven in the converging zone over the outlet, so doubling the step
