@@ -251,16 +251,20 @@ pub fn remap_velocity(mesh: &Mesh, x_old: &[[f64; 2]], x_new: &[[f64; 2]], v: &m
             }
             let mut acc = [0.0; 2];
             // along the grid line in i and in j: the neighbour that lies on the side of the move
-            for (lo, hi) in [
-                ((i > 0).then(|| mesh.node(i - 1, j)), (i < nr).then(|| mesh.node(i + 1, j))),
-                ((j > 0).then(|| mesh.node(i, j - 1)), (j < nz).then(|| mesh.node(i, j + 1))),
+            for (vertical, lo, hi) in [
+                (false, (i > 0).then(|| mesh.node(i - 1, j)), (i < nr).then(|| mesh.node(i + 1, j))),
+                (true, (j > 0).then(|| mesh.node(i, j - 1)), (j < nz).then(|| mesh.node(i, j + 1))),
             ] {
                 let mut best: Option<(f64, usize)> = None;
-                // the nodes inside the insert are fixed and massless: no upwind velocity there
+                // the nodes inside the insert are fixed and massless. Along a column, the node
+                // across the insert's flat underside or top stands for the insert's surface: a
+                // node moved back towards it takes the surface's normal velocity, zero (the solid
+                // does not pass through the insert), and keeps its tangential one (it slides).
+                // Along a row (the insert's side) no upwind velocity is taken from inside.
                 for m in [lo, hi]
                     .into_iter()
                     .flatten()
-                    .filter(|&m| !mesh.inside_insert(m % (nr + 1), m / (nr + 1)))
+                    .filter(|&m| vertical || !mesh.inside_insert(m % (nr + 1), m / (nr + 1)))
                 {
                     let e = [x_old[m][0] - x_old[n][0], x_old[m][1] - x_old[n][1]];
                     let len2 = e[0] * e[0] + e[1] * e[1];
@@ -274,8 +278,14 @@ pub fn remap_velocity(mesh: &Mesh, x_old: &[[f64; 2]], x_new: &[[f64; 2]], v: &m
                 }
                 if let Some((c, m)) = best {
                     let c = c.min(1.0);
-                    acc[0] += c * (old_v[m][0] - old_v[n][0]);
-                    acc[1] += c * (old_v[m][1] - old_v[n][1]);
+                    if mesh.inside_insert(m % (nr + 1), m / (nr + 1)) {
+                        // across a flat face of the insert: its normal velocity, zero; the
+                        // tangential (radial) one slides on
+                        acc[1] -= c * old_v[n][1];
+                    } else {
+                        acc[0] += c * (old_v[m][0] - old_v[n][0]);
+                        acc[1] += c * (old_v[m][1] - old_v[n][1]);
+                    }
                 }
             }
             v[n] = [old_v[n][0] + acc[0], old_v[n][1] + acc[1]];
@@ -403,6 +413,40 @@ mod tests {
         assert!(pieces > 2 && rep.courant <= PIECE_COURANT, "{pieces} pieces, Courant {}", rep.courant);
         assert!((mass(&split, &x1) / mass(&q0, &x0) - 1.0).abs() < 1e-12);
         assert!(split.iter().all(|v| v[0] >= 100.0 - 1e-9 && v[0] <= 1500.0 + 1e-9));
+    }
+
+    /// Regression: Edinburgh with an inverted cone 1.5 outlet diameters over the outlet diverged
+    /// after 6 s (NaN). The node on the cone's flat underside at the axis, over the cavity under
+    /// it, kept a downward velocity of 5–10 m/s for seconds: each Lagrangian interval carried it
+    /// down, the remap put it back, and its velocity was kept because its upwind neighbour is
+    /// inside the insert. That node now takes the insert's normal velocity, zero, in proportion
+    /// to the distance it was moved back, and keeps its radial one (it slides).
+    #[test]
+    fn a_node_moved_back_to_the_inserts_underside_loses_its_normal_velocity_only() {
+        let s = resolve_preset("corn-hopper-insert").unwrap();
+        let m = Mesh::build(&s.geometry, Resolution::Coarse, 2);
+        let cut = m.cut.clone().expect("the preset has an insert");
+        let mut x_new = vec![[0.0; 2]; m.n_nodes()];
+        for j in 0..=m.nz {
+            for i in 0..=m.nr {
+                x_new[m.node(i, j)] = m.reference_position(&s.geometry, i, j);
+            }
+        }
+        let (i, j) = (cut.column / 2, cut.row_bottom);
+        assert!(m.inside_insert(i, j + 1) && !m.inside_insert(i, j));
+        let n = m.node(i, j);
+        let delta = 0.002;
+        let mut x_old = x_new.clone();
+        x_old[n][1] -= delta;
+        let mut v = vec![[0.0; 2]; m.n_nodes()];
+        v[n] = [0.3, -2.0];
+        remap_velocity(&m, &x_old, &x_new, &mut v);
+        // the share of the way back to the insert's surface; the neighbours along the row (at
+        // rest) take a little more, in both components (their share is δ² / Δr², under 1 %)
+        let c = delta / (x_new[m.node(i, j + 1)][1] - x_old[n][1]);
+        assert!(c > 0.02, "{c}");
+        assert!(v[n][1] < 0.0 && -v[n][1] <= 2.0 * (1.0 - 0.95 * c), "v_z {} for a share {c}", v[n][1]);
+        assert!((v[n][0] / 0.3 - 1.0).abs() < 0.01, "v_r {}", v[n][0]);
     }
 
     /// Moving the outlet face up by δ at the axis removes ρ ∫ r dA of the swept triangle

@@ -129,6 +129,8 @@ pub struct FemSolver {
     /// ALE remaps done, and those split into pieces (a face swept more than half its donor).
     remaps: u64,
     split_remaps: u64,
+    /// Whether the outflow was reported throttled (under a tenth of the free-fall arch's).
+    throttle_warned: bool,
     dt_element_dkk: f64,
     // probes
     acc_n: Vec<f64>,
@@ -314,6 +316,7 @@ impl FemSolver {
             avalanche_count: std::cell::Cell::new(0),
             remaps: 0,
             split_remaps: 0,
+            throttle_warned: false,
             dt_element_dkk: 0.0,
             acc_n: vec![0.0; mesh.nz + 1],
             acc_s: vec![0.0; mesh.nz + 1],

@@ -99,6 +99,13 @@ impl FemSolver {
                             100.0 * frac
                         ));
                         self.finish();
+                    } else if self.mass_out - self.jam_check.1 < 0.1 * expected && !self.throttle_warned {
+                        self.throttle_warned = true;
+                        self.warn(format!(
+                            "outflow {:.1} % of the free-fall arch rate over 20 s: something throttles the outlet (an insert close over it, or an arch) at {:.2} % discharged",
+                            100.0 * (self.mass_out - self.jam_check.1) / expected,
+                            100.0 * frac
+                        ));
                     }
                     self.jam_check = (self.t, self.mass_out);
                 }
