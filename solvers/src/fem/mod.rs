@@ -127,10 +127,15 @@
 //!   bands half the radius tall (0.2 m here), which averaged T1, 0.05 mm above the transition,
 //!   with the hopper below it, and showed T1 6 % higher with the insert (6.36 against 6.00): it is
 //!   now read in 120 bands, finer than the wall's rows (`sampling::WALL_BANDS`).
-//!   An inverted cone 1.5 outlet diameters over Edinburgh's outlet throttles the outflow to
-//!   0.62 kg/s over the first 30 s (0.71 without; 0.43–0.48 while the damping throttled plastic
-//!   flow; the mean over a start-up this short also moves by 10–15 % with the remap schedule or
-//!   subcycling) and runs without NaN or inverted elements.
+//!   An inverted cone 1.5 outlet diameters over Edinburgh's outlet (its flat underside 60 mm
+//!   over the floor) throttles the outflow to 0.03 kg/s over 30 s, with a warning, and runs
+//!   without NaN or inverted elements. Until this stop it flowed at 0.60–0.62 kg/s, and on a
+//!   trajectory moved by a rounding change it diverged after 6 s: the underside's nodes over
+//!   the cavity under the cone kept downward velocities of 5–10 m/s while the remap put them
+//!   back every cycle (their upwind neighbour is inside the insert, so no velocity was taken
+//!   from it). The velocity remap now gives a node moved back towards an insert's flat face the
+//!   face's normal velocity, zero. Whether 0.03 kg/s is the continuum's answer or an arch under
+//!   the cone held by the coarse mesh (as two elements across the outlet hold one) is open.
 
 pub mod ale;
 pub mod contact;
