@@ -206,7 +206,13 @@ pub fn remap_in_pieces(
     rows: usize,
 ) -> (RemapReport, usize) {
     let q0 = q.to_vec();
-    let mut pieces = 1usize;
+    // one piece (nearly always): no intermediate meshes
+    let total = remap_rows(mesh, x_old, x_new, q, outlet_face, rows);
+    if total.courant <= PIECE_COURANT {
+        return (total, 1);
+    }
+    q.copy_from_slice(&q0);
+    let mut pieces = (total.courant / PIECE_COURANT).ceil().max(2.0) as usize;
     loop {
         let mut total = RemapReport::default();
         let mut from = x_old.to_vec();
