@@ -544,8 +544,8 @@ impl Solver for FemSolver {
             self.step();
             // a diverging node is caught at once, before a remap spreads it over the mesh (the
             // full check below runs every hundred steps)
-            let fastest = self.max_speed_solid.max(self.outlet_speed);
-            if fastest.is_nan() || fastest > self.speed_cap() {
+            let cap = self.speed_cap();
+            if [self.max_speed_solid, self.outlet_speed].iter().any(|v| v.is_nan() || *v > cap) {
                 self.healthy();
                 break;
             }

@@ -219,7 +219,12 @@ impl FemSolver {
         let nan = self.x.iter().chain(self.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()));
         // blow-up: speeds far beyond free fall over the silo's height, or a collapsed time step
         let v_cap = self.speed_cap();
-        let fastest = self.max_speed_solid.max(self.outlet_speed);
+        // (f64::max would drop a NaN)
+        let fastest = if self.max_speed_solid.is_nan() || self.outlet_speed.is_nan() {
+            f64::NAN
+        } else {
+            self.max_speed_solid.max(self.outlet_speed)
+        };
         let fast = fastest.is_nan() || fastest > v_cap;
         let collapsed = self.dt_limit > 0.0 && self.dt_limit < 1e-3 * self.dt_initial;
         // the remap conserves mass to rounding: a balance off by a millionth is a remap that

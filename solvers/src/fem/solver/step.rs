@@ -389,10 +389,12 @@ impl FemSolver {
             sums.support += mi * (vn[1] - free_vz) * c.inv_fine_dt;
         }
         let v2 = vn[0] * vn[0] + vn[1] * vn[1];
-        if role & OUTLET != 0 && self.outlet_open {
-            sums.vmax2_outlet = sums.vmax2_outlet.max(v2);
-        } else {
-            sums.vmax2 = sums.vmax2.max(v2);
+        // the largest, or NaN once any is (f64::max would drop a NaN, and the step's divergence
+        // check with it)
+        let vmax2 =
+            if role & OUTLET != 0 && self.outlet_open { &mut sums.vmax2_outlet } else { &mut sums.vmax2 };
+        if v2.is_nan() || v2 > *vmax2 {
+            *vmax2 = v2;
         }
         self.v[n] = vn;
         self.x[n][0] += dt * vn[0];

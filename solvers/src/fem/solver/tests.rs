@@ -312,13 +312,7 @@ fn the_lower_remap_moves_only_the_eulerian_rows_and_keeps_the_mass() {
 /// why it stopped, and the discharge results are dropped.
 #[test]
 fn a_diverging_node_stops_the_run_before_a_remap_spreads_it() {
-    let scene = resolve_preset("classroom").unwrap();
-    let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
-    let mut s = FemSolver::with_options(&scene, &run, FemOptions::default()).unwrap();
-    while !matches!(s.phase, Phase::Discharging { .. }) {
-        s.advance(Duration::ZERO);
-    }
-    s.advance(Duration::ZERO);
+    let mut s = classroom_discharging();
     let n = s.mesh.node(2, 3);
     s.v[n] = [0.0, -10.0 * s.speed_cap()];
     let steps = s.steps;
@@ -328,5 +322,32 @@ fn a_diverging_node_stops_the_run_before_a_remap_spreads_it() {
     assert!(balance.abs() < 1e-12, "mass balance {balance}");
     let w = s.snapshot().warnings;
     assert!(w.iter().any(|w| w.contains("diverged, run stopped")), "{w:?}");
+    assert!(w.iter().any(|w| w.contains("discharge results dropped")), "{w:?}");
+}
+
+fn classroom_discharging() -> FemSolver {
+    let scene = resolve_preset("classroom").unwrap();
+    let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+    let mut s = FemSolver::with_options(&scene, &run, FemOptions::default()).unwrap();
+    while !matches!(s.phase, Phase::Discharging { .. }) {
+        s.advance(Duration::ZERO);
+    }
+    s.advance(Duration::ZERO);
+    s
+}
+
+/// A node that turns NaN is caught at the step it does, like a fast one: the largest speed of
+/// a step used to be taken with `f64::max`, which drops a NaN (the medium low-cone run went from
+/// 1.07 m/s to NaN within one 64-step slice, and the remap spread it).
+#[test]
+fn a_nan_node_stops_the_run_at_once() {
+    let mut s = classroom_discharging();
+    let n = s.mesh.node(2, 3);
+    s.v[n] = [f64::NAN, 0.0];
+    let steps = s.steps;
+    s.advance(Duration::from_secs(10));
+    assert!(s.finished() && s.steps - steps <= 8, "{} steps after the NaN", s.steps - steps);
+    let w = s.snapshot().warnings;
+    assert!(w.iter().any(|w| w.contains("NaN")), "{w:?}");
     assert!(w.iter().any(|w| w.contains("discharge results dropped")), "{w:?}");
 }
