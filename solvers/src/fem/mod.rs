@@ -135,7 +135,9 @@
 //!   back every cycle (their upwind neighbour is inside the insert, so no velocity was taken
 //!   from it). The velocity remap now gives a node moved back towards an insert's flat face the
 //!   face's normal velocity, zero. Whether 0.03 kg/s is the continuum's answer or an arch under
-//!   the cone held by the coarse mesh (as two elements across the outlet hold one) is open.
+//!   the cone held by the coarse mesh (as two elements across the outlet hold one) is open. The
+//!   medium mesh flows at 0.12 kg/s, then turns NaN in a Lagrangian step after 29 s at the
+//!   outlet's rim (caught at that step, the results dropped; the cause is open).
 
 pub mod ale;
 pub mod contact;
