@@ -150,7 +150,8 @@ impl FemSolver {
         let unlimited = if avalanches > 0 {
             let u = self.ale_targets_with(false).targets;
             let mut qu = q.clone();
-            ale::remap(&self.mesh, &self.x, &u, &mut qu, &self.outlet_face);
+            // (split like the main remap where a face would outrun its donor)
+            ale::remap_in_pieces(&self.mesh, &self.x, &u, &mut qu, &self.outlet_face, nz);
             Some((u, qu))
         } else {
             None
