@@ -112,6 +112,12 @@ fn main() {
             fem_opts.disconnect_density_fraction = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("subcycle=") {
             fem_opts.subcycle_levels = v.parse().unwrap();
+        } else if a == "no_tie" {
+            fem_opts.tie_columns_above = None;
+        } else if let Some(v) = a.strip_prefix("tie_width=") {
+            fem_opts.tie_width = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("tie=") {
+            fem_opts.tie_columns_above = Some(v.parse().unwrap());
         } else if a == "no_fan" {
             fem_opts.fan_out = None;
         } else if let Some(v) = a.strip_prefix("fan=") {

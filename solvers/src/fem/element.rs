@@ -10,6 +10,9 @@ pub struct Kinematics {
     pub area: f64,
     /// Centroid radius r̄ = ¼ Σ r_a, m.
     pub r_bar: f64,
+    /// 1 / A, 1/m², and 1 / r̄, 1/m (0 where A or r̄ is 0).
+    pub inv_area: f64,
+    pub inv_r_bar: f64,
     /// ∂N_a/∂r and ∂N_a/∂z at the centroid, 1/m.
     pub br: [f64; 4],
     pub bz: [f64; 4],
@@ -21,10 +24,14 @@ impl Kinematics {
     #[inline]
     pub fn of(r: &[f64; 4], z: &[f64; 4]) -> Kinematics {
         let area = 0.5 * ((r[2] - r[0]) * (z[3] - z[1]) + (r[1] - r[3]) * (z[2] - z[0]));
-        let inv = if area != 0.0 { 0.5 / area } else { 0.0 };
+        let inv_area = if area != 0.0 { 1.0 / area } else { 0.0 };
+        let inv = 0.5 * inv_area;
+        let r_bar = 0.25 * (r[0] + r[1] + r[2] + r[3]);
         Kinematics {
             area,
-            r_bar: 0.25 * (r[0] + r[1] + r[2] + r[3]),
+            r_bar,
+            inv_area,
+            inv_r_bar: if r_bar > 0.0 { 1.0 / r_bar } else { 0.0 },
             br: [(z[1] - z[3]) * inv, (z[2] - z[0]) * inv, (z[3] - z[1]) * inv, (z[0] - z[2]) * inv],
             bz: [(r[3] - r[1]) * inv, (r[0] - r[2]) * inv, (r[1] - r[3]) * inv, (r[2] - r[0]) * inv],
         }
@@ -51,7 +58,7 @@ impl Kinematics {
             drz_b += self.br[a] * vz[a];
         }
         let vr_bar = 0.25 * (vr[0] + vr[1] + vr[2] + vr[3]);
-        let dtt = if self.r_bar > 0.0 { vr_bar / self.r_bar } else { 0.0 };
+        let dtt = vr_bar * self.inv_r_bar;
         ([drr, dzz, dtt, 0.5 * (drz_a + drz_b)], 0.5 * (drz_a - drz_b))
     }
 
@@ -94,6 +101,15 @@ impl Kinematics {
         kappa * p_wave_modulus * self.volume() * bb
     }
 
+    /// The square of the characteristic length, L_e² = A² / (longest diagonal)², m² (no square
+    /// root: the stable step needs L_e / c = √(L_e² ρ / M)).
+    #[inline]
+    pub fn characteristic_length_sq(&self, r: &[f64; 4], z: &[f64; 4]) -> f64 {
+        let d1 = (r[2] - r[0]).powi(2) + (z[2] - z[0]).powi(2);
+        let d2 = (r[3] - r[1]).powi(2) + (z[3] - z[1]).powi(2);
+        self.area * self.area / d1.max(d2)
+    }
+
     /// Characteristic length L_e = A / longest diagonal, m (NUMERICS.md).
     #[inline]
     pub fn characteristic_length(&self, r: &[f64; 4], z: &[f64; 4]) -> f64 {
@@ -110,6 +126,18 @@ impl Kinematics {
 #[inline]
 pub fn bulk_viscosity(rho: f64, length: f64, c: f64, d_kk: f64, b1: f64, b2: f64) -> f64 {
     if d_kk < 0.0 { rho * length * (b1 * c * (-d_kk) + b2 * length * d_kk * d_kk) } else { 0.0 }
+}
+
+/// The critical time step of an element with bulk viscosity from its transit time τ = L / c, s:
+/// `critical_step` divided through by c, Δt = τ / (Q + √(Q² + 1)), Q = b₁ + b₂ τ |D_kk|.
+#[inline]
+pub fn critical_step_of_transit(transit: f64, d_kk: f64, b1: f64, b2: f64) -> f64 {
+    if d_kk < 0.0 {
+        let q = b1 + b2 * transit * (-d_kk);
+        transit / (q + (q * q + 1.0).sqrt())
+    } else {
+        transit
+    }
 }
 
 /// The critical time step of an element with bulk viscosity, s:
@@ -173,5 +201,22 @@ mod tests {
         assert!((dt0 - 0.05 / 40.0).abs() < 1e-15);
         assert!(critical_step(0.05, 40.0, -10.0, 0.06, 1.2) < dt0);
         assert_eq!(bulk_viscosity(1500.0, 0.05, 40.0, 1.0, 0.06, 1.2), 0.0);
+    }
+
+    /// The step from the transit time alone is the same number as the step from L and c: the
+    /// solver takes it so, with one division fewer per element update.
+    #[test]
+    fn the_step_from_the_transit_time_is_the_step_from_length_and_wave_speed() {
+        for (le, c, dkk) in [(0.005, 43.0, -2.0), (0.05, 43.0, -300.0), (0.02, 400.0, 0.0), (0.01, 60.0, 5.0)]
+        {
+            let a = critical_step(le, c, dkk, 0.06, 1.2);
+            let b = critical_step_of_transit(le / c, dkk, 0.06, 1.2);
+            assert!((a - b).abs() <= 1e-14 * a, "{a} vs {b}");
+        }
+        // and L_e² is the square of L_e
+        let (r, z) = ([0.1, 0.13, 0.12, 0.09], [0.0, 0.01, 0.2, 0.21]);
+        let k = Kinematics::of(&r, &z);
+        let le = k.characteristic_length(&r, &z);
+        assert!((k.characteristic_length_sq(&r, &z) - le * le).abs() < 1e-15 * le * le);
     }
 }

@@ -67,9 +67,22 @@
 //!   corn's hopper overshot 74 000 times in 40 s and once diverged after 21 s, on nothing more
 //!   than a rounding change. The classroom hopper reaches 100 by 3 s and its 30 % takes 1.2 s
 //!   instead of 1.0; corn single-stepped most of the time anyway.
-//!   Edinburgh coarse filling + storage + discharge to 10 %: 224 s wall alone on one core
-//!   (5.1e6 fine steps of 5.7–6.6e-5 s, 2.11e9 element updates: 9.4e6 per second; the previous
-//!   code took 332 s alone on the same machine the same day) — still seven times the 30 s asked.
+//!   Edinburgh coarse filling + storage + discharge to 10 %: 155 s wall alone on one core
+//!   (4.9e6 fine steps, 1.05e9 element updates, 6.8e6 per second) — still five times the 30 s
+//!   asked. Above 10 outlet radii (0.21 m) the narrow columns that the outlet's refinement
+//!   carries up the structured mesh are tied into blocks up to eight outlet elements wide
+//!   (`solver::tied_columns`, `FemOptions::tie_columns_above`: a tied node moves with its row's
+//!   two block-edge nodes, linearly in the reference radius, its mass and force going to them),
+//!   and a block's elements take the block's stable step: half the element updates (1.05e9
+//!   against 2.11e9), the own-step floor from 1.40e9 to 6.2e8; paired to 10 %, 268 s untied
+//!   against 189 s with blocks four outlet elements wide and 156 s with eight,
+//!   with the mean discharge pressures at A5…H5 within 0.8 % of the untied mesh (5.04 5.06 5.04
+//!   4.95 4.83 4.26 2.70 against 5.06 5.04 5.03 4.95 4.83 4.26 2.68 kPa) and the flow channel
+//!   meeting the wall at 0.68 against 0.70 m; the filling is the same to 0.01 kPa. Tied from 5
+//!   outlet radii instead, the blocks sit in the converging flow: 100 cycles overshot, the run
+//!   single-stepped and took longer (268 s paired), and the flow channel met the wall at 1.05 m.
+//!   With E ×100 the outlet's elements (untied) overshoot 100 times and the run single-steps to
+//!   the end (33.5 s for 5 s of discharge against 36.8 s untied, which did not overshoot).
 //!   Seven ALE steps in eight remap only the mesh's Eulerian lower part
 //!   (`FemSolver::ale_step_lower`: the rows at their reference heights, up to 1 m in
 //!   Edinburgh), where the outlet's fast flow makes the remap due every cycle; the rows above,
@@ -77,7 +90,7 @@
 //!   for the whole-mesh step. That took 16 % off (paired, to 1 %: 30.2 → 25.4 s), and the
 //!   mean discharge pressures to 10 % at A5…H5 moved by at most 0.5 %. A remap in which a face
 //!   would sweep more than half its donor is split into up to 64 pieces (`ale::remap_in_pieces`).
-//!   The floor of local time stepping on this mesh (every element at its own stable step,
+//!   The floor of local time stepping on the untied mesh (every element at its own stable step,
 //!   counted by the solver as `own_step_element_updates`) is 1.40e9 updates to 10 %, two thirds
 //!   of the subcycled count: the 5 mm axis columns need nearly the outlet's step all the way up,
 //!   and even with them gone the bulk's elements at their own step would need of the order of
@@ -87,8 +100,8 @@
 //!   crater to 55 % of the bulk density (faster waves): 5.7e-5 s instead of 6.5e-5. The medium
 //!   mesh (1720 elements, 807 s) agrees with it to 0.4–2.3 % at A5…G5 and 6 % at H5 (mean
 //!   discharge pressures to 10 %); its flow channel meets the wall at 0.56 m against 0.77 m.
-//!   On the refined flat outlet the axis columns run up to the surface, so half the elements
-//!   keep the outlet's step; letting the columns fan out above the outlet (`FemOptions::fan_out`,
+//!   Untied, on the refined flat outlet the axis columns run up to the surface, so half the
+//!   elements keep the outlet's step; letting the columns fan out above the outlet (`FemOptions::fan_out`,
 //!   on request) updates a third of the element-steps and is 1.5× faster, but lowers the wall
 //!   pressure averaged to 10 % by 5–7 % at 0.35, 0.70 and 3.5 m and the flow channel's wall
 //!   height from 0.77 to 0.47 m (see `FemOptions::fan_out`); against the medium mesh it is

@@ -83,6 +83,9 @@ impl FemSolver {
                 t[n] = [m.radius_at(i, z, r_w), z];
             }
         }
+        // a tied node's target is on its masters' line (on the free surface, the limiter's
+        // corrections count at the masters)
+        self.tied.follow(&mut t);
         // the node rows at their reference heights: row j_fix and the rows below it
         let eulerian_node_rows = m.z_ref.iter().take_while(|&&z| z <= z_fix).count().max(1);
         AleTargets { targets: t, avalanches, eulerian_node_rows }
@@ -162,6 +165,7 @@ impl FemSolver {
             self.split_remaps += 1;
         }
         ale::remap_velocity(&self.mesh, &self.x, &target, &mut self.v);
+        self.tied.follow(&mut self.v);
         if let Some((u, qu)) = unlimited {
             avalanche_fields(&self.mesh, &target, &u, &qu, &mut q);
         }

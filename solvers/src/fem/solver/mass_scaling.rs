@@ -14,6 +14,7 @@ impl FemSolver {
                 }
             }
         }
+        self.tie_masses();
     }
 
     /// Selective mass scaling (on request, `FemOptions::mass_scaling_step_s`): every element whose

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use super::ale;
 use super::contact::{FreeFallOutlet, SideWall, kinematic_contact};
-use super::element::{Kinematics, bulk_viscosity, critical_step};
+use super::element::{Kinematics, critical_step, critical_step_of_transit};
 use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_step};
 use super::material::{DruckerPragerMaterial, Stress};
 use super::mesh::Mesh;
@@ -16,6 +16,7 @@ use crate::engine::{Material, RunOptions, Rung, Snapshot, Solver, Stage, Velocit
 use crate::probes::{VelocityAccumulator, WallAverage, WallBands, flow_channel};
 use crate::scene::{Bottom, GRAVITY, Scene};
 use subcycle::Subcycles;
+use tied_columns::NOT_TIED;
 
 const AXIS: u8 = 1;
 const WALL: u8 = 2;
@@ -33,6 +34,7 @@ mod step;
 mod subcycle;
 #[cfg(test)]
 mod tests;
+mod tied_columns;
 mod tracers;
 
 pub use options::FemOptions;
@@ -161,6 +163,8 @@ pub struct FemSolver {
     tracer_t: f64,
     /// Subcycling levels and the elements' held state (see `subcycle`).
     sub: Subcycles,
+    /// The narrow columns tied into blocks above the outlet's converging flow (`tied_columns`).
+    tied: tied_columns::TiedColumns,
 }
 
 impl FemSolver {
@@ -250,6 +254,33 @@ impl FemSolver {
             Bottom::Hopper { .. } => opts.subcycle_levels.min(2),
             Bottom::Flat { .. } => opts.subcycle_levels.min(6),
         };
+        // the narrow columns over a refined flat outlet, tied above its converging flow
+        let tied = match (opts.tie_columns_above, &g.bottom) {
+            (Some(h), Bottom::Flat { .. })
+                if run.until_fraction > 0.0
+                    && subcycle_levels > 0
+                    && mesh.cut.is_none()
+                    && mesh.fan_z[1] <= mesh.fan_z[0]
+                    && sizes.outlet_elements >= 2 =>
+            {
+                let d0 = r_out / sizes.outlet_elements as f64;
+                let first_row = mesh.z_ref.iter().position(|&z| z >= h * r_out - 1e-9).unwrap_or(mesh.nz);
+                tied_columns::TiedColumns::build(&mesh, g.radius_m, opts.tie_width * d0, first_row)
+            }
+            _ => tied_columns::TiedColumns::default(),
+        };
+        let mut tied = tied;
+        tied.is_tied.resize(nn, false);
+        tied.tie_of.resize(nn, tied_columns::NOT_TIED);
+        tied.in_block.resize(ne, false);
+        tied.block_dt.resize(ne, 0.0);
+        if !tied.is_empty() {
+            warnings.push(format!(
+                "tied columns: above {:.2} m the narrow columns over the outlet move as {} blocks per row (multi-point constraint)",
+                mesh.z_ref[tied.first_row],
+                tied.blocks.len() / (mesh.nz - tied.first_row).max(1)
+            ));
+        }
         let r_grid = g.radius_m;
         let z_grid = g.top_z().max(g.surface_z());
         let nr_g = (2 * mesh.nr).max(10);
@@ -343,6 +374,7 @@ impl FemSolver {
             tracers: Vec::new(),
             tracer_t: 0.0,
             sub: Subcycles::new(subcycle_levels, ne),
+            tied,
             mesh,
             opts,
         };

@@ -78,6 +78,12 @@ pub struct FemOptions {
     /// 2.5 %), but averaged to 10 % it is 5–7 % below the unfanned coarse mesh at 0.35, 0.70 and
     /// 3.5 m, and the flow channel meets the wall at 0.47 m instead of 0.77 m.
     pub fan_out: Option<[f64; 2]>,
+    /// On a flat floor refined for discharge (no insert, no fan, subcycling on), the height above
+    /// the outlet, in outlet radii, from which the narrow columns over the outlet are tied into
+    /// blocks `tie_width` outlet elements wide (see `solver::tied_columns`); `None`: not tied.
+    pub tie_columns_above: Option<f64>,
+    /// Width of a block of tied columns, in outlet elements (at most the mesh's widest column).
+    pub tie_width: f64,
 }
 
 impl Default for FemOptions {
@@ -107,6 +113,8 @@ impl Default for FemOptions {
             max_discharge_time_s: 3000.0,
             subcycle_levels: 3,
             fan_out: None,
+            tie_columns_above: Some(10.0),
+            tie_width: 8.0,
         }
     }
 }

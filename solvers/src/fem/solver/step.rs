@@ -29,6 +29,8 @@ impl FemSolver {
             };
         }
         let mut sums = StepSums { dt_min: f64::INFINITY, ..StepSums::default() };
+        // the tied blocks' steps (their elements' own narrow ones do not count)
+        let block_dt_min = if self.tied.is_empty() { f64::INFINITY } else { self.block_steps(c.damp_dt) };
         let kmax = self.sub.max_level;
         if kmax == 0 || self.sub.single_steps_left > 0 {
             self.fine_step_all(&c, &mut sums);
@@ -47,6 +49,11 @@ impl FemSolver {
             }
             self.sub.elements = elements;
             self.sub.nodes = nodes;
+            // at the cycle's end every node is in step: the tied ones go back onto their masters
+            if !self.tied.is_empty() {
+                self.follow_masters();
+            }
+            sums.dt_min = sums.dt_min.min(block_dt_min);
             if sums.dt_min < self.dt {
                 // an element's stable step fell below the step in use during the cycle (a burst of
                 // compression at the outlet): without subcycling the step follows it every step
@@ -64,6 +71,7 @@ impl FemSolver {
                 }
             }
         }
+        sums.dt_min = sums.dt_min.min(block_dt_min);
         self.dt_element = sums.dt_arg;
         self.dt_element_dkk = sums.dt_dkk;
         self.element_steps += sums.updates;
@@ -84,6 +92,7 @@ impl FemSolver {
         StepConstants {
             bulk_viscosity: self.opts.bulk_viscosity,
             m_mod: self.mat.p_wave_modulus(),
+            inv_m_mod: 1.0 / self.mat.p_wave_modulus(),
             kappa: self.opts.hourglass,
             hg_visc: self.opts.hourglass_viscous,
             free_fall_zone: self.outlet_open && self.opts.free_fall_zone,
@@ -114,7 +123,7 @@ impl FemSolver {
             let vr = [self.v[q[0]][0], self.v[q[1]][0], self.v[q[2]][0], self.v[q[3]][0]];
             let vz = [self.v[q[0]][1], self.v[q[1]][1], self.v[q[2]][1], self.v[q[3]][1]];
             let p = [self.x[q[0]], self.x[q[1]], self.x[q[2]], self.x[q[3]]];
-            if let Some((fr, fz)) = self.update_element(e, &p, dt, &vr, &vz, c, sums) {
+            if let Some((fr, fz)) = self.update_element(e, &p, dt, c.inv_fine_dt, &vr, &vz, c, sums) {
                 for a in 0..4 {
                     self.f[q[a]][0] += fr[a];
                     self.f[q[a]][1] += fz[a];
@@ -122,8 +131,16 @@ impl FemSolver {
             }
         }
         let damp = 1.0 / (1.0 + self.damping * dt);
+        if !self.tied.is_empty() {
+            self.tie_forces(None);
+        }
         for n in 0..self.x.len() {
-            self.update_node(n, dt, 1.0, damp, c, sums);
+            if !self.tied.is_tied[n] {
+                self.update_node(n, dt, 1.0, damp, c, sums);
+            }
+        }
+        if !self.tied.is_empty() {
+            self.follow_masters();
         }
         self.acc_count += 1;
         self.t += dt;
@@ -154,24 +171,30 @@ impl FemSolver {
                 let mut p = [[0.0; 2]; 4];
                 for a in 0..4 {
                     let n = q[a];
-                    let period = 1u32 << self.sub.node_level[n];
-                    let ahead = (period - s % period) % period;
-                    // x is the node's position at the end of its step: back to now
-                    let back = ahead as f64 * dt;
-                    p[a] = [self.x[n][0] - back * self.v[n][0], self.x[n][1] - back * self.v[n][1]];
+                    p[a] = match self.tied.tie_of[n] {
+                        NOT_TIED => self.position_now(n, s, dt),
+                        // a tied node is where its masters are now
+                        k => {
+                            let t = self.tied.nodes[k as usize];
+                            let (lo, hi) = (self.position_now(t.lo, s, dt), self.position_now(t.hi, s, dt));
+                            [lo[0] + t.w * (hi[0] - lo[0]), lo[1] + t.w * (hi[1] - lo[1])]
+                        }
+                    };
                 }
                 let h = self.t - self.sub.t_last[e];
                 let (mut vr, mut vz) = ([0.0; 4], [0.0; 4]);
-                if h > 0.0 {
+                let (h, inv_h) = if h > 0.0 {
                     // the nodes' mean velocity since the element's last update
                     let inv_h = 1.0 / h;
                     for a in 0..4 {
                         vr[a] = (p[a][0] - self.sub.x_last[e][a][0]) * inv_h;
                         vz[a] = (p[a][1] - self.sub.x_last[e][a][1]) * inv_h;
                     }
-                }
-                let h = if h > 0.0 { h } else { dt };
-                if let Some((fr, fz)) = self.update_element(e, &p, h, &vr, &vz, c, sums) {
+                    (h, inv_h)
+                } else {
+                    (dt, c.inv_fine_dt)
+                };
+                if let Some((fr, fz)) = self.update_element(e, &p, h, inv_h, &vr, &vz, c, sums) {
                     for a in 0..4 {
                         self.f[q[a]][0] += fr[a];
                         self.f[q[a]][1] += fz[a];
@@ -179,6 +202,16 @@ impl FemSolver {
                 }
                 self.sub.x_last[e] = p;
                 self.sub.t_last[e] = self.t;
+            }
+        }
+        // the tied nodes' forces go to their masters before any master moves (a master may be
+        // finer than its tied node: it then takes the force at the tied node's steps only, as a
+        // coarse node's own force is sampled at its steps)
+        for k in 0..nodes.len() {
+            if Subcycles::due(s, k as u8) && !self.sub.tied[k].is_empty() {
+                let tied = std::mem::take(&mut self.sub.tied[k]);
+                self.tie_forces(Some(&tied));
+                self.sub.tied[k] = tied;
             }
         }
         for (k, list) in nodes.iter().enumerate() {
@@ -197,6 +230,16 @@ impl FemSolver {
         self.steps += 1;
     }
 
+    /// Node n's position at fine step `s` of a cycle: x is its position at the end of its own
+    /// step, so back along its (constant) velocity to now.
+    #[inline]
+    fn position_now(&self, n: usize, s: u32, dt: f64) -> [f64; 2] {
+        let period = 1u32 << self.sub.node_level[n];
+        let ahead = (period - s % period) % period;
+        let back = ahead as f64 * dt;
+        [self.x[n][0] - back * self.v[n][0], self.x[n][1] - back * self.v[n][1]]
+    }
+
     /// Updates element e's stress over h seconds from its nodes' velocities (Jaumann rate,
     /// Drucker–Prager return, bulk viscosity, stiffness damping, hourglass control) and returns its
     /// nodal forces (gravity included), N/rad; `None` for an inverted element.
@@ -207,6 +250,7 @@ impl FemSolver {
         e: usize,
         p: &[[f64; 2]; 4],
         h: f64,
+        inv_h: f64,
         vr: &[f64; 4],
         vz: &[f64; 4],
         c: &StepConstants,
@@ -229,7 +273,7 @@ impl FemSolver {
         // mesh motion, and a loosened free-surface element would let its nodes fall freely
         let disconnected = self.outlet_open
             && self.opts.disconnect_density_fraction > 0.0
-            && e / self.mesh.nr < self.eulerian_rows
+            && e < self.eulerian_rows * self.mesh.nr
             && self.emass[e] < self.opts.disconnect_density_fraction * rho_bulk * k.volume();
         if disconnected {
             sums.disconnected += 1;
@@ -255,7 +299,7 @@ impl FemSolver {
         }
         let vol = k.volume();
         // an element emptied at the outlet keeps a floor on its density for the wave speed
-        let rho = (self.emass[e] / vol).max(0.05 * rho_bulk);
+        let rho = (self.emass[e] * k.inv_r_bar * k.inv_area).max(0.05 * rho_bulk);
         let (d, w) = k.rates(vr, vz);
         // Jaumann rate: σ̇ = C:D + Wσ − σW
         let s = &mut self.stress[e];
@@ -267,17 +311,19 @@ impl FemSolver {
         let rotated = *s;
         let (dl, _) = self.mat.update_at(s, &de, self.eps_p[e]);
         self.eps_p[e] += dl;
-        let cw = (m_mod / (rho * c.ms * self.mscale[e])).sqrt();
-        let le = k.characteristic_length(&r, &z);
-        // the element's transit time L / c: its stable step without bulk viscosity
-        let transit = le / cw;
+        // the element's transit time L / c, its stable step without bulk viscosity, from
+        // L² and 1/c² = ρ / M (one square root), and c L = L² / (L / c)
+        let le2 = k.characteristic_length_sq(&r, &z);
+        let transit = (le2 * rho * c.ms * self.mscale[e] * c.inv_m_mod).sqrt();
+        let c_le = le2 / transit;
         let dkk = d[0] + d[1] + d[2];
-        let qbv = bulk_viscosity(rho, le, cw, dkk, b1, b2);
+        // bulk viscosity q = ρ L (b₁ c |D_kk| + b₂ L D_kk²) in compression (`bulk_viscosity`)
+        let qbv = if dkk < 0.0 { rho * (-dkk) * (b1 * c_le + b2 * le2 * (-dkk)) } else { 0.0 };
         // stiffness-proportional (Rayleigh β) damping of the elastic strain rate, β C:(D − Dᵖ) =
         // β σ̇ (the objective stress rate after the return), β = ξ L / c (ξ of critical at the
         // element's own frequency ω ≈ 2c/L): it damps element-scale waves but not plastic flow,
         // where β C:D would add a viscous stress ξ ρ c L D of the order of the yield stress
-        let beta_h = c.xi_k * transit / h;
+        let beta_h = c.xi_k * transit * inv_h;
         let sig = [
             s[0] - qbv + beta_h * (s[0] - rotated[0]),
             s[1] - qbv + beta_h * (s[1] - rotated[1]),
@@ -312,15 +358,15 @@ impl FemSolver {
             }
         }
         // viscous part (Flanagan–Belytschko viscous form, no state): ε_v ρ c r̄ L per radian
-        let cv = c.hg_visc * rho * cw * k.r_bar * le;
+        let cv = c.hg_visc * rho * k.r_bar * c_le;
         let (hr, hz) = (hgs[0] + cv * qr, hgs[1] + cv * qz);
         for a in 0..4 {
             fr[a] -= hr * gam[a];
             fz[a] -= hz * gam[a] + wg;
         }
-        let dt_e = c.damp_dt * if dkk < 0.0 { critical_step(le, cw, dkk, b1, b2) } else { transit };
+        let dt_e = c.damp_dt * critical_step_of_transit(transit, dkk, b1, b2);
         self.sub.dt_stable[e] = dt_e;
-        if dt_e < sums.dt_min {
+        if dt_e < sums.dt_min && !self.tied.in_block[e] {
             sums.dt_min = dt_e;
             sums.dt_arg = e;
             sums.dt_dkk = dkk;
@@ -413,6 +459,8 @@ const OVERSHOOTS_BEFORE_SINGLE_STEPPING: u64 = 100;
 struct StepConstants {
     bulk_viscosity: (f64, f64),
     m_mod: f64,
+    /// 1 / the P-wave modulus, 1/Pa.
+    inv_m_mod: f64,
     kappa: f64,
     hg_visc: f64,
     free_fall_zone: bool,

@@ -23,6 +23,8 @@ pub(super) struct Subcycles {
     /// Active elements and nodes (with mass) of each level, rebuilt at each cycle's start.
     pub elements: Vec<Vec<usize>>,
     pub nodes: Vec<Vec<usize>>,
+    /// The tied nodes of each level (indices into `TiedColumns::nodes`; they are not in `nodes`).
+    pub tied: Vec<Vec<usize>>,
     /// The element's node positions and the time at its last update.
     pub x_last: Vec<[[f64; 2]; 4]>,
     pub t_last: Vec<f64>,
@@ -46,6 +48,7 @@ impl Subcycles {
             node_level: Vec::new(),
             elements: vec![Vec::new(); max_level as usize + 1],
             nodes: vec![Vec::new(); max_level as usize + 1],
+            tied: vec![Vec::new(); max_level as usize + 1],
             x_last: vec![[[0.0; 2]; 4]; elements],
             t_last: vec![0.0; elements],
             dt_stable: vec![0.0; elements],
@@ -73,15 +76,18 @@ impl FemSolver {
         let sub = &mut self.sub;
         sub.node_level.clear();
         sub.node_level.resize(self.x.len(), kmax);
-        for list in sub.elements.iter_mut().chain(sub.nodes.iter_mut()) {
+        for list in sub.elements.iter_mut().chain(sub.nodes.iter_mut()).chain(sub.tied.iter_mut()) {
             list.clear();
         }
+        let tied = &self.tied;
         for e in 0..self.quads.len() {
             if !self.active[e] {
                 continue;
             }
-            // the highest level whose step fits
-            let ratio = safety * sub.dt_stable[e] / dt;
+            // the highest level whose step fits (a tied block's step for its elements)
+            let own =
+                if tied.in_block[e] && tied.block_dt[e] > 0.0 { tied.block_dt[e] } else { sub.dt_stable[e] };
+            let ratio = safety * own / dt;
             if ratio > 0.0 {
                 sub.own_step_updates += f64::from(1u32 << kmax) / ratio;
             }
@@ -93,6 +99,12 @@ impl FemSolver {
                 sub.node_level[n] = sub.node_level[n].min(l);
             }
         }
+        // a tied node moves with its masters: it is read (and its elements updated) at least as
+        // often as the finer of them
+        for t in &tied.nodes {
+            let l = sub.node_level[t.lo].min(sub.node_level[t.hi]);
+            sub.node_level[t.node] = sub.node_level[t.node].min(l);
+        }
         for e in 0..self.quads.len() {
             if self.active[e] {
                 let l = self.quads[e].iter().map(|&n| sub.node_level[n]).min().unwrap_or(0);
@@ -101,9 +113,12 @@ impl FemSolver {
             }
         }
         for n in 0..self.x.len() {
-            if self.mass[n] > 0.0 {
+            if self.mass[n] > 0.0 && !tied.is_tied[n] {
                 sub.nodes[sub.node_level[n] as usize].push(n);
             }
+        }
+        for (k, t) in tied.nodes.iter().enumerate() {
+            sub.tied[sub.node_level[t.node] as usize].push(k);
         }
     }
 

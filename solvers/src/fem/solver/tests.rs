@@ -70,11 +70,16 @@ fn selective_mass_scaling_reaches_the_requested_step_on_the_small_elements_only(
 /// targets kept (free-surface heights were taken as they were), the top elements of the axis
 /// column sheared, their characteristic length fell and the stable step shrank (6.9e-5 s to
 /// 2.8e-5 s, then "collapsed"). The targets now even out any surface slope steeper than the
-/// angle of repose, keeping the volume under the surface. (Without the fan, as by default: the
-/// narrow columns run up to the surface.)
+/// angle of repose, keeping the volume under the surface. (Without the fan and without tied
+/// columns, so that the narrow columns run up to the surface; tied, the axis column is a block
+/// seven outlet elements wide there.)
 #[test]
 fn a_pit_at_the_axis_of_the_free_surface_does_not_shear_the_axis_column() {
-    let mut s = edinburgh_discharging_with(FemOptions { fan_out: None, ..FemOptions::default() });
+    let mut s = edinburgh_discharging_with(FemOptions {
+        fan_out: None,
+        tie_columns_above: None,
+        ..FemOptions::default()
+    });
     let (nr, nz) = (s.mesh.nr, s.mesh.nz);
     let top_axis = s.mesh.node(0, nz);
     s.x[top_axis][1] -= 0.05;
@@ -213,17 +218,20 @@ fn subcycling_levels_keep_every_element_within_its_stable_step() {
     for e in (0..s.quads.len()).filter(|&e| s.active[e]) {
         let l = s.sub.level[e];
         let step = f64::from(1u32 << l) * s.dt;
-        assert!(l == 0 || step <= s.safety * s.sub.dt_stable[e] * (1.0 + 1e-9), "element {e} level {l}");
+        // (a tied block's elements: the block's stable step)
+        let own = if s.tied.in_block[e] { s.tied.block_dt[e] } else { s.sub.dt_stable[e] };
+        assert!(l == 0 || step <= s.safety * own * (1.0 + 1e-9), "element {e} level {l}");
         let finest = s.quads[e].iter().map(|&n| s.sub.node_level[n]).min().unwrap();
         assert_eq!(l, finest);
         at_level[l as usize] += 1;
     }
     // element updates per cycle of 8 fine steps, against 8 for every element without
-    // subcycling: 62 % on this mesh ([322, 123, 94, 151] elements at levels 0…3)
+    // subcycling: 31 % on this mesh with its tied columns ([83, 29, 336, 242] elements at levels
+    // 0…3; untied, 62 %: [322, 123, 94, 151])
     let n: usize = at_level.iter().sum();
     let work: usize = (0..4).map(|l| at_level[l] << (3 - l)).sum();
     let share = work as f64 / (8 * n) as f64;
-    assert!(at_level[0] > 0 && share < 0.7, "{at_level:?}: {share:.2}");
+    assert!(at_level[0] > 0 && share < 0.4, "{at_level:?}: {share:.2}");
 }
 
 /// When an element's stable step falls below the fine step during a cycle (a compression burst
