@@ -122,10 +122,11 @@ impl Kinematics {
 
 /// Linear + quadratic bulk viscosity pressure (compression positive), Pa:
 /// q = ρ L (b₁ c |D_kk| + b₂ L D_kk²) when the element is compressed (D_kk < 0), else 0
-/// (von Neumann–Richtmyer quadratic and Landshoff linear terms, as in common explicit codes).
+/// (von Neumann–Richtmyer quadratic and Landshoff linear terms, as in common explicit codes),
+/// from the products the step has at hand: q = ρ |D_kk| (b₁ (c L) + b₂ L² |D_kk|).
 #[inline]
-pub fn bulk_viscosity(rho: f64, length: f64, c: f64, d_kk: f64, b1: f64, b2: f64) -> f64 {
-    if d_kk < 0.0 { rho * length * (b1 * c * (-d_kk) + b2 * length * d_kk * d_kk) } else { 0.0 }
+pub fn bulk_viscosity(rho: f64, c_times_length: f64, length_sq: f64, d_kk: f64, b1: f64, b2: f64) -> f64 {
+    if d_kk < 0.0 { rho * (-d_kk) * (b1 * c_times_length + b2 * length_sq * (-d_kk)) } else { 0.0 }
 }
 
 /// The critical time step of an element with bulk viscosity from its transit time τ = L / c, s:
@@ -200,7 +201,10 @@ mod tests {
         let dt0 = critical_step(0.05, 40.0, 0.0, 0.06, 1.2);
         assert!((dt0 - 0.05 / 40.0).abs() < 1e-15);
         assert!(critical_step(0.05, 40.0, -10.0, 0.06, 1.2) < dt0);
-        assert_eq!(bulk_viscosity(1500.0, 0.05, 40.0, 1.0, 0.06, 1.2), 0.0);
+        assert_eq!(bulk_viscosity(1500.0, 0.05 * 40.0, 0.05 * 0.05, 1.0, 0.06, 1.2), 0.0);
+        // ρ L (b₁ c |D| + b₂ L D²)
+        let q = bulk_viscosity(1500.0, 0.05 * 40.0, 0.05 * 0.05, -2.0, 0.06, 1.2);
+        assert!((q - 1500.0 * 0.05 * (0.06 * 40.0 * 2.0 + 1.2 * 0.05 * 4.0)).abs() < 1e-9 * q);
     }
 
     /// The step from the transit time alone is the same number as the step from L and c: the

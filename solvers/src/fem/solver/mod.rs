@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use super::ale;
 use super::contact::{FreeFallOutlet, SideWall, kinematic_contact};
-use super::element::{Kinematics, critical_step, critical_step_of_transit};
+use super::element::{Kinematics, bulk_viscosity, critical_step, critical_step_of_transit};
 use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_step};
 use super::material::{DruckerPragerMaterial, Stress};
 use super::mesh::Mesh;
@@ -255,7 +255,7 @@ impl FemSolver {
             Bottom::Flat { .. } => opts.subcycle_levels.min(6),
         };
         // the narrow columns over a refined flat outlet, tied above its converging flow
-        let tied = match (opts.tie_columns_above, &g.bottom) {
+        let mut tied = match (opts.tie_columns_above, &g.bottom) {
             (Some(h), Bottom::Flat { .. })
                 if run.until_fraction > 0.0
                     && subcycle_levels > 0
@@ -269,8 +269,6 @@ impl FemSolver {
             }
             _ => tied_columns::TiedColumns::default(),
         };
-        let mut tied = tied;
-        tied.is_tied.resize(nn, false);
         tied.tie_of.resize(nn, tied_columns::NOT_TIED);
         tied.in_block.resize(ne, false);
         tied.block_dt.resize(ne, 0.0);

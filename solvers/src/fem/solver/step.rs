@@ -135,7 +135,7 @@ impl FemSolver {
             self.tie_forces(None);
         }
         for n in 0..self.x.len() {
-            if !self.tied.is_tied[n] {
+            if self.tied.tie_of[n] == NOT_TIED {
                 self.update_node(n, dt, 1.0, damp, c, sums);
             }
         }
@@ -317,8 +317,7 @@ impl FemSolver {
         let transit = (le2 * rho * c.ms * self.mscale[e] * c.inv_m_mod).sqrt();
         let c_le = le2 / transit;
         let dkk = d[0] + d[1] + d[2];
-        // bulk viscosity q = ρ L (b₁ c |D_kk| + b₂ L D_kk²) in compression (`bulk_viscosity`)
-        let qbv = if dkk < 0.0 { rho * (-dkk) * (b1 * c_le + b2 * le2 * (-dkk)) } else { 0.0 };
+        let qbv = bulk_viscosity(rho, c_le, le2, dkk, b1, b2);
         // stiffness-proportional (Rayleigh β) damping of the elastic strain rate, β C:(D − Dᵖ) =
         // β σ̇ (the objective stress rate after the return), β = ξ L / c (ξ of critical at the
         // element's own frequency ω ≈ 2c/L): it damps element-scale waves but not plastic flow,

@@ -113,7 +113,7 @@ impl FemSolver {
             }
         }
         for n in 0..self.x.len() {
-            if self.mass[n] > 0.0 && !tied.is_tied[n] {
+            if self.mass[n] > 0.0 && tied.tie_of[n] == NOT_TIED {
                 sub.nodes[sub.node_level[n] as usize].push(n);
             }
         }

@@ -47,8 +47,7 @@ pub(super) struct TiedNode {
 #[derive(Debug, Clone, Default)]
 pub(super) struct TiedColumns {
     pub nodes: Vec<TiedNode>,
-    /// Whether a node is tied, and its index in `nodes` (`NOT_TIED` if not).
-    pub is_tied: Vec<bool>,
+    /// A node's index in `nodes` if it is tied, `NOT_TIED` if not.
     pub tie_of: Vec<u32>,
     /// Element blocks: (element row, first column, last column + 1).
     pub blocks: Vec<(usize, usize, usize)>,
@@ -80,7 +79,6 @@ impl TiedColumns {
             }
         }
         let mut t = TiedColumns {
-            is_tied: vec![false; mesh.n_nodes()],
             tie_of: vec![NOT_TIED; mesh.n_nodes()],
             in_block: vec![false; mesh.n_elements()],
             block_dt: vec![0.0; mesh.n_elements()],
@@ -99,7 +97,6 @@ impl TiedColumns {
                     let node = mesh.node(i, j);
                     t.tie_of[node] = t.nodes.len() as u32;
                     t.nodes.push(TiedNode { node, lo: mesh.node(lo, j), hi: mesh.node(hi, j), w });
-                    t.is_tied[node] = true;
                 }
             }
         }
@@ -141,21 +138,18 @@ impl FemSolver {
     /// Moves the forces of the tied nodes `which` (indices into `tied.nodes`; `None`: all) onto
     /// their masters.
     pub(super) fn tie_forces(&mut self, which: Option<&[usize]>) {
-        let all: Vec<usize>;
-        let which = match which {
-            Some(w) => w,
-            None => {
-                all = (0..self.tied.nodes.len()).collect();
-                &all
-            }
-        };
-        for &k in which {
+        let n = self.tied.nodes.len();
+        let mut move_force = |k: usize| {
             let t = self.tied.nodes[k];
             let f = std::mem::take(&mut self.f[t.node]);
             self.f[t.lo][0] += (1.0 - t.w) * f[0];
             self.f[t.lo][1] += (1.0 - t.w) * f[1];
             self.f[t.hi][0] += t.w * f[0];
             self.f[t.hi][1] += t.w * f[1];
+        };
+        match which {
+            Some(w) => w.iter().for_each(|&k| move_force(k)),
+            None => (0..n).for_each(move_force),
         }
     }
 
