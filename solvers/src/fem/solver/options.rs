@@ -76,11 +76,16 @@ pub struct FemOptions {
     /// (which then updates a third of the element-steps). At 2 % discharged its discharge
     /// pressure is within 4.5 % of the medium mesh without the fan (the coarse mesh without it:
     /// 2.5 %), but averaged to 10 % it is 5–7 % below the unfanned coarse mesh at 0.35, 0.70 and
-    /// 3.5 m, and the flow channel meets the wall at 0.47 m instead of 0.77 m.
+    /// 3.5 m, and the flow channel meets the wall at 0.47 m instead of 0.77 m (figures against
+    /// the untied mesh; a fan turns the tied columns off, and the tied mesh is faster still
+    /// without the fan's pressure error: see `tie_columns_above`).
     pub fan_out: Option<[f64; 2]>,
     /// On a flat floor refined for discharge (no insert, no fan, subcycling on), the height above
     /// the outlet, in outlet radii, from which the narrow columns over the outlet are tied into
     /// blocks `tie_width` outlet elements wide (see `solver::tied_columns`); `None`: not tied.
+    /// Default 10: Edinburgh coarse to 10 % takes half the element updates, with the discharge
+    /// pressures within 0.8 % of the untied mesh; from 5 the blocks sit in the converging flow
+    /// and the outlet's bursts overshoot (the run single-steps).
     pub tie_columns_above: Option<f64>,
     /// Width of a block of tied columns, in outlet elements (at most the mesh's widest column).
     pub tie_width: f64,
