@@ -105,19 +105,23 @@ impl Kinematics {
     /// root: the stable step needs L_e / c = √(L_e² ρ / M)).
     #[inline]
     pub fn characteristic_length_sq(&self, r: &[f64; 4], z: &[f64; 4]) -> f64 {
-        let d1 = (r[2] - r[0]).powi(2) + (z[2] - z[0]).powi(2);
-        let d2 = (r[3] - r[1]).powi(2) + (z[3] - z[1]).powi(2);
-        self.area * self.area / d1.max(d2)
+        self.area * self.area / longest_diagonal_sq(r, z)
     }
 
     /// Characteristic length L_e = A / longest diagonal, m (NUMERICS.md).
     #[inline]
     pub fn characteristic_length(&self, r: &[f64; 4], z: &[f64; 4]) -> f64 {
         // one square root: √ is monotone and correctly rounded, so √max = max √
-        let d1 = (r[2] - r[0]).powi(2) + (z[2] - z[0]).powi(2);
-        let d2 = (r[3] - r[1]).powi(2) + (z[3] - z[1]).powi(2);
-        self.area / d1.max(d2).sqrt()
+        self.area / longest_diagonal_sq(r, z).sqrt()
     }
+}
+
+/// The square of a quadrilateral's longer diagonal, m².
+#[inline]
+fn longest_diagonal_sq(r: &[f64; 4], z: &[f64; 4]) -> f64 {
+    let d1 = (r[2] - r[0]).powi(2) + (z[2] - z[0]).powi(2);
+    let d2 = (r[3] - r[1]).powi(2) + (z[3] - z[1]).powi(2);
+    d1.max(d2)
 }
 
 /// Linear + quadratic bulk viscosity pressure (compression positive), Pa:

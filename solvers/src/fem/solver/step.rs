@@ -28,9 +28,10 @@ impl FemSolver {
                 0.0
             };
         }
-        let mut sums = StepSums { dt_min: f64::INFINITY, ..StepSums::default() };
-        // the tied blocks' steps (their elements' own narrow ones do not count)
+        // the step's smallest stable step starts from the tied blocks' (their elements' own
+        // narrow ones do not count)
         let block_dt_min = if self.tied.is_empty() { f64::INFINITY } else { self.block_steps(c.damp_dt) };
+        let mut sums = StepSums { dt_min: block_dt_min, ..StepSums::default() };
         let kmax = self.sub.max_level;
         if kmax == 0 || self.sub.single_steps_left > 0 {
             self.fine_step_all(&c, &mut sums);
@@ -53,7 +54,6 @@ impl FemSolver {
             if !self.tied.is_empty() {
                 self.follow_masters();
             }
-            sums.dt_min = sums.dt_min.min(block_dt_min);
             if sums.dt_min < self.dt {
                 // an element's stable step fell below the step in use during the cycle (a burst of
                 // compression at the outlet): without subcycling the step follows it every step
@@ -71,7 +71,6 @@ impl FemSolver {
                 }
             }
         }
-        sums.dt_min = sums.dt_min.min(block_dt_min);
         self.dt_element = sums.dt_arg;
         self.dt_element_dkk = sums.dt_dkk;
         self.element_steps += sums.updates;
