@@ -191,6 +191,9 @@ impl FemSolver {
         if run.until_fraction > 0.0 {
             sizes.fan_out = opts.fan_out;
         }
+        if let Some(a) = opts.row_aspect {
+            sizes.dz_over_dr = a;
+        }
         let mesh = Mesh::build_with(g, sizes, layers);
         let mut mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
         mat.dilation_cutoff_strain = opts.dilation_cutoff_strain;

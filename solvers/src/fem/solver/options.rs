@@ -89,6 +89,12 @@ pub struct FemOptions {
     pub tie_columns_above: Option<f64>,
     /// Width of a block of tied columns, in outlet elements (at most the mesh's widest column).
     pub tie_width: f64,
+    /// The largest row height as a multiple of the largest column width (`None`: the
+    /// resolution's `MeshSizes::dz_over_dr`, 2). On request only: 4 gives Edinburgh coarse to
+    /// 10 % 390 elements instead of 690 and 27 % fewer element updates (the outlet's region,
+    /// which sets the cost, keeps its rows), but its discharge pressure at A5 and B5 is 4–5 %
+    /// lower and its 2 s means scatter twice as far (peaks 6.0–6.8 kPa against 5.4).
+    pub row_aspect: Option<f64>,
 }
 
 impl Default for FemOptions {
@@ -120,6 +126,7 @@ impl Default for FemOptions {
             fan_out: None,
             tie_columns_above: Some(10.0),
             tie_width: 8.0,
+            row_aspect: None,
         }
     }
 }

@@ -233,8 +233,8 @@ impl FemSolver {
     /// step, so back along its (constant) velocity to now.
     #[inline]
     fn position_now(&self, n: usize, s: u32, dt: f64) -> [f64; 2] {
-        let period = 1u32 << self.sub.node_level[n];
-        let ahead = (period - s % period) % period;
+        // the fine steps to the end of the node's period 2^L: (−s) mod 2^L
+        let ahead = s.wrapping_neg() & ((1u32 << self.sub.node_level[n]) - 1);
         let back = ahead as f64 * dt;
         [self.x[n][0] - back * self.v[n][0], self.x[n][1] - back * self.v[n][1]]
     }
@@ -242,7 +242,7 @@ impl FemSolver {
     /// Updates element e's stress over h seconds from its nodes' velocities (Jaumann rate,
     /// Drucker–Prager return, bulk viscosity, stiffness damping, hourglass control) and returns its
     /// nodal forces (gravity included), N/rad; `None` for an inverted element.
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn update_element(
         &mut self,
@@ -377,7 +377,9 @@ impl FemSolver {
     #[inline]
     fn update_node(&mut self, n: usize, dt: f64, w: f64, damp: f64, c: &StepConstants, sums: &mut StepSums) {
         let m = self.mass[n];
-        if m <= 0.0 {
+        // a node of emptied cells (the cavity under an insert drained by the remap) can keep a
+        // subnormal mass: dt / m then overflows to infinity, so it stays put like a massless one
+        if m < f64::MIN_POSITIVE {
             return;
         }
         let mi = self.imass[n] * c.ms;

@@ -359,3 +359,26 @@ fn a_nan_node_stops_the_run_at_once() {
     assert!(w.iter().any(|w| w.contains("NaN")), "{w:?}");
     assert!(w.iter().any(|w| w.contains("discharge results dropped")), "{w:?}");
 }
+
+/// The medium low cone over Edinburgh's outlet (`fem_validate edinburgh-flat medium 0.05
+/// insert_cone=1.5`) turned NaN after 32 s of discharge. The remap had drained the cavity under
+/// the cone's flat underside, and a node on it was left with a subnormal mass, 4.9·10⁻³¹³ kg/rad.
+/// The step's Δt / m overflowed to infinity (below about 5·10⁻³¹³ it does), so the velocity
+/// became infinite. Such a node now stays put like a massless one.
+#[test]
+fn a_node_of_drained_cells_with_a_subnormal_mass_keeps_the_run_finite() {
+    let mut s = classroom_discharging();
+    let n = s.mesh.node(1, 2);
+    for e in 0..s.quads.len() {
+        if s.quads[e].contains(&n) {
+            // the mass taken out of the mesh leaves the balance (full ring)
+            s.mass_total -= 2.0 * PI * s.emass[e];
+            s.emass[e] = 1e-320;
+        }
+    }
+    s.recompute_nodal_mass();
+    assert!(s.mass[n] > 0.0 && s.mass[n] < f64::MIN_POSITIVE, "mass {:e}", s.mass[n]);
+    s.advance(Duration::ZERO);
+    assert!(!s.finished(), "{:?}", s.snapshot().warnings);
+    assert!(s.x.iter().chain(&s.v).flatten().all(|c| c.is_finite()));
+}
