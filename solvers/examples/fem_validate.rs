@@ -98,6 +98,8 @@ fn main() {
             fem_opts.dilation_cutoff_strain = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("ale_fraction=") {
             fem_opts.ale_fraction = v.parse().unwrap();
+        } else if let Some(v) = a.strip_prefix("hourglass=") {
+            fem_opts.hourglass = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("hg_visc=") {
             fem_opts.hourglass_viscous = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("stiffness_damping=") {
@@ -309,6 +311,13 @@ fn main() {
         "\nflow channel meets the wall at {:?} m (RCV {}, reference speed {:.3e} m/s: row maximum = centre-line speed)",
         s.fcb_wall_z_m, scene.numerics.rcv, s.metrics["rcv_reference_speed_m_s"]
     );
+    let steady_from = 0.2 * s.fcb_windows.last().map_or(0.0, |w| w.0);
+    if let Some(w) = siloscope_solvers::probes::steady_wall_intersection(&s.fcb_windows, steady_from) {
+        println!(
+            "flow channel meets the wall, windows after {:.0} s of discharge: median {:.2} m, {:.2}–{:.2} m ({} of {} windows meet it)",
+            steady_from, w.median_m, w.min_m, w.max_m, w.met, w.windows
+        );
+    }
     println!("stagnant volume {:.4} m³", s.metrics["stagnant_volume_m3"]);
     if let Some(last) = s.discharge_series.last() {
         println!(

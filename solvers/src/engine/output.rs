@@ -11,7 +11,7 @@ use serde_json::{Value, json};
 
 use super::snapshot::{Snapshot, WallProfile};
 use crate::analytic::AnalyticModel;
-use crate::probes::steady_rate;
+use crate::probes::{steady_rate, steady_wall_intersection};
 use crate::scene::Scene;
 
 /// Linear interpolation of the normal pressure of a profile at height z, Pa.
@@ -47,7 +47,10 @@ fn peak(p: Option<&WallProfile>) -> Option<f64> {
 pub fn summary_json(scene: &Scene, snap: &Snapshot) -> Value {
     let rate = steady_rate(&snap.discharge_series, snap.mass_total_kg, 0.2, 0.8);
     let g = &scene.geometry;
-    let flow_pattern = match snap.fcb_wall_z_m {
+    // the windows after the first fifth of the discharge so far, once the flow is steady
+    let steady_from = 0.2 * snap.fcb_windows.last().map_or(0.0, |w| w.0);
+    let steady = steady_wall_intersection(&snap.fcb_windows, steady_from);
+    let flow_pattern = match steady.map(|s| Some(s.median_m)).unwrap_or(snap.fcb_wall_z_m) {
         _ if snap.discharged_fraction <= 0.0 => Value::Null,
         Some(z) if z <= g.transition_z() + 0.05 * g.radius_m => json!("mass"),
         _ if snap.flow_channel.is_empty() => Value::Null,
@@ -83,6 +86,14 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot) -> Value {
         },
         "flow_pattern": flow_pattern,
         "fcb_wall_intersection_m": snap.fcb_wall_z_m,
+        "fcb_wall_intersection_steady": steady.map(|s| json!({
+            "median_m": s.median_m,
+            "min_m": s.min_m,
+            "max_m": s.max_m,
+            "windows": s.windows,
+            "windows_meeting_wall": s.met,
+            "from_discharge_time_s": steady_from,
+        })),
         "jammed": snap.jammed,
         "warnings": snap.warnings,
         "levels": levels,
@@ -175,6 +186,28 @@ mod tests {
                 .map(|i| WallSample { z_m: i as f64, p_normal_pa: p * i as f64, p_shear_pa: 0.0 })
                 .collect(),
         }
+    }
+
+    /// One window far off the others does not set the flow pattern: the median of the windows
+    /// after the first fifth of the discharge does (the last window alone reads mass flow here).
+    #[test]
+    fn the_flow_pattern_comes_from_the_steady_windows_not_the_last_one() {
+        let scene = resolve_preset("edinburgh-flat").unwrap();
+        let mut snap = Snapshot::empty(Rung::Fem, "edinburgh-flat");
+        snap.discharged_fraction = 0.1;
+        snap.flow_channel = vec![[0.1, 0.0], [0.35, 0.7]];
+        snap.fcb_windows = (1..=10)
+            .map(|k| (2.0 * k as f64, Some(if k == 10 { 0.0 } else { 0.5 + 0.01 * k as f64 })))
+            .collect();
+        snap.fcb_wall_z_m = Some(0.0);
+        let v = summary_json(&scene, &snap);
+        assert_eq!(v["flow_pattern"], "funnel");
+        let steady = &v["fcb_wall_intersection_steady"];
+        // the windows ending at 4 s and later (a fifth of 20 s): 0.0 and 0.52 … 0.59
+        assert_eq!(steady["windows"], 9);
+        assert!((steady["median_m"].as_f64().unwrap() - 0.55).abs() < 1e-12, "{steady}");
+        assert_eq!(steady["min_m"], 0.0);
+        assert_eq!(v["fcb_wall_intersection_m"], 0.0);
     }
 
     /// A straight mass–time line of 2 kg/s gives that rate; the level pressures are interpolated from

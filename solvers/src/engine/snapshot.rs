@@ -144,6 +144,9 @@ pub struct Snapshot {
     pub flow_channel: Vec<[f64; 2]>,
     /// Height where the flow channel boundary meets the wall, m.
     pub fcb_wall_z_m: Option<f64>,
+    /// The same for each closed velocity window of the discharge: (end of the window after the
+    /// outlet opened, s; height, m). Empty for a rung that averages over the whole discharge.
+    pub fcb_windows: Vec<(f64, Option<f64>)>,
     /// Material tracer points (FEM discharge; empty otherwise).
     pub tracers: Vec<TracerDot>,
     /// Mass out against time: (t s, kg).
@@ -178,6 +181,7 @@ impl Snapshot {
             material: Material::None,
             flow_channel: Vec::new(),
             fcb_wall_z_m: None,
+            fcb_windows: Vec::new(),
             tracers: Vec::new(),
             discharge_series: Vec::new(),
             warnings: Vec::new(),

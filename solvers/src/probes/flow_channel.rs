@@ -48,9 +48,56 @@ pub fn flow_channel(grid: &VelocityGrid, rcv: f64, min_ref_speed: f64) -> FlowCh
     FlowChannel { boundary, wall_intersection_z: wall_z, stagnant_volume_m3: stagnant }
 }
 
+/// Where the flow channel met the wall over a run's velocity windows once the flow was steady.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyWallIntersection {
+    /// Median, least and greatest height over the windows whose channel met the wall, m.
+    pub median_m: f64,
+    pub min_m: f64,
+    pub max_m: f64,
+    /// Windows counted (from the steady start on), and how many of them met the wall.
+    pub windows: usize,
+    pub met: usize,
+}
+
+/// The wall intersections of the windows `(t_end s, z m)` that ended at `steady_from_s` or later:
+/// one window can read far from the others (the medium Edinburgh mesh's last 2 s window read
+/// 0.30 m after windows of 0.45–0.93 m), so a run reports their median and range. `None` when no
+/// window from then on met the wall.
+pub fn steady_wall_intersection(
+    windows: &[(f64, Option<f64>)],
+    steady_from_s: f64,
+) -> Option<SteadyWallIntersection> {
+    let counted: Vec<Option<f64>> =
+        windows.iter().filter(|(t, _)| *t >= steady_from_s).map(|&(_, z)| z).collect();
+    let mut z: Vec<f64> = counted.iter().flatten().copied().filter(|z| z.is_finite()).collect();
+    if z.is_empty() {
+        return None;
+    }
+    z.sort_by(f64::total_cmp);
+    let k = z.len();
+    let median_m = if k % 2 == 1 { z[k / 2] } else { 0.5 * (z[k / 2 - 1] + z[k / 2]) };
+    Some(SteadyWallIntersection { median_m, min_m: z[0], max_m: z[k - 1], windows: counted.len(), met: k })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Windows before the steady start are left out, a window that did not meet the wall counts
+    /// as a window but not in the median, and the median of an even count is the mean of the
+    /// middle two.
+    #[test]
+    fn the_steady_wall_intersection_is_the_median_of_the_windows_from_the_steady_start() {
+        let w = [(2.0, Some(0.1)), (4.0, Some(0.9)), (6.0, None), (8.0, Some(0.5)), (10.0, Some(0.7))];
+        let s = steady_wall_intersection(&w, 4.0).unwrap();
+        assert_eq!((s.windows, s.met), (4, 3));
+        assert_eq!((s.median_m, s.min_m, s.max_m), (0.7, 0.5, 0.9));
+        let s = steady_wall_intersection(&w[..4], 1.0).unwrap();
+        assert!((s.median_m - 0.5).abs() < 1e-15 && s.min_m == 0.1);
+        assert_eq!(steady_wall_intersection(&w, 11.0), None);
+        assert_eq!(steady_wall_intersection(&[(3.0, None)], 0.0), None);
+    }
 
     /// A plug of speed 1 m/s for r < 0.15 m inside a bin of radius 0.5 m: the boundary lies at 0.15 m
     /// in every row, nothing reaches the wall, and the stagnant annulus has volume π (0.5² − 0.15²) h.

@@ -148,6 +148,8 @@ pub struct FemSolver {
     velocity: Option<VelocityGrid>,
     flow_channel: Vec<[f64; 2]>,
     fcb_wall_z: Option<f64>,
+    /// Each closed velocity window's wall intersection: (end after the outlet opened, s; m).
+    fcb_windows: Vec<(f64, Option<f64>)>,
     stagnant_volume: f64,
     rcv_reference_speed: f64,
     mass_total: f64,
@@ -363,6 +365,7 @@ impl FemSolver {
             velocity: None,
             flow_channel: Vec::new(),
             fcb_wall_z: None,
+            fcb_windows: Vec::new(),
             stagnant_volume: 0.0,
             rcv_reference_speed: 0.0,
             mass_total: 0.0,

@@ -105,6 +105,9 @@ impl FemSolver {
         let grid = self.velocity_window.grid();
         let fc = flow_channel(&grid, self.scene.numerics.rcv, 1e-7);
         self.fcb_wall_z = fc.wall_intersection_z;
+        if let Phase::Discharging { since } = self.phase {
+            self.fcb_windows.push((self.t - since, fc.wall_intersection_z));
+        }
         self.stagnant_volume = fc.stagnant_volume_m3;
         self.flow_channel = fc.boundary;
         // reference: the centre-line (row-maximum) speed in the row where the boundary meets the
@@ -182,6 +185,7 @@ impl FemSolver {
         s.material = Material::Mesh { nodes: self.x.clone(), quads, speed_m_s: speed };
         s.flow_channel = self.flow_channel.clone();
         s.fcb_wall_z_m = self.fcb_wall_z;
+        s.fcb_windows = self.fcb_windows.clone();
         s.tracers = self.tracers();
         s.discharge_series = self.discharge_series.clone();
         s.warnings = self.warnings.clone();
