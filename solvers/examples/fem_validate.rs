@@ -129,6 +129,8 @@ fn main() {
             fem_opts.free_fall_zone = true;
         } else if a == "no_free_fall_zone" {
             fem_opts.free_fall_zone = false;
+        } else if let Some(v) = a.strip_prefix("ceiling=") {
+            fem_opts.ceiling_fraction = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("row_aspect=") {
             fem_opts.row_aspect = Some(v.parse().unwrap());
         } else if let Some(v) = a.strip_prefix("safety=") {

@@ -174,6 +174,7 @@ impl FemSolver {
             let vol = ale::element_volume(&self.mesh, &self.x, e);
             if q[e][0].is_finite() && vol > 0.0 {
                 self.emass[e] = q[e][0].max(0.0) * vol;
+                self.cell_density[e] = q[e][0].max(0.0);
                 self.stress[e] = [q[e][1], q[e][2], q[e][3], q[e][4]];
                 self.eps_p[e] = q[e][5];
             }

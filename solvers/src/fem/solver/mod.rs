@@ -107,6 +107,15 @@ pub struct FemSolver {
     outlet_face: Vec<bool>,
     /// Elements inside the free-fall arch over the outlet (set when the outlet opens).
     free_fall: Vec<bool>,
+    /// Each element's density after the last ALE remap that moved it (at the outlet's opening
+    /// before the first), kg/m³: the fill of the Eulerian part's cells, the same for any
+    /// subcycling level.
+    cell_density: Vec<f64>,
+    /// Whether an element over an emptied cell carries no stress (`FemOptions::ceiling_fraction`;
+    /// set when the outlet opens, off for a cohesion that can arch over the outlet).
+    ceilings_fall: bool,
+    /// Element updates over an emptied cell that carried no stress (for the run's warnings).
+    ceiling_updates: u64,
     disconnected_now: u64,
     /// Element rows of the fixed (Eulerian) lower part of the ALE mesh.
     eulerian_rows: usize,
@@ -331,6 +340,9 @@ impl FemSolver {
             layer_ramp: vec![1.0; layers],
             outlet_face,
             free_fall: vec![false; ne],
+            cell_density: vec![0.0; ne],
+            ceilings_fall: false,
+            ceiling_updates: 0,
             disconnected_now: 0,
             eulerian_rows: 0,
             phase: Phase::Filling { layer: 0, since: 0.0 },

@@ -128,17 +128,23 @@ impl FemSolver {
 
     pub(super) fn open_outlet(&mut self) {
         self.outlet_open = true;
-        if let Some((bc, sigma_c)) = cohesive_arch_span(&self.scene) {
-            let d0 = self.scene.geometry.outlet_diameter();
-            if bc > d0 {
-                self.warn(format!(
-                    "the bulk's cohesion {:.0} Pa can hold an arch over the outlet (Jenike: unconfined strength {:.1} kPa, critical outlet {:.2} m > {:.3} m): the continuum may jam",
-                    self.scene.bulk.cohesion_pa,
-                    1e-3 * sigma_c,
-                    bc,
-                    d0
-                ));
-            }
+        let arch = cohesive_arch_span(&self.scene);
+        let d0 = self.scene.geometry.outlet_diameter();
+        self.ceilings_fall = self.opts.ceiling_fraction > 0.0 && arch.is_none_or(|(bc, _)| bc <= d0);
+        for e in 0..self.quads.len() {
+            let vol = ale::element_volume(&self.mesh, &self.x, e);
+            self.cell_density[e] = if vol > 0.0 { self.emass[e] / vol } else { 0.0 };
+        }
+        if let Some((bc, sigma_c)) = arch
+            && bc > d0
+        {
+            self.warn(format!(
+                "the bulk's cohesion {:.0} Pa can hold an arch over the outlet (Jenike: unconfined strength {:.1} kPa, critical outlet {:.2} m > {:.3} m): the continuum may jam",
+                self.scene.bulk.cohesion_pa,
+                1e-3 * sigma_c,
+                bc,
+                d0
+            ));
         }
         let mut r: Vec<f64> = (0..=self.mesh.nr)
             .map(|i| self.mesh.node(i, 0))
@@ -200,6 +206,13 @@ impl FemSolver {
     pub(super) fn finish(&mut self) {
         if self.velocity_window.grid().v_r.iter().any(|v| v.is_finite()) {
             self.close_velocity_window();
+        }
+        if self.ceiling_updates > 0 {
+            self.warn(format!(
+                "{} element updates over a cell emptied below {:.0} % of the bulk density carried no stress (a cohesionless solid holds no cavity ceiling)",
+                self.ceiling_updates,
+                100.0 * self.opts.ceiling_fraction
+            ));
         }
         self.phase = Phase::Done;
     }

@@ -75,6 +75,7 @@ impl FemSolver {
         self.dt_element_dkk = sums.dt_dkk;
         self.element_steps += sums.updates;
         self.disconnected_now = sums.disconnected;
+        self.ceiling_updates += sums.ceilings;
         self.floor_force += sums.floor;
         self.insert_force_z += sums.insert_z;
         self.support_force += sums.support;
@@ -270,10 +271,23 @@ impl FemSolver {
         // only in the Eulerian lower part of the mesh (fixed control volumes, whose density is
         // the packing's): in the Lagrangian upper part an element's density also reflects the
         // mesh motion, and a loosened free-surface element would let its nodes fall freely
+        let eulerian = e < self.eulerian_rows * self.mesh.nr;
         let disconnected = self.outlet_open
             && self.opts.disconnect_density_fraction > 0.0
-            && e < self.eulerian_rows * self.mesh.nr
+            && eulerian
             && self.emass[e] < self.opts.disconnect_density_fraction * rho_bulk * k.volume();
+        // over a cell emptied below `ceiling_fraction` of the bulk density: a cohesionless
+        // cavity ceiling, which holds no stress (see `FemOptions::ceiling_fraction`)
+        let nr = self.mesh.nr;
+        let ceiling = self.ceilings_fall
+            && eulerian
+            && e >= nr
+            && self.active[e - nr]
+            && self.cell_density[e - nr] < self.opts.ceiling_fraction * rho_bulk;
+        if ceiling {
+            sums.ceilings += 1;
+        }
+        let disconnected = disconnected || ceiling;
         if disconnected {
             sums.disconnected += 1;
         }
@@ -483,6 +497,8 @@ struct StepSums {
     dt_dkk: f64,
     updates: u64,
     disconnected: u64,
+    /// Elements over an emptied cell that carried no stress.
+    ceilings: u64,
     floor: f64,
     insert_z: f64,
     support: f64,

@@ -382,3 +382,50 @@ fn a_node_of_drained_cells_with_a_subnormal_mass_keeps_the_run_finite() {
     assert!(!s.finished(), "{:?}", s.snapshot().warnings);
     assert!(s.x.iter().chain(&s.v).flatten().all(|c| c.is_finite()));
 }
+
+/// With two elements across Edinburgh's outlet radius the coarse mesh jammed at 0.00 %
+/// discharged (0.1 kg in 20 s): over the emptied outlet cells, the element above (0.99 of the
+/// bulk density, p = 5.3 kPa, at yield, at rest) stood as a dome one element thick. A
+/// cohesionless solid holds no cavity ceiling, so such an element now carries no stress and the
+/// solid above falls into the cavity (on request, `FemOptions::ceiling_fraction`: the same mesh
+/// then flows at 0.56 kg/s to 1 %). Checked
+/// directly: the element over an emptied cell keeps no stress through a cycle with the rule, and
+/// keeps its stress without it.
+#[test]
+fn an_element_over_an_emptied_cell_carries_no_stress() {
+    for (fraction, falls) in [(0.3, true), (0.0, false)] {
+        let mut s = {
+            let scene = resolve_preset("classroom").unwrap();
+            let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+            let opts = FemOptions { ceiling_fraction: fraction, ..FemOptions::default() };
+            let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
+            while !matches!(s.phase, Phase::Discharging { .. }) {
+                s.advance(Duration::ZERO);
+            }
+            s
+        };
+        let (below, above) = (s.mesh.element(1, 1), s.mesh.element(1, 2));
+        assert!(above < s.eulerian_rows * s.mesh.nr && s.ceilings_fall == falls);
+        assert!(s.stress[above].iter().any(|&c| c < -1.0), "{:?}", s.stress[above]);
+        s.mass_total -= 2.0 * PI * s.emass[below];
+        s.emass[below] = 0.0;
+        s.cell_density[below] = 0.0;
+        s.recompute_nodal_mass();
+        s.step();
+        let stressed = s.stress[above].iter().any(|&c| c != 0.0);
+        assert_eq!(stressed, !falls, "ceiling fraction {fraction}: {:?}", s.stress[above]);
+    }
+}
+
+/// Leon's wheat has 2 kPa cohesion: by Jenike's criterion it can arch over its outlet, so its
+/// cavity ceilings may stand (and the outlet may jam, with the warning).
+#[test]
+fn a_cohesion_that_arches_over_the_outlet_keeps_its_cavity_ceilings() {
+    let scene = resolve_preset("leon-wheat").unwrap();
+    let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+    let opts = FemOptions { ceiling_fraction: 0.3, ..FemOptions::default() };
+    let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
+    s.open_outlet();
+    assert!(!s.ceilings_fall);
+    assert!(s.snapshot().warnings.iter().any(|w| w.contains("can hold an arch")));
+}
