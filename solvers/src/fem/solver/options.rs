@@ -95,18 +95,17 @@ pub struct FemOptions {
     /// which sets the cost, keeps its rows), but its discharge pressure at A5 and B5 is 4–5 %
     /// lower and its 2 s means scatter twice as far (peaks 6.0–6.8 kPa against 5.4).
     pub row_aspect: Option<f64>,
-    /// On request only: during discharge, an element of the Eulerian lower part whose cell below
-    /// has emptied under this fraction of the bulk density (after the last remap) carries no
-    /// stress (0 = off). A cohesionless solid holds no cavity ceiling (Jenike), but a one-point
-    /// element over an emptied cell is traction-free at its lower nodes only, and one element
-    /// thick it can stand as a dome: with 2 or 3 elements across Edinburgh's outlet radius such
-    /// a dome jammed the outlet. With 0.3 they flow; to 10 %, paired against 4 elements:
-    /// 2 elements 1.8× and 3 elements 1.4× faster, discharge pressures within 1.5 % and 0.4 %,
-    /// but the outflow 17 % and 8 % lower (0.59 and 0.65 kg/s against 0.71). With 4 elements the
-    /// rule changes nothing measurable to 10 %, but on the short test column it lets out 2.2×
-    /// as much in the first 0.4 s, and subcycling then changes that by 2.4 % (not yet
-    /// understood): hence not the default. Off where the bulk's cohesion can hold an arch over
-    /// the outlet (Jenike's B_c > the outlet diameter).
+    /// During discharge, an element of the Eulerian lower part whose cell below has emptied under
+    /// this fraction of the bulk density (after the last remap) carries no stress (0 = off).
+    /// A cohesionless solid holds no cavity ceiling (Jenike), but a one-point element over an
+    /// emptied cell is traction-free at its lower nodes only, and one element thick it can stand
+    /// as a dome. Measured without the rule: the short test column jammed after 0.08 kg (with
+    /// it, 0.79 kg/s against Beverloo's 0.79), and 2 or 3 elements across Edinburgh's outlet
+    /// radius jammed. With it, Edinburgh coarse to 10 % with 4 elements (the default) is
+    /// unchanged; with 2 / 3 elements it is 1.8× / 1.4× faster, its discharge pressures within
+    /// 2.2 % / 0.7 %, but its outflow 17 % / 8 % lower (0.59 / 0.65 kg/s against 0.71). Off
+    /// where the bulk's cohesion can hold an arch over the outlet (Jenike's B_c > the outlet
+    /// diameter).
     pub ceiling_fraction: f64,
 }
 
@@ -140,7 +139,7 @@ impl Default for FemOptions {
             tie_columns_above: Some(10.0),
             tie_width: 8.0,
             row_aspect: None,
-            ceiling_fraction: 0.0,
+            ceiling_fraction: 0.3,
         }
     }
 }

@@ -387,10 +387,9 @@ fn a_node_of_drained_cells_with_a_subnormal_mass_keeps_the_run_finite() {
 /// discharged (0.1 kg in 20 s): over the emptied outlet cells, the element above (0.99 of the
 /// bulk density, p = 5.3 kPa, at yield, at rest) stood as a dome one element thick. A
 /// cohesionless solid holds no cavity ceiling, so such an element now carries no stress and the
-/// solid above falls into the cavity (on request, `FemOptions::ceiling_fraction`: the same mesh
-/// then flows at 0.56 kg/s to 1 %). Checked
-/// directly: the element over an emptied cell keeps no stress through a cycle with the rule, and
-/// keeps its stress without it.
+/// solid above falls into the cavity (`FemOptions::ceiling_fraction`; the same mesh then flows
+/// at 0.56 kg/s to 1 %). Checked directly: the element over an emptied cell keeps no stress
+/// through a cycle with the rule, and keeps its stress without it.
 #[test]
 fn an_element_over_an_emptied_cell_carries_no_stress() {
     for (fraction, falls) in [(0.3, true), (0.0, false)] {
