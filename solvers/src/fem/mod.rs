@@ -15,9 +15,17 @@
 //!   move at the arch's free-fall speed, and an element loosened below 80 % of the bulk density
 //!   carries no stress until compacted back (`disconnect_density_fraction`: the contact-free state
 //!   of granular matter, Dunatunga & Kamrin 2015). Each of these is named in the run's warnings.
-//!   With one, two or three elements across the outlet radius, or without the disconnected state,
-//!   the mesh holds an element-scale arch (or a one-element rathole) over the outlet and the run
-//!   ends "jammed".
+//!   With one element across the outlet radius, or without the disconnected state, the mesh
+//!   holds an element-scale arch (or a one-element rathole) over the outlet and the run ends
+//!   "jammed". With two or three, the elements over the emptied outlet cells stood as a dome one
+//!   element thick (at yield, at rest) and jammed too, as did the short test column with four
+//!   (0.08 kg out, then nothing). A cohesionless solid holds no cavity ceiling: an Eulerian
+//!   element over a cell emptied below 30 % of the bulk density now carries no stress
+//!   (`ceiling_fraction`; off where Jenike's cohesive arch spans the outlet). The column then
+//!   flows at Beverloo's rate (0.79 kg/s), Edinburgh with four elements is unchanged (to 30 %:
+//!   the 2 s means within 0.01 kPa, 668.5 kg in 947 s), and two / three elements flow at 0.59 /
+//!   0.65 kg/s to 10 % against 0.71, their discharge pressures within 2.2 % / 0.7 %, 1.8× / 1.4×
+//!   faster (`FemOptions::outlet_elements`).
 //!   The outflow rate is bounded by the prescribed arch speed (Oldal's rate times the density of
 //!   the outlet elements over the bulk's).
 //! - The refined outlet makes the axis column as thin as an outlet element up to the free surface;
@@ -67,9 +75,10 @@
 //!   corn's hopper overshot 74 000 times in 40 s and once diverged after 21 s, on nothing more
 //!   than a rounding change. The classroom hopper reaches 100 by 3 s and its 30 % takes 1.2 s
 //!   instead of 1.0; corn single-stepped most of the time anyway.
-//!   Edinburgh coarse filling + storage + discharge to 10 %: 155 s wall alone on one core
-//!   (4.9e6 fine steps, 1.05e9 element updates, 6.8e6 per second) — still five times the 30 s
-//!   asked. Above 10 outlet radii (0.21 m) the narrow columns that the outlet's refinement
+//!   Edinburgh coarse filling + storage + discharge to 10 %: 130 s in `siloscope bench` on one
+//!   core (4.9e6 fine steps, 1.05e9 element updates, 8.0e6 per second) — four times the 30 s
+//!   asked; every element at its own stable step would still need 6.2e8 updates (77 s at this
+//!   cost per update). Above 10 outlet radii (0.21 m) the narrow columns that the outlet's refinement
 //!   carries up the structured mesh are tied into blocks up to eight outlet elements wide
 //!   (`solver::tied_columns`, `FemOptions::tie_columns_above`: a tied node moves with its row's
 //!   two block-edge nodes, linearly in the reference radius, its mass and force going to them),
