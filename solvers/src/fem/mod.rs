@@ -156,10 +156,13 @@
 //!   the cavity under the cone kept downward velocities of 5–10 m/s while the remap put them
 //!   back every cycle (their upwind neighbour is inside the insert, so no velocity was taken
 //!   from it). The velocity remap now gives a node moved back towards an insert's flat face the
-//!   face's normal velocity, zero. Whether 0.03 kg/s is the continuum's answer or an arch under
-//!   the cone held by the coarse mesh (as two elements across the outlet hold one) is open. The
-//!   medium mesh flows at 0.12 kg/s, then turns NaN in a Lagrangian step after 29 s at the
-//!   outlet's rim (caught at that step, the results dropped; the cause is open).
+//!   face's normal velocity, zero. The medium mesh flowed at 0.12 kg/s and turned NaN after 32 s:
+//!   a node on the underside over the drained cavity kept a subnormal mass (4.9e-313 kg/rad), and
+//!   Δt / m overflowed; such a node now stays put like a massless one. With the cavity-ceiling
+//!   rule the medium mesh flows at 0.56 kg/s over 60 s (0.72 without the insert), without NaN.
+//!   The coarse mesh stays at 0.03 kg/s: under the cone's rim a heap stands at about 42°, steeper
+//!   than the angle of repose, and seals the gap that a 35° heap would leave. That is a mesh
+//!   artefact, not the continuum's answer (a repose limiter for the Eulerian cells is not done).
 
 pub mod ale;
 pub mod contact;
