@@ -101,8 +101,14 @@ impl FemSolver {
                         self.finish();
                     } else if self.mass_out - self.jam_check.1 < 0.1 * expected && !self.throttle_warned {
                         self.throttle_warned = true;
+                        // Edinburgh's low cone: 0.03 kg/s on the coarse mesh, 0.56 on the medium
+                        let insert = if self.mesh.cut.is_some() {
+                            "; under an insert a mesh can hold a heap steeper than the angle of repose that seals the gap: check on a finer mesh"
+                        } else {
+                            ""
+                        };
                         self.warn(format!(
-                            "outflow {:.1} % of the free-fall arch rate over 20 s: something throttles the outlet (an insert close over it, or an arch) at {:.2} % discharged",
+                            "outflow {:.1} % of the free-fall arch rate over 20 s: something throttles the outlet (an insert close over it, or an arch) at {:.2} % discharged{insert}",
                             100.0 * (self.mass_out - self.jam_check.1) / expected,
                             100.0 * frac
                         ));
