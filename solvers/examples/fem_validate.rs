@@ -10,6 +10,7 @@ use std::time::{Duration, Instant};
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::engine::{RunOptions, Solver, WallProfile};
 use siloscope_solvers::fem::{FemOptions, FemSolver};
+use siloscope_solvers::probes;
 use siloscope_solvers::scene::{Resolution, resolve_preset};
 
 fn at(p: &WallProfile, z: f64) -> f64 {
@@ -313,8 +314,8 @@ fn main() {
         "\nflow channel meets the wall at {:?} m (RCV {}, reference speed {:.3e} m/s: row maximum = centre-line speed)",
         s.fcb_wall_z_m, scene.numerics.rcv, s.metrics["rcv_reference_speed_m_s"]
     );
-    let steady_from = 0.2 * s.fcb_windows.last().map_or(0.0, |w| w.0);
-    if let Some(w) = siloscope_solvers::probes::steady_wall_intersection(&s.fcb_windows, steady_from) {
+    let steady_from = probes::steady_start_s(&s.fcb_windows);
+    if let Some(w) = probes::steady_wall_intersection(&s.fcb_windows, steady_from) {
         println!(
             "flow channel meets the wall, windows after {:.0} s of discharge: median {:.2} m, {:.2}–{:.2} m ({} of {} windows meet it)",
             steady_from, w.median_m, w.min_m, w.max_m, w.met, w.windows

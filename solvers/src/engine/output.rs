@@ -11,7 +11,7 @@ use serde_json::{Value, json};
 
 use super::snapshot::{Snapshot, WallProfile};
 use crate::analytic::AnalyticModel;
-use crate::probes::{steady_rate, steady_wall_intersection};
+use crate::probes::{steady_rate, steady_start_s, steady_wall_intersection};
 use crate::scene::Scene;
 
 /// Linear interpolation of the normal pressure of a profile at height z, Pa.
@@ -47,8 +47,7 @@ fn peak(p: Option<&WallProfile>) -> Option<f64> {
 pub fn summary_json(scene: &Scene, snap: &Snapshot) -> Value {
     let rate = steady_rate(&snap.discharge_series, snap.mass_total_kg, 0.2, 0.8);
     let g = &scene.geometry;
-    // the windows after the first fifth of the discharge so far, once the flow is steady
-    let steady_from = 0.2 * snap.fcb_windows.last().map_or(0.0, |w| w.0);
+    let steady_from = steady_start_s(&snap.fcb_windows);
     let steady = steady_wall_intersection(&snap.fcb_windows, steady_from);
     let flow_pattern = match steady.map(|s| Some(s.median_m)).unwrap_or(snap.fcb_wall_z_m) {
         _ if snap.discharged_fraction <= 0.0 => Value::Null,

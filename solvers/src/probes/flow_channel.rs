@@ -60,6 +60,12 @@ pub struct SteadyWallIntersection {
     pub met: usize,
 }
 
+/// Where a run's steady flow is taken to start, s after the outlet opened: once the first fifth
+/// of the discharge so far has passed (the end of the last window `(t_end s, z m)`, by 5).
+pub fn steady_start_s(windows: &[(f64, Option<f64>)]) -> f64 {
+    0.2 * windows.last().map_or(0.0, |w| w.0)
+}
+
 /// The wall intersections of the windows `(t_end s, z m)` that ended at `steady_from_s` or later:
 /// one window can read far from the others (the medium Edinburgh mesh's last 2 s window read
 /// 0.30 m after windows of 0.45–0.93 m), so a run reports their median and range. `None` when no

@@ -8,6 +8,8 @@ mod velocity;
 mod wall;
 
 pub use discharge::{SteadyRate, steady_rate};
-pub use flow_channel::{FlowChannel, SteadyWallIntersection, flow_channel, steady_wall_intersection};
+pub use flow_channel::{
+    FlowChannel, SteadyWallIntersection, flow_channel, steady_start_s, steady_wall_intersection,
+};
 pub use velocity::VelocityAccumulator;
 pub use wall::{WallAverage, WallBands};

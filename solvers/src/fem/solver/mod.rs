@@ -592,8 +592,7 @@ impl Solver for FemSolver {
             self.step();
             // a diverging node is caught at once, before a remap spreads it over the mesh (the
             // full check below runs every hundred steps)
-            let cap = self.speed_cap();
-            if [self.max_speed_solid, self.outlet_speed].iter().any(|v| v.is_nan() || *v > cap) {
+            if self.runaway_speed().is_some() {
                 self.healthy();
                 break;
             }

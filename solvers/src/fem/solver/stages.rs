@@ -234,17 +234,22 @@ impl FemSolver {
         20.0 * (2.0 * GRAVITY * h).sqrt() * self.opts.outlet_speed_factor.max(1.0)
     }
 
+    /// The step's largest node speed (the solid's or the outlet's) when it is NaN or beyond
+    /// `speed_cap`; `None` while the run is sound (`f64::max` would drop a NaN).
+    pub(super) fn runaway_speed(&self) -> Option<f64> {
+        let (solid, outlet) = (self.max_speed_solid, self.outlet_speed);
+        if solid.is_nan() || outlet.is_nan() {
+            return Some(f64::NAN);
+        }
+        Some(solid.max(outlet)).filter(|&v| v > self.speed_cap())
+    }
+
     pub(super) fn healthy(&mut self) -> bool {
         let nan = self.x.iter().chain(self.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()));
         // blow-up: speeds far beyond free fall over the silo's height, or a collapsed time step
         let v_cap = self.speed_cap();
-        // (f64::max would drop a NaN)
-        let fastest = if self.max_speed_solid.is_nan() || self.outlet_speed.is_nan() {
-            f64::NAN
-        } else {
-            self.max_speed_solid.max(self.outlet_speed)
-        };
-        let fast = fastest.is_nan() || fastest > v_cap;
+        let runaway = self.runaway_speed();
+        let fast = runaway.is_some();
         let collapsed = self.dt_limit > 0.0 && self.dt_limit < 1e-3 * self.dt_initial;
         // the remap conserves mass to rounding: a balance off by a millionth is a remap that
         // ran away (mass created where a density was clamped at zero)
@@ -260,7 +265,7 @@ impl FemSolver {
         } else if fast {
             self.warn(format!(
                 "node speed {:.1} m/s > {v_cap:.0} m/s: the solution diverged, run stopped",
-                fastest
+                runaway.unwrap_or(f64::NAN)
             ));
         } else if lost_mass {
             self.warn(format!(

@@ -334,13 +334,19 @@ fn a_diverging_node_stops_the_run_before_a_remap_spreads_it() {
 }
 
 fn classroom_discharging() -> FemSolver {
+    let mut s = classroom_discharging_with(FemOptions::default());
+    s.advance(Duration::ZERO);
+    s
+}
+
+/// The coarse classroom hopper, filled and stored, at the outlet's opening.
+fn classroom_discharging_with(opts: FemOptions) -> FemSolver {
     let scene = resolve_preset("classroom").unwrap();
     let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
-    let mut s = FemSolver::with_options(&scene, &run, FemOptions::default()).unwrap();
+    let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
     while !matches!(s.phase, Phase::Discharging { .. }) {
         s.advance(Duration::ZERO);
     }
-    s.advance(Duration::ZERO);
     s
 }
 
@@ -393,16 +399,8 @@ fn a_node_of_drained_cells_with_a_subnormal_mass_keeps_the_run_finite() {
 #[test]
 fn an_element_over_an_emptied_cell_carries_no_stress() {
     for (fraction, falls) in [(0.3, true), (0.0, false)] {
-        let mut s = {
-            let scene = resolve_preset("classroom").unwrap();
-            let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
-            let opts = FemOptions { ceiling_fraction: fraction, ..FemOptions::default() };
-            let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
-            while !matches!(s.phase, Phase::Discharging { .. }) {
-                s.advance(Duration::ZERO);
-            }
-            s
-        };
+        let mut s =
+            classroom_discharging_with(FemOptions { ceiling_fraction: fraction, ..FemOptions::default() });
         let (below, above) = (s.mesh.element(1, 1), s.mesh.element(1, 2));
         assert!(above < s.eulerian_rows * s.mesh.nr && s.ceilings_fall == falls);
         assert!(s.stress[above].iter().any(|&c| c < -1.0), "{:?}", s.stress[above]);
