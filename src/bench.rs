@@ -1,7 +1,7 @@
 //! `siloscope bench`: speed against error for every rung on the scenes that have a reference —
-//! a table on stdout, `bench.csv` and a log–log plot `bench.svg` (wall time against error).
+//! a table on stdout, `bench.csv` and a log–log plot `bench.svg` / `bench.png` (wall time against
+//! error), with the machine they ran on.
 
-use std::fmt::Write as _;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -63,10 +63,13 @@ fn filling_error(scene: &Scene, snap: &Snapshot) -> Option<f64> {
 fn run_case(c: &Case) -> Result<Row, String> {
     let mut scene = resolve_preset(c.preset).map_err(|e| e.to_string())?;
     scene.numerics.resolution = c.resolution;
-    let opts = RunOptions { resolution: Some(c.resolution), until_fraction: c.until };
+    let opts = RunOptions { resolution: Some(c.resolution), until_fraction: c.until, discharge_time_s: None };
     let mut solver = make_solver(c.rung, &scene, &opts)?;
     let start = Instant::now();
     while !solver.finished() {
+        if crate::STOP.load(std::sync::atomic::Ordering::SeqCst) {
+            return Err("interrupted".into());
+        }
         solver.advance(Duration::from_millis(200));
     }
     let wall_s = start.elapsed().as_secs_f64();
@@ -166,18 +169,31 @@ fn analytic_rows() -> Vec<Row> {
     rows
 }
 
-fn plot(rows: &[Row], path: &Path) -> Result<(), String> {
+/// Writes the speed-against-error chart as `bench.svg` and `bench.png` into `dir`.
+fn plot(rows: &[Row], dir: &Path) -> Result<(), String> {
+    crate::plot::register_fonts();
+    let (svg, png) = (dir.join("bench.svg"), dir.join("bench.png"));
+    {
+        let root = SVGBackend::new(&svg, (800, 500)).into_drawing_area();
+        draw(rows, &root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    let root = BitMapBackend::new(&png, (800, 500)).into_drawing_area();
+    draw(rows, &root)?;
+    root.present().map_err(|e| e.to_string())
+}
+
+fn draw<DB: DrawingBackend>(
+    rows: &[Row],
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+) -> Result<(), String> {
     let pts: Vec<(f64, f64, &str)> = rows
         .iter()
         .filter_map(|r| r.error.map(|e| (r.wall_s.max(1e-6), e.max(1e-4), r.label.as_str())))
         .collect();
-    if pts.is_empty() {
-        return Ok(());
-    }
-    let root = SVGBackend::new(path, (800, 500)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let x_max = pts.iter().map(|p| p.0).fold(1.0, f64::max) * 3.0;
-    let mut chart = ChartBuilder::on(&root)
+    let mut chart = ChartBuilder::on(root)
         .caption("siloscope bench: wall time against error", ("sans-serif", 20))
         .margin(15)
         .x_label_area_size(40)
@@ -196,20 +212,69 @@ fn plot(rows: &[Row], path: &Path) -> Result<(), String> {
     chart
         .draw_series(pts.iter().map(|(x, y, l)| Text::new(l.to_string(), (*x, *y), ("sans-serif", 12))))
         .map_err(|e| e.to_string())?;
-    root.present().map_err(|e| e.to_string())
+    Ok(())
 }
 
-/// Runs the benchmark and writes `bench.csv` and `bench.svg` into `out`.
+/// The machine the bench ran on: CPU model (from /proc/cpuinfo where there is one) and cores.
+fn machine() -> String {
+    let model = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, m)| m.trim().to_string())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_string());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    format!("{model}, {cores} cores")
+}
+
+/// The header of `bench.csv`.
+const CSV_HEADER: [&str; 8] =
+    ["case", "wall_time_s", "steps", "work_per_s", "error", "reference", "note", "machine"];
+
+/// `bench.csv` as text: one row per case, written by the csv crate (fields with commas quoted).
+fn bench_csv(rows: &[Row], machine: &str) -> Result<String, String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(CSV_HEADER).map_err(|e| e.to_string())?;
+    for r in rows {
+        w.write_record([
+            r.label.clone(),
+            r.wall_s.to_string(),
+            r.steps.to_string(),
+            r.work_per_s.map_or(String::new(), |x| x.to_string()),
+            r.error.map_or(String::new(), |x| x.to_string()),
+            r.reference.to_string(),
+            r.note.clone(),
+            machine.to_string(),
+        ])
+        .map_err(|e| e.to_string())?;
+    }
+    String::from_utf8(w.into_inner().map_err(|e| e.to_string())?).map_err(|e| e.to_string())
+}
+
+/// Runs the benchmark and writes `bench.csv`, `bench.svg` and `bench.png` into `out`; an error
+/// when a case failed (its row is left out, the others are written), or when Ctrl-C stopped it.
 pub fn bench(quick: bool, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let machine = machine();
+    println!("machine: {machine}");
     let mut rows = analytic_rows();
+    let mut failed = Vec::new();
     for c in cases(quick) {
+        if crate::STOP.load(std::sync::atomic::Ordering::SeqCst) {
+            failed.push(format!("{} {}: not run (interrupted)", c.rung.name(), c.preset));
+            continue;
+        }
         match run_case(&c) {
             Ok(r) => rows.push(r),
-            Err(e) => eprintln!("skipped {} {}: {e}", c.rung.name(), c.preset),
+            Err(e) => {
+                eprintln!("failed: {} {}: {e}", c.rung.name(), c.preset);
+                failed.push(format!("{} {}: {e}", c.rung.name(), c.preset));
+            }
         }
     }
-    let mut csv = String::from("case,wall_time_s,steps,work_per_s,error,reference,note\n");
     println!(
         "{:<44} {:>10} {:>9} {:>12} {:>9}  reference / note",
         "case", "wall [s]", "steps", "work/s", "error"
@@ -221,20 +286,46 @@ pub fn bench(quick: bool, out: &Path) -> Result<(), String> {
             "{:<44} {:>10.3e} {:>9} {:>12} {:>9}  {}; {}",
             r.label, r.wall_s, r.steps, work, err, r.reference, r.note
         );
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{},{},{}",
-            r.label,
-            r.wall_s,
-            r.steps,
-            r.work_per_s.map_or(String::new(), |w| w.to_string()),
-            r.error.map_or(String::new(), |e| e.to_string()),
-            r.reference,
-            r.note.replace(',', ";")
-        );
     }
-    std::fs::write(out.join("bench.csv"), csv).map_err(|e| e.to_string())?;
-    plot(&rows, &out.join("bench.svg"))?;
-    eprintln!("wrote {} and {}", out.join("bench.csv").display(), out.join("bench.svg").display());
-    Ok(())
+    let csv_path = out.join("bench.csv");
+    let part = out.join("bench.csv.part");
+    std::fs::write(&part, bench_csv(&rows, &machine)?)
+        .and_then(|_| std::fs::rename(&part, &csv_path))
+        .map_err(|e| format!("{}: {e}", csv_path.display()))?;
+    plot(&rows, out)?;
+    eprintln!("wrote {}, bench.svg and bench.png", csv_path.display());
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{} case(s) failed: {}", failed.len(), failed.join("; ")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A note or reference with commas and quotes stays one field: every row of `bench.csv` has the
+    /// header's width and reads back the text it was given.
+    #[test]
+    fn bench_csv_rows_have_the_header_width_whatever_the_notes_hold() {
+        let rows = vec![Row {
+            label: "fem edinburgh-flat Coarse".into(),
+            wall_s: 1.5,
+            steps: 10,
+            work_per_s: None,
+            error: Some(0.034),
+            reference: "Beverloo (C 0.58, k 1.5, Rose–Tanaka)",
+            note: "690 elements, \"subcycled\", 0.71 kg/s vs 0.80".into(),
+        }];
+        let text = bench_csv(&rows, "some CPU, 2 cores").unwrap();
+        let mut r = csv::Reader::from_reader(text.as_bytes());
+        assert_eq!(r.headers().unwrap().len(), CSV_HEADER.len());
+        let recs: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+        assert_eq!(recs.len(), 1);
+        assert_eq!(recs[0].len(), CSV_HEADER.len());
+        assert_eq!(&recs[0][5], rows[0].reference);
+        assert_eq!(&recs[0][6], rows[0].note);
+        assert_eq!(&recs[0][4], "0.034");
+    }
 }

@@ -3,9 +3,12 @@
 //! The command line is the headless surface that scripts and tests rely on (see `--help`).
 
 mod bench;
+mod plot;
 mod run;
+mod sweep;
 
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use siloscope_solvers::analytic::AnalyticModel;
@@ -57,6 +60,9 @@ enum Command {
     /// Run one simulated rung headless (filling, storage, discharge) and write summary.json,
     /// wall_pressure.csv and discharge.csv into an output folder.
     Run(RunArgs),
+    /// Insert what-ifs: run the scene once per insert height (diameter, angle, or a grid of them),
+    /// the cases in parallel, and write sweep.csv, sweep.json, sweep.svg and sweep.png.
+    Sweep(sweep::SweepArgs),
 }
 
 #[derive(Debug, Clone, Args)]
@@ -76,14 +82,45 @@ struct RunArgs {
     /// Stop once this fraction of the mass has been discharged (0: filling and storage only).
     #[arg(long, default_value_t = 0.3, value_parser = parse_fraction)]
     until: f64,
+    /// Stop the discharge after this much simulated time, s after the outlet opened (whichever of
+    /// this and --until comes first).
+    #[arg(long, value_parser = parse_seconds)]
+    discharge_s: Option<f64>,
+    /// Threads of the solver's parallel loops (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    threads: Option<u16>,
     /// Output folder (created if needed).
     #[arg(long)]
     out: std::path::PathBuf,
 }
 
+/// Set by Ctrl-C or SIGTERM during `run`, `sweep` or `bench`: the run loops check it between two
+/// solver advances and write what they have. A second signal exits at once.
+pub static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Installs the Ctrl-C / SIGTERM handler that sets [`STOP`].
+fn catch_interrupts() {
+    let _ = ctrlc::set_handler(|| {
+        if STOP.swap(true, Ordering::SeqCst) {
+            std::process::exit(i32::from(run::INTERRUPTED));
+        }
+    });
+}
+
+/// Sets the size of rayon's global pool; an error names the option.
+fn set_threads(threads: Option<u16>) -> Result<(), String> {
+    match threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(usize::from(n))
+            .build_global()
+            .map_err(|e| format!("--threads: {e}")),
+        None => Ok(()),
+    }
+}
+
 /// Resolution level on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum ResolutionArg {
+pub enum ResolutionArg {
     Coarse,
     Medium,
     Fine,
@@ -99,7 +136,16 @@ impl From<ResolutionArg> for Resolution {
     }
 }
 
-fn parse_fraction(text: &str) -> Result<f64, String> {
+/// A simulated time in seconds: finite and positive.
+pub fn parse_seconds(text: &str) -> Result<f64, String> {
+    let t: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
+    if !(t.is_finite() && t > 0.0) {
+        return Err(format!("the time must be a positive number of seconds, got {t}"));
+    }
+    Ok(t)
+}
+
+pub fn parse_fraction(text: &str) -> Result<f64, String> {
     let f: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
     if !(0.0..=1.0).contains(&f) {
         return Err(format!("the fraction must lie in [0, 1], got {f}"));
@@ -119,14 +165,23 @@ fn run(args: &RunArgs) -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
+    if let Err(e) = set_threads(args.threads) {
+        return fail(e);
+    }
     let rung: Rung = args.solver.into();
-    let opts = RunOptions { resolution: args.resolution.map(Into::into), until_fraction: args.until };
+    let opts = RunOptions {
+        resolution: args.resolution.map(Into::into),
+        until_fraction: args.until,
+        discharge_time_s: args.discharge_s,
+    };
     let solver = match make_solver(rung, &scene, &opts) {
         Ok(s) => s,
         Err(e) => return fail(format!("--solver {}: {e}", rung.name())),
     };
-    match run::run_to_end(&scene, rung, solver, &opts, &args.out) {
-        Ok(()) => ExitCode::SUCCESS,
+    catch_interrupts();
+    match run::run_to_end(&scene, rung, solver, &opts, &args.out, &STOP) {
+        Ok(run::RunEnd::Finished) => ExitCode::SUCCESS,
+        Ok(run::RunEnd::Interrupted) => ExitCode::from(run::INTERRUPTED),
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(1)
@@ -136,7 +191,7 @@ fn run(args: &RunArgs) -> ExitCode {
 
 /// The rung to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum Solver {
+pub enum Solver {
     Analytic,
     Fem,
     Dem,
@@ -252,7 +307,7 @@ fn tui(args: &TuiArgs) -> ExitCode {
     }
 }
 
-fn fail(message: impl std::fmt::Display) -> ExitCode {
+pub fn fail(message: impl std::fmt::Display) -> ExitCode {
     eprintln!("error: {message}");
     ExitCode::from(2)
 }
@@ -290,12 +345,16 @@ fn main() -> ExitCode {
         }
         Some(Command::Analytic { preset, json, grid }) => analytic(&preset, json, grid as usize),
         Some(Command::Run(args)) => run(&args),
-        Some(Command::Bench { quick, out }) => match bench::bench(quick, &out) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(1)
+        Some(Command::Sweep(args)) => sweep::sweep(&args),
+        Some(Command::Bench { quick, out }) => {
+            catch_interrupts();
+            match bench::bench(quick, &out) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(if STOP.load(Ordering::SeqCst) { run::INTERRUPTED } else { 1 })
+                }
             }
-        },
+        }
     }
 }

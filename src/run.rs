@@ -1,12 +1,21 @@
-//! `siloscope run`: one simulated rung on one scene, headless, to a discharged fraction; writes the
-//! files of DESIGN.md into an output folder.
+//! `siloscope run`: one simulated rung on one scene, headless, to its bound (a discharged fraction
+//! or a simulated discharge time); a progress bar on a terminal, a progress line every 10 s
+//! without one; Ctrl-C or SIGTERM ends it within one solver advance and writes what was computed,
+//! marked unfinished.
 
 use std::io::IsTerminal;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use siloscope_solvers::engine::{RunOptions, Rung, Solver, write_run_outputs};
+use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, Solver, write_run_outputs};
 use siloscope_solvers::scene::{Resolution, Scene, SceneError, validate_scene};
+
+/// Time between two progress lines without a terminal.
+const LINE_EVERY: Duration = Duration::from_secs(10);
+
+/// Exit status of a run or sweep stopped by Ctrl-C / SIGTERM (128 + SIGINT, as a shell reports it).
+pub const INTERRUPTED: u8 = 130;
 
 /// Applies the command-line overrides to a scene and checks it again.
 pub fn apply_overrides(
@@ -37,14 +46,46 @@ pub fn apply_overrides(
     Ok(scene)
 }
 
-/// Drives `solver` to its end with a progress bar on a terminal, then writes the outputs.
+/// How far a run has come towards its bound, 0–1: the larger of the discharged share of the
+/// requested fraction and the elapsed share of the requested discharge time.
+pub fn progress(snap: &Snapshot, opts: &RunOptions) -> f64 {
+    let by_mass =
+        if opts.until_fraction > 0.0 { snap.discharged_fraction / opts.until_fraction } else { 0.0 };
+    let t = snap.discharge_series.last().map_or(0.0, |p| p.0);
+    let by_time = opts.discharge_time_s.map_or(0.0, |d| if d > 0.0 { t / d } else { 1.0 });
+    by_mass.max(by_time).clamp(0.0, 1.0)
+}
+
+/// One line of progress: stage, simulated time, % out, steps per second.
+pub fn progress_line(rung: Rung, snap: &Snapshot) -> String {
+    format!(
+        "{} {}: t = {:.2} s simulated, {:.2} % out, {:.0} steps/s, {:.0} s wall",
+        rung.name(),
+        snap.stage.name(),
+        snap.time_s,
+        100.0 * snap.discharged_fraction,
+        snap.steps_per_s,
+        snap.wall_time_s
+    )
+}
+
+/// How a run driven to its end came out.
+pub enum RunEnd {
+    /// The solver reached its bound or its own end.
+    Finished,
+    /// Stopped by `stop`; the outputs hold what was computed.
+    Interrupted,
+}
+
+/// Drives `solver` to its end (or until `stop` is set), reporting progress, then writes the outputs.
 pub fn run_to_end(
     scene: &Scene,
     rung: Rung,
     mut solver: Box<dyn Solver>,
     opts: &RunOptions,
     out: &Path,
-) -> Result<(), String> {
+    stop: &AtomicBool,
+) -> Result<RunEnd, String> {
     let bar = if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(1000);
         bar.set_style(
@@ -57,41 +98,39 @@ pub fn run_to_end(
         None
     };
     let start = Instant::now();
-    while !solver.finished() {
+    let mut last_line = Instant::now();
+    while !solver.finished() && !stop.load(Ordering::SeqCst) {
         solver.advance(Duration::from_millis(100));
         if let Some(bar) = &bar {
             let s = solver.snapshot();
-            let frac =
-                if opts.until_fraction > 0.0 { s.discharged_fraction / opts.until_fraction } else { 0.0 };
-            bar.set_position((frac.clamp(0.0, 1.0) * 1000.0) as u64);
-            bar.set_message(format!(
-                "{} {}: t = {:.2} s, {:.1} % discharged, {:.0} steps/s",
-                rung.name(),
-                s.stage.name(),
-                s.time_s,
-                100.0 * s.discharged_fraction,
-                s.steps_per_s
-            ));
+            bar.set_position((progress(&s, opts) * 1000.0) as u64);
+            bar.set_message(progress_line(rung, &s));
+        } else if last_line.elapsed() >= LINE_EVERY {
+            let s = solver.snapshot();
+            eprintln!("{} ({:.0} % of the bound)", progress_line(rung, &s), 100.0 * progress(&s, opts));
+            last_line = Instant::now();
         }
     }
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
     let snap = solver.snapshot();
-    write_run_outputs(out, scene, &snap)
+    let interrupted = !solver.finished();
+    write_run_outputs(out, scene, &snap, interrupted.then_some("interrupted"))
         .map_err(|e| format!("{}: cannot write outputs: {e}", out.display()))?;
     eprintln!(
-        "{} on {}: {:.1} s wall, {:.3} s simulated, {} steps, {:.1} % discharged; wrote {}",
+        "{} on {}: {:.1} s wall, {:.3} s simulated, {} steps, {:.1} % discharged; {} {}",
         rung.name(),
         scene.name,
         start.elapsed().as_secs_f64(),
         snap.time_s,
         snap.steps,
         100.0 * snap.discharged_fraction,
+        if interrupted { "interrupted, wrote what was computed to" } else { "wrote" },
         out.display()
     );
     for w in &snap.warnings {
         eprintln!("warning: {w}");
     }
-    Ok(())
+    Ok(if interrupted { RunEnd::Interrupted } else { RunEnd::Finished })
 }

@@ -44,7 +44,7 @@ fn main() {
     if let Some(t) = get("--threads") {
         rayon::ThreadPoolBuilder::new().num_threads(t.parse().unwrap()).build_global().unwrap();
     }
-    let opts = RunOptions { resolution, until_fraction: until };
+    let opts = RunOptions { resolution, until_fraction: until, discharge_time_s: None };
     let t0 = Instant::now();
     let mut dem = match DemSolver::new(&scene, &opts) {
         Ok(d) => d,

@@ -139,7 +139,7 @@ fn main() {
         }
     }
     let model = AnalyticModel::new(&scene);
-    let opts = RunOptions { resolution: Some(res), until_fraction: until };
+    let opts = RunOptions { resolution: Some(res), until_fraction: until, discharge_time_s: None };
     let t0 = Instant::now();
     let mut fem = FemSolver::with_options(&scene, &opts, fem_opts).unwrap_or_else(|e| panic!("{e}"));
     let mut last_print = Instant::now();

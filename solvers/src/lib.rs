@@ -11,3 +11,4 @@ pub mod engine;
 pub mod fem;
 pub mod probes;
 pub mod scene;
+pub mod sweep;

@@ -91,7 +91,9 @@ fn results_do_not_depend_on_the_rayon_pool_size() {
 #[test]
 fn a_settled_bed_with_epsd_rolling_never_gains_kinetic_energy_over_1e5_steps() {
     let scene = silo_rolling(0.02, 0.02, 0.01, 360.0, "epsd");
-    let mut dem = DemSolver::new(&scene, &RunOptions { resolution: None, until_fraction: 0.0 }).unwrap();
+    let mut dem =
+        DemSolver::new(&scene, &RunOptions { resolution: None, until_fraction: 0.0, discharge_time_s: None })
+            .unwrap();
     dem.run_to_end(10.0);
     assert_eq!(dem.stage(), Stage::Done, "bed settled and run stopped after storage");
     let sys = dem.system_mut();
@@ -120,7 +122,9 @@ fn a_settled_bed_with_epsd_rolling_never_gains_kinetic_energy_over_1e5_steps() {
 #[test]
 fn a_settled_bed_with_constant_torque_rolling_stays_settled_over_1e5_steps() {
     let scene = silo(0.02, 0.02, 0.01, 360.0);
-    let mut dem = DemSolver::new(&scene, &RunOptions { resolution: None, until_fraction: 0.0 }).unwrap();
+    let mut dem =
+        DemSolver::new(&scene, &RunOptions { resolution: None, until_fraction: 0.0, discharge_time_s: None })
+            .unwrap();
     dem.run_to_end(10.0);
     assert_eq!(dem.stage(), Stage::Done, "bed settled and run stopped after storage");
     let settled = dem.settled_kinetic_energy();

@@ -41,8 +41,11 @@ fn fill_only(scene: &Scene) -> FemSolver {
 /// The scene on the coarse mesh with default options, run to the end (filling, storage and,
 /// for `until_fraction` > 0, discharge to that fraction).
 fn coarse_run(scene: &Scene, until_fraction: f64) -> FemSolver {
-    let mut f =
-        FemSolver::new(scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction }).unwrap();
+    let mut f = FemSolver::new(
+        scene,
+        &RunOptions { resolution: Some(Resolution::Coarse), until_fraction, discharge_time_s: None },
+    )
+    .unwrap();
     f.run_to_end();
     f
 }
@@ -103,7 +106,9 @@ fn edinburgh_coarse_filling_matches_janssen_within_15_percent() {
 fn a_requested_step_above_the_limit_is_clamped_and_reported() {
     let mut scene = column(0.3, 2.0e6, 1);
     scene.numerics.time_step_s = Some(1.0);
-    let mut f = FemSolver::new(&scene, &RunOptions { resolution: None, until_fraction: 0.0 }).unwrap();
+    let mut f =
+        FemSolver::new(&scene, &RunOptions { resolution: None, until_fraction: 0.0, discharge_time_s: None })
+            .unwrap();
     f.advance(std::time::Duration::from_millis(50));
     let s = f.snapshot();
     assert!(s.time_step_s < 1e-2 && s.time_step_s > 0.0);
@@ -121,10 +126,13 @@ fn a_stiff_column_fills_without_nan() {
     assert!(s.wall_now.samples.iter().all(|w| w.p_normal_pa.is_finite()));
     assert!(!s.warnings.iter().any(|w| w.contains("NaN")), "{:?}", s.warnings);
     // the stable step scales with 1/c ∝ 1/√E: a tenth of the soft column's
-    let soft = FemSolver::new(&column(0.4, 2.0e6, 2), &RunOptions { resolution: None, until_fraction: 0.0 })
-        .unwrap()
-        .snapshot()
-        .time_step_s;
+    let soft = FemSolver::new(
+        &column(0.4, 2.0e6, 2),
+        &RunOptions { resolution: None, until_fraction: 0.0, discharge_time_s: None },
+    )
+    .unwrap()
+    .snapshot()
+    .time_step_s;
     assert!(s.time_step_s < 0.15 * soft, "{} vs soft {soft}", s.time_step_s);
 }
 
@@ -134,8 +142,12 @@ fn a_stiff_column_fills_without_nan() {
 fn a_short_discharge_conserves_mass_and_keeps_the_mesh_valid() {
     let scene = column(0.4, 2.0e6, 2);
     let opts = FemOptions { max_discharge_time_s: 0.4, ..FemOptions::default() };
-    let mut f =
-        FemSolver::with_options(&scene, &RunOptions { resolution: None, until_fraction: 0.5 }, opts).unwrap();
+    let mut f = FemSolver::with_options(
+        &scene,
+        &RunOptions { resolution: None, until_fraction: 0.5, discharge_time_s: None },
+        opts,
+    )
+    .unwrap();
     f.run_to_end();
     let s = f.snapshot();
     assert!(s.metrics["mass_out_kg"] > 0.0, "nothing flowed out");
@@ -174,7 +186,7 @@ fn the_solid_flows_round_the_insert_and_none_enters_it() {
     let opts = FemOptions { max_discharge_time_s: 0.3, ..FemOptions::default() };
     let mut f = FemSolver::with_options(
         &scene,
-        &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.5 },
+        &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.5, discharge_time_s: None },
         opts,
     )
     .unwrap();
@@ -203,8 +215,12 @@ fn column_discharge(
         ceiling_fraction,
         ..FemOptions::default()
     };
-    let mut f =
-        FemSolver::with_options(&scene, &RunOptions { resolution: None, until_fraction: 0.9 }, opts).unwrap();
+    let mut f = FemSolver::with_options(
+        &scene,
+        &RunOptions { resolution: None, until_fraction: 0.9, discharge_time_s: None },
+        opts,
+    )
+    .unwrap();
     f.run_to_end();
     f.snapshot()
 }
@@ -309,9 +325,11 @@ fn a_hopper_discharged_to_the_end_stops_cleanly_when_the_rest_has_loosened() {
 fn a_run_is_the_same_however_its_advance_calls_are_sliced() {
     let scene = resolve_preset("classroom").unwrap();
     let whole = coarse_run(&scene, 0.05).snapshot();
-    let mut f =
-        FemSolver::new(&scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.05 })
-            .unwrap();
+    let mut f = FemSolver::new(
+        &scene,
+        &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.05, discharge_time_s: None },
+    )
+    .unwrap();
     let mut calls = 0;
     while !f.finished() {
         f.advance(std::time::Duration::ZERO);
@@ -349,9 +367,11 @@ fn a_run_is_the_same_however_its_advance_calls_are_sliced() {
 #[test]
 fn the_tracers_leave_the_silo_with_the_material() {
     let scene = resolve_preset("classroom").unwrap();
-    let mut f =
-        FemSolver::new(&scene, &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 })
-            .unwrap();
+    let mut f = FemSolver::new(
+        &scene,
+        &RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3, discharge_time_s: None },
+    )
+    .unwrap();
     while f.stage() != Stage::Discharge {
         f.advance(std::time::Duration::ZERO);
     }

@@ -10,9 +10,9 @@ use super::math::{Quat, V3, V3Ext};
 use super::system::{OverlapStats, ParticleSystem, SystemParams, Wedge};
 use super::walls::{WallKind, WallSegment};
 use crate::engine::{
-    Material, ParticleDot, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile,
+    EndReason, Material, ParticleDot, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile,
 };
-use crate::probes::{VelocityAccumulator, WallAverage, WallBands, flow_channel, steady_rate};
+use crate::probes::{VelocityAccumulator, WallAverage, WallBands, WallHistory, flow_channel, steady_rate};
 use crate::scene::{Bottom, GRAVITY, InsertKind, ParticleShape, Resolution, Scene};
 
 /// Requested time steps above this fraction of the Rayleigh time are clamped to it (the papers
@@ -272,6 +272,12 @@ pub struct DemSolver {
     sys: ParticleSystem,
     stage: Stage,
     until_fraction: f64,
+    /// The run's bound on simulated discharge time, s after the gate opened.
+    discharge_time_s: Option<f64>,
+    /// Why the run ended.
+    end: Option<EndReason>,
+    /// Wall normal pressure through the discharge, binned in time.
+    wall_history: WallHistory,
     /// Full-silo mass at the start, kg.
     mass_total: f64,
     sample_every: u64,
@@ -326,6 +332,9 @@ impl DemSolver {
             sys,
             stage: Stage::Filling,
             until_fraction: opts.until_fraction,
+            discharge_time_s: opts.discharge_time_s,
+            end: None,
+            wall_history: WallHistory::default(),
             mass_total,
             sample_every,
             pour_time,
@@ -481,6 +490,7 @@ impl DemSolver {
                     if self.until_fraction <= 0.0 {
                         self.stage = Stage::Done;
                         self.finished = true;
+                        self.end = Some(EndReason::Stored);
                         return;
                     }
                     for w in &mut self.sys.walls {
@@ -505,13 +515,25 @@ impl DemSolver {
                 if t - t0 > 0.2 {
                     self.wall_avg.add(&self.wall_now);
                 }
+                self.wall_history.add(t - t0, &self.wall_now);
                 let frac = self.discharged_fraction();
                 if frac >= self.until_fraction.min(1.0) - 1e-12 || self.sys.is_empty() {
                     self.stage = Stage::Done;
                     self.finished = true;
+                    self.end = Some(if self.sys.is_empty() && frac < self.until_fraction - 1e-12 {
+                        EndReason::ModelLimit
+                    } else {
+                        EndReason::Fraction
+                    });
+                } else if self.discharge_time_s.is_some_and(|d| t - t0 >= d) {
+                    self.stage = Stage::Done;
+                    self.finished = true;
+                    self.end = Some(EndReason::DischargeTime);
                 } else if t - self.last_outflow_t > JAM_TIME_S {
+                    self.end = Some(EndReason::ModelLimit);
                     if frac < 0.9 {
                         self.jammed = true;
+                        self.end = Some(EndReason::Jammed);
                         self.warnings.push(format!(
                             "jammed: no outflow for {JAM_TIME_S} s at {:.1} % discharged (an arch over the outlet)",
                             100.0 * frac
@@ -581,6 +603,8 @@ impl Solver for DemSolver {
         s.wall_now = self.wall_now.clone();
         s.wall_filling = self.wall_filling.clone();
         s.wall_discharge_avg = self.wall_avg.mean();
+        s.wall_history = self.wall_history.clone();
+        s.end = self.end;
         let grid = if self.vel_avg_samples > 0 { self.vel_avg.grid() } else { self.vel_now.clone() };
         let fc = flow_channel(&grid, self.scene.numerics.rcv, 1e-3);
         s.flow_channel = fc.boundary;

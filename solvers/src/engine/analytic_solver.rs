@@ -4,7 +4,7 @@
 
 use std::time::Duration;
 
-use super::snapshot::{Rung, Snapshot, Stage, WallProfile, WallSample};
+use super::snapshot::{EndReason, Rung, Snapshot, Stage, WallProfile, WallSample};
 use super::solver::Solver;
 use crate::analytic::AnalyticModel;
 use crate::scene::Scene;
@@ -36,6 +36,7 @@ impl AnalyticSolver {
         let volume = silo_solid_volume(scene);
         let mut s = Snapshot::empty(Rung::Analytic, &scene.name);
         s.stage = Stage::Done;
+        s.end = Some(EndReason::ClosedForm);
         s.mass_total_kg = volume * scene.bulk.density();
         s.wall_now = filling.clone();
         s.wall_filling = Some(filling);

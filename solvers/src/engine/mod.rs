@@ -6,6 +6,7 @@ mod analytic_solver;
 #[allow(clippy::module_inception)]
 mod engine;
 mod factory;
+mod figures;
 pub mod insert_edit;
 mod output;
 mod snapshot;
@@ -14,11 +15,12 @@ mod solver;
 pub use analytic_solver::{AnalyticSolver, silo_solid_volume};
 pub use engine::{Command, Engine, EngineConfig, Factory, Update};
 pub use factory::make_solver;
+pub use figures::{FlowChannelHeight, LevelFigures, PeakRatio, RunFigures};
 pub use output::{
     discharge_csv, normal_pressure_at, summary_json, tracers_csv, wall_pressure_csv, write_run_outputs,
 };
 pub use snapshot::{
-    Material, ParticleDot, Rung, Snapshot, Stage, TracerDot, VelocityGrid, WallProfile, WallSample,
+    EndReason, Material, ParticleDot, Rung, Snapshot, Stage, TracerDot, VelocityGrid, WallProfile, WallSample,
 };
 pub use solver::{RunOptions, Solver};
 

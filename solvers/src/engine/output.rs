@@ -1,17 +1,19 @@
 //! The files `siloscope run` writes: `summary.json`, `wall_pressure.csv`, `discharge.csv`
 //! (names and columns are the stable interface of DESIGN.md).
 //!
-//! Files are written into a temporary folder beside the target and renamed into place at the end,
-//! so an interrupted run never leaves an output folder that looks complete.
+//! Each file is written under a temporary name (`NAME.part`) and renamed into place, and
+//! `summary.json` — the file that says whether the run finished — comes last, so a run killed while
+//! writing never leaves a folder that looks complete.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use serde_json::{Value, json};
 
+use super::figures::RunFigures;
 use super::snapshot::{Snapshot, WallProfile};
 use crate::analytic::AnalyticModel;
-use crate::probes::{steady_rate, steady_start_s, steady_wall_intersection};
+use crate::probes::{rate_over, steady_start_s, steady_wall_intersection};
 use crate::scene::Scene;
 
 /// Linear interpolation of the normal pressure of a profile at height z, Pa.
@@ -43,27 +45,26 @@ fn peak(p: Option<&WallProfile>) -> Option<f64> {
     p.and_then(|p| p.samples.iter().map(|s| s.p_normal_pa).filter(|v| v.is_finite()).reduce(f64::max))
 }
 
-/// The `summary.json` object of a finished (or stopped) run.
-pub fn summary_json(scene: &Scene, snap: &Snapshot) -> Value {
-    let rate = steady_rate(&snap.discharge_series, snap.mass_total_kg, 0.2, 0.8);
-    let g = &scene.geometry;
+/// The `summary.json` object of a run: finished when the solver ended by itself (`snap.end`) and
+/// `stopped` is `None`; `stopped` names why the driver stopped it early (e.g. `"interrupted"`),
+/// and the file then holds what was computed up to that moment.
+pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Value {
+    let figures = RunFigures::of(scene, snap);
+    let fit = figures.steady_window.and_then(|w| rate_over(&snap.discharge_series, w));
     let steady_from = steady_start_s(&snap.fcb_windows);
     let steady = steady_wall_intersection(&snap.fcb_windows, steady_from);
-    let flow_pattern = match steady.map(|s| Some(s.median_m)).unwrap_or(snap.fcb_wall_z_m) {
-        _ if snap.discharged_fraction <= 0.0 => Value::Null,
-        Some(z) if z <= g.transition_z() + 0.05 * g.radius_m => json!("mass"),
-        _ if snap.flow_channel.is_empty() => Value::Null,
-        _ => json!("funnel"),
-    };
     let levels: Vec<Value> = scene
         .levels
         .iter()
         .map(|l| {
+            let steady = figures.level(&l.name);
             json!({
                 "name": l.name,
                 "z_m": l.z_m,
                 "p_fill_kpa": kpa(snap.wall_filling.as_ref().and_then(|p| normal_pressure_at(p, l.z_m))),
                 "p_discharge_kpa": kpa(snap.wall_discharge_avg.as_ref().and_then(|p| normal_pressure_at(p, l.z_m))),
+                "p_discharge_mean_kpa": steady.and_then(|f| f.p_discharge_mean_kpa),
+                "p_discharge_peak_kpa": steady.and_then(|f| f.p_discharge_peak_kpa),
             })
         })
         .collect();
@@ -75,15 +76,19 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot) -> Value {
         "steps": snap.steps,
         "time_step_s": snap.time_step_s,
         "stage": snap.stage.name(),
+        "finished": stopped.is_none() && snap.end.is_some(),
+        "end_reason": stopped.or(snap.end.map(|e| e.name())).unwrap_or("running"),
+        "steady_window": figures.steady_window,
+        "discharge_time_s": figures.discharge_time_s,
         "discharged_fraction": snap.discharged_fraction,
         "mass_total_kg": snap.mass_total_kg,
-        "discharge_rate_kg_s": rate.map(|r| r.rate_kg_s),
-        "discharge_rate_r_squared": rate.map(|r| r.r_squared),
+        "discharge_rate_kg_s": figures.discharge_rate_kg_s,
+        "discharge_rate_r_squared": fit.map(|r| r.r_squared),
         "peak_wall_pressure_kpa": {
             "filling": kpa(peak(snap.wall_filling.as_ref())),
             "discharge": kpa(peak(snap.wall_discharge_avg.as_ref())),
         },
-        "flow_pattern": flow_pattern,
+        "flow_pattern": figures.flow_pattern,
         "fcb_wall_intersection_m": snap.fcb_wall_z_m,
         "fcb_wall_intersection_steady": steady.map(|s| json!({
             "median_m": s.median_m,
@@ -96,9 +101,18 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot) -> Value {
         "jammed": snap.jammed,
         "warnings": snap.warnings,
         "levels": levels,
+        "transition_level": figures.transition_level,
+        "peak_discharge_fill_ratio": figures.peak_ratio,
+        "insert_load_n": json!({
+            "filling": figures.insert_load_filling_n,
+            "discharge": figures.insert_load_discharge_n,
+        }),
     });
+    // the rung's own figures, except where they would overwrite one of the common ones above
     for (k, x) in &snap.metrics {
-        v[k.as_str()] = if x.is_finite() { json!(x) } else { Value::Null };
+        if v.get(k.as_str()).is_none() {
+            v[k.as_str()] = if x.is_finite() { json!(x) } else { Value::Null };
+        }
     }
     v
 }
@@ -154,7 +168,13 @@ pub fn tracers_csv(snap: &Snapshot) -> String {
 
 /// Writes the four files into `dir` (created if needed), atomically per file: each is written to a
 /// `.part` file and renamed, and `summary.json` — the file that marks a complete run — comes last.
-pub fn write_run_outputs(dir: &Path, scene: &Scene, snap: &Snapshot) -> std::io::Result<()> {
+/// `stopped` as for [`summary_json`].
+pub fn write_run_outputs(
+    dir: &Path,
+    scene: &Scene,
+    snap: &Snapshot,
+    stopped: Option<&str>,
+) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     // A stale summary from an earlier run must not make a partial new run look complete.
     let summary = dir.join("summary.json");
@@ -169,7 +189,8 @@ pub fn write_run_outputs(dir: &Path, scene: &Scene, snap: &Snapshot) -> std::io:
     put("wall_pressure.csv", &wall_pressure_csv(scene, snap))?;
     put("discharge.csv", &discharge_csv(snap))?;
     put("tracers.csv", &tracers_csv(snap))?;
-    let text = serde_json::to_string_pretty(&summary_json(scene, snap)).map_err(std::io::Error::other)?;
+    let text =
+        serde_json::to_string_pretty(&summary_json(scene, snap, stopped)).map_err(std::io::Error::other)?;
     put("summary.json", &text)
 }
 
@@ -199,7 +220,7 @@ mod tests {
             .map(|k| (2.0 * k as f64, Some(if k == 10 { 0.0 } else { 0.5 + 0.01 * k as f64 })))
             .collect();
         snap.fcb_wall_z_m = Some(0.0);
-        let v = summary_json(&scene, &snap);
+        let v = summary_json(&scene, &snap, None);
         assert_eq!(v["flow_pattern"], "funnel");
         let steady = &v["fcb_wall_intersection_steady"];
         // the windows ending at 4 s and later (a fifth of 20 s): 0.0 and 0.52 … 0.59
@@ -222,7 +243,7 @@ mod tests {
         snap.wall_filling = Some(profile(1000.0));
         snap.wall_discharge_avg = Some(profile(1200.0));
         snap.metrics.insert("elements".into(), 42.0);
-        let v = summary_json(&scene, &snap);
+        let v = summary_json(&scene, &snap, None);
         assert!((v["discharge_rate_kg_s"].as_f64().unwrap() - 2.0).abs() < 1e-9);
         assert_eq!(v["solver"], "fem");
         assert_eq!(v["elements"], 42.0);

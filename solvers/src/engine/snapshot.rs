@@ -7,6 +7,8 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use crate::probes::WallHistory;
+
 /// Which rung of the model ladder produced a snapshot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -44,6 +46,42 @@ impl Stage {
             Stage::Storage => "storage",
             Stage::Discharge => "discharge",
             Stage::Done => "done",
+        }
+    }
+}
+
+/// Why a run ended: the bound it reached or the trouble that stopped it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EndReason {
+    /// The requested discharged fraction left the silo (`until_fraction`).
+    Fraction,
+    /// The requested simulated discharge time passed (`discharge_time_s`).
+    DischargeTime,
+    /// Filling and storage only were asked for (`until_fraction` 0).
+    Stored,
+    /// A closed-form rung: its answer is complete at once.
+    ClosedForm,
+    /// The outlet stopped delivering (an arch over it): see the warnings.
+    Jammed,
+    /// The solver reached a limit of its own model (the free surface at the insert, a loosened
+    /// remainder, its own longest discharge, an empty silo): see the warnings.
+    ModelLimit,
+    /// The solution diverged (NaN, runaway speed, collapsed step, lost mass): see the warnings.
+    Diverged,
+}
+
+impl EndReason {
+    /// The stable name written into `summary.json` and `sweep.csv`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EndReason::Fraction => "fraction",
+            EndReason::DischargeTime => "discharge-time",
+            EndReason::Stored => "stored",
+            EndReason::ClosedForm => "closed-form",
+            EndReason::Jammed => "jammed",
+            EndReason::ModelLimit => "model-limit",
+            EndReason::Diverged => "diverged",
         }
     }
 }
@@ -136,8 +174,11 @@ pub struct Snapshot {
     pub wall_now: WallProfile,
     /// Wall loads at the end of storage (kept for comparison once discharge starts).
     pub wall_filling: Option<WallProfile>,
-    /// Wall loads averaged over the recent discharge window.
+    /// Wall loads averaged over the discharge so far.
     pub wall_discharge_avg: Option<WallProfile>,
+    /// Wall normal pressure through the discharge, binned in time (for the steady window's mean
+    /// and peak, `probes::steady_window`).
+    pub wall_history: WallHistory,
     pub velocity: Option<VelocityGrid>,
     pub material: Material,
     /// Flow channel boundary as an (r, z) polyline, m, bottom to top.
@@ -155,6 +196,8 @@ pub struct Snapshot {
     pub warnings: Vec<String>,
     /// True when the outlet is open but nothing has flowed out for the jam time.
     pub jammed: bool,
+    /// Why the run ended; `None` while it runs.
+    pub end: Option<EndReason>,
     /// Rung-specific figures for `summary.json`, by their stable names (e.g. `elements`,
     /// `element_steps_per_s`, `particles`, `particle_steps_per_s`, `bulk_density_kg_m3`).
     pub metrics: BTreeMap<String, f64>,
@@ -177,6 +220,7 @@ impl Snapshot {
             wall_now: WallProfile::default(),
             wall_filling: None,
             wall_discharge_avg: None,
+            wall_history: WallHistory::default(),
             velocity: None,
             material: Material::None,
             flow_channel: Vec::new(),
@@ -186,6 +230,7 @@ impl Snapshot {
             discharge_series: Vec::new(),
             warnings: Vec::new(),
             jammed: false,
+            end: None,
             metrics: BTreeMap::new(),
         }
     }

@@ -21,10 +21,14 @@ pub struct RunOptions {
     pub resolution: Option<crate::scene::Resolution>,
     /// Stop once this discharged mass fraction is reached (0: filling and storage only).
     pub until_fraction: f64,
+    /// Stop the discharge after this much simulated time, s after the outlet opened, whatever has
+    /// left by then (`None`: no bound but the fraction and the solver's own limits). The bound of
+    /// a what-if: a slow outlet (corn: 0.09 kg/s) would otherwise take minutes per case.
+    pub discharge_time_s: Option<f64>,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { resolution: None, until_fraction: 1.0 }
+        RunOptions { resolution: None, until_fraction: 1.0, discharge_time_s: None }
     }
 }

@@ -17,6 +17,12 @@ pub struct SteadyRate {
 pub fn steady_rate(series: &[(f64, f64)], total_kg: f64, lo: f64, hi: f64) -> Option<SteadyRate> {
     let pts: Vec<(f64, f64)> =
         series.iter().copied().filter(|(_, m)| *m >= lo * total_kg && *m <= hi * total_kg).collect();
+    fit_line(&pts)
+}
+
+/// Least-squares line through `(t s, m kg)` points; `None` with fewer than three points or no spread
+/// in time.
+pub(super) fn fit_line(pts: &[(f64, f64)]) -> Option<SteadyRate> {
     if pts.len() < 3 {
         return None;
     }

@@ -8,7 +8,11 @@ use crate::engine::VelocityGrid;
 pub struct FlowChannel {
     /// Boundary (r, z) m, one point per grid row that holds material, bottom to top.
     pub boundary: Vec<[f64; 2]>,
-    /// Lowest height where the flowing zone reaches the outermost cell with material, m.
+    /// Where the flow channel meets the wall, m: the lowest row whose flowing zone reaches the
+    /// outermost cell with material above a row with stagnant solid beside the channel. A hopper's
+    /// narrow bottom rows flow from the axis to the wall without that being the channel meeting
+    /// the wall, so a bottom run of such rows is passed over when a row above has stagnant solid;
+    /// when every row reaches the wall (mass flow) it is the lowest row.
     pub wall_intersection_z: Option<f64>,
     /// Volume of material that does not flow, m³ (full circle).
     pub stagnant_volume_m3: f64,
@@ -20,6 +24,9 @@ pub fn flow_channel(grid: &VelocityGrid, rcv: f64, min_ref_speed: f64) -> FlowCh
     let dz = grid.z_max / grid.nz as f64;
     let mut boundary = Vec::new();
     let mut wall_z = None;
+    // the lowest row that reaches the wall, and whether a row with stagnant solid came yet
+    let mut first_meeting = None;
+    let mut seen_stagnant = false;
     let mut stagnant = 0.0;
     for iz in 0..grid.nz {
         let row = iz * grid.nr..(iz + 1) * grid.nr;
@@ -37,7 +44,12 @@ pub fn flow_channel(grid: &VelocityGrid, rcv: f64, min_ref_speed: f64) -> FlowCh
         // Outermost flowing cell (the channel is taken as connected to the axis).
         let outer = speed.iter().rposition(|s| s.is_finite() && *s >= rcv * v_ref).unwrap_or(0);
         boundary.push([(outer as f64 + 1.0) * dr, z]);
-        if outer >= last && wall_z.is_none() {
+        if outer < last {
+            seen_stagnant = true;
+        } else if first_meeting.is_none() {
+            first_meeting = Some(z - 0.5 * dz);
+        }
+        if outer >= last && seen_stagnant && wall_z.is_none() {
             wall_z = Some(z - 0.5 * dz);
         }
         stagnant += (outer + 1..=last)
@@ -45,7 +57,8 @@ pub fn flow_channel(grid: &VelocityGrid, rcv: f64, min_ref_speed: f64) -> FlowCh
             .map(ring)
             .sum::<f64>();
     }
-    FlowChannel { boundary, wall_intersection_z: wall_z, stagnant_volume_m3: stagnant }
+    let wall_intersection_z = if seen_stagnant { wall_z } else { first_meeting };
+    FlowChannel { boundary, wall_intersection_z, stagnant_volume_m3: stagnant }
 }
 
 /// Where the flow channel met the wall over a run's velocity windows once the flow was steady.
@@ -123,5 +136,30 @@ mod tests {
         assert_eq!(fc.wall_intersection_z, None);
         let expected = std::f64::consts::PI * (0.25 - 0.0225) * 1.0;
         assert!((fc.stagnant_volume_m3 - expected).abs() < 1e-9 * expected.max(1.0));
+    }
+
+    /// A hopper in funnel flow (rows of 0.25 m): the two bottom rows flow from the axis to the wall
+    /// (the narrow hopper), the next two carry stagnant solid at the wall, the top two flow full
+    /// width. The channel meets the wall at 1.0 m, not at the outlet; with the stagnant rows gone
+    /// (mass flow) it meets it at the bottom.
+    #[test]
+    fn a_hoppers_narrow_bottom_rows_are_not_the_channel_meeting_the_wall() {
+        let (nr, nz) = (4, 6);
+        let mut v_z = vec![-1.0; nr * nz];
+        for iz in 2..4 {
+            v_z[iz * nr + 3] = 0.0;
+        }
+        let grid = VelocityGrid { nr, nz, r_max: 0.4, z_max: 1.5, v_r: vec![0.0; nr * nz], v_z: v_z.clone() };
+        let fc = flow_channel(&grid, 0.01, 1e-9);
+        assert_eq!(fc.wall_intersection_z, Some(1.0));
+        let all = VelocityGrid {
+            nr,
+            nz,
+            r_max: 0.4,
+            z_max: 1.5,
+            v_r: vec![0.0; nr * nz],
+            v_z: vec![-1.0; nr * nz],
+        };
+        assert_eq!(flow_channel(&all, 0.01, 1e-9).wall_intersection_z, Some(0.0));
     }
 }

@@ -4,6 +4,7 @@
 
 mod discharge;
 mod flow_channel;
+mod steady;
 mod velocity;
 mod wall;
 
@@ -11,5 +12,6 @@ pub use discharge::{SteadyRate, steady_rate};
 pub use flow_channel::{
     FlowChannel, SteadyWallIntersection, flow_channel, steady_start_s, steady_wall_intersection,
 };
+pub use steady::{PEAK_WINDOW_S, SteadyWindow, WallHistory, rate_over, steady_window};
 pub use velocity::VelocityAccumulator;
 pub use wall::{WallAverage, WallBands};

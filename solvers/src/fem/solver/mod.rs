@@ -12,8 +12,10 @@ use super::element::{Kinematics, bulk_viscosity, critical_step, critical_step_of
 use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_step};
 use super::material::{DruckerPragerMaterial, Stress};
 use super::mesh::Mesh;
-use crate::engine::{Material, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile};
-use crate::probes::{VelocityAccumulator, WallAverage, WallBands, flow_channel};
+use crate::engine::{
+    EndReason, Material, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile,
+};
+use crate::probes::{VelocityAccumulator, WallAverage, WallBands, WallHistory, flow_channel};
 use crate::scene::{Bottom, GRAVITY, Scene};
 use subcycle::Subcycles;
 use tied_columns::NOT_TIED;
@@ -54,6 +56,12 @@ pub struct FemSolver {
     scene: Scene,
     opts: FemOptions,
     until_fraction: f64,
+    /// The run's bound on simulated discharge time, s after the outlet opened.
+    discharge_time_s: Option<f64>,
+    /// Why the run ended (set with `Phase::Done`).
+    end: Option<EndReason>,
+    /// Wall normal pressure through the discharge, binned in time.
+    wall_history: WallHistory,
     mat: DruckerPragerMaterial,
     mesh: Mesh,
     wall: SideWall,
@@ -300,6 +308,9 @@ impl FemSolver {
         let mut s = FemSolver {
             scene: scene.clone(),
             until_fraction: run.until_fraction,
+            discharge_time_s: run.discharge_time_s,
+            end: None,
+            wall_history: WallHistory::default(),
             mat,
             wall: SideWall::of(g),
             insert_force_z: 0.0,

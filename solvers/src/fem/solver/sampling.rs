@@ -140,6 +140,7 @@ impl FemSolver {
             }
             Phase::Discharging { since } => {
                 self.discharge_avg.add(&self.wall_now.clone());
+                self.wall_history.add(self.t - since, &self.wall_now);
                 self.insert_load_discharge.0 += self.insert_load_now;
                 self.insert_load_discharge.1 += 1;
                 self.discharge_series.push((self.t - since, self.mass_out));
@@ -167,6 +168,8 @@ impl FemSolver {
         s.wall_now = self.wall_now.clone();
         s.wall_filling = self.wall_filling.clone();
         s.wall_discharge_avg = self.discharge_avg.mean();
+        s.wall_history = self.wall_history.clone();
+        s.end = self.end;
         s.velocity = self.velocity.clone();
         let quads: Vec<[u32; 4]> = (0..self.quads.len())
             .filter(|&e| self.active[e])

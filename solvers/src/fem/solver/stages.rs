@@ -49,6 +49,7 @@ impl FemSolver {
                     self.wall_filling = self.capture.mean();
                     self.mass_total = 2.0 * PI * self.emass.iter().sum::<f64>();
                     if self.until_fraction <= 0.0 {
+                        self.end = Some(EndReason::Stored);
                         self.phase = Phase::Done;
                     } else {
                         self.open_outlet();
@@ -61,7 +62,9 @@ impl FemSolver {
                     .map(|i| self.x[self.mesh.node(i, self.mesh.nz)][1])
                     .fold(f64::INFINITY, f64::min);
                 if frac >= self.until_fraction {
-                    self.finish();
+                    self.finish(EndReason::Fraction);
+                } else if self.discharge_time_s.is_some_and(|t| self.t - since >= t) {
+                    self.finish(EndReason::DischargeTime);
                 } else if !self.insert_has_room(z_surface_min) {
                     // the ALE map keeps the rows round the insert fixed; those above are squeezed
                     self.warn(format!(
@@ -69,7 +72,7 @@ impl FemSolver {
                         100.0 * frac,
                         z_surface_min
                     ));
-                    self.finish();
+                    self.finish(EndReason::ModelLimit);
                 } else if frac > 0.5
                     && let Some(rho_mean) = self.loosened_mean_density()
                 {
@@ -81,14 +84,14 @@ impl FemSolver {
                         100.0 * frac,
                         100.0 * rho_mean / rho
                     ));
-                    self.finish();
+                    self.finish(EndReason::ModelLimit);
                 } else if self.t - since > self.opts.max_discharge_time_s {
                     self.warn(format!(
                         "discharge stopped after {:.0} s simulated at {:.1} % discharged",
                         self.opts.max_discharge_time_s,
                         100.0 * frac
                     ));
-                    self.finish();
+                    self.finish(EndReason::ModelLimit);
                 } else if self.t - self.jam_check.0 >= 20.0 {
                     // jammed: less than 1 % of the free-fall arch's outflow over the last 20 s
                     let expected =
@@ -98,7 +101,7 @@ impl FemSolver {
                             "outflow below 1 % of the free-fall arch rate for 20 s: the mesh holds an arch over the outlet (jammed) at {:.2} % discharged",
                             100.0 * frac
                         ));
-                        self.finish();
+                        self.finish(EndReason::Jammed);
                     } else if self.mass_out - self.jam_check.1 < 0.1 * expected && !self.throttle_warned {
                         self.throttle_warned = true;
                         // Edinburgh's low cone: 0.03 kg/s on the coarse mesh, 0.56 on the medium
@@ -209,7 +212,15 @@ impl FemSolver {
         self.seed_tracers();
     }
 
-    pub(super) fn finish(&mut self) {
+    /// Ends the run for `reason` (closing the last velocity window).
+    pub(super) fn finish(&mut self, reason: EndReason) {
+        self.end = Some(reason);
+        // the mass-out curve ends where the discharge did, not at the last sample before it
+        if let Phase::Discharging { since } = self.phase
+            && self.discharge_series.last().is_some_and(|p| p.0 < self.t - since)
+        {
+            self.discharge_series.push((self.t - since, self.mass_out));
+        }
         if self.velocity_window.grid().v_r.iter().any(|v| v.is_finite()) {
             self.close_velocity_window();
         }
@@ -279,9 +290,11 @@ impl FemSolver {
             ));
         }
         if bad {
+            self.end = Some(EndReason::Diverged);
             // what was averaged while the solution ran away is not a result
             if matches!(self.phase, Phase::Discharging { .. }) {
                 self.discharge_avg = WallAverage::default();
+                self.wall_history = WallHistory::default();
                 self.warn("discharge results dropped: the run diverged".to_string());
             }
             self.phase = Phase::Done;

@@ -11,7 +11,8 @@ fn edinburgh_discharging() -> FemSolver {
 
 fn edinburgh_discharging_with(opts: FemOptions) -> FemSolver {
     let scene = resolve_preset("edinburgh-flat").unwrap();
-    let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+    let run =
+        RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3, discharge_time_s: None };
     let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
     s.open_outlet();
     s
@@ -46,7 +47,8 @@ fn the_free_fall_zone_is_the_elements_under_the_oldal_arch() {
 #[test]
 fn selective_mass_scaling_reaches_the_requested_step_on_the_small_elements_only() {
     let scene = resolve_preset("edinburgh-flat").unwrap();
-    let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+    let run =
+        RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3, discharge_time_s: None };
     let plain = FemSolver::with_options(&scene, &run, FemOptions::default()).unwrap();
     let target = 3.0 * plain.dt_limit;
     let opts = FemOptions { mass_scaling_step_s: Some(target), ..FemOptions::default() };
@@ -167,11 +169,13 @@ fn the_cohesive_arch_criterion_flags_the_leon_cohesion_only() {
 fn a_discharging_hopper_mesh_starts_with_a_row_a_fraction_of_the_outlet_radius() {
     let scene = resolve_preset("corn-hopper").unwrap();
     let r_out = 0.5 * scene.geometry.outlet_diameter();
-    let discharging = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+    let discharging =
+        RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3, discharge_time_s: None };
     let s = FemSolver::with_options(&scene, &discharging, FemOptions::default()).unwrap();
     // the grading's first step is the start height times the growth factor (1.35)
     assert!(s.mesh.z_ref[1] <= 0.3 * r_out, "{} m", s.mesh.z_ref[1]);
-    let filling = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.0 };
+    let filling =
+        RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.0, discharge_time_s: None };
     let f = FemSolver::with_options(&scene, &filling, FemOptions::default()).unwrap();
     assert!(f.mesh.z_ref[1] > r_out);
 }
@@ -342,7 +346,8 @@ fn classroom_discharging() -> FemSolver {
 /// The coarse classroom hopper, filled and stored, at the outlet's opening.
 fn classroom_discharging_with(opts: FemOptions) -> FemSolver {
     let scene = resolve_preset("classroom").unwrap();
-    let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+    let run =
+        RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3, discharge_time_s: None };
     let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
     while !matches!(s.phase, Phase::Discharging { .. }) {
         s.advance(Duration::ZERO);
@@ -419,7 +424,8 @@ fn an_element_over_an_emptied_cell_carries_no_stress() {
 #[test]
 fn a_cohesion_that_arches_over_the_outlet_keeps_its_cavity_ceilings() {
     let scene = resolve_preset("leon-wheat").unwrap();
-    let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+    let run =
+        RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3, discharge_time_s: None };
     let opts = FemOptions { ceiling_fraction: 0.3, ..FemOptions::default() };
     let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
     s.open_outlet();

@@ -199,7 +199,8 @@ mod tests {
 
     fn edinburgh_discharging(tie: Option<f64>) -> FemSolver {
         let scene = resolve_preset("edinburgh-flat").unwrap();
-        let run = RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3 };
+        let run =
+            RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3, discharge_time_s: None };
         let opts = FemOptions { tie_columns_above: tie, ..FemOptions::default() };
         let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
         s.open_outlet();

@@ -1,0 +1,213 @@
+//! The steady discharge window and the wall pressure over it: the one place that says which part of
+//! a discharge the reported figures (rate, discharge pressure, its peak) are taken over.
+//!
+//! The window runs from a fifth of the way into the discharge to its end, or to the moment 80 % of
+//! the mass had left if the run went that far (the emptying silo's last fifth has a falling rate).
+//! The start matches the flow channel's steady median (`steady_start_s`): the first fifth holds the
+//! start-up transient of the outlet opening.
+
+use serde::Serialize;
+
+use super::discharge::SteadyRate;
+use crate::engine::WallProfile;
+
+/// Width of the windows whose mean wall pressure gives a level's peak discharge pressure, s of
+/// simulated time (the flow channel's velocity window; seed papers report 2 s means likewise).
+pub const PEAK_WINDOW_S: f64 = 2.0;
+
+/// Narrowest time bin of [`WallHistory`], s; bins double in width as a discharge grows long.
+const FIRST_BIN_S: f64 = 0.25;
+
+/// Most bins a [`WallHistory`] keeps before it merges pairs (bounds its memory at a few hundred kB).
+const MAX_BINS: usize = 256;
+
+/// The part of a discharge that the steady figures are taken over, s after the outlet opened.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SteadyWindow {
+    pub start_s: f64,
+    pub end_s: f64,
+}
+
+impl SteadyWindow {
+    /// Duration of the window, s.
+    pub fn duration_s(&self) -> f64 {
+        self.end_s - self.start_s
+    }
+}
+
+/// The steady window of a mass-out series `(t s after opening, kg out)` of a silo holding
+/// `total_kg`; `None` before the discharge has lasted longer than zero.
+pub fn steady_window(series: &[(f64, f64)], total_kg: f64) -> Option<SteadyWindow> {
+    let t_last = series.last()?.0;
+    let t80 = series.iter().find(|(_, m)| total_kg > 0.0 && *m >= 0.8 * total_kg).map(|p| p.0);
+    let end_s = t80.unwrap_or(t_last).min(t_last);
+    (end_s > 0.0).then_some(SteadyWindow { start_s: 0.2 * end_s, end_s })
+}
+
+/// Least-squares slope of mass out against time over the samples inside `window`, kg/s; `None`
+/// with fewer than three samples there.
+pub fn rate_over(series: &[(f64, f64)], window: SteadyWindow) -> Option<SteadyRate> {
+    let pts: Vec<(f64, f64)> =
+        series.iter().copied().filter(|(t, _)| *t >= window.start_s && *t <= window.end_s).collect();
+    super::discharge::fit_line(&pts)
+}
+
+/// Wall normal pressure along the wall through a discharge, summed into bins of simulated time so
+/// that the mean over any window, and the peak of its 2 s means, can be read afterwards at bounded
+/// memory: bins start 0.25 s wide and double (pairs merged) whenever there would be more than 256.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct WallHistory {
+    /// Band heights of the profiles, m.
+    z_m: Vec<f64>,
+    /// Width of every bin, s (0 before the first profile).
+    bin_s: f64,
+    /// Per bin: summed normal pressure per band, Pa, and the number of profiles summed.
+    bins: Vec<(Vec<f64>, u32)>,
+}
+
+impl WallHistory {
+    /// Adds the profile seen `t_s` after the outlet opened (profiles must share their heights; one
+    /// with other heights restarts the history).
+    pub fn add(&mut self, t_s: f64, profile: &WallProfile) {
+        if !t_s.is_finite() || t_s < 0.0 || profile.samples.is_empty() {
+            return;
+        }
+        let same = self.z_m.len() == profile.samples.len()
+            && self.z_m.iter().zip(&profile.samples).all(|(z, s)| *z == s.z_m);
+        if !same {
+            self.z_m = profile.samples.iter().map(|s| s.z_m).collect();
+            self.bins.clear();
+            self.bin_s = FIRST_BIN_S;
+        }
+        let mut k = (t_s / self.bin_s) as usize;
+        while k >= MAX_BINS {
+            self.merge_pairs();
+            k = (t_s / self.bin_s) as usize;
+        }
+        if self.bins.len() <= k {
+            self.bins.resize(k + 1, (vec![0.0; self.z_m.len()], 0));
+        }
+        let (sum, n) = &mut self.bins[k];
+        for (acc, s) in sum.iter_mut().zip(&profile.samples) {
+            *acc += s.p_normal_pa;
+        }
+        *n += 1;
+    }
+
+    fn merge_pairs(&mut self) {
+        let merged = self
+            .bins
+            .chunks(2)
+            .map(|pair| {
+                let mut sum = pair[0].0.clone();
+                let mut n = pair[0].1;
+                if let Some(b) = pair.get(1) {
+                    sum.iter_mut().zip(&b.0).for_each(|(a, x)| *a += x);
+                    n += b.1;
+                }
+                (sum, n)
+            })
+            .collect();
+        self.bins = merged;
+        self.bin_s *= 2.0;
+    }
+
+    /// Width of the time bins now, s (the resolution of window starts and ends).
+    pub fn bin_s(&self) -> f64 {
+        self.bin_s
+    }
+
+    /// Mean normal pressure per band over the bins whose middle lies in `[a, b]`, `(z m, Pa)`;
+    /// `None` when no profile fell there.
+    pub fn mean_between(&self, a: f64, b: f64) -> Option<Vec<(f64, f64)>> {
+        let mut sum = vec![0.0; self.z_m.len()];
+        let mut n = 0u32;
+        for (k, (s, c)) in self.bins.iter().enumerate() {
+            let mid = (k as f64 + 0.5) * self.bin_s;
+            if mid >= a && mid <= b && *c > 0 {
+                sum.iter_mut().zip(s).for_each(|(acc, x)| *acc += x);
+                n += c;
+            }
+        }
+        (n > 0).then(|| self.z_m.iter().zip(&sum).map(|(z, s)| (*z, s / f64::from(n))).collect())
+    }
+
+    /// Mean over `window` and the largest of its consecutive `PEAK_WINDOW_S` means (from the
+    /// window's start; the whole window when it is shorter) of the normal pressure at height `z`
+    /// (linear between band centres), Pa: `(mean, peak)`.
+    pub fn level_mean_and_peak(&self, z: f64, window: SteadyWindow) -> Option<(f64, f64)> {
+        let at = |profile: &[(f64, f64)]| interpolate(profile, z);
+        let mean = at(&self.mean_between(window.start_s, window.end_s)?)?;
+        let width = PEAK_WINDOW_S.max(self.bin_s);
+        let mut peak = f64::NEG_INFINITY;
+        let mut a = window.start_s;
+        while a + width <= window.end_s + 1e-9 {
+            if let Some(p) = self.mean_between(a, a + width).and_then(|p| at(&p)) {
+                peak = peak.max(p);
+            }
+            a += width;
+        }
+        Some((mean, if peak.is_finite() { peak } else { mean }))
+    }
+}
+
+/// Linear interpolation in a profile `(z, p)` ordered by height, clamped to its ends.
+fn interpolate(profile: &[(f64, f64)], z: f64) -> Option<f64> {
+    let first = profile.first()?;
+    if z <= first.0 {
+        return Some(first.1);
+    }
+    for w in profile.windows(2) {
+        if z <= w[1].0 {
+            let t = (z - w[0].0) / (w[1].0 - w[0].0);
+            return Some(w[0].1 + t * (w[1].1 - w[0].1));
+        }
+    }
+    profile.last().map(|p| p.1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::WallSample;
+
+    fn flat(p: f64) -> WallProfile {
+        WallProfile {
+            samples: (0..3).map(|i| WallSample { z_m: i as f64, p_normal_pa: p, p_shear_pa: 0.0 }).collect(),
+        }
+    }
+
+    /// A run to 10 % at a constant rate: the window is its last four fifths; one past 80 % ends
+    /// where 80 % had left.
+    #[test]
+    fn the_steady_window_is_the_last_four_fifths_up_to_80_percent_out() {
+        let series: Vec<(f64, f64)> = (0..=100).map(|i| (0.1 * i as f64, 0.1 * i as f64)).collect();
+        let w = steady_window(&series, 100.0).unwrap();
+        assert_eq!((w.start_s, w.end_s), (2.0, 10.0));
+        let w = steady_window(&series, 10.0).unwrap();
+        assert!((w.end_s - 8.0).abs() < 1e-9 && (w.start_s - 1.6).abs() < 1e-9, "{w:?}");
+        let fit = rate_over(&series, w).unwrap();
+        assert!((fit.rate_kg_s - 1.0).abs() < 1e-12);
+        assert!(steady_window(&[(0.0, 0.0)], 1.0).is_none());
+    }
+
+    /// Pressure 1 kPa for 4 s then 3 kPa for 2 s, sampled every 0.01 s: the mean over 0–6 s is
+    /// 5/3 kPa and the peak 2 s mean 3 kPa; past 64 s the bins double and the means hold.
+    #[test]
+    fn window_mean_and_peak_of_a_step_in_pressure() {
+        let mut h = WallHistory::default();
+        for i in 0..600 {
+            let t = 0.01 * i as f64 + 0.005;
+            h.add(t, &flat(if t < 4.0 { 1000.0 } else { 3000.0 }));
+        }
+        let (mean, peak) = h.level_mean_and_peak(0.5, SteadyWindow { start_s: 0.0, end_s: 6.0 }).unwrap();
+        assert!((mean - 5000.0 / 3.0).abs() < 1e-6, "{mean}");
+        assert!((peak - 3000.0).abs() < 1e-6, "{peak}");
+        for i in 600..10_000 {
+            h.add(0.01 * i as f64 + 0.005, &flat(2000.0));
+        }
+        assert_eq!(h.bin_s(), 0.5);
+        let (mean, _) = h.level_mean_and_peak(1.0, SteadyWindow { start_s: 0.0, end_s: 6.0 }).unwrap();
+        assert!((mean - 5000.0 / 3.0).abs() < 1e-6, "{mean}");
+    }
+}

@@ -1,0 +1,145 @@
+//! The command line's plots (plotters): the sweep's four panels and the bench's speed-against-error
+//! chart, each as SVG and PNG. Text uses the Ubuntu Light face shipped inside the binary, so a PNG
+//! draws the same on a machine without system fonts.
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use siloscope_solvers::sweep::{CaseRow, CaseStatus, SweepReport};
+
+/// Registers the embedded font as plotters' "sans-serif" (once per process).
+pub fn register_fonts() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        for style in [FontStyle::Normal, FontStyle::Bold] {
+            let _ = plotters::style::register_font("sans-serif", style, epaint_default_fonts::UBUNTU_LIGHT);
+        }
+    });
+}
+
+/// Size of the sweep's figure, pixels.
+const SWEEP_SIZE: (u32, u32) = (1100, 800);
+
+/// One panel of the sweep figure: a figure of each case against the first varied parameter.
+struct Panel {
+    title: &'static str,
+    unit: &'static str,
+    value: fn(&CaseRow) -> Option<f64>,
+}
+
+fn panels() -> [Panel; 4] {
+    [
+        Panel {
+            title: "transition wall pressure, discharge (steady mean)",
+            unit: "kPa",
+            value: |r| {
+                let f = r.figures.as_ref()?;
+                f.level(f.transition_level.as_ref()?)?.p_discharge_mean_kpa
+            },
+        },
+        Panel {
+            title: "largest discharge / filling pressure ratio",
+            unit: "-",
+            value: |r| r.figures.as_ref()?.peak_ratio.map(|p| p.ratio),
+        },
+        Panel {
+            title: "flow channel meets the wall (steady median)",
+            unit: "m",
+            value: |r| r.figures.as_ref()?.flow_channel.map(|c| c.median_m),
+        },
+        Panel { title: "discharge rate", unit: "kg/s", value: |r| r.figures.as_ref()?.discharge_rate_kg_s },
+    ]
+}
+
+/// Writes `sweep.svg` and `sweep.png` into `dir`.
+pub fn sweep_plots(report: &SweepReport, dir: &Path) -> Result<(), String> {
+    register_fonts();
+    let svg = dir.join("sweep.svg");
+    let png = dir.join("sweep.png");
+    {
+        let root = SVGBackend::new(&svg, SWEEP_SIZE).into_drawing_area();
+        draw_sweep(report, &root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    let root = BitMapBackend::new(&png, SWEEP_SIZE).into_drawing_area();
+    draw_sweep(report, &root)?;
+    root.present().map_err(|e| e.to_string())
+}
+
+fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let Some(first) = report.vary.first() else { return Ok(()) };
+    let title = format!(
+        "siloscope sweep: {} ({}), {}",
+        report.preset,
+        report.solver,
+        match report.discharge_time_s {
+            Some(t) => format!("{t} s of discharge per case"),
+            None => format!("to {:.0} % discharged per case", 100.0 * report.until_fraction),
+        }
+    );
+    let (top, body) = root.split_vertically(40);
+    top.titled(&title, ("sans-serif", 22)).map_err(e)?;
+    let reference = report.rows.iter().find(|r| !r.case.insert && r.status == CaseStatus::Ok);
+    let x_of = |r: &CaseRow| r.case.values.iter().find(|(p, _)| *p == first.parameter).map(|p| p.1);
+    let (lo, hi) = (first.from.min(first.to), first.from.max(first.to));
+    let pad = if hi > lo { 0.05 * (hi - lo) } else { 0.05 * hi.abs().max(0.1) };
+    let (x0, x1) = (lo - pad, hi + pad);
+    for (area, panel) in body.split_evenly((2, 2)).iter().zip(panels()) {
+        let pts: Vec<(f64, f64)> = crate::sweep::insert_rows(report)
+            .filter(|r| r.status == CaseStatus::Ok)
+            .filter_map(|r| Some((x_of(r)?, (panel.value)(r)?)))
+            .collect();
+        let failed: Vec<f64> = crate::sweep::insert_rows(report)
+            .filter(|r| r.status != CaseStatus::Ok)
+            .filter_map(x_of)
+            .collect();
+        let ref_y = reference.and_then(|r| (panel.value)(r));
+        let ys = pts.iter().map(|p| p.1).chain(ref_y);
+        let (mut y0, mut y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
+        if !y0.is_finite() {
+            (y0, y1) = (0.0, 1.0);
+        }
+        let ypad = if y1 > y0 { 0.1 * (y1 - y0) } else { 0.1 * y1.abs().max(1e-3) };
+        let mut chart = ChartBuilder::on(area)
+            .caption(format!("{} [{}]", panel.title, panel.unit), ("sans-serif", 16))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(56)
+            .build_cartesian_2d(x0..x1, (y0 - ypad)..(y1 + ypad))
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc(first.parameter.label())
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(e)?;
+        if let Some(y) = ref_y {
+            chart
+                .draw_series(LineSeries::new([(x0, y), (x1, y)], RGBColor(120, 120, 120).stroke_width(2)))
+                .map_err(e)?
+                .label("without the insert")
+                .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], RGBColor(120, 120, 120)));
+        }
+        chart.draw_series(LineSeries::new(pts.iter().copied(), BLUE.stroke_width(2))).map_err(e)?;
+        chart
+            .draw_series(pts.iter().map(|&(x, y)| Circle::new((x, y), 4, BLUE.filled())))
+            .map_err(e)?
+            .label("with the insert")
+            .legend(|(x, y)| Circle::new((x + 8, y), 4, BLUE.filled()));
+        chart
+            .draw_series(failed.iter().map(|&x| Cross::new((x, y0 - 0.5 * ypad), 5, RED.stroke_width(2))))
+            .map_err(e)?;
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", 12))
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(e)?;
+    }
+    Ok(())
+}

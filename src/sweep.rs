@@ -1,0 +1,180 @@
+//! `siloscope sweep`: the command-line face of `siloscope_solvers::sweep` — arguments, progress
+//! (a bar on a terminal, a line per finished case without one), the output folder and its plots.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Mutex;
+
+use clap::Args;
+use siloscope_solvers::engine::{RunOptions, Rung};
+use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::sweep::{
+    CaseRow, CaseStatus, SweepEvent, SweepReport, SweepSpec, Vary, run_sweep, write_sweep_outputs,
+};
+
+use crate::{ResolutionArg, STOP, Solver, fail, parse_fraction, parse_seconds};
+
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    /// A preset name (see `siloscope presets`) or the path of a scene TOML file; it must have an
+    /// insert (e.g. corn-hopper-insert).
+    #[arg(long, short, default_value = "corn-hopper-insert")]
+    preset: String,
+    /// The rung to run each case on.
+    #[arg(long, short, value_enum)]
+    solver: Solver,
+    /// Mesh or particle resolution (overrides the scene's).
+    #[arg(long, value_enum)]
+    resolution: Option<ResolutionArg>,
+    /// NAME=A:B:N — N values from A to B, both included; NAME is insert.height (m),
+    /// insert.diameter (m) or insert.angle_deg. Several make the grid of their values.
+    #[arg(long, required = true, value_parser = Vary::parse)]
+    vary: Vec<Vary>,
+    /// Adds the scene without its insert as one more case (the plots' reference line).
+    #[arg(long)]
+    no_insert_case: bool,
+    /// Each case stops once this fraction of the mass has been discharged.
+    #[arg(long, value_parser = parse_fraction)]
+    until: Option<f64>,
+    /// Each case stops its discharge after this much simulated time, s (default with neither
+    /// bound: 10 s).
+    #[arg(long, value_parser = parse_seconds)]
+    discharge_s: Option<f64>,
+    /// Cases run at once, each on one thread (default: the cores).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+    jobs: Option<u16>,
+    /// Output folder: sweep.csv, sweep.json, sweep.svg, sweep.png and a run folder per case.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// Simulated discharge time per case when neither --until nor --discharge-s is given, s.
+const DEFAULT_DISCHARGE_S: f64 = 10.0;
+
+pub fn sweep(args: &SweepArgs) -> ExitCode {
+    let scene = match resolve_preset(&args.preset) {
+        Ok(mut s) => {
+            if let Some(r) = args.resolution {
+                s.numerics.resolution = r.into();
+            }
+            s
+        }
+        Err(e) => return fail(e),
+    };
+    let (until, discharge_s) = match (args.until, args.discharge_s) {
+        (None, None) => (1.0, Some(DEFAULT_DISCHARGE_S)),
+        (u, d) => (u.unwrap_or(1.0), d),
+    };
+    let jobs =
+        args.jobs.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), usize::from);
+    let spec = SweepSpec {
+        scene: scene.clone(),
+        rung: Rung::from(args.solver),
+        run: RunOptions {
+            resolution: args.resolution.map(Into::into),
+            until_fraction: until,
+            discharge_time_s: discharge_s,
+        },
+        vary: args.vary.clone(),
+        no_insert_case: args.no_insert_case,
+        jobs,
+    };
+    let n_cases = match siloscope_solvers::sweep::cases(&spec) {
+        Ok(c) => c.len(),
+        Err(e) => return fail(e),
+    };
+    if let Err(e) = std::fs::create_dir_all(&args.out) {
+        return fail(format!("--out {}: {e}", args.out.display()));
+    }
+    crate::catch_interrupts();
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(n_cases as u64);
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} cases {msg}")
+        {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar
+    });
+    let done = Mutex::new(0usize);
+    let on_event = |e: SweepEvent| match e {
+        SweepEvent::Progress { .. } => {}
+        SweepEvent::Finished(row) => {
+            let k = done.lock().map(|mut d| {
+                *d += 1;
+                *d
+            });
+            let line = case_line(&row);
+            match &bar {
+                Some(b) => {
+                    b.inc(1);
+                    b.println(line);
+                }
+                None => eprintln!("[{}/{n_cases}] {line}", k.unwrap_or(0)),
+            }
+        }
+    };
+    let report = match run_sweep(&spec, Some(&args.out), &STOP, &on_event) {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    if let Err(e) = write_sweep_outputs(&args.out, &report, &scene) {
+        eprintln!("error: {e}");
+        return ExitCode::from(1);
+    }
+    if let Err(e) = crate::plot::sweep_plots(&report, &args.out) {
+        eprintln!("error: cannot draw the sweep's plots: {e}");
+        return ExitCode::from(1);
+    }
+    let failed = report.rows.iter().filter(|r| r.status == CaseStatus::Failed).count();
+    eprintln!(
+        "sweep of {} on {}: {} cases in {:.1} s wall ({} jobs), {} failed{}; wrote {}",
+        spec.rung.name(),
+        scene.name,
+        report.rows.len(),
+        report.wall_time_s,
+        jobs.min(n_cases),
+        failed,
+        if report.finished { "" } else { ", interrupted" },
+        args.out.display()
+    );
+    if !report.finished {
+        ExitCode::from(crate::run::INTERRUPTED)
+    } else if failed > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// One line for a finished case: its values, status, cost and the transition level's pressure.
+fn case_line(row: &CaseRow) -> String {
+    let values = if row.case.insert {
+        row.case.values.iter().map(|(p, x)| format!("{}={x:.4}", p.name())).collect::<Vec<_>>().join(" ")
+    } else {
+        "no insert".to_string()
+    };
+    let f = row.figures.as_ref();
+    let transition = f.and_then(|f| f.transition_level.as_ref().and_then(|n| f.level(n)));
+    let p = transition.and_then(|l| l.p_discharge_mean_kpa.map(|p| format!(", {} {p:.2} kPa", l.name)));
+    let rate = f.and_then(|f| f.discharge_rate_kg_s).map(|r| format!(", {r:.3} kg/s"));
+    format!(
+        "case {} ({values}): {}{} in {:.1} s wall, {:.2} % out{}{}",
+        row.case.index + 1,
+        row.status.name(),
+        row.reason.as_ref().map(|r| format!(" ({r})")).unwrap_or_default(),
+        row.wall_time_s,
+        100.0 * row.discharged_fraction,
+        p.unwrap_or_default(),
+        rate.unwrap_or_default(),
+    )
+}
+
+/// The report's rows with an insert, for the plots.
+pub fn insert_rows(report: &SweepReport) -> impl Iterator<Item = &CaseRow> {
+    report.rows.iter().filter(|r| r.case.insert)
+}

@@ -1,0 +1,153 @@
+//! `siloscope sweep` through the real binary: `sweep.csv` parsed and checked by content, a case
+//! that cannot run keeps its row and sets the exit status, the per-case run folders, the plots.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sweep_cli").join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn siloscope(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().expect("run siloscope")
+}
+
+/// `sweep.csv` as rows of column → value, after checking that every row has the header's width.
+fn read_csv(dir: &Path) -> (Vec<String>, Vec<HashMap<String, String>>) {
+    let mut r = csv::Reader::from_path(dir.join("sweep.csv")).expect("sweep.csv");
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|rec| {
+            let rec = rec.expect("a well-formed row");
+            assert_eq!(rec.len(), header.len(), "row width");
+            header.iter().cloned().zip(rec.iter().map(String::from)).collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+fn num(row: &HashMap<String, String>, k: &str) -> f64 {
+    row[k].parse().unwrap_or_else(|_| panic!("{k} = {:?} is not a number", row[k]))
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// The analytic rung over four insert heights and the scene without its insert: five rows whose
+/// filling pressure at every level is the one `siloscope analytic --json` prints (EN 1991-4), the
+/// insert moving only the kinematic discharge curve; the plots are written.
+#[test]
+fn an_analytic_sweep_has_a_row_per_case_with_the_analytic_pressures() {
+    let dir = out_dir("analytic");
+    let out = siloscope(&[
+        "sweep",
+        "--preset",
+        "corn-hopper-insert",
+        "--solver",
+        "analytic",
+        "--vary",
+        "insert.height=0.4118:0.9252:4",
+        "--no-insert-case",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (header, rows) = read_csv(&dir);
+    assert_eq!(rows.len(), 5);
+    for k in ["case", "status", "insert.height_m", "discharge_rate_kg_s", "T1_p_discharge_mean_kpa", "folder"]
+    {
+        assert!(header.iter().any(|h| h == k), "{k} missing from {header:?}");
+    }
+    let heights: Vec<f64> = rows[..4].iter().map(|r| num(r, "insert.height_m")).collect();
+    let expected = [0.4118, 0.4118 + 0.5134 / 3.0, 0.4118 + 2.0 * 0.5134 / 3.0, 0.9252];
+    for (h, e) in heights.iter().zip(expected) {
+        assert!((h - e).abs() < 1e-9, "{heights:?}");
+    }
+    assert_eq!(rows[4]["insert"], "no");
+    assert_eq!(rows[4]["insert.height_m"], "");
+    let theory = siloscope(&["analytic", "--preset", "corn-hopper-insert", "--json"]);
+    let theory: serde_json::Value = serde_json::from_slice(&theory.stdout).unwrap();
+    for level in theory["levels"].as_array().unwrap() {
+        let name = level["name"].as_str().unwrap();
+        let en_fill = level["en1991"]["p_fill_kpa"].as_f64().unwrap();
+        for row in &rows {
+            assert_eq!(row["status"], "ok");
+            let p = num(row, &format!("{name}_p_fill_kpa"));
+            assert!((p - en_fill).abs() < 1e-3, "{name}: {p} against {en_fill}");
+        }
+    }
+    let beverloo = theory["discharge_rate_kg_s"]["beverloo"].as_f64().unwrap();
+    assert!((num(&rows[0], "discharge_rate_kg_s") - beverloo).abs() < 1e-9 * beverloo);
+    let report = json(&dir.join("sweep.json"));
+    assert_eq!(report["finished"], true);
+    assert_eq!(report["rows"].as_array().unwrap().len(), 5);
+    for f in ["sweep.svg", "sweep.png"] {
+        assert!(std::fs::metadata(dir.join(f)).unwrap().len() > 1000, "{f}");
+    }
+    assert!(dir.join("case-005").join("summary.json").exists());
+}
+
+/// The FEM over two heights, one of which puts the insert above the silo: the bad case keeps its
+/// row with the validator's reason and the sweep exits with status 1; the good case ran its
+/// 0.5 s of discharge and stopped there (`--discharge-s`), its own run folder marked finished.
+#[test]
+fn a_fem_sweep_keeps_a_failed_case_and_bounds_each_run() {
+    let dir = out_dir("fem");
+    let out = siloscope(&[
+        "sweep",
+        "--preset",
+        "corn-hopper-insert",
+        "--solver",
+        "fem",
+        "--vary",
+        "insert.height=0.4118:5.0:2",
+        "--discharge-s",
+        "0.5",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let (_, rows) = read_csv(&dir);
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0]["status"], "ok", "{stderr}");
+    assert_eq!(rows[1]["status"], "failed");
+    assert!(rows[1]["reason"].contains("insert"), "{}", rows[1]["reason"]);
+    assert_eq!(rows[0]["end_reason"], "discharge-time");
+    // stopped within one control period (20 fine steps of a few microseconds) of the bound
+    let t = num(&rows[0], "discharge_time_s");
+    assert!((0.5..0.51).contains(&t), "{t}");
+    let summary = json(&dir.join("case-001").join("summary.json"));
+    assert_eq!(summary["finished"], true);
+    assert_eq!(summary["end_reason"], "discharge-time");
+    let w = &summary["steady_window"];
+    assert!((w["start_s"].as_f64().unwrap() - 0.2 * w["end_s"].as_f64().unwrap()).abs() < 1e-12);
+    assert!(num(&rows[0], "T1_p_discharge_mean_kpa") > 0.0);
+    assert!(num(&rows[0], "insert_load_discharge_n") > 0.0);
+}
+
+#[test]
+fn a_sweep_of_a_scene_without_insert_is_refused_naming_the_field() {
+    let dir = out_dir("no_insert");
+    let out = siloscope(&[
+        "sweep",
+        "--preset",
+        "edinburgh-flat",
+        "--solver",
+        "analytic",
+        "--vary",
+        "insert.height=0.4:0.9:3",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--vary") && err.contains("no insert"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(!dir.join("sweep.csv").exists());
+}
