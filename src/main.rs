@@ -60,6 +60,16 @@ enum Command {
     /// Run one simulated rung headless (filling, storage, discharge) and write summary.json,
     /// wall_pressure.csv and discharge.csv into an output folder.
     Run(RunArgs),
+    /// The native window: the silo with a draggable insert, live plots and the what-if panel
+    /// (built with `--features gui`).
+    Gui {
+        /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
+        #[arg(long, short, default_value = "classroom")]
+        preset: String,
+        /// The rung to start on.
+        #[arg(long, short, value_enum, default_value = "analytic")]
+        solver: Solver,
+    },
     /// Insert what-ifs: run the scene once per insert height (diameter, angle, or a grid of them),
     /// the cases in parallel, and write sweep.csv, sweep.json, sweep.svg and sweep.png.
     Sweep(sweep::SweepArgs),
@@ -329,6 +339,22 @@ fn analytic(preset: &str, json: bool, grid: usize) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+#[cfg(feature = "gui")]
+fn gui(preset: &str, solver: Solver) -> ExitCode {
+    let opts = siloscope_ui::gui::WindowOptions { preset: preset.to_string(), rung: solver.into() };
+    match siloscope_ui::gui::run_window(&opts) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(e),
+    }
+}
+
+#[cfg(not(feature = "gui"))]
+fn gui(_preset: &str, _solver: Solver) -> ExitCode {
+    fail(
+        "gui: this siloscope was built without the window; build it with `cargo run --release --features gui -- gui`",
+    )
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
@@ -346,6 +372,7 @@ fn main() -> ExitCode {
         Some(Command::Analytic { preset, json, grid }) => analytic(&preset, json, grid as usize),
         Some(Command::Run(args)) => run(&args),
         Some(Command::Sweep(args)) => sweep::sweep(&args),
+        Some(Command::Gui { preset, solver }) => gui(&preset, solver),
         Some(Command::Bench { quick, out }) => {
             catch_interrupts();
             match bench::bench(quick, &out) {

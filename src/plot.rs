@@ -103,6 +103,11 @@ fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, S
         if !y0.is_finite() {
             (y0, y1) = (0.0, 1.0);
         }
+        // a spread under 4 % of the value is drawn as ±2 %, so that noise does not look like a trend
+        let mid = 0.5 * (y0 + y1);
+        if y1 - y0 < 0.04 * mid.abs() {
+            (y0, y1) = (mid - 0.02 * mid.abs(), mid + 0.02 * mid.abs());
+        }
         let ypad = if y1 > y0 { 0.1 * (y1 - y0) } else { 0.1 * y1.abs().max(1e-3) };
         let mut chart = ChartBuilder::on(area)
             .caption(format!("{} [{}]", panel.title, panel.unit), ("sans-serif", 16))

@@ -1,5 +1,8 @@
-//! siloscope-ui: the terminal front end (`tui`), reading the engine's `Snapshot`s.
+//! siloscope-ui: the terminal front end (`tui`) and, with the feature `gui`, the native window
+//! (`gui`), both reading the engine's `Snapshot`s.
 
+#[cfg(feature = "gui")]
+pub mod gui;
 pub mod tui;
 
 /// The ratatui version this crate draws with (for tools that render its buffers, e.g. to PNG).

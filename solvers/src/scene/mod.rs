@@ -349,6 +349,30 @@ impl Default for Numerics {
     }
 }
 
+impl Insert {
+    /// Angle of the lower cone to the horizontal when a cone-top/truncated-bottom insert leaves it
+    /// out, degrees.
+    pub const DEFAULT_BOTTOM_ANGLE_DEG: f64 = 45.0;
+
+    /// The insert's half cross-section as a closed outline of (r, z) points, m: from the tip of the
+    /// top cone down the rim to the axis below (a flat underside for an inverted cone, the
+    /// truncated lower cone's flat underside for a CTC insert).
+    pub fn outline(&self) -> Vec<[f64; 2]> {
+        let r = 0.5 * self.diameter_m;
+        let h = self.height_m;
+        let tip = h + r * self.top_angle_deg.to_radians().tan();
+        match self.kind {
+            InsertKind::InvertedCone => vec![[0.0, tip], [r, h], [0.0, h]],
+            InsertKind::ConeTopTruncatedBottom => {
+                let rb = 0.5 * self.bottom_diameter_m.unwrap_or(0.0);
+                let b = self.bottom_angle_deg.unwrap_or(Self::DEFAULT_BOTTOM_ANGLE_DEG).to_radians().tan();
+                let bottom = h - (r - rb).max(0.0) * b;
+                vec![[0.0, tip], [r, h], [rb, bottom], [0.0, bottom]]
+            }
+        }
+    }
+}
+
 impl Geometry {
     /// Internal diameter d_c of the cylinder, m.
     pub fn diameter(&self) -> f64 {

@@ -271,7 +271,10 @@ pub fn case_scene(spec: &SweepSpec, case: &Case) -> Result<Scene, String> {
     for &(p, x) in &case.values {
         p.apply(&mut scene, x);
     }
-    validate_scene(&scene).map_err(|e| e.to_string())?;
+    validate_scene(&scene).map_err(|mut e| {
+        e.source = scene.name.clone();
+        e.to_string()
+    })?;
     Ok(scene)
 }
 

@@ -176,6 +176,26 @@ impl App {
         }
     }
 
+    /// Sets the insert's top cone angle to the horizontal, degrees (10–80°, and only where the
+    /// insert then still fits; the engine gets the edited scene).
+    pub fn set_insert_angle(&mut self, deg: f64) {
+        let Some(ins) = self.scene.geometry.insert.as_ref() else { return self.no_insert() };
+        let mut edited = self.scene.clone();
+        if let Some(i) = edited.geometry.insert.as_mut() {
+            i.top_angle_deg = deg.clamp(10.0, 80.0);
+        }
+        if (edited.geometry.insert.as_ref().map(|i| i.top_angle_deg) != Some(ins.top_angle_deg))
+            && insert_edit::scene_is_valid(&edited)
+        {
+            self.scene = edited;
+            self.note = None;
+            self.scene_changed();
+            self.send(Command::SetScene(Box::new(self.scene.clone())));
+        } else if !insert_edit::scene_is_valid(&edited) {
+            self.note = Some("that angle would push the insert out of the solid".into());
+        }
+    }
+
     pub fn move_insert(&mut self, steps: f64) {
         if let Some(z) = self.scene.geometry.insert.as_ref().map(|i| i.height_m) {
             self.set_insert_height(z + steps * self.height_step());

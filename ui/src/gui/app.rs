@@ -1,0 +1,291 @@
+//! `GuiApp`: the window's state (the shared [`App`] model plus the window's own panels) and the one
+//! function that draws a frame and takes its input, [`GuiApp::ui`].
+
+use std::time::Duration;
+
+use egui::{Key, RichText};
+use siloscope_solvers::engine::{Rung, Stage};
+use siloscope_solvers::scene::{Scene, preset_names, resolve_preset};
+
+use super::plots;
+use super::silo_view::SiloView;
+use super::whatif::WhatIf;
+use crate::tui::{App, RUNGS};
+
+/// The right-hand panel's tabs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tab {
+    /// Wall pressure, wall shear and mass out of the running case.
+    Live,
+    /// The insert-height sweep.
+    WhatIf,
+}
+
+/// The window's state.
+pub struct GuiApp {
+    /// Scene, analytic curves, rung, engine: the model both front ends edit the same way.
+    pub model: App,
+    pub tab: Tab,
+    pub silo: SiloView,
+    pub whatif: WhatIf,
+    /// The presets with their one-line descriptions (read once).
+    presets: Vec<(String, String)>,
+    /// Dark theme (the default) or light (for a projector in a bright room).
+    pub dark: bool,
+    /// egui's zoom factor, 0.5–3 (the projector's big type).
+    pub zoom: f32,
+    /// Frames drawn.
+    pub frames: u64,
+}
+
+impl GuiApp {
+    /// The window on `scene` and `rung`, its engine started.
+    pub fn new(scene: Scene, rung: Rung) -> GuiApp {
+        GuiApp::with_model(App::new(scene, rung))
+    }
+
+    /// The window around an existing model (tests give one with a chosen solver factory).
+    pub fn with_model(model: App) -> GuiApp {
+        let presets = preset_names()
+            .iter()
+            .map(|n| (n.to_string(), resolve_preset(n).map(|s| s.description).unwrap_or_default()))
+            .collect();
+        GuiApp {
+            whatif: WhatIf::for_scene(&model.scene),
+            model,
+            tab: Tab::Live,
+            silo: SiloView::default(),
+            presets,
+            dark: true,
+            zoom: 1.0,
+            frames: 0,
+        }
+    }
+
+    /// Draws one frame into `ui` and applies its input.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        self.frames += 1;
+        self.model.poll_engine();
+        self.whatif.poll();
+        self.keys(ui);
+        let ctx = ui.ctx().clone();
+        ctx.set_visuals(if self.dark { egui::Visuals::dark() } else { egui::Visuals::light() });
+        if (ctx.zoom_factor() - self.zoom).abs() > 1e-3 {
+            ctx.set_zoom_factor(self.zoom);
+        }
+        egui::Panel::top("top bar").show(ui, |ui| self.top_bar(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
+        egui::Panel::left("controls").resizable(true).default_size(250.0).show(ui, |ui| self.controls(ui));
+        egui::Panel::right("plots").resizable(true).default_size(460.0).show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.selectable_value(&mut self.tab, Tab::Live, "live");
+                ui.selectable_value(&mut self.tab, Tab::WhatIf, "what-if");
+            });
+            ui.separator();
+            match self.tab {
+                Tab::Live => plots::live(ui, &self.model),
+                Tab::WhatIf => self.whatif.ui(ui, &self.model.scene),
+            }
+        });
+        egui::CentralPanel::default().show(ui, |ui| self.silo.ui(ui, &mut self.model));
+        let running =
+            self.model.current_update().is_some_and(|u| !u.paused && u.snapshot.stage != Stage::Done);
+        if running || self.whatif.running() {
+            ctx.request_repaint_after(Duration::from_millis(33));
+        }
+    }
+
+    /// The terminal UI's keys, when no text field has the focus.
+    fn keys(&mut self, ui: &egui::Ui) {
+        if ui.ctx().memory(|m| m.focused().is_some()) {
+            return;
+        }
+        let pressed = |k: Key| ui.input(|i| i.key_pressed(k));
+        let shift = ui.input(|i| i.modifiers.shift);
+        let big = if shift { 5.0 } else { 1.0 };
+        if pressed(Key::ArrowUp) || pressed(Key::K) {
+            self.model.move_insert(big);
+        }
+        if pressed(Key::ArrowDown) || pressed(Key::J) {
+            self.model.move_insert(-big);
+        }
+        if pressed(Key::ArrowRight) || pressed(Key::L) {
+            self.model.widen_insert(big);
+        }
+        if pressed(Key::ArrowLeft) || pressed(Key::H) {
+            self.model.widen_insert(-big);
+        }
+        if pressed(Key::I) {
+            self.model.toggle_insert();
+        }
+        if pressed(Key::R) && shift {
+            self.model.restart();
+        } else if pressed(Key::R) || pressed(Key::Tab) {
+            self.model.next_rung();
+        }
+        for (k, rung) in [(Key::Num1, Rung::Analytic), (Key::Num2, Rung::Fem), (Key::Num3, Rung::Dem)] {
+            if pressed(k) {
+                self.model.set_rung(rung);
+            }
+        }
+        if pressed(Key::Space) {
+            self.model.toggle_pause();
+        }
+    }
+
+    fn top_bar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.label(RichText::new("siloscope").strong());
+            let current = self.model.scene.name.clone();
+            let mut pick = None;
+            egui::ComboBox::from_label("preset").selected_text(&current).width(200.0).show_ui(ui, |ui| {
+                for (name, description) in &self.presets {
+                    if ui.selectable_label(*name == current, name).on_hover_text(description).clicked() {
+                        pick = Some(name.clone());
+                    }
+                }
+            });
+            if let Some(name) = pick {
+                self.load_preset(&name);
+            }
+            ui.separator();
+            for rung in RUNGS {
+                if ui.selectable_label(self.model.rung == rung, rung.name()).clicked()
+                    && self.model.rung != rung
+                {
+                    self.model.set_rung(rung);
+                }
+            }
+            ui.separator();
+            if ui.button(if self.model.paused { "resume" } else { "pause" }).clicked() {
+                self.model.toggle_pause();
+            }
+            if ui.button("restart").clicked() {
+                self.model.restart();
+            }
+            ui.separator();
+            if ui.button("A-").on_hover_text("smaller type").clicked() {
+                self.zoom = (self.zoom / 1.2).max(0.5);
+            }
+            if ui.button("A+").on_hover_text("bigger type (projector)").clicked() {
+                self.zoom = (self.zoom * 1.2).min(3.0);
+            }
+            if ui.button(if self.dark { "light" } else { "dark" }).clicked() {
+                self.dark = !self.dark;
+            }
+        });
+    }
+
+    /// Loads a preset; one that fails shows its one-line error and keeps the scene shown.
+    pub fn load_preset(&mut self, name: &str) {
+        self.model.load_preset(name);
+        if self.model.scene.name == name || resolve_preset(name).is_ok() {
+            self.whatif = WhatIf::for_scene(&self.model.scene);
+        }
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui) {
+        ui.heading("insert");
+        let mut on = self.model.scene.geometry.insert.is_some();
+        if ui.checkbox(&mut on, "insert in the silo").changed() {
+            self.model.toggle_insert();
+        }
+        if let Some(ins) = self.model.scene.geometry.insert.clone() {
+            let (lo, hi) = self.model.height_range();
+            let mut h = ins.height_m;
+            if lo.is_finite()
+                && hi > lo
+                && ui.add(egui::Slider::new(&mut h, lo..=hi).text("height [m]").fixed_decimals(3)).changed()
+            {
+                self.model.set_insert_height(h);
+            }
+            let (dlo, dhi) = self.model.diameter_range();
+            let mut d = ins.diameter_m;
+            if ui.add(egui::Slider::new(&mut d, dlo..=dhi).text("diameter [m]").fixed_decimals(3)).changed() {
+                self.model.set_insert_diameter(d);
+            }
+            let mut a = ins.top_angle_deg;
+            if ui
+                .add(egui::Slider::new(&mut a, 10.0..=80.0).text("top angle [°]").fixed_decimals(0))
+                .changed()
+            {
+                self.model.set_insert_angle(a);
+            }
+            ui.small("drag the insert in the silo; its rim handle sets the diameter");
+        }
+        ui.separator();
+        ui.heading("scene");
+        let s = &self.model.scene;
+        let g = &s.geometry;
+        ui.label(&s.description);
+        egui::Grid::new("facts").num_columns(2).show(ui, |ui| {
+            let mut row = |k: &str, v: String| {
+                ui.label(k);
+                ui.label(v);
+                ui.end_row();
+            };
+            row("diameter", format!("{:.3} m", g.diameter()));
+            row("cylinder", format!("{:.3} m", g.cylinder_height_m));
+            row("outlet", format!("{:.3} m", g.outlet_diameter()));
+            row("φ", format!("{:.1}°", s.bulk.friction_angle_deg));
+            row("μ (filling)", format!("{:.2}", s.bulk.wall_friction_filling));
+            row("flow", format!("{:?}", self.model.curves.flow_pattern).to_lowercase());
+            row("Beverloo", format!("{:.3} kg/s", self.model.curves.beverloo_kg_s));
+        });
+        if let Some(note) = &self.model.note {
+            ui.separator();
+            ui.colored_label(ui.visuals().warn_fg_color, note);
+        }
+    }
+
+    fn status(&mut self, ui: &mut egui::Ui) {
+        let update = self.model.current_update();
+        ui.horizontal_wrapped(|ui| {
+            ui.label(format!("{} · {}", self.model.scene.name, self.model.rung.name()));
+            match update {
+                Some(u) if u.starting => {
+                    ui.label("starting…");
+                }
+                Some(u) => {
+                    let s = &u.snapshot;
+                    ui.label(format!(
+                        "{} · t = {:.2} s · {:.1} % out · {:.0} steps/s · Δt = {:.2e} s",
+                        s.stage.name(),
+                        s.time_s,
+                        100.0 * s.discharged_fraction,
+                        s.steps_per_s,
+                        s.time_step_s
+                    ));
+                    if let Some(load) = s.metrics.get("insert_load_n") {
+                        ui.label(format!("· insert load {load:.1} N"));
+                    }
+                    if u.paused {
+                        ui.label(RichText::new("paused").strong());
+                    }
+                    if let Some(e) = &u.error {
+                        ui.colored_label(ui.visuals().error_fg_color, e);
+                    }
+                }
+                None => {
+                    ui.label("waiting for the engine");
+                }
+            }
+        });
+        if let Some(u) = update
+            && !u.snapshot.warnings.is_empty()
+        {
+            egui::CollapsingHeader::new(format!("{} warnings", u.snapshot.warnings.len())).show(ui, |ui| {
+                for w in &u.snapshot.warnings {
+                    ui.label(w);
+                }
+            });
+        }
+    }
+}
+
+impl Drop for GuiApp {
+    fn drop(&mut self) {
+        self.whatif.cancel_and_join();
+        self.model.shutdown();
+    }
+}

@@ -1,0 +1,113 @@
+//! The live plots (egui_plot): wall normal pressure against height — theory and simulation — wall
+//! shear, and mass out against time with the Beverloo line. Legends toggle curves; the hover
+//! read-out is in kPa (or kg) and m (or s).
+
+use egui_plot::{HoverPosition, Legend, Line, Plot, PlotPoints};
+use siloscope_solvers::engine::WallProfile;
+
+use super::theme;
+use crate::tui::App;
+
+/// A profile as plot points (p kPa, z m), normal or shear.
+fn profile_points(p: &WallProfile, shear: bool) -> Vec<[f64; 2]> {
+    p.samples
+        .iter()
+        .map(|s| [1e-3 * if shear { s.p_shear_pa } else { s.p_normal_pa }, s.z_m])
+        .filter(|p| p[0].is_finite())
+        .collect()
+}
+
+fn curve(c: &[(f64, f64)]) -> Vec<[f64; 2]> {
+    c.iter().filter(|p| p.0.is_finite()).map(|&(p, z)| [p, z]).collect()
+}
+
+/// The pressure curves drawn, by legend name, as (p kPa, z m): the analytic ones always, the
+/// simulation's when the engine has them. Tests read the same list the plot draws.
+pub fn pressure_curves(model: &App) -> Vec<(&'static str, egui::Color32, Vec<[f64; 2]>)> {
+    let c = &model.curves;
+    let mut v = vec![
+        ("Janssen", theme::JANSSEN, curve(&c.janssen)),
+        ("EN 1991-4 filling", theme::EN_FILL, curve(&c.en_fill)),
+        ("EN 1991-4 discharge", theme::EN_DISCHARGE, curve(&c.en_discharge)),
+        ("kinematic (insert-aware)", theme::KINEMATIC, curve(&c.kinematic)),
+    ];
+    if let Some(u) = model.current_update().filter(|u| u.rung != siloscope_solvers::engine::Rung::Analytic) {
+        let s = &u.snapshot;
+        if let Some(f) = &s.wall_filling {
+            v.push(("simulated filling", theme::SIM_FILL, profile_points(f, false)));
+        }
+        if let Some(a) = &s.wall_discharge_avg {
+            v.push(("simulated discharge (average)", theme::SIM_AVG, profile_points(a, false)));
+        }
+        v.push(("simulated now", theme::SIM_NOW, profile_points(&s.wall_now, false)));
+    }
+    v
+}
+
+/// The live tab: pressure, shear and mass-out plots stacked.
+pub fn live(ui: &mut egui::Ui, model: &App) {
+    let h = ui.available_height();
+    let hover = |x: &'static str, y: &'static str| {
+        move |h: &HoverPosition<'_>| {
+            Some(match h {
+                HoverPosition::NearDataPoint { plot_name, position, .. } => {
+                    format!("{plot_name}\n{:.2} {x}, {:.3} {y}", position.x, position.y)
+                }
+                HoverPosition::Elsewhere { position } => {
+                    format!("{:.2} {x}, {:.3} {y}", position.x, position.y)
+                }
+            })
+        }
+    };
+    ui.label("wall normal pressure");
+    Plot::new("pressure")
+        .height(0.55 * h)
+        .legend(Legend::default())
+        .x_axis_label("p [kPa]")
+        .y_axis_label("z [m]")
+        .label_formatter(hover("kPa", "m"))
+        .show(ui, |plot| {
+            for (name, colour, pts) in pressure_curves(model) {
+                plot.line(Line::new(name, PlotPoints::from(pts)).color(colour).width(2.0));
+            }
+        });
+    let update = model.current_update();
+    egui::CollapsingHeader::new("wall shear").default_open(false).show(ui, |ui| {
+        Plot::new("shear").height(0.2 * h).x_axis_label("τ [kPa]").y_axis_label("z [m]").show(ui, |plot| {
+            if let Some(u) = update {
+                let s = &u.snapshot;
+                plot.line(
+                    Line::new("simulated now", PlotPoints::from(profile_points(&s.wall_now, true)))
+                        .color(theme::SIM_NOW),
+                );
+                if let Some(f) = &s.wall_filling {
+                    plot.line(
+                        Line::new("simulated filling", PlotPoints::from(profile_points(f, true)))
+                            .color(theme::SIM_FILL),
+                    );
+                }
+            }
+        });
+    });
+    ui.label("mass out");
+    Plot::new("discharge")
+        .legend(Legend::default())
+        .x_axis_label("t [s]")
+        .y_axis_label("m [kg]")
+        .label_formatter(hover("s", "kg"))
+        .show(ui, |plot| {
+            let series: Vec<[f64; 2]> = update
+                .filter(|u| u.rung != siloscope_solvers::engine::Rung::Analytic)
+                .map(|u| u.snapshot.discharge_series.iter().map(|&(t, m)| [t, m]).collect())
+                .unwrap_or_default();
+            let t_end = series.last().map_or(model.curves.t_empty_s.min(60.0), |p| p[0].max(1e-3));
+            let b = model.curves.beverloo_kg_s;
+            plot.line(
+                Line::new("Beverloo", PlotPoints::from(vec![[0.0, 0.0], [t_end, b * t_end]]))
+                    .color(theme::BEVERLOO),
+            );
+            if !series.is_empty() {
+                plot.line(Line::new("simulated", PlotPoints::from(series)).color(theme::SIM_NOW).width(2.0));
+            }
+        });
+}

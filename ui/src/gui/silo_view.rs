@@ -1,0 +1,264 @@
+//! `SiloView`: the silo's cross-section to scale — walls, hopper, outlet, the insert (drag it up and
+//! down; its rim handle sets the diameter), the material coloured by speed with a colour bar, FEM
+//! tracer layers on the left half, the flow channel, the named levels. Wheel: zoom; right drag: pan;
+//! double click: reset.
+
+use egui::{Align2, Color32, FontId, Mesh, Pos2, Rect, Sense, Shape, Stroke, Vec2, pos2, vec2};
+use siloscope_solvers::engine::Material;
+use siloscope_solvers::scene::Geometry;
+
+use super::theme;
+use crate::tui::App;
+
+/// What the pointer is dragging in the silo view.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Drag {
+    None,
+    /// The insert, grabbed this far (m) above its widest section.
+    InsertHeight {
+        grab_dz: f64,
+    },
+    /// The insert's rim handle.
+    InsertDiameter,
+}
+
+/// The silo view's own state: zoom, pan and the drag in progress.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SiloView {
+    /// Magnification over the fitted view, 0.5–20.
+    pub zoom: f32,
+    /// Offset of the view in screen points.
+    pub pan: Vec2,
+    pub drag: Drag,
+    /// The transform of the last frame drawn (where the silo is on screen), for tools and tests.
+    pub last: Option<Transform>,
+}
+
+impl Default for SiloView {
+    fn default() -> Self {
+        SiloView { zoom: 1.0, pan: Vec2::ZERO, drag: Drag::None, last: None }
+    }
+}
+
+/// Metres to screen points: x = centre + r·s, y = bottom − z·s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transform {
+    pub origin: Pos2,
+    /// Points per metre.
+    pub scale: f32,
+}
+
+impl Transform {
+    pub fn to_screen(&self, r: f64, z: f64) -> Pos2 {
+        pos2(self.origin.x + r as f32 * self.scale, self.origin.y - z as f32 * self.scale)
+    }
+    pub fn to_world(&self, p: Pos2) -> (f64, f64) {
+        (((p.x - self.origin.x) / self.scale) as f64, ((self.origin.y - p.y) / self.scale) as f64)
+    }
+}
+
+/// The transform that fits the silo into `rect` at `zoom`, shifted by `pan`.
+pub fn fit(g: &Geometry, rect: Rect, zoom: f32, pan: Vec2) -> Transform {
+    let margin = 24.0;
+    let w = (rect.width() - 2.0 * margin).max(10.0);
+    let h = (rect.height() - 2.0 * margin).max(10.0);
+    let top = g.top_z().max(g.surface_z()) as f32;
+    let scale = (w / (2.0 * g.radius_m as f32)).min(h / top.max(1e-3)) * zoom;
+    let origin = pos2(rect.center().x, rect.center().y + 0.5 * top * scale) + pan;
+    Transform { origin, scale }
+}
+
+impl SiloView {
+    /// Draws the view into the rest of `ui` and applies drags to `model`'s insert.
+    pub fn ui(&mut self, ui: &mut egui::Ui, model: &mut App) {
+        let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
+        let rect = response.rect;
+        let g = model.scene.geometry.clone();
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.zoom = (self.zoom * (1.0 + scroll * 0.002)).clamp(0.5, 20.0);
+            }
+        }
+        if response.double_clicked() {
+            *self = SiloView::default();
+        }
+        if response.dragged_by(egui::PointerButton::Secondary) {
+            self.pan += response.drag_delta();
+        }
+        let t = fit(&g, rect, self.zoom, self.pan);
+        self.last = Some(t);
+        self.drag_insert(&response, &t, model);
+        let g = model.scene.geometry.clone();
+        painter.rect_filled(rect, 0.0, ui.visuals().extreme_bg_color);
+        let snapshot = model.current_update().map(|u| u.snapshot.clone());
+        let v_max = draw_material(&painter, &t, snapshot.as_ref().map(|s| &s.material));
+        if let Some(s) = &snapshot {
+            for d in &s.tracers {
+                let c = if d.band % 2 == 0 { theme::TRACER_LIGHT } else { theme::TRACER_DARK };
+                painter.circle_filled(t.to_screen(-d.r_m, d.z_m), 1.6, c);
+            }
+        }
+        draw_walls(&painter, &t, &g);
+        let channel = match &snapshot {
+            Some(s) if !s.flow_channel.is_empty() => s.flow_channel.clone(),
+            _ => model.curves.flow_channel.clone(),
+        };
+        for side in [-1.0, 1.0] {
+            let pts: Vec<Pos2> = channel.iter().map(|p| t.to_screen(side * p[0], p[1])).collect();
+            painter.add(Shape::line(pts, Stroke::new(2.0, theme::FLOW_CHANNEL)));
+        }
+        draw_insert(&painter, &t, &g, self.drag != Drag::None);
+        for l in &model.scene.levels {
+            let r = g.wall_radius_at(l.z_m);
+            let p = t.to_screen(r, l.z_m);
+            painter.line_segment([p, p + vec2(8.0, 0.0)], Stroke::new(1.5, theme::LEVEL));
+            painter.text(
+                p + vec2(10.0, 0.0),
+                Align2::LEFT_CENTER,
+                &l.name,
+                FontId::proportional(12.0),
+                theme::LEVEL,
+            );
+        }
+        if v_max > 0.0 {
+            colour_bar(&painter, rect, v_max);
+        }
+        let hover = response.hover_pos().map(|p| t.to_world(p));
+        if let Some((r, z)) = hover {
+            painter.text(
+                rect.left_top() + vec2(8.0, 8.0),
+                Align2::LEFT_TOP,
+                format!("r = {:.3} m, z = {:.3} m", r.abs(), z),
+                FontId::monospace(12.0),
+                ui.visuals().text_color(),
+            );
+        }
+    }
+
+    fn drag_insert(&mut self, response: &egui::Response, t: &Transform, model: &mut App) {
+        let Some(ins) = model.scene.geometry.insert.clone() else {
+            self.drag = Drag::None;
+            return;
+        };
+        if response.drag_started_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let (r, z) = t.to_world(p);
+            let rim = t.to_screen(0.5 * ins.diameter_m * r.signum(), ins.height_m);
+            let outline = ins.outline();
+            let (z_lo, z_hi) = outline
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| (a.min(q[1]), b.max(q[1])));
+            self.drag = if rim.distance(p) < 10.0 {
+                Drag::InsertDiameter
+            } else if r.abs() <= 0.5 * ins.diameter_m + 6.0 / t.scale as f64
+                && z >= z_lo - 6.0 / t.scale as f64
+                && z <= z_hi
+            {
+                Drag::InsertHeight { grab_dz: z - ins.height_m }
+            } else {
+                Drag::None
+            };
+        }
+        if response.dragged_by(egui::PointerButton::Primary)
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let (r, z) = t.to_world(p);
+            match self.drag {
+                Drag::InsertHeight { grab_dz } => model.set_insert_height(z - grab_dz),
+                Drag::InsertDiameter => model.set_insert_diameter(2.0 * r.abs()),
+                Drag::None => {}
+            }
+        }
+        if response.drag_stopped() {
+            self.drag = Drag::None;
+        }
+    }
+}
+
+/// Paints the mesh or the particles coloured by speed; returns the speed of the top of the scale.
+fn draw_material(painter: &egui::Painter, t: &Transform, material: Option<&Material>) -> f64 {
+    let mut mesh = Mesh::default();
+    let v_max = match material {
+        Some(Material::Mesh { nodes, quads, speed_m_s }) => {
+            let v_max = speed_m_s.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
+            for (q, v) in quads.iter().zip(speed_m_s) {
+                let c = theme::speed(*v, v_max);
+                // the right half: the mesh as it is; the left half carries the tracers over it
+                for side in [1.0, -1.0] {
+                    let base = mesh.vertices.len() as u32;
+                    for &n in q {
+                        let p = nodes[n as usize];
+                        let c = if side < 0.0 { c.gamma_multiply(0.45) } else { c };
+                        mesh.colored_vertex(t.to_screen(side * p[0], p[1]), c);
+                    }
+                    mesh.add_triangle(base, base + 1, base + 2);
+                    mesh.add_triangle(base, base + 2, base + 3);
+                }
+            }
+            v_max
+        }
+        Some(Material::Particles(dots)) => {
+            let v_max = dots.iter().map(|d| d.speed_m_s).filter(|v| v.is_finite()).fold(0.0, f64::max);
+            for d in dots {
+                let c = theme::speed(d.speed_m_s, v_max);
+                let half = (d.radius_m as f32 * t.scale).max(0.8);
+                for side in [1.0, -1.0] {
+                    let p = t.to_screen(side * d.r_m, d.z_m);
+                    mesh.add_colored_rect(Rect::from_center_size(p, Vec2::splat(2.0 * half)), c);
+                }
+            }
+            v_max
+        }
+        _ => 0.0,
+    };
+    painter.add(Shape::mesh(mesh));
+    v_max
+}
+
+fn draw_walls(painter: &egui::Painter, t: &Transform, g: &Geometry) {
+    let r = g.radius_m;
+    let r_o = 0.5 * g.outlet_diameter();
+    let zt = g.transition_z();
+    let stroke = Stroke::new(3.0, theme::WALL);
+    for side in [-1.0, 1.0] {
+        let pts =
+            vec![t.to_screen(side * r_o, 0.0), t.to_screen(side * r, zt), t.to_screen(side * r, g.top_z())];
+        painter.add(Shape::line(pts, stroke));
+    }
+    painter.line_segment([t.to_screen(-r_o, 0.0), t.to_screen(r_o, 0.0)], Stroke::new(3.0, theme::OUTLET));
+    let s = g.surface_z();
+    painter.line_segment([t.to_screen(-r, s), t.to_screen(r, s)], Stroke::new(1.0, theme::WALL));
+}
+
+fn draw_insert(painter: &egui::Painter, t: &Transform, g: &Geometry, active: bool) {
+    let Some(ins) = &g.insert else { return };
+    let half = ins.outline();
+    // the whole section: down the right side, back up the left
+    let mut pts: Vec<Pos2> = half.iter().map(|p| t.to_screen(p[0], p[1])).collect();
+    pts.extend(half.iter().rev().map(|p| t.to_screen(-p[0], p[1])));
+    let fill = if active { theme::INSERT } else { theme::INSERT.gamma_multiply(0.8) };
+    painter.add(Shape::convex_polygon(pts, fill, Stroke::new(1.5, Color32::WHITE)));
+    let rim = t.to_screen(0.5 * ins.diameter_m, ins.height_m);
+    painter.circle(rim, 5.0, Color32::WHITE, Stroke::new(1.5, theme::INSERT));
+}
+
+fn colour_bar(painter: &egui::Painter, rect: Rect, v_max: f64) {
+    let w = 12.0;
+    let h = (rect.height() * 0.4).max(60.0);
+    let x = rect.right() - w - 46.0;
+    let y0 = rect.top() + 30.0;
+    let steps = 24;
+    for k in 0..steps {
+        let f = 1.0 - k as f64 / (steps - 1) as f64;
+        let r =
+            Rect::from_min_size(pos2(x, y0 + k as f32 * h / steps as f32), vec2(w, h / steps as f32 + 0.5));
+        painter.rect_filled(r, 0.0, theme::speed(f * v_max, v_max));
+    }
+    let font = FontId::proportional(11.0);
+    let c = theme::WALL;
+    painter.text(pos2(x + w + 4.0, y0), Align2::LEFT_TOP, format!("{v_max:.2}"), font.clone(), c);
+    painter.text(pos2(x + w + 4.0, y0 + h), Align2::LEFT_BOTTOM, "0 m/s", font.clone(), c);
+    painter.text(pos2(x, y0 - 4.0), Align2::LEFT_BOTTOM, "speed", font, c);
+}

@@ -1,0 +1,160 @@
+//! The window driven as a user would, headless (egui_kittest): the insert slider and a drag of the
+//! insert in the silo view move the insert, redraw the insert-aware curve at once and restart the
+//! engine's run; the rung and the preset pickers switch; a what-if sweep fills its plots; and one
+//! rendered frame (wgpu on a software adapter) shows real content.
+#![cfg(feature = "gui")]
+
+use std::time::{Duration, Instant};
+
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use siloscope_solvers::engine::Rung;
+use siloscope_solvers::scene::resolve_preset;
+use siloscope_ui::gui::{GuiApp, pressure_curves};
+
+fn window(preset: &str, rung: Rung) -> Harness<'static, GuiApp> {
+    let app = GuiApp::new(resolve_preset(preset).unwrap(), rung);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GuiApp| app.ui(ui), app);
+    h.run_steps(3);
+    h
+}
+
+/// The kinematic (insert-aware) curve the pressure plot draws.
+fn kinematic(h: &Harness<'_, GuiApp>) -> Vec<[f64; 2]> {
+    pressure_curves(&h.state().model).into_iter().find(|c| c.0.starts_with("kinematic")).unwrap().2
+}
+
+/// Steps the window until the engine reports a run of a later generation than `after` for the
+/// scene shown; returns that generation.
+fn wait_for_restart(h: &mut Harness<'_, GuiApp>, after: u64) -> u64 {
+    let t0 = Instant::now();
+    while t0.elapsed() < Duration::from_secs(10) {
+        h.step();
+        let app = h.state();
+        if let Some(u) = app.model.update.as_ref()
+            && u.generation > after
+            && u.scene == app.model.scene
+        {
+            return u.generation;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    panic!("the engine did not restart the run");
+}
+
+/// Edinburgh's flat floor (funnel flow: the insert moves the effective transition): switching the
+/// insert on and moving the height slider changes the kinematic curve in the same frame, and the
+/// engine restarts its run with the moved insert.
+#[test]
+fn the_height_slider_moves_the_insert_redraws_the_curve_and_restarts_the_run() {
+    let mut h = window("edinburgh-flat", Rung::Analytic);
+    h.get_by_label("insert in the silo").click();
+    h.run_steps(2);
+    let z0 = h.state().model.scene.geometry.insert.as_ref().expect("insert on").height_m;
+    let g0 = wait_for_restart(&mut h, 0);
+    let before = kinematic(&h);
+    h.get_by_role_and_label(Role::Slider, "height [m]").set_value_accesskit(z0 + 1.0);
+    h.run_steps(2);
+    let z1 = h.state().model.scene.geometry.insert.as_ref().unwrap().height_m;
+    assert!((z1 - (z0 + 1.0)).abs() < 1e-9, "{z0} → {z1}");
+    assert_ne!(kinematic(&h), before, "the insert-aware curve follows the slider at once");
+    wait_for_restart(&mut h, g0);
+}
+
+/// Dragging the insert upwards in Edinburgh's silo view raises it, redraws the insert-aware
+/// pressure curve in the same frame and restarts the run.
+#[test]
+fn dragging_the_insert_in_the_silo_restarts_the_run_and_changes_the_plot() {
+    let mut h = window("edinburgh-flat", Rung::Analytic);
+    h.get_by_label("insert in the silo").click();
+    h.run_steps(2);
+    let g0 = wait_for_restart(&mut h, 0);
+    let ins = h.state().model.scene.geometry.insert.clone().unwrap();
+    let t = h.state().silo.last.expect("the silo view was drawn");
+    let start = t.to_screen(0.0, ins.height_m + 0.02);
+    let before = kinematic(&h);
+    h.hover_at(start);
+    h.step();
+    h.drag_at(start);
+    h.step();
+    for k in 1..=6 {
+        h.hover_at(start - egui::vec2(0.0, 10.0 * k as f32));
+        h.step();
+    }
+    h.drop_at(start - egui::vec2(0.0, 60.0));
+    h.step();
+    let z1 = h.state().model.scene.geometry.insert.as_ref().unwrap().height_m;
+    let expected = ins.height_m + 60.0 / t.scale as f64;
+    assert!(
+        (z1 - expected).abs() < 0.25 * (expected - ins.height_m),
+        "{} → {z1} (expected about {expected})",
+        ins.height_m
+    );
+    assert_ne!(kinematic(&h), before, "the pressure plot's insert-aware curve moved with the drag");
+    wait_for_restart(&mut h, g0);
+}
+
+/// The rung buttons and the preset picker: the FEM rung starts a run with a mesh, and picking
+/// another preset loads its scene and restarts the engine on it.
+#[test]
+fn the_rung_buttons_and_the_preset_picker_switch_the_run() {
+    let mut h = window("classroom", Rung::Analytic);
+    let g0 = wait_for_restart(&mut h, 0);
+    h.get_by_label("fem").click();
+    h.step();
+    assert_eq!(h.state().model.rung, Rung::Fem);
+    let g1 = wait_for_restart(&mut h, g0);
+    assert_eq!(h.state().model.update.as_ref().unwrap().rung, Rung::Fem);
+    h.get_by_label("preset").click();
+    h.run_steps(2);
+    h.get_by_label("edinburgh-flat").click();
+    h.run_steps(2);
+    assert_eq!(h.state().model.scene.name, "edinburgh-flat");
+    wait_for_restart(&mut h, g1);
+}
+
+/// The what-if tab runs the analytic sweep of the insert height (six heights and the silo
+/// without insert) through the sweep library and fills its four plots' points.
+#[test]
+fn the_what_if_tab_runs_a_sweep_and_fills_its_plots() {
+    let mut h = window("corn-hopper-insert", Rung::Analytic);
+    h.get_by_label("what-if").click();
+    h.run_steps(2);
+    h.get_by_label("run sweep").click();
+    let t0 = Instant::now();
+    while h.state().whatif.rows.len() < 7 && t0.elapsed() < Duration::from_secs(10) {
+        h.step();
+    }
+    h.step();
+    let w = &h.state().whatif;
+    assert_eq!(w.rows.len(), 7, "six heights and the silo without insert");
+    assert_eq!(w.points(siloscope_ui::gui::PANELS[0].value).len(), 6);
+    let heights: Vec<f64> = w.points(siloscope_ui::gui::PANELS[3].value).iter().map(|p| p[0]).collect();
+    assert!((heights[0] - w.from_m).abs() < 1e-9 && (heights[5] - w.to_m).abs() < 1e-9, "{heights:?}");
+}
+
+/// One frame rendered by wgpu (a software adapter in CI): the picture is not blank — the silo
+/// view's magenta insert and the plot lines are there.
+#[test]
+fn a_rendered_frame_shows_the_silo_and_the_plots() {
+    let app = GuiApp::new(resolve_preset("corn-hopper-insert").unwrap(), Rung::Analytic);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .wgpu()
+        .build_ui_state(|ui, app: &mut GuiApp| app.ui(ui), app);
+    h.run_steps(4);
+    let img = h.render().expect("a wgpu render");
+    let px = |c: [u8; 3]| {
+        img.pixels().filter(|p| (0..3).all(|k| (i32::from(p[k]) - i32::from(c[k])).abs() < 40)).count()
+    };
+    let insert = px([200, 60, 200]);
+    assert!(insert > 200, "{insert} insert-coloured pixels");
+    let distinct: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| [p[0], p[1], p[2]]).collect();
+    assert!(distinct.len() > 50, "only {} colours: a blank frame?", distinct.len());
+    if let Ok(dir) = std::env::var("SILOSCOPE_SCREENSHOT_DIR") {
+        img.save(std::path::Path::new(&dir).join("gui-test-frame.png")).unwrap();
+    }
+}
