@@ -132,6 +132,8 @@ fn the_what_if_tab_runs_a_sweep_and_fills_its_plots() {
     let w = &h.state().whatif;
     assert_eq!(w.rows.len(), 7, "six heights and the silo without insert");
     assert_eq!(w.points(siloscope_ui::gui::PANELS[0].value).len(), 6);
+    let reference = w.rows.iter().find(|r| !r.case.insert).expect("the silo without insert");
+    assert!((siloscope_ui::gui::PANELS[0].value)(reference).is_some(), "{reference:?}");
     let heights: Vec<f64> = w.points(siloscope_ui::gui::PANELS[3].value).iter().map(|p| p[0]).collect();
     assert!((heights[0] - w.from_m).abs() < 1e-9 && (heights[5] - w.to_m).abs() < 1e-9, "{heights:?}");
 }

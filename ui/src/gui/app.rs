@@ -246,6 +246,9 @@ impl GuiApp {
                 Some(u) if u.starting => {
                     ui.label("starting…");
                 }
+                Some(u) if u.rung == Rung::Analytic => {
+                    ui.label("closed form: the curves follow every change at once");
+                }
                 Some(u) => {
                     let s = &u.snapshot;
                     ui.label(format!(

@@ -43,16 +43,53 @@ pub fn run_window(opts: &WindowOptions) -> Result<(), String> {
     eframe::run_native(
         "siloscope",
         native,
-        Box::new(move |_cc| Ok(Box::new(Window(GuiApp::new(scene, rung))) as Box<dyn eframe::App>)),
+        Box::new(move |_cc| {
+            Ok(Box::new(Window(GuiApp::new(scene, rung), FrameStats::default())) as Box<dyn eframe::App>)
+        }),
     )
     .map_err(|e| format!("cannot open the window: {e}"))
 }
 
-/// The eframe shell around [`GuiApp`].
-struct Window(GuiApp);
+/// The eframe shell around [`GuiApp`]; with `SILOSCOPE_FRAME_STATS` set it prints, every 300
+/// frames, the time spent drawing the frame's widgets and the interval between frames (the whole
+/// frame: widgets, tessellation, the renderer and the wait for the next repaint).
+struct Window(GuiApp, FrameStats);
+
+#[derive(Default)]
+struct FrameStats {
+    last: Option<std::time::Instant>,
+    draw_ms: Vec<f64>,
+    interval_ms: Vec<f64>,
+}
+
+fn mean_p99(v: &mut [f64]) -> (f64, f64) {
+    v.sort_by(f64::total_cmp);
+    let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+    (mean, v.get((v.len() * 99 / 100).min(v.len().saturating_sub(1))).copied().unwrap_or(0.0))
+}
 
 impl eframe::App for Window {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let start = std::time::Instant::now();
         self.0.ui(ui);
+        if std::env::var_os("SILOSCOPE_FRAME_STATS").is_none() {
+            return;
+        }
+        let s = &mut self.1;
+        s.draw_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        if let Some(last) = s.last {
+            s.interval_ms.push((start - last).as_secs_f64() * 1e3);
+        }
+        s.last = Some(start);
+        if s.draw_ms.len() >= 300 {
+            let (d, dp) = mean_p99(&mut s.draw_ms);
+            let (i, ip) = mean_p99(&mut s.interval_ms);
+            eprintln!(
+                "{} frames: widgets mean {d:.2} ms, p99 {dp:.2} ms; frame interval mean {i:.1} ms, p99 {ip:.1} ms",
+                s.draw_ms.len()
+            );
+            s.draw_ms.clear();
+            s.interval_ms.clear();
+        }
     }
 }

@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 
 use crossbeam_channel::{Receiver, unbounded};
-use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, Points};
+use egui_plot::{HLine, Line, Plot, PlotPoints, Points};
 use siloscope_solvers::engine::{RunOptions, Rung};
 use siloscope_solvers::scene::{Resolution, Scene};
 use siloscope_solvers::sweep::{CaseRow, CaseStatus, Parameter, SweepEvent, SweepSpec, Vary, run_sweep};
@@ -182,27 +182,25 @@ impl WhatIf {
                 format!("case {}: {}", r.case.index + 1, r.reason.clone().unwrap_or_default()),
             );
         }
-        let h = ((ui.available_height() - 40.0) / 4.0).max(80.0);
+        ui.small("green: with the insert, by height; grey line: the silo without it");
+        // four plots, each under its title line
+        let h = ((ui.available_height() - 4.0 * 24.0) / 4.0).max(70.0);
         for panel in PANELS {
             ui.label(format!("{} [{}]", panel.title, panel.unit));
             let pts: Vec<[f64; 2]> = self.points(panel.value);
             let reference =
                 self.rows.iter().find(|r| !r.case.insert && r.status == CaseStatus::Ok).and_then(panel.value);
-            Plot::new(panel.title)
-                .height(h)
-                .legend(Legend::default())
-                .x_axis_label("insert height [m]")
-                .show(ui, |plot| {
-                    if let Some(y) = reference {
-                        plot.hline(HLine::new("without the insert", y).color(theme::SIM_FILL));
-                    }
-                    plot.line(
-                        Line::new("with the insert", PlotPoints::from(pts.clone())).color(theme::SIM_AVG),
-                    );
-                    plot.points(
-                        Points::new("cases", PlotPoints::from(pts)).radius(4.0).color(theme::SIM_AVG),
-                    );
-                });
+            let mut chart = Plot::new(panel.title).height(h).x_axis_label("insert height [m]");
+            if let Some(y) = reference {
+                chart = chart.include_y(y);
+            }
+            chart.show(ui, |plot| {
+                if let Some(y) = reference {
+                    plot.hline(HLine::new("without the insert", y).color(theme::SIM_FILL));
+                }
+                plot.line(Line::new("with the insert", PlotPoints::from(pts.clone())).color(theme::SIM_AVG));
+                plot.points(Points::new("cases", PlotPoints::from(pts)).radius(4.0).color(theme::SIM_AVG));
+            });
         }
     }
 
