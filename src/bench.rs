@@ -17,6 +17,15 @@ struct Case {
     rung: Rung,
     resolution: Resolution,
     until: f64,
+    /// The DEM's cheaper models of the same scene: a periodic wedge of this angle, degrees, and a
+    /// coarse-graining factor (`None`: the scene's own).
+    wedge_cg: Option<(f64, f64)>,
+}
+
+impl Case {
+    fn new(preset: &'static str, rung: Rung, resolution: Resolution, until: f64) -> Case {
+        Case { preset, rung, resolution, until, wedge_cg: None }
+    }
 }
 
 /// What a case cost and how far it was from its reference.
@@ -33,14 +42,18 @@ struct Row {
 fn cases(quick: bool) -> Vec<Case> {
     use Resolution::*;
     let mut v = vec![
-        Case { preset: "edinburgh-flat", rung: Rung::Fem, resolution: Coarse, until: 0.0 },
-        Case { preset: "classroom", rung: Rung::Dem, resolution: Coarse, until: 0.6 },
-        Case { preset: "classroom", rung: Rung::Fem, resolution: Coarse, until: 0.3 },
+        Case::new("edinburgh-flat", Rung::Fem, Coarse, 0.0),
+        Case::new("classroom", Rung::Dem, Coarse, 0.6),
+        Case::new("classroom", Rung::Fem, Coarse, 0.3),
     ];
     if !quick {
-        v.push(Case { preset: "edinburgh-flat", rung: Rung::Fem, resolution: Medium, until: 0.0 });
-        v.push(Case { preset: "edinburgh-flat", rung: Rung::Fem, resolution: Coarse, until: 0.1 });
-        v.push(Case { preset: "spheres-200-30", rung: Rung::Dem, resolution: Coarse, until: 0.8 });
+        v.push(Case::new("edinburgh-flat", Rung::Fem, Medium, 0.0));
+        v.push(Case::new("edinburgh-flat", Rung::Fem, Coarse, 0.1));
+        v.push(Case::new("spheres-200-30", Rung::Dem, Coarse, 0.8));
+        // the ladder of cheaper particle models of the same scene, against the same references
+        for wedge_cg in [(90.0, 1.0), (90.0, 1.2), (90.0, 1.4)] {
+            v.push(Case { wedge_cg: Some(wedge_cg), ..Case::new("spheres-200-30", Rung::Dem, Coarse, 0.8) });
+        }
     }
     v
 }
@@ -60,9 +73,13 @@ fn filling_error(scene: &Scene, snap: &Snapshot) -> Option<f64> {
         .reduce(f64::max)
 }
 
-fn run_case(c: &Case) -> Result<Row, String> {
+fn run_case(c: &Case) -> Result<Vec<Row>, String> {
     let mut scene = resolve_preset(c.preset).map_err(|e| e.to_string())?;
     scene.numerics.resolution = c.resolution;
+    if let Some((wedge, cg)) = c.wedge_cg {
+        scene.numerics.sector_angle_deg = wedge;
+        scene.numerics.coarse_grain_factor = cg;
+    }
     let opts = RunOptions { resolution: Some(c.resolution), until_fraction: c.until, discharge_time_s: None };
     let mut solver = make_solver(c.rung, &scene, &opts)?;
     let start = Instant::now();
@@ -75,11 +92,12 @@ fn run_case(c: &Case) -> Result<Row, String> {
     let wall_s = start.elapsed().as_secs_f64();
     let snap = solver.snapshot();
     let label = format!(
-        "{} {} {:?}{}",
+        "{} {} {:?}{}{}",
         c.rung.name(),
         c.preset,
         c.resolution,
-        if c.until > 0.0 { format!(" to {:.0} %", 100.0 * c.until) } else { String::new() }
+        if c.until > 0.0 { format!(" to {:.0} %", 100.0 * c.until) } else { String::new() },
+        c.wedge_cg.map_or(String::new(), |(w, cg)| format!(" wedge {w:.0}° cg {cg}"))
     );
     let metric = |k: &str| snap.metrics.get(k).copied();
     // a discharge case measures its outflow: the steady rate against Beverloo's
@@ -136,12 +154,99 @@ fn run_case(c: &Case) -> Result<Row, String> {
         }
         Rung::Analytic => (None, None, "—", String::new()),
     };
-    Ok(Row { label, wall_s, steps: snap.steps, work_per_s, error, reference, note })
+    let mut rows =
+        vec![Row { label: label.clone(), wall_s, steps: snap.steps, work_per_s, error, reference, note }];
+    // Wang, Lu & Ooi (2015, Powder Technol. 282, 43–54): the flow channel meets the wall at about 0.7 m
+    if c.rung == Rung::Fem && c.preset == "edinburgh-flat" && c.until > 0.0 {
+        let fcb = siloscope_solvers::engine::RunFigures::of(&scene, &snap).flow_channel;
+        rows.push(Row {
+            label: format!("{label} flow channel"),
+            wall_s,
+            steps: snap.steps,
+            work_per_s,
+            error: fcb.map(|f| (f.median_m / 0.7 - 1.0).abs()),
+            reference: "Wang, Lu & Ooi 2015: flow channel meets the wall at 0.7 m",
+            note: fcb.map_or("no steady window met the wall".into(), |f| {
+                format!("steady median {:.2} m ({:.2}–{:.2})", f.median_m, f.min_m, f.max_m)
+            }),
+        });
+    }
+    // the same scene run by LIGGGHTS (tools/liggghts): the rate against its recorded curve
+    if c.rung == Rung::Dem && c.preset == "spheres-200-30" {
+        let fit = steady_rate(&snap.discharge_series, snap.mass_total_kg, 0.2, 0.8).map(|f| f.rate_kg_s);
+        let reference_rate = liggghts_spheres_rate()?;
+        rows.push(Row {
+            label: format!("{label} vs LIGGGHTS"),
+            wall_s,
+            steps: snap.steps,
+            work_per_s,
+            error: fit.map(|r| (r / reference_rate - 1.0).abs()),
+            reference: "LIGGGHTS 3.8.0, same scene (tools/liggghts/results)",
+            note: format!("{:.4} kg/s vs {reference_rate:.4}", fit.unwrap_or(f64::NAN)),
+        });
+    }
+    Ok(rows)
 }
 
-/// The analytic rung: evaluations of the whole wall profile per second on each preset.
+/// The mass-out curve LIGGGHTS recorded for `spheres-200-30` and the mass it started with, as
+/// kept in `tools/liggghts/results` with the deck that produced it.
+const LIGGGHTS_SPHERES_CURVE: &str =
+    include_str!("../tools/liggghts/results/liggghts-spheres-200-30-discharge.csv");
+const LIGGGHTS_SPHERES_SUMMARY: &str = include_str!("../tools/liggghts/results/liggghts-spheres-200-30.txt");
+
+/// LIGGGHTS' steady rate on `spheres-200-30`, kg/s: the same least-squares fit between 20 % and
+/// 80 % discharged as siloscope's, on its recorded curve.
+fn liggghts_spheres_rate() -> Result<f64, String> {
+    let total: f64 = LIGGGHTS_SPHERES_SUMMARY
+        .split("mass ")
+        .nth(1)
+        .and_then(|t| t.split_whitespace().next())
+        .and_then(|t| t.parse().ok())
+        .ok_or("the LIGGGHTS summary has no total mass")?;
+    let mut reader = csv::Reader::from_reader(LIGGGHTS_SPHERES_CURVE.as_bytes());
+    let series: Vec<(f64, f64)> = reader
+        .records()
+        .filter_map(Result::ok)
+        .filter_map(|r| Some((r.get(0)?.parse().ok()?, r.get(1)?.parse().ok()?)))
+        .collect();
+    steady_rate(&series, total, 0.2, 0.8)
+        .map(|f| f.rate_kg_s)
+        .ok_or_else(|| "the LIGGGHTS curve has no steady part".into())
+}
+
+/// The analytic rung: two worked examples computed by hand (to three significant figures: a
+/// rounding error up to 0.25 % is the reference's own), and evaluations of the whole wall profile
+/// per second on each preset.
 fn analytic_rows() -> Vec<Row> {
+    use siloscope_solvers::analytic::{discharge_rate, janssen};
     let mut rows = Vec::new();
+    let timed = |f: &dyn Fn() -> f64| {
+        let start = Instant::now();
+        let v = std::hint::black_box(f());
+        (v, start.elapsed().as_secs_f64())
+    };
+    // J1: d_c 4 m, γ 9 kN/m³, K 0.54, μ 0.4, z 10 m → p_hf 19.9 kPa
+    let (p_hf, t) = timed(&|| janssen::janssen(1.0, 9.0, 0.54, 0.4, 10.0).p_hf);
+    rows.push(Row {
+        label: "analytic worked example J1 (Janssen)".into(),
+        wall_s: t,
+        steps: 1,
+        work_per_s: None,
+        error: Some((p_hf / 19.9 - 1.0).abs()),
+        reference: "hand calculation, 3 significant figures",
+        note: format!("p_hf {p_hf:.3} kPa vs 19.9"),
+    });
+    // B1: Beverloo, ρ_b 1600 kg/m³, D_0 0.10 m, d 2 mm, C 0.58, k 1.5 → 8.52 kg/s
+    let (w, t) = timed(&|| discharge_rate::beverloo(0.58, 1600.0, 0.10, 1.5, 0.002));
+    rows.push(Row {
+        label: "analytic worked example B1 (Beverloo)".into(),
+        wall_s: t,
+        steps: 1,
+        work_per_s: None,
+        error: Some((w / 8.52 - 1.0).abs()),
+        reference: "hand calculation, 3 significant figures",
+        note: format!("{w:.3} kg/s vs 8.52"),
+    });
     for name in ["edinburgh-flat", "leon-wheat"] {
         let Ok(scene) = resolve_preset(name) else { continue };
         let model = AnalyticModel::new(&scene);
@@ -268,7 +373,7 @@ pub fn bench(quick: bool, out: &Path) -> Result<(), String> {
             continue;
         }
         match run_case(&c) {
-            Ok(r) => rows.push(r),
+            Ok(r) => rows.extend(r),
             Err(e) => {
                 eprintln!("failed: {} {}: {e}", c.rung.name(), c.preset);
                 failed.push(format!("{} {}: {e}", c.rung.name(), c.preset));
@@ -304,6 +409,14 @@ pub fn bench(quick: bool, out: &Path) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The LIGGGHTS reference kept in the repository: our fit of its recorded mass-out curve gives
+    /// the rate its own analysis script printed (1.1879 kg/s, 20–80 % discharged).
+    #[test]
+    fn the_liggghts_reference_rate_is_the_one_its_log_reports() {
+        let rate = liggghts_spheres_rate().unwrap();
+        assert!((rate - 1.1879).abs() < 5e-4, "{rate}");
+    }
 
     /// A note or reference with commas and quotes stays one field: every row of `bench.csv` has the
     /// header's width and reads back the text it was given.
