@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use plotters::prelude::*;
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, make_solver};
+use siloscope_solvers::engine::{RunFigures, RunOptions, Rung, Snapshot, make_solver};
 use siloscope_solvers::probes::steady_rate;
 use siloscope_solvers::scene::{Resolution, Scene, resolve_preset};
 
@@ -20,11 +20,13 @@ struct Case {
     /// The DEM's cheaper models of the same scene: a periodic wedge of this angle, degrees, and a
     /// coarse-graining factor (`None`: the scene's own).
     wedge_cg: Option<(f64, f64)>,
+    /// Also runs the scene on the medium mesh and reports the difference (a FEM discharge).
+    medium_reference: bool,
 }
 
 impl Case {
     fn new(preset: &'static str, rung: Rung, resolution: Resolution, until: f64) -> Case {
-        Case { preset, rung, resolution, until, wedge_cg: None }
+        Case { preset, rung, resolution, until, wedge_cg: None, medium_reference: false }
     }
 }
 
@@ -49,6 +51,7 @@ fn cases(quick: bool) -> Vec<Case> {
     if !quick {
         v.push(Case::new("edinburgh-flat", Rung::Fem, Medium, 0.0));
         v.push(Case::new("edinburgh-flat", Rung::Fem, Coarse, 0.1));
+        v.push(Case { medium_reference: true, ..Case::new("classroom", Rung::Fem, Coarse, 0.3) });
         v.push(Case::new("spheres-200-30", Rung::Dem, Coarse, 0.8));
         // the ladder of cheaper particle models of the same scene, against the same references
         for wedge_cg in [(90.0, 1.0), (90.0, 1.2), (90.0, 1.4)] {
@@ -80,17 +83,7 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
         scene.numerics.sector_angle_deg = wedge;
         scene.numerics.coarse_grain_factor = cg;
     }
-    let opts = RunOptions { resolution: Some(c.resolution), until_fraction: c.until, discharge_time_s: None };
-    let mut solver = make_solver(c.rung, &scene, &opts)?;
-    let start = Instant::now();
-    while !solver.finished() {
-        if crate::STOP.load(std::sync::atomic::Ordering::SeqCst) {
-            return Err("interrupted".into());
-        }
-        solver.advance(Duration::from_millis(200));
-    }
-    let wall_s = start.elapsed().as_secs_f64();
-    let snap = solver.snapshot();
+    let (snap, wall_s) = simulate(&scene, c.rung, c.resolution, c.until)?;
     let label = format!(
         "{} {} {:?}{}{}",
         c.rung.name(),
@@ -156,9 +149,38 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
     };
     let mut rows =
         vec![Row { label: label.clone(), wall_s, steps: snap.steps, work_per_s, error, reference, note }];
+    // the same scene on the medium mesh: the steady discharge pressure at the named levels and the
+    // flow channel's height (the FEM's rate is imposed at its outlet, so it is no test of the model)
+    if c.medium_reference {
+        // the quick case already has this run against Beverloo: keep only the comparison
+        rows.clear();
+        let (fine, fine_wall) = simulate(&scene, c.rung, Resolution::Medium, c.until)?;
+        let (a, b) = (RunFigures::of(&scene, &snap), RunFigures::of(&scene, &fine));
+        let error = a
+            .levels
+            .iter()
+            .zip(&b.levels)
+            .filter_map(|(x, y)| Some((x.p_discharge_mean_kpa? / y.p_discharge_mean_kpa? - 1.0).abs()))
+            .reduce(f64::max);
+        let fcb =
+            |f: &RunFigures| f.flow_channel.map_or("none".to_string(), |c| format!("{:.3} m", c.median_m));
+        rows.push(Row {
+            label: format!("{label} vs Medium"),
+            wall_s,
+            steps: snap.steps,
+            work_per_s,
+            error,
+            reference: "the same scene on the medium mesh (steady discharge pressure at the levels)",
+            note: format!(
+                "medium run {fine_wall:.1} s wall; flow channel at the wall {} vs {}",
+                fcb(&a),
+                fcb(&b)
+            ),
+        });
+    }
     // Wang, Lu & Ooi (2015, Powder Technol. 282, 43–54): the flow channel meets the wall at about 0.7 m
     if c.rung == Rung::Fem && c.preset == "edinburgh-flat" && c.until > 0.0 {
-        let fcb = siloscope_solvers::engine::RunFigures::of(&scene, &snap).flow_channel;
+        let fcb = RunFigures::of(&scene, &snap).flow_channel;
         rows.push(Row {
             label: format!("{label} flow channel"),
             wall_s,
@@ -186,6 +208,26 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
         });
     }
     Ok(rows)
+}
+
+/// Runs `rung` on `scene` at `resolution` to the discharged fraction `until`; the final snapshot
+/// and the wall time, s. Ctrl-C stops it with an error.
+fn simulate(
+    scene: &Scene,
+    rung: Rung,
+    resolution: Resolution,
+    until: f64,
+) -> Result<(Snapshot, f64), String> {
+    let opts = RunOptions { resolution: Some(resolution), until_fraction: until, discharge_time_s: None };
+    let mut solver = make_solver(rung, scene, &opts)?;
+    let start = Instant::now();
+    while !solver.finished() {
+        if crate::STOP.load(std::sync::atomic::Ordering::SeqCst) {
+            return Err("interrupted".into());
+        }
+        solver.advance(Duration::from_millis(200));
+    }
+    Ok((solver.snapshot(), start.elapsed().as_secs_f64()))
 }
 
 /// The mass-out curve LIGGGHTS recorded for `spheres-200-30` and the mass it started with, as

@@ -26,7 +26,7 @@ pub struct LevelFigures {
     pub p_fill_kpa: Option<f64>,
     /// Mean over the steady window.
     pub p_discharge_mean_kpa: Option<f64>,
-    /// Largest 2 s mean within the steady window (`probes::PEAK_WINDOW_S`).
+    /// Largest 2 s mean within the steady window (`probes::PEAK_WINDOW_S`), at least the mean.
     pub p_discharge_peak_kpa: Option<f64>,
 }
 

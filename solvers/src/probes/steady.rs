@@ -55,28 +55,25 @@ pub fn rate_over(series: &[(f64, f64)], window: SteadyWindow) -> Option<SteadyRa
 /// Wall normal pressure along the wall through a discharge, summed into bins of simulated time so
 /// that the mean over any window, and the peak of its 2 s means, can be read afterwards at bounded
 /// memory: bins start 0.25 s wide and double (pairs merged) whenever there would be more than 256.
+/// Heights are kept one by one: a profile may leave some out (the FEM drops the bands above the
+/// sinking free surface), and each height's mean counts the profiles that had it.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct WallHistory {
-    /// Band heights of the profiles, m.
+    /// Every height seen, m, increasing.
     z_m: Vec<f64>,
     /// Width of every bin, s (0 before the first profile).
     bin_s: f64,
-    /// Per bin: summed normal pressure per band, Pa, and the number of profiles summed.
-    bins: Vec<(Vec<f64>, u32)>,
+    /// Per bin and height: summed normal pressure, Pa, and the number of profiles summed.
+    bins: Vec<Vec<(f64, u32)>>,
 }
 
 impl WallHistory {
-    /// Adds the profile seen `t_s` after the outlet opened (profiles must share their heights; one
-    /// with other heights restarts the history).
+    /// Adds the profile seen `t_s` after the outlet opened.
     pub fn add(&mut self, t_s: f64, profile: &WallProfile) {
         if !t_s.is_finite() || t_s < 0.0 || profile.samples.is_empty() {
             return;
         }
-        let same = self.z_m.len() == profile.samples.len()
-            && self.z_m.iter().zip(&profile.samples).all(|(z, s)| *z == s.z_m);
-        if !same {
-            self.z_m = profile.samples.iter().map(|s| s.z_m).collect();
-            self.bins.clear();
+        if self.bin_s == 0.0 {
             self.bin_s = FIRST_BIN_S;
         }
         let mut k = (t_s / self.bin_s) as usize;
@@ -84,14 +81,23 @@ impl WallHistory {
             self.merge_pairs();
             k = (t_s / self.bin_s) as usize;
         }
+        let n = self.z_m.len();
         if self.bins.len() <= k {
-            self.bins.resize(k + 1, (vec![0.0; self.z_m.len()], 0));
+            self.bins.resize(k + 1, vec![(0.0, 0); n]);
         }
-        let (sum, n) = &mut self.bins[k];
-        for (acc, s) in sum.iter_mut().zip(&profile.samples) {
-            *acc += s.p_normal_pa;
+        for s in profile.samples.iter().filter(|s| s.z_m.is_finite()) {
+            let i = match self.z_m.binary_search_by(|z| z.total_cmp(&s.z_m)) {
+                Ok(i) => i,
+                Err(i) => {
+                    self.z_m.insert(i, s.z_m);
+                    self.bins.iter_mut().for_each(|b| b.insert(i, (0.0, 0)));
+                    i
+                }
+            };
+            let cell = &mut self.bins[k][i];
+            cell.0 += s.p_normal_pa;
+            cell.1 += 1;
         }
-        *n += 1;
     }
 
     fn merge_pairs(&mut self) {
@@ -99,13 +105,14 @@ impl WallHistory {
             .bins
             .chunks(2)
             .map(|pair| {
-                let mut sum = pair[0].0.clone();
-                let mut n = pair[0].1;
+                let mut sum = pair[0].clone();
                 if let Some(b) = pair.get(1) {
-                    sum.iter_mut().zip(&b.0).for_each(|(a, x)| *a += x);
-                    n += b.1;
+                    sum.iter_mut().zip(b).for_each(|(a, x)| {
+                        a.0 += x.0;
+                        a.1 += x.1;
+                    });
                 }
-                (sum, n)
+                sum
             })
             .collect();
         self.bins = merged;
@@ -117,23 +124,32 @@ impl WallHistory {
         self.bin_s
     }
 
-    /// Mean normal pressure per band over the bins whose middle lies in `[a, b]`, `(z m, Pa)`;
-    /// `None` when no profile fell there.
+    /// Mean normal pressure per height over the bins whose middle lies in `[a, b]`, `(z m, Pa)`,
+    /// for the heights seen there; `None` when no profile fell there.
     pub fn mean_between(&self, a: f64, b: f64) -> Option<Vec<(f64, f64)>> {
-        let mut sum = vec![0.0; self.z_m.len()];
-        let mut n = 0u32;
-        for (k, (s, c)) in self.bins.iter().enumerate() {
+        let mut sum = vec![(0.0, 0u32); self.z_m.len()];
+        for (k, bin) in self.bins.iter().enumerate() {
             let mid = (k as f64 + 0.5) * self.bin_s;
-            if mid >= a && mid <= b && *c > 0 {
-                sum.iter_mut().zip(s).for_each(|(acc, x)| *acc += x);
-                n += c;
+            if mid >= a && mid <= b {
+                sum.iter_mut().zip(bin).for_each(|(acc, x)| {
+                    acc.0 += x.0;
+                    acc.1 += x.1;
+                });
             }
         }
-        (n > 0).then(|| self.z_m.iter().zip(&sum).map(|(z, s)| (*z, s / f64::from(n))).collect())
+        let out: Vec<(f64, f64)> = self
+            .z_m
+            .iter()
+            .zip(&sum)
+            .filter(|(_, s)| s.1 > 0)
+            .map(|(z, s)| (*z, s.0 / f64::from(s.1)))
+            .collect();
+        (!out.is_empty()).then_some(out)
     }
 
     /// Mean over `window` and the largest of its consecutive `PEAK_WINDOW_S` means (from the
-    /// window's start; the whole window when it is shorter) of the normal pressure at height `z`
+    /// window's start), or the window's mean where that is larger (a window shorter than two
+    /// of them holds one, which can read below the whole), of the normal pressure at height `z`
     /// (linear between band centres), Pa: `(mean, peak)`.
     pub fn level_mean_and_peak(&self, z: f64, window: SteadyWindow) -> Option<(f64, f64)> {
         let at = |profile: &[(f64, f64)]| interpolate(profile, z);
@@ -147,7 +163,7 @@ impl WallHistory {
             }
             a += width;
         }
-        Some((mean, if peak.is_finite() { peak } else { mean }))
+        Some((mean, peak.max(mean)))
     }
 }
 
@@ -209,5 +225,24 @@ mod tests {
         assert_eq!(h.bin_s(), 0.5);
         let (mean, _) = h.level_mean_and_peak(1.0, SteadyWindow { start_s: 0.0, end_s: 6.0 }).unwrap();
         assert!((mean - 5000.0 / 3.0).abs() < 1e-6, "{mean}");
+    }
+
+    /// The free surface sinks below the top band after 1 s (the FEM then drops it from its
+    /// profiles): the bands below keep their whole history, the top band its first second.
+    #[test]
+    fn a_dropped_top_band_does_not_restart_the_history() {
+        let mut h = WallHistory::default();
+        for i in 0..400 {
+            let t = 0.01 * i as f64 + 0.005;
+            let mut p = flat(if t < 2.0 { 1000.0 } else { 2000.0 });
+            if t >= 1.0 {
+                p.samples.pop();
+            }
+            h.add(t, &p);
+        }
+        let m = h.mean_between(0.0, 4.0).unwrap();
+        assert_eq!(m.len(), 3);
+        assert!((m[0].1 - 1500.0).abs() < 1e-9, "{m:?}");
+        assert!((m[2].1 - 1000.0).abs() < 1e-9, "{m:?}");
     }
 }

@@ -96,24 +96,34 @@ impl WallBands {
     }
 }
 
-/// Running time average of wall profiles that share the same heights.
+/// Running time average of wall profiles, height by height: a profile may leave out heights (the
+/// FEM drops the bands above the sinking free surface), and each height is averaged over the
+/// profiles that had it.
 #[derive(Debug, Clone, Default)]
 pub struct WallAverage {
-    sum: Vec<WallSample>,
+    /// Per height seen, by height: (z m, summed normal Pa, summed shear Pa, profiles counted).
+    sum: Vec<(f64, f64, f64, u32)>,
     count: usize,
 }
 
 impl WallAverage {
-    /// Adds one profile to the average (profiles must have the same heights).
+    /// Adds one profile to the average.
     pub fn add(&mut self, p: &WallProfile) {
-        if self.count == 0 || self.sum.len() != p.samples.len() {
-            self.sum = p.samples.clone();
-            self.count = 1;
-            return;
-        }
-        for (s, x) in self.sum.iter_mut().zip(&p.samples) {
-            s.p_normal_pa += x.p_normal_pa;
-            s.p_shear_pa += x.p_shear_pa;
+        for s in &p.samples {
+            if !s.z_m.is_finite() {
+                continue;
+            }
+            let k = match self.sum.binary_search_by(|e| e.0.total_cmp(&s.z_m)) {
+                Ok(k) => k,
+                Err(k) => {
+                    self.sum.insert(k, (s.z_m, 0.0, 0.0, 0));
+                    k
+                }
+            };
+            let e = &mut self.sum[k];
+            e.1 += s.p_normal_pa;
+            e.2 += s.p_shear_pa;
+            e.3 += 1;
         }
         self.count += 1;
     }
@@ -124,10 +134,11 @@ impl WallAverage {
             samples: self
                 .sum
                 .iter()
-                .map(|s| WallSample {
-                    z_m: s.z_m,
-                    p_normal_pa: s.p_normal_pa / self.count as f64,
-                    p_shear_pa: s.p_shear_pa / self.count as f64,
+                .filter(|e| e.3 > 0)
+                .map(|&(z_m, n, t, c)| WallSample {
+                    z_m,
+                    p_normal_pa: n / f64::from(c),
+                    p_shear_pa: t / f64::from(c),
                 })
                 .collect(),
         })
@@ -156,5 +167,23 @@ mod tests {
         assert!((p.samples[2].p_normal_pa * area - 5.0).abs() < 1e-9);
         assert!((p.samples[2].p_shear_pa * area - 2.0).abs() < 1e-9);
         assert_eq!(p.samples[0].p_normal_pa, 0.0);
+    }
+
+    /// A free surface sinking through the top band (the FEM drops bands above it): the average
+    /// keeps every profile of the bands below, instead of starting over when the band set changes.
+    #[test]
+    fn the_average_keeps_going_when_a_profile_drops_its_top_band() {
+        let profile = |n: usize, p: f64| WallProfile {
+            samples: (0..n).map(|i| WallSample { z_m: i as f64, p_normal_pa: p, p_shear_pa: 0.0 }).collect(),
+        };
+        let mut avg = WallAverage::default();
+        avg.add(&profile(3, 1000.0));
+        avg.add(&profile(3, 2000.0));
+        avg.add(&profile(2, 3000.0));
+        let m = avg.mean().unwrap();
+        assert_eq!(m.samples.len(), 3);
+        assert!((m.samples[0].p_normal_pa - 2000.0).abs() < 1e-9);
+        assert!((m.samples[2].p_normal_pa - 1500.0).abs() < 1e-9);
+        assert_eq!(avg.count(), 3);
     }
 }

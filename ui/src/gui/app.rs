@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use egui::{Key, RichText};
 use siloscope_solvers::engine::{Rung, Stage};
-use siloscope_solvers::scene::{Scene, preset_names, resolve_preset};
+use siloscope_solvers::scene::{Resolution, Scene, preset_names, resolve_preset};
 
 use super::plots;
 use super::silo_view::SiloView;
@@ -155,6 +155,17 @@ impl GuiApp {
                 {
                     self.model.set_rung(rung);
                 }
+            }
+            let mut res = self.model.scene.numerics.resolution;
+            egui::ComboBox::from_label("resolution")
+                .selected_text(format!("{res:?}").to_lowercase())
+                .show_ui(ui, |ui| {
+                    for r in [Resolution::Coarse, Resolution::Medium, Resolution::Fine] {
+                        ui.selectable_value(&mut res, r, format!("{r:?}").to_lowercase());
+                    }
+                });
+            if res != self.model.scene.numerics.resolution {
+                self.model.set_resolution(res);
             }
             ui.separator();
             if ui.button(if self.model.paused { "resume" } else { "pause" }).clicked() {

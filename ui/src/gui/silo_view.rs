@@ -1,7 +1,7 @@
 //! `SiloView`: the silo's cross-section to scale — walls, hopper, outlet, the insert (drag it up and
 //! down; its rim handle sets the diameter), the material coloured by speed with a colour bar, FEM
-//! tracer layers on the left half, the flow channel, the named levels. Wheel: zoom; right drag: pan;
-//! double click: reset.
+//! tracer layers on the left half, the flow channel and the stagnant zone beside it (shaded), the
+//! named levels. Wheel: zoom; right drag: pan; double click: reset.
 
 use egui::{Align2, Color32, FontId, Mesh, Pos2, Rect, Sense, Shape, Stroke, Vec2, pos2, vec2};
 use siloscope_solvers::engine::Material;
@@ -104,6 +104,7 @@ impl SiloView {
             Some(s) if !s.flow_channel.is_empty() => s.flow_channel.clone(),
             _ => model.curves.flow_channel.clone(),
         };
+        stagnant_zone(&painter, &t, &g, &channel);
         for side in [-1.0, 1.0] {
             let pts: Vec<Pos2> = channel.iter().map(|p| t.to_screen(side * p[0], p[1])).collect();
             painter.add(Shape::line(pts, Stroke::new(2.0, theme::FLOW_CHANNEL)));
@@ -215,6 +216,31 @@ fn draw_material(painter: &egui::Painter, t: &Transform, material: Option<&Mater
     };
     painter.add(Shape::mesh(mesh));
     v_max
+}
+
+/// Shades the stagnant solid: between the flow channel's boundary and the wall, up to the surface.
+fn stagnant_zone(painter: &egui::Painter, t: &Transform, g: &Geometry, channel: &[[f64; 2]]) {
+    let mut mesh = Mesh::default();
+    let top = g.surface_z();
+    for w in channel.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if a[1] >= top || b[1] > top {
+            break;
+        }
+        let (wa, wb) = (g.wall_radius_at(a[1]), g.wall_radius_at(b[1]));
+        if a[0] >= wa - 1e-9 && b[0] >= wb - 1e-9 {
+            continue;
+        }
+        for side in [-1.0, 1.0] {
+            let base = mesh.vertices.len() as u32;
+            for (r, z) in [(a[0], a[1]), (wa, a[1]), (wb, b[1]), (b[0], b[1])] {
+                mesh.colored_vertex(t.to_screen(side * r, z), theme::STAGNANT);
+            }
+            mesh.add_triangle(base, base + 1, base + 2);
+            mesh.add_triangle(base, base + 2, base + 3);
+        }
+    }
+    painter.add(Shape::mesh(mesh));
 }
 
 fn draw_walls(painter: &egui::Painter, t: &Transform, g: &Geometry) {

@@ -15,6 +15,8 @@ pub const WALL: Color32 = Color32::from_rgb(120, 120, 130);
 pub const OUTLET: Color32 = Color32::from_rgb(220, 40, 40);
 pub const INSERT: Color32 = Color32::from_rgb(200, 60, 200);
 pub const FLOW_CHANNEL: Color32 = Color32::from_rgb(240, 200, 0);
+/// The stagnant zone's shade (translucent, over the material).
+pub const STAGNANT: Color32 = Color32::from_rgba_premultiplied(60, 60, 60, 90);
 pub const LEVEL: Color32 = Color32::from_rgb(110, 150, 110);
 pub const TRACER_LIGHT: Color32 = Color32::from_rgb(235, 235, 235);
 pub const TRACER_DARK: Color32 = Color32::from_rgb(200, 40, 40);

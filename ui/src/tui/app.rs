@@ -196,6 +196,15 @@ impl App {
         }
     }
 
+    /// Runs the scene at another mesh or particle resolution (the engine restarts on it).
+    pub fn set_resolution(&mut self, resolution: siloscope_solvers::scene::Resolution) {
+        if self.scene.numerics.resolution != resolution {
+            self.scene.numerics.resolution = resolution;
+            self.note = None;
+            self.send(Command::SetScene(Box::new(self.scene.clone())));
+        }
+    }
+
     pub fn move_insert(&mut self, steps: f64) {
         if let Some(z) = self.scene.geometry.insert.as_ref().map(|i| i.height_m) {
             self.set_insert_height(z + steps * self.height_step());
