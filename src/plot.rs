@@ -7,7 +7,10 @@ use std::sync::Once;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use siloscope_solvers::sweep::{CaseRow, CaseStatus, SweepReport};
+use siloscope_solvers::sweep::{
+    CaseRow, CaseStatus, DISCHARGE_RATE, FLOW_CHANNEL_HEIGHT, Figure, PEAK_RATIO, SweepReport,
+    TRANSITION_PRESSURE,
+};
 
 /// Registers the embedded font as plotters' "sans-serif" (once per process).
 pub fn register_fonts() {
@@ -22,36 +25,8 @@ pub fn register_fonts() {
 /// Size of the sweep's figure, pixels.
 const SWEEP_SIZE: (u32, u32) = (1100, 800);
 
-/// One panel of the sweep figure: a figure of each case against the first varied parameter.
-struct Panel {
-    title: &'static str,
-    unit: &'static str,
-    value: fn(&CaseRow) -> Option<f64>,
-}
-
-fn panels() -> [Panel; 4] {
-    [
-        Panel {
-            title: "transition wall pressure, discharge (steady mean)",
-            unit: "kPa",
-            value: |r| {
-                let f = r.figures.as_ref()?;
-                f.level(f.transition_level.as_ref()?)?.p_discharge_mean_kpa
-            },
-        },
-        Panel {
-            title: "largest discharge / filling pressure ratio",
-            unit: "-",
-            value: |r| r.figures.as_ref()?.peak_ratio.map(|p| p.ratio),
-        },
-        Panel {
-            title: "flow channel meets the wall (steady median)",
-            unit: "m",
-            value: |r| r.figures.as_ref()?.flow_channel.map(|c| c.median_m),
-        },
-        Panel { title: "discharge rate", unit: "kg/s", value: |r| r.figures.as_ref()?.discharge_rate_kg_s },
-    ]
-}
+/// The sweep figure's panels, each a figure of the cases against the first varied parameter.
+const PANELS: [Figure; 4] = [TRANSITION_PRESSURE, PEAK_RATIO, FLOW_CHANNEL_HEIGHT, DISCHARGE_RATE];
 
 /// Writes `sweep.svg` and `sweep.png` into `dir`.
 pub fn sweep_plots(report: &SweepReport, dir: &Path) -> Result<(), String> {
@@ -88,7 +63,7 @@ fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, S
     let (lo, hi) = (first.from.min(first.to), first.from.max(first.to));
     let pad = if hi > lo { 0.05 * (hi - lo) } else { 0.05 * hi.abs().max(0.1) };
     let (x0, x1) = (lo - pad, hi + pad);
-    for (area, panel) in body.split_evenly((2, 2)).iter().zip(panels()) {
+    for (area, panel) in body.split_evenly((2, 2)).iter().zip(PANELS) {
         let pts: Vec<(f64, f64)> = crate::sweep::insert_rows(report)
             .filter(|r| r.status == CaseStatus::Ok)
             .filter_map(|r| Some((x_of(r)?, (panel.value)(r)?)))

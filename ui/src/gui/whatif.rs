@@ -11,7 +11,10 @@ use crossbeam_channel::{Receiver, unbounded};
 use egui_plot::{HLine, Line, Plot, PlotPoints, Points};
 use siloscope_solvers::engine::{RunOptions, Rung};
 use siloscope_solvers::scene::{Resolution, Scene};
-use siloscope_solvers::sweep::{CaseRow, CaseStatus, Parameter, SweepEvent, SweepSpec, Vary, run_sweep};
+use siloscope_solvers::sweep::{
+    CaseRow, CaseStatus, DISCHARGE_RATE, FLOW_CHANNEL_HEIGHT, Figure, Parameter, STAGNANT_VOLUME, SweepEvent,
+    SweepSpec, TRANSITION_PRESSURE, Vary, run_sweep,
+};
 
 use super::theme;
 
@@ -234,31 +237,8 @@ fn valid_heights(scene: &Scene, ins: &siloscope_solvers::scene::Insert) -> Optio
     Some((*zs.first()?, *zs.last()?))
 }
 
-/// One what-if plot.
-pub struct WhatIfPanel {
-    pub title: &'static str,
-    pub unit: &'static str,
-    pub value: fn(&CaseRow) -> Option<f64>,
-}
-
 /// The four what-if plots.
-pub const PANELS: [WhatIfPanel; 4] = [
-    WhatIfPanel {
-        title: "transition discharge pressure",
-        unit: "kPa",
-        value: |r| {
-            let f = r.figures.as_ref()?;
-            f.level(f.transition_level.as_ref()?)?.p_discharge_mean_kpa
-        },
-    },
-    WhatIfPanel {
-        title: "flow channel meets the wall",
-        unit: "m",
-        value: |r| r.figures.as_ref()?.flow_channel.map(|c| c.median_m),
-    },
-    WhatIfPanel { title: "stagnant volume", unit: "m³", value: |r| r.figures.as_ref()?.stagnant_volume_m3 },
-    WhatIfPanel { title: "discharge rate", unit: "kg/s", value: |r| r.figures.as_ref()?.discharge_rate_kg_s },
-];
+pub const PANELS: [Figure; 4] = [TRANSITION_PRESSURE, FLOW_CHANNEL_HEIGHT, STAGNANT_VOLUME, DISCHARGE_RATE];
 
 impl Drop for WhatIf {
     fn drop(&mut self) {
