@@ -10,7 +10,7 @@ use clap::Args;
 use siloscope_solvers::engine::{RunOptions, Rung};
 use siloscope_solvers::scene::resolve_preset;
 use siloscope_solvers::sweep::{
-    CaseRow, CaseStatus, SweepEvent, SweepReport, SweepSpec, Vary, run_sweep, write_sweep_outputs,
+    CaseRow, CaseStatus, SweepReport, SweepSpec, Vary, run_sweep, write_sweep_outputs,
 };
 
 use crate::{ResolutionArg, STOP, Solver, fail, parse_fraction, parse_seconds};
@@ -98,24 +98,21 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
         bar
     });
     let done = Mutex::new(0usize);
-    let on_event = |e: SweepEvent| match e {
-        SweepEvent::Progress { .. } => {}
-        SweepEvent::Finished(row) => {
-            let k = done.lock().map(|mut d| {
-                *d += 1;
-                *d
-            });
-            let line = case_line(&row);
-            match &bar {
-                Some(b) => {
-                    b.inc(1);
-                    b.println(line);
-                }
-                None => eprintln!("[{}/{n_cases}] {line}", k.unwrap_or(0)),
+    let on_finished = |row: &CaseRow| {
+        let k = done.lock().map(|mut d| {
+            *d += 1;
+            *d
+        });
+        let line = case_line(row);
+        match &bar {
+            Some(b) => {
+                b.inc(1);
+                b.println(line);
             }
+            None => eprintln!("[{}/{n_cases}] {line}", k.unwrap_or(0)),
         }
     };
-    let report = match run_sweep(&spec, Some(&args.out), &STOP, &on_event) {
+    let report = match run_sweep(&spec, Some(&args.out), &STOP, &on_finished) {
         Ok(r) => r,
         Err(e) => return fail(e),
     };

@@ -530,10 +530,10 @@ impl DemSolver {
                     self.finished = true;
                     self.end = Some(EndReason::DischargeTime);
                 } else if t - self.last_outflow_t > JAM_TIME_S {
-                    self.end = Some(EndReason::ModelLimit);
+                    // past 90 % the silo is emptying, not jammed
+                    self.end = Some(if frac < 0.9 { EndReason::Jammed } else { EndReason::ModelLimit });
                     if frac < 0.9 {
                         self.jammed = true;
-                        self.end = Some(EndReason::Jammed);
                         self.warnings.push(format!(
                             "jammed: no outflow for {JAM_TIME_S} s at {:.1} % discharged (an arch over the outlet)",
                             100.0 * frac

@@ -57,6 +57,8 @@ pub struct RunFigures {
     pub discharge_time_s: f64,
     /// Steady discharge rate, kg/s: the slope over the steady window (the analytic rung: Beverloo).
     pub discharge_rate_kg_s: Option<f64>,
+    /// Coefficient of determination of that slope (`None` for the analytic rung).
+    pub discharge_rate_r_squared: Option<f64>,
     /// The named levels, bottom up as the scene lists them.
     pub levels: Vec<LevelFigures>,
     /// The named level nearest the transition (the hopper's top, or a flat floor), by name.
@@ -87,8 +89,9 @@ impl RunFigures {
         let window = if simulated { steady_window(&snap.discharge_series, snap.mass_total_kg) } else { None };
         let discharge_time_s =
             if simulated { snap.discharge_series.last().map_or(0.0, |p| p.0) } else { 0.0 };
-        let rate = match window {
-            Some(w) => rate_over(&snap.discharge_series, w).map(|r| r.rate_kg_s),
+        let fit = window.and_then(|w| rate_over(&snap.discharge_series, w));
+        let rate = match fit {
+            Some(f) => Some(f.rate_kg_s),
             None if !simulated => snap.metrics.get("beverloo_kg_s").copied(),
             None => None,
         };
@@ -155,6 +158,7 @@ impl RunFigures {
             steady_window: window,
             discharge_time_s,
             discharge_rate_kg_s: rate,
+            discharge_rate_r_squared: fit.map(|f| f.r_squared),
             levels,
             transition_level,
             peak_ratio,

@@ -13,25 +13,12 @@ use serde_json::{Value, json};
 use super::figures::RunFigures;
 use super::snapshot::{Snapshot, WallProfile};
 use crate::analytic::AnalyticModel;
-use crate::probes::{rate_over, steady_start_s, steady_wall_intersection};
+use crate::probes::{interpolate_by, steady_start_s, steady_wall_intersection};
 use crate::scene::Scene;
 
 /// Linear interpolation of the normal pressure of a profile at height z, Pa.
 pub fn normal_pressure_at(profile: &WallProfile, z: f64) -> Option<f64> {
-    let s = &profile.samples;
-    if s.is_empty() {
-        return None;
-    }
-    if z <= s[0].z_m {
-        return Some(s[0].p_normal_pa);
-    }
-    for w in s.windows(2) {
-        if z <= w[1].z_m {
-            let t = (z - w[0].z_m) / (w[1].z_m - w[0].z_m);
-            return Some(w[0].p_normal_pa + t * (w[1].p_normal_pa - w[0].p_normal_pa));
-        }
-    }
-    s.last().map(|x| x.p_normal_pa)
+    interpolate_by(&profile.samples, z, |s| (s.z_m, s.p_normal_pa))
 }
 
 fn kpa(p: Option<f64>) -> Value {
@@ -50,7 +37,6 @@ fn peak(p: Option<&WallProfile>) -> Option<f64> {
 /// and the file then holds what was computed up to that moment.
 pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Value {
     let figures = RunFigures::of(scene, snap);
-    let fit = figures.steady_window.and_then(|w| rate_over(&snap.discharge_series, w));
     let steady_from = steady_start_s(&snap.fcb_windows);
     let steady = steady_wall_intersection(&snap.fcb_windows, steady_from);
     let levels: Vec<Value> = scene
@@ -83,7 +69,7 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Va
         "discharged_fraction": snap.discharged_fraction,
         "mass_total_kg": snap.mass_total_kg,
         "discharge_rate_kg_s": figures.discharge_rate_kg_s,
-        "discharge_rate_r_squared": fit.map(|r| r.r_squared),
+        "discharge_rate_r_squared": figures.discharge_rate_r_squared,
         "peak_wall_pressure_kpa": {
             "filling": kpa(peak(snap.wall_filling.as_ref())),
             "discharge": kpa(peak(snap.wall_discharge_avg.as_ref())),

@@ -12,6 +12,6 @@ pub use discharge::{SteadyRate, steady_rate};
 pub use flow_channel::{
     FlowChannel, SteadyWallIntersection, flow_channel, steady_start_s, steady_wall_intersection,
 };
-pub use steady::{PEAK_WINDOW_S, SteadyWindow, WallHistory, rate_over, steady_window};
+pub use steady::{PEAK_WINDOW_S, SteadyWindow, WallHistory, interpolate_by, rate_over, steady_window};
 pub use velocity::VelocityAccumulator;
 pub use wall::{WallAverage, WallBands};

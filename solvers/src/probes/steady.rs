@@ -169,17 +169,24 @@ impl WallHistory {
 
 /// Linear interpolation in a profile `(z, p)` ordered by height, clamped to its ends.
 fn interpolate(profile: &[(f64, f64)], z: f64) -> Option<f64> {
-    let first = profile.first()?;
+    interpolate_by(profile, z, |p| *p)
+}
+
+/// Linear interpolation at height `z` in items ordered by height, each read as `(z, value)` by
+/// `at`, clamped to the ends; `None` when there are none.
+pub fn interpolate_by<T>(items: &[T], z: f64, at: impl Fn(&T) -> (f64, f64)) -> Option<f64> {
+    let first = at(items.first()?);
     if z <= first.0 {
         return Some(first.1);
     }
-    for w in profile.windows(2) {
-        if z <= w[1].0 {
-            let t = (z - w[0].0) / (w[1].0 - w[0].0);
-            return Some(w[0].1 + t * (w[1].1 - w[0].1));
+    for w in items.windows(2) {
+        let (a, b) = (at(&w[0]), at(&w[1]));
+        if z <= b.0 {
+            let t = (z - a.0) / (b.0 - a.0);
+            return Some(a.1 + t * (b.1 - a.1));
         }
     }
-    profile.last().map(|p| p.1)
+    items.last().map(|p| at(p).1)
 }
 
 #[cfg(test)]

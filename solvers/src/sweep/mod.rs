@@ -196,15 +196,6 @@ pub struct CaseRow {
     pub folder: Option<PathBuf>,
 }
 
-/// What a sweep tells its caller while it runs.
-#[derive(Debug, Clone)]
-pub enum SweepEvent {
-    /// A case's solver advanced: its discharged fraction and simulated time so far.
-    Progress { case: usize, discharged_fraction: f64, time_s: f64 },
-    /// A case ended (any status).
-    Finished(Box<CaseRow>),
-}
-
 /// A figure of a case that a what-if plots against the varied parameter.
 #[derive(Debug, Clone, Copy)]
 pub struct Figure {
@@ -327,12 +318,13 @@ pub fn case_folder(out: &Path, index: usize) -> PathBuf {
 /// Runs every case of `spec`, `spec.jobs` at a time, each in a one-thread rayon pool (so a case's
 /// figures do not depend on the other jobs), and writes each case's run folder under `out` when
 /// given. `cancel` set (Ctrl-C, the window's stop button) ends the running cases within one
-/// solver advance and starts no more. `on_event` is called from the worker threads.
+/// solver advance and starts no more. `on_finished` gets each case's row as it ends (any status),
+/// called from the worker threads.
 pub fn run_sweep(
     spec: &SweepSpec,
     out: Option<&Path>,
     cancel: &AtomicBool,
-    on_event: &(dyn Fn(SweepEvent) + Sync),
+    on_finished: &(dyn Fn(&CaseRow) + Sync),
 ) -> Result<SweepReport, SceneError> {
     let cases = cases(spec)?;
     let start = Instant::now();
@@ -349,13 +341,13 @@ pub fn run_sweep(
                     let row = if cancel.load(Ordering::SeqCst) {
                         not_run(case, "the sweep was cancelled before this case started")
                     } else {
-                        let run = || run_case(spec, case, out, cancel, on_event);
+                        let run = || run_case(spec, case, out, cancel);
                         match &pool {
                             Some(p) => p.install(run),
                             None => run(),
                         }
                     };
-                    on_event(SweepEvent::Finished(Box::new(row.clone())));
+                    on_finished(&row);
                     if let Ok(mut r) = rows.lock() {
                         r.push(row);
                     }
@@ -391,13 +383,7 @@ fn not_run(case: &Case, reason: &str) -> CaseRow {
     }
 }
 
-fn run_case(
-    spec: &SweepSpec,
-    case: &Case,
-    out: Option<&Path>,
-    cancel: &AtomicBool,
-    on_event: &(dyn Fn(SweepEvent) + Sync),
-) -> CaseRow {
+fn run_case(spec: &SweepSpec, case: &Case, out: Option<&Path>, cancel: &AtomicBool) -> CaseRow {
     let start = Instant::now();
     let failed = |reason: String| CaseRow {
         status: CaseStatus::Failed,
@@ -415,12 +401,6 @@ fn run_case(
     };
     while !solver.finished() && !cancel.load(Ordering::SeqCst) {
         solver.advance(Duration::from_millis(200));
-        let s = solver.snapshot();
-        on_event(SweepEvent::Progress {
-            case: case.index,
-            discharged_fraction: s.discharged_fraction,
-            time_s: s.time_s,
-        });
     }
     let snap = solver.snapshot();
     let interrupted = !solver.finished();

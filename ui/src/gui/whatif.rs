@@ -12,8 +12,8 @@ use egui_plot::{HLine, Line, Plot, PlotPoints, Points};
 use siloscope_solvers::engine::{RunOptions, Rung};
 use siloscope_solvers::scene::{Resolution, Scene};
 use siloscope_solvers::sweep::{
-    CaseRow, CaseStatus, DISCHARGE_RATE, FLOW_CHANNEL_HEIGHT, Figure, Parameter, STAGNANT_VOLUME, SweepEvent,
-    SweepSpec, TRANSITION_PRESSURE, Vary, run_sweep,
+    CaseRow, CaseStatus, DISCHARGE_RATE, FLOW_CHANNEL_HEIGHT, Figure, Parameter, STAGNANT_VOLUME, SweepSpec,
+    TRANSITION_PRESSURE, Vary, run_sweep,
 };
 
 use super::theme;
@@ -34,7 +34,7 @@ pub struct WhatIf {
     /// A sweep that could not start, in one line.
     pub error: Option<String>,
     cancel: Arc<AtomicBool>,
-    events: Option<Receiver<SweepEvent>>,
+    events: Option<Receiver<CaseRow>>,
     worker: Option<JoinHandle<()>>,
 }
 
@@ -106,10 +106,8 @@ impl WhatIf {
         self.cancel = cancel.clone();
         self.events = Some(rx);
         self.worker = Some(std::thread::spawn(move || {
-            let send = move |e: SweepEvent| {
-                if matches!(e, SweepEvent::Finished(_)) {
-                    let _ = tx.send(e);
-                }
+            let send = move |row: &CaseRow| {
+                let _ = tx.send(row.clone());
             };
             let _ = run_sweep(&spec, None, &cancel, &send);
         }));
@@ -118,10 +116,8 @@ impl WhatIf {
     /// Takes the rows that finished since the last frame.
     pub fn poll(&mut self) {
         let Some(rx) = &self.events else { return };
-        while let Ok(e) = rx.try_recv() {
-            if let SweepEvent::Finished(row) = e {
-                self.rows.push(*row);
-            }
+        while let Ok(row) = rx.try_recv() {
+            self.rows.push(row);
         }
         if !self.running() {
             self.rows.sort_by_key(|r| r.case.index);
