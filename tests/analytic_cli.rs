@@ -1,4 +1,4 @@
-//! `siloscope analytic` as scripts use it: the JSON of DESIGN.md, checked against theory.md §5(a).
+//! `siloscope analytic` as scripts use it: its JSON keys, checked against docs/theory.md §5(a).
 
 use std::process::Command;
 
@@ -12,7 +12,7 @@ fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
-/// Janssen p_hf at the seven Edinburgh pressure cells, μ = 0.6, K = 0.46 (theory.md §5(a), computed
+/// Janssen p_hf at the seven Edinburgh pressure cells, μ = 0.6, K = 0.46 (docs/theory.md §5(a), computed
 /// independently): within 0.5 %.
 #[test]
 fn edinburgh_flat_janssen_at_the_seven_cells_matches_theory() {
@@ -25,13 +25,13 @@ fn edinburgh_flat_janssen_at_the_seven_cells_matches_theory() {
         assert!((level["z_m"].as_f64().unwrap() - z).abs() < 1e-9);
         let got = level["janssen"]["p_hf_kpa"].as_f64().unwrap();
         assert!((got / p - 1.0).abs() < 0.005, "{}: {got} kPa vs theory {p} kPa", level["name"]);
-        // slender silo: EN discharge = 1.15 × filling (theory.md column "1.15·p_hf μ=0.6")
+        // slender silo: EN discharge = 1.15 × filling (docs/theory.md §5(a), column "1.15·p_hf μ=0.6")
         let dis = level["en1991"]["p_discharge_kpa"].as_f64().unwrap();
         assert!((dis / (1.15 * got) - 1.0).abs() < 1e-3);
     }
     assert_eq!(v["flow_pattern"], "funnel");
     assert_eq!(v["preset"], "edinburgh-flat");
-    // Beverloo, ρ_b = 1448 kg/m³, d = 0.5 mm, C = 0.58, k = 1.5: ≈ 0.80 kg/s (theory.md §5(a))
+    // Beverloo, ρ_b = 1448 kg/m³, d = 0.5 mm, C = 0.58, k = 1.5: ≈ 0.80 kg/s (docs/theory.md §5(a))
     let w = v["discharge_rate_kg_s"]["beverloo"].as_f64().unwrap();
     assert!((w - 0.80).abs() < 0.01, "{w}");
     assert!(v["discharge_rate_kg_s"]["oldal"].as_f64().unwrap() > 0.0);

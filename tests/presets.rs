@@ -1,7 +1,7 @@
 //! The built-in presets: every one loads, runs through `siloscope analytic --json`, and carries the
-//! silos of the papers (seeds 000, 002, 003) as the paper states them. Expected numbers are computed here
-//! from the papers' inputs (or quoted from theory.md §5, which computed them independently), not read
-//! back from the solver.
+//! silos of the papers (docs/theory.md §5(b)–(d)) as the paper states them. Expected numbers are
+//! computed here from the papers' inputs (or quoted from docs/theory.md §5, which computed them
+//! independently), not read back from the solver.
 
 use std::path::Path;
 use std::process::Command;
@@ -72,7 +72,8 @@ fn hopper_height(d_c: f64, d_o: f64, beta_deg: f64) -> f64 {
     (0.5 * d_c - 0.5 * d_o) / beta_deg.to_radians().tan()
 }
 
-/// Volume of a union of spheres centred on the x axis (all clumps of seeds 002/003), by slicing.
+/// Volume of a union of spheres centred on the x axis (all clumps of the wheat papers,
+/// docs/theory.md §5(c)–(d)), by slicing.
 fn collinear_clump_volume(spheres: &[[f64; 4]]) -> f64 {
     for s in spheres {
         assert!(s[1] == 0.0 && s[2] == 0.0, "clump spheres expected on the x axis");
@@ -157,9 +158,10 @@ fn levels_are_ordered_and_in_the_right_region() {
     }
 }
 
-/// Seed 000: D 0.8 m, cylinder 1.5 m, cone half-angle 50°, outlet 25 mm, φ 23°, ψ_DP 30° → β_DP 33.4°.
+/// The corn silo (docs/theory.md §5(b)): D 0.8 m, cylinder 1.5 m, cone half-angle 50°, outlet 25 mm,
+/// φ 23°, ψ_DP 30° → β_DP 33.4°.
 #[test]
-fn corn_hopper_matches_seed_000() {
+fn corn_hopper_matches_its_paper() {
     let s = scene("corn-hopper");
     let r = analytic("corn-hopper");
     // h_c/d_c = 1.5 / 0.8 = 1.875: EN 1991-4 intermediate, C_h = 1 + 0.15 (h_c/d_c − 1), C_w = 1 + 0.10 (…).
@@ -167,7 +169,7 @@ fn corn_hopper_matches_seed_000() {
     assert_eq!(r["slenderness"]["class"], "intermediate");
     close("C_h", num(&r, "slenderness.c_h"), 1.0 + 0.15 * 0.875, 1e-9);
     close("C_w", num(&r, "slenderness.c_w"), 1.0 + 0.10 * 0.875, 1e-9);
-    // The hopper implied by the outlet and the half-angle, and the whole silo (§4.1 says about 1.80 m).
+    // The hopper implied by the outlet and the half-angle, and the whole silo (the paper's §4.1: 1.80 m).
     let h_h = hopper_height(0.8, 0.025, 50.0);
     close("transition height", num(&r, "geometry.transition_z_m"), h_h, 1e-9);
     assert!(
@@ -179,11 +181,12 @@ fn corn_hopper_matches_seed_000() {
     close("γ", num(&r, "janssen_constants.gamma_kn_m3"), 0.8 * 9.81, 1e-9);
     close("K", num(&r, "janssen_constants.K"), 1.1 * (1.0 - 23f64.to_radians().sin()), 1e-9);
     assert!((num(&r, "drucker_prager.beta_deg") - 33.4).abs() < 0.05);
-    // theory.md §5(b): μ = 0.35, depth 1.5 m → Janssen p_hf = 3.71 kPa, p_vf = 5.54 kPa at the transition.
+    // docs/theory.md §5(b): μ = 0.35, depth 1.5 m → Janssen p_hf = 3.71 kPa, p_vf = 5.54 kPa at the
+    // transition.
     let t1 = level(&r, "T1");
     close("T1 Janssen p_hf", num(t1, "janssen.p_hf_kpa"), 3.71, 0.01);
     close("T1 Janssen p_vf", num(t1, "janssen.p_vf_kpa"), 5.54, 0.01);
-    // theory.md §5(b): shallow hopper and funnel flow without an insert (Jenike θ_c = 32.1° < 50°).
+    // docs/theory.md §5(b): shallow hopper and funnel flow without an insert (Jenike θ_c = 32.1° < 50°).
     assert_eq!(r["hopper"]["class"], "shallow");
     assert_eq!(r["flow_pattern"], "funnel");
     assert!((num(&r, "jenike_critical_half_angle_deg") - 32.1).abs() < 0.1);
@@ -198,7 +201,8 @@ fn corn_hopper_matches_seed_000() {
     assert!((6.0..8.5).contains(&d0_over_d), "outlet / grain = {d0_over_d}");
 }
 
-/// Seed 000's CTC insert: diameter D/4, 60° to the horizontal, widest section at the transition.
+/// The corn silo's CTC insert (docs/theory.md §5(b)): diameter D/4, 60° to the horizontal, widest
+/// section at the transition.
 #[test]
 fn corn_hopper_insert_is_the_same_silo_with_the_ctc_insert() {
     let plain = scene("corn-hopper");
@@ -233,9 +237,9 @@ fn corn_hopper_insert_is_the_same_silo_with_the_ctc_insert() {
     assert!(warned, "the analytic rung should say what it does with the insert");
 }
 
-/// Seed 002 and theory.md §5(c): the León silo and its wheat.
+/// docs/theory.md §5(c): the León silo and its wheat.
 #[test]
-fn leon_wheat_matches_seed_002() {
+fn leon_wheat_matches_its_paper() {
     let s = scene("leon-wheat");
     let r = analytic("leon-wheat");
     // Hopper 0.48 m high with a 0.35 m outlet under a 1 m cylinder: β = atan(0.325 / 0.48) = 34.1°.
@@ -243,7 +247,7 @@ fn leon_wheat_matches_seed_002() {
     assert!((s.geometry.hopper_half_angle().unwrap() - 34.1).abs() < 0.01);
     close("h_c/d_c", num(&r, "slenderness.hc_over_dc"), 2.0, 1e-9);
     assert_eq!(r["slenderness"]["class"], "slender");
-    // theory.md §5(c): at the transition (z = 2 m) p_hf 4.34, p_wf 0.867, p_vf 13.0 kPa; z_o 3.75 m.
+    // docs/theory.md §5(c): at the transition (z = 2 m) p_hf 4.34, p_wf 0.867, p_vf 13.0 kPa; z_o 3.75 m.
     let t1 = level(&r, "T1");
     assert_eq!(t1["region"], "cylinder");
     close("T1 Janssen p_hf", num(t1, "janssen.p_hf_kpa"), 4.34, 0.01);
@@ -251,9 +255,9 @@ fn leon_wheat_matches_seed_002() {
     close("T1 Janssen p_vf", num(t1, "janssen.p_vf_kpa"), 13.0, 0.01);
     close("T1 EN discharge (C_h = 1.15)", num(t1, "en1991.p_discharge_kpa"), 4.99, 0.01);
     close("z_o", num(&r, "janssen_constants.z_o_m"), 3.75, 0.01);
-    // Discharge K = 0.724 → p_hf 7.20 kPa at the transition (theory.md §5(c)).
+    // Discharge K = 0.724 → p_hf 7.20 kPa at the transition (docs/theory.md §5(c)).
     close("T1 Janssen p_hf with K = 0.724", num(t1, "janssen.p_hf_discharge_kpa"), 7.20, 0.01);
-    // Steep hopper; F_f 0.954 (n 0.473), F_e 1.28 (n 1.31) per theory.md §5(c).
+    // Steep hopper; F_f 0.954 (n 0.473), F_e 1.28 (n 1.31) per docs/theory.md §5(c).
     assert_eq!(r["hopper"]["class"], "steep");
     close("F_f", num(&r, "hopper.filling.F"), 0.954, 0.005);
     close("F_e", num(&r, "hopper.discharge.F"), 1.28, 0.005);
@@ -275,10 +279,10 @@ fn leon_wheat_matches_seed_002() {
     close("grain diameter = clump volume-equivalent", s.bulk.grain_diameter_m, d_eq, 0.01);
 }
 
-/// Seed 003: two rigs (Ø200/60 mm, Ø105/35 mm), cone half-angles 30° and 60°, the large clump for the
-/// 200 mm silo and the fine one for the 105 mm silo.
+/// The wheat DEM paper (docs/theory.md §5(d)): two rigs (Ø200/60 mm, Ø105/35 mm), cone half-angles
+/// 30° and 60°, the large clump for the 200 mm silo and the fine one for the 105 mm silo.
 #[test]
-fn wheat_silos_match_seed_003() {
+fn wheat_silos_match_their_paper() {
     for (name, d_c, d_o, beta) in [
         ("wheat-200-30", 0.2, 0.06, 30.0),
         ("wheat-200-60", 0.2, 0.06, 60.0),
@@ -361,8 +365,9 @@ fn spheres_200_30_is_the_verification_scene() {
     close("bulk density", s.bulk.density(), packing * 1430.0, 0.01);
 }
 
-/// Seed 000 gives a Drucker–Prager dilation ψ = 30° above its Mohr–Coulomb φ = 23°; that is admissible
-/// (plane-strain ψ_MC = 19.9° < φ, theory.md §4.3 D3), but an MC dilation above φ is still refused.
+/// The corn silo's paper gives a Drucker–Prager dilation ψ = 30° above its Mohr–Coulomb φ = 23°; that
+/// is admissible (plane-strain ψ_MC = 19.9° < φ, docs/theory.md §4.3 D3), but an MC dilation above φ
+/// is still refused.
 #[test]
 fn dilation_is_checked_through_its_mohr_coulomb_equivalent() {
     let text = include_str!("../presets/edinburgh-flat.toml")

@@ -1,4 +1,5 @@
-//! `siloscope run`: the output folder of DESIGN.md, and clear refusals of bad arguments.
+//! `siloscope run`: the output folder described in README.md ("Commands"), and clear refusals of
+//! bad arguments.
 
 use std::path::PathBuf;
 use std::process::Command;

@@ -1,4 +1,5 @@
-//! Long validation runs of the FEM rung against Janssen / EN 1991-4 and the seed papers.
+//! Long validation runs of the FEM rung against Janssen / EN 1991-4 and the source papers
+//! (docs/theory.md §5; recorded figures in docs/validation.md).
 //!
 //! `cargo run --release -p siloscope-solvers --example fem_validate -- <preset> [coarse|medium|fine] [until]`
 //!
@@ -42,7 +43,7 @@ fn main() {
     // outlet diameters), insert_cone=… (adds an inverted cone, underside in outlet diameters)
     for a in args.iter().skip(4) {
         if let Some(v) = a.strip_prefix("phi_dp=") {
-            // seed 001's parametric φ_DP: invert the plane-strain match for the MC angle
+            // Wang, Lu & Ooi's (2015) parametric φ_DP: invert the plane-strain match for the MC angle
             let dp = siloscope_solvers::analytic::drucker_prager::DruckerPrager {
                 beta_deg: v.parse().unwrap(),
                 d: 0.0,
@@ -68,7 +69,7 @@ fn main() {
                 / ((1.0 + b.poisson_ratio) * (1.0 - 2.0 * b.poisson_ratio));
             scene.numerics.time_step_s = Some(v.parse::<f64>().unwrap() * 0.01 / (m / rho).sqrt());
         } else if let Some(v) = a.strip_prefix("insert_cone=") {
-            // item 5's hard case: an inverted cone (D/4 wide, 45° roof) whose flat underside is
+            // a hard case: an inverted cone (D/4 wide, 45° roof) whose flat underside is
             // this many outlet diameters above the outlet
             let g = &mut scene.geometry;
             g.insert = Some(siloscope_solvers::scene::Insert {

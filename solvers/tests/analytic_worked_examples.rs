@@ -1,7 +1,7 @@
-//! Every worked example of `shared/theory.md` §1–§4, reproduced to 3 significant figures.
+//! Every worked example of docs/theory.md §1–§4, reproduced to 3 significant figures.
 //!
-//! The expected numbers were computed independently (plain python, theory.md) and are quoted to
-//! three significant figures there; `sf3` rounds our value to three significant figures and
+//! The expected numbers were computed independently (plain Python) and are quoted to three
+//! significant figures in docs/theory.md; `sf3` rounds our value to three significant figures and
 //! compares it with the quoted one.
 
 use siloscope_solvers::analytic::discharge_rate::{beverloo, brown_coefficient, oldal, rose_tanaka};
@@ -20,7 +20,7 @@ fn sf3(actual: f64, quoted: f64) {
     let rounded = (actual / mag).round() * mag;
     assert!(
         (rounded - quoted).abs() <= 1e-9 * quoted.abs().max(1e-12),
-        "{actual} rounds to {rounded}, theory.md quotes {quoted}"
+        "{actual} rounds to {rounded}, docs/theory.md quotes {quoted}"
     );
 }
 
@@ -124,9 +124,9 @@ fn h1_p_vft() -> f64 {
 #[test]
 fn h1_steep_hopper_filling_and_discharge() {
     let p_vft = h1_p_vft();
-    // theory.md quotes p_vft = 38.6 kPa, but its own (5.3) gives 41.667 × (1 − e^(−12/4.6296)) = 38.55,
-    // and only 38.55 reproduces its p_ne = 36.2 (0.940 × 38.6 would be 36.3): we hold 38.55, and stay
-    // within 0.15 % of the quoted value.
+    // docs/theory.md §2.3 (H1): (5.3) gives 41.667 × (1 − e^(−12/4.6296)) = 38.55 kPa, 38.6 to three
+    // figures, and only 38.55 reproduces p_ne = 36.2 (0.940 × 38.6 would be 36.3): we hold 38.55, and
+    // stay within 0.15 % of 38.6.
     assert!((p_vft - 38.547).abs() < 1e-3, "{p_vft}");
     assert!((p_vft / 38.6 - 1.0).abs() < 1.5e-3);
     let h_h = 2.0 / 25f64.to_radians().tan();
@@ -173,7 +173,7 @@ fn h3_shallow_hopper() {
     let h_h = 2.0 / 40f64.to_radians().tan();
     let p_vft = h1_p_vft();
     let e = hopper::discharge(40.0, 0.54, 0.4, 30.0);
-    // theory.md quotes 36.7 from its rounded p_vft = 38.6; with p_vft = 38.55 (see H1) F_f p_vft = 36.65.
+    // docs/theory.md §2.3 (H3): with p_vft = 38.55 (see H1) F_f p_vft = 36.65, 36.7 to three figures.
     let p_nf = hopper::pressures(&f, 9.0, h_h, p_vft, h_h).p_n;
     assert!((p_nf - 0.9508 * 38.547).abs() < 0.01, "{p_nf}");
     assert!((p_nf / 36.7 - 1.0).abs() < 1.5e-3);
@@ -196,7 +196,7 @@ fn f1_f2_jenike_boundary() {
     sf3(jenike_critical_half_angle(40.0, 10.0), 40.2);
     sf3(jenike_critical_half_angle(50.0, 20.0), 26.1);
     sf3(jenike_critical_half_angle(30.0, 15.0), 36.9);
-    // at φ_w = 0: 60°, 53.1°, 49.4°, 47.2° for δ = 30, 40, 50, 60° (theory.md §2.2)
+    // at φ_w = 0: 60°, 53.1°, 49.4°, 47.2° for δ = 30, 40, 50, 60° (docs/theory.md §2.2)
     sf3(jenike_critical_half_angle(30.0, 0.0), 60.0);
     sf3(jenike_critical_half_angle(40.0, 0.0), 53.1);
     sf3(jenike_critical_half_angle(50.0, 0.0), 49.4);
@@ -290,7 +290,8 @@ fn d2_wang_sand() {
     sf3(to_mohr_coulomb_plane_strain(dp, 3.0).0, 34.1);
 }
 
-/// D3: corn, φ = 23°, ψ_DP = 30°: β = 33.4° as in seed 000; ψ_MC = 19.9°.
+/// D3: corn, φ = 23°, ψ_DP = 30°: β = 33.4° as in the corn-silo paper (docs/theory.md §5(b));
+/// ψ_MC = 19.9°.
 #[test]
 fn d3_corn_plane_strain() {
     let dp = from_mohr_coulomb(23.0, 1.0, Match::PlaneStrain { dilation_deg: 30.0 });

@@ -157,8 +157,8 @@ fn a_short_discharge_conserves_mass_and_keeps_the_mesh_valid() {
     assert!(matches!(s.material, siloscope_solvers::engine::Material::Mesh { .. }));
 }
 
-/// The corn silo with seed 000's insert, stored: the walls, the hopper and the insert together
-/// carry the solid's weight (vertical equilibrium of the quasi-static state: the contact reactions
+/// The corn silo with its CTC insert (docs/theory.md §5(b)), stored: the walls, the hopper and the
+/// insert together carry the solid's weight (vertical equilibrium of the quasi-static state: the contact reactions
 /// are measured from the impulses the contacts take, independently of the weight), and the
 /// insert's share is a downward load below the weight of the solid column over its footprint
 /// (Janssen arching only lowers it). Pins the insert's contact and the void it cuts.
@@ -392,11 +392,11 @@ fn the_tracers_leave_the_silo_with_the_material() {
     );
 }
 
-/// Seed 000's experiment found the pressure at the transition (T1) lower with the insert. The
-/// rung's wall profile used to be read in bands half the silo's radius tall (0.2 m in the corn
-/// silo): T1, 0.05 mm above the transition, was then half the hopper wall below it, where the
-/// insert raises the pressure, and the insert seemed to do nothing (stored T1 5.34 against
-/// 5.52 kPa). Read at the height of the level (120 bands, finer than the wall's rows), the
+/// The corn silo's experiment (docs/theory.md §5(b)) found the pressure at the transition (T1) lower
+/// with the insert. Read in bands half the silo's radius tall (0.2 m in the corn silo), T1,
+/// 0.05 mm above the transition, would be half the hopper wall below it, where the insert raises
+/// the pressure, and the insert would seem to do nothing (stored T1 5.34 against 5.52 kPa;
+/// docs/validation.md §F10). Read at the height of the level (120 bands, finer than the wall's rows), the
 /// stored T1 is a third lower with the insert, as the load the insert takes off the transition
 /// implies; the hopper below it (H4) and the cylinder above (C1) change by less.
 #[test]

@@ -8,10 +8,10 @@ pub const BEVERLOO_C: f64 = 0.58;
 /// Beverloo empty-annulus constant k for near-spherical grains.
 pub const BEVERLOO_K: f64 = 1.5;
 /// Angle of the stagnant-zone boundary to the horizontal in a flat-bottomed bin, degrees
-/// (the Rose–Tanaka φ_d; theory.md §3.4 uses 45°).
+/// (the Rose–Tanaka φ_d; docs/theory.md §3.4, B2, uses 45°).
 pub const STAGNANT_ANGLE_DEG: f64 = 45.0;
 /// Oldal arch-shape factor δ. The paper's own values are not available; 0.614 makes Oldal's model
-/// equal to Beverloo with C = 0.58 and k = 1 (theory.md §3.3).
+/// equal to Beverloo with C = 0.58 and k = 1 (docs/theory.md §3.3).
 pub const OLDAL_DELTA: f64 = 0.614;
 
 /// Beverloo et al. (1961): W = C ρ_b √g (D_0 − k d)^2.5, zero once D_0 ≤ k d.

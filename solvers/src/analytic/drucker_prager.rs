@@ -32,7 +32,7 @@ pub enum Match {
     PlaneStrain { dilation_deg: f64 },
 }
 
-/// Mohr–Coulomb (φ, c) → Drucker–Prager (β, d) by the chosen match (theory.md §4.1–4.2).
+/// Mohr–Coulomb (φ, c) → Drucker–Prager (β, d) by the chosen match (docs/theory.md §4.1–4.2).
 pub fn from_mohr_coulomb(phi_deg: f64, c: f64, m: Match) -> DruckerPrager {
     let s = phi_deg.to_radians().sin();
     let co = phi_deg.to_radians().cos();

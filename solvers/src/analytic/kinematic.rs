@@ -2,12 +2,12 @@
 //! where it meets the wall (the effective transition), with the widening an insert gives it.
 //!
 //! Point-outlet solution v = Q/(4πBz) exp(−r²/(4Bz)) ⇒ the RCV boundary is the paraboloid
-//! r_b(z) = √(4 B z ln(1/RCV)) (theory.md §6). An insert of radius r_i at height h_i splits the
+//! r_b(z) = √(4 B z ln(1/RCV)) (docs/theory.md §6). An insert of radius r_i at height h_i splits the
 //! flow: above it the channel starts from the insert's rim, r_b = r_i + √(4 B (z − h_i) ln(1/RCV)),
 //! which is Johanson's reason for inserts — a wider channel that meets the wall lower down.
 //! This is a teaching model (B ≈ 2–3 grain diameters), not a design rule.
 
-/// Default kinematic constant B as a multiple of the grain diameter (theory.md §6: B ≈ 2–3 d).
+/// Default kinematic constant B as a multiple of the grain diameter (docs/theory.md §6: B ≈ 2–3 d).
 pub const B_PER_GRAIN_DIAMETER: f64 = 2.5;
 
 /// Nedderman & Tüzün (1979): RCV boundary radius at height `dz` above a point source, m.

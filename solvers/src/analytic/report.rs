@@ -1,4 +1,6 @@
-//! The analytic rung's report: the JSON object of DESIGN.md and a readable text table (kPa, m).
+//! The analytic rung's report: the JSON object of `siloscope analytic --json` (its key names are a
+//! stable interface for scripts; tests/analytic_cli.rs and tests/presets.rs read them) and a
+//! readable text table (kPa, m).
 
 use serde_json::{Value, json};
 

@@ -1,4 +1,5 @@
-//! Rigid particles made of spheres: a single sphere or a multi-sphere clump (seed 003's wheat grain).
+//! Rigid particles made of spheres: a single sphere or a multi-sphere clump (the wheat grain of
+//! docs/theory.md §5(d)).
 //!
 //! Mass, centre of mass and principal moments of inertia are integrated over the union of the
 //! spheres (overlapping lenses counted once) on a fine midpoint grid, then the spheres are moved into

@@ -90,7 +90,7 @@ pub struct ContactForce {
     pub normal_stiffness: f64,
 }
 
-/// Hertz–Mindlin no-slip force on body 1 from body 2 (NUMERICS.md; EDEM theory guide;
+/// Hertz–Mindlin no-slip force on body 1 from body 2 (docs/numerics.md §2.1; EDEM theory guide;
 /// LIGGGHTS `normal_model_hertz.h`, `tangential_model_history.h`).
 ///
 /// `n`: unit normal from 2 towards 1; `v_rel`: velocity of 1's contact point minus 2's, m/s;

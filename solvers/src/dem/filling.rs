@@ -1,5 +1,6 @@
-//! Filling: bodies placed at random, non-overlapping positions in a virtual volume above the bed
-//! (seed 003: "generated randomly in the virtual volume ... allowed to fall under gravity"), at rest.
+//! Filling: bodies placed at random, non-overlapping positions in a virtual volume above the bed,
+//! at rest (as the wheat DEM paper of docs/theory.md §5(d): "generated randomly in the virtual
+//! volume ... allowed to fall under gravity").
 
 use std::collections::HashMap;
 

@@ -1,6 +1,7 @@
 //! The particle rung (DEM): spheres and rigid multi-sphere clumps with Hertz–Mindlin contacts,
 //! analytic walls, a periodic wedge, coarse-graining and reduced stiffness, filled, stored and
-//! discharged as in seeds 002 and 003 (EDEM), checked against closed forms and LIGGGHTS.
+//! discharged as in the EDEM studies of docs/theory.md §5(c)–(d), checked against closed forms and
+//! LIGGGHTS. Methods and their sources: docs/numerics.md §2.
 //!
 //! Shape: `contact` (Hertz–Mindlin, rolling resistance: constant torque or EPSD) → `clump` (mass
 //! and inertia of a union of spheres) → `walls` (analytic segments swept about the axis) →
@@ -9,8 +10,8 @@
 //!
 //! Each pair is computed once by its owner (the lower id) and the reaction gathered by the
 //! partner through a precomputed list, so no thread writes another body's sums and a run is
-//! bitwise identical for any rayon pool size (`tests/dem_runs.rs`). Measured figures and their
-//! commands are in the closing notes of issue 4 and in `tools/liggghts/results/`.
+//! bitwise identical for any rayon pool size (`tests/dem_runs.rs`). Measured figures: README.md
+//! ("Speed against error") and `tools/liggghts/` (commands in its README, logs in `results/`).
 
 pub mod broad_phase;
 pub mod clump;

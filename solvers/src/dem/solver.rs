@@ -15,8 +15,8 @@ use crate::engine::{
 use crate::probes::{VelocityAccumulator, WallAverage, WallBands, WallHistory, flow_channel, steady_rate};
 use crate::scene::{Bottom, GRAVITY, InsertKind, ParticleShape, Resolution, Scene};
 
-/// Requested time steps above this fraction of the Rayleigh time are clamped to it (the papers
-/// use 10–40 %, seed 002 30 %).
+/// Requested time steps above this fraction of the Rayleigh time are clamped to it (published silo
+/// DEM uses 10–40 %, the León paper of docs/theory.md §5(c) 30 %; docs/numerics.md §2.3).
 pub const MAX_RAYLEIGH_FRACTION: f64 = 0.4;
 /// Outlet open and nothing out for this long (s): the outlet is jammed (an arch has formed).
 pub const JAM_TIME_S: f64 = 1.0;

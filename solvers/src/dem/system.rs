@@ -53,7 +53,7 @@ fn key(partner: u64, image: u8, a: usize, b: usize) -> u64 {
     (partner << 32) | ((image as u64) << 16) | ((a as u64 & 0xFF) << 8) | (b as u64 & 0xFF)
 }
 
-/// A rotationally periodic wedge 0 ≤ azimuth < angle about the z axis (NUMERICS.md).
+/// A rotationally periodic wedge 0 ≤ azimuth < angle about the z axis (docs/numerics.md §2.8).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wedge {
     /// Sector angle Θ, rad.

@@ -1,5 +1,5 @@
 //! The files `siloscope run` writes: `summary.json`, `wall_pressure.csv`, `discharge.csv`
-//! (names and columns are the stable interface of DESIGN.md).
+//! (names and columns are a stable interface for scripts, listed in README.md, "Commands").
 //!
 //! Each file is written under a temporary name (`NAME.part`) and renamed into place, and
 //! `summary.json` — the file that says whether the run finished — comes last, so a run killed while

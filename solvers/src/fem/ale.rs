@@ -1,9 +1,9 @@
-//! Uncoupled ALE (Benson 1992, CMAME 99:235; seed 000 §4, seed 001 §3): after Lagrangian steps the
-//! mesh is smoothed back towards the regular structured mesh — interior nodes to the regular map,
-//! wall nodes sliding along the wall, the free surface Lagrangian, the outlet Eulerian — and the
-//! element fields are remapped by the volume each element face swept (donor cell plus a
-//! minmod-limited MUSCL slope: conservative, monotone, second order), nodal velocities by linear
-//! interpolation in the upwind element.
+//! Uncoupled ALE (Benson 1992, CMAME 99:235; as in the FE-ALE papers of docs/theory.md §5(a)–(b);
+//! docs/numerics.md §1.10): after Lagrangian steps the mesh is smoothed back towards the regular
+//! structured mesh — interior nodes to the regular map, wall nodes sliding along the wall, the
+//! free surface Lagrangian, the outlet Eulerian — and the element fields are remapped by the
+//! volume each element face swept (donor cell plus a minmod-limited MUSCL slope: conservative,
+//! monotone, second order), nodal velocities by linear interpolation in the upwind element.
 
 use super::mesh::Mesh;
 

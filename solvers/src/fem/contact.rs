@@ -1,5 +1,5 @@
 //! Rigid walls — the cylinder, the hopper cone, the flat floor and the outlet gate — and
-//! node-to-surface kinematic contact with Coulomb friction (NUMERICS.md, contact): a penetrating
+//! node-to-surface kinematic contact with Coulomb friction (docs/numerics.md §1.7): a penetrating
 //! node is put back on the wall with the momentum that takes, the tangential impulse is capped at
 //! μ times the normal one, and a node whose contact force would pull separates (no tie).
 
@@ -87,7 +87,7 @@ impl SideWall {
 }
 
 /// The open outlet as an Eulerian outflow boundary with the free-fall arch of Oldal et al. (2012)
-/// (theory.md §3.3): over the effective outlet of diameter D_e = D − d_p, grains fall freely from a
+/// (docs/theory.md §3.3): over the effective outlet of diameter D_e = D − d_p, grains fall freely from a
 /// paraboloid arch of apex height δ D_e, so the outlet-plane speed is v(r) = √(2 g h(r)),
 /// h(r) = δ D_e [1 − (2r/D_e)²]. A continuum mesh whose elements are as big as the outlet holds a
 /// spurious element-scale arch over a stress-free outlet (the one-point element carries shear at
@@ -194,7 +194,7 @@ mod tests {
     }
 
     /// The scaled piecewise-linear flux through the outlet nodes equals the arch's flux, and the
-    /// arch's flux times the bulk density is Oldal's rate (theory.md §3.3).
+    /// arch's flux times the bulk density is Oldal's rate (docs/theory.md §3.3).
     #[test]
     fn the_outlet_nodes_pass_the_oldal_flux() {
         let o = FreeFallOutlet { effective_diameter: 0.0395, delta: 0.614 };

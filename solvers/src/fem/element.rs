@@ -1,5 +1,6 @@
 //! The axisymmetric 4-node quadrilateral with one-point (centroid) integration and
-//! Flanagan–Belytschko hourglass control (the CAX4R of seeds 000 and 001).
+//! Flanagan–Belytschko hourglass control (the CAX4R of the FE-ALE papers of docs/theory.md
+//! §5(a)–(b); docs/numerics.md §1.1).
 //!
 //! All element quantities are per radian of the ring: volume V = r̄ A (m³/rad), forces N/rad.
 
@@ -108,7 +109,7 @@ impl Kinematics {
         self.area * self.area / longest_diagonal_sq(r, z)
     }
 
-    /// Characteristic length L_e = A / longest diagonal, m (NUMERICS.md).
+    /// Characteristic length L_e = A / longest diagonal, m (docs/numerics.md §1.3).
     #[inline]
     pub fn characteristic_length(&self, r: &[f64; 4], z: &[f64; 4]) -> f64 {
         // one square root: √ is monotone and correctly rounded, so √max = max √

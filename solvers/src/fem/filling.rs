@@ -1,6 +1,7 @@
-//! Filling in layers (seed 001 §3: eight layers, each activated stress-free and loaded by its
-//! gravity through a smooth amplitude, brought to equilibrium before the next), and the
-//! kinetic-energy criterion that says when the solid is quasi-static.
+//! Filling in layers (Wang, Lu & Ooi 2015, Powder Technol. 282:43–54, §3: eight layers, each
+//! activated stress-free and loaded by its gravity through a smooth amplitude, brought to
+//! equilibrium before the next), and the kinetic-energy criterion that says when the solid is
+//! quasi-static (docs/numerics.md §1.8).
 
 /// Abaqus "smooth step" amplitude between 0 and 1 over ξ ∈ [0, 1]:
 /// a(ξ) = ξ³ (10 − 15 ξ + 6 ξ²) (Abaqus Analysis User's Guide, *AMPLITUDE, DEFINITION=SMOOTH STEP).

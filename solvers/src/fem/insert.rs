@@ -130,8 +130,8 @@ mod tests {
     use super::*;
     use crate::scene::resolve_preset;
 
-    /// The corn insert (seed 000's CTC): the meshed section is the scene's shape with the cone tip
-    /// cut at a quarter radius; its volume is the two cones' frusta (closed form), and the normal
+    /// The corn insert (the CTC of docs/theory.md §5(b)): the meshed section is the scene's shape
+    /// with the cone tip cut at a quarter radius; its volume is the two cones' frusta (closed form), and the normal
     /// points into the insert on every face.
     #[test]
     fn the_corn_insert_outline_is_the_scenes_double_cone_with_a_flattened_tip() {

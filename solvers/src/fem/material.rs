@@ -43,7 +43,8 @@ pub enum Return {
 
 impl DruckerPragerMaterial {
     /// From the scene's Mohr–Coulomb values through the analytic rung's Abaqus plane-strain match
-    /// with dilation (theory.md §4.2, as seed 000 did); the DP dilation angle is the scene's ψ.
+    /// with dilation (docs/theory.md §4.2, as the corn-silo paper of §5(b) did); the DP dilation
+    /// angle is the scene's ψ.
     /// The tension cut-off is half the apex tension d / tan β.
     pub fn from_bulk(b: &BulkMaterial) -> Self {
         let e = b.youngs_modulus_pa;
@@ -116,7 +117,7 @@ impl DruckerPragerMaterial {
         self.return_map(s)
     }
 
-    /// Returns a trial stress to the admissible set (NUMERICS.md, DP return; closest point in the
+    /// Returns a trial stress to the admissible set (docs/numerics.md §1.2; closest point in the
     /// non-associated metric: Δλ = F / (3G + K tan β tan ψ), q = q_tr − 3G Δλ, p = p_tr + K tan ψ Δλ;
     /// the apex q = 0, p = −d/tan β when q would turn negative; then the tension cut-off p ≥ −p_t).
     #[inline]

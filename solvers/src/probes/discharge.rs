@@ -1,5 +1,5 @@
 //! The steady discharge rate: a least-squares line through mass-out against time between 20 % and
-//! 80 % discharged (seed 003 reports a constant rate over that range).
+//! 80 % discharged (the wheat DEM paper of docs/theory.md §5(d) reports a constant rate there).
 
 /// A fitted steady discharge rate.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,5 +1,6 @@
-//! The flow channel boundary by the velocity-ratio criterion (RCV, seed 001 §4: a point flows if
-//! |v| / v_ref ≥ RCV, v_ref the largest speed at the same level — the centre-line speed).
+//! The flow channel boundary by the velocity-ratio criterion (RCV; Wang, Lu & Ooi 2015 §4,
+//! docs/theory.md §6): a point flows if |v| / v_ref ≥ RCV, v_ref the largest speed at the same
+//! level — the centre-line speed.
 
 use crate::engine::VelocityGrid;
 

@@ -12,7 +12,8 @@ use super::discharge::SteadyRate;
 use crate::engine::WallProfile;
 
 /// Width of the windows whose mean wall pressure gives a level's peak discharge pressure, s of
-/// simulated time (the flow channel's velocity window; seed papers report 2 s means likewise).
+/// simulated time (the flow channel's velocity window; the source papers of docs/theory.md §5
+/// report 2 s means likewise).
 pub const PEAK_WINDOW_S: f64 = 2.0;
 
 /// Narrowest time bin of [`WallHistory`], s; bins double in width as a discharge grows long.

@@ -10,7 +10,7 @@ pub struct FemOptions {
     /// stress rate after the return), not on plastic flow.
     pub stiffness_damping: f64,
     /// During discharge, the largest hourglass energy of an element as a fraction of its elastic
-    /// energy (NUMERICS.md: keep it under ~10 %).
+    /// energy (docs/numerics.md §1.1: keep it under ~10 %).
     pub hourglass_energy_cap: f64,
     /// During discharge, the elements inside the free-fall arch of Oldal et al. (2012) over the
     /// open outlet carry no stress (the free-fall zone: grains there fall without contacts).
@@ -44,7 +44,7 @@ pub struct FemOptions {
     pub mass_scaling_step_s: Option<f64>,
     /// Time-step safety factor α on the stable step L_e / c (L_e = area / longest diagonal, bulk
     /// viscosity included); `None` = the scene's `time_step_fraction` (0.25 by default, a DEM
-    /// Rayleigh-step figure). Default 0.8, within the 0.6–0.9 of NUMERICS.md.
+    /// Rayleigh-step figure). Default 0.8, within the 0.6–0.9 of docs/numerics.md §1.3.
     pub safety: Option<f64>,
     /// Lagrangian steps between ALE remaps during discharge, at most ten times this.
     pub ale_interval: u64,

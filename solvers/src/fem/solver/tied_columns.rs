@@ -24,7 +24,7 @@
 //!   are remapped as before).
 //!
 //! Tied from 10 outlet radii, Edinburgh coarse to 10 % takes half the element updates with the
-//! mean discharge pressures within 0.8 % of the untied mesh (see the `fem` module docs); from 5
+//! mean discharge pressures within 0.8 % of the untied mesh (docs/validation.md §F8); from 5
 //! radii, the blocks sit in the converging flow, the outlet's bursts overshoot and the run
 //! single-steps.
 
