@@ -22,11 +22,25 @@ struct Case {
     wedge_cg: Option<(f64, f64)>,
     /// Also runs the scene on the medium mesh and reports the difference (a FEM discharge).
     medium_reference: bool,
+    /// The FEM at this stiffness factor s (`numerics.fem_stiffness_scale`), reported against the
+    /// same scene at s = 1 (the reduced-stiffness ladder).
+    stiffness: Option<f64>,
+    /// Ends the discharge after this much simulated time, s (`None`: at `until` only).
+    discharge_s: Option<f64>,
 }
 
 impl Case {
     fn new(preset: &'static str, rung: Rung, resolution: Resolution, until: f64) -> Case {
-        Case { preset, rung, resolution, until, wedge_cg: None, medium_reference: false }
+        Case {
+            preset,
+            rung,
+            resolution,
+            until,
+            wedge_cg: None,
+            medium_reference: false,
+            stiffness: None,
+            discharge_s: None,
+        }
     }
 }
 
@@ -57,8 +71,28 @@ fn cases(quick: bool) -> Vec<Case> {
         for wedge_cg in [(90.0, 1.0), (90.0, 1.2), (90.0, 1.4)] {
             v.push(Case { wedge_cg: Some(wedge_cg), ..Case::new("spheres-200-30", Rung::Dem, Coarse, 0.8) });
         }
+        // the reduced-stiffness ladder of the continuum, each against the same scene at s = 1
+        for s in [0.25, 0.1] {
+            v.push(Case { stiffness: Some(s), ..Case::new("classroom", Rung::Fem, Coarse, 0.3) });
+        }
+        for s in [0.25, 0.1] {
+            let corn = Case::new("corn-hopper-insert", Rung::Fem, Coarse, 1.0);
+            v.push(Case { stiffness: Some(s), discharge_s: Some(10.0), ..corn });
+        }
+        v.push(Case { stiffness: Some(0.25), ..Case::new("edinburgh-flat", Rung::Fem, Coarse, 0.1) });
     }
     v
+}
+
+/// The largest relative difference of the named levels' filling and steady discharge pressures
+/// between two runs of one scene (`a` against the reference `b`).
+fn level_difference(a: &RunFigures, b: &RunFigures) -> Option<f64> {
+    a.levels
+        .iter()
+        .zip(&b.levels)
+        .flat_map(|(x, y)| [(x.p_fill_kpa, y.p_fill_kpa), (x.p_discharge_mean_kpa, y.p_discharge_mean_kpa)])
+        .filter_map(|(x, y)| Some((x? / y? - 1.0).abs()))
+        .reduce(f64::max)
 }
 
 /// Largest relative deviation of the simulated filling pressure from Janssen between 25 % and 75 %
@@ -83,15 +117,11 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
         scene.numerics.sector_angle_deg = wedge;
         scene.numerics.coarse_grain_factor = cg;
     }
-    let (snap, wall_s) = simulate(&scene, c.rung, c.resolution, c.until)?;
-    let label = format!(
-        "{} {} {:?}{}{}",
-        c.rung.name(),
-        c.preset,
-        c.resolution,
-        if c.until > 0.0 { format!(" to {:.0} %", 100.0 * c.until) } else { String::new() },
-        c.wedge_cg.map_or(String::new(), |(w, cg)| format!(" wedge {w:.0}° cg {cg}"))
-    );
+    if let Some(s) = c.stiffness {
+        return stiffness_rows(c, scene, s);
+    }
+    let (snap, wall_s) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s)?;
+    let label = label_of(c);
     let metric = |k: &str| snap.metrics.get(k).copied();
     // a discharge case measures its outflow: the steady rate against Beverloo's
     let beverloo_fit = |lo: f64, hi: f64| {
@@ -154,7 +184,7 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
     if c.medium_reference {
         // the quick case already has this run against Beverloo: keep only the comparison
         rows.clear();
-        let (fine, fine_wall) = simulate(&scene, c.rung, Resolution::Medium, c.until)?;
+        let (fine, fine_wall) = simulate(&scene, c.rung, Resolution::Medium, c.until, None)?;
         let (a, b) = (RunFigures::of(&scene, &snap), RunFigures::of(&scene, &fine));
         let error = a
             .levels
@@ -210,15 +240,63 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
     Ok(rows)
 }
 
-/// Runs `rung` on `scene` at `resolution` to the discharged fraction `until`; the final snapshot
-/// and the wall time, s. Ctrl-C stops it with an error.
+/// The case's name in the table: rung, scene, resolution, its bound and its cheaper model.
+fn label_of(c: &Case) -> String {
+    format!(
+        "{} {} {:?}{}{}{}",
+        c.rung.name(),
+        c.preset,
+        c.resolution,
+        match c.discharge_s {
+            Some(t) => format!(" {t:.0} s"),
+            None if c.until > 0.0 => format!(" to {:.0} %", 100.0 * c.until),
+            None => String::new(),
+        },
+        c.wedge_cg.map_or(String::new(), |(w, cg)| format!(" wedge {w:.0}° cg {cg}")),
+        c.stiffness.map_or(String::new(), |s| format!(" E×{s}"))
+    )
+}
+
+/// A rung of the reduced-stiffness ladder: the scene at s and at s = 1, the levels' filling and
+/// steady discharge pressures of the first against the second, with the speed-up, the rates and
+/// the flow channels in the note.
+fn stiffness_rows(c: &Case, mut scene: Scene, s: f64) -> Result<Vec<Row>, String> {
+    scene.numerics.fem_stiffness_scale = Some(1.0);
+    let (stiff, stiff_wall) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s)?;
+    scene.numerics.fem_stiffness_scale = Some(s);
+    let (soft, wall_s) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s)?;
+    let (a, b) = (RunFigures::of(&scene, &soft), RunFigures::of(&scene, &stiff));
+    let rate = |f: &RunFigures| f.discharge_rate_kg_s.map_or("—".to_string(), |r| format!("{r:.3}"));
+    let fcb = |f: &RunFigures| f.flow_channel.map_or("none".to_string(), |c| format!("{:.2} m", c.median_m));
+    Ok(vec![Row {
+        label: label_of(c),
+        wall_s,
+        steps: soft.steps,
+        work_per_s: soft.metrics.get("element_steps_per_s").copied(),
+        error: level_difference(&a, &b),
+        reference: "the same scene at E × 1 (filling and steady discharge pressure at the levels)",
+        note: format!(
+            "{:.2}× faster ({stiff_wall:.1} s at E × 1); rate {} vs {} kg/s; flow channel at the wall {} vs {}",
+            stiff_wall / wall_s.max(1e-9),
+            rate(&a),
+            rate(&b),
+            fcb(&a),
+            fcb(&b)
+        ),
+    }])
+}
+
+/// Runs `rung` on `scene` at `resolution` to the discharged fraction `until` (or `discharge_s`
+/// of discharge); the final snapshot and the wall time, s. Ctrl-C stops it with an error.
 fn simulate(
     scene: &Scene,
     rung: Rung,
     resolution: Resolution,
     until: f64,
+    discharge_s: Option<f64>,
 ) -> Result<(Snapshot, f64), String> {
-    let opts = RunOptions { resolution: Some(resolution), until_fraction: until, discharge_time_s: None };
+    let opts =
+        RunOptions { resolution: Some(resolution), until_fraction: until, discharge_time_s: discharge_s };
     let mut solver = make_solver(rung, scene, &opts)?;
     let start = Instant::now();
     while !solver.finished() {
@@ -403,13 +481,16 @@ fn bench_csv(rows: &[Row], machine: &str) -> Result<String, String> {
 
 /// Runs the benchmark and writes `bench.csv`, `bench.svg` and `bench.png` into `out`; an error
 /// when a case failed (its row is left out, the others are written), or when Ctrl-C stopped it.
-pub fn bench(quick: bool, out: &Path) -> Result<(), String> {
+pub fn bench(quick: bool, only: Option<&str>, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let machine = machine();
     println!("machine: {machine}");
     let mut rows = analytic_rows();
     let mut failed = Vec::new();
     for c in cases(quick) {
+        if only.is_some_and(|o| !label_of(&c).contains(o)) {
+            continue;
+        }
         if crate::STOP.load(std::sync::atomic::Ordering::SeqCst) {
             failed.push(format!("{} {}: not run (interrupted)", c.rung.name(), c.preset));
             continue;

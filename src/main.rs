@@ -53,6 +53,9 @@ enum Command {
         /// Only the quick cases (coarse FEM filling, classroom DEM, classroom FEM discharge).
         #[arg(long)]
         quick: bool,
+        /// Only the cases whose name contains this text (e.g. "E×", "classroom").
+        #[arg(long)]
+        only: Option<String>,
         /// Folder for bench.csv and bench.svg.
         #[arg(long, default_value = "target/bench")]
         out: std::path::PathBuf,
@@ -89,6 +92,10 @@ struct RunArgs {
     /// Height of the insert's widest section above the outlet plane, m (moves the scene's insert).
     #[arg(long)]
     insert_height: Option<f64>,
+    /// FEM: factor s on the bulk's Young's modulus, 0.001–1 (overrides the scene's
+    /// `numerics.fem_stiffness_scale`); the stable step grows as 1/√s.
+    #[arg(long, value_parser = parse_stiffness)]
+    stiffness_scale: Option<f64>,
     /// Stop once this fraction of the mass has been discharged (0: filling and storage only).
     #[arg(long, default_value_t = 0.3, value_parser = parse_fraction)]
     until: f64,
@@ -155,6 +162,15 @@ pub fn parse_seconds(text: &str) -> Result<f64, String> {
     Ok(t)
 }
 
+/// The FEM's stiffness factor: a number in [0.001, 1].
+pub fn parse_stiffness(text: &str) -> Result<f64, String> {
+    let s: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
+    if !(1e-3..=1.0).contains(&s) {
+        return Err(format!("the stiffness factor must lie in [0.001, 1], got {s}"));
+    }
+    Ok(s)
+}
+
 pub fn parse_fraction(text: &str) -> Result<f64, String> {
     let f: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
     if !(0.0..=1.0).contains(&f) {
@@ -169,9 +185,9 @@ fn run(args: &RunArgs) -> ExitCode {
     {
         return fail(format!("--insert-height: must be a finite number, got {h}"));
     }
-    let scene = match resolve_preset(&args.preset)
-        .and_then(|s| run::apply_overrides(s, args.resolution.map(Into::into), args.insert_height))
-    {
+    let scene = match resolve_preset(&args.preset).and_then(|s| {
+        run::apply_overrides(s, args.resolution.map(Into::into), args.insert_height, args.stiffness_scale)
+    }) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
@@ -373,9 +389,9 @@ fn main() -> ExitCode {
         Some(Command::Run(args)) => run(&args),
         Some(Command::Sweep(args)) => sweep::sweep(&args),
         Some(Command::Gui { preset, solver }) => gui(&preset, solver),
-        Some(Command::Bench { quick, out }) => {
+        Some(Command::Bench { quick, only, out }) => {
             catch_interrupts();
-            match bench::bench(quick, &out) {
+            match bench::bench(quick, only.as_deref(), &out) {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) => {
                     eprintln!("error: {e}");

@@ -22,9 +22,13 @@ pub fn apply_overrides(
     mut scene: Scene,
     resolution: Option<Resolution>,
     insert_height: Option<f64>,
+    stiffness_scale: Option<f64>,
 ) -> Result<Scene, SceneError> {
     if let Some(r) = resolution {
         scene.numerics.resolution = r;
+    }
+    if stiffness_scale.is_some() {
+        scene.numerics.fem_stiffness_scale = stiffness_scale;
     }
     if let Some(h) = insert_height {
         match scene.geometry.insert.as_mut() {

@@ -13,7 +13,7 @@ use siloscope_solvers::sweep::{
     CaseRow, CaseStatus, SweepReport, SweepSpec, Vary, run_sweep, write_sweep_outputs,
 };
 
-use crate::{ResolutionArg, STOP, Solver, fail, parse_fraction, parse_seconds};
+use crate::{ResolutionArg, STOP, Solver, fail, parse_fraction, parse_seconds, parse_stiffness};
 
 #[derive(Debug, Clone, Args)]
 pub struct SweepArgs {
@@ -27,6 +27,10 @@ pub struct SweepArgs {
     /// Mesh or particle resolution (overrides the scene's).
     #[arg(long, value_enum)]
     resolution: Option<ResolutionArg>,
+    /// FEM: factor s on the bulk's Young's modulus, 0.001–1 (overrides the scene's
+    /// `numerics.fem_stiffness_scale`).
+    #[arg(long, value_parser = parse_stiffness)]
+    stiffness_scale: Option<f64>,
     /// NAME=A:B:N — N values from A to B, both included; NAME is insert.height (m),
     /// insert.diameter (m) or insert.angle_deg. Several make the grid of their values.
     #[arg(long, required = true, value_parser = Vary::parse)]
@@ -57,6 +61,9 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
         Ok(mut s) => {
             if let Some(r) = args.resolution {
                 s.numerics.resolution = r.into();
+            }
+            if args.stiffness_scale.is_some() {
+                s.numerics.fem_stiffness_scale = args.stiffness_scale;
             }
             s
         }

@@ -26,6 +26,9 @@ grain_diameter_m = 0.004
 [[levels]]
 name = "C1"
 z_m = 1.5
+
+[numerics]
+fem_stiffness_scale = 0.5
 "#;
 
 fn write(name: &str, text: &str) -> PathBuf {
@@ -182,6 +185,13 @@ const CASES: &[(&str, &str, &str, &str, &str)] = &[
     ("wrong_type", "radius_m = 0.5", "radius_m = \"wide\"", "geometry.radius_m", "invalid type"),
     ("unknown_bottom", "kind = \"hopper\"", "kind = \"funnel\"", "geometry.bottom", "unknown variant"),
     (
+        "stiffness_above_one",
+        "fem_stiffness_scale = 0.5",
+        "fem_stiffness_scale = 2.0",
+        "numerics.fem_stiffness_scale",
+        "must lie in [0.001, 1]",
+    ),
+    (
         "level_above_top",
         "z_m = 1.5",
         "z_m = 9.0",
@@ -208,6 +218,12 @@ fn bad_command_line_arguments_exit_with_status_2() {
     assert_eq!(out.status.code(), Some(2));
     let out = Command::new(env!("CARGO_BIN_EXE_siloscope")).args(["no-such-command"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
+    let out = Command::new(env!("CARGO_BIN_EXE_siloscope"))
+        .args(["run", "--solver", "fem", "--stiffness-scale", "0", "--out", "unused"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--stiffness-scale"));
 }
 
 /// A DEM scene's rolling resistance model must be one the particle rung knows.

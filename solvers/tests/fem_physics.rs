@@ -411,3 +411,32 @@ fn the_insert_lowers_the_stored_pressure_at_the_transition() {
     let (without, with) = (t1("corn-hopper"), t1("corn-hopper-insert"));
     assert!(with < 0.85 * without, "T1 {with:.0} Pa with the insert against {without:.0} Pa without");
 }
+
+/// The reduced-stiffness lever (`numerics.fem_stiffness_scale`): the continuum's stable step is
+/// L/c with c = √(M/ρ), so E × s lengthens it by exactly 1/√s; and the stored wall pressure, set
+/// by K and μ rather than by E (Janssen), stays within 2 % at every named level of the classroom
+/// hopper at s = 0.25 (the preset's default; 0.2 % measured) against the sand's full E. The run
+/// states s in its warnings and its figures.
+#[test]
+fn a_softer_continuum_steps_longer_and_stores_the_same_wall_pressure() {
+    let mut stiff = resolve_preset("classroom").unwrap();
+    stiff.numerics.fem_stiffness_scale = Some(1.0);
+    let soft = resolve_preset("classroom").unwrap();
+    assert_eq!(soft.numerics.fem_stiffness(), 0.25);
+    let run =
+        RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.0, discharge_time_s: None };
+    let dt = |scene: &Scene| FemSolver::new(scene, &run).unwrap().snapshot().time_step_s;
+    let ratio = dt(&soft) / dt(&stiff);
+    assert!((ratio - 2.0).abs() < 1e-9, "step ratio {ratio}");
+    let (a, b) = (coarse_run(&stiff, 0.0).snapshot(), coarse_run(&soft, 0.0).snapshot());
+    assert!(b.warnings.iter().any(|w| w.contains("reduced stiffness")), "{:?}", b.warnings);
+    assert_eq!(b.metrics["stiffness_scale"], 0.25);
+    let (pa, pb) = (a.wall_filling.unwrap(), b.wall_filling.unwrap());
+    for level in &soft.levels {
+        let at = |p: &siloscope_solvers::engine::WallProfile| {
+            siloscope_solvers::engine::normal_pressure_at(p, level.z_m).unwrap()
+        };
+        let (x, y) = (at(&pa), at(&pb));
+        assert!((y / x - 1.0).abs() < 0.02, "{}: {y:.0} Pa at s = 0.25 against {x:.0} Pa", level.name);
+    }
+}

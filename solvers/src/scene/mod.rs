@@ -85,8 +85,8 @@ pub enum Bottom {
 pub enum InsertKind {
     /// An inverted cone: a conical roof with its widest section at the bottom (open or flat below).
     InvertedCone,
-    /// Cone top over a truncated-cone bottom (CTC, seed 000): a double cone whose lower cone is cut
-    /// off at `bottom_diameter_m`.
+    /// Cone top over a truncated-cone bottom (CTC, the corn silo's, docs/theory.md §5(b)): a double
+    /// cone whose lower cone is cut off at `bottom_diameter_m`.
     ConeTopTruncatedBottom,
 }
 
@@ -134,7 +134,8 @@ pub struct BulkMaterial {
     /// Lateral pressure ratio K for filling; default EN 1991-4 (4.7): K = 1.1 (1 − sin φ_i).
     #[serde(default)]
     pub lateral_pressure_ratio: Option<f64>,
-    /// Lateral pressure ratio during discharge, if the source gives one (seed 002: 0.724).
+    /// Lateral pressure ratio during discharge, if the source gives one (the León wheat,
+    /// docs/theory.md §5(c): 0.724).
     #[serde(default)]
     pub lateral_pressure_ratio_discharge: Option<f64>,
     /// Wall friction coefficient μ on the vertical wall during filling and storage.
@@ -240,7 +241,7 @@ pub struct ParticleMaterial {
     #[serde(default = "one")]
     pub stiffness_reduction: f64,
     /// Rolling resistance model (default the constant directional torque of EDEM and LIGGGHTS
-    /// `cdt`, which the seed papers and the LIGGGHTS comparison use).
+    /// `cdt`, which the EDEM papers of docs/theory.md §5(c)–(d) and the LIGGGHTS comparison use).
     #[serde(default)]
     pub rolling_model: RollingModel,
 }
@@ -316,9 +317,16 @@ pub struct Numerics {
     /// Number of filling layers (FEM).
     #[serde(default = "default_layers")]
     pub fill_layers: u32,
-    /// Velocity-ratio criterion threshold for the flow channel boundary (seed 001: 0.001).
+    /// Velocity-ratio criterion threshold for the flow channel boundary (Wang, Lu & Ooi 2015,
+    /// Powder Technol. 282:43–54: 0.001; docs/theory.md §6).
     #[serde(default = "default_rcv")]
     pub rcv: f64,
+    /// FEM: factor s on the bulk's Young's modulus, (0, 1] — the continuum's counterpart of the
+    /// DEM's soft particles. The stable step grows as 1/√s while Janssen-type wall pressures depend
+    /// on K and μ, not on E; the elastic compaction grows as 1/s. `None`: the resolution's own
+    /// (see [`Numerics::fem_stiffness`]).
+    #[serde(default)]
+    pub fem_stiffness_scale: Option<f64>,
 }
 
 fn default_dt_fraction() -> f64 {
@@ -345,7 +353,16 @@ impl Default for Numerics {
             seed: 0,
             fill_layers: default_layers(),
             rcv: default_rcv(),
+            fem_stiffness_scale: None,
         }
+    }
+}
+
+impl Numerics {
+    /// The FEM's stiffness factor s: the scene's `fem_stiffness_scale`, or the resolution's own
+    /// (1 at every resolution: the bulk's E as given).
+    pub fn fem_stiffness(&self) -> f64 {
+        self.fem_stiffness_scale.unwrap_or(1.0)
     }
 }
 

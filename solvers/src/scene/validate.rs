@@ -161,9 +161,9 @@ pub(crate) fn validate(s: &Scene) -> Check {
         "dilation angle must lie in [0, 89] degrees",
     )?;
     // ψ is the Drucker–Prager dilation angle in the p–q plane, φ_i the Mohr–Coulomb friction angle, so
-    // they are compared through the plane-strain MC dilation that ψ implies (theory.md §4.2):
+    // they are compared through the plane-strain MC dilation that ψ implies (docs/theory.md §4.2):
     // sin ψ_MC = √3 tan ψ / √(9 − tan²ψ) must exist (tan ψ < 3) and ψ_MC must not exceed φ_i.
-    // (Seed 000: ψ = 30° with φ = 23° is admissible, ψ_MC = 19.9°.)
+    // (The corn of docs/theory.md §5(b): ψ = 30° with φ = 23° is admissible, ψ_MC = 19.9°.)
     let tan_psi = b.dilation_angle_deg.to_radians().tan();
     let psi_mc = crate::analytic::drucker_prager::mc_dilation_from_dp(b.dilation_angle_deg);
     if tan_psi >= 3.0 || !psi_mc.is_finite() || psi_mc > b.friction_angle_deg {
@@ -291,5 +291,8 @@ pub(crate) fn validate(s: &Scene) -> Check {
         return Err(SceneError::new("numerics.fill_layers", "must be at least 1"));
     }
     within("numerics.rcv", n.rcv, 1e-9, 0.999, "must lie in (0, 1)")?;
+    if let Some(s) = n.fem_stiffness_scale {
+        within("numerics.fem_stiffness_scale", s, 1e-3, 1.0, "must lie in [0.001, 1]")?;
+    }
     Ok(())
 }

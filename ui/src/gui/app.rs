@@ -270,6 +270,9 @@ impl GuiApp {
                         s.steps_per_s,
                         s.time_step_s
                     ));
+                    if let Some(label) = crate::tui::status::stiffness_label(s) {
+                        ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
+                    }
                     if let Some(load) = s.metrics.get("insert_load_n") {
                         ui.label(format!("· insert load {load:.1} N"));
                     }

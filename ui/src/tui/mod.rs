@@ -13,7 +13,7 @@ mod draw;
 mod headless;
 mod layout;
 mod silo_view;
-mod status;
+pub(crate) mod status;
 mod terminal;
 
 pub use app::{Action, App, Overlay, RUNGS, handle};

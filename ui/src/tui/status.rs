@@ -5,7 +5,7 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Style, Stylize};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
-use siloscope_solvers::engine::{Rung, Stage};
+use siloscope_solvers::engine::{Rung, Snapshot, Stage};
 
 use super::app::App;
 use super::layout::{Areas, SLIDER_LABEL, SLIDER_VALUE, slider_bar};
@@ -56,6 +56,12 @@ fn field(text: String) -> Span<'static> {
     Span::raw(text)
 }
 
+/// "E × s" when the FEM runs with a reduced stiffness (`numerics.fem_stiffness_scale` below 1),
+/// so that no figure on screen hides that its continuum is softer than the scene's solid.
+pub fn stiffness_label(snap: &Snapshot) -> Option<String> {
+    snap.metrics.get("stiffness_scale").filter(|s| **s < 1.0).map(|s| format!("E × {s}"))
+}
+
 /// The status bar: figures on the first line, warnings on the second.
 pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
     let upd = app.current_update();
@@ -99,6 +105,10 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         Some(s) if s.time_step_s > 0.0 => format!("dt {:.2e} s", s.time_step_s),
         _ => "dt —".into(),
     }));
+    if let Some(label) = s.and_then(stiffness_label) {
+        first.push(sep());
+        first.push(Span::styled(label, Style::new().fg(Color::Yellow)));
+    }
     // the load the solid puts on the insert (the FEM rung measures it from the contact impulses)
     if let Some(load) = s.and_then(|s| s.metrics.get("insert_load_n")).filter(|f| f.is_finite()) {
         first.push(sep());

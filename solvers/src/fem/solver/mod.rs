@@ -217,6 +217,16 @@ impl FemSolver {
         let mut mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
         mat.dilation_cutoff_strain = opts.dilation_cutoff_strain;
         let mut warnings = Vec::new();
+        let stiffness = scene.numerics.fem_stiffness();
+        if stiffness != 1.0 {
+            mat.bulk *= stiffness;
+            mat.shear *= stiffness;
+            warnings.push(format!(
+                "reduced stiffness: the bulk's E × {stiffness} ({:.3} MPa; the stable step × {:.2})",
+                scene.bulk.youngs_modulus_pa * stiffness * 1e-6,
+                1.0 / stiffness.sqrt()
+            ));
+        }
         if let Some(c) = &mesh.cut {
             warnings.extend(c.outline.simplifications.iter().cloned());
         }

@@ -237,6 +237,7 @@ impl FemSolver {
         m.insert("stagnant_volume_m3".to_string(), self.stagnant_volume);
         m.insert("rcv_reference_speed_m_s".to_string(), self.rcv_reference_speed);
         m.insert("rcv".to_string(), self.scene.numerics.rcv);
+        m.insert("stiffness_scale".to_string(), self.scene.numerics.fem_stiffness());
         m.insert("time_step_limit_s".to_string(), self.dt_limit);
         m.insert("time_step_safety".to_string(), self.safety);
         {

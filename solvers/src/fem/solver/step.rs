@@ -1,8 +1,17 @@
 //! One explicit central-difference step: element stresses (Jaumann rate, Drucker–Prager return,
 //! bulk viscosity, stiffness damping, hourglass control), nodal forces, and the nodes' update with
-//! the walls', the floor's, the outlet's and the insert's contact (NUMERICS.md, time integration).
+//! the walls', the floor's, the outlet's and the insert's contact (docs/numerics.md §1.3, §1.7).
 
 use super::*;
+
+/// The FEM's step compiled twice — for the x86-64 baseline and for processors with AVX2 and FMA
+/// (chosen once at run time, `multiversion`) — so one portable binary runs the hot loop with the
+/// wider instruction set where the processor has it. Both copies perform the same IEEE operations
+/// in the same order (Rust contracts no multiply–add by itself), so their results are identical.
+#[multiversion::multiversion(targets("x86_64+avx2+fma"))]
+fn step_for_this_cpu(solver: &mut FemSolver) {
+    solver.step_inlined();
+}
 
 impl FemSolver {
     pub(super) fn wall_mu(&self, z: f64) -> f64 {
@@ -17,9 +26,16 @@ impl FemSolver {
         }
     }
 
-    /// One explicit central-difference step (NUMERICS.md, time integration); with subcycling
-    /// (`FemOptions::subcycle_levels`) one cycle of 2^L_max fine steps (see `subcycle`).
+    /// One explicit central-difference step (docs/numerics.md §1.3); with subcycling
+    /// (`FemOptions::subcycle_levels`) one cycle of 2^L_max fine steps (see `subcycle`). Runs the
+    /// copy of the step compiled for the processor's vector extensions (see `step_for_this_cpu`).
     pub(super) fn step(&mut self) {
+        step_for_this_cpu(self);
+    }
+
+    /// The body of [`FemSolver::step`], inlined into each of its per-CPU copies.
+    #[inline(always)]
+    fn step_inlined(&mut self) {
         let c = self.step_constants();
         for l in 0..self.gravity_scale.len() {
             self.gravity_scale[l] = if self.layer_ramp[l] > 0.0 && self.active_layer(l) {
@@ -110,6 +126,7 @@ impl FemSolver {
     }
 
     /// A fine step without subcycling: every element, then every node.
+    #[inline(always)]
     fn fine_step_all(&mut self, c: &StepConstants, sums: &mut StepSums) {
         let dt = self.dt;
         for f in self.f.iter_mut() {
@@ -150,6 +167,7 @@ impl FemSolver {
     /// Fine step `s` of a subcycled cycle: the elements and nodes of the levels due at s. An
     /// element due at s reads a node of a coarser level at its position interpolated to the
     /// present time (linear: the node's velocity is constant over its step).
+    #[inline(always)]
     fn fine_step_levels(
         &mut self,
         s: u32,
@@ -232,7 +250,7 @@ impl FemSolver {
 
     /// Node n's position at fine step `s` of a cycle: x is its position at the end of its own
     /// step, so back along its (constant) velocity to now.
-    #[inline]
+    #[inline(always)]
     fn position_now(&self, n: usize, s: u32, dt: f64) -> [f64; 2] {
         // the fine steps to the end of the node's period 2^L: (−s) mod 2^L
         let ahead = s.wrapping_neg() & ((1u32 << self.sub.node_level[n]) - 1);
@@ -388,7 +406,7 @@ impl FemSolver {
 
     /// Integrates node n over h seconds (velocity, damping, contact with the walls, the floor,
     /// the outlet and the insert, position); its contact forces count `w` fine steps.
-    #[inline]
+    #[inline(always)]
     fn update_node(&mut self, n: usize, dt: f64, w: f64, damp: f64, c: &StepConstants, sums: &mut StepSums) {
         let m = self.mass[n];
         // a node of emptied cells (the cavity under an insert drained by the remap) can keep a
