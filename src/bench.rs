@@ -96,7 +96,7 @@ fn level_difference(a: &RunFigures, b: &RunFigures) -> Option<f64> {
 }
 
 /// Largest relative deviation of the simulated filling pressure from Janssen between 25 % and 75 %
-/// of the cylinder's fill height (edinburgh-flat: 1.0–3.0 m, issue 3's band).
+/// of the cylinder's fill height (edinburgh-flat: 1.0–3.0 m, where the filling validation reads it).
 fn filling_error(scene: &Scene, snap: &Snapshot) -> Option<f64> {
     let model = AnalyticModel::new(scene);
     let g = &scene.geometry;

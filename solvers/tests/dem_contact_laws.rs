@@ -1,5 +1,5 @@
 //! Closed-form checks of the particle rung's contact laws, integrator and clump mass properties
-//! (issue 4, item 1), run through the real `ParticleSystem` time step.
+//! run through the real `ParticleSystem` time step.
 
 use siloscope_solvers::dem::clump::BodyTemplate;
 use siloscope_solvers::dem::contact::{ContactLaw, hertz_normal_force};

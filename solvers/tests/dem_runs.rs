@@ -1,5 +1,5 @@
 //! Whole-run checks of the particle rung on small scenes: thread-count independence, a settled
-//! bed that never gains energy, jamming of a narrow outlet (issue 4, items 5 and 6).
+//! bed that never gains energy, jamming of a narrow outlet.
 
 use siloscope_solvers::dem::DemSolver;
 use siloscope_solvers::engine::{Material, RunOptions, Solver, Stage};
@@ -83,7 +83,7 @@ fn results_do_not_depend_on_the_rayon_pool_size() {
     assert_eq!(one, three);
 }
 
-/// Issue 4, item 6, with the EPSD rolling spring (rolling and twisting): once the bed has
+/// With the EPSD rolling spring (rolling and twisting): once the bed has
 /// settled, its kinetic energy never rises above where it started over 10⁵ steps, each block of
 /// 10⁴ steps peaks lower than the one before, and the bed comes to rest. With the constant-torque
 /// model this fails: the torque flips with ω at rest and a particle spinning on the floor is not

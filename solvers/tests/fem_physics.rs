@@ -78,7 +78,7 @@ fn a_frictionless_column_carries_the_oedometric_stress() {
 }
 
 /// Layered filling of the Edinburgh silo at the coarse level reproduces Janssen (the scene's K
-/// and μ) within 15 % between 1 and 3 m (issue 3, item 1). Broke when wall contact forces were
+/// and μ) within 15 % between 1 and 3 m. Broke when wall contact forces were
 /// taken at the wrong sign or height.
 #[test]
 fn edinburgh_coarse_filling_matches_janssen_within_15_percent() {
@@ -117,7 +117,7 @@ fn a_requested_step_above_the_limit_is_clamped_and_reported() {
 }
 
 /// Stiff material (E × 100) on the coarse mesh: a tenfold smaller stable step, the filling still
-/// ends quasi-static with no NaN (issue 3, item 5).
+/// ends quasi-static with no NaN.
 #[test]
 fn a_stiff_column_fills_without_nan() {
     let scene = column(0.4, 2.0e8, 2);

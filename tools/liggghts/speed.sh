@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Speed sitting (issue 4, item 7): LIGGGHTS and siloscope's DEM back to back on spheres-200-30, then
+# Speed sitting: LIGGGHTS and siloscope's DEM back to back on spheres-200-30, then
 # wheat-200-30 (cg 1.4, 90° wedge). Each measures particle-steps per second over the first 0.4 s
 # (wheat 0.3 s) of discharge, after the same filling and storage. LIGGGHTS runs with its deck's
 # skin (0.4 r) and with siloscope's sphere skin (0.8 r); on 2 processes with LIGGGHTS' own processor

@@ -11,7 +11,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use siloscope_solvers::engine::Rung;
 use siloscope_solvers::scene::resolve_preset;
-use siloscope_ui::gui::{GuiApp, pressure_curves};
+use siloscope_ui::gui::{GuiApp, Transform, pressure_curves};
 
 fn window(preset: &str, rung: Rung) -> Harness<'static, GuiApp> {
     let app = GuiApp::new(resolve_preset(preset).unwrap(), rung);
@@ -64,6 +64,23 @@ fn the_height_slider_moves_the_insert_redraws_the_curve_and_restarts_the_run() {
     wait_for_restart(&mut h, g0);
 }
 
+/// The silo view's transform once it is the same on three frames in a row: the engine's first
+/// updates can still change the panels around it (a status line, the warnings), and a drag
+/// aimed with an older transform misses the insert.
+fn settled_silo_view(h: &mut Harness<'_, GuiApp>) -> Transform {
+    let mut last = h.state().silo.last;
+    let mut same = 0;
+    let t0 = Instant::now();
+    while same < 3 && t0.elapsed() < Duration::from_secs(10) {
+        std::thread::sleep(Duration::from_millis(20));
+        h.step();
+        let now = h.state().silo.last;
+        same = if now.is_some() && now == last { same + 1 } else { 0 };
+        last = now;
+    }
+    last.expect("the silo view was drawn")
+}
+
 /// Dragging the insert upwards in Edinburgh's silo view raises it, redraws the insert-aware
 /// pressure curve in the same frame and restarts the run.
 #[test]
@@ -73,7 +90,7 @@ fn dragging_the_insert_in_the_silo_restarts_the_run_and_changes_the_plot() {
     h.run_steps(2);
     let g0 = wait_for_restart(&mut h, 0);
     let ins = h.state().model.scene.geometry.insert.clone().unwrap();
-    let t = h.state().silo.last.expect("the silo view was drawn");
+    let t = settled_silo_view(&mut h);
     let start = t.to_screen(0.0, ins.height_m + 0.02);
     let before = kinematic(&h);
     h.hover_at(start);

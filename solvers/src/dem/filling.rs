@@ -35,8 +35,15 @@ impl InsertionVolume {
 }
 
 /// Places up to `count` bounding spheres of radius `radius` (m) without overlap (random sequential
-/// addition), with random orientations; returns (centre, orientation) pairs, lowest first.
-pub fn random_packing(vol: &InsertionVolume, radius: f64, count: usize, seed: u64) -> Vec<(V3, Quat)> {
+/// addition), with random orientations, none at a centre for which `keep_out` is true (an insert
+/// standing in the volume); returns (centre, orientation) pairs, lowest first.
+pub fn random_packing(
+    vol: &InsertionVolume,
+    radius: f64,
+    count: usize,
+    seed: u64,
+    keep_out: impl Fn(V3) -> bool,
+) -> Vec<(V3, Quat)> {
     let mut rng = SplitMix64::new(seed);
     let cell = 2.0 * radius;
     let mut grid: HashMap<(i64, i64, i64), Vec<V3>> = HashMap::new();
@@ -59,6 +66,9 @@ pub fn random_packing(vol: &InsertionVolume, radius: f64, count: usize, seed: u6
             if d0 < radius || -d1 < radius {
                 continue;
             }
+        }
+        if keep_out(p) {
+            continue;
         }
         let (kx, ky, kz) = key(p);
         let mut free = true;

@@ -8,7 +8,7 @@ use super::contact::{ContactLaw, hertz_contact_time, rayleigh_time};
 use super::filling::{InsertionVolume, random_packing};
 use super::math::{Quat, V3, V3Ext};
 use super::system::{OverlapStats, ParticleSystem, SystemParams, Wedge};
-use super::walls::{WallKind, WallSegment};
+use super::walls::{WallKind, WallSegment, blocked_by_insert};
 use crate::engine::{
     EndReason, Material, ParticleDot, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile,
 };
@@ -231,14 +231,18 @@ impl DemSetup {
     /// A system filled with the scene's bodies at rest in the insertion volume.
     pub fn build_system(&mut self) -> ParticleSystem {
         let b = self.params.template.bounding_radius;
-        let mut placed = random_packing(&self.insertion, b, self.count, self.seed);
+        // no body starts in or against the insert (the insertion volume holds it when the insert
+        // stands in the cylinder): one placed inside was trapped there, pressed to 76 % of its radius
+        let walls = self.walls.clone();
+        let keep_out = |p: V3| blocked_by_insert(&walls, p, b);
+        let mut placed = random_packing(&self.insertion, b, self.count, self.seed, keep_out);
         // Random addition can fall a little short of the target fraction: make the volume taller.
         for _ in 0..6 {
             if placed.len() >= self.count {
                 break;
             }
             self.insertion.z_hi += 0.15 * (self.insertion.z_hi - self.insertion.z_lo);
-            placed = random_packing(&self.insertion, b, self.count, self.seed);
+            placed = random_packing(&self.insertion, b, self.count, self.seed, keep_out);
         }
         for w in &mut self.walls {
             if w.kind == WallKind::Cylinder {

@@ -84,3 +84,68 @@ impl WallSegment {
         Some(WallTouch { overlap: radius - d, normal, point })
     }
 }
+
+/// Whether the meridian point (r, z), m, lies inside the solid that the insert's segments bound
+/// together with the axis: a ray from it towards larger r crosses them an odd number of times.
+pub fn inside_insert(walls: &[WallSegment], r: f64, z: f64) -> bool {
+    let mut inside = false;
+    for w in walls.iter().filter(|w| w.kind == WallKind::Insert) {
+        let (a, b) = (w.a, w.b);
+        if (a[1] > z) != (b[1] > z) {
+            let r_cross = a[0] + (z - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            if r_cross > r {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// Whether a sphere of radius `radius` (m) centred at `p` would touch or stand inside the insert:
+/// a body placed there would start pressed into it, or trapped within it.
+pub fn blocked_by_insert(walls: &[WallSegment], p: V3, radius: f64) -> bool {
+    let r = (p.x * p.x + p.y * p.y).sqrt();
+    inside_insert(walls, r, p.z) || walls.iter().any(|w| w.kind == WallKind::Insert && w.distance(p) < radius)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::filling::{InsertionVolume, random_packing};
+
+    /// The filling never places a body in or against an insert that stands in the insertion
+    /// volume. It did: the classroom silo with an inverted cone (D 50 mm, widest section at
+    /// 0.144 m) started bodies inside the cone, which the walls' two-sided contact then held
+    /// there, pressed to 76 % of their radius. Checked against the cone's own closed form: a
+    /// centre is inside for h ≤ z ≤ h + (r_w − r) tan 45°, and its distance to the cone's line and
+    /// to the underside must be at least the body's radius.
+    #[test]
+    fn no_body_is_placed_in_or_against_the_insert() {
+        let (rw, h) = (0.025, 0.144);
+        let walls = [
+            WallSegment::new(WallKind::Insert, [0.0, h + rw], [rw, h]),
+            WallSegment::new(WallKind::Insert, [0.0, h], [rw, h]),
+        ];
+        let b = 0.004;
+        let vol = InsertionVolume { r_max: 0.1, angle: std::f64::consts::FRAC_PI_2, z_lo: 0.125, z_hi: 0.2 };
+        let placed = random_packing(&vol, b, 400, 7, |p| blocked_by_insert(&walls, p, b));
+        assert_eq!(placed.len(), 400);
+        let near_insert =
+            placed.iter().filter(|(p, _)| (p.x * p.x + p.y * p.y).sqrt() < rw + 2.0 * b).count();
+        assert!(near_insert > 10, "the test must place bodies round the insert ({near_insert})");
+        for (p, _) in &placed {
+            let r = (p.x * p.x + p.y * p.y).sqrt();
+            let inside = r <= rw && p.z >= h && p.z <= h + (rw - r);
+            assert!(!inside, "a body inside the cone at r {r:.4}, z {:.4}", p.z);
+            // the cone's surface line r + z = h + r_w, for the part between the axis and the rim
+            let t = (((r - 0.0) * rw - (p.z - (h + rw)) * rw) / (2.0 * rw * rw)).clamp(0.0, 1.0);
+            let (qr, qz) = (t * rw, h + rw - t * rw);
+            let d_cone = ((r - qr).powi(2) + (p.z - qz).powi(2)).sqrt();
+            let d_under =
+                if r <= rw { (p.z - h).abs() } else { ((r - rw).powi(2) + (p.z - h).powi(2)).sqrt() };
+            assert!(d_cone >= b && d_under >= b, "a body against the insert: {d_cone:.4}, {d_under:.4} m");
+        }
+        assert!(inside_insert(&walls, 0.01, 0.15) && !inside_insert(&walls, 0.01, 0.14));
+        assert!(!inside_insert(&walls, 0.03, 0.15));
+    }
+}
