@@ -90,20 +90,14 @@ fn main() {
     }
     let mut fem_opts = FemOptions::default();
     for a in args.iter().skip(4) {
-        if let Some(v) = a.strip_prefix("outlet_speed_factor=") {
-            fem_opts.outlet_speed_factor = v.parse().unwrap();
-        } else if let Some(v) = a.strip_prefix("mass_scaling_step=") {
+        if let Some(v) = a.strip_prefix("mass_scaling_step=") {
             fem_opts.mass_scaling_step_s = Some(v.parse().unwrap());
-        } else if let Some(v) = a.strip_prefix("mass_scaling=") {
-            fem_opts.mass_scaling = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("dilation_cutoff=") {
             fem_opts.dilation_cutoff_strain = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("ale_fraction=") {
             fem_opts.ale_fraction = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("hourglass=") {
             fem_opts.hourglass = v.parse().unwrap();
-        } else if let Some(v) = a.strip_prefix("hg_visc=") {
-            fem_opts.hourglass_viscous = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("stiffness_damping=") {
             fem_opts.stiffness_damping = v.parse().unwrap();
         } else if let Some(v) = a.strip_prefix("max_discharge_s=") {

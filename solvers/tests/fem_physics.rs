@@ -78,10 +78,11 @@ fn a_frictionless_column_carries_the_oedometric_stress() {
 }
 
 /// Layered filling of the Edinburgh silo at the coarse level reproduces Janssen (the scene's K
-/// and μ) within 15 % between 1 and 3 m. Broke when wall contact forces were
-/// taken at the wrong sign or height.
+/// and μ) within 5 % between 1 and 3 m (a quarter to three quarters of the fill height), the
+/// figure the README states: the bench measures 4.2 % coarse and 3.7 % medium, the coarse mesh's
+/// own discretisation error. Broke when wall contact forces were taken at the wrong sign or height.
 #[test]
-fn edinburgh_coarse_filling_matches_janssen_within_15_percent() {
+fn edinburgh_coarse_filling_matches_janssen_within_5_percent() {
     let scene = resolve_preset("edinburgh-flat").unwrap();
     let f = fill_only(&scene);
     let snap = f.snapshot();
@@ -91,7 +92,7 @@ fn edinburgh_coarse_filling_matches_janssen_within_15_percent() {
     let mut n = 0;
     for s in fill.samples.iter().filter(|s| (1.0..=3.0).contains(&s.z_m)) {
         let j = model.at(s.z_m).janssen.unwrap().p_hf;
-        assert!((s.p_normal_pa - j).abs() < 0.15 * j, "z {:.2}: {} vs Janssen {j}", s.z_m, s.p_normal_pa);
+        assert!((s.p_normal_pa - j).abs() < 0.05 * j, "z {:.2}: {} vs Janssen {j}", s.z_m, s.p_normal_pa);
         // the wall friction is mobilised: shear ≈ μ p
         assert!(s.p_shear_pa > 0.0 && s.p_shear_pa <= 0.6 * s.p_normal_pa * 1.05);
         n += 1;

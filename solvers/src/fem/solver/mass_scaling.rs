@@ -47,7 +47,7 @@ impl FemSolver {
                 continue;
             }
             let rho = (self.emass[e] / vol).max(0.05 * rho_bulk);
-            let c = (m_mod / (rho * self.opts.mass_scaling)).sqrt();
+            let c = (m_mod / rho).sqrt();
             let dt_e = damp_dt * critical_step(k.characteristic_length(&r, &z), c, 0.0, b1, 0.0);
             let carries_stress = !(self.outlet_open
                 && self.opts.free_fall_zone

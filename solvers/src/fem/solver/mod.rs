@@ -230,16 +230,6 @@ impl FemSolver {
         if let Some(c) = &mesh.cut {
             warnings.extend(c.outline.simplifications.iter().cloned());
         }
-        if opts.outlet_speed_factor != 1.0 {
-            warnings.push(format!(
-                "outlet speed factor ×{}: the outlet nodes move at {}× the free-fall arch speed (the outflow is still what the supply above delivers)",
-                opts.outlet_speed_factor, opts.outlet_speed_factor
-            ));
-        }
-        if opts.mass_scaling > 1.0 {
-            warnings
-                .push(format!("mass scaling ×{} on inertia (gravity on the true mass)", opts.mass_scaling));
-        }
         let nn = mesh.n_nodes();
         let ne = mesh.n_elements();
         let mut x = vec![[0.0; 2]; nn];
@@ -423,7 +413,7 @@ impl FemSolver {
     }
 
     fn wave_speed(&self, rho: f64) -> f64 {
-        (self.mat.p_wave_modulus() / (rho * self.opts.mass_scaling)).sqrt()
+        (self.mat.p_wave_modulus() / rho).sqrt()
     }
 
     /// The stable step of the current mesh at rest, s (before the first step).

@@ -31,12 +31,8 @@ pub struct FemOptions {
     /// fraction of the outlet radius high (graded upwards): a first row much taller than the
     /// outlet holds an element-scale arch (a plate) over the emptied outlet row.
     pub discharge_hopper_first_row: f64,
-    /// Viscous hourglass coefficient ε_v (Flanagan–Belytschko viscous form).
-    pub hourglass_viscous: f64,
     /// Linear and quadratic bulk viscosity coefficients b₁, b₂.
     pub bulk_viscosity: (f64, f64),
-    /// Inertia (mass) scaling factor ≥ 1; 1 = none. Gravity always acts on the true mass.
-    pub mass_scaling: f64,
     /// Selective (variable) mass scaling, on request only: the elements whose stable step is
     /// below this step get their inertia raised just enough to reach it (Abaqus/Explicit
     /// "variable mass scaling"); gravity acts on the true mass, and the added-mass fraction is
@@ -55,12 +51,6 @@ pub struct FemOptions {
     pub storage_ke_ratio: f64,
     /// Equivalent plastic strain beyond which the flow is isochoric (dilation cut-off).
     pub dilation_cutoff_strain: f64,
-    /// Factor on the outlet's prescribed free-fall speed (on request only, reported; 1 = none).
-    /// Not a time scaling: measured on Edinburgh, the outflow stays what the supply above the
-    /// arch delivers (0.77 kg/s at ×2), so the silo does not empty faster.
-    pub outlet_speed_factor: f64,
-    /// Damping ratio of the fundamental mode kept during discharge (0 = none).
-    pub discharge_damping: f64,
     /// Window over which the velocity field is averaged for the flow channel, s.
     pub fcb_window_s: f64,
     /// Give up the discharge after this much simulated time, s.
@@ -113,7 +103,6 @@ impl Default for FemOptions {
     fn default() -> Self {
         FemOptions {
             hourglass: 0.05,
-            hourglass_viscous: 0.0,
             free_fall_zone: true,
             outlet_elements: None,
             discharge_outlet_elements: 4,
@@ -122,16 +111,13 @@ impl Default for FemOptions {
             hourglass_energy_cap: 0.1,
             stiffness_damping: 0.1,
             bulk_viscosity: (0.06, 1.2),
-            mass_scaling: 1.0,
             mass_scaling_step_s: None,
             safety: Some(0.8),
             ale_interval: 5,
             ale_fraction: 0.03,
             layer_ke_ratio: 1e-3,
             storage_ke_ratio: 1e-4,
-            outlet_speed_factor: 1.0,
             dilation_cutoff_strain: f64::INFINITY,
-            discharge_damping: 0.0,
             fcb_window_s: 2.0,
             max_discharge_time_s: 3000.0,
             subcycle_levels: 3,

@@ -23,7 +23,7 @@ impl FemSolver {
                 hg += 0.5 * (self.hg[e][0].powi(2) + self.hg[e][1].powi(2)) / kh;
             }
         }
-        (2.0 * PI * ke * self.opts.mass_scaling, 2.0 * PI * el, 2.0 * PI * hg)
+        (2.0 * PI * ke, 2.0 * PI * el, 2.0 * PI * hg)
     }
 
     /// Turns the accumulated wall contact forces into a wall pressure profile (full ring), in
@@ -251,7 +251,6 @@ impl FemSolver {
             m.insert("dt_element_length_m".to_string(), k.characteristic_length(&r, &z));
             m.insert("dt_element_dkk".to_string(), self.dt_element_dkk);
         }
-        m.insert("mass_scaling".to_string(), self.opts.mass_scaling);
         m.insert("added_mass_fraction_max".to_string(), self.added_mass_max);
         m.insert("kinetic_energy_j".to_string(), ke);
         m.insert("elastic_energy_j".to_string(), el);
@@ -280,10 +279,7 @@ impl FemSolver {
             m.insert("insert_load_discharge_n".to_string(), mean(self.insert_load_discharge));
         }
         m.insert("last_outflow_time_s".to_string(), self.last_outflow_t);
-        m.insert(
-            "free_fall_arch_rate_kg_s".to_string(),
-            self.outlet.flux() * self.scene.bulk.density() * self.opts.outlet_speed_factor,
-        );
+        m.insert("free_fall_arch_rate_kg_s".to_string(), self.outlet.flux() * self.scene.bulk.density());
         s.metrics = m;
         s
     }

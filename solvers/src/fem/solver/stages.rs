@@ -168,13 +168,13 @@ impl FemSolver {
         {
             r.push(rim);
         }
-        self.outlet_scale = self.outlet.nodal_scale(&r) * self.opts.outlet_speed_factor.max(1e-6);
+        self.outlet_scale = self.outlet.nodal_scale(&r);
         // the smallest grid spacing at the outlet, vertical or radial
         let dr0 = self.mesh.xi[1] * self.scene.geometry.wall_radius_at(0.0);
         self.min_row_height = (self.mesh.z_ref[1] - self.mesh.z_ref[0]).min(dr0);
-        let h = self.top_wall_z().max(1e-3);
-        let c = self.wave_speed(self.scene.bulk.density());
-        self.damping = self.opts.discharge_damping * critical_damping_rate(h, c);
+        // the filling's mass-proportional damping ends with the storage: the discharge's own is
+        // the stiffness-proportional damping of the elements (`FemOptions::stiffness_damping`)
+        self.damping = 0.0;
         let z_fix = 0.25 * self.mesh.z_ref[self.mesh.nz];
         self.eulerian_rows = (0..self.mesh.nz).take_while(|&j| self.mesh.z_ref[j + 1] <= z_fix).count();
         if self.opts.disconnect_density_fraction > 0.0 {
@@ -242,7 +242,7 @@ impl FemSolver {
     /// the silo's height, m/s.
     pub(super) fn speed_cap(&self) -> f64 {
         let h = self.scene.geometry.top_z().max(self.scene.geometry.radius_m);
-        20.0 * (2.0 * GRAVITY * h).sqrt() * self.opts.outlet_speed_factor.max(1.0)
+        20.0 * (2.0 * GRAVITY * h).sqrt()
     }
 
     /// The step's largest node speed (the solid's or the outlet's) when it is NaN or beyond

@@ -110,13 +110,11 @@ impl FemSolver {
             m_mod: self.mat.p_wave_modulus(),
             inv_m_mod: 1.0 / self.mat.p_wave_modulus(),
             kappa: self.opts.hourglass,
-            hg_visc: self.opts.hourglass_viscous,
             free_fall_zone: self.outlet_open && self.opts.free_fall_zone,
             hg_cap: if self.outlet_open { self.opts.hourglass_energy_cap } else { f64::INFINITY },
             xi_k,
             // the stable step with stiffness damping ξ: Δt ≤ (2/ω)(√(1 + ξ²) − ξ) (Belytschko et al.)
             damp_dt: (1.0 + xi_k * xi_k).sqrt() - xi_k,
-            ms: self.opts.mass_scaling,
             rho_bulk: self.scene.bulk.density(),
             mu_floor: self.wall_mu(self.wall.transition_z + 1.0),
             // the insert is taken as steel, like the hopper wall
@@ -322,7 +320,7 @@ impl FemSolver {
                 // it may carry stress again within the cycle: its level is that of the loosest
                 // density at which it does
                 let rho_min = self.opts.disconnect_density_fraction.clamp(0.05, 1.0) * rho_bulk;
-                let cw = (c.m_mod / (rho_min * c.ms * self.mscale[e])).sqrt();
+                let cw = (c.m_mod / (rho_min * self.mscale[e])).sqrt();
                 let le = k.characteristic_length(&r, &z);
                 self.sub.dt_stable[e] = c.damp_dt * critical_step(le, cw, 0.0, c.bulk_viscosity.0, 0.0);
             }
@@ -345,7 +343,7 @@ impl FemSolver {
         // the element's transit time L / c, its stable step without bulk viscosity, from
         // L² and 1/c² = ρ / M (one square root), and c L = L² / (L / c)
         let le2 = k.characteristic_length_sq(&r, &z);
-        let transit = (le2 * rho * c.ms * self.mscale[e] * c.inv_m_mod).sqrt();
+        let transit = (le2 * rho * self.mscale[e] * c.inv_m_mod).sqrt();
         let c_le = le2 / transit;
         let dkk = d[0] + d[1] + d[2];
         let qbv = bulk_viscosity(rho, c_le, le2, dkk, b1, b2);
@@ -387,9 +385,7 @@ impl FemSolver {
                 hgs[1] *= f;
             }
         }
-        // viscous part (Flanagan–Belytschko viscous form, no state): ε_v ρ c r̄ L per radian
-        let cv = c.hg_visc * rho * k.r_bar * c_le;
-        let (hr, hz) = (hgs[0] + cv * qr, hgs[1] + cv * qz);
+        let (hr, hz) = (hgs[0], hgs[1]);
         for a in 0..4 {
             fr[a] -= hr * gam[a];
             fz[a] -= hz * gam[a] + wg;
@@ -414,7 +410,7 @@ impl FemSolver {
         if m < f64::MIN_POSITIVE {
             return;
         }
-        let mi = self.imass[n] * c.ms;
+        let mi = self.imass[n];
         // mass-proportional damping acts on the velocity the node has, not on the force's
         // increment: at rest the contacts then take the whole force (damping the increment too
         // measured the walls' load low by the factor 1/(1 + η h))
@@ -494,12 +490,10 @@ struct StepConstants {
     /// 1 / the P-wave modulus, 1/Pa.
     inv_m_mod: f64,
     kappa: f64,
-    hg_visc: f64,
     free_fall_zone: bool,
     hg_cap: f64,
     xi_k: f64,
     damp_dt: f64,
-    ms: f64,
     rho_bulk: f64,
     mu_floor: f64,
     mu_insert: f64,

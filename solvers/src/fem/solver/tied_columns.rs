@@ -179,7 +179,7 @@ impl FemSolver {
                 continue;
             }
             let mass: f64 = elements.clone().map(|e| self.emass[e] * self.mscale[e]).sum();
-            let rho = (mass / k.volume()).max(0.05 * rho_bulk) * self.opts.mass_scaling;
+            let rho = (mass / k.volume()).max(0.05 * rho_bulk);
             let (d, _) = k.rates(&corners.map(|n| self.v[n][0]), &corners.map(|n| self.v[n][1]));
             let transit = (k.characteristic_length_sq(&r, &z) * rho * inv_m).sqrt();
             let dt = damp_dt * critical_step_of_transit(transit, d[0] + d[1] + d[2], b1, b2);
