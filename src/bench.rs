@@ -121,7 +121,12 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
         return stiffness_rows(c, scene, s);
     }
     let (snap, wall_s) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s)?;
-    let label = label_of(c);
+    // a scene whose own FEM stiffness is reduced says so in the label, as a ladder rung does
+    let own = scene.numerics.fem_stiffness();
+    let label = match c.rung {
+        Rung::Fem if own < 1.0 => format!("{} E×{own}", label_of(c)),
+        _ => label_of(c),
+    };
     let metric = |k: &str| snap.metrics.get(k).copied();
     // a discharge case measures its outflow: the steady rate against Beverloo's
     let beverloo_fit = |lo: f64, hi: f64| {
