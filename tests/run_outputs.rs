@@ -1,0 +1,192 @@
+//! `siloscope run`'s output folder checked by content, for each rung on a small scene: the README
+//! ("Commands") documents these files, and a header with `null`s or NaNs under it would pass a
+//! check of the headers alone. Each number is checked against what it must be: the Janssen column
+//! against the analytic model, the mass-out curve against the summary's discharged fraction, the
+//! steady window against the run's bound.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::Value;
+use siloscope_solvers::analytic::AnalyticModel;
+use siloscope_solvers::scene::{Scene, parse_scene, resolve_preset};
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("run_outputs").join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run(preset: &str, rung: &str, bound: &[&str], dir: &Path) {
+    let mut args = vec!["run", "--preset", preset, "--solver", rung, "--out", dir.to_str().unwrap()];
+    args.extend_from_slice(bound);
+    let out = Command::new(env!("CARGO_BIN_EXE_siloscope")).args(&args).output().expect("run siloscope");
+    assert!(out.status.success(), "{rung}: {}", String::from_utf8_lossy(&out.stderr));
+}
+
+fn summary(dir: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+/// A finite number at `key`, or the test fails naming it.
+#[track_caller]
+fn number(v: &Value, key: &str) -> f64 {
+    let x = v[key].as_f64().unwrap_or_else(|| panic!("{key} is not a number: {}", v[key]));
+    assert!(x.is_finite(), "{key} = {x}");
+    x
+}
+
+/// The rows of a CSV file under its header, each field parsed as a number where it must be one.
+fn rows(path: &Path, header: &str) -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(header), "{}", path.display());
+    let width = header.split(',').count();
+    lines
+        .map(|l| {
+            let f: Vec<String> = l.split(',').map(str::to_string).collect();
+            assert_eq!(f.len(), width, "{}: {l}", path.display());
+            f
+        })
+        .collect()
+}
+
+#[track_caller]
+fn finite(field: &str) -> f64 {
+    let x: f64 = field.parse().unwrap_or_else(|_| panic!("{field:?} is not a number"));
+    assert!(x.is_finite(), "{field}");
+    x
+}
+
+/// What every rung's folder holds: the summary's documented fields with numbers in them, the wall
+/// pressure per stage with the analytic model's Janssen and EN 1991-4 columns, the mass-out curve
+/// rising to the discharged mass.
+fn check_common(dir: &Path, scene: &Scene, rung: &str, end_reasons: &[&str]) -> Value {
+    let v = summary(dir);
+    assert_eq!(v["solver"], rung);
+    assert_eq!(v["finished"], true, "{rung}: {}", v["end_reason"]);
+    let end = v["end_reason"].as_str().unwrap();
+    assert!(end_reasons.contains(&end), "{rung} ended {end}");
+    assert!(number(&v, "wall_time_s") >= 0.0);
+    let fraction = number(&v, "discharged_fraction");
+    assert!((0.0..=1.0).contains(&fraction));
+    let levels = v["levels"].as_array().unwrap();
+    assert_eq!(levels.len(), scene.levels.len());
+    for (l, s) in levels.iter().zip(&scene.levels) {
+        assert_eq!(l["name"], s.name.as_str());
+        assert!((number(l, "z_m") - s.z_m).abs() < 1e-12);
+        assert!(number(l, "p_fill_kpa") >= 0.0, "{rung} {}", s.name);
+    }
+    // the wall pressure: stages in order, heights rising within each, the reference columns the
+    // analytic model's own numbers at that height (to the file's rounding)
+    let model = AnalyticModel::new(scene);
+    let header = "stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa";
+    let wall = rows(&dir.join("wall_pressure.csv"), header);
+    assert!(!wall.is_empty(), "{rung}: no wall pressure rows");
+    let mut last: Option<(String, f64)> = None;
+    let mut janssen_checked = 0;
+    for r in &wall {
+        assert!(["filling", "discharge", "final"].contains(&r[0].as_str()), "stage {}", r[0]);
+        let z = finite(&r[1]);
+        if let Some((stage, z0)) = &last
+            && *stage == r[0]
+        {
+            assert!(z > *z0, "{rung}: heights not rising in {stage}");
+        }
+        last = Some((r[0].clone(), z));
+        assert!(finite(&r[2]) >= 0.0);
+        finite(&r[3]);
+        let at = model.at(z);
+        match at.janssen {
+            Some(j) => {
+                assert!((finite(&r[4]) - 1e-3 * j.p_hf).abs() < 1e-3, "{rung} z {z}: {} vs {}", r[4], j.p_hf);
+                janssen_checked += 1;
+            }
+            None => assert!(r[4].is_empty(), "{rung} z {z}: a Janssen value in the hopper: {}", r[4]),
+        }
+        if !r[5].is_empty() {
+            assert!(finite(&r[5]) >= 0.0);
+        }
+    }
+    assert!(janssen_checked > 0, "{rung}: no row in the cylinder");
+    // the mass-out curve: time rising, mass never falling, ending at the discharged mass
+    let curve = rows(&dir.join("discharge.csv"), "t_s,mass_out_kg");
+    let mut prev = (f64::NEG_INFINITY, 0.0);
+    for r in &curve {
+        let (t, m) = (finite(&r[0]), finite(&r[1]));
+        assert!(t > prev.0 && m >= prev.1 - 1e-12, "{rung}: t {t} m {m} after {prev:?}");
+        prev = (t, m);
+    }
+    if fraction > 0.0 {
+        let total = number(&v, "mass_total_kg");
+        assert!(
+            (prev.1 / (fraction * total) - 1.0).abs() < 0.02,
+            "{rung}: the curve ends at {} kg, the summary says {fraction} of {total}",
+            prev.1
+        );
+    }
+    v
+}
+
+/// The discharging rungs' steady figures: the window inside the discharge, a positive rate, a
+/// steady mean pressure at every level below the fill.
+fn check_discharge(v: &Value, rung: &str) {
+    let w = &v["steady_window"];
+    let (a, b) = (number(w, "start_s"), number(w, "end_s"));
+    assert!(0.0 <= a && a < b && b <= number(v, "discharge_time_s") + 1e-9, "{rung}: window {a}–{b}");
+    assert!(number(v, "discharge_rate_kg_s") > 0.0);
+    let below_fill = v["levels"].as_array().unwrap().iter().filter(|l| l["p_fill_kpa"].as_f64() > Some(0.0));
+    for l in below_fill {
+        assert!(number(l, "p_discharge_mean_kpa") >= 0.0, "{rung} {}", l["name"]);
+        assert!(number(l, "p_discharge_peak_kpa") >= number(l, "p_discharge_mean_kpa") - 1e-9);
+    }
+}
+
+#[test]
+fn the_analytic_rungs_files_hold_the_closed_forms() {
+    let dir = out_dir("analytic");
+    run("edinburgh-flat", "analytic", &["--until", "0"], &dir);
+    let scene = resolve_preset("edinburgh-flat").unwrap();
+    let v = check_common(&dir, &scene, "analytic", &["closed-form"]);
+    // the levels' filling pressure is Janssen's at the level
+    let model = AnalyticModel::new(&scene);
+    for l in v["levels"].as_array().unwrap() {
+        let j = model.at(number(l, "z_m")).janssen.unwrap().p_hf;
+        assert!((number(l, "p_fill_kpa") - 1e-3 * j).abs() < 1e-3 * j, "{}", l["name"]);
+    }
+}
+
+#[test]
+fn the_fem_rungs_files_hold_a_filling_and_a_discharge() {
+    let dir = out_dir("fem");
+    run("classroom", "fem", &["--until", "0.1"], &dir);
+    let scene = resolve_preset("classroom").unwrap();
+    let v = check_common(&dir, &scene, "fem", &["fraction"]);
+    check_discharge(&v, "fem");
+    assert!(number(&v, "discharged_fraction") >= 0.1);
+    assert_eq!(number(&v, "stiffness_scale"), 0.25, "the preset's reduced stiffness is stated");
+    let tracers = rows(&dir.join("tracers.csv"), "id,band,r_m,z_m");
+    assert!(tracers.len() > 100);
+    for t in &tracers {
+        let (r, z) = (finite(&t[2]), finite(&t[3]));
+        assert!((0.0..=scene.geometry.radius_m + 1e-9).contains(&r) && z <= scene.geometry.top_z() + 1e-9);
+    }
+}
+
+#[test]
+fn the_dem_rungs_files_hold_a_filling_and_a_discharge() {
+    // the classroom silo with fewer, larger spheres (11 mm, 730 in a 90° wedge) and a wider outlet
+    // (80 mm, 7.3 diameters): a DEM run of a few seconds
+    let text = include_str!("../presets/classroom.toml")
+        .replace("radius_m = 0.004 }", "radius_m = 0.0055 }")
+        .replace("fill_height_m = 0.25", "fill_height_m = 0.1")
+        .replace("outlet_diameter_m = 0.06", "outlet_diameter_m = 0.08");
+    let scene = parse_scene(&text, "small-dem").unwrap();
+    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("small-dem.toml");
+    std::fs::write(&path, &text).unwrap();
+    let dir = out_dir("dem");
+    run(path.to_str().unwrap(), "dem", &["--until", "0.3"], &dir);
+    let v = check_common(&dir, &scene, "dem", &["fraction"]);
+    check_discharge(&v, "dem");
+    assert!(number(&v, "particles") > 500.0);
+}
