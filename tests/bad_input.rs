@@ -235,3 +235,19 @@ fn an_unknown_rolling_model_is_refused_naming_its_field() {
     let p = write("bad_rolling_model", &scene);
     assert_rejected(&analytic(p.to_str().unwrap()), &["particles.rolling_model", "unknown variant `sticky`"]);
 }
+
+/// A DEM scene whose bodies would not fit in memory is refused before anything is allocated, with
+/// its estimate and what to change: 0.1 mm grains in the classroom silo would be 3.4·10⁸ bodies
+/// (the cap is 2·10⁶); the run used to start allocating them.
+#[test]
+fn a_dem_scene_beyond_the_body_cap_is_refused_with_its_estimate() {
+    let text = include_str!("../presets/classroom.toml").replace("radius_m = 0.004 }", "radius_m = 0.0001 }");
+    let path = write("fine_grains", &text);
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bad_input").join("fine_grains_out");
+    let out = Command::new(env!("CARGO_BIN_EXE_siloscope"))
+        .args(["run", "--preset", path.to_str().unwrap(), "--solver", "dem", "--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_rejected(&out, &["bodies", "cap of 2e6", "coarse_grain_factor"]);
+    assert!(!dir.join("summary.json").exists());
+}

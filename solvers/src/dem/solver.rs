@@ -34,6 +34,10 @@ fn level_multiplier(r: Resolution) -> f64 {
     }
 }
 
+/// The most bodies a DEM run may hold (about 1 GB with their contact lists); a scene that needs
+/// more is refused with its estimate.
+pub const MAX_BODIES: usize = 2_000_000;
+
 /// Everything derived from a scene before the run: particles, laws, step, walls, volumes.
 #[derive(Debug, Clone)]
 pub struct DemSetup {
@@ -148,7 +152,18 @@ impl DemSetup {
             Some(c) => c as f64 / f.powi(3),
             None => bed_volume(scene) * 0.6 / template.volume,
         };
-        let count = (full_count * sector_fraction).round().max(1.0) as usize;
+        let bodies = (full_count * sector_fraction).round().max(1.0);
+        // refused before anything is allocated: a scene of fine grains in a large silo can ask for
+        // more bodies than memory holds (each costs some hundreds of bytes with its contacts)
+        if bodies > MAX_BODIES as f64 {
+            return Err(format!(
+                "{}: the DEM would need about {bodies:.2e} bodies, more than its cap of {MAX_BODIES:.0e}: \
+                 coarse-grain the particles (numerics.coarse_grain_factor), run a wedge \
+                 (numerics.sector_angle_deg) or fill less (geometry.fill_height_m)",
+                scene.name
+            ));
+        }
+        let count = bodies as usize;
         let insertion = InsertionVolume::for_count(r_c, angle, z_t + b, count, template.volume, b);
         if g.outlet_diameter() < 6.0 * d_eq {
             warnings.push(format!(

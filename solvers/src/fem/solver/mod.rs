@@ -41,6 +41,10 @@ mod tracers;
 
 pub use options::FemOptions;
 
+/// The most elements a FEM mesh may have (the fine Edinburgh mesh has 4 920); a scene that needs
+/// more is refused with its count.
+pub const MAX_ELEMENTS: usize = 100_000;
+
 /// Sub-stage of the end of storage: averaging the wall loads before the outlet opens.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Phase {
@@ -213,7 +217,27 @@ impl FemSolver {
         if let Some(a) = opts.row_aspect {
             sizes.dz_over_dr = a;
         }
+        // no row is taller than dz_over_dr column widths, and no column wider than the radius: a
+        // lower bound on the rows, checked before the mesh is built
+        let rows_at_least = g.surface_z() / (sizes.dz_over_dr * g.radius_m);
+        if !(rows_at_least <= MAX_ELEMENTS as f64) {
+            return Err(format!(
+                "{}: the FEM mesh would have at least {rows_at_least:.2e} rows, more than its cap of \
+                 {MAX_ELEMENTS} elements: use a shorter fill (geometry.fill_height_m)",
+                scene.name
+            ));
+        }
         let mesh = Mesh::build_with(g, sizes, layers);
+        // refused before the elements' state is allocated: a very slender or very tall silo
+        // meshed at the resolution's element size would be a run of days
+        if mesh.n_elements() > MAX_ELEMENTS {
+            return Err(format!(
+                "{}: the FEM mesh would have {} elements, more than its cap of {MAX_ELEMENTS}: use a \
+                 coarser resolution (numerics.resolution) or a shorter fill (geometry.fill_height_m)",
+                scene.name,
+                mesh.n_elements()
+            ));
+        }
         let mut mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
         mat.dilation_cutoff_strain = opts.dilation_cutoff_strain;
         let mut warnings = Vec::new();
@@ -304,7 +328,8 @@ impl FemSolver {
         let r_grid = g.radius_m;
         let z_grid = g.top_z().max(g.surface_z());
         let nr_g = (2 * mesh.nr).max(10);
-        let nz_g = ((z_grid / r_grid * nr_g as f64) / 2.0).round().max(20.0) as usize;
+        // (at most 400 rows, as the DEM's grid: a very slender silo would ask for millions)
+        let nz_g = ((z_grid / r_grid * nr_g as f64) / 2.0).round().clamp(20.0, 400.0) as usize;
         let mut s = FemSolver {
             scene: scene.clone(),
             until_fraction: run.until_fraction,

@@ -125,7 +125,7 @@ impl FemSolver {
         let g = &self.scene.geometry;
         let z_grid = g.top_z().max(g.surface_z());
         let nr_g = (2 * self.mesh.nr).max(10);
-        let nz_g = ((z_grid / g.radius_m * nr_g as f64) / 2.0).round().max(20.0) as usize;
+        let nz_g = ((z_grid / g.radius_m * nr_g as f64) / 2.0).round().clamp(20.0, 400.0) as usize;
         self.velocity_window = VelocityAccumulator::new(nr_g, nz_g, g.radius_m, z_grid);
         self.velocity_window_start = self.t;
     }
