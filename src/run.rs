@@ -8,7 +8,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, Solver, write_run_outputs};
+use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, Solver, clear_run_outputs, write_run_outputs};
 use siloscope_solvers::scene::{Resolution, Scene, SceneError, validate_scene};
 
 /// Time between two progress lines without a terminal.
@@ -90,6 +90,9 @@ pub fn run_to_end(
     out: &Path,
     stop: &AtomicBool,
 ) -> Result<RunEnd, String> {
+    // an earlier run's files go before this one starts: killed midway, it leaves no summary
+    clear_run_outputs(out)
+        .map_err(|e| format!("{}: cannot prepare the output folder: {e}", out.display()))?;
     let bar = if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(1000);
         bar.set_style(

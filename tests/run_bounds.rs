@@ -108,3 +108,24 @@ fn sigterm_during_a_sweep_keeps_the_rows_and_marks_the_sweep_unfinished() {
     }
     assert_eq!(json(&dir.join("case-001").join("summary.json"))["finished"], false);
 }
+
+/// A run into a folder that holds an earlier run replaces it wholly: the earlier files go when
+/// the new run starts, so a run killed outright (SIGKILL: no chance to write anything) leaves no
+/// summary behind — not the old run's, which would pass for the new one's.
+#[test]
+fn a_killed_rerun_leaves_no_stale_summary() {
+    let dir = out_dir("rerun");
+    let d = dir.to_str().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_siloscope"))
+        .args(["run", "--preset", "edinburgh-flat", "--solver", "analytic", "--until", "0", "--out", d])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(dir.join("summary.json").exists() && dir.join("wall_pressure.csv").exists());
+    let args = ["run", "--preset", "edinburgh-flat", "--solver", "fem", "--until", "0.3", "--out", d];
+    let (code, _, _) = interrupt(&args, "-KILL", Duration::from_millis(1500));
+    assert_eq!(code, None, "killed by the signal");
+    for name in ["summary.json", "wall_pressure.csv", "discharge.csv", "tracers.csv"] {
+        assert!(!dir.join(name).exists(), "{name} of the earlier run is still there");
+    }
+}

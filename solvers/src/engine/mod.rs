@@ -17,7 +17,8 @@ pub use engine::{Command, Engine, EngineConfig, Factory, Update};
 pub use factory::make_solver;
 pub use figures::{FlowChannelHeight, LevelFigures, PeakRatio, RunFigures};
 pub use output::{
-    discharge_csv, normal_pressure_at, summary_json, tracers_csv, wall_pressure_csv, write_run_outputs,
+    RUN_OUTPUT_FILES, clear_run_outputs, discharge_csv, normal_pressure_at, summary_json, tracers_csv,
+    wall_pressure_csv, write_run_outputs,
 };
 pub use snapshot::{
     EndReason, Material, ParticleDot, Rung, Snapshot, Stage, TracerDot, VelocityGrid, WallProfile, WallSample,

@@ -152,6 +152,25 @@ pub fn tracers_csv(snap: &Snapshot) -> String {
     out
 }
 
+/// The files a run writes into its folder, `summary.json` last.
+pub const RUN_OUTPUT_FILES: [&str; 4] = ["wall_pressure.csv", "discharge.csv", "tracers.csv", "summary.json"];
+
+/// Empties `dir` of an earlier run's outputs (and of any `.part` files a killed run left), the
+/// summary first: from the start of a new run into the folder until its own summary is written,
+/// the folder holds no file that passes for a finished run, old or new. Creates `dir` if needed.
+pub fn clear_run_outputs(dir: &Path) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    for name in RUN_OUTPUT_FILES.iter().rev() {
+        for file in [dir.join(name), dir.join(format!("{name}.part"))] {
+            match std::fs::remove_file(&file) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+                _ => {}
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Writes the four files into `dir` (created if needed), atomically per file: each is written to a
 /// `.part` file and renamed, and `summary.json` — the file that marks a complete run — comes last.
 /// `stopped` as for [`summary_json`].
