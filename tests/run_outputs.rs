@@ -117,8 +117,8 @@ fn check_common(dir: &Path, scene: &Scene, rung: &str, end_reasons: &[&str]) -> 
         assert!(t > prev.0 && m >= prev.1 - 1e-12, "{rung}: t {t} m {m} after {prev:?}");
         prev = (t, m);
     }
-    if fraction > 0.0 {
-        let total = number(&v, "mass_total_kg");
+    let total = number(&v, "mass_total_kg");
+    if fraction * total > 1e-3 {
         assert!(
             (prev.1 / (fraction * total) - 1.0).abs() < 0.02,
             "{rung}: the curve ends at {} kg, the summary says {fraction} of {total}",
@@ -175,18 +175,63 @@ fn the_fem_rungs_files_hold_a_filling_and_a_discharge() {
 
 #[test]
 fn the_dem_rungs_files_hold_a_filling_and_a_discharge() {
-    // the classroom silo with fewer, larger spheres (11 mm, 730 in a 90° wedge) and a wider outlet
-    // (80 mm, 7.3 diameters): a DEM run of a few seconds
-    let text = include_str!("../presets/classroom.toml")
-        .replace("radius_m = 0.004 }", "radius_m = 0.0055 }")
-        .replace("fill_height_m = 0.25", "fill_height_m = 0.1")
-        .replace("outlet_diameter_m = 0.06", "outlet_diameter_m = 0.08");
-    let scene = parse_scene(&text, "small-dem").unwrap();
-    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("small-dem.toml");
-    std::fs::write(&path, &text).unwrap();
-    let dir = out_dir("dem");
-    run(path.to_str().unwrap(), "dem", &["--until", "0.3"], &dir);
+    let (dir, scene) = run_text("small-dem", &small_dem(), "dem", &["--until", "0.3"]);
     let v = check_common(&dir, &scene, "dem", &["fraction"]);
     check_discharge(&v, "dem");
     assert!(number(&v, "particles") > 500.0);
+}
+
+/// Writes `text` as a scene file and runs it; the folder.
+fn run_text(name: &str, text: &str, rung: &str, bound: &[&str]) -> (PathBuf, Scene) {
+    let scene = parse_scene(text, name).unwrap();
+    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    let dir = out_dir(name);
+    run(path.to_str().unwrap(), rung, bound, &dir);
+    (dir, scene)
+}
+
+const CLASSROOM: &str = include_str!("../presets/classroom.toml");
+
+/// The classroom silo with fewer, larger spheres (11 mm, 730 in a 90° wedge) and a wider outlet
+/// (80 mm, 7.3 diameters): a DEM run of a few seconds.
+fn small_dem() -> String {
+    CLASSROOM
+        .replace("radius_m = 0.004 }", "radius_m = 0.0055 }")
+        .replace("fill_height_m = 0.25", "fill_height_m = 0.1")
+        .replace("outlet_diameter_m = 0.06", "outlet_diameter_m = 0.08")
+}
+
+/// Hard cases of the continuum, each ending on its bound in seconds with files that hold numbers:
+/// an outlet (2 mm) narrower than the grain (8 mm), through which nothing flows; a fill 4 mm deep
+/// (a single row of elements); a cohesion of 100 kPa, which Jenike's criterion says bridges the
+/// outlet — named in the warnings — and lets almost nothing out.
+#[test]
+fn the_fems_hard_cases_end_on_their_bound_with_numbers() {
+    let bound = ["--until", "0.5", "--discharge-s", "0.05"];
+    let narrow = CLASSROOM.replace("outlet_diameter_m = 0.06", "outlet_diameter_m = 0.002");
+    let (dir, scene) = run_text("narrow-outlet", &narrow, "fem", &bound);
+    let v = check_common(&dir, &scene, "fem", &["discharge-time", "jammed"]);
+    assert!(number(&v, "discharged_fraction") < 1e-6, "{}", v["discharged_fraction"]);
+
+    let shallow = CLASSROOM.replace("fill_height_m = 0.25", "fill_height_m = 0.004");
+    let (dir, scene) = run_text("shallow-fill", &shallow, "fem", &bound);
+    check_common(&dir, &scene, "fem", &["discharge-time", "fraction", "jammed", "model-limit"]);
+
+    let sticky = CLASSROOM.replace("cohesion_pa = 10.0", "cohesion_pa = 1.0e5");
+    let (dir, scene) = run_text("sticky", &sticky, "fem", &["--until", "0.5", "--discharge-s", "1"]);
+    let v = check_common(&dir, &scene, "fem", &["discharge-time", "jammed"]);
+    assert!(number(&v, "discharged_fraction") < 0.02, "{}", v["discharged_fraction"]);
+    let warned =
+        v["warnings"].as_array().unwrap().iter().any(|w| w.as_str().unwrap().contains("can hold an arch"));
+    assert!(warned, "{}", v["warnings"]);
+}
+
+/// The particle rung bounded at a hundredth of a second of discharge still writes a complete
+/// folder: the bound is the end reason and the curve ends at the discharged mass.
+#[test]
+fn a_dem_run_of_a_hundredth_of_a_second_is_complete() {
+    let (dir, scene) = run_text("short-dem", &small_dem(), "dem", &["--until", "1", "--discharge-s", "0.01"]);
+    let v = check_common(&dir, &scene, "dem", &["discharge-time"]);
+    assert!(number(&v, "discharge_time_s") <= 0.011 + 1e-9, "{}", v["discharge_time_s"]);
 }
