@@ -179,6 +179,13 @@ fn the_dem_rungs_files_hold_a_filling_and_a_discharge() {
     let v = check_common(&dir, &scene, "dem", &["fraction"]);
     check_discharge(&v, "dem");
     assert!(number(&v, "particles") > 500.0);
+    // every body inserted is in the silo or has left through the outlet, exactly; the discharged
+    // fraction is the share that left
+    let (inserted, inside, out) =
+        (number(&v, "bodies_inserted"), number(&v, "bodies_in_silo"), number(&v, "bodies_out"));
+    assert_eq!(inserted, inside + out, "{inserted} inserted, {inside} in, {out} out");
+    assert_eq!(number(&v, "bodies_escaped"), 0.0);
+    assert!((out / inserted - number(&v, "discharged_fraction")).abs() < 1e-12);
 }
 
 /// Writes `text` as a scene file and runs it; the folder.

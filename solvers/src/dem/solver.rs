@@ -662,6 +662,26 @@ impl Solver for DemSolver {
         let n = self.sys.len() as f64;
         let m = &mut s.metrics;
         m.insert("particles".into(), n);
+        // where every inserted body is: in the silo (within its wall, above the catch plane), out
+        // below the catch plane, or escaped elsewhere (through a wall: none should)
+        let g = &self.scene.geometry;
+        let reach = g.radius_m + 2.0 * self.setup.params.template.bounding_radius;
+        let z_top = g.top_z().max(self.setup.insertion.z_hi) + reach;
+        let (mut inside, mut escaped) = (0u64, 0u64);
+        for (p, &on) in self.sys.pos.iter().zip(&self.sys.active) {
+            if on {
+                let r = (p.x * p.x + p.y * p.y).sqrt();
+                if r <= reach && p.z >= self.setup.params.catch_z && p.z <= z_top {
+                    inside += 1;
+                } else {
+                    escaped += 1;
+                }
+            }
+        }
+        m.insert("bodies_inserted".into(), self.setup.count as f64);
+        m.insert("bodies_in_silo".into(), inside as f64);
+        m.insert("bodies_out".into(), self.sys.caught as f64);
+        m.insert("bodies_escaped".into(), escaped as f64);
         m.insert("particles_full_silo".into(), n / self.setup.sector_fraction);
         m.insert("particle_steps_per_s".into(), self.steps_per_s * n);
         if let Some(b) = self.bulk_density {
