@@ -186,6 +186,12 @@ fn the_dem_rungs_files_hold_a_filling_and_a_discharge() {
     assert_eq!(inserted, inside + out, "{inserted} inserted, {inside} in, {out} out");
     assert_eq!(number(&v, "bodies_escaped"), 0.0);
     assert!((out / inserted - number(&v, "discharged_fraction")).abs() < 1e-12);
+    // the steady rate against Beverloo (C 0.58, k 1.5, the Rose–Tanaka factor of the hopper):
+    // within Beverloo's own scatter (C ± 0.05, ±9 %) and the wedge's empty core on the axis, 15 %
+    // (measured: 3.17 against 3.36 kg/s, −5.6 %)
+    let beverloo = AnalyticModel::new(&scene).beverloo_kg_s;
+    let rate = number(&v, "discharge_rate_kg_s");
+    assert!((rate / beverloo - 1.0).abs() < 0.15, "DEM {rate:.3} kg/s against Beverloo {beverloo:.3}");
 }
 
 /// Writes `text` as a scene file and runs it; the folder.
@@ -200,11 +206,12 @@ fn run_text(name: &str, text: &str, rung: &str, bound: &[&str]) -> (PathBuf, Sce
 
 const CLASSROOM: &str = include_str!("../presets/classroom.toml");
 
-/// The classroom silo with fewer, larger spheres (11 mm, 730 in a 90° wedge) and a wider outlet
-/// (80 mm, 7.3 diameters): a DEM run of a few seconds.
+/// The classroom silo with fewer, larger spheres (11 mm, 1 040 in a 90° wedge, the bulk's grain
+/// size with them) and a wider outlet (80 mm, 7.3 diameters): a DEM run of a few seconds.
 fn small_dem() -> String {
     CLASSROOM
         .replace("radius_m = 0.004 }", "radius_m = 0.0055 }")
+        .replace("grain_diameter_m = 0.008", "grain_diameter_m = 0.011")
         .replace("fill_height_m = 0.25", "fill_height_m = 0.1")
         .replace("outlet_diameter_m = 0.06", "outlet_diameter_m = 0.08")
 }
