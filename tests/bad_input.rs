@@ -11,6 +11,7 @@ description = "test silo"
 [geometry]
 radius_m = 0.5
 cylinder_height_m = 2.0
+fill_height_m = 1.8
 bottom = { kind = "hopper", half_angle_deg = 30.0, outlet_diameter_m = 0.1 }
 insert = { kind = "cone-top-truncated-bottom", diameter_m = 0.25, height_m = 0.8, top_angle_deg = 60.0, bottom_angle_deg = 60.0, bottom_diameter_m = 0.05 }
 
@@ -184,6 +185,13 @@ const CASES: &[(&str, &str, &str, &str, &str)] = &[
     ),
     ("wrong_type", "radius_m = 0.5", "radius_m = \"wide\"", "geometry.radius_m", "invalid type"),
     ("unknown_bottom", "kind = \"hopper\"", "kind = \"funnel\"", "geometry.bottom", "unknown variant"),
+    (
+        "fill_above_the_top",
+        "fill_height_m = 1.8",
+        "fill_height_m = 2.5",
+        "geometry.fill_height_m",
+        "above the cylinder top",
+    ),
     (
         "stiffness_above_one",
         "fem_stiffness_scale = 0.5",

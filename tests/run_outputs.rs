@@ -12,7 +12,7 @@ use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::scene::{Scene, parse_scene, resolve_preset};
 
 fn out_dir(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("run_outputs").join(name);
+    let d = out_dir_kept(name);
     let _ = std::fs::remove_dir_all(&d);
     d
 }
@@ -248,4 +248,37 @@ fn a_dem_run_of_a_hundredth_of_a_second_is_complete() {
     let (dir, scene) = run_text("short-dem", &small_dem(), "dem", &["--until", "1", "--discharge-s", "0.01"]);
     let v = check_common(&dir, &scene, "dem", &["discharge-time"]);
     assert!(number(&v, "discharge_time_s") <= 0.011 + 1e-9, "{}", v["discharge_time_s"]);
+}
+
+/// The summary without its timings (wall time and the rates per wall second).
+fn without_timings(mut v: Value) -> Value {
+    let m = v.as_object_mut().unwrap();
+    m.retain(|k, _| k != "wall_time_s" && !k.ends_with("_per_s"));
+    v
+}
+
+/// The same scene and seed give the same run to the bit: the FEM twice, the DEM on one thread and
+/// on two (its force loop is parallel; each body's forces are summed in a fixed order).
+/// `summary.json` (timings left out) and the curves are compared as text.
+#[test]
+fn a_run_is_bit_identical_when_repeated_and_on_any_thread_count() {
+    let files = |dir: &Path| {
+        let curves: Vec<String> = ["wall_pressure.csv", "discharge.csv", "tracers.csv"]
+            .iter()
+            .map(|f| std::fs::read_to_string(dir.join(f)).unwrap())
+            .collect();
+        (without_timings(summary(dir)), curves)
+    };
+    let (a, b) = (out_dir("repeat-a"), out_dir("repeat-b"));
+    run("classroom", "fem", &["--until", "0.05", "--threads", "1"], &a);
+    run("classroom", "fem", &["--until", "0.05", "--threads", "2"], &b);
+    assert_eq!(files(&a), files(&b), "the FEM repeated");
+    let (_, scene) = run_text("threads-1", &small_dem(), "dem", &["--until", "0.1", "--threads", "1"]);
+    run_text("threads-2", &small_dem(), "dem", &["--until", "0.1", "--threads", "2"]);
+    let (one, two) = (files(&out_dir_kept("threads-1")), files(&out_dir_kept("threads-2")));
+    assert_eq!(one, two, "the DEM on one thread and on two ({})", scene.name);
+}
+
+fn out_dir_kept(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("run_outputs").join(name)
 }

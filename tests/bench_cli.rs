@@ -1,0 +1,41 @@
+//! `siloscope bench` through the binary, its simulated cases filtered out (`--only` a text no case
+//! has): the analytic rows alone, in seconds. `bench.csv` is checked by content — one row a case at
+//! the header's width, numbers where numbers belong, the worked examples within their references'
+//! rounding (0.25 %: three significant figures) — and the plots are written.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+#[test]
+fn bench_writes_its_rows_as_numbers_and_the_worked_examples_agree() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bench_cli");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_siloscope"))
+        .args(["bench", "--only", "no case is named this", "--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut reader = csv::Reader::from_path(dir.join("bench.csv")).unwrap();
+    let header = reader.headers().unwrap().clone();
+    let col =
+        |name: &str| header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no {name} column"));
+    let (case, wall, error) = (col("case"), col("wall_time_s"), col("error"));
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert!(rows.len() >= 4, "{} rows", rows.len());
+    let mut examples = 0;
+    for r in &rows {
+        assert_eq!(r.len(), header.len());
+        let w: f64 = r[wall].parse().unwrap();
+        assert!(w.is_finite() && w >= 0.0, "{}: wall {w}", &r[case]);
+        assert!(r[case].starts_with("analytic"), "a simulated case ran: {}", &r[case]);
+        if r[case].contains("worked example") {
+            let e: f64 = r[error].parse().unwrap();
+            assert!(e < 0.0025, "{}: {e}", &r[case]);
+            examples += 1;
+        }
+    }
+    assert_eq!(examples, 2);
+    for plot in ["bench.svg", "bench.png"] {
+        assert!(std::fs::metadata(dir.join(plot)).unwrap().len() > 1000, "{plot}");
+    }
+}
