@@ -151,3 +151,41 @@ fn a_sweep_of_a_scene_without_insert_is_refused_naming_the_field() {
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(!dir.join("sweep.csv").exists());
 }
+
+/// A sweep into the folder of an earlier, larger sweep leaves none of the earlier cases behind:
+/// five analytic cases, then two into the same folder — two case folders remain, and a file the
+/// sweep did not write stays.
+#[test]
+fn a_smaller_sweep_into_an_old_folder_leaves_no_stale_case() {
+    let dir = out_dir("rerun");
+    let sweep = |n: &str| {
+        let vary = format!("insert.height=0.4118:0.9252:{n}");
+        let out = siloscope(&[
+            "sweep",
+            "--preset",
+            "corn-hopper-insert",
+            "--solver",
+            "analytic",
+            "--vary",
+            &vary,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    };
+    sweep("5");
+    assert!(dir.join("case-005").join("summary.json").exists());
+    std::fs::write(dir.join("case-005").join("notes.txt"), "mine").unwrap();
+    sweep("2");
+    let cases: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("case-"))
+        .collect();
+    assert_eq!(cases.len(), 3, "{cases:?}: case-001, case-002 and case-005 (kept for notes.txt)");
+    assert!(!dir.join("case-005").join("summary.json").exists());
+    assert!(dir.join("case-005").join("notes.txt").exists());
+    let (_, rows) = read_csv(&dir);
+    assert_eq!(rows.len(), 2);
+}

@@ -17,7 +17,9 @@ use serde::Serialize;
 
 pub use output::{sweep_csv, sweep_json, write_sweep_outputs};
 
-use crate::engine::{EndReason, RunFigures, RunOptions, Rung, make_solver, write_run_outputs};
+use crate::engine::{
+    EndReason, RunFigures, RunOptions, Rung, clear_run_outputs, make_solver, write_run_outputs,
+};
 use crate::scene::{Scene, SceneError, validate_scene};
 
 /// Most cases one sweep may hold (the grid of all `--vary` values).
@@ -310,6 +312,28 @@ pub fn case_scene(spec: &SweepSpec, case: &Case) -> Result<Scene, String> {
     Ok(scene)
 }
 
+/// Empties a sweep folder of an earlier sweep's files before a new one starts: `sweep.json` first
+/// (the file that says a sweep finished), the table and plots, and each `case-NNN` folder's run
+/// outputs — the folder itself goes when nothing else is in it — so that a sweep with fewer cases,
+/// or one stopped midway, leaves no earlier case beside its own. Files it did not write stay.
+fn clear_sweep_outputs(out: &Path) {
+    for name in ["sweep.json", "sweep.csv", "sweep.svg", "sweep.png"] {
+        let _ = std::fs::remove_file(out.join(name));
+        let _ = std::fs::remove_file(out.join(format!("{name}.part")));
+    }
+    let Ok(entries) = std::fs::read_dir(out) else { return };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let is_case = name.to_str().is_some_and(|n| {
+            n.strip_prefix("case-").is_some_and(|k| k.len() >= 3 && k.bytes().all(|b| b.is_ascii_digit()))
+        });
+        if is_case && entry.path().is_dir() {
+            let _ = clear_run_outputs(&entry.path());
+            let _ = std::fs::remove_dir(entry.path());
+        }
+    }
+}
+
 /// The folder of case `index` under a sweep's output folder.
 pub fn case_folder(out: &Path, index: usize) -> PathBuf {
     out.join(format!("case-{:03}", index + 1))
@@ -327,6 +351,9 @@ pub fn run_sweep(
     on_finished: &(dyn Fn(&CaseRow) + Sync),
 ) -> Result<SweepReport, SceneError> {
     let cases = cases(spec)?;
+    if let Some(out) = out {
+        clear_sweep_outputs(out);
+    }
     let start = Instant::now();
     let next = AtomicUsize::new(0);
     let rows: Mutex<Vec<CaseRow>> = Mutex::new(Vec::with_capacity(cases.len()));
