@@ -1,10 +1,7 @@
 //! `siloscope analytic` as scripts use it: its JSON keys, checked against docs/theory.md §5(a).
 
-use std::process::Command;
-
-fn siloscope(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().expect("run siloscope")
-}
+mod common;
+use common::siloscope;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = siloscope(args);

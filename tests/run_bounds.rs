@@ -2,18 +2,15 @@
 //! that simulated time, and Ctrl-C (SIGINT) or SIGTERM during a long run or sweep ends it within
 //! a second or two, leaving what was computed with `"finished": false`.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::read_json as json;
+
+use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 fn out_dir(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("run_bounds").join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    common::fresh_dir("run_bounds", name)
 }
 
 /// The classroom hopper, FEM, bounded at 0.3 s of discharge: the run says it ended on that bound,

@@ -1,17 +1,13 @@
 //! `siloscope run`: the output folder described in README.md ("Commands"), and clear refusals of
 //! bad arguments.
 
+mod common;
+use common::siloscope;
+
 use std::path::PathBuf;
-use std::process::Command;
 
 fn out_dir(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("run_cli").join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn siloscope(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().expect("run siloscope")
+    common::fresh_dir("run_cli", name)
 }
 
 /// The analytic rung through `run`: the four files with their stable headers and keys.

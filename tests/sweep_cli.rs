@@ -1,18 +1,14 @@
 //! `siloscope sweep` through the real binary: `sweep.csv` parsed and checked by content, a case
 //! that cannot run keeps its row and sets the exit status, the per-case run folders, the plots.
 
+mod common;
+use common::{read_json as json, siloscope};
+
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn out_dir(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sweep_cli").join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn siloscope(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().expect("run siloscope")
+    common::fresh_dir("sweep_cli", name)
 }
 
 /// `sweep.csv` as rows of column → value, after checking that every row has the header's width.
@@ -32,10 +28,6 @@ fn read_csv(dir: &Path) -> (Vec<String>, Vec<HashMap<String, String>>) {
 
 fn num(row: &HashMap<String, String>, k: &str) -> f64 {
     row[k].parse().unwrap_or_else(|_| panic!("{k} = {:?} is not a number", row[k]))
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 /// The analytic rung over four insert heights and the scene without its insert: five rows whose

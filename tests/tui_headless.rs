@@ -1,11 +1,8 @@
 //! The headless surface of the TUI: `siloscope tui --headless`, and the bare command with no TTY
 //! (as under `cargo test`, where stdout is a pipe).
 
-use std::process::Command;
-
-fn siloscope(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().expect("run siloscope")
-}
+mod common;
+use common::siloscope;
 
 #[test]
 fn headless_prints_the_frames_as_text() {
