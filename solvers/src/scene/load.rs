@@ -40,6 +40,18 @@ pub fn preset_names() -> Vec<&'static str> {
     PRESETS.iter().map(|(name, _)| *name).collect()
 }
 
+/// The built-in presets' names with their one-line descriptions, parsed once per process (the
+/// front ends list them in every frame of their preset pickers).
+pub fn preset_catalogue() -> &'static [(&'static str, String)] {
+    static CATALOGUE: std::sync::OnceLock<Vec<(&'static str, String)>> = std::sync::OnceLock::new();
+    CATALOGUE.get_or_init(|| {
+        PRESETS
+            .iter()
+            .map(|(name, _)| (*name, resolve_preset(name).map(|s| s.description).unwrap_or_default()))
+            .collect()
+    })
+}
+
 /// Loads a built-in preset by name, or a TOML file if `name_or_path` is not a preset name.
 pub fn resolve_preset(name_or_path: &str) -> Result<Scene, SceneError> {
     if let Some((_, text)) = PRESETS.iter().find(|(name, _)| *name == name_or_path) {

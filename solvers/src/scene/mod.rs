@@ -9,7 +9,7 @@ mod load;
 mod presets;
 mod validate;
 
-pub use load::{SceneError, load_scene, parse_scene, preset_names, resolve_preset};
+pub use load::{SceneError, load_scene, parse_scene, preset_catalogue, preset_names, resolve_preset};
 
 /// Checks an edited scene by the same rules as a loaded one (the first problem found).
 pub fn validate_scene(scene: &Scene) -> Result<(), SceneError> {

@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use egui::{Key, RichText};
 use siloscope_solvers::engine::{Rung, Stage};
-use siloscope_solvers::scene::{Resolution, Scene, preset_names, resolve_preset};
+use siloscope_solvers::scene::{Resolution, Scene, preset_catalogue, resolve_preset};
 
 use super::plots;
 use super::silo_view::SiloView;
@@ -46,10 +46,7 @@ impl GuiApp {
 
     /// The window around an existing model (tests give one with a chosen solver factory).
     pub fn with_model(model: App) -> GuiApp {
-        let presets = preset_names()
-            .iter()
-            .map(|n| (n.to_string(), resolve_preset(n).map(|s| s.description).unwrap_or_default()))
-            .collect();
+        let presets = preset_catalogue().iter().map(|(n, d)| (n.to_string(), d.clone())).collect();
         GuiApp {
             whatif: WhatIf::for_scene(&model.scene),
             model,

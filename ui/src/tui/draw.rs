@@ -6,7 +6,7 @@ use ratatui::layout::{Alignment, Constraint, Flex, Layout, Rect};
 use ratatui::style::{Color, Style, Stylize};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
-use siloscope_solvers::scene::{preset_names, resolve_preset};
+use siloscope_solvers::scene::preset_catalogue;
 
 use super::app::{App, Overlay};
 use super::charts::{draw_discharge, draw_pressure};
@@ -93,12 +93,11 @@ fn draw_help(frame: &mut Frame, area: Rect) {
 }
 
 fn draw_presets(frame: &mut Frame, area: Rect, selected: usize) {
-    let names = preset_names();
+    let names = preset_catalogue();
     let lines: Vec<Line> = names
         .iter()
         .enumerate()
-        .map(|(i, n)| {
-            let desc = resolve_preset(n).map(|s| s.description).unwrap_or_default();
+        .map(|(i, (n, desc))| {
             let style =
                 if i == selected { Style::new().fg(Color::Black).bg(Color::Yellow) } else { Style::new() };
             Line::from(vec![
