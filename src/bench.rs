@@ -22,9 +22,9 @@ struct Case {
     wedge_cg: Option<(f64, f64)>,
     /// Also runs the scene on the medium mesh and reports the difference (a FEM discharge).
     medium_reference: bool,
-    /// The FEM at this stiffness factor s (`numerics.fem_stiffness_scale`), reported against the
-    /// same scene at s = 1 (the reduced-stiffness ladder).
-    stiffness: Option<f64>,
+    /// The FEM at these stiffness factors s (`numerics.fem_stiffness_scale`), each reported against
+    /// the same scene at s = 1, run once for all of them (the reduced-stiffness ladder).
+    stiffness: &'static [f64],
     /// Ends the discharge after this much simulated time, s (`None`: at `until` only).
     discharge_s: Option<f64>,
 }
@@ -38,7 +38,7 @@ impl Case {
             until,
             wedge_cg: None,
             medium_reference: false,
-            stiffness: None,
+            stiffness: &[],
             discharge_s: None,
         }
     }
@@ -72,14 +72,10 @@ fn cases(quick: bool) -> Vec<Case> {
             v.push(Case { wedge_cg: Some(wedge_cg), ..Case::new("spheres-200-30", Rung::Dem, Coarse, 0.8) });
         }
         // the reduced-stiffness ladder of the continuum, each against the same scene at s = 1
-        for s in [0.25, 0.1] {
-            v.push(Case { stiffness: Some(s), ..Case::new("classroom", Rung::Fem, Coarse, 0.3) });
-        }
-        for s in [0.25, 0.1] {
-            let corn = Case::new("corn-hopper-insert", Rung::Fem, Coarse, 1.0);
-            v.push(Case { stiffness: Some(s), discharge_s: Some(10.0), ..corn });
-        }
-        v.push(Case { stiffness: Some(0.25), ..Case::new("edinburgh-flat", Rung::Fem, Coarse, 0.1) });
+        v.push(Case { stiffness: &[0.25, 0.1], ..Case::new("classroom", Rung::Fem, Coarse, 0.3) });
+        let corn = Case::new("corn-hopper-insert", Rung::Fem, Coarse, 1.0);
+        v.push(Case { stiffness: &[0.25, 0.1], discharge_s: Some(10.0), ..corn });
+        v.push(Case { stiffness: &[0.25], ..Case::new("edinburgh-flat", Rung::Fem, Coarse, 0.1) });
     }
     v
 }
@@ -117,8 +113,8 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
         scene.numerics.sector_angle_deg = wedge;
         scene.numerics.coarse_grain_factor = cg;
     }
-    if let Some(s) = c.stiffness {
-        return stiffness_rows(c, scene, s);
+    if !c.stiffness.is_empty() {
+        return stiffness_rows(c, scene);
     }
     let (snap, wall_s) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s)?;
     // a scene whose own FEM stiffness is reduced says so in the label, as a ladder rung does
@@ -258,37 +254,43 @@ fn label_of(c: &Case) -> String {
             None => String::new(),
         },
         c.wedge_cg.map_or(String::new(), |(w, cg)| format!(" wedge {w:.0}° cg {cg}")),
-        c.stiffness.map_or(String::new(), |s| format!(" E×{s}"))
+        c.stiffness.iter().map(|s| format!(" E×{s}")).collect::<String>()
     )
 }
 
-/// A rung of the reduced-stiffness ladder: the scene at s and at s = 1, the levels' filling and
-/// steady discharge pressures of the first against the second, with the speed-up, the rates and
-/// the flow channels in the note.
-fn stiffness_rows(c: &Case, mut scene: Scene, s: f64) -> Result<Vec<Row>, String> {
+/// The reduced-stiffness ladder of a scene: the scene at s = 1 once, then a row per s with the
+/// levels' filling and steady discharge pressures against it, the speed-up, the rates and the flow
+/// channels in the note.
+fn stiffness_rows(c: &Case, mut scene: Scene) -> Result<Vec<Row>, String> {
     scene.numerics.fem_stiffness_scale = Some(1.0);
     let (stiff, stiff_wall) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s)?;
-    scene.numerics.fem_stiffness_scale = Some(s);
-    let (soft, wall_s) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s)?;
-    let (a, b) = (RunFigures::of(&scene, &soft), RunFigures::of(&scene, &stiff));
+    let b = RunFigures::of(&scene, &stiff);
     let rate = |f: &RunFigures| f.discharge_rate_kg_s.map_or("—".to_string(), |r| format!("{r:.3}"));
     let fcb = |f: &RunFigures| f.flow_channel.map_or("none".to_string(), |c| format!("{:.2} m", c.median_m));
-    Ok(vec![Row {
-        label: label_of(c),
-        wall_s,
-        steps: soft.steps,
-        work_per_s: soft.metrics.get("element_steps_per_s").copied(),
-        error: level_difference(&a, &b),
-        reference: "the same scene at E × 1 (filling and steady discharge pressure at the levels)",
-        note: format!(
-            "{:.2}× faster ({stiff_wall:.1} s at E × 1); rate {} vs {} kg/s; flow channel at the wall {} vs {}",
-            stiff_wall / wall_s.max(1e-9),
-            rate(&a),
-            rate(&b),
-            fcb(&a),
-            fcb(&b)
-        ),
-    }])
+    let base = label_of(&Case { stiffness: &[], ..*c });
+    let mut rows = Vec::new();
+    for &s in c.stiffness {
+        scene.numerics.fem_stiffness_scale = Some(s);
+        let (soft, wall_s) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s)?;
+        let a = RunFigures::of(&scene, &soft);
+        rows.push(Row {
+            label: format!("{base} E×{s}"),
+            wall_s,
+            steps: soft.steps,
+            work_per_s: soft.metrics.get("element_steps_per_s").copied(),
+            error: level_difference(&a, &b),
+            reference: "the same scene at E × 1 (filling and steady discharge pressure at the levels)",
+            note: format!(
+                "{:.2}× faster ({stiff_wall:.1} s at E × 1); rate {} vs {} kg/s; flow channel at the wall {} vs {}",
+                stiff_wall / wall_s.max(1e-9),
+                rate(&a),
+                rate(&b),
+                fcb(&a),
+                fcb(&b)
+            ),
+        });
+    }
+    Ok(rows)
 }
 
 /// Runs `rung` on `scene` at `resolution` to the discharged fraction `until` (or `discharge_s`
