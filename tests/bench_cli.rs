@@ -3,17 +3,13 @@
 //! the header's width, numbers where numbers belong, the worked examples within their references'
 //! rounding (0.25 %: three significant figures) — and the plots are written.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
 #[test]
 fn bench_writes_its_rows_as_numbers_and_the_worked_examples_agree() {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bench_cli");
-    let _ = std::fs::remove_dir_all(&dir);
-    let out = Command::new(env!("CARGO_BIN_EXE_siloscope"))
-        .args(["bench", "--only", "no case is named this", "--out", dir.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let dir = common::fresh_dir("bench_cli", "quick");
+    let out =
+        common::siloscope(&["bench", "--only", "no case is named this", "--out", dir.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let mut reader = csv::Reader::from_path(dir.join("bench.csv")).unwrap();
     let header = reader.headers().unwrap().clone();

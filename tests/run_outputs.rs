@@ -5,27 +5,26 @@
 //! steady window against the run's bound.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use serde_json::Value;
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::scene::{Scene, parse_scene, resolve_preset};
 
+mod common;
+
 fn out_dir(name: &str) -> PathBuf {
-    let d = out_dir_kept(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::fresh_dir("run_outputs", name)
 }
 
 fn run(preset: &str, rung: &str, bound: &[&str], dir: &Path) {
     let mut args = vec!["run", "--preset", preset, "--solver", rung, "--out", dir.to_str().unwrap()];
     args.extend_from_slice(bound);
-    let out = Command::new(env!("CARGO_BIN_EXE_siloscope")).args(&args).output().expect("run siloscope");
+    let out = common::siloscope(&args);
     assert!(out.status.success(), "{rung}: {}", String::from_utf8_lossy(&out.stderr));
 }
 
 fn summary(dir: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+    common::read_json(&dir.join("summary.json"))
 }
 
 /// A finite number at `key`, or the test fails naming it.
@@ -273,12 +272,8 @@ fn a_run_is_bit_identical_when_repeated_and_on_any_thread_count() {
     run("classroom", "fem", &["--until", "0.05", "--threads", "1"], &a);
     run("classroom", "fem", &["--until", "0.05", "--threads", "2"], &b);
     assert_eq!(files(&a), files(&b), "the FEM repeated");
-    let (_, scene) = run_text("threads-1", &small_dem(), "dem", &["--until", "0.1", "--threads", "1"]);
-    run_text("threads-2", &small_dem(), "dem", &["--until", "0.1", "--threads", "2"]);
-    let (one, two) = (files(&out_dir_kept("threads-1")), files(&out_dir_kept("threads-2")));
+    let (one, scene) = run_text("threads-1", &small_dem(), "dem", &["--until", "0.1", "--threads", "1"]);
+    let (two, _) = run_text("threads-2", &small_dem(), "dem", &["--until", "0.1", "--threads", "2"]);
+    let (one, two) = (files(&one), files(&two));
     assert_eq!(one, two, "the DEM on one thread and on two ({})", scene.name);
-}
-
-fn out_dir_kept(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("run_outputs").join(name)
 }

@@ -248,8 +248,8 @@ impl DemSetup {
         let b = self.params.template.bounding_radius;
         // no body starts in or against the insert (the insertion volume holds it when the insert
         // stands in the cylinder): one placed inside was trapped there, pressed to 76 % of its radius
-        let walls = self.walls.clone();
-        let keep_out = |p: V3| blocked_by_insert(&walls, p, b);
+        let walls = &self.walls;
+        let keep_out = |p: V3| blocked_by_insert(walls, p, b);
         let mut placed = random_packing(&self.insertion, b, self.count, self.seed, keep_out);
         // Random addition can fall a little short of the target fraction: make the volume taller.
         for _ in 0..6 {

@@ -323,7 +323,7 @@ pub struct Numerics {
     pub rcv: f64,
     /// FEM: factor s on the bulk's Young's modulus, (0, 1] — the continuum's counterpart of the
     /// DEM's soft particles. The stable step grows as 1/√s while Janssen-type wall pressures depend
-    /// on K and μ, not on E; the elastic compaction grows as 1/s. `None`: the resolution's own
+    /// on K and μ, not on E; the elastic compaction grows as 1/s. `None`: 1, the bulk's E as given
     /// (see [`Numerics::fem_stiffness`]).
     #[serde(default)]
     pub fem_stiffness_scale: Option<f64>,
@@ -359,8 +359,8 @@ impl Default for Numerics {
 }
 
 impl Numerics {
-    /// The FEM's stiffness factor s: the scene's `fem_stiffness_scale`, or the resolution's own
-    /// (1 at every resolution: the bulk's E as given).
+    /// The FEM's stiffness factor s: the scene's `fem_stiffness_scale`, or 1 (the bulk's E as
+    /// given).
     pub fn fem_stiffness(&self) -> f64 {
         self.fem_stiffness_scale.unwrap_or(1.0)
     }
