@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::engine::{RunOptions, Rung, make_solver};
-use siloscope_solvers::scene::{Resolution, preset_names, resolve_preset};
+use siloscope_solvers::scene::{FemOutlet, Resolution, preset_names, resolve_preset};
 use siloscope_ui::tui::{HeadlessOptions, TerminalOptions, no_tty_reason, run_headless, run_terminal};
 
 /// siloscope — silo filling and discharge, from the textbook formula to a particle simulation.
@@ -96,6 +96,11 @@ struct RunArgs {
     /// `numerics.fem_stiffness_scale`); the stable step grows as 1/√s.
     #[arg(long, value_parser = parse_stiffness)]
     stiffness_scale: Option<f64>,
+    /// FEM: the open outlet's boundary condition (overrides the scene's `numerics.fem_outlet`):
+    /// `arch` imposes the free-fall arch's speed (the rate is an input), `free` leaves the outlet
+    /// stress-free (the rate is predicted).
+    #[arg(long, value_enum)]
+    outlet: Option<OutletArg>,
     /// Stop once this fraction of the mass has been discharged (0: filling and storage only).
     #[arg(long, default_value_t = 0.3, value_parser = parse_fraction)]
     until: f64,
@@ -153,6 +158,22 @@ impl From<ResolutionArg> for Resolution {
     }
 }
 
+/// The FEM's outlet boundary condition on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OutletArg {
+    Arch,
+    Free,
+}
+
+impl From<OutletArg> for FemOutlet {
+    fn from(o: OutletArg) -> FemOutlet {
+        match o {
+            OutletArg::Arch => FemOutlet::Arch,
+            OutletArg::Free => FemOutlet::Free,
+        }
+    }
+}
+
 /// A simulated time in seconds: finite and positive.
 pub fn parse_seconds(text: &str) -> Result<f64, String> {
     let t: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
@@ -186,7 +207,15 @@ fn run(args: &RunArgs) -> ExitCode {
         return fail(format!("--insert-height: must be a finite number, got {h}"));
     }
     let scene = match resolve_preset(&args.preset).and_then(|s| {
-        run::apply_overrides(s, args.resolution.map(Into::into), args.insert_height, args.stiffness_scale)
+        run::apply_overrides(
+            s,
+            run::Overrides {
+                resolution: args.resolution.map(Into::into),
+                insert_height: args.insert_height,
+                stiffness_scale: args.stiffness_scale,
+                outlet: args.outlet.map(Into::into),
+            },
+        )
     }) {
         Ok(s) => s,
         Err(e) => return fail(e),

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, Solver, clear_run_outputs, write_run_outputs};
-use siloscope_solvers::scene::{Resolution, Scene, SceneError, validate_scene};
+use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, SceneError, validate_scene};
 
 /// Time between two progress lines without a terminal.
 const LINE_EVERY: Duration = Duration::from_secs(10);
@@ -17,20 +17,30 @@ const LINE_EVERY: Duration = Duration::from_secs(10);
 /// Exit status of a run or sweep stopped by Ctrl-C / SIGTERM (128 + SIGINT, as a shell reports it).
 pub const INTERRUPTED: u8 = 130;
 
+/// The command line's changes to a scene; `None` keeps the scene's own.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Overrides {
+    pub resolution: Option<Resolution>,
+    /// The insert's height, m.
+    pub insert_height: Option<f64>,
+    /// The FEM's stiffness factor s.
+    pub stiffness_scale: Option<f64>,
+    /// The FEM's outlet boundary condition.
+    pub outlet: Option<FemOutlet>,
+}
+
 /// Applies the command-line overrides to a scene and checks it again.
-pub fn apply_overrides(
-    mut scene: Scene,
-    resolution: Option<Resolution>,
-    insert_height: Option<f64>,
-    stiffness_scale: Option<f64>,
-) -> Result<Scene, SceneError> {
-    if let Some(r) = resolution {
+pub fn apply_overrides(mut scene: Scene, o: Overrides) -> Result<Scene, SceneError> {
+    if let Some(r) = o.resolution {
         scene.numerics.resolution = r;
     }
-    if stiffness_scale.is_some() {
-        scene.numerics.fem_stiffness_scale = stiffness_scale;
+    if o.stiffness_scale.is_some() {
+        scene.numerics.fem_stiffness_scale = o.stiffness_scale;
     }
-    if let Some(h) = insert_height {
+    if let Some(b) = o.outlet {
+        scene.numerics.fem_outlet = b;
+    }
+    if let Some(h) = o.insert_height {
         match scene.geometry.insert.as_mut() {
             Some(ins) => ins.height_m = h,
             None => {

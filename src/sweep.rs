@@ -31,6 +31,10 @@ pub struct SweepArgs {
     /// `numerics.fem_stiffness_scale`).
     #[arg(long, value_parser = parse_stiffness)]
     stiffness_scale: Option<f64>,
+    /// FEM: the open outlet's boundary condition, `arch` or `free` (overrides the scene's
+    /// `numerics.fem_outlet`).
+    #[arg(long, value_enum)]
+    outlet: Option<crate::OutletArg>,
     /// NAME=A:B:N — N values from A to B, both included; NAME is insert.height (m),
     /// insert.diameter (m) or insert.angle_deg. Several make the grid of their values.
     #[arg(long, required = true, value_parser = Vary::parse)]
@@ -64,6 +68,9 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
             }
             if args.stiffness_scale.is_some() {
                 s.numerics.fem_stiffness_scale = args.stiffness_scale;
+            }
+            if let Some(o) = args.outlet {
+                s.numerics.fem_outlet = o.into();
             }
             s
         }

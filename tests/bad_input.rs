@@ -200,6 +200,13 @@ const CASES: &[(&str, &str, &str, &str, &str)] = &[
         "must lie in [0.001, 1]",
     ),
     (
+        "unknown_outlet",
+        "fem_stiffness_scale = 0.5",
+        "fem_stiffness_scale = 0.5\nfem_outlet = \"open\"",
+        "numerics.fem_outlet",
+        "unknown variant",
+    ),
+    (
         "level_above_top",
         "z_m = 1.5",
         "z_m = 9.0",
@@ -221,17 +228,18 @@ fn each_bad_field_is_named_with_exit_status_2() {
 
 #[test]
 fn bad_command_line_arguments_exit_with_status_2() {
-    let out =
-        Command::new(env!("CARGO_BIN_EXE_siloscope")).args(["analytic", "--grid", "1"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let out = Command::new(env!("CARGO_BIN_EXE_siloscope")).args(["no-such-command"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let out = Command::new(env!("CARGO_BIN_EXE_siloscope"))
-        .args(["run", "--solver", "fem", "--stiffness-scale", "0", "--out", "unused"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--stiffness-scale"));
+    // each bad command line, and the word its error must name ("" for clap's own usage error)
+    let cases: [(&[&str], &str); 4] = [
+        (&["analytic", "--grid", "1"], ""),
+        (&["no-such-command"], ""),
+        (&["run", "--solver", "fem", "--stiffness-scale", "0", "--out", "unused"], "--stiffness-scale"),
+        (&["run", "--solver", "fem", "--outlet", "open", "--out", "unused"], "--outlet"),
+    ];
+    for (args, names) in cases {
+        let out = Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains(names), "{args:?}");
+    }
 }
 
 /// A DEM scene's rolling resistance model must be one the particle rung knows.

@@ -164,6 +164,8 @@ fn the_fem_rungs_files_hold_a_filling_and_a_discharge() {
     check_discharge(&v, "fem");
     assert!(number(&v, "discharged_fraction") >= 0.1);
     assert_eq!(number(&v, "stiffness_scale"), 0.25, "the preset's reduced stiffness is stated");
+    assert_eq!(v["fem_outlet"], "arch");
+    assert_eq!(v["discharge_rate_basis"], "imposed-arch", "an imposed rate must not pass for a prediction");
     let tracers = rows(&dir.join("tracers.csv"), "id,band,r_m,z_m");
     assert!(tracers.len() > 100);
     for t in &tracers {
@@ -178,6 +180,7 @@ fn the_dem_rungs_files_hold_a_filling_and_a_discharge() {
     let v = check_common(&dir, &scene, "dem", &["fraction"]);
     check_discharge(&v, "dem");
     assert!(number(&v, "particles") > 500.0);
+    assert_eq!(v["discharge_rate_basis"], "predicted");
     // every body inserted is in the silo or has left through the outlet, exactly; the discharged
     // fraction is the share that left
     let (inserted, inside, out) =
@@ -191,6 +194,22 @@ fn the_dem_rungs_files_hold_a_filling_and_a_discharge() {
     let beverloo = AnalyticModel::new(&scene).beverloo_kg_s;
     let rate = number(&v, "discharge_rate_kg_s");
     assert!((rate / beverloo - 1.0).abs() < 0.15, "DEM {rate:.3} kg/s against Beverloo {beverloo:.3}");
+}
+
+/// The free outlet (`--outlet free`): the rate is the continuum's own, and the summary says so;
+/// it flows at a rate distinct from the imposed arch's (classroom: 1.91 against 1.65 kg/s to 30 %,
+/// docs/validation.md F12), which shows the option reaches the solver.
+#[test]
+fn a_free_outlets_summary_calls_its_rate_predicted() {
+    let dir = out_dir("fem-free");
+    run("classroom", "fem", &["--until", "0.1", "--outlet", "free"], &dir);
+    let scene = resolve_preset("classroom").unwrap();
+    let v = check_common(&dir, &scene, "fem", &["fraction"]);
+    assert_eq!(v["fem_outlet"], "free");
+    assert_eq!(v["discharge_rate_basis"], "predicted");
+    let arch = number(&v, "free_fall_arch_rate_kg_s");
+    let rate = number(&v, "discharge_rate_kg_s");
+    assert!(rate > 1.05 * arch, "free outlet {rate:.3} kg/s against the arch's {arch:.3}");
 }
 
 /// Writes `text` as a scene file and runs it; the folder.

@@ -3,9 +3,9 @@
 //! in `examples/fem_validate.rs`).
 
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::engine::{RunOptions, Solver, Stage};
+use siloscope_solvers::engine::{RunFigures, RunOptions, Solver, Stage};
 use siloscope_solvers::fem::{FemOptions, FemSolver};
-use siloscope_solvers::scene::{GRAVITY, Resolution, Scene, parse_scene, resolve_preset};
+use siloscope_solvers::scene::{FemOutlet, GRAVITY, Resolution, Scene, parse_scene, resolve_preset};
 
 fn column(mu: f64, e: f64, layers: u32) -> Scene {
     let toml = format!(
@@ -239,18 +239,20 @@ fn rate_between(s: &siloscope_solvers::engine::Snapshot, t0: f64, t1: f64) -> f6
 
 /// The short column used to jam: it let out 0.08 kg in its first 0.4 s and then nothing up to 3 s.
 /// Over the emptied outlet cells the elements above stood as a dome one element thick, which a
-/// cohesionless solid cannot hold (`FemOptions::ceiling_fraction`). It now flows at Beverloo's
-/// rate from 1.5 s on (0.789 kg/s measured against 0.792; the tolerance is Beverloo's own scatter,
-/// C = 0.58 ± 0.05, about ±10 %); without the rule it still jams.
+/// cohesionless solid cannot hold (`FemOptions::ceiling_fraction`). It now keeps flowing, and
+/// under the default outlet (`FemOutlet::Arch`, the free-fall arch's speed imposed) it passes the
+/// arch's flux at the bulk density from 1.5 s on (0.789 kg/s measured against 0.819: the outlet's
+/// elements are a little looser than the bulk; 10 % allows for that); without the rule it still
+/// jams. What this checks is the boundary condition and the cavity rule, not a predicted rate.
 #[test]
-fn the_short_column_flows_at_beverloos_rate_instead_of_holding_a_dome() {
-    let beverloo = AnalyticModel::new(&column(0.4, 2.0e6, 2)).beverloo_kg_s;
+fn the_short_column_passes_the_imposed_arch_flux_instead_of_holding_a_dome() {
     let s = column_discharge(3, 0.3, 3.0);
+    let arch = s.metrics["free_fall_arch_rate_kg_s"];
     let rate = rate_between(&s, 1.5, 3.0);
-    assert!((rate / beverloo - 1.0).abs() < 0.10, "FEM {rate:.3} kg/s against Beverloo {beverloo:.3}");
+    assert!((rate / arch - 1.0).abs() < 0.10, "FEM {rate:.3} kg/s against the imposed arch's {arch:.3}");
     assert!(s.metrics["mass_balance_error"].abs() < 1e-9);
     let jammed = column_discharge(3, 0.0, 1.5);
-    assert!(rate_between(&jammed, 1.0, 1.5) < 0.05 * beverloo, "{}", rate_between(&jammed, 1.0, 1.5));
+    assert!(rate_between(&jammed, 1.0, 1.5) < 0.05 * arch, "{}", rate_between(&jammed, 1.0, 1.5));
 }
 
 /// Subcycling (elements stepped at 2^L times the smallest stable step, by nodal partition) must
@@ -284,21 +286,53 @@ fn subcycling_leaves_the_stored_pressure_and_the_outflow_unchanged() {
     assert!(updates < 0.85, "{updates}");
 }
 
-/// The classroom hopper discharges at Beverloo's rate. The stiffness-proportional damping of the
-/// discharge acted on the whole strain rate, β C:D: in the fast plastic flow over the outlet it
-/// was a viscous stress ξ ρ c L D of the order of the yield stress, and the coarse classroom
-/// hopper flowed at 0.72 kg/s against Beverloo's 1.67 (the DEM rung: 1.69). It now damps the
+/// The damping does not throttle the classroom hopper's outflow below what its outlet imposes.
+/// The stiffness-proportional damping of the discharge acted on the whole strain rate, β C:D: in
+/// the fast plastic flow over the outlet it was a viscous stress ξ ρ c L D of the order of the
+/// yield stress, and the coarse classroom hopper flowed at 0.72 kg/s against the 1.68 its
+/// free-fall arch passes (Beverloo with Rose–Tanaka: 1.67; the DEM rung: 1.69). It now damps the
 /// elastic strain rate only (β σ̇ after the return), and plastic flow is not throttled. The
-/// tolerance is Beverloo's own scatter (C = 0.58 ± 0.05, about ±10 %).
+/// tolerance, 10 %, allows for the outlet elements' density below the bulk's.
 #[test]
-fn the_damping_does_not_throttle_the_classroom_hopper_outflow() {
+fn the_damping_does_not_throttle_the_classroom_hoppers_imposed_outflow() {
     let scene = resolve_preset("classroom").unwrap();
     let s = coarse_run(&scene, 0.1).snapshot();
     let (t, out) = *s.discharge_series.last().unwrap();
     let rate = out / t;
-    let beverloo = AnalyticModel::new(&scene).beverloo_kg_s;
+    let arch = s.metrics["free_fall_arch_rate_kg_s"];
     assert!(s.discharged_fraction >= 0.1, "stopped at {:.3}", s.discharged_fraction);
-    assert!((rate / beverloo - 1.0).abs() < 0.10, "FEM {rate:.3} kg/s against Beverloo {beverloo:.3}");
+    assert!((rate / arch - 1.0).abs() < 0.10, "FEM {rate:.3} kg/s against the imposed arch's {arch:.3}");
+}
+
+/// With the outlet left free (`FemOutlet::Free`: no speed imposed, no stress-free zone drawn in,
+/// only the disconnection of loosened elements) the rate is the continuum's own prediction, and
+/// it must scale with the outlet diameter as Beverloo's D^2.5 does — the scaling Dunatunga &
+/// Kamrin (2015, J. Fluid Mech. 779) found for a continuum with a stress-free state below a
+/// critical density. The classroom hopper, coarse, at outlets of 45, 60 and 90 mm: the
+/// least-squares exponent of the steady rate against D must lie in 2.5 ± 0.3 (measured 2.64;
+/// the medium mesh gives 2.66). The grains' empty annulus (Beverloo's k d) has no counterpart in
+/// a continuum, so the fit is on D itself.
+#[test]
+fn a_free_outlets_predicted_rate_grows_as_the_outlet_diameter_to_the_two_and_a_half() {
+    let points: Vec<(f64, f64)> = [0.045, 0.06, 0.09]
+        .iter()
+        .map(|&d| {
+            let mut scene = resolve_preset("classroom").unwrap();
+            scene.geometry.bottom =
+                siloscope_solvers::scene::Bottom::Hopper { half_angle_deg: 30.0, outlet_diameter_m: d };
+            scene.numerics.fem_outlet = FemOutlet::Free;
+            let s = coarse_run(&scene, 0.3).snapshot();
+            assert!(!s.jammed && s.metrics["mass_balance_error"].abs() < 1e-9, "D = {d}: {:?}", s.warnings);
+            let rate = RunFigures::of(&scene, &s).discharge_rate_kg_s.expect("a steady rate");
+            (d.ln(), rate.ln())
+        })
+        .collect();
+    let n = points.len() as f64;
+    let (mx, my) = points.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0 / n, b + p.1 / n));
+    let (sxy, sxx) =
+        points.iter().fold((0.0, 0.0), |(a, b), p| (a + (p.0 - mx) * (p.1 - my), b + (p.0 - mx).powi(2)));
+    let exponent = sxy / sxx;
+    assert!((exponent - 2.5).abs() <= 0.3, "rate ∝ D^{exponent:.2}");
 }
 
 /// The classroom hopper discharged to the end stops cleanly. Near the end of a hopper's

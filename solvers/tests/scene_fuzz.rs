@@ -89,7 +89,7 @@ proptest! {
         // replace from the last span backwards so the earlier spans stay where they are
         let spans = number_spans(&text);
         let mut chosen: Vec<(usize, String)> = edits.into_iter().map(|(i, v)| (i.index(spans.len()), v)).collect();
-        chosen.sort_by(|a, b| b.0.cmp(&a.0));
+        chosen.sort_by_key(|c| std::cmp::Reverse(c.0));
         chosen.dedup_by_key(|c| c.0);
         for (k, value) in chosen {
             let (a, b) = spans[k];

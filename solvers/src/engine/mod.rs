@@ -21,7 +21,8 @@ pub use output::{
     wall_pressure_csv, write_run_outputs,
 };
 pub use snapshot::{
-    EndReason, Material, ParticleDot, Rung, Snapshot, Stage, TracerDot, VelocityGrid, WallProfile, WallSample,
+    EndReason, Material, ParticleDot, RateBasis, Rung, Snapshot, Stage, TracerDot, VelocityGrid, WallProfile,
+    WallSample,
 };
 pub use solver::{RunOptions, Solver};
 

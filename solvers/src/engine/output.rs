@@ -11,7 +11,7 @@ use std::path::Path;
 use serde_json::{Value, json};
 
 use super::figures::RunFigures;
-use super::snapshot::{Snapshot, WallProfile};
+use super::snapshot::{Rung, Snapshot, WallProfile};
 use crate::analytic::AnalyticModel;
 use crate::probes::{interpolate_by, steady_start_s, steady_wall_intersection};
 use crate::scene::Scene;
@@ -70,6 +70,7 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Va
         "mass_total_kg": snap.mass_total_kg,
         "discharge_rate_kg_s": figures.discharge_rate_kg_s,
         "discharge_rate_r_squared": figures.discharge_rate_r_squared,
+        "discharge_rate_basis": snap.rung.rate_basis(scene).name(),
         "peak_wall_pressure_kpa": {
             "filling": kpa(peak(snap.wall_filling.as_ref())),
             "discharge": kpa(peak(snap.wall_discharge_avg.as_ref())),
@@ -94,6 +95,9 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Va
             "discharge": figures.insert_load_discharge_n,
         }),
     });
+    if snap.rung == Rung::Fem {
+        v["fem_outlet"] = json!(scene.numerics.fem_outlet.name());
+    }
     // the rung's own figures, except where they would overwrite one of the common ones above
     for (k, x) in &snap.metrics {
         if v.get(k.as_str()).is_none() {

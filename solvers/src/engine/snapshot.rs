@@ -26,6 +26,50 @@ impl Rung {
             Rung::Dem => "dem",
         }
     }
+
+    /// Where this rung's discharge rate comes from on `scene`.
+    pub fn rate_basis(self, scene: &crate::scene::Scene) -> RateBasis {
+        match self {
+            Rung::Analytic => RateBasis::ClosedForm,
+            Rung::Dem => RateBasis::Predicted,
+            Rung::Fem if scene.numerics.fem_outlet.rate_is_imposed() => RateBasis::ImposedArch,
+            Rung::Fem => RateBasis::Predicted,
+        }
+    }
+}
+
+/// Where a run's discharge rate comes from, so that no rate on screen or in a file passes for a
+/// prediction when a boundary condition set it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RateBasis {
+    /// A closed form (Beverloo with the Rose–Tanaka factor).
+    ClosedForm,
+    /// The FEM's outlet moves at the free-fall arch's speed (Oldal et al. 2012): the rate is that
+    /// speed times the density the continuum has at the outlet, an input more than a result.
+    ImposedArch,
+    /// The solid leaves through a free outlet (the DEM's grains, the FEM's `free` outlet): the
+    /// rate is the model's prediction.
+    Predicted,
+}
+
+impl RateBasis {
+    pub fn name(self) -> &'static str {
+        match self {
+            RateBasis::ClosedForm => "closed-form",
+            RateBasis::ImposedArch => "imposed-arch",
+            RateBasis::Predicted => "predicted",
+        }
+    }
+
+    /// A few words for a status line.
+    pub fn label(self) -> &'static str {
+        match self {
+            RateBasis::ClosedForm => "rate: Beverloo",
+            RateBasis::ImposedArch => "rate imposed (arch)",
+            RateBasis::Predicted => "rate predicted",
+        }
+    }
 }
 
 /// The stage of a silo's life a simulation is in.

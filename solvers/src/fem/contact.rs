@@ -92,8 +92,9 @@ impl SideWall {
 /// h(r) = δ D_e [1 − (2r/D_e)²]. A continuum mesh whose elements are as big as the outlet holds a
 /// spurious element-scale arch over a stress-free outlet (the one-point element carries shear at
 /// the free face); prescribing this speed on the outlet nodes replaces the unresolved free-fall
-/// zone, so the outflow rate is Oldal's by construction and the FEM answers the pressures and the
-/// flow pattern above it.
+/// zone (the default outlet, `FemOutlet::Arch`). The outflow rate is then this speed times the
+/// density the continuum keeps at the outlet: imposed, at most Oldal's, not a prediction; the FEM
+/// answers the pressures and the flow pattern above it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FreeFallOutlet {
     /// Effective outlet diameter D − d_p, m.

@@ -327,6 +327,45 @@ pub struct Numerics {
     /// (see [`Numerics::fem_stiffness`]).
     #[serde(default)]
     pub fem_stiffness_scale: Option<f64>,
+    /// FEM: what the open outlet is (default: `arch`, the free-fall arch's speed imposed, so the
+    /// rate is an input; `free`: the outlet left stress-free, so the rate is a prediction). See
+    /// [`FemOutlet`].
+    #[serde(default)]
+    pub fem_outlet: FemOutlet,
+}
+
+/// The FEM's boundary condition on the open outlet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FemOutlet {
+    /// The outlet-plane speed of the free-fall arch of Oldal et al. (2012, Adv. Powder Technol. 23)
+    /// imposed on the outlet nodes, and the elements under the arch stress-free: the discharge
+    /// rate is that speed times the density the continuum keeps at the outlet — an input, at most
+    /// Oldal's rate — and the continuum answers the pressures and the flow pattern above it. The
+    /// default: a free outlet's rate is 18 % under Beverloo's on Edinburgh and throttles in flat
+    /// hoppers (docs/validation.md F12).
+    #[default]
+    Arch,
+    /// The outlet nodes left unconstrained (the constraints removed, as in Wang, Lu & Ooi 2015):
+    /// the solid falls through the outlet under gravity and its own stress, elements loosened
+    /// below the disconnection density carry none (Dunatunga & Kamrin 2015, J. Fluid Mech. 779),
+    /// and the rate emerges from the model.
+    Free,
+}
+
+impl FemOutlet {
+    /// Whether the discharge rate is imposed by the boundary condition rather than predicted.
+    pub fn rate_is_imposed(self) -> bool {
+        self == FemOutlet::Arch
+    }
+
+    /// The name used in scene files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            FemOutlet::Arch => "arch",
+            FemOutlet::Free => "free",
+        }
+    }
 }
 
 fn default_dt_fraction() -> f64 {
@@ -354,6 +393,7 @@ impl Default for Numerics {
             fill_layers: default_layers(),
             rcv: default_rcv(),
             fem_stiffness_scale: None,
+            fem_outlet: FemOutlet::Arch,
         }
     }
 }

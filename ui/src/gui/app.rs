@@ -270,6 +270,14 @@ impl GuiApp {
                     if let Some(label) = crate::tui::status::stiffness_label(s) {
                         ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
                     }
+                    if let Some((label, imposed)) = crate::tui::status::rate_label(u.rung, &self.model.scene)
+                    {
+                        if imposed {
+                            ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
+                        } else {
+                            ui.label(format!("· {label}"));
+                        }
+                    }
                     if let Some(load) = s.metrics.get("insert_load_n") {
                         ui.label(format!("· insert load {load:.1} N"));
                     }

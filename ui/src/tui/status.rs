@@ -5,7 +5,8 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Style, Stylize};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
-use siloscope_solvers::engine::{Rung, Snapshot, Stage};
+use siloscope_solvers::engine::{RateBasis, Rung, Snapshot, Stage};
+use siloscope_solvers::scene::Scene;
 
 use super::app::App;
 use super::layout::{Areas, SLIDER_LABEL, SLIDER_VALUE, slider_bar};
@@ -62,6 +63,16 @@ pub fn stiffness_label(snap: &Snapshot) -> Option<String> {
     snap.metrics.get("stiffness_scale").filter(|s| **s < 1.0).map(|s| format!("E × {s}"))
 }
 
+/// For the FEM, where its discharge rate comes from ("rate imposed (arch)" under the default
+/// outlet, "rate predicted" with `numerics.fem_outlet = "free"`), so that an imposed rate is never
+/// read as a prediction; `None` for the other rungs, whose basis does not change.
+pub fn rate_label(rung: Rung, scene: &Scene) -> Option<(&'static str, bool)> {
+    (rung == Rung::Fem).then(|| {
+        let basis = rung.rate_basis(scene);
+        (basis.label(), basis == RateBasis::ImposedArch)
+    })
+}
+
 /// The status bar: figures on the first line, warnings on the second.
 pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
     let upd = app.current_update();
@@ -109,6 +120,14 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         first.push(sep());
         first.push(Span::styled(label, Style::new().fg(Color::Yellow)));
     }
+    if let Some((label, imposed)) = rate_label(app.rung, &app.scene) {
+        first.push(sep());
+        first.push(if imposed {
+            Span::styled(label, Style::new().fg(Color::Yellow))
+        } else {
+            field(label.into())
+        });
+    }
     // the load the solid puts on the insert (the FEM rung measures it from the contact impulses)
     if let Some(load) = s.and_then(|s| s.metrics.get("insert_load_n")).filter(|f| f.is_finite()) {
         first.push(sep());
@@ -147,4 +166,23 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         Line::from(spans)
     };
     frame.render_widget(Paragraph::new(vec![Line::from(first), second]), area);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use siloscope_solvers::scene::{FemOutlet, resolve_preset};
+
+    /// The FEM's status names where its rate comes from: imposed (and marked) under the default
+    /// arch outlet, predicted with a free outlet; the other rungs' basis never changes, so they
+    /// show nothing.
+    #[test]
+    fn the_fem_status_says_whether_its_rate_is_imposed() {
+        let mut scene = resolve_preset("classroom").unwrap();
+        assert_eq!(rate_label(Rung::Fem, &scene), Some(("rate imposed (arch)", true)));
+        assert_eq!(rate_label(Rung::Dem, &scene), None);
+        assert_eq!(rate_label(Rung::Analytic, &scene), None);
+        scene.numerics.fem_outlet = FemOutlet::Free;
+        assert_eq!(rate_label(Rung::Fem, &scene), Some(("rate predicted", false)));
+    }
 }

@@ -197,8 +197,12 @@ impl FemSolver {
     }
 
     /// Sets up the rung with explicit numerical options.
-    pub fn with_options(scene: &Scene, run: &RunOptions, opts: FemOptions) -> Result<FemSolver, String> {
+    pub fn with_options(scene: &Scene, run: &RunOptions, mut opts: FemOptions) -> Result<FemSolver, String> {
         crate::scene::validate_scene(scene).map_err(|e| e.to_string())?;
+        // the free-fall zone is the imposed arch's: a free outlet finds its own stress-free zone
+        if !scene.numerics.fem_outlet.rate_is_imposed() {
+            opts.free_fall_zone = false;
+        }
         let g = &scene.geometry;
         let res = run.resolution.unwrap_or(scene.numerics.resolution);
         let layers = scene.numerics.fill_layers.max(1) as usize;
@@ -220,7 +224,8 @@ impl FemSolver {
         // no row is taller than dz_over_dr column widths, and no column wider than the radius: a
         // lower bound on the rows, checked before the mesh is built
         let rows_at_least = g.surface_z() / (sizes.dz_over_dr * g.radius_m);
-        if !(rows_at_least <= MAX_ELEMENTS as f64) {
+        // (a NaN count is refused too)
+        if rows_at_least.is_nan() || rows_at_least > MAX_ELEMENTS as f64 {
             return Err(format!(
                 "{}: the FEM mesh would have at least {rows_at_least:.2e} rows, more than its cap of \
                  {MAX_ELEMENTS} elements: use a shorter fill (geometry.fill_height_m)",

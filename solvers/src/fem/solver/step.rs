@@ -111,6 +111,7 @@ impl FemSolver {
             inv_m_mod: 1.0 / self.mat.p_wave_modulus(),
             kappa: self.opts.hourglass,
             free_fall_zone: self.outlet_open && self.opts.free_fall_zone,
+            imposed_outlet: self.scene.numerics.fem_outlet.rate_is_imposed(),
             hg_cap: if self.outlet_open { self.opts.hourglass_energy_cap } else { f64::INFINITY },
             xi_k,
             // the stable step with stiffness damping ξ: Δt ≤ (2/ω)(√(1 + ξ²) − ξ) (Belytschko et al.)
@@ -427,8 +428,9 @@ impl FemSolver {
         {
             sums.floor += w * cf.normal;
         }
-        if role & OUTLET != 0 && self.outlet_open {
-            // Eulerian outflow face: the free-fall arch speed (see `FreeFallOutlet`)
+        if role & OUTLET != 0 && self.outlet_open && c.imposed_outlet {
+            // Eulerian outflow face: the free-fall arch speed (see `FreeFallOutlet`); a free
+            // outlet's nodes move as their forces say (`FemOutlet::Free`)
             vn[1] = -self.outlet_scale * self.outlet.speed_at(self.x[n][0]);
         }
         if role & WALL != 0 {
@@ -491,6 +493,8 @@ struct StepConstants {
     inv_m_mod: f64,
     kappa: f64,
     free_fall_zone: bool,
+    /// The open outlet's nodes move at the free-fall arch's speed (`FemOutlet::Arch`).
+    imposed_outlet: bool,
     hg_cap: f64,
     xi_k: f64,
     damp_dt: f64,
