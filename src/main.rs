@@ -10,7 +10,7 @@ mod sweep;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand};
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::engine::{RunOptions, Rung, make_solver};
 use siloscope_solvers::scene::{FemOutlet, Resolution, preset_names, resolve_preset};
@@ -71,7 +71,7 @@ enum Command {
         preset: String,
         /// The rung to start on.
         #[arg(long, short, value_enum, default_value = "analytic")]
-        solver: Solver,
+        solver: Rung,
     },
     /// Insert what-ifs: run the scene once per insert height (diameter, angle, or a grid of them),
     /// the cases in parallel, and write sweep.csv, sweep.json, sweep.svg and sweep.png.
@@ -85,10 +85,10 @@ struct RunArgs {
     preset: String,
     /// The rung to run.
     #[arg(long, short, value_enum)]
-    solver: Solver,
+    solver: Rung,
     /// Mesh or particle resolution (overrides the scene's).
     #[arg(long, value_enum)]
-    resolution: Option<ResolutionArg>,
+    resolution: Option<Resolution>,
     /// Height of the insert's widest section above the outlet plane, m (moves the scene's insert).
     #[arg(long)]
     insert_height: Option<f64>,
@@ -100,7 +100,7 @@ struct RunArgs {
     /// `arch` imposes the free-fall arch's speed (the rate is an input), `free` leaves the outlet
     /// stress-free (the rate is predicted).
     #[arg(long, value_enum)]
-    outlet: Option<OutletArg>,
+    outlet: Option<FemOutlet>,
     /// Stop once this fraction of the mass has been discharged (0: filling and storage only).
     #[arg(long, default_value_t = 0.3, value_parser = parse_fraction)]
     until: f64,
@@ -140,40 +140,6 @@ fn set_threads(threads: Option<u16>) -> Result<(), String> {
     }
 }
 
-/// Resolution level on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ResolutionArg {
-    Coarse,
-    Medium,
-    Fine,
-}
-
-impl From<ResolutionArg> for Resolution {
-    fn from(r: ResolutionArg) -> Resolution {
-        match r {
-            ResolutionArg::Coarse => Resolution::Coarse,
-            ResolutionArg::Medium => Resolution::Medium,
-            ResolutionArg::Fine => Resolution::Fine,
-        }
-    }
-}
-
-/// The FEM's outlet boundary condition on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum OutletArg {
-    Arch,
-    Free,
-}
-
-impl From<OutletArg> for FemOutlet {
-    fn from(o: OutletArg) -> FemOutlet {
-        match o {
-            OutletArg::Arch => FemOutlet::Arch,
-            OutletArg::Free => FemOutlet::Free,
-        }
-    }
-}
-
 /// A simulated time in seconds: finite and positive.
 pub fn parse_seconds(text: &str) -> Result<f64, String> {
     let t: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
@@ -210,10 +176,10 @@ fn run(args: &RunArgs) -> ExitCode {
         run::apply_overrides(
             s,
             run::Overrides {
-                resolution: args.resolution.map(Into::into),
+                resolution: args.resolution,
                 insert_height: args.insert_height,
                 stiffness_scale: args.stiffness_scale,
-                outlet: args.outlet.map(Into::into),
+                outlet: args.outlet,
             },
         )
     }) {
@@ -223,9 +189,9 @@ fn run(args: &RunArgs) -> ExitCode {
     if let Err(e) = set_threads(args.threads) {
         return fail(e);
     }
-    let rung: Rung = args.solver.into();
+    let rung: Rung = args.solver;
     let opts = RunOptions {
-        resolution: args.resolution.map(Into::into),
+        resolution: args.resolution,
         until_fraction: args.until,
         discharge_time_s: args.discharge_s,
     };
@@ -244,24 +210,6 @@ fn run(args: &RunArgs) -> ExitCode {
     }
 }
 
-/// The rung to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Solver {
-    Analytic,
-    Fem,
-    Dem,
-}
-
-impl From<Solver> for Rung {
-    fn from(s: Solver) -> Rung {
-        match s {
-            Solver::Analytic => Rung::Analytic,
-            Solver::Fem => Rung::Fem,
-            Solver::Dem => Rung::Dem,
-        }
-    }
-}
-
 #[derive(Debug, Clone, Args)]
 struct TuiArgs {
     /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
@@ -269,7 +217,7 @@ struct TuiArgs {
     preset: String,
     /// The rung to start on.
     #[arg(long, short, value_enum, default_value = "analytic")]
-    solver: Solver,
+    solver: Rung,
     /// Draw on an in-memory terminal and print the frames as text (no terminal needed).
     #[arg(long)]
     headless: bool,
@@ -291,7 +239,7 @@ impl Default for TuiArgs {
     fn default() -> Self {
         TuiArgs {
             preset: "classroom".into(),
-            solver: Solver::Analytic,
+            solver: Rung::Analytic,
             headless: false,
             frames: 1,
             size: (120, 40),
@@ -316,7 +264,7 @@ fn headless(args: &TuiArgs, frames: usize) -> ExitCode {
         frames,
         size: args.size,
         preset: args.preset.clone(),
-        rung: args.solver.into(),
+        rung: args.solver,
         frame_period: std::time::Duration::from_millis(args.frame_ms),
     };
     let stdout = std::io::stdout();
@@ -352,7 +300,7 @@ fn tui(args: &TuiArgs) -> ExitCode {
         );
         return headless(args, 1);
     }
-    match run_terminal(&TerminalOptions { preset: args.preset.clone(), rung: args.solver.into() }) {
+    match run_terminal(&TerminalOptions { preset: args.preset.clone(), rung: args.solver }) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if e.starts_with("cannot set up the terminal") => {
             println!("siloscope: {e}; printing one headless frame instead");
@@ -385,8 +333,8 @@ fn analytic(preset: &str, json: bool, grid: usize) -> ExitCode {
 }
 
 #[cfg(feature = "gui")]
-fn gui(preset: &str, solver: Solver) -> ExitCode {
-    let opts = siloscope_ui::gui::WindowOptions { preset: preset.to_string(), rung: solver.into() };
+fn gui(preset: &str, solver: Rung) -> ExitCode {
+    let opts = siloscope_ui::gui::WindowOptions { preset: preset.to_string(), rung: solver };
     match siloscope_ui::gui::run_window(&opts) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => fail(e),
@@ -394,7 +342,7 @@ fn gui(preset: &str, solver: Solver) -> ExitCode {
 }
 
 #[cfg(not(feature = "gui"))]
-fn gui(_preset: &str, _solver: Solver) -> ExitCode {
+fn gui(_preset: &str, _solver: Rung) -> ExitCode {
     fail(
         "gui: this siloscope was built without the window; build it with `cargo run --release --features gui -- gui`",
     )

@@ -8,12 +8,12 @@ use std::sync::Mutex;
 
 use clap::Args;
 use siloscope_solvers::engine::{RunOptions, Rung};
-use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::scene::{FemOutlet, Resolution, resolve_preset};
 use siloscope_solvers::sweep::{
     CaseRow, CaseStatus, SweepReport, SweepSpec, Vary, run_sweep, write_sweep_outputs,
 };
 
-use crate::{ResolutionArg, STOP, Solver, fail, parse_fraction, parse_seconds, parse_stiffness};
+use crate::{STOP, fail, parse_fraction, parse_seconds, parse_stiffness};
 
 #[derive(Debug, Clone, Args)]
 pub struct SweepArgs {
@@ -23,10 +23,10 @@ pub struct SweepArgs {
     preset: String,
     /// The rung to run each case on.
     #[arg(long, short, value_enum)]
-    solver: Solver,
+    solver: Rung,
     /// Mesh or particle resolution (overrides the scene's).
     #[arg(long, value_enum)]
-    resolution: Option<ResolutionArg>,
+    resolution: Option<Resolution>,
     /// FEM: factor s on the bulk's Young's modulus, 0.001–1 (overrides the scene's
     /// `numerics.fem_stiffness_scale`).
     #[arg(long, value_parser = parse_stiffness)]
@@ -34,7 +34,7 @@ pub struct SweepArgs {
     /// FEM: the open outlet's boundary condition, `arch` or `free` (overrides the scene's
     /// `numerics.fem_outlet`).
     #[arg(long, value_enum)]
-    outlet: Option<crate::OutletArg>,
+    outlet: Option<FemOutlet>,
     /// NAME=A:B:N — N values from A to B, both included; NAME is insert.height (m),
     /// insert.diameter (m) or insert.angle_deg. Several make the grid of their values.
     #[arg(long, required = true, value_parser = Vary::parse)]
@@ -64,13 +64,13 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
     let scene = match resolve_preset(&args.preset) {
         Ok(mut s) => {
             if let Some(r) = args.resolution {
-                s.numerics.resolution = r.into();
+                s.numerics.resolution = r;
             }
             if args.stiffness_scale.is_some() {
                 s.numerics.fem_stiffness_scale = args.stiffness_scale;
             }
             if let Some(o) = args.outlet {
-                s.numerics.fem_outlet = o.into();
+                s.numerics.fem_outlet = o;
             }
             s
         }
@@ -84,12 +84,8 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
         args.jobs.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), usize::from);
     let spec = SweepSpec {
         scene: scene.clone(),
-        rung: Rung::from(args.solver),
-        run: RunOptions {
-            resolution: args.resolution.map(Into::into),
-            until_fraction: until,
-            discharge_time_s: discharge_s,
-        },
+        rung: args.solver,
+        run: RunOptions { resolution: args.resolution, until_fraction: until, discharge_time_s: discharge_s },
         vary: args.vary.clone(),
         no_insert_case: args.no_insert_case,
         jobs,

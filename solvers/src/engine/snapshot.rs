@@ -11,6 +11,7 @@ use crate::probes::WallHistory;
 
 /// Which rung of the model ladder produced a snapshot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Rung {
     Analytic,

@@ -285,6 +285,7 @@ pub struct Level {
 
 /// Mesh or particle resolution level.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Resolution {
     #[default]
@@ -336,6 +337,7 @@ pub struct Numerics {
 
 /// The FEM's boundary condition on the open outlet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum FemOutlet {
     /// The outlet-plane speed of the free-fall arch of Oldal et al. (2012, Adv. Powder Technol. 23)
@@ -345,11 +347,16 @@ pub enum FemOutlet {
     /// default: a free outlet's rate is 18 % under Beverloo's on Edinburgh and throttles in flat
     /// hoppers (docs/validation.md F12).
     #[default]
+    #[cfg_attr(
+        feature = "clap",
+        value(help = "the free-fall arch's speed imposed at the outlet: the rate is an input")
+    )]
     Arch,
     /// The outlet nodes left unconstrained (the constraints removed, as in Wang, Lu & Ooi 2015):
     /// the solid falls through the outlet under gravity and its own stress, elements loosened
     /// below the disconnection density carry none (Dunatunga & Kamrin 2015, J. Fluid Mech. 779),
     /// and the rate emerges from the model.
+    #[cfg_attr(feature = "clap", value(help = "the outlet left stress-free: the rate is predicted"))]
     Free,
 }
 
