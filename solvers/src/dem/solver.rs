@@ -9,17 +9,23 @@ use super::filling::{InsertionVolume, random_packing};
 use super::math::{Quat, V3, V3Ext};
 use super::system::{OverlapStats, ParticleSystem, SystemParams, Wedge};
 use super::walls::{WallKind, WallSegment, blocked_by_insert};
+use crate::analytic::AnalyticModel;
 use crate::engine::{
     EndReason, Material, ParticleDot, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile,
 };
-use crate::probes::{VelocityAccumulator, WallAverage, WallBands, WallHistory, flow_channel, steady_rate};
+use crate::probes::{
+    EMPTYING_FRACTION, JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE, VelocityAccumulator,
+    WallAverage, WallBands, WallHistory, flow_channel, steady_rate,
+};
 use crate::scene::{Bottom, GRAVITY, InsertKind, ParticleShape, Resolution, Scene};
 
 /// Requested time steps above this fraction of the Rayleigh time are clamped to it (published silo
 /// DEM uses 10–40 %, the León paper of docs/theory.md §5(c) 30 %; docs/numerics.md §2.3).
 pub const MAX_RAYLEIGH_FRACTION: f64 = 0.4;
-/// Outlet open and nothing out for this long (s): the outlet is jammed (an arch has formed).
-pub const JAM_TIME_S: f64 = 1.0;
+/// The window over which the open outlet is judged jammed or throttled against Beverloo's rate
+/// (`probes::OutflowWatch`), s: grains leave one by one, so a second with (almost) none is an
+/// arch; the FEM's continuum needs 20 s (`fem::JAM_WINDOW_S`).
+pub const JAM_WINDOW_S: f64 = 1.0;
 /// Storage ends when the r.m.s. body speed falls below this fraction of √(g d).
 pub const SETTLED_SPEED_RATIO: f64 = 0.01;
 /// ... for this long without a break, s.
@@ -303,8 +309,10 @@ pub struct DemSolver {
     pour_time: f64,
     storage_start: f64,
     discharge_start: Option<f64>,
-    last_outflow_t: f64,
-    last_caught: u64,
+    /// Whether the open outlet flows (jammed, throttled), against Beverloo's rate.
+    outflow: OutflowWatch,
+    /// Whether the outflow was reported throttled.
+    throttle_warned: bool,
     series: Vec<(f64, f64)>,
     bands: WallBands,
     wall_now: WallProfile,
@@ -359,8 +367,8 @@ impl DemSolver {
             pour_time,
             storage_start: 0.0,
             discharge_start: None,
-            last_outflow_t: 0.0,
-            last_caught: 0,
+            outflow: OutflowWatch::new(JAM_WINDOW_S, AnalyticModel::new(scene).beverloo_kg_s),
+            throttle_warned: false,
             series: Vec::new(),
             bands,
             wall_now: WallProfile::default(),
@@ -519,7 +527,6 @@ impl DemSolver {
                     }
                     self.stage = Stage::Discharge;
                     self.discharge_start = Some(t);
-                    self.last_outflow_t = t;
                     self.series.push((0.0, 0.0));
                 }
             }
@@ -527,10 +534,7 @@ impl DemSolver {
                 let t0 = self.discharge_start.unwrap_or(t);
                 let out = self.sys.caught_mass / self.setup.sector_fraction;
                 self.series.push((t - t0, out));
-                if self.sys.caught > self.last_caught {
-                    self.last_caught = self.sys.caught;
-                    self.last_outflow_t = t;
-                }
+                let outflow = self.outflow.observe(t - t0, out);
                 if t - t0 > 0.2 {
                     self.wall_avg.add(&self.wall_now);
                 }
@@ -548,18 +552,30 @@ impl DemSolver {
                     self.stage = Stage::Done;
                     self.finished = true;
                     self.end = Some(EndReason::DischargeTime);
-                } else if t - self.last_outflow_t > JAM_TIME_S {
+                } else if let Outflow::Jammed { .. } = outflow {
                     // past 90 % the silo is emptying, not jammed
-                    self.end = Some(if frac < 0.9 { EndReason::Jammed } else { EndReason::ModelLimit });
-                    if frac < 0.9 {
+                    let emptied = frac >= EMPTYING_FRACTION;
+                    self.end = Some(if emptied { EndReason::ModelLimit } else { EndReason::Jammed });
+                    if !emptied {
                         self.jammed = true;
                         self.warnings.push(format!(
-                            "jammed: no outflow for {JAM_TIME_S} s at {:.1} % discharged (an arch over the outlet)",
+                            "jammed: outflow below {:.0} % of Beverloo's rate for {JAM_WINDOW_S} s at {:.1} % discharged (an arch over the outlet)",
+                            100.0 * JAMMED_SHARE,
                             100.0 * frac
                         ));
                     }
                     self.stage = Stage::Done;
                     self.finished = true;
+                } else if let Outflow::Throttled { share } = outflow
+                    && !self.throttle_warned
+                {
+                    self.throttle_warned = true;
+                    self.warnings.push(format!(
+                        "outflow {:.1} % of Beverloo's rate over {JAM_WINDOW_S} s (under {:.0} %): something throttles the outlet (an insert close over it, or a partial arch) at {:.1} % discharged",
+                        100.0 * share,
+                        100.0 * THROTTLED_SHARE,
+                        100.0 * frac
+                    ));
                 }
             }
             Stage::Done => {}

@@ -239,7 +239,8 @@ pub struct Snapshot {
     pub discharge_series: Vec<(f64, f64)>,
     /// Numerical trouble, in words (clamped time step, jammed outlet, distorted mesh, ...).
     pub warnings: Vec<String>,
-    /// True when the outlet is open but nothing has flowed out for the jam time.
+    /// True when the open outlet jammed: under 1 % of the rung's free-flow rate over its window
+    /// (`probes::OutflowWatch`).
     pub jammed: bool,
     /// Why the run ended; `None` while it runs.
     pub end: Option<EndReason>,

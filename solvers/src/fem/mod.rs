@@ -29,4 +29,4 @@ pub mod material;
 pub mod mesh;
 mod solver;
 
-pub use solver::{FemOptions, FemSolver};
+pub use solver::{FemOptions, FemSolver, JAM_WINDOW_S};

@@ -15,7 +15,10 @@ use super::mesh::Mesh;
 use crate::engine::{
     EndReason, Material, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile,
 };
-use crate::probes::{VelocityAccumulator, WallAverage, WallBands, WallHistory, flow_channel};
+use crate::probes::{
+    EMPTYING_FRACTION, JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE, VelocityAccumulator,
+    WallAverage, WallBands, WallHistory, flow_channel,
+};
 use crate::scene::{Bottom, GRAVITY, Scene};
 use subcycle::Subcycles;
 use tied_columns::NOT_TIED;
@@ -44,6 +47,11 @@ pub use options::FemOptions;
 /// The most elements a FEM mesh may have (the fine Edinburgh mesh has 4 920); a scene that needs
 /// more is refused with its count.
 pub const MAX_ELEMENTS: usize = 100_000;
+
+/// The window over which the open outlet is judged jammed or throttled (`probes::OutflowWatch`),
+/// s: the continuum's outflow comes in the bursts of its remaps, and a cavity ceiling can stand
+/// for seconds before it falls, so the FEM waits 20 s where the DEM's grains need one.
+pub const JAM_WINDOW_S: f64 = 20.0;
 
 /// Sub-stage of the end of storage: averaging the wall loads before the outlet opens.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -177,8 +185,8 @@ pub struct FemSolver {
     mass_out: f64,
     discharge_series: Vec<(f64, f64)>,
     last_outflow_t: f64,
-    /// (time, mass out) at the last jam check.
-    jam_check: (f64, f64),
+    /// Whether the open outlet flows (jammed, throttled), against the free-fall arch's rate.
+    outflow: OutflowWatch,
     max_courant: f64,
     warnings: Vec<String>,
     tracers: Vec<tracers::Tracer>,
@@ -425,7 +433,7 @@ impl FemSolver {
             mass_out: 0.0,
             discharge_series: Vec::new(),
             last_outflow_t: 0.0,
-            jam_check: (0.0, 0.0),
+            outflow: OutflowWatch::new(JAM_WINDOW_S, 1.0),
             max_courant: 0.0,
             warnings,
             tracers: Vec::new(),

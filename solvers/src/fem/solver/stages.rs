@@ -92,34 +92,49 @@ impl FemSolver {
                         100.0 * frac
                     ));
                     self.finish(EndReason::ModelLimit);
-                } else if self.t - self.jam_check.0 >= 20.0 {
-                    // jammed: less than 1 % of the free-fall arch's outflow over the last 20 s
-                    let expected =
-                        self.outlet.flux() * self.scene.bulk.density() * (self.t - self.jam_check.0);
-                    if self.mass_out - self.jam_check.1 < 0.01 * expected {
-                        self.warn(format!(
-                            "outflow below 1 % of the free-fall arch rate for 20 s: the mesh holds an arch over the outlet (jammed) at {:.2} % discharged",
-                            100.0 * frac
-                        ));
-                        self.finish(EndReason::Jammed);
-                    } else if self.mass_out - self.jam_check.1 < 0.1 * expected && !self.throttle_warned {
-                        self.throttle_warned = true;
-                        // Edinburgh's low cone: 0.03 kg/s on the coarse mesh, 0.56 on the medium
-                        let insert = if self.mesh.cut.is_some() {
-                            "; under an insert a mesh can hold a heap steeper than the angle of repose that seals the gap: check on a finer mesh"
-                        } else {
-                            ""
-                        };
-                        self.warn(format!(
-                            "outflow {:.1} % of the free-fall arch rate over 20 s: something throttles the outlet (an insert close over it, or an arch) at {:.2} % discharged{insert}",
-                            100.0 * (self.mass_out - self.jam_check.1) / expected,
-                            100.0 * frac
-                        ));
-                    }
-                    self.jam_check = (self.t, self.mass_out);
+                } else {
+                    self.judge_outflow(self.t - since, frac);
                 }
             }
             Phase::Done => {}
+        }
+    }
+
+    /// Ends a discharge whose outlet has jammed (one definition for every rung, `probes::Outflow`)
+    /// and warns once of a throttled one; `t` s after the opening, `frac` discharged.
+    fn judge_outflow(&mut self, t: f64, frac: f64) {
+        match self.outflow.observe(t, self.mass_out) {
+            Outflow::Jammed { .. } if frac >= EMPTYING_FRACTION => {
+                self.warn(format!(
+                    "outflow stopped at {:.1} % discharged: the silo has emptied to what stays on the floor",
+                    100.0 * frac
+                ));
+                self.finish(EndReason::ModelLimit);
+            }
+            Outflow::Jammed { .. } => {
+                self.warn(format!(
+                    "outflow below {:.0} % of the free-fall arch rate for {JAM_WINDOW_S:.0} s: the mesh holds an arch over the outlet (jammed) at {:.2} % discharged",
+                    100.0 * JAMMED_SHARE,
+                    100.0 * frac
+                ));
+                self.finish(EndReason::Jammed);
+            }
+            Outflow::Throttled { share } if !self.throttle_warned => {
+                self.throttle_warned = true;
+                // Edinburgh's low cone: 0.03 kg/s on the coarse mesh, 0.56 on the medium
+                let insert = if self.mesh.cut.is_some() {
+                    "; under an insert a mesh can hold a heap steeper than the angle of repose that seals the gap: check on a finer mesh"
+                } else {
+                    ""
+                };
+                self.warn(format!(
+                    "outflow {:.1} % of the free-fall arch rate over {JAM_WINDOW_S:.0} s (under {:.0} %): something throttles the outlet (an insert close over it, or an arch) at {:.2} % discharged{insert}",
+                    100.0 * share,
+                    100.0 * THROTTLED_SHARE,
+                    100.0 * frac
+                ));
+            }
+            _ => {}
         }
     }
 
@@ -206,7 +221,7 @@ impl FemSolver {
         }
         self.phase = Phase::Discharging { since: self.t };
         self.last_outflow_t = self.t;
-        self.jam_check = (self.t, 0.0);
+        self.outflow = OutflowWatch::new(JAM_WINDOW_S, self.outlet.flux() * self.scene.bulk.density());
         self.discharge_series.push((0.0, 0.0));
         self.velocity_window_start = self.t;
         self.seed_tracers();
