@@ -57,7 +57,8 @@ impl FemSolver {
         // rows up to z_fix keep their reference heights (Eulerian in z), those above stretch to the
         // surface; round an insert z_fix stays above it while the rows above keep a fifth of their
         // reference height (see `insert_has_room`)
-        let mut z_fix = (0.25 * h_ref).min(0.5 * z_min_top).max(0.0);
+        // (and at most half-way up to the lowest point of the free surface)
+        let mut z_fix = (EULERIAN_HEIGHT_FRACTION * h_ref).min(0.5 * z_min_top).max(0.0);
         if m.cut.is_some() {
             z_fix = z_fix.max(self.insert_fixed_z()).min(z_min_top);
         }

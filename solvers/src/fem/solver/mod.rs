@@ -48,6 +48,11 @@ pub use options::FemOptions;
 /// more is refused with its count.
 pub const MAX_ELEMENTS: usize = 100_000;
 
+/// During discharge the rows in the lowest quarter of the mesh's reference height keep their
+/// heights (Eulerian in z: the outlet's region, where the flow is fastest); those above stretch
+/// to the free surface (see `ale_map`).
+const EULERIAN_HEIGHT_FRACTION: f64 = 0.25;
+
 /// The window over which the open outlet is judged jammed or throttled (`probes::OutflowWatch`),
 /// s: the continuum's outflow comes in the bursts of its remaps, and a cavity ceiling can stand
 /// for seconds before it falls, so the FEM waits 20 s where the DEM's grains need one.

@@ -3,6 +3,19 @@
 
 use super::*;
 
+/// A filling layer ends at the latest this many of its gravity ramp times after it was placed,
+/// quasi-static or not (a layer that keeps ringing still gets its successor).
+const LAYER_MAX_RAMPS: f64 = 6.0;
+/// Storage lasts at least one period T₁ = 4H/c of the column's fundamental mode, and at most this
+/// many (then with a warning that the kinetic-energy criterion was not met).
+const STORAGE_MAX_PERIODS: f64 = 20.0;
+/// The filling wall pressure is the mean over one period T₁ after storage, in at least / at most
+/// this many fine steps (a stiff short column has T₁ of a few steps, a soft tall one of 10⁵).
+const CAPTURE_STEPS: (u64, u64) = (50, 5000);
+/// A node faster than this many times the free-fall speed over the silo's height means the
+/// solution has diverged.
+const SPEED_CAP_FREE_FALLS: f64 = 20.0;
+
 impl FemSolver {
     /// Stage logic, checked every few steps.
     pub(super) fn control(&mut self) {
@@ -16,7 +29,7 @@ impl FemSolver {
                     return;
                 }
                 let (ke, el, _) = self.energies();
-                if is_quasi_static(ke, el, self.opts.layer_ke_ratio) || elapsed > 6.0 * ramp {
+                if is_quasi_static(ke, el, self.opts.layer_ke_ratio) || elapsed > LAYER_MAX_RAMPS * ramp {
                     if layer + 1 < self.layer_ramp.len() {
                         self.activate_layer(layer + 1);
                     } else {
@@ -30,15 +43,15 @@ impl FemSolver {
                 let t1 = 4.0 * h / self.wave_speed(rho);
                 let elapsed = self.t - since;
                 if (elapsed > t1 && is_quasi_static(ke, el, self.opts.storage_ke_ratio))
-                    || elapsed > 20.0 * t1
+                    || elapsed > STORAGE_MAX_PERIODS * t1
                 {
-                    if elapsed > 20.0 * t1 {
+                    if elapsed > STORAGE_MAX_PERIODS * t1 {
                         self.warn(format!(
                             "storage ended by time before the kinetic-energy criterion (KE/E_el = {:.1e})",
                             ke / el.max(1e-300)
                         ));
                     }
-                    let n = ((t1 / self.dt).ceil() as u64).clamp(50, 5000);
+                    let n = ((t1 / self.dt).ceil() as u64).clamp(CAPTURE_STEPS.0, CAPTURE_STEPS.1);
                     self.sample_wall();
                     self.capture = WallAverage::default();
                     self.phase = Phase::Capturing { until_step: self.steps + n };
@@ -190,7 +203,7 @@ impl FemSolver {
         // the filling's mass-proportional damping ends with the storage: the discharge's own is
         // the stiffness-proportional damping of the elements (`FemOptions::stiffness_damping`)
         self.damping = 0.0;
-        let z_fix = 0.25 * self.mesh.z_ref[self.mesh.nz];
+        let z_fix = EULERIAN_HEIGHT_FRACTION * self.mesh.z_ref[self.mesh.nz];
         self.eulerian_rows = (0..self.mesh.nz).take_while(|&j| self.mesh.z_ref[j + 1] <= z_fix).count();
         if self.opts.disconnect_density_fraction > 0.0 {
             self.warn(format!(
@@ -257,7 +270,7 @@ impl FemSolver {
     /// the silo's height, m/s.
     pub(super) fn speed_cap(&self) -> f64 {
         let h = self.scene.geometry.top_z().max(self.scene.geometry.radius_m);
-        20.0 * (2.0 * GRAVITY * h).sqrt()
+        SPEED_CAP_FREE_FALLS * (2.0 * GRAVITY * h).sqrt()
     }
 
     /// The step's largest node speed (the solid's or the outlet's) when it is NaN or beyond
