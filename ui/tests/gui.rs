@@ -90,20 +90,29 @@ fn dragging_the_insert_in_the_silo_restarts_the_run_and_changes_the_plot() {
     h.run_steps(2);
     let g0 = wait_for_restart(&mut h, 0);
     let ins = h.state().model.scene.geometry.insert.clone().unwrap();
-    let t = settled_silo_view(&mut h);
-    let start = t.to_screen(0.0, ins.height_m + 0.02);
     let before = kinematic(&h);
-    h.hover_at(start);
-    h.step();
-    h.drag_at(start);
-    h.step();
-    for k in 1..=6 {
-        h.hover_at(start - egui::vec2(0.0, 10.0 * k as f32));
+    // a drag aimed with a transform that changed before the press (a late panel on a loaded
+    // machine) misses the insert and moves nothing: aim again, at most three times
+    let mut t = settled_silo_view(&mut h);
+    let mut z1 = ins.height_m;
+    for _ in 0..3 {
+        let start = t.to_screen(0.0, ins.height_m + 0.02);
+        h.hover_at(start);
         h.step();
+        h.drag_at(start);
+        h.step();
+        for k in 1..=6 {
+            h.hover_at(start - egui::vec2(0.0, 10.0 * k as f32));
+            h.step();
+        }
+        h.drop_at(start - egui::vec2(0.0, 60.0));
+        h.step();
+        z1 = h.state().model.scene.geometry.insert.as_ref().unwrap().height_m;
+        if z1 != ins.height_m {
+            break;
+        }
+        t = settled_silo_view(&mut h);
     }
-    h.drop_at(start - egui::vec2(0.0, 60.0));
-    h.step();
-    let z1 = h.state().model.scene.geometry.insert.as_ref().unwrap().height_m;
     let expected = ins.height_m + 60.0 / t.scale as f64;
     assert!(
         (z1 - expected).abs() < 0.25 * (expected - ins.height_m),

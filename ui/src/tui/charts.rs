@@ -11,14 +11,7 @@ use siloscope_solvers::engine::{Rung, Stage, WallProfile};
 
 use super::app::App;
 
-pub const JANSSEN: Color = Color::Blue;
-pub const EN_FILL: Color = Color::Cyan;
-pub const EN_DISCHARGE: Color = Color::Red;
-pub const KINEMATIC: Color = Color::LightMagenta;
-pub const SIM_NOW: Color = Color::Yellow;
-pub const SIM_AVG: Color = Color::Green;
-pub const SIM_FILL: Color = Color::Gray;
-pub const BEVERLOO: Color = Color::Cyan;
+use super::theme::{BEVERLOO, EN_DISCHARGE, EN_FILL, JANSSEN, KINEMATIC, SIM_AVG, SIM_FILL, SIM_NOW};
 
 /// A named, coloured curve of (x, y) points.
 type Curve<'a> = (&'static str, &'a [(f64, f64)], Color);

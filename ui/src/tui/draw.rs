@@ -3,7 +3,7 @@
 
 use ratatui::Frame;
 use ratatui::layout::{Alignment, Constraint, Flex, Layout, Rect};
-use ratatui::style::{Color, Style, Stylize};
+use ratatui::style::{Style, Stylize};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
 use siloscope_solvers::scene::preset_catalogue;
@@ -13,6 +13,7 @@ use super::charts::{draw_discharge, draw_pressure};
 use super::layout::{Areas, MIN_SIZE};
 use super::silo_view::draw_silo;
 use super::status::{draw_controls, draw_status};
+use super::theme;
 
 /// Draws one frame.
 pub fn draw(frame: &mut Frame, app: &App) {
@@ -71,7 +72,7 @@ fn draw_help(frame: &mut Frame, area: Rect) {
         .iter()
         .map(|(k, what)| {
             Line::from(vec![
-                Span::styled(format!(" {k:<10}"), Style::new().fg(Color::Yellow).bold()),
+                Span::styled(format!(" {k:<10}"), Style::new().fg(theme::KEY).bold()),
                 Span::raw(*what),
             ])
         })
@@ -98,8 +99,11 @@ fn draw_presets(frame: &mut Frame, area: Rect, selected: usize) {
         .iter()
         .enumerate()
         .map(|(i, (n, desc))| {
-            let style =
-                if i == selected { Style::new().fg(Color::Black).bg(Color::Yellow) } else { Style::new() };
+            let style = if i == selected {
+                Style::new().fg(theme::BADGE_TEXT).bg(theme::RUNG_BADGE)
+            } else {
+                Style::new()
+            };
             Line::from(vec![
                 Span::styled(format!(" {n:<16}"), style.bold()),
                 Span::styled(format!(" {desc}"), style),

@@ -15,6 +15,7 @@ mod layout;
 mod silo_view;
 pub(crate) mod status;
 mod terminal;
+pub mod theme;
 
 pub use app::{Action, App, Overlay, RUNGS, handle};
 pub use curves::Curves;

@@ -12,21 +12,11 @@ use ratatui::text::Line as TextLine;
 use ratatui::widgets::Block;
 use ratatui::widgets::canvas::{Canvas, Context, Line, Points};
 use siloscope_solvers::engine::Material;
-use siloscope_solvers::scene::{Geometry, InsertKind};
+use siloscope_solvers::scene::Geometry;
 
 use super::app::App;
 
-pub const WALL: Color = Color::White;
-pub const INSERT: Color = Color::LightMagenta;
-pub const CHANNEL: Color = Color::Yellow;
-pub const STAGNANT: Color = Color::DarkGray;
-pub const FLOWING: Color = Color::Rgb(194, 160, 96);
-
-/// Colours of alternate tracer bands (the flow pattern's layers).
-const TRACER_BANDS: [Color; 2] = [Color::White, Color::LightRed];
-
-/// Speed colours, slow to fast.
-const SPEED: [Color; 5] = [Color::Blue, Color::Cyan, Color::Green, Color::Yellow, Color::Red];
+use super::theme::{CHANNEL, FLOWING, INSERT, LEVEL, OUTLET, SPEED, STAGNANT, TRACER_BANDS, WALL};
 
 /// Canvas bounds that draw the silo to scale in `inner` (a braille dot is about square), with room
 /// on the right for the level names. Returns (x bounds, y bounds, metres per dot).
@@ -53,21 +43,7 @@ pub fn polyline_r_at(line: &[[f64; 2]], z: f64) -> Option<f64> {
 
 /// Half-width of the insert at height z, m (0 outside it).
 fn insert_r_at(g: &Geometry, z: f64) -> f64 {
-    let Some(i) = &g.insert else { return 0.0 };
-    let r = 0.5 * i.diameter_m;
-    let tip = i.height_m + r * i.top_angle_deg.to_radians().tan();
-    if z >= i.height_m && z <= tip {
-        return r * (tip - z) / (tip - i.height_m).max(1e-12);
-    }
-    if i.kind == InsertKind::ConeTopTruncatedBottom && z < i.height_m {
-        let rb = 0.5 * i.bottom_diameter_m.unwrap_or(0.0);
-        let b = i.bottom_angle_deg.unwrap_or(45.0).to_radians().tan();
-        let bottom = i.height_m - (r - rb) * b;
-        if z >= bottom {
-            return rb + (r - rb) * (z - bottom) / (i.height_m - bottom).max(1e-12);
-        }
-    }
-    0.0
+    g.insert.as_ref().map_or(0.0, |i| i.radius_at(z))
 }
 
 fn mirrored_line(ctx: &mut Context, a: [f64; 2], b: [f64; 2], color: Color) {
@@ -191,24 +167,20 @@ fn draw_walls(ctx: &mut Context, g: &Geometry) {
         mirrored_line(ctx, [r_o, 0.0], [r, 0.0], WALL);
     }
     // The outlet, and the solid surface.
-    ctx.draw(&Line::new(-r_o, 0.0, r_o, 0.0, Color::Red));
+    ctx.draw(&Line::new(-r_o, 0.0, r_o, 0.0, OUTLET));
     let surf = g.surface_z();
     ctx.draw(&Line::new(-r, surf, r, surf, FLOWING));
 }
 
 fn draw_insert(ctx: &mut Context, g: &Geometry) {
     let Some(i) = &g.insert else { return };
-    let r = 0.5 * i.diameter_m;
-    let tip = i.height_m + r * i.top_angle_deg.to_radians().tan();
-    mirrored_line(ctx, [r, i.height_m], [0.0, tip], INSERT);
-    match i.kind {
-        InsertKind::InvertedCone => ctx.draw(&Line::new(-r, i.height_m, r, i.height_m, INSERT)),
-        InsertKind::ConeTopTruncatedBottom => {
-            let rb = 0.5 * i.bottom_diameter_m.unwrap_or(0.0);
-            let b = i.bottom_angle_deg.unwrap_or(45.0).to_radians().tan();
-            let bottom = i.height_m - (r - rb) * b;
-            mirrored_line(ctx, [r, i.height_m], [rb, bottom], INSERT);
-            ctx.draw(&Line::new(-rb, bottom, rb, bottom, INSERT));
+    let r = i.radius();
+    mirrored_line(ctx, [r, i.height_m], [0.0, i.tip_z()], INSERT);
+    match i.lower_cone() {
+        None => ctx.draw(&Line::new(-r, i.height_m, r, i.height_m, INSERT)),
+        Some(c) => {
+            mirrored_line(ctx, [r, i.height_m], [c.radius_m, c.bottom_z], INSERT);
+            ctx.draw(&Line::new(-c.radius_m, c.bottom_z, c.radius_m, c.bottom_z, INSERT));
         }
     }
 }
@@ -242,12 +214,8 @@ pub fn draw_silo(frame: &mut Frame, area: Rect, app: &App) {
             ctx.layer();
             for l in &app.scene.levels {
                 let r = g.wall_radius_at(l.z_m);
-                ctx.draw(&Line::new(r, l.z_m, r + 3.0 * s, l.z_m, Color::LightBlue));
-                ctx.print(
-                    r + 4.0 * s,
-                    l.z_m,
-                    TextLine::styled(l.name.clone(), Style::new().fg(Color::LightBlue)),
-                );
+                ctx.draw(&Line::new(r, l.z_m, r + 3.0 * s, l.z_m, LEVEL));
+                ctx.print(r + 4.0 * s, l.z_m, TextLine::styled(l.name.clone(), Style::new().fg(LEVEL)));
             }
         });
     frame.render_widget(canvas, area);

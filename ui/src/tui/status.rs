@@ -10,6 +10,7 @@ use siloscope_solvers::scene::Scene;
 
 use super::app::App;
 use super::layout::{Areas, SLIDER_LABEL, SLIDER_VALUE, slider_bar};
+use super::theme;
 
 fn slider(frame: &mut Frame, row: Rect, label: &str, value: Option<f64>, range: (f64, f64)) {
     let bar = slider_bar(row);
@@ -21,8 +22,8 @@ fn slider(frame: &mut Frame, row: Rect, label: &str, value: Option<f64>, range: 
             let f =
                 if range.1 > range.0 { ((v - range.0) / (range.1 - range.0)).clamp(0.0, 1.0) } else { 0.0 };
             let knob = (f * (w - 1) as f64).round() as usize;
-            spans.push(Span::styled("━".repeat(knob), Style::new().fg(Color::LightMagenta)));
-            spans.push(Span::styled("●", Style::new().fg(Color::White).bold()));
+            spans.push(Span::styled("━".repeat(knob), Style::new().fg(theme::INSERT)));
+            spans.push(Span::styled("●", Style::new().fg(theme::KNOB).bold()));
             spans.push(Span::styled("─".repeat(w - 1 - knob), Style::new().dark_gray()));
             spans.push(Span::raw(format!("{:>w$}", format!("{v:.3} m"), w = SLIDER_VALUE as usize)));
         }
@@ -41,14 +42,14 @@ fn slider(frame: &mut Frame, row: Rect, label: &str, value: Option<f64>, range: 
 pub fn draw_controls(frame: &mut Frame, areas: &Areas, app: &App) {
     let ins = app.scene.geometry.insert.as_ref();
     let toggle = match ins {
-        Some(_) => Line::from(vec![" insert ".bold(), "ON ".fg(Color::LightMagenta).bold()]),
+        Some(_) => Line::from(vec![" insert ".bold(), "ON ".fg(theme::INSERT).bold()]),
         None => Line::from(vec![" insert ".bold(), "off".dark_gray()]),
     };
     frame.render_widget(Paragraph::new(toggle), areas.insert_toggle);
     slider(frame, areas.height_slider, " height↕", ins.map(|i| i.height_m), app.height_range());
     slider(frame, areas.diameter_slider, " diam ↔", ins.map(|i| i.diameter_m), app.diameter_range());
     frame.render_widget(
-        Paragraph::new(Line::from(vec![" ".into(), "?".bold().fg(Color::Yellow), " help ".into()])),
+        Paragraph::new(Line::from(vec![" ".into(), "?".bold().fg(theme::KEY), " help ".into()])),
         areas.hint,
     );
 }
@@ -87,10 +88,13 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
     };
     let simulated = app.rung != Rung::Analytic && snap.is_some();
     let mut first = vec![
-        Span::styled(format!(" {} ", app.scene.name), Style::new().bold().fg(Color::Black).bg(Color::Cyan)),
+        Span::styled(
+            format!(" {} ", app.scene.name),
+            Style::new().bold().fg(theme::BADGE_TEXT).bg(theme::SCENE_BADGE),
+        ),
         Span::styled(
             format!(" {} ", app.rung.name()),
-            Style::new().bold().fg(Color::Black).bg(Color::Yellow),
+            Style::new().bold().fg(theme::BADGE_TEXT).bg(theme::RUNG_BADGE),
         ),
         Span::raw(" "),
         Span::styled(stage, Style::new().bold()),
@@ -118,12 +122,12 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
     }));
     if let Some(label) = s.and_then(stiffness_label) {
         first.push(sep());
-        first.push(Span::styled(label, Style::new().fg(Color::Yellow)));
+        first.push(Span::styled(label, Style::new().fg(theme::WARNING)));
     }
     if let Some((label, imposed)) = rate_label(app.rung, &app.scene) {
         first.push(sep());
         first.push(if imposed {
-            Span::styled(label, Style::new().fg(Color::Yellow))
+            Span::styled(label, Style::new().fg(theme::WARNING))
         } else {
             field(label.into())
         });
@@ -140,23 +144,23 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
 
     let mut warnings: Vec<(String, Color)> = Vec::new();
     if let Some(e) = upd.and_then(|u| u.error.as_ref()) {
-        warnings.push((e.clone(), Color::LightRed));
+        warnings.push((e.clone(), theme::ERROR));
     }
     if let Some(n) = &app.note {
-        warnings.push((n.clone(), Color::LightCyan));
+        warnings.push((n.clone(), theme::NOTE));
     }
     if s.is_some_and(|s| s.jammed) {
-        warnings.push(("jammed outlet".into(), Color::LightRed));
+        warnings.push(("jammed outlet".into(), theme::ERROR));
     }
     if let Some(s) = snap {
         for w in &s.warnings {
-            warnings.push((w.clone(), Color::Yellow));
+            warnings.push((w.clone(), theme::WARNING));
         }
     }
     let second = if warnings.is_empty() {
         Line::from(Span::styled(" no warnings", Style::new().dark_gray()))
     } else {
-        let mut spans = vec![Span::styled(" ⚠ ", Style::new().fg(Color::Yellow).bold())];
+        let mut spans = vec![Span::styled(" ⚠ ", Style::new().fg(theme::WARNING).bold())];
         for (i, (w, c)) in warnings.into_iter().enumerate() {
             if i > 0 {
                 spans.push(Span::styled(" · ", Style::new().dark_gray()));

@@ -1,0 +1,229 @@
+//! `siloscope validate`: a run (as `siloscope run`, with its output folder) followed by a report
+//! of what it is checked against — at each named level and on a height grid the filling pressure
+//! against Janssen and EN 1991-4, the discharge pressure (whole-discharge mean, steady mean and
+//! peak 2 s mean) against EN 1991-4's, the rate against Beverloo, the flow channel, the mass
+//! balance and the cost. The FEM's numerical options can be changed with `--fem KEY=VALUE`.
+
+use std::fmt::Write as _;
+use std::process::ExitCode;
+
+use clap::Args;
+use siloscope_solvers::analytic::AnalyticModel;
+use siloscope_solvers::engine::{
+    RunFigures, RunOptions, Rung, Snapshot, Solver, make_solver, normal_pressure_at,
+};
+use siloscope_solvers::fem::{FemOptions, FemSolver};
+use siloscope_solvers::probes::{steady_start_s, steady_wall_intersection};
+use siloscope_solvers::scene::Scene;
+
+use crate::{RunArgs, STOP, catch_interrupts, fail, run, scene_of, set_threads};
+
+#[derive(Debug, Clone, Args)]
+pub struct ValidateArgs {
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// FEM: a numerical option, KEY=VALUE (repeatable; e.g. discharge_hopper_first_row=0.5,
+    /// outlet_elements=2, subcycle_levels=0, fan_out=8,30, tie_columns_above=none).
+    #[arg(long = "fem", value_name = "KEY=VALUE")]
+    pub fem: Vec<String>,
+    /// Points of the height grid printed besides the named levels.
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u16).range(0..=200))]
+    pub grid: u16,
+}
+
+pub fn validate(args: &ValidateArgs) -> ExitCode {
+    let scene = match scene_of(&args.run) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    if let Err(e) = set_threads(args.run.threads) {
+        return fail(e);
+    }
+    let rung = args.run.solver;
+    let opts = RunOptions {
+        resolution: args.run.resolution,
+        until_fraction: args.run.until,
+        discharge_time_s: args.run.discharge_s,
+    };
+    let solver: Box<dyn Solver> = if rung == Rung::Fem {
+        let mut fem = FemOptions::default();
+        for kv in &args.fem {
+            let Some((k, v)) = kv.split_once('=') else {
+                return fail(format!("--fem {kv:?}: must be KEY=VALUE"));
+            };
+            if let Err(e) = fem.set(k.trim(), v) {
+                return fail(format!("--fem {e}"));
+            }
+        }
+        match FemSolver::with_options(&scene, &opts, fem) {
+            Ok(s) => Box::new(s),
+            Err(e) => return fail(format!("--solver fem: {e}")),
+        }
+    } else {
+        if !args.fem.is_empty() {
+            return fail(format!("--fem: FEM options do not apply to the {} rung", rung.name()));
+        }
+        match make_solver(rung, &scene, &opts) {
+            Ok(s) => s,
+            Err(e) => return fail(format!("--solver {}: {e}", rung.name())),
+        }
+    };
+    catch_interrupts();
+    match run::run_to_end(&scene, rung, solver, &opts, &args.run.out, &STOP) {
+        Ok((end, snap)) => {
+            print!("{}", report(&scene, rung, &snap, args.grid));
+            match end {
+                run::RunEnd::Finished => ExitCode::SUCCESS,
+                run::RunEnd::Interrupted => ExitCode::from(run::INTERRUPTED),
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// The percentage difference of `a` from the reference `b`, or a dash.
+fn pct(a: Option<f64>, b: Option<f64>) -> String {
+    match (a, b) {
+        (Some(a), Some(b)) if a.is_finite() && b.is_finite() && b != 0.0 => {
+            format!("{:+.1}", 100.0 * (a / b - 1.0))
+        }
+        _ => "—".into(),
+    }
+}
+
+/// A pressure in kPa with two decimals, or a dash.
+fn kpa(p: Option<f64>) -> String {
+    p.filter(|p| p.is_finite()).map_or_else(|| "—".into(), |p| format!("{p:.2}"))
+}
+
+/// The report of a finished (or interrupted) run: text, one table row per height.
+pub fn report(scene: &Scene, rung: Rung, snap: &Snapshot, grid: u16) -> String {
+    let model = AnalyticModel::new(scene);
+    let figures = RunFigures::of(scene, snap);
+    let m = &snap.metrics;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "# {} · {} · {} · {} ({:.1} s of discharge, {:.2} % out)",
+        scene.name,
+        rung.name(),
+        format!("{:?}", scene.numerics.resolution).to_lowercase(),
+        snap.end.map_or("running", |e| e.name()),
+        figures.discharge_time_s,
+        100.0 * snap.discharged_fraction
+    );
+    let _ = writeln!(
+        out,
+        "cost: {:.1} s wall, {:.3} s simulated, {} steps, dt {:.3e} s",
+        snap.wall_time_s, snap.time_s, snap.steps, snap.time_step_s
+    );
+    let keys: &[&str] = match rung {
+        Rung::Fem => &[
+            "elements",
+            "element_steps",
+            "own_step_element_updates",
+            "subcycle_overshoots",
+            "stiffness_scale",
+            "mass_balance_error",
+            "hourglass_energy_ratio",
+            "remap_courant_max",
+        ],
+        Rung::Dem => &[
+            "particles",
+            "particles_full_silo",
+            "particle_steps_per_s",
+            "coarse_grain_factor",
+            "sector_angle_deg",
+            "bulk_density_kg_m3",
+            "mean_overlap_ratio",
+            "max_overlap_ratio",
+        ],
+        Rung::Analytic => &[],
+    };
+    let shown: Vec<String> =
+        keys.iter().filter_map(|k| m.get(*k).map(|v| format!("{k} {}", short(*v)))).collect();
+    if !shown.is_empty() {
+        let _ = writeln!(out, "{}", shown.join(" · "));
+    }
+    let rate = figures.discharge_rate_kg_s;
+    let _ = writeln!(
+        out,
+        "rate: {} kg/s ({}) · Beverloo {:.4} kg/s ({} %){}",
+        rate.map_or_else(|| "—".into(), |r| format!("{r:.4}")),
+        rung.rate_basis(scene).name(),
+        model.beverloo_kg_s,
+        pct(rate, Some(model.beverloo_kg_s)),
+        m.get("free_fall_arch_rate_kg_s").map_or(String::new(), |a| format!(
+            " · the arch at the bulk density {a:.4} kg/s ({} %)",
+            pct(rate, Some(*a))
+        ))
+    );
+    let from = steady_start_s(&snap.fcb_windows);
+    if let Some(w) = steady_wall_intersection(&snap.fcb_windows, from) {
+        let _ = writeln!(
+            out,
+            "flow channel meets the wall: median {:.2} m ({:.2}–{:.2} m, {} of {} windows after {:.0} s) · stagnant volume {}",
+            w.median_m,
+            w.min_m,
+            w.max_m,
+            w.met,
+            w.windows,
+            from,
+            m.get("stagnant_volume_m3").map_or("—".into(), |v| format!("{v:.4} m³"))
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\n level     z m |  fill  Janssen   err %  EN fill | disch mean  steady  peak 2 s  EN disch  disch/fill"
+    );
+    let mut heights: Vec<(String, f64)> = scene.levels.iter().map(|l| (l.name.clone(), l.z_m)).collect();
+    let top = scene.geometry.surface_z();
+    let n = usize::from(grid);
+    heights.extend((1..=n).map(|k| (String::new(), top * k as f64 / (n + 1) as f64)));
+    heights.sort_by(|a, b| a.1.total_cmp(&b.1));
+    for (name, z) in heights {
+        let a = model.at(z);
+        let janssen = a.janssen.map(|j| 1e-3 * j.p_hf);
+        let fill = snap.wall_filling.as_ref().and_then(|p| normal_pressure_at(p, z)).map(|p| 1e-3 * p);
+        let disch = snap.wall_discharge_avg.as_ref().and_then(|p| normal_pressure_at(p, z)).map(|p| 1e-3 * p);
+        let level = figures.level(&name);
+        let ratio = match (disch, fill) {
+            (Some(d), Some(f)) if f > 0.0 => format!("{:.2}", d / f),
+            _ => "—".into(),
+        };
+        let _ = writeln!(
+            out,
+            " {name:>5} {z:7.3} | {:>5} {:>8} {:>7} {:>8.2} | {:>10} {:>7} {:>9} {:>9.2} {:>11}",
+            kpa(fill),
+            kpa(janssen),
+            pct(fill, janssen),
+            1e-3 * a.en_fill,
+            kpa(disch),
+            kpa(level.and_then(|l| l.p_discharge_mean_kpa)),
+            kpa(level.and_then(|l| l.p_discharge_peak_kpa)),
+            1e-3 * a.en_discharge,
+            ratio
+        );
+    }
+    if !snap.warnings.is_empty() {
+        let _ = writeln!(out, "\nwarnings:");
+        for w in &snap.warnings {
+            let _ = writeln!(out, "  {w}");
+        }
+    }
+    out
+}
+
+/// A number in a few significant digits.
+fn short(v: f64) -> String {
+    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
+        format!("{v:.3e}")
+    } else if v.fract() == 0.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.4}")
+    }
+}
