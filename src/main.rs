@@ -6,6 +6,7 @@ mod bench;
 mod plot;
 mod run;
 mod sweep;
+mod validate;
 
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -13,7 +14,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use clap::{Args, Parser, Subcommand};
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::engine::{RunOptions, Rung, make_solver};
-use siloscope_solvers::scene::{FemOutlet, Resolution, preset_names, resolve_preset};
+use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, preset_names, resolve_preset};
 use siloscope_ui::tui::{HeadlessOptions, TerminalOptions, no_tty_reason, run_headless, run_terminal};
 
 /// siloscope — silo filling and discharge, from the textbook formula to a particle simulation.
@@ -76,44 +77,52 @@ enum Command {
     /// Insert what-ifs: run the scene once per insert height (diameter, angle, or a grid of them),
     /// the cases in parallel, and write sweep.csv, sweep.json, sweep.svg and sweep.png.
     Sweep(sweep::SweepArgs),
+    /// A run (as `run`) followed by a report against the references: filling pressure against
+    /// Janssen and EN 1991-4 at each level and on a height grid, discharge pressure, rate against
+    /// Beverloo, flow channel, mass balance and cost; `--fem KEY=VALUE` changes a FEM option.
+    Validate(validate::ValidateArgs),
 }
 
 #[derive(Debug, Clone, Args)]
-struct RunArgs {
+pub struct RunArgs {
     /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
     #[arg(long, short, default_value = "classroom")]
-    preset: String,
+    pub preset: String,
     /// The rung to run.
     #[arg(long, short, value_enum)]
-    solver: Rung,
+    pub solver: Rung,
     /// Mesh or particle resolution (overrides the scene's).
     #[arg(long, value_enum)]
-    resolution: Option<Resolution>,
+    pub resolution: Option<Resolution>,
     /// Height of the insert's widest section above the outlet plane, m (moves the scene's insert).
     #[arg(long)]
-    insert_height: Option<f64>,
+    pub insert_height: Option<f64>,
     /// FEM: factor s on the bulk's Young's modulus, 0.001–1 (overrides the scene's
     /// `numerics.fem_stiffness_scale`); the stable step grows as 1/√s.
     #[arg(long, value_parser = parse_stiffness)]
-    stiffness_scale: Option<f64>,
+    pub stiffness_scale: Option<f64>,
     /// FEM: the open outlet's boundary condition (overrides the scene's `numerics.fem_outlet`):
     /// `arch` imposes the free-fall arch's speed (the rate is an input), `free` leaves the outlet
     /// stress-free (the rate is predicted).
     #[arg(long, value_enum)]
-    outlet: Option<FemOutlet>,
+    pub outlet: Option<FemOutlet>,
     /// Stop once this fraction of the mass has been discharged (0: filling and storage only).
     #[arg(long, default_value_t = 0.3, value_parser = parse_fraction)]
-    until: f64,
+    pub until: f64,
     /// Stop the discharge after this much simulated time, s after the outlet opened (whichever of
     /// this and --until comes first).
     #[arg(long, value_parser = parse_seconds)]
-    discharge_s: Option<f64>,
+    pub discharge_s: Option<f64>,
     /// Threads of the solver's parallel loops (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
-    threads: Option<u16>,
+    pub threads: Option<u16>,
+    /// A scene field set as a scene file would, PATH=VALUE with PATH its dotted path (repeatable;
+    /// e.g. bulk.wall_friction_discharge=0.6, geometry.bottom.outlet_diameter_m=0.08).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
     /// Output folder (created if needed).
     #[arg(long)]
-    out: std::path::PathBuf,
+    pub out: std::path::PathBuf,
 }
 
 /// Set by Ctrl-C or SIGTERM during `run`, `sweep` or `bench`: the run loops check it between two
@@ -121,7 +130,7 @@ struct RunArgs {
 pub static STOP: AtomicBool = AtomicBool::new(false);
 
 /// Installs the Ctrl-C / SIGTERM handler that sets [`STOP`].
-fn catch_interrupts() {
+pub fn catch_interrupts() {
     let _ = ctrlc::set_handler(|| {
         if STOP.swap(true, Ordering::SeqCst) {
             std::process::exit(i32::from(run::INTERRUPTED));
@@ -130,7 +139,7 @@ fn catch_interrupts() {
 }
 
 /// Sets the size of rayon's global pool; an error names the option.
-fn set_threads(threads: Option<u16>) -> Result<(), String> {
+pub fn set_threads(threads: Option<u16>) -> Result<(), String> {
     match threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(usize::from(n))
@@ -166,23 +175,29 @@ pub fn parse_fraction(text: &str) -> Result<f64, String> {
     Ok(f)
 }
 
-fn run(args: &RunArgs) -> ExitCode {
+/// The scene of a `run` (or `validate`) command line: the preset, its `--set` fields, then the
+/// named overrides; a one-line error names what is wrong.
+pub fn scene_of(args: &RunArgs) -> Result<Scene, String> {
     if let Some(h) = args.insert_height
         && !h.is_finite()
     {
-        return fail(format!("--insert-height: must be a finite number, got {h}"));
+        return Err(format!("--insert-height: must be a finite number, got {h}"));
     }
-    let scene = match resolve_preset(&args.preset).and_then(|s| {
-        run::apply_overrides(
-            s,
-            run::Overrides {
-                resolution: args.resolution,
-                insert_height: args.insert_height,
-                stiffness_scale: args.stiffness_scale,
-                outlet: args.outlet,
-            },
-        )
-    }) {
+    let scene = run::apply_sets(resolve_preset(&args.preset).map_err(|e| e.to_string())?, &args.set)?;
+    run::apply_overrides(
+        scene,
+        run::Overrides {
+            resolution: args.resolution,
+            insert_height: args.insert_height,
+            stiffness_scale: args.stiffness_scale,
+            outlet: args.outlet,
+        },
+    )
+    .map_err(|e| e.to_string())
+}
+
+fn run(args: &RunArgs) -> ExitCode {
+    let scene = match scene_of(args) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
@@ -201,8 +216,8 @@ fn run(args: &RunArgs) -> ExitCode {
     };
     catch_interrupts();
     match run::run_to_end(&scene, rung, solver, &opts, &args.out, &STOP) {
-        Ok(run::RunEnd::Finished) => ExitCode::SUCCESS,
-        Ok(run::RunEnd::Interrupted) => ExitCode::from(run::INTERRUPTED),
+        Ok((run::RunEnd::Finished, _)) => ExitCode::SUCCESS,
+        Ok((run::RunEnd::Interrupted, _)) => ExitCode::from(run::INTERRUPTED),
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(1)
@@ -365,6 +380,7 @@ fn main() -> ExitCode {
         Some(Command::Analytic { preset, json, grid }) => analytic(&preset, json, grid as usize),
         Some(Command::Run(args)) => run(&args),
         Some(Command::Sweep(args)) => sweep::sweep(&args),
+        Some(Command::Validate(args)) => validate::validate(&args),
         Some(Command::Gui { preset, solver }) => gui(&preset, solver),
         Some(Command::Bench { quick, only, out }) => {
             catch_interrupts();

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, Solver, clear_run_outputs, write_run_outputs};
-use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, SceneError, validate_scene};
+use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, SceneError, set_scene_field, validate_scene};
 
 /// Time between two progress lines without a terminal.
 const LINE_EVERY: Duration = Duration::from_secs(10);
@@ -27,6 +27,18 @@ pub struct Overrides {
     pub stiffness_scale: Option<f64>,
     /// The FEM's outlet boundary condition.
     pub outlet: Option<FemOutlet>,
+}
+
+/// Sets each `PATH=VALUE` of `--set` on the scene (see `scene::set_scene_field`), in order; a
+/// one-line error names the field.
+pub fn apply_sets(mut scene: Scene, sets: &[String]) -> Result<Scene, String> {
+    for kv in sets {
+        let Some((path, value)) = kv.split_once('=') else {
+            return Err(format!("--set {kv:?}: must be PATH=VALUE, e.g. bulk.wall_friction_discharge=0.6"));
+        };
+        scene = set_scene_field(&scene, path.trim(), value.trim()).map_err(|e| format!("--set {e}"))?;
+    }
+    Ok(scene)
 }
 
 /// Applies the command-line overrides to a scene and checks it again.
@@ -91,7 +103,8 @@ pub enum RunEnd {
     Interrupted,
 }
 
-/// Drives `solver` to its end (or until `stop` is set), reporting progress, then writes the outputs.
+/// Drives `solver` to its end (or until `stop` is set), reporting progress, then writes the
+/// outputs; how it ended and its last snapshot.
 pub fn run_to_end(
     scene: &Scene,
     rung: Rung,
@@ -99,7 +112,7 @@ pub fn run_to_end(
     opts: &RunOptions,
     out: &Path,
     stop: &AtomicBool,
-) -> Result<RunEnd, String> {
+) -> Result<(RunEnd, Snapshot), String> {
     // an earlier run's files go before this one starts: killed midway, it leaves no summary
     clear_run_outputs(out)
         .map_err(|e| format!("{}: cannot prepare the output folder: {e}", out.display()))?;
@@ -149,5 +162,5 @@ pub fn run_to_end(
     for w in &snap.warnings {
         eprintln!("warning: {w}");
     }
-    Ok(if interrupted { RunEnd::Interrupted } else { RunEnd::Finished })
+    Ok((if interrupted { RunEnd::Interrupted } else { RunEnd::Finished }, snap))
 }

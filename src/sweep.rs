@@ -35,6 +35,9 @@ pub struct SweepArgs {
     /// `numerics.fem_outlet`).
     #[arg(long, value_enum)]
     outlet: Option<FemOutlet>,
+    /// A scene field set as a scene file would, PATH=VALUE (repeatable; see `run --set`).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    set: Vec<String>,
     /// NAME=A:B:N — N values from A to B, both included; NAME is insert.height (m),
     /// insert.diameter (m) or insert.angle_deg. Several make the grid of their values.
     #[arg(long, required = true, value_parser = Vary::parse)]
@@ -61,7 +64,10 @@ pub struct SweepArgs {
 const DEFAULT_DISCHARGE_S: f64 = 10.0;
 
 pub fn sweep(args: &SweepArgs) -> ExitCode {
-    let scene = match resolve_preset(&args.preset) {
+    let scene = match resolve_preset(&args.preset)
+        .map_err(|e| e.to_string())
+        .and_then(|s| crate::run::apply_sets(s, &args.set))
+    {
         Ok(mut s) => {
             if let Some(r) = args.resolution {
                 s.numerics.resolution = r;

@@ -229,11 +229,15 @@ fn each_bad_field_is_named_with_exit_status_2() {
 #[test]
 fn bad_command_line_arguments_exit_with_status_2() {
     // each bad command line, and the word its error must name ("" for clap's own usage error)
-    let cases: [(&[&str], &str); 4] = [
+    let cases: [(&[&str], &str); 8] = [
         (&["analytic", "--grid", "1"], ""),
         (&["no-such-command"], ""),
         (&["run", "--solver", "fem", "--stiffness-scale", "0", "--out", "unused"], "--stiffness-scale"),
         (&["run", "--solver", "fem", "--outlet", "open", "--out", "unused"], "--outlet"),
+        (&["run", "--solver", "fem", "--set", "bulk.poisson=0.3", "--out", "unused"], "bulk.poisson"),
+        (&["run", "--solver", "fem", "--set", "bulk.poisson_ratio", "--out", "unused"], "PATH=VALUE"),
+        (&["validate", "--solver", "fem", "--fem", "hourglas=1", "--out", "unused"], "hourglas"),
+        (&["validate", "--solver", "dem", "--fem", "hourglass=1", "--out", "unused"], "--fem"),
     ];
     for (args, names) in cases {
         let out = Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().unwrap();

@@ -6,28 +6,24 @@ use siloscope_solvers::scene::resolve_preset;
 
 mod common;
 
+/// `siloscope validate` on the classroom FEM into a fresh folder `name`, with `extra` arguments:
+/// its report (stdout) and the run's summary.json.
+fn validate(name: &str, extra: &[&str]) -> (String, serde_json::Value) {
+    let dir = common::fresh_dir("validate_cli", name);
+    let mut args =
+        vec!["validate", "--preset", "classroom", "--solver", "fem", "--out", dir.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let out = common::siloscope(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    (String::from_utf8(out.stdout).unwrap(), common::read_json(&dir.join("summary.json")))
+}
+
 /// The classroom hopper to 5 %: a row per level whose filling pressure is the summary's and whose
 /// Janssen column is the analytic model's (to the printed 0.01 kPa), the rate line with its basis
 /// and Beverloo's rate, and the run's folder beside it.
 #[test]
 fn the_report_sets_the_runs_pressures_beside_the_closed_forms() {
-    let dir = common::fresh_dir("validate_cli", "classroom");
-    let out = common::siloscope(&[
-        "validate",
-        "--preset",
-        "classroom",
-        "--solver",
-        "fem",
-        "--until",
-        "0.05",
-        "--grid",
-        "0",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8(out.stdout).unwrap();
-    let summary = common::read_json(&dir.join("summary.json"));
+    let (text, summary) = validate("classroom", &["--until", "0.05", "--grid", "0"]);
     let scene = resolve_preset("classroom").unwrap();
     let model = AnalyticModel::new(&scene);
     assert!(text.contains("(imposed-arch)"), "{text}");
@@ -52,24 +48,10 @@ fn the_report_sets_the_runs_pressures_beside_the_closed_forms() {
 /// where the classroom hopper subcycles on 2 levels by default).
 #[test]
 fn set_and_fem_reach_the_scene_and_the_solver() {
-    let dir = common::fresh_dir("validate_cli", "set");
-    let out = common::siloscope(&[
-        "validate",
-        "--preset",
-        "classroom",
-        "--solver",
-        "fem",
-        "--until",
-        "0.01",
-        "--set",
-        "numerics.fem_outlet=free",
-        "--fem",
-        "subcycle_levels=0",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v = common::read_json(&dir.join("summary.json"));
+    let (_, v) = validate(
+        "set",
+        &["--until", "0.01", "--set", "numerics.fem_outlet=free", "--fem", "subcycle_levels=0"],
+    );
     assert_eq!(v["fem_outlet"], "free");
     assert_eq!(v["subcycle_levels"].as_f64(), Some(0.0));
 }

@@ -1,6 +1,6 @@
 //! FEM rung regression tests: each pins a closed form or a property that broke, or could break,
 //! in the explicit axisymmetric solver. Tiny meshes and short runs (the long validation runs are
-//! in `examples/fem_validate.rs`).
+//! go through `siloscope validate`, docs/validation.md).
 
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::engine::{RunFigures, RunOptions, Solver, Stage};

@@ -37,16 +37,9 @@ fn margin(scene: &Scene) -> f64 {
 pub fn insert_height_range(scene: &Scene, insert: &Insert) -> (f64, f64) {
     let g = &scene.geometry;
     let m = margin(scene);
-    let r = 0.5 * insert.diameter_m;
-    let top_rise = r * insert.top_angle_deg.to_radians().tan();
-    let hi = g.surface_z() - top_rise - m;
-    let below = match (insert.kind, insert.bottom_angle_deg) {
-        (InsertKind::ConeTopTruncatedBottom, Some(b)) => {
-            let rb = 0.5 * insert.bottom_diameter_m.unwrap_or(0.0);
-            (r - rb).max(0.0) * b.to_radians().tan()
-        }
-        _ => 0.0,
-    };
+    let r = insert.radius();
+    let hi = g.surface_z() - (insert.tip_z() - insert.height_m) - m;
+    let below = insert.height_m - insert.bottom_z();
     // Lowest height at which the wall is at least r + m away (the hopper widens upwards).
     let mut lo = (below + m).max(m);
     let need = r + m;

@@ -46,7 +46,7 @@ impl InsertOutline {
         ));
         let mut points = vec![[0.0, z_top], [flat, z_top], [rw, zw]];
         if ins.kind == InsertKind::ConeTopTruncatedBottom {
-            let tan_b = ins.bottom_angle_deg.unwrap_or(90.0).to_radians().tan();
+            let tan_b = ins.bottom_angle().to_radians().tan();
             let rb_scene = 0.5 * ins.bottom_diameter_m.unwrap_or(0.0);
             let rb = rb_scene.max(flat);
             if rb > rb_scene {

@@ -26,8 +26,9 @@ pub struct DruckerPragerMaterial {
     /// Tension cut-off: the mean stress never falls below −p_t, Pa (p_t ≥ 0).
     pub tension_cutoff: f64,
     /// Dilation cut-off: ψ acts until the equivalent plastic strain reaches this value, then the
-    /// flow is isochoric (critical state; FLAC's dilation cut-off). Without it, dilatant flow in
-    /// the confined silo raises the pressure without bound.
+    /// flow is isochoric (critical state; FLAC's dilation cut-off), for a strongly dilatant bulk
+    /// whose confined flow would raise the pressure without bound (default: ∞, off — the presets'
+    /// ψ of 2–3° does not need it).
     pub dilation_cutoff_strain: f64,
 }
 
@@ -68,7 +69,7 @@ impl DruckerPragerMaterial {
             tan_psi: tan_psi.min(tan_beta),
             d: d.max(0.0),
             tension_cutoff,
-            dilation_cutoff_strain: 0.1,
+            dilation_cutoff_strain: f64::INFINITY,
         }
     }
 
@@ -212,7 +213,7 @@ mod tests {
     /// Past the dilation cut-off the return keeps the mean stress (isochoric flow).
     #[test]
     fn past_the_dilation_cut_off_plastic_flow_keeps_the_pressure() {
-        let m = sand();
+        let m = DruckerPragerMaterial { dilation_cutoff_strain: 0.1, ..sand() };
         let mut s = [-10e3, -10e3, -10e3, 0.0];
         m.update_at(&mut s, &[0.0, 0.0, 0.0, 0.02], 1.0);
         let (p, _) = p_q(&s);

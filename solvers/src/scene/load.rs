@@ -114,3 +114,72 @@ fn toml_error(e: &toml::de::Error, text: &str, field: String) -> SceneError {
     };
     SceneError::new(field, message)
 }
+
+/// The scene with one field set as a scene file would set it: `path` is the field's dotted path
+/// (`bulk.wall_friction_discharge`, `numerics.fem_outlet`, `geometry.bottom.outlet_diameter_m`),
+/// `value` a TOML value (`0.6`, `true`, `"free"`; a bare word is read as a string). The result is
+/// read and validated like a file, so an unknown field or a bad value is refused naming it.
+pub fn set_scene_field(scene: &Scene, path: &str, value: &str) -> Result<Scene, SceneError> {
+    let err = |message: String| SceneError { source: scene.name.clone(), field: path.to_string(), message };
+    let mut root = toml::Table::try_from(scene).map_err(|e| err(format!("cannot write the scene: {e}")))?;
+    let value = match toml::from_str::<toml::Table>(&format!("v = {value}")) {
+        Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(value.to_string())),
+        Err(_) => toml::Value::String(value.to_string()),
+    };
+    let keys: Vec<&str> = path.split('.').collect();
+    if keys.iter().any(|k| k.is_empty()) {
+        return Err(err("must be a dotted field path such as bulk.density_kg_m3".into()));
+    }
+    let (leaf, tables) = keys.split_last().expect("split gives one key at least");
+    let mut table = &mut root;
+    for (i, k) in tables.iter().enumerate() {
+        table = match table.entry(k.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new())) {
+            toml::Value::Table(t) => t,
+            _ => return Err(err(format!("{} is not a table", keys[..=i].join(".")))),
+        };
+    }
+    table.insert(leaf.to_string(), value);
+    let text = toml::to_string(&root).map_err(|e| err(format!("cannot write the scene: {e}")))?;
+    // (a line number would point into the rewritten scene, not into anything the user wrote)
+    parse_scene(&text, &scene.name).map_err(|mut e| {
+        if let Some(i) = e.message.rfind(" (line ") {
+            e.message.truncate(i);
+        }
+        e
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every preset survives being written as TOML and read back unchanged, which
+    /// `set_scene_field` relies on.
+    #[test]
+    fn every_preset_reads_back_as_it_was_written() {
+        for name in preset_names() {
+            let scene = resolve_preset(name).unwrap();
+            let text = toml::to_string(&toml::Table::try_from(&scene).unwrap()).unwrap();
+            assert_eq!(parse_scene(&text, name).unwrap(), scene, "{name}");
+        }
+    }
+
+    /// A field set by its dotted path changes that field alone; a bare word is a string; an
+    /// unknown field or a bad value is refused naming the field.
+    #[test]
+    fn a_field_set_by_its_path_changes_that_field_only() {
+        let scene = resolve_preset("edinburgh-flat").unwrap();
+        let s = set_scene_field(&scene, "bulk.wall_friction_discharge", "0.6").unwrap();
+        assert_eq!(s.bulk.wall_friction_discharge, 0.6);
+        assert_eq!(Scene { bulk: scene.bulk.clone(), ..s.clone() }, scene);
+        let s = set_scene_field(&scene, "numerics.fem_outlet", "free").unwrap();
+        assert_eq!(s.numerics.fem_outlet, crate::scene::FemOutlet::Free);
+        let s = set_scene_field(&scene, "geometry.bottom.outlet_diameter_m", "0.08").unwrap();
+        assert_eq!(s.geometry.outlet_diameter(), 0.08);
+        let e = set_scene_field(&scene, "bulk.no_such_field", "1").unwrap_err();
+        assert!(e.to_string().contains("no_such_field"), "{e}");
+        let e = set_scene_field(&scene, "bulk.poisson_ratio", "0.7").unwrap_err();
+        assert!(e.to_string().contains("bulk.poisson_ratio"), "{e}");
+        assert!(set_scene_field(&scene, "bulk..x", "1").is_err());
+    }
+}

@@ -9,7 +9,9 @@ mod load;
 mod presets;
 mod validate;
 
-pub use load::{SceneError, load_scene, parse_scene, preset_catalogue, preset_names, resolve_preset};
+pub use load::{
+    SceneError, load_scene, parse_scene, preset_catalogue, preset_names, resolve_preset, set_scene_field,
+};
 
 /// Checks an edited scene by the same rules as a loaded one (the first problem found).
 pub fn validate_scene(scene: &Scene) -> Result<(), SceneError> {
@@ -418,23 +420,71 @@ impl Insert {
     /// out, degrees.
     pub const DEFAULT_BOTTOM_ANGLE_DEG: f64 = 45.0;
 
+    /// The widest section's radius, m.
+    pub fn radius(&self) -> f64 {
+        0.5 * self.diameter_m
+    }
+
+    /// Height of the top cone's tip, m.
+    pub fn tip_z(&self) -> f64 {
+        self.height_m + self.radius() * self.top_angle_deg.to_radians().tan()
+    }
+
+    /// The lower cone's angle to the horizontal, degrees: the scene's (validation requires it for
+    /// a CTC insert), or [`Insert::DEFAULT_BOTTOM_ANGLE_DEG`] for a scene not yet validated.
+    pub fn bottom_angle(&self) -> f64 {
+        self.bottom_angle_deg.unwrap_or(Self::DEFAULT_BOTTOM_ANGLE_DEG)
+    }
+
+    /// A CTC insert's truncated lower cone, `None` for an inverted cone (flat underside at the
+    /// widest section).
+    pub fn lower_cone(&self) -> Option<LowerCone> {
+        (self.kind == InsertKind::ConeTopTruncatedBottom).then(|| {
+            let radius_m = 0.5 * self.bottom_diameter_m.unwrap_or(0.0);
+            let bottom_z =
+                self.height_m - (self.radius() - radius_m).max(0.0) * self.bottom_angle().to_radians().tan();
+            LowerCone { radius_m, bottom_z }
+        })
+    }
+
+    /// Height of the insert's underside, m (the widest section for an inverted cone).
+    pub fn bottom_z(&self) -> f64 {
+        self.lower_cone().map_or(self.height_m, |c| c.bottom_z)
+    }
+
+    /// The insert's radius at height z, m (0 above its tip and below its underside).
+    pub fn radius_at(&self, z: f64) -> f64 {
+        let (r, h, tip) = (self.radius(), self.height_m, self.tip_z());
+        if z >= h && z <= tip {
+            return r * (tip - z) / (tip - h).max(1e-12);
+        }
+        match self.lower_cone() {
+            Some(c) if z < h && z >= c.bottom_z => {
+                c.radius_m + (r - c.radius_m) * (z - c.bottom_z) / (h - c.bottom_z).max(1e-12)
+            }
+            _ => 0.0,
+        }
+    }
+
     /// The insert's half cross-section as a closed outline of (r, z) points, m: from the tip of the
     /// top cone down the rim to the axis below (a flat underside for an inverted cone, the
     /// truncated lower cone's flat underside for a CTC insert).
     pub fn outline(&self) -> Vec<[f64; 2]> {
-        let r = 0.5 * self.diameter_m;
-        let h = self.height_m;
-        let tip = h + r * self.top_angle_deg.to_radians().tan();
-        match self.kind {
-            InsertKind::InvertedCone => vec![[0.0, tip], [r, h], [0.0, h]],
-            InsertKind::ConeTopTruncatedBottom => {
-                let rb = 0.5 * self.bottom_diameter_m.unwrap_or(0.0);
-                let b = self.bottom_angle_deg.unwrap_or(Self::DEFAULT_BOTTOM_ANGLE_DEG).to_radians().tan();
-                let bottom = h - (r - rb).max(0.0) * b;
-                vec![[0.0, tip], [r, h], [rb, bottom], [0.0, bottom]]
-            }
+        let (r, h, tip) = (self.radius(), self.height_m, self.tip_z());
+        match self.lower_cone() {
+            None => vec![[0.0, tip], [r, h], [0.0, h]],
+            Some(c) => vec![[0.0, tip], [r, h], [c.radius_m, c.bottom_z], [0.0, c.bottom_z]],
         }
     }
+}
+
+/// The truncated lower cone of a CTC insert.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LowerCone {
+    /// Radius of its flat underside, m (0: a full cone to a point).
+    pub radius_m: f64,
+    /// Height of its underside, m.
+    pub bottom_z: f64,
 }
 
 impl Geometry {
@@ -494,5 +544,40 @@ impl Geometry {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod insert_tests {
+    use super::*;
+
+    /// The insert's radius at a height agrees with its outline: the rim at the widest section,
+    /// nothing at the tip, the underside's radius at the underside, linear in between (corn's CTC
+    /// insert: 45° top, 60° lower cone to a flat underside).
+    #[test]
+    fn the_radius_at_a_height_follows_the_outline() {
+        let ins = Insert {
+            kind: InsertKind::ConeTopTruncatedBottom,
+            diameter_m: 0.2,
+            height_m: 0.5,
+            top_angle_deg: 45.0,
+            bottom_angle_deg: Some(60.0),
+            bottom_diameter_m: Some(0.05),
+        };
+        let o = ins.outline();
+        assert_eq!(o.len(), 4);
+        for p in &o[..3] {
+            assert!((ins.radius_at(p[1]) - p[0]).abs() < 1e-12, "{p:?}");
+        }
+        assert!((ins.tip_z() - 0.6).abs() < 1e-12);
+        let c = ins.lower_cone().unwrap();
+        assert!((c.bottom_z - (0.5 - 0.075 * 3f64.sqrt())).abs() < 1e-12);
+        assert!((ins.radius_at(0.55) - 0.05).abs() < 1e-12);
+        assert_eq!(ins.radius_at(0.61), 0.0);
+        assert_eq!(ins.radius_at(c.bottom_z - 1e-3), 0.0);
+        let cone =
+            Insert { kind: InsertKind::InvertedCone, bottom_angle_deg: None, bottom_diameter_m: None, ..ins };
+        assert_eq!(cone.lower_cone(), None);
+        assert_eq!(cone.bottom_z(), 0.5);
     }
 }

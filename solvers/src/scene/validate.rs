@@ -115,7 +115,7 @@ pub(crate) fn validate(s: &Scene) -> Check {
                     "must be smaller than the insert diameter",
                 ));
             }
-            let bottom = ins.height_m - (r - rb) * b.to_radians().tan();
+            let bottom = ins.bottom_z();
             if bottom <= 0.0 {
                 return Err(SceneError::new(
                     "geometry.insert.bottom_angle_deg",

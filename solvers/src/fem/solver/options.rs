@@ -49,7 +49,8 @@ pub struct FemOptions {
     /// Kinetic/elastic energy ratio that ends a filling layer and the storage.
     pub layer_ke_ratio: f64,
     pub storage_ke_ratio: f64,
-    /// Equivalent plastic strain beyond which the flow is isochoric (dilation cut-off).
+    /// Equivalent plastic strain beyond which the flow is isochoric (the material's dilation
+    /// cut-off, see `DruckerPragerMaterial::dilation_cutoff_strain`; default: ∞, off).
     pub dilation_cutoff_strain: f64,
     /// Window over which the velocity field is averaged for the flow channel, s.
     pub fcb_window_s: f64,
@@ -127,5 +128,100 @@ impl Default for FemOptions {
             row_aspect: None,
             ceiling_fraction: 0.3,
         }
+    }
+}
+
+impl FemOptions {
+    /// The option names [`FemOptions::set`] takes, for a command line's help and errors.
+    pub const KEYS: &'static [&'static str] = &[
+        "hourglass",
+        "stiffness_damping",
+        "hourglass_energy_cap",
+        "free_fall_zone",
+        "disconnect_density_fraction",
+        "outlet_elements",
+        "discharge_outlet_elements",
+        "discharge_hopper_first_row",
+        "mass_scaling_step_s",
+        "safety",
+        "ale_interval",
+        "ale_fraction",
+        "dilation_cutoff_strain",
+        "fcb_window_s",
+        "max_discharge_time_s",
+        "subcycle_levels",
+        "fan_out",
+        "tie_columns_above",
+        "tie_width",
+        "row_aspect",
+        "ceiling_fraction",
+    ];
+
+    /// Sets the option named `key` (a field name above) from its text: a number, `true`/`false`,
+    /// `none` for an optional one, `A,B` for `fan_out`; a one-line error names the key.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
+        let bad = |what: &str| format!("{key}: {value:?} is not {what}");
+        let num = || value.trim().parse::<f64>().ok().filter(|x| !x.is_nan()).ok_or_else(|| bad("a number"));
+        let count = || value.trim().parse::<usize>().map_err(|_| bad("a whole number"));
+        let none = value.trim() == "none";
+        match key {
+            "hourglass" => self.hourglass = num()?,
+            "stiffness_damping" => self.stiffness_damping = num()?,
+            "hourglass_energy_cap" => self.hourglass_energy_cap = num()?,
+            "free_fall_zone" => {
+                self.free_fall_zone = value.trim().parse().map_err(|_| bad("true or false"))?
+            }
+            "disconnect_density_fraction" => self.disconnect_density_fraction = num()?,
+            "outlet_elements" => self.outlet_elements = if none { None } else { Some(count()?.max(1)) },
+            "discharge_outlet_elements" => self.discharge_outlet_elements = count()?.max(1),
+            "discharge_hopper_first_row" => self.discharge_hopper_first_row = num()?,
+            "mass_scaling_step_s" => self.mass_scaling_step_s = if none { None } else { Some(num()?) },
+            "safety" => self.safety = if none { None } else { Some(num()?) },
+            "ale_interval" => self.ale_interval = count()?.max(1) as u64,
+            "ale_fraction" => self.ale_fraction = num()?,
+            "dilation_cutoff_strain" => self.dilation_cutoff_strain = num()?,
+            "fcb_window_s" => self.fcb_window_s = num()?,
+            "max_discharge_time_s" => self.max_discharge_time_s = num()?,
+            "subcycle_levels" => self.subcycle_levels = count()?.min(8) as u8,
+            "fan_out" => {
+                self.fan_out = if none {
+                    None
+                } else {
+                    let (lo, hi) = value.split_once(',').ok_or_else(|| bad("A,B (outlet radii)"))?;
+                    let p = |t: &str| t.trim().parse::<f64>().map_err(|_| bad("A,B (outlet radii)"));
+                    Some([p(lo)?, p(hi)?])
+                }
+            }
+            "tie_columns_above" => self.tie_columns_above = if none { None } else { Some(num()?) },
+            "tie_width" => self.tie_width = num()?,
+            "row_aspect" => self.row_aspect = if none { None } else { Some(num()?) },
+            "ceiling_fraction" => self.ceiling_fraction = num()?,
+            _ => return Err(format!("{key}: not a FEM option (known: {})", Self::KEYS.join(", "))),
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every listed key is accepted with a value of its kind, and changes the options.
+    #[test]
+    fn every_listed_option_can_be_set_and_an_unknown_one_is_named() {
+        for key in FemOptions::KEYS {
+            let value = match *key {
+                "free_fall_zone" => "false",
+                "fan_out" => "8,30",
+                "subcycle_levels" => "2",
+                _ => "7",
+            };
+            let mut o = FemOptions::default();
+            o.set(key, value).unwrap_or_else(|e| panic!("{e}"));
+            assert_ne!(o, FemOptions::default(), "{key}");
+        }
+        let mut o = FemOptions::default();
+        assert!(o.set("hourglas", "1").unwrap_err().starts_with("hourglas: not a FEM option"));
+        assert!(o.set("hourglass", "much").unwrap_err().contains("not a number"));
     }
 }

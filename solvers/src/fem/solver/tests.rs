@@ -371,8 +371,10 @@ fn a_nan_node_stops_the_run_at_once() {
     assert!(w.iter().any(|w| w.contains("discharge results dropped")), "{w:?}");
 }
 
-/// The medium low cone over Edinburgh's outlet (`fem_validate edinburgh-flat medium 0.05
-/// insert_cone=1.5`) turned NaN after 32 s of discharge. The remap had drained the cavity under
+/// The medium low cone over Edinburgh's outlet (an inverted cone D/4 wide, its flat underside 1.5
+/// outlet diameters up: `siloscope validate --preset edinburgh-flat --solver fem --resolution
+/// medium --until 0.05 --set 'geometry.insert={ kind = "inverted-cone", diameter_m = 0.175,
+/// height_m = 0.06, top_angle_deg = 45.0 }' --out DIR`) turned NaN after 32 s of discharge. The remap had drained the cavity under
 /// the cone's flat underside, and a node on it was left with a subnormal mass, 4.9·10⁻³¹³ kg/rad.
 /// The step's Δt / m overflowed to infinity (below about 5·10⁻³¹³ it does), so the velocity
 /// became infinite. Such a node now stays put like a massless one.
