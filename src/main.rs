@@ -15,7 +15,9 @@ use clap::{Args, Parser, Subcommand};
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::engine::{RunOptions, Rung, make_solver};
 use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, preset_names, resolve_preset};
-use siloscope_ui::tui::{HeadlessOptions, TerminalOptions, no_tty_reason, run_headless, run_terminal};
+use siloscope_ui::tui::{
+    HeadlessOptions, TerminalError, TerminalOptions, no_tty_reason, run_headless, run_terminal,
+};
 
 /// siloscope — silo filling and discharge, from the textbook formula to a particle simulation.
 ///
@@ -317,7 +319,7 @@ fn tui(args: &TuiArgs) -> ExitCode {
     }
     match run_terminal(&TerminalOptions { preset: args.preset.clone(), rung: args.solver }) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) if e.starts_with("cannot set up the terminal") => {
+        Err(e @ TerminalError::Setup(_)) => {
             println!("siloscope: {e}; printing one headless frame instead");
             headless(args, 1)
         }

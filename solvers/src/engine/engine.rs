@@ -13,10 +13,9 @@ use std::time::{Duration, Instant};
 use crossbeam_channel::{Receiver, Sender, TryRecvError, bounded, unbounded};
 
 use super::factory::make_solver;
-use super::insert_edit;
 use super::snapshot::{Rung, Snapshot};
 use super::solver::{RunOptions, Solver};
-use crate::scene::{Insert, Scene};
+use crate::scene::Scene;
 
 /// What a front end can ask of the engine.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,15 +24,11 @@ pub enum Command {
     Resume,
     /// Starts the run again from the beginning with the current parameters.
     Restart,
-    /// Moves the insert's widest section to this height, m (clamped to fit; no-op without insert).
-    SetInsertHeight(f64),
-    /// Sets the insert's widest diameter, m (clamped to fit; no-op without insert).
-    SetInsertDiameter(f64),
-    /// Switches the insert on (the scene's, the last one used, or a default one) or off.
-    SetInsertEnabled(bool),
     /// Runs another rung of the ladder.
     SetRung(Rung),
-    /// Replaces the whole scene (another preset, or a scene edited by the front end).
+    /// Replaces the whole scene: another preset, or the scene as the front end edited it (the
+    /// insert moved, resized or switched with `insert_edit`, which keeps it valid). The engine
+    /// runs the scenes it is given and edits none itself.
     SetScene(Box<Scene>),
     /// Stops the thread.
     Quit,
@@ -154,7 +149,6 @@ struct Worker {
     scene: Scene,
     config: EngineConfig,
     factory: Factory,
-    remembered_insert: Option<Insert>,
     paused: bool,
     generation: u64,
     solver: Option<Box<dyn Solver>>,
@@ -179,7 +173,6 @@ impl Worker {
             scene,
             config,
             factory,
-            remembered_insert: None,
             paused: false,
             generation: 0,
             solver: None,
@@ -222,20 +215,12 @@ impl Worker {
             Command::Pause => self.paused = true,
             Command::Resume => self.paused = false,
             Command::Restart => *restart = true,
-            Command::SetInsertHeight(z) => *restart |= insert_edit::set_insert_height(&mut self.scene, z),
-            Command::SetInsertDiameter(d) => *restart |= insert_edit::set_insert_diameter(&mut self.scene, d),
-            Command::SetInsertEnabled(on) => {
-                let had = self.scene.geometry.insert.is_some();
-                insert_edit::set_insert_enabled(&mut self.scene, on, &mut self.remembered_insert);
-                *restart |= had != self.scene.geometry.insert.is_some();
-            }
             Command::SetRung(r) => {
                 *restart |= r != self.config.rung;
                 self.config.rung = r;
             }
             Command::SetScene(s) => {
                 self.scene = *s;
-                self.remembered_insert = None;
                 *restart = true;
             }
         }

@@ -144,26 +144,33 @@ fn the_fem_rung_runs_in_the_engine() {
     assert!(u.snapshot.time_step_s > 0.0);
 }
 
+/// The front end edits the insert on its own scene (`insert_edit` keeps it valid and clamps it)
+/// and sends the scene: each edit restarts the run on exactly that scene.
 #[test]
-fn insert_commands_restart_the_run_with_a_valid_scene() {
-    let engine = Engine::start(classroom(), EngineConfig::default());
+fn an_insert_edited_by_the_front_end_restarts_the_run_on_that_scene() {
+    let mut scene = classroom();
+    let engine = Engine::start(scene.clone(), EngineConfig::default());
     let first = wait_for(&engine, |u| !u.starting);
     assert!(first.scene.geometry.insert.is_none());
-    engine.send(Command::SetInsertEnabled(true));
+    let mut remembered = None;
+    assert!(insert_edit::set_insert_enabled(&mut scene, true, &mut remembered));
+    engine.send(Command::SetScene(Box::new(scene.clone())));
     let u = wait_for(&engine, |u| u.scene.geometry.insert.is_some() && !u.starting);
     assert!(u.generation > first.generation);
     let h0 = u.scene.geometry.insert.as_ref().unwrap().height_m;
-    engine.send(Command::SetInsertHeight(h0 + 0.05));
-    engine.send(Command::SetInsertDiameter(0.08));
+    assert!(insert_edit::set_insert_height(&mut scene, h0 + 0.05));
+    assert!(insert_edit::set_insert_diameter(&mut scene, 0.08));
+    engine.send(Command::SetScene(Box::new(scene.clone())));
     let u = wait_for(&engine, |u| {
         u.scene.geometry.insert.as_ref().is_some_and(|i| (i.diameter_m - 0.08).abs() < 1e-9) && !u.starting
     });
-    let ins = u.scene.geometry.insert.as_ref().unwrap();
-    assert!((ins.height_m - (h0 + 0.05)).abs() < 1e-9);
+    assert_eq!(u.scene, scene, "the engine runs the scene it was sent");
     assert!(insert_edit::scene_is_valid(&u.scene));
-    engine.send(Command::SetInsertHeight(1e6));
+    assert!(insert_edit::set_insert_height(&mut scene, 1e6));
+    assert!(insert_edit::scene_is_valid(&scene), "a huge height is clamped");
+    engine.send(Command::SetScene(Box::new(scene.clone())));
     let u = wait_for(&engine, |u| u.scene.geometry.insert.as_ref().is_some_and(|i| i.height_m > h0 + 0.06));
-    assert!(insert_edit::scene_is_valid(&u.scene), "a huge height is clamped");
+    assert_eq!(u.scene, scene);
 }
 
 #[test]

@@ -160,7 +160,7 @@ impl App {
         if insert_edit::set_insert_height(&mut self.scene, z) {
             self.note = None;
             self.scene_changed();
-            self.send(Command::SetInsertHeight(z));
+            self.send(Command::SetScene(Box::new(self.scene.clone())));
         }
     }
 
@@ -172,7 +172,7 @@ impl App {
         if insert_edit::set_insert_diameter(&mut self.scene, d) {
             self.note = None;
             self.scene_changed();
-            self.send(Command::SetInsertDiameter(d));
+            self.send(Command::SetScene(Box::new(self.scene.clone())));
         }
     }
 
@@ -231,7 +231,7 @@ impl App {
                 (false, _) => Some("insert off".into()),
             };
             self.scene_changed();
-            self.send(Command::SetInsertEnabled(on));
+            self.send(Command::SetScene(Box::new(self.scene.clone())));
         } else {
             self.note = Some("no insert fits in this silo".into());
         }

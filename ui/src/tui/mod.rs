@@ -22,4 +22,4 @@ pub use curves::Curves;
 pub use draw::draw;
 pub use headless::{HeadlessOptions, buffer_text, render_app, run_headless};
 pub use layout::{Areas, MIN_SIZE};
-pub use terminal::{TerminalOptions, no_tty_reason, run_terminal};
+pub use terminal::{TerminalError, TerminalOptions, no_tty_reason, run_terminal};

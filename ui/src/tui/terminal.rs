@@ -12,7 +12,7 @@ use ratatui::crossterm::terminal::{
     EnterAlternateScreen, LeaveAlternateScreen, disable_raw_mode, enable_raw_mode,
 };
 use siloscope_solvers::engine::Rung;
-use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::scene::{SceneError, resolve_preset};
 
 use super::app::{Action, App, handle};
 use super::draw::draw;
@@ -65,21 +65,36 @@ fn setup() -> std::io::Result<Terminal<CrosstermBackend<Stdout>>> {
     Ok(t)
 }
 
+/// Why the terminal UI could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum TerminalError {
+    /// The scene could not be loaded.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// No terminal could be set up (raw mode, the alternate screen): the caller may fall back to
+    /// a headless frame.
+    #[error("cannot set up the terminal: {0}")]
+    Setup(std::io::Error),
+    /// The terminal failed while the UI ran.
+    #[error("terminal error: {0}")]
+    Io(std::io::Error),
+}
+
 /// Opens the terminal UI and runs it until the user quits. Errors before the UI is up (no terminal
 /// could be set up) come back as `Err` with the terminal left as it was.
-pub fn run_terminal(opts: &TerminalOptions) -> Result<(), String> {
-    let scene = resolve_preset(&opts.preset).map_err(|e| e.to_string())?;
+pub fn run_terminal(opts: &TerminalOptions) -> Result<(), TerminalError> {
+    let scene = resolve_preset(&opts.preset)?;
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
         restore();
         previous(info);
     }));
     let _restore = Restore;
-    let mut terminal = setup().map_err(|e| format!("cannot set up the terminal: {e}"))?;
+    let mut terminal = setup().map_err(TerminalError::Setup)?;
     let mut app = App::new(scene, opts.rung);
     let result = event_loop(&mut terminal, &mut app);
     app.shutdown();
-    result.map_err(|e| format!("terminal error: {e}"))
+    result.map_err(TerminalError::Io)
 }
 
 fn event_loop(terminal: &mut Terminal<CrosstermBackend<Stdout>>, app: &mut App) -> std::io::Result<()> {
