@@ -198,7 +198,7 @@ fn main() -> Result<(), String> {
         let mut val = || args.next().ok_or(format!("{a} needs a value"));
         match a.as_str() {
             "--preset" => preset = val()?,
-            "--solver" => {
+            "--rung" | "--solver" => {
                 rung = match val()?.as_str() {
                     "analytic" => Rung::Analytic,
                     "fem" => Rung::Fem,

@@ -12,7 +12,7 @@ if command -v Xvfb >/dev/null && command -v xdotool >/dev/null && command -v imp
     cargo build --release --features gui
     Xvfb :99 -screen 0 1280x820x24 -nolisten tcp & xvfb=$!
     sleep 2
-    DISPLAY=:99 XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp} ./target/release/siloscope gui --preset classroom --solver fem & app=$!
+    DISPLAY=:99 XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp} ./target/release/siloscope gui --preset classroom --rung fem & app=$!
     sleep 10
     w=$(DISPLAY=:99 xdotool search --name siloscope | head -1)
     DISPLAY=:99 xdotool windowfocus "$w" mousemove 640 400 key i

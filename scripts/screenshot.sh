@@ -7,5 +7,5 @@ cargo run --release --example screenshot -- --preset classroom --size 120x40 \
     --keys i,Up,Up,Up --out screenshots/tui-classroom.png
 cargo run --release --example screenshot -- --preset edinburgh-flat --size 120x40 \
     --keys i,Up,Up,Up,Up,Up,Up,Right,Right --out screenshots/tui-edinburgh-insert.png
-cargo run --release --example screenshot -- --preset classroom --solver fem --size 120x40 \
+cargo run --release --example screenshot -- --preset classroom --rung fem --size 120x40 \
     --run-s 2 --out screenshots/tui-classroom-fem.png

@@ -68,14 +68,7 @@ enum Command {
     Run(RunArgs),
     /// The native window: the silo with a draggable insert, live plots and the what-if panel
     /// (built with `--features gui`).
-    Gui {
-        /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
-        #[arg(long, short, default_value = "classroom")]
-        preset: String,
-        /// The rung to start on.
-        #[arg(long, short, value_enum, default_value = "analytic")]
-        solver: Rung,
-    },
+    Gui(Start),
     /// Insert what-ifs: run the scene once per insert height (diameter, angle, or a grid of them),
     /// the cases in parallel, and write sweep.csv, sweep.json, sweep.svg and sweep.png.
     Sweep(sweep::SweepArgs),
@@ -91,8 +84,8 @@ pub struct RunArgs {
     #[arg(long, short, default_value = "classroom")]
     pub preset: String,
     /// The rung to run.
-    #[arg(long, short, value_enum)]
-    pub solver: Rung,
+    #[arg(long = "rung", short = 'r', alias = "solver", short_alias = 's', value_enum)]
+    pub rung: Rung,
     /// Mesh or particle resolution (overrides the scene's).
     #[arg(long, value_enum)]
     pub resolution: Option<Resolution>,
@@ -206,7 +199,7 @@ fn run(args: &RunArgs) -> ExitCode {
     if let Err(e) = set_threads(args.threads) {
         return fail(e);
     }
-    let rung: Rung = args.solver;
+    let rung: Rung = args.rung;
     let opts = RunOptions {
         resolution: args.resolution,
         until_fraction: args.until,
@@ -214,7 +207,7 @@ fn run(args: &RunArgs) -> ExitCode {
     };
     let solver = match make_solver(rung, &scene, &opts) {
         Ok(s) => s,
-        Err(e) => return fail(format!("--solver {}: {e}", rung.name())),
+        Err(e) => return fail(format!("--rung {}: {e}", rung.name())),
     };
     catch_interrupts();
     match run::run_to_end(&scene, rung, solver, &opts, &args.out, &STOP) {
@@ -227,14 +220,28 @@ fn run(args: &RunArgs) -> ExitCode {
     }
 }
 
+/// The scene and the rung a front end (the terminal UI, the window) starts on.
 #[derive(Debug, Clone, Args)]
-struct TuiArgs {
+struct Start {
     /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
     #[arg(long, short, default_value = "classroom")]
     preset: String,
     /// The rung to start on.
-    #[arg(long, short, value_enum, default_value = "analytic")]
-    solver: Rung,
+    #[arg(
+        long = "rung",
+        short = 'r',
+        alias = "solver",
+        short_alias = 's',
+        value_enum,
+        default_value = "analytic"
+    )]
+    rung: Rung,
+}
+
+#[derive(Debug, Clone, Args)]
+struct TuiArgs {
+    #[command(flatten)]
+    start: Start,
     /// Draw on an in-memory terminal and print the frames as text (no terminal needed).
     #[arg(long)]
     headless: bool,
@@ -255,8 +262,7 @@ struct TuiArgs {
 impl Default for TuiArgs {
     fn default() -> Self {
         TuiArgs {
-            preset: "classroom".into(),
-            solver: Rung::Analytic,
+            start: Start { preset: "classroom".into(), rung: Rung::Analytic },
             headless: false,
             frames: 1,
             size: (120, 40),
@@ -280,8 +286,8 @@ fn headless(args: &TuiArgs, frames: usize) -> ExitCode {
     let opts = HeadlessOptions {
         frames,
         size: args.size,
-        preset: args.preset.clone(),
-        rung: args.solver,
+        preset: args.start.preset.clone(),
+        rung: args.start.rung,
         frame_period: std::time::Duration::from_millis(args.frame_ms),
     };
     let stdout = std::io::stdout();
@@ -308,7 +314,7 @@ fn tui(args: &TuiArgs) -> ExitCode {
     if args.headless {
         return headless(args, args.frames as usize);
     }
-    if let Err(e) = resolve_preset(&args.preset) {
+    if let Err(e) = resolve_preset(&args.start.preset) {
         return fail(e);
     }
     if let Some(reason) = no_tty_reason() {
@@ -317,7 +323,7 @@ fn tui(args: &TuiArgs) -> ExitCode {
         );
         return headless(args, 1);
     }
-    match run_terminal(&TerminalOptions { preset: args.preset.clone(), rung: args.solver }) {
+    match run_terminal(&TerminalOptions { preset: args.start.preset.clone(), rung: args.start.rung }) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e @ TerminalError::Setup(_)) => {
             println!("siloscope: {e}; printing one headless frame instead");
@@ -383,7 +389,7 @@ fn main() -> ExitCode {
         Some(Command::Run(args)) => run(&args),
         Some(Command::Sweep(args)) => sweep::sweep(&args),
         Some(Command::Validate(args)) => validate::validate(&args),
-        Some(Command::Gui { preset, solver }) => gui(&preset, solver),
+        Some(Command::Gui(s)) => gui(&s.preset, s.rung),
         Some(Command::Bench { quick, only, out }) => {
             catch_interrupts();
             match bench::bench(quick, only.as_deref(), &out) {

@@ -22,8 +22,8 @@ pub struct SweepArgs {
     #[arg(long, short, default_value = "corn-hopper-insert")]
     preset: String,
     /// The rung to run each case on.
-    #[arg(long, short, value_enum)]
-    solver: Rung,
+    #[arg(long = "rung", short = 'r', alias = "solver", short_alias = 's', value_enum)]
+    rung: Rung,
     /// Mesh or particle resolution (overrides the scene's).
     #[arg(long, value_enum)]
     resolution: Option<Resolution>,
@@ -90,7 +90,7 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
         args.jobs.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), usize::from);
     let spec = SweepSpec {
         scene: scene.clone(),
-        rung: args.solver,
+        rung: args.rung,
         run: RunOptions { resolution: args.resolution, until_fraction: until, discharge_time_s: discharge_s },
         vary: args.vary.clone(),
         no_insert_case: args.no_insert_case,

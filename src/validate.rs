@@ -39,7 +39,7 @@ pub fn validate(args: &ValidateArgs) -> ExitCode {
     if let Err(e) = set_threads(args.run.threads) {
         return fail(e);
     }
-    let rung = args.run.solver;
+    let rung = args.run.rung;
     let opts = RunOptions {
         resolution: args.run.resolution,
         until_fraction: args.run.until,
@@ -57,7 +57,7 @@ pub fn validate(args: &ValidateArgs) -> ExitCode {
         }
         match FemSolver::with_options(&scene, &opts, fem) {
             Ok(s) => Box::new(s),
-            Err(e) => return fail(format!("--solver fem: {e}")),
+            Err(e) => return fail(format!("--rung fem: {e}")),
         }
     } else {
         if !args.fem.is_empty() {
@@ -65,7 +65,7 @@ pub fn validate(args: &ValidateArgs) -> ExitCode {
         }
         match make_solver(rung, &scene, &opts) {
             Ok(s) => s,
-            Err(e) => return fail(format!("--solver {}: {e}", rung.name())),
+            Err(e) => return fail(format!("--rung {}: {e}", rung.name())),
         }
     };
     catch_interrupts();

@@ -232,12 +232,12 @@ fn bad_command_line_arguments_exit_with_status_2() {
     let cases: [(&[&str], &str); 8] = [
         (&["analytic", "--grid", "1"], ""),
         (&["no-such-command"], ""),
-        (&["run", "--solver", "fem", "--stiffness-scale", "0", "--out", "unused"], "--stiffness-scale"),
-        (&["run", "--solver", "fem", "--outlet", "open", "--out", "unused"], "--outlet"),
-        (&["run", "--solver", "fem", "--set", "bulk.poisson=0.3", "--out", "unused"], "bulk.poisson"),
-        (&["run", "--solver", "fem", "--set", "bulk.poisson_ratio", "--out", "unused"], "PATH=VALUE"),
-        (&["validate", "--solver", "fem", "--fem", "hourglas=1", "--out", "unused"], "hourglas"),
-        (&["validate", "--solver", "dem", "--fem", "hourglass=1", "--out", "unused"], "--fem"),
+        (&["run", "--rung", "fem", "--stiffness-scale", "0", "--out", "unused"], "--stiffness-scale"),
+        (&["run", "--rung", "fem", "--outlet", "open", "--out", "unused"], "--outlet"),
+        (&["run", "--rung", "fem", "--set", "bulk.poisson=0.3", "--out", "unused"], "bulk.poisson"),
+        (&["run", "--rung", "fem", "--set", "bulk.poisson_ratio", "--out", "unused"], "PATH=VALUE"),
+        (&["validate", "--rung", "fem", "--fem", "hourglas=1", "--out", "unused"], "hourglas"),
+        (&["validate", "--rung", "dem", "--fem", "hourglass=1", "--out", "unused"], "--fem"),
     ];
     for (args, names) in cases {
         let out = Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().unwrap();
@@ -265,7 +265,7 @@ fn a_dem_scene_beyond_the_body_cap_is_refused_with_its_estimate() {
     let path = write("fine_grains", &text);
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bad_input").join("fine_grains_out");
     let out = Command::new(env!("CARGO_BIN_EXE_siloscope"))
-        .args(["run", "--preset", path.to_str().unwrap(), "--solver", "dem", "--out", dir.to_str().unwrap()])
+        .args(["run", "--preset", path.to_str().unwrap(), "--rung", "dem", "--out", dir.to_str().unwrap()])
         .output()
         .unwrap();
     assert_rejected(&out, &["bodies", "cap of 2e6", "coarse_grain_factor"]);

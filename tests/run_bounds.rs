@@ -19,7 +19,7 @@ fn out_dir(name: &str) -> PathBuf {
 fn discharge_s_ends_a_fem_run_at_that_simulated_time() {
     let dir = out_dir("discharge_s");
     let out = Command::new(env!("CARGO_BIN_EXE_siloscope"))
-        .args(["run", "--preset", "classroom", "--solver", "fem", "--until", "0.9", "--discharge-s", "0.3"])
+        .args(["run", "--preset", "classroom", "--rung", "fem", "--until", "0.9", "--discharge-s", "0.3"])
         .args(["--threads", "1", "--out", dir.to_str().unwrap()])
         .output()
         .unwrap();
@@ -59,7 +59,7 @@ fn interrupt(args: &[&str], signal: &str, after: Duration) -> (Option<i32>, f64,
 #[test]
 fn ctrl_c_during_a_run_writes_what_was_computed_and_marks_it_unfinished() {
     let dir = out_dir("interrupted_run");
-    let args = ["run", "--preset", "edinburgh-flat", "--solver", "fem", "--threads", "1"];
+    let args = ["run", "--preset", "edinburgh-flat", "--rung", "fem", "--threads", "1"];
     let (code, took, stderr) =
         interrupt(&[&args[..], &["--out", dir.to_str().unwrap()]].concat(), "-INT", Duration::from_secs(11));
     assert_eq!(code, Some(130), "{stderr}");
@@ -82,7 +82,7 @@ fn sigterm_during_a_sweep_keeps_the_rows_and_marks_the_sweep_unfinished() {
         "sweep",
         "--preset",
         "corn-hopper-insert",
-        "--solver",
+        "--rung",
         "fem",
         "--vary",
         "insert.height=0.4118:0.9252:2",
@@ -114,12 +114,12 @@ fn a_killed_rerun_leaves_no_stale_summary() {
     let dir = out_dir("rerun");
     let d = dir.to_str().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_siloscope"))
-        .args(["run", "--preset", "edinburgh-flat", "--solver", "analytic", "--until", "0", "--out", d])
+        .args(["run", "--preset", "edinburgh-flat", "--rung", "analytic", "--until", "0", "--out", d])
         .output()
         .unwrap();
     assert!(out.status.success());
     assert!(dir.join("summary.json").exists() && dir.join("wall_pressure.csv").exists());
-    let args = ["run", "--preset", "edinburgh-flat", "--solver", "fem", "--until", "0.3", "--out", d];
+    let args = ["run", "--preset", "edinburgh-flat", "--rung", "fem", "--until", "0.3", "--out", d];
     let (code, _, _) = interrupt(&args, "-KILL", Duration::from_millis(1500));
     assert_eq!(code, None, "killed by the signal");
     for name in ["summary.json", "wall_pressure.csv", "discharge.csv", "tracers.csv"] {

@@ -18,7 +18,7 @@ fn run_writes_the_four_files() {
         "run",
         "--preset",
         "edinburgh-flat",
-        "--solver",
+        "--rung",
         "analytic",
         "--until",
         "0",
@@ -55,7 +55,7 @@ fn moving_an_insert_that_is_not_there_is_refused() {
         "run",
         "--preset",
         "edinburgh-flat",
-        "--solver",
+        "--rung",
         "analytic",
         "--insert-height",
         "1.0",
@@ -75,7 +75,7 @@ fn an_insert_moved_out_of_the_silo_is_refused() {
         "run",
         "--preset",
         "corn-hopper-insert",
-        "--solver",
+        "--rung",
         "analytic",
         "--insert-height",
         "5.0",
@@ -94,7 +94,7 @@ fn an_insert_moved_out_of_the_silo_is_refused() {
 #[test]
 fn a_fem_discharge_writes_its_tracers() {
     let dir = out_dir("fem-tracers");
-    let args = ["run", "--preset", "classroom", "--solver", "fem", "--until", "0.1", "--out"];
+    let args = ["run", "--preset", "classroom", "--rung", "fem", "--until", "0.1", "--out"];
     let out = siloscope(&[&args[..], &[dir.to_str().unwrap()]].concat());
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let csv = std::fs::read_to_string(dir.join("tracers.csv")).unwrap();
@@ -112,4 +112,17 @@ fn a_fem_discharge_writes_its_tracers() {
     let mut ids: Vec<u64> = rows.iter().map(|r| r[0] as u64).collect();
     ids.dedup();
     assert_eq!(ids.len(), rows.len());
+}
+
+/// `--rung` is the flag's name (the library's `Rung`); `--solver` and `-s`, its name before,
+/// still work so that older scripts do.
+#[test]
+fn the_old_solver_flag_still_names_the_rung() {
+    for flag in ["--rung", "-r", "--solver", "-s"] {
+        let dir = common::fresh_dir("run_cli", &format!("flag{}", flag.trim_start_matches('-')));
+        let out =
+            common::siloscope(&["run", flag, "analytic", "--until", "0", "--out", dir.to_str().unwrap()]);
+        assert!(out.status.success(), "{flag}: {}", String::from_utf8_lossy(&out.stderr));
+        assert_eq!(common::read_json(&dir.join("summary.json"))["solver"], "analytic");
+    }
 }

@@ -17,7 +17,7 @@ fn out_dir(name: &str) -> PathBuf {
 }
 
 fn run(preset: &str, rung: &str, bound: &[&str], dir: &Path) {
-    let mut args = vec!["run", "--preset", preset, "--solver", rung, "--out", dir.to_str().unwrap()];
+    let mut args = vec!["run", "--preset", preset, "--rung", rung, "--out", dir.to_str().unwrap()];
     args.extend_from_slice(bound);
     let out = common::siloscope(&args);
     assert!(out.status.success(), "{rung}: {}", String::from_utf8_lossy(&out.stderr));

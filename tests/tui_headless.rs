@@ -17,16 +17,8 @@ fn headless_prints_the_frames_as_text() {
 
 #[test]
 fn headless_takes_preset_and_solver() {
-    let out = siloscope(&[
-        "tui",
-        "--headless",
-        "--preset",
-        "edinburgh-flat",
-        "--solver",
-        "fem",
-        "--size",
-        "100x30",
-    ]);
+    let out =
+        siloscope(&["tui", "--headless", "--preset", "edinburgh-flat", "--rung", "fem", "--size", "100x30"]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("edinburgh-flat"));

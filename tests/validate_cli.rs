@@ -10,8 +10,7 @@ mod common;
 /// its report (stdout) and the run's summary.json.
 fn validate(name: &str, extra: &[&str]) -> (String, serde_json::Value) {
     let dir = common::fresh_dir("validate_cli", name);
-    let mut args =
-        vec!["validate", "--preset", "classroom", "--solver", "fem", "--out", dir.to_str().unwrap()];
+    let mut args = vec!["validate", "--preset", "classroom", "--rung", "fem", "--out", dir.to_str().unwrap()];
     args.extend_from_slice(extra);
     let out = common::siloscope(&args);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

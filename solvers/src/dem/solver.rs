@@ -156,7 +156,7 @@ impl DemSetup {
         // Count: the preset's (full silo) or the bed of the fill height at a solid fraction of 0.6.
         let full_count = match pm.count {
             Some(c) => c as f64 / f.powi(3),
-            None => bed_volume(scene) * 0.6 / template.volume,
+            None => scene.geometry.bed_volume() * 0.6 / template.volume,
         };
         let bodies = (full_count * sector_fraction).round().max(1.0);
         // refused before anything is allocated: a scene of fine grains in a large silo can ask for
@@ -278,16 +278,6 @@ impl DemSetup {
         }
         sys
     }
-}
-
-/// Volume of the bed up to the fill height (cylinder, hopper frustum, less any insert ignored), m³.
-fn bed_volume(scene: &Scene) -> f64 {
-    let g = &scene.geometry;
-    let pi = std::f64::consts::PI;
-    let r = g.radius_m;
-    let ro = 0.5 * g.outlet_diameter();
-    let h = g.transition_z();
-    pi * r * r * g.fill_height() + pi * h / 3.0 * (r * r + r * ro + ro * ro)
 }
 
 /// The particle rung on one scene.

@@ -33,7 +33,7 @@ impl AnalyticSolver {
         let filling = profile(&|p| (p.en_fill, p.en_fill_friction));
         let discharge = profile(&|p| (p.kinematic_discharge, p.en_discharge_friction));
         let g = &scene.geometry;
-        let volume = silo_solid_volume(scene);
+        let volume = scene.geometry.solid_volume();
         let mut s = Snapshot::empty(Rung::Analytic, &scene.name);
         s.stage = Stage::Done;
         s.end = Some(EndReason::ClosedForm);
@@ -56,23 +56,6 @@ impl AnalyticSolver {
         s.metrics.insert("surface_z_m".into(), g.surface_z());
         AnalyticSolver { snapshot: s }
     }
-}
-
-/// Volume of the solid in the silo when full, m³ (hopper frustum plus cylinder to the surface,
-/// less the insert's cone).
-pub fn silo_solid_volume(scene: &Scene) -> f64 {
-    let g = &scene.geometry;
-    let pi = std::f64::consts::PI;
-    let r = g.radius_m;
-    let r_o = 0.5 * g.outlet_diameter();
-    let h_h = g.transition_z();
-    let hopper = pi * h_h / 3.0 * (r * r + r * r_o + r_o * r_o);
-    let cylinder = pi * r * r * g.fill_height();
-    let insert = g.insert.as_ref().map_or(0.0, |i| {
-        let ri = 0.5 * i.diameter_m;
-        pi * ri * ri * ri * i.top_angle_deg.to_radians().tan() / 3.0
-    });
-    (hopper + cylinder - insert).max(0.0)
 }
 
 impl Solver for AnalyticSolver {

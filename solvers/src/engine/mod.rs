@@ -12,7 +12,7 @@ mod output;
 mod snapshot;
 mod solver;
 
-pub use analytic_solver::{AnalyticSolver, silo_solid_volume};
+pub use analytic_solver::AnalyticSolver;
 pub use engine::{Command, Engine, EngineConfig, Factory, Update};
 pub use factory::make_solver;
 pub use figures::{FlowChannelHeight, LevelFigures, PeakRatio, RunFigures};

@@ -452,6 +452,19 @@ impl Insert {
         self.lower_cone().map_or(self.height_m, |c| c.bottom_z)
     }
 
+    /// The insert's volume, m³: the top cone over the widest section and a CTC insert's truncated
+    /// lower cone below it.
+    pub fn volume(&self) -> f64 {
+        let pi = std::f64::consts::PI;
+        let r = self.radius();
+        let top = pi * r * r * (self.tip_z() - self.height_m) / 3.0;
+        let lower = self.lower_cone().map_or(0.0, |c| {
+            let rb = c.radius_m;
+            pi * (self.height_m - c.bottom_z) / 3.0 * (r * r + r * rb + rb * rb)
+        });
+        top + lower
+    }
+
     /// The insert's radius at height z, m (0 above its tip and below its underside).
     pub fn radius_at(&self, z: f64) -> f64 {
         let (r, h, tip) = (self.radius(), self.height_m, self.tip_z());
@@ -532,6 +545,17 @@ impl Geometry {
     pub fn fill_height(&self) -> f64 {
         self.fill_height_m.unwrap_or(self.cylinder_height_m)
     }
+    /// Volume inside the walls up to the level surface, m³: the hopper's frustum (none on a flat
+    /// floor) and the cylinder to the fill height, the insert not taken off.
+    pub fn bed_volume(&self) -> f64 {
+        let pi = std::f64::consts::PI;
+        let (r, r_o, h_h) = (self.radius_m, 0.5 * self.outlet_diameter(), self.transition_z());
+        pi * h_h / 3.0 * (r * r + r * r_o + r_o * r_o) + pi * r * r * self.fill_height()
+    }
+    /// Volume of the solid in the silo when full, m³: [`Geometry::bed_volume`] less the insert's.
+    pub fn solid_volume(&self) -> f64 {
+        (self.bed_volume() - self.insert.as_ref().map_or(0.0, Insert::volume)).max(0.0)
+    }
     /// Wall radius at height z above the outlet plane, m.
     pub fn wall_radius_at(&self, z: f64) -> f64 {
         match self.bottom {
@@ -575,9 +599,39 @@ mod insert_tests {
         assert!((ins.radius_at(0.55) - 0.05).abs() < 1e-12);
         assert_eq!(ins.radius_at(0.61), 0.0);
         assert_eq!(ins.radius_at(c.bottom_z - 1e-3), 0.0);
+        // the volume is the integral of π r(z)² over the insert's height (midpoint rule)
+        let n = 200_000;
+        let (lo, hi) = (c.bottom_z, ins.tip_z());
+        let dz = (hi - lo) / n as f64;
+        let integral: f64 = (0..n)
+            .map(|k| std::f64::consts::PI * ins.radius_at(lo + (k as f64 + 0.5) * dz).powi(2) * dz)
+            .sum();
+        assert!((integral / ins.volume() - 1.0).abs() < 1e-6, "{integral} vs {}", ins.volume());
         let cone =
             Insert { kind: InsertKind::InvertedCone, bottom_angle_deg: None, bottom_diameter_m: None, ..ins };
         assert_eq!(cone.lower_cone(), None);
         assert_eq!(cone.bottom_z(), 0.5);
+        assert!((cone.volume() - std::f64::consts::PI * 0.1f64.powi(3) / 3.0).abs() < 1e-15);
+    }
+
+    /// The solid's volume is the bed's less the insert's; the classroom hopper's bed is its
+    /// frustum (30°, outlet 60 mm, radius 0.1 m) plus the cylinder to 0.25 m.
+    #[test]
+    fn the_solid_volume_is_the_bed_less_the_insert() {
+        let mut g = crate::scene::resolve_preset("classroom").unwrap().geometry;
+        let pi = std::f64::consts::PI;
+        let h = (0.1 - 0.03) / 30f64.to_radians().tan();
+        let bed = pi * h / 3.0 * (0.01 + 0.003 + 0.0009) + pi * 0.01 * 0.25;
+        assert!((g.bed_volume() - bed).abs() < 1e-12 && g.solid_volume() == g.bed_volume());
+        g.insert = Some(Insert {
+            kind: InsertKind::InvertedCone,
+            diameter_m: 0.08,
+            height_m: 0.2,
+            top_angle_deg: 45.0,
+            bottom_angle_deg: None,
+            bottom_diameter_m: None,
+        });
+        let v = g.insert.as_ref().unwrap().volume();
+        assert!((g.solid_volume() - (bed - v)).abs() < 1e-15);
     }
 }

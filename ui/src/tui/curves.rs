@@ -5,7 +5,6 @@
 
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::analytic::flow_pattern::FlowPattern;
-use siloscope_solvers::engine::silo_solid_volume;
 use siloscope_solvers::scene::Scene;
 
 /// Number of heights of each pressure curve.
@@ -53,7 +52,7 @@ impl Curves {
             .map(|p| p.0)
             .filter(|p| p.is_finite())
             .fold(0.0, f64::max);
-        let mass_total_kg = silo_solid_volume(scene) * scene.bulk.density();
+        let mass_total_kg = scene.geometry.solid_volume() * scene.bulk.density();
         let t_empty_s = if model.beverloo_kg_s > 0.0 { mass_total_kg / model.beverloo_kg_s } else { 0.0 };
         Curves {
             janssen,

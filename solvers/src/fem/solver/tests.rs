@@ -372,7 +372,7 @@ fn a_nan_node_stops_the_run_at_once() {
 }
 
 /// The medium low cone over Edinburgh's outlet (an inverted cone D/4 wide, its flat underside 1.5
-/// outlet diameters up: `siloscope validate --preset edinburgh-flat --solver fem --resolution
+/// outlet diameters up: `siloscope validate --preset edinburgh-flat --rung fem --resolution
 /// medium --until 0.05 --set 'geometry.insert={ kind = "inverted-cone", diameter_m = 0.175,
 /// height_m = 0.06, top_angle_deg = 45.0 }' --out DIR`) turned NaN after 32 s of discharge. The remap had drained the cavity under
 /// the cone's flat underside, and a node on it was left with a subnormal mass, 4.9·10⁻³¹³ kg/rad.
