@@ -41,10 +41,7 @@ pub fn janssen(a_over_u: f64, gamma: f64, k: f64, mu: f64, z: f64) -> JanssenPre
     }
 }
 
-/// EN 1991-4 (4.7): mean lateral pressure ratio K_m = 1.1 (1 − sin φ_im), φ in degrees.
-pub fn k_from_friction(phi_deg: f64) -> f64 {
-    1.1 * (1.0 - phi_deg.to_radians().sin())
-}
+pub use crate::scene::k_from_friction;
 
 /// A/U of a circular cross-section of diameter d: d / 4.
 pub fn area_over_perimeter_circle(diameter: f64) -> f64 {

@@ -2,7 +2,9 @@
 //! rate, Drucker–Prager matching and wall membrane stresses. Microseconds per scene.
 
 pub mod discharge_rate;
-pub mod drucker_prager;
+/// The Drucker–Prager ↔ Mohr–Coulomb matching, a property of the bulk material (it lives with the
+/// scene, which validates with it).
+pub use crate::scene::drucker_prager;
 pub mod en1991;
 pub mod flow_pattern;
 pub mod hopper;

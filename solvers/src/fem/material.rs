@@ -4,7 +4,7 @@
 //!
 //! Stresses are axisymmetric `[σ_rr, σ_zz, σ_θθ, σ_rz]` in Pa, tension positive.
 
-use crate::analytic::drucker_prager::{Match, from_mohr_coulomb};
+use crate::scene::drucker_prager::{Match, from_mohr_coulomb};
 use crate::scene::BulkMaterial;
 
 /// Axisymmetric stress `[σ_rr, σ_zz, σ_θθ, σ_rz]`, Pa, tension positive.

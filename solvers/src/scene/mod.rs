@@ -5,6 +5,7 @@
 //! plane: the flat floor of a flat-bottomed silo, or the outlet (the truncated hopper tip) of a
 //! hopper silo.
 
+pub mod drucker_prager;
 mod load;
 mod presets;
 mod validate;
@@ -19,6 +20,12 @@ pub fn validate_scene(scene: &Scene) -> Result<(), SceneError> {
 }
 
 use serde::{Deserialize, Serialize};
+
+/// EN 1991-4 (4.7): mean lateral pressure ratio K_m = 1.1 (1 − sin φ_im), φ in degrees — the bulk's
+/// K when the scene gives none.
+pub fn k_from_friction(phi_deg: f64) -> f64 {
+    1.1 * (1.0 - phi_deg.to_radians().sin())
+}
 
 /// A whole silo scene: geometry, materials, measurement levels and numerics.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -176,8 +183,7 @@ impl BulkMaterial {
     }
     /// Lateral pressure ratio K for filling.
     pub fn k_filling(&self) -> f64 {
-        self.lateral_pressure_ratio
-            .unwrap_or_else(|| crate::analytic::janssen::k_from_friction(self.friction_angle_deg))
+        self.lateral_pressure_ratio.unwrap_or_else(|| k_from_friction(self.friction_angle_deg))
     }
     /// Hopper wall friction coefficient μ_h.
     pub fn mu_hopper(&self) -> f64 {

@@ -165,7 +165,7 @@ pub(crate) fn validate(s: &Scene) -> Check {
     // sin ψ_MC = √3 tan ψ / √(9 − tan²ψ) must exist (tan ψ < 3) and ψ_MC must not exceed φ_i.
     // (The corn of docs/theory.md §5(b): ψ = 30° with φ = 23° is admissible, ψ_MC = 19.9°.)
     let tan_psi = b.dilation_angle_deg.to_radians().tan();
-    let psi_mc = crate::analytic::drucker_prager::mc_dilation_from_dp(b.dilation_angle_deg);
+    let psi_mc = super::drucker_prager::mc_dilation_from_dp(b.dilation_angle_deg);
     if tan_psi >= 3.0 || !psi_mc.is_finite() || psi_mc > b.friction_angle_deg {
         return Err(SceneError::new(
             "bulk.dilation_angle_deg",
