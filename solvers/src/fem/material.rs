@@ -4,8 +4,8 @@
 //!
 //! Stresses are axisymmetric `[σ_rr, σ_zz, σ_θθ, σ_rz]` in Pa, tension positive.
 
-use crate::scene::drucker_prager::{Match, from_mohr_coulomb};
 use crate::scene::BulkMaterial;
+use crate::scene::drucker_prager::{Match, from_mohr_coulomb};
 
 /// Axisymmetric stress `[σ_rr, σ_zz, σ_θθ, σ_rz]`, Pa, tension positive.
 pub type Stress = [f64; 4];
