@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Args, Parser, Subcommand};
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::engine::{RunOptions, Rung, make_solver};
+use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, Solver, make_solver};
 use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, preset_names, resolve_preset};
 use siloscope_ui::tui::{
     HeadlessOptions, TerminalError, TerminalOptions, no_tty_reason, run_headless, run_terminal,
@@ -178,9 +178,9 @@ pub fn scene_of(args: &RunArgs) -> Result<Scene, String> {
     {
         return Err(format!("--insert-height: must be a finite number, got {h}"));
     }
-    let scene = run::apply_sets(resolve_preset(&args.preset).map_err(|e| e.to_string())?, &args.set)?;
-    run::apply_overrides(
-        scene,
+    run::scene_from(
+        &args.preset,
+        &args.set,
         run::Overrides {
             resolution: args.resolution,
             insert_height: args.insert_height,
@@ -188,34 +188,47 @@ pub fn scene_of(args: &RunArgs) -> Result<Scene, String> {
             outlet: args.outlet,
         },
     )
-    .map_err(|e| e.to_string())
 }
 
 fn run(args: &RunArgs) -> ExitCode {
+    drive(args, |scene, opts| make_solver(args.rung, scene, opts)).0
+}
+
+/// Runs a `run` (or `validate`) command line with the solver `build` makes for its scene: to its
+/// end, writing the output folder. The exit status, and the scene with its last snapshot once the
+/// run went through.
+pub fn drive(
+    args: &RunArgs,
+    build: impl FnOnce(&Scene, &RunOptions) -> Result<Box<dyn Solver>, String>,
+) -> (ExitCode, Option<(Scene, Snapshot)>) {
     let scene = match scene_of(args) {
         Ok(s) => s,
-        Err(e) => return fail(e),
+        Err(e) => return (fail(e), None),
     };
     if let Err(e) = set_threads(args.threads) {
-        return fail(e);
+        return (fail(e), None);
     }
-    let rung: Rung = args.rung;
     let opts = RunOptions {
         resolution: args.resolution,
         until_fraction: args.until,
         discharge_time_s: args.discharge_s,
     };
-    let solver = match make_solver(rung, &scene, &opts) {
+    let solver = match build(&scene, &opts) {
         Ok(s) => s,
-        Err(e) => return fail(format!("--rung {}: {e}", rung.name())),
+        Err(e) => return (fail(format!("--rung {}: {e}", args.rung.name())), None),
     };
     catch_interrupts();
-    match run::run_to_end(&scene, rung, solver, &opts, &args.out, &STOP) {
-        Ok((run::RunEnd::Finished, _)) => ExitCode::SUCCESS,
-        Ok((run::RunEnd::Interrupted, _)) => ExitCode::from(run::INTERRUPTED),
+    match run::run_to_end(&scene, args.rung, solver, &opts, &args.out, &STOP) {
+        Ok((end, snap)) => {
+            let code = match end {
+                run::RunEnd::Finished => ExitCode::SUCCESS,
+                run::RunEnd::Interrupted => ExitCode::from(run::INTERRUPTED),
+            };
+            (code, Some((scene, snap)))
+        }
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::from(1)
+            (ExitCode::from(1), None)
         }
     }
 }

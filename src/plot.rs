@@ -50,7 +50,7 @@ fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, S
     let title = format!(
         "siloscope sweep: {} ({}), {}",
         report.preset,
-        report.solver,
+        report.rung.name(),
         match report.discharge_time_s {
             Some(t) => format!("{t} s of discharge per case"),
             None => format!("to {:.0} % discharged per case", 100.0 * report.until_fraction),

@@ -9,7 +9,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, Solver, clear_run_outputs, write_run_outputs};
-use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, SceneError, set_scene_field, validate_scene};
+use siloscope_solvers::scene::{
+    FemOutlet, Resolution, Scene, SceneError, resolve_preset, set_scene_field, validate_scene,
+};
 
 /// Time between two progress lines without a terminal.
 const LINE_EVERY: Duration = Duration::from_secs(10);
@@ -39,6 +41,13 @@ pub fn apply_sets(mut scene: Scene, sets: &[String]) -> Result<Scene, String> {
         scene = set_scene_field(&scene, path.trim(), value.trim()).map_err(|e| format!("--set {e}"))?;
     }
     Ok(scene)
+}
+
+/// The scene of a command line: the preset (or file), its `--set` fields in order, then the named
+/// overrides, checked again; a one-line error names what is wrong.
+pub fn scene_from(preset: &str, sets: &[String], o: Overrides) -> Result<Scene, String> {
+    let scene = apply_sets(resolve_preset(preset).map_err(|e| e.to_string())?, sets)?;
+    apply_overrides(scene, o).map_err(|e| e.to_string())
 }
 
 /// Applies the command-line overrides to a scene and checks it again.

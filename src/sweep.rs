@@ -8,7 +8,7 @@ use std::sync::Mutex;
 
 use clap::Args;
 use siloscope_solvers::engine::{RunOptions, Rung};
-use siloscope_solvers::scene::{FemOutlet, Resolution, resolve_preset};
+use siloscope_solvers::scene::{FemOutlet, Resolution};
 use siloscope_solvers::sweep::{
     CaseRow, CaseStatus, SweepReport, SweepSpec, Vary, run_sweep, write_sweep_outputs,
 };
@@ -64,22 +64,14 @@ pub struct SweepArgs {
 const DEFAULT_DISCHARGE_S: f64 = 10.0;
 
 pub fn sweep(args: &SweepArgs) -> ExitCode {
-    let scene = match resolve_preset(&args.preset)
-        .map_err(|e| e.to_string())
-        .and_then(|s| crate::run::apply_sets(s, &args.set))
-    {
-        Ok(mut s) => {
-            if let Some(r) = args.resolution {
-                s.numerics.resolution = r;
-            }
-            if args.stiffness_scale.is_some() {
-                s.numerics.fem_stiffness_scale = args.stiffness_scale;
-            }
-            if let Some(o) = args.outlet {
-                s.numerics.fem_outlet = o;
-            }
-            s
-        }
+    let overrides = crate::run::Overrides {
+        resolution: args.resolution,
+        insert_height: None,
+        stiffness_scale: args.stiffness_scale,
+        outlet: args.outlet,
+    };
+    let scene = match crate::run::scene_from(&args.preset, &args.set, overrides) {
+        Ok(s) => s,
         Err(e) => return fail(e),
     };
     let (until, discharge_s) = match (args.until, args.discharge_s) {

@@ -9,14 +9,12 @@ use std::process::ExitCode;
 
 use clap::Args;
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::engine::{
-    RunFigures, RunOptions, Rung, Snapshot, Solver, make_solver, normal_pressure_at,
-};
+use siloscope_solvers::engine::{RunFigures, Rung, Snapshot, Solver, make_solver, normal_pressure_at};
 use siloscope_solvers::fem::{FemOptions, FemSolver};
 use siloscope_solvers::probes::{steady_start_s, steady_wall_intersection};
 use siloscope_solvers::scene::Scene;
 
-use crate::{RunArgs, STOP, catch_interrupts, fail, run, scene_of, set_threads};
+use crate::{RunArgs, drive, fail};
 
 #[derive(Debug, Clone, Args)]
 pub struct ValidateArgs {
@@ -32,56 +30,30 @@ pub struct ValidateArgs {
 }
 
 pub fn validate(args: &ValidateArgs) -> ExitCode {
-    let scene = match scene_of(&args.run) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
-    if let Err(e) = set_threads(args.run.threads) {
-        return fail(e);
-    }
     let rung = args.run.rung;
-    let opts = RunOptions {
-        resolution: args.run.resolution,
-        until_fraction: args.run.until,
-        discharge_time_s: args.run.discharge_s,
-    };
-    let solver: Box<dyn Solver> = if rung == Rung::Fem {
-        let mut fem = FemOptions::default();
-        for kv in &args.fem {
-            let Some((k, v)) = kv.split_once('=') else {
-                return fail(format!("--fem {kv:?}: must be KEY=VALUE"));
-            };
-            if let Err(e) = fem.set(k.trim(), v) {
-                return fail(format!("--fem {e}"));
-            }
-        }
-        match FemSolver::with_options(&scene, &opts, fem) {
-            Ok(s) => Box::new(s),
-            Err(e) => return fail(format!("--rung fem: {e}")),
-        }
-    } else {
-        if !args.fem.is_empty() {
-            return fail(format!("--fem: FEM options do not apply to the {} rung", rung.name()));
-        }
-        match make_solver(rung, &scene, &opts) {
-            Ok(s) => s,
-            Err(e) => return fail(format!("--rung {}: {e}", rung.name())),
-        }
-    };
-    catch_interrupts();
-    match run::run_to_end(&scene, rung, solver, &opts, &args.run.out, &STOP) {
-        Ok((end, snap)) => {
-            print!("{}", report(&scene, rung, &snap, args.grid));
-            match end {
-                run::RunEnd::Finished => ExitCode::SUCCESS,
-                run::RunEnd::Interrupted => ExitCode::from(run::INTERRUPTED),
-            }
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(1)
+    if rung != Rung::Fem && !args.fem.is_empty() {
+        return fail(format!("--fem: FEM options do not apply to the {} rung", rung.name()));
+    }
+    let mut fem = FemOptions::default();
+    for kv in &args.fem {
+        let Some((k, v)) = kv.split_once('=') else {
+            return fail(format!("--fem {kv:?}: must be KEY=VALUE"));
+        };
+        if let Err(e) = fem.set(k.trim(), v) {
+            return fail(format!("--fem {e}"));
         }
     }
+    let (code, ran) = drive(&args.run, |scene, opts| {
+        if rung == Rung::Fem {
+            FemSolver::with_options(scene, opts, fem).map(|s| Box::new(s) as Box<dyn Solver>)
+        } else {
+            make_solver(rung, scene, opts)
+        }
+    });
+    if let Some((scene, snap)) = ran {
+        print!("{}", report(&scene, rung, &snap, args.grid));
+    }
+    code
 }
 
 /// The percentage difference of `a` from the reference `b`, or a dash.

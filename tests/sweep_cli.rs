@@ -26,6 +26,26 @@ fn read_csv(dir: &Path) -> (Vec<String>, Vec<HashMap<String, String>>) {
     (header, rows)
 }
 
+/// An analytic sweep of corn-hopper-insert over `n` insert heights from 0.4118 to 0.9252 m into
+/// `dir`, with `extra` arguments; it must succeed.
+fn analytic_sweep(dir: &Path, n: usize, extra: &[&str]) {
+    let vary = format!("insert.height=0.4118:0.9252:{n}");
+    let mut args = vec![
+        "sweep",
+        "--preset",
+        "corn-hopper-insert",
+        "--rung",
+        "analytic",
+        "--vary",
+        &vary,
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let out = siloscope(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
 fn num(row: &HashMap<String, String>, k: &str) -> f64 {
     row[k].parse().unwrap_or_else(|_| panic!("{k} = {:?} is not a number", row[k]))
 }
@@ -36,19 +56,7 @@ fn num(row: &HashMap<String, String>, k: &str) -> f64 {
 #[test]
 fn an_analytic_sweep_has_a_row_per_case_with_the_analytic_pressures() {
     let dir = out_dir("analytic");
-    let out = siloscope(&[
-        "sweep",
-        "--preset",
-        "corn-hopper-insert",
-        "--rung",
-        "analytic",
-        "--vary",
-        "insert.height=0.4118:0.9252:4",
-        "--no-insert-case",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    analytic_sweep(&dir, 4, &["--no-insert-case"]);
     let (header, rows) = read_csv(&dir);
     assert_eq!(rows.len(), 5);
     for k in ["case", "status", "insert.height_m", "discharge_rate_kg_s", "T1_p_discharge_mean_kpa", "folder"]
@@ -150,25 +158,10 @@ fn a_sweep_of_a_scene_without_insert_is_refused_naming_the_field() {
 #[test]
 fn a_smaller_sweep_into_an_old_folder_leaves_no_stale_case() {
     let dir = out_dir("rerun");
-    let sweep = |n: &str| {
-        let vary = format!("insert.height=0.4118:0.9252:{n}");
-        let out = siloscope(&[
-            "sweep",
-            "--preset",
-            "corn-hopper-insert",
-            "--rung",
-            "analytic",
-            "--vary",
-            &vary,
-            "--out",
-            dir.to_str().unwrap(),
-        ]);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    };
-    sweep("5");
+    analytic_sweep(&dir, 5, &[]);
     assert!(dir.join("case-005").join("summary.json").exists());
     std::fs::write(dir.join("case-005").join("notes.txt"), "mine").unwrap();
-    sweep("2");
+    analytic_sweep(&dir, 2, &[]);
     let cases: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .flatten()

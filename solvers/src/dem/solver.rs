@@ -14,8 +14,8 @@ use crate::engine::{
     EndReason, Material, ParticleDot, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile,
 };
 use crate::probes::{
-    EMPTYING_FRACTION, JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE, VelocityAccumulator,
-    WallAverage, WallBands, WallHistory, flow_channel, steady_rate,
+    JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE, VelocityAccumulator, WallAverage, WallBands,
+    WallHistory, flow_channel, steady_rate,
 };
 use crate::scene::{Bottom, GRAVITY, InsertKind, ParticleShape, Resolution, Scene};
 
@@ -524,12 +524,12 @@ impl DemSolver {
                 let t0 = self.discharge_start.unwrap_or(t);
                 let out = self.sys.caught_mass / self.setup.sector_fraction;
                 self.series.push((t - t0, out));
-                let outflow = self.outflow.observe(t - t0, out);
                 if t - t0 > 0.2 {
                     self.wall_avg.add(&self.wall_now);
                 }
                 self.wall_history.add(t - t0, &self.wall_now);
                 let frac = self.discharged_fraction();
+                let outflow = self.outflow.observe(t - t0, out, frac);
                 if frac >= self.until_fraction.min(1.0) - 1e-12 || self.sys.is_empty() {
                     self.stage = Stage::Done;
                     self.finished = true;
@@ -542,9 +542,8 @@ impl DemSolver {
                     self.stage = Stage::Done;
                     self.finished = true;
                     self.end = Some(EndReason::DischargeTime);
-                } else if let Outflow::Jammed { .. } = outflow {
-                    // past 90 % the silo is emptying, not jammed
-                    let emptied = frac >= EMPTYING_FRACTION;
+                } else if let Outflow::Jammed { .. } | Outflow::Emptied = outflow {
+                    let emptied = outflow == Outflow::Emptied;
                     self.end = Some(if emptied { EndReason::ModelLimit } else { EndReason::Jammed });
                     if !emptied {
                         self.jammed = true;

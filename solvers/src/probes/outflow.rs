@@ -25,6 +25,8 @@ pub enum Outflow {
     Throttled { share: f64 },
     /// Under [`JAMMED_SHARE`] of it.
     Jammed { share: f64 },
+    /// Under [`JAMMED_SHARE`] of it past [`EMPTYING_FRACTION`] discharged: the silo has emptied.
+    Emptied,
 }
 
 /// The outlet's watch: the mass out at a few hundred moments of the last window, and the
@@ -53,9 +55,9 @@ impl OutflowWatch {
         self.window_s
     }
 
-    /// Records the mass out `mass_kg` at `t_s` seconds after the opening (non-decreasing) and
-    /// judges the last window.
-    pub fn observe(&mut self, t_s: f64, mass_kg: f64) -> Outflow {
+    /// Records the mass out `mass_kg` at `t_s` seconds after the opening (non-decreasing), with
+    /// `discharged` the share of the silo's mass that has left, and judges the last window.
+    pub fn observe(&mut self, t_s: f64, mass_kg: f64, discharged: f64) -> Outflow {
         // a sample every 1/200 of the window is resolution enough for a 1 % threshold
         if self.samples.back().is_none_or(|&(t, _)| t_s - t >= self.window_s / 200.0) {
             self.samples.push_back((t_s, mass_kg));
@@ -68,7 +70,9 @@ impl OutflowWatch {
             return Outflow::Starting;
         }
         let share = (mass_kg - m0) / (self.reference_kg_s * (t_s - t0));
-        if share < JAMMED_SHARE {
+        if share < JAMMED_SHARE && discharged >= EMPTYING_FRACTION {
+            Outflow::Emptied
+        } else if share < JAMMED_SHARE {
             Outflow::Jammed { share }
         } else if share < THROTTLED_SHARE {
             Outflow::Throttled { share }
@@ -87,7 +91,7 @@ mod tests {
         (0..=((to - from) / 0.01).round() as usize)
             .map(|k| {
                 let t = from + 0.01 * k as f64;
-                (t, w.observe(t, m0 + rate * (t - from)))
+                (t, w.observe(t, m0 + rate * (t - from), 0.5))
             })
             .collect()
     }
@@ -104,6 +108,8 @@ mod tests {
         let first_jam = b.iter().find(|(_, o)| matches!(o, Outflow::Jammed { .. })).unwrap().0;
         assert!((2.97..=3.01).contains(&first_jam), "jammed at {first_jam} s");
         assert!(matches!(b.last().unwrap().1, Outflow::Jammed { share } if share == 0.0));
+        // the same stop past 90 % out is an emptied silo
+        assert_eq!(w.observe(4.01, 4.0, 0.95), Outflow::Emptied);
     }
 
     /// A flow at 5 % of the reference is throttled, at 50 % it flows.

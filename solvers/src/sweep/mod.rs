@@ -243,7 +243,9 @@ pub const DISCHARGE_RATE: Figure =
 #[derive(Debug, Clone, Serialize)]
 pub struct SweepReport {
     pub preset: String,
-    pub solver: &'static str,
+    /// The rung every case ran on (`"solver"` in sweep.json).
+    #[serde(rename = "solver")]
+    pub rung: Rung,
     pub vary: Vec<Vary>,
     /// The bound each case ran to.
     pub until_fraction: f64,
@@ -386,7 +388,7 @@ pub fn run_sweep(
     rows.sort_by_key(|r| r.case.index);
     Ok(SweepReport {
         preset: spec.scene.name.clone(),
-        solver: spec.rung.name(),
+        rung: spec.rung,
         vary: spec.vary.clone(),
         until_fraction: spec.run.until_fraction,
         discharge_time_s: spec.run.discharge_time_s,

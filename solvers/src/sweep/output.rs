@@ -6,7 +6,6 @@ use std::path::Path;
 use serde_json::{Value, json};
 
 use super::{CaseRow, SweepReport};
-use crate::engine::Rung;
 use crate::scene::Scene;
 
 /// The columns before the per-level ones.
@@ -123,12 +122,7 @@ pub fn sweep_json(report: &SweepReport, scene: &Scene) -> Value {
         json!(scene.levels.iter().map(|l| json!({"name": l.name, "z_m": l.z_m})).collect::<Vec<_>>());
     v["all_ok"] = json!(report.all_ok());
     // where the rate column comes from (the FEM's default outlet imposes it)
-    v["discharge_rate_basis"] = json!(
-        [Rung::Analytic, Rung::Fem, Rung::Dem]
-            .into_iter()
-            .find(|r| r.name() == report.solver)
-            .map(|r| r.rate_basis(scene).name())
-    );
+    v["discharge_rate_basis"] = json!(report.rung.rate_basis(scene).name());
     v
 }
 

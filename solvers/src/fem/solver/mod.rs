@@ -16,8 +16,8 @@ use crate::engine::{
     EndReason, Material, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile,
 };
 use crate::probes::{
-    EMPTYING_FRACTION, JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE, VelocityAccumulator,
-    WallAverage, WallBands, WallHistory, flow_channel,
+    JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE, VelocityAccumulator, WallAverage, WallBands,
+    WallHistory, flow_channel,
 };
 use crate::scene::{Bottom, GRAVITY, Scene};
 use subcycle::Subcycles;

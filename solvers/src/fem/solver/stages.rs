@@ -116,8 +116,8 @@ impl FemSolver {
     /// Ends a discharge whose outlet has jammed (one definition for every rung, `probes::Outflow`)
     /// and warns once of a throttled one; `t` s after the opening, `frac` discharged.
     fn judge_outflow(&mut self, t: f64, frac: f64) {
-        match self.outflow.observe(t, self.mass_out) {
-            Outflow::Jammed { .. } if frac >= EMPTYING_FRACTION => {
+        match self.outflow.observe(t, self.mass_out, frac) {
+            Outflow::Emptied => {
                 self.warn(format!(
                     "outflow stopped at {:.1} % discharged: the silo has emptied to what stays on the floor",
                     100.0 * frac
