@@ -66,7 +66,7 @@ fn cases(quick: bool) -> Vec<Case> {
         v.push(Case::new("edinburgh-flat", Rung::Fem, Medium, 0.0));
         v.push(Case::new("edinburgh-flat", Rung::Fem, Coarse, 0.1));
         v.push(Case { medium_reference: true, ..Case::new("classroom", Rung::Fem, Coarse, 0.3) });
-        v.push(Case::new("spheres-200-30", Rung::Dem, Coarse, 0.8));
+        v.push(Case::new("spheres-200-30", Rung::Dem, Fine, 0.8));
         // the ladder of cheaper particle models of the same scene, against the same references
         for wedge_cg in [(90.0, 1.0), (90.0, 1.2), (90.0, 1.4)] {
             v.push(Case { wedge_cg: Some(wedge_cg), ..Case::new("spheres-200-30", Rung::Dem, Coarse, 0.8) });
@@ -110,8 +110,8 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
     let mut scene = resolve_preset(c.preset).map_err(|e| e.to_string())?;
     scene.numerics.resolution = c.resolution;
     if let Some((wedge, cg)) = c.wedge_cg {
-        scene.numerics.sector_angle_deg = wedge;
-        scene.numerics.coarse_grain_factor = cg;
+        scene.numerics.sector_angle_deg = Some(wedge);
+        scene.numerics.coarse_grain_factor = Some(cg);
     }
     if !c.stiffness.is_empty() {
         return stiffness_rows(c, scene);

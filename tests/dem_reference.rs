@@ -25,7 +25,17 @@ fn curve(text: &str) -> Vec<(f64, f64)> {
 fn the_spheres_discharge_rate_is_liggghts_within_0_6_percent() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("dem_reference");
     let out = Command::new(env!("CARGO_BIN_EXE_siloscope"))
-        .args(["run", "--preset", "spheres-200-30", "--rung", "dem", "--until", "0.8"])
+        .args([
+            "run",
+            "--preset",
+            "spheres-200-30",
+            "--rung",
+            "dem",
+            "--resolution",
+            "fine",
+            "--until",
+            "0.8",
+        ])
         .args(["--out", dir.to_str().unwrap()])
         .output()
         .unwrap();

@@ -271,7 +271,7 @@ fn leon_wheat_matches_its_paper() {
     assert_eq!((p.particle_particle.restitution, p.particle_wall.restitution), (0.5, 0.6));
     assert_eq!((p.particle_particle.sliding_friction, p.particle_wall.sliding_friction), (0.3, 0.25));
     close("steel G = E / 2(1 + ν)", p.wall_shear_modulus_pa, 2.1e11 / 2.6, 1e-4);
-    assert_eq!(s.numerics.coarse_grain_factor, 10.0);
+    assert_eq!(s.numerics.coarse_grain_factor, Some(10.0));
     assert_eq!(s.numerics.time_step_fraction, 0.3);
     let w = s.wall.as_ref().expect("wall");
     assert_eq!((w.thickness_m, w.youngs_modulus_pa), (0.003, Some(2.1e11)));

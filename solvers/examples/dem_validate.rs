@@ -22,10 +22,10 @@ fn main() {
         }
     };
     if let Some(s) = get("--sector") {
-        scene.numerics.sector_angle_deg = s.parse().unwrap();
+        scene.numerics.sector_angle_deg = Some(s.parse().unwrap());
     }
     if let Some(f) = get("--cg") {
-        scene.numerics.coarse_grain_factor = f.parse().unwrap();
+        scene.numerics.coarse_grain_factor = Some(f.parse().unwrap());
     }
     if let Some(d) = get("--outlet") {
         let d: f64 = d.parse().unwrap();

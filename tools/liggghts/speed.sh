@@ -19,9 +19,9 @@ lg() { # nproc skin_r label [processor grid]
 load
 lg 1 0.4 "LIGGGHTS 1 proc, skin 0.4 r"
 load
-$bin spheres-200-30 --threads 1 --bench 0.4 | grep bench | sed 's/^/siloscope 1 thread: /'
+$bin spheres-200-30 --resolution fine --threads 1 --bench 0.4 | grep bench | sed 's/^/siloscope 1 thread: /'
 load
-$bin spheres-200-30 --threads 2 --bench 0.4 | grep bench | sed 's/^/siloscope 2 threads: /'
+$bin spheres-200-30 --resolution fine --threads 2 --bench 0.4 | grep bench | sed 's/^/siloscope 2 threads: /'
 load
 lg 2 0.4 "LIGGGHTS 2 procs, skin 0.4 r, grid chosen by LIGGGHTS (1 1 2)"
 load

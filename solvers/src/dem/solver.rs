@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 use super::clump::BodyTemplate;
 use super::contact::{ContactLaw, hertz_contact_time, rayleigh_time};
 use super::filling::{InsertionVolume, random_packing};
+use super::level;
 use super::math::{Quat, V3, V3Ext};
 use super::system::{OverlapStats, ParticleSystem, SystemParams, Wedge};
 use super::walls::{WallKind, WallSegment, blocked_by_insert};
@@ -30,15 +31,6 @@ pub const JAM_WINDOW_S: f64 = 1.0;
 pub const SETTLED_SPEED_RATIO: f64 = 0.01;
 /// ... for this long without a break, s.
 pub const SETTLED_FOR_S: f64 = 0.1;
-
-/// Coarse-grain multiplier of a resolution level relative to `fine`.
-fn level_multiplier(r: Resolution) -> f64 {
-    match r {
-        Resolution::Fine => 1.0,
-        Resolution::Medium => 1.4,
-        Resolution::Coarse => 2.0,
-    }
-}
 
 /// The most bodies a DEM run may hold (about 1 GB with their contact lists); a scene that needs
 /// more is refused with its estimate.
@@ -76,7 +68,6 @@ impl DemSetup {
         let num = &scene.numerics;
         let mut warnings = Vec::new();
         let level = opts.resolution.unwrap_or(num.resolution);
-        let f = num.coarse_grain_factor.max(1.0) * level_multiplier(level) / level_multiplier(num.resolution);
         let base = match &pm.shape {
             ParticleShape::Sphere { radius_m } => BodyTemplate::sphere(*radius_m, pm.density_kg_m3),
             ParticleShape::Clump { spheres } => {
@@ -86,25 +77,49 @@ impl DemSetup {
                 BodyTemplate::clump(spheres, pm.density_kg_m3, 96)
             }
         };
+        // The level's shortcuts where the scene leaves them open (`level`): the sector, the
+        // stiffness divisor, and the coarse-graining factor, the last chosen against the coarse
+        // level's budget from the bodies and steps each factor would need.
+        let sector_deg = level::sector_deg(num, level);
+        let wedge = Wedge::from_degrees(sector_deg);
+        if wedge.is_none() && sector_deg < 359.999 {
+            warnings.push(format!("sector {sector_deg:.1}° does not divide 360°: running the full circle"));
+        }
+        let sector_fraction = wedge.map(|w| 1.0 / w.sectors as f64).unwrap_or(1.0);
+        let level_reduction = level::stiffness_divisor(pm, level);
+        let g_p = pm.shear_modulus_pa / level_reduction;
+        let t_r1 = rayleigh_time(base.min_radius(), pm.density_kg_m3, g_p, pm.poisson_ratio);
+        let dt1 = num.time_step_s.unwrap_or(num.time_step_fraction * t_r1).min(MAX_RAYLEIGH_FRACTION * t_r1);
+        let bodies_at = |f: f64| match pm.count {
+            Some(c) => c as f64 / f.powi(3),
+            None => scene.geometry.bed_volume() * 0.6 / (base.volume * f.powi(3)),
+        } * sector_fraction;
+        let d1 = base.volume_equivalent_diameter();
+        let cost_s = |f: f64| {
+            let t = level::expected_simulated_time(scene, f * d1, opts.until_fraction, opts.discharge_time_s);
+            bodies_at(f) * t / (dt1 * f) / level::body_steps_per_s(base.centres.len())
+        };
+        let f = level::coarse_grain(num, level, cost_s);
+        if level == Resolution::Coarse && cost_s(f) > level::COARSE_BUDGET_S {
+            warnings.push(format!(
+                "the coarse level's estimate is {:.0} s of one core, over its {:.0} s budget",
+                cost_s(f),
+                level::COARSE_BUDGET_S
+            ));
+        }
+        if f > 1.0 && num.coarse_grain_factor.is_none() {
+            warnings.push(format!(
+                "coarse-grained × {f:.1} to fit the coarse level's budget: Beverloo's empty annulus puts the \
+                 rate {:.0} % under the real grain's (run --resolution medium for real grains)",
+                -100.0 * level::coarse_grain_rate_bias(g.outlet_diameter(), d1, f)
+            ));
+        }
         // Coarse-graining by similarity (Thakur, Ooi & Ahmadian 2016, Powder Technol. 293:130;
         // Nasato et al. 2015, Procedia Eng. 102:1484): radius × f with the same density, moduli,
         // friction, rolling friction and restitution, so bulk density and the dimensionless contact
         // behaviour are kept; each coarse body stands for f³ real ones.
         let template = base.scaled(f);
         let d_eq = template.volume_equivalent_diameter();
-        // Reduced stiffness (standard DEM practice while overlaps stay under ~1 % of the radius): a
-        // preset with real moduli (stiffness_reduction 1) run at the coarse or medium level gets
-        // its shear moduli divided by 100 or 10; a preset that already states a reduction is used as is.
-        let level_reduction = if pm.stiffness_reduction > 1.0 {
-            1.0
-        } else {
-            match level {
-                Resolution::Coarse => 100.0,
-                Resolution::Medium => 10.0,
-                Resolution::Fine => 1.0,
-            }
-        };
-        let g_p = pm.shear_modulus_pa / level_reduction;
         let g_w = pm.wall_shear_modulus_pa / level_reduction;
         let e_p = 2.0 * g_p * (1.0 + pm.poisson_ratio);
         let e_w = 2.0 * g_w * (1.0 + pm.wall_poisson_ratio);
@@ -127,14 +142,6 @@ impl DemSetup {
             ));
             dt = MAX_RAYLEIGH_FRACTION * t_r;
         }
-        let wedge = Wedge::from_degrees(num.sector_angle_deg);
-        if wedge.is_none() && num.sector_angle_deg < 359.999 {
-            warnings.push(format!(
-                "sector {:.1}° does not divide 360°: running the full circle",
-                num.sector_angle_deg
-            ));
-        }
-        let sector_fraction = wedge.map(|w| 1.0 / w.sectors as f64).unwrap_or(1.0);
         if let Some(w) = wedge {
             // A body nearer the axis than d / (2 sin(Θ/2)) would overlap its own periodic images, so
             // the wedge keeps an empty core there; it blocks part of the outlet when Θ is small.
@@ -154,11 +161,7 @@ impl DemSetup {
         let (r_c, z_t, top) = (g.radius_m, g.transition_z(), g.top_z());
         let r_out = 0.5 * g.outlet_diameter();
         // Count: the preset's (full silo) or the bed of the fill height at a solid fraction of 0.6.
-        let full_count = match pm.count {
-            Some(c) => c as f64 / f.powi(3),
-            None => scene.geometry.bed_volume() * 0.6 / template.volume,
-        };
-        let bodies = (full_count * sector_fraction).round().max(1.0);
+        let bodies = bodies_at(f).round().max(1.0);
         // refused before anything is allocated: a scene of fine grains in a large silo can ask for
         // more bodies than memory holds (each costs some hundreds of bytes with its contacts)
         if bodies > MAX_BODIES as f64 {

@@ -308,18 +308,22 @@ pub enum Resolution {
 pub struct Numerics {
     #[serde(default)]
     pub resolution: Resolution,
-    /// DEM coarse-graining factor f ≥ 1 (particle radius × f).
-    #[serde(default = "one")]
-    pub coarse_grain_factor: f64,
+    /// DEM coarse-graining factor f in [1, 100] (particle radius × f); unset, the resolution
+    /// level chooses it (`dem::level`: 1 at fine and medium, the least that fits the coarse
+    /// level's budget at coarse).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coarse_grain_factor: Option<f64>,
     /// Time step as a fraction of the stability limit (CFL for FEM, Rayleigh for DEM), (0, 1].
     #[serde(default = "default_dt_fraction")]
     pub time_step_fraction: f64,
     /// Requested fixed time step, s (clamped to the stability limit and reported if above it).
     #[serde(default)]
     pub time_step_s: Option<f64>,
-    /// DEM sector angle, degrees (360 = full circle; 30, 60, 90 use a periodic wedge).
-    #[serde(default = "full_circle")]
-    pub sector_angle_deg: f64,
+    /// DEM sector angle, degrees in [1, 360] (360 = the full circle; a divisor of 360 such as 30,
+    /// 60, 90 runs a periodic wedge); unset, the resolution level chooses it (`dem::level`: the
+    /// full circle at fine, a 90° wedge at medium and coarse).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sector_angle_deg: Option<f64>,
     /// Random seed for filling.
     #[serde(default)]
     pub seed: u64,
@@ -386,9 +390,6 @@ impl FemOutlet {
 fn default_dt_fraction() -> f64 {
     0.25
 }
-fn full_circle() -> f64 {
-    360.0
-}
 fn default_layers() -> u32 {
     8
 }
@@ -400,10 +401,10 @@ impl Default for Numerics {
     fn default() -> Self {
         Numerics {
             resolution: Resolution::Coarse,
-            coarse_grain_factor: 1.0,
+            coarse_grain_factor: None,
             time_step_fraction: default_dt_fraction(),
             time_step_s: None,
-            sector_angle_deg: full_circle(),
+            sector_angle_deg: None,
             seed: 0,
             fill_layers: default_layers(),
             rcv: default_rcv(),

@@ -281,12 +281,16 @@ pub(crate) fn validate(s: &Scene) -> Check {
         )?;
     }
     let n = &s.numerics;
-    within("numerics.coarse_grain_factor", n.coarse_grain_factor, 1.0, 100.0, "must lie in [1, 100]")?;
+    if let Some(f) = n.coarse_grain_factor {
+        within("numerics.coarse_grain_factor", f, 1.0, 100.0, "must lie in [1, 100]")?;
+    }
     within("numerics.time_step_fraction", n.time_step_fraction, 1e-6, 1.0, "must lie in (0, 1]")?;
     if let Some(dt) = n.time_step_s {
         positive("numerics.time_step_s", dt)?;
     }
-    within("numerics.sector_angle_deg", n.sector_angle_deg, 1.0, 360.0, "must lie in [1, 360] degrees")?;
+    if let Some(a) = n.sector_angle_deg {
+        within("numerics.sector_angle_deg", a, 1.0, 360.0, "must lie in [1, 360] degrees")?;
+    }
     if n.fill_layers == 0 {
         return Err(SceneError::new("numerics.fill_layers", "must be at least 1"));
     }

@@ -267,6 +267,9 @@ impl GuiApp {
                         s.steps_per_s,
                         s.time_step_s
                     ));
+                    if let Some(r) = self.model.pace.ratio() {
+                        ui.label(format!("· {}", crate::tui::pace::pace_label(r)));
+                    }
                     if let Some(label) = crate::tui::status::stiffness_label(s) {
                         ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
                     }

@@ -17,6 +17,7 @@ use siloscope_solvers::scene::{Insert, Scene, preset_names, resolve_preset};
 
 use super::curves::Curves;
 use super::layout::{Areas, slider_bar};
+use super::pace::Pace;
 
 /// What the event loop should do after an event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,6 +53,8 @@ pub struct App {
     pub remembered_insert: Option<Insert>,
     /// What the engine last sent.
     pub update: Option<Update>,
+    /// How fast the run shown advances (simulated s per wall s), from the engine's updates.
+    pub pace: Pace,
     pub overlay: Overlay,
     /// A line for the status bar from the UI itself (e.g. why a key did nothing).
     pub note: Option<String>,
@@ -84,6 +87,7 @@ impl App {
             paused: false,
             remembered_insert: None,
             update: None,
+            pace: Pace::default(),
             overlay: Overlay::None,
             note: None,
             size: (80, 24),
@@ -95,6 +99,7 @@ impl App {
     pub fn poll_engine(&mut self) -> bool {
         match self.engine.as_ref().and_then(|e| e.latest()) {
             Some(u) => {
+                self.pace.observe(&u);
                 self.update = Some(u);
                 true
             }
@@ -109,6 +114,7 @@ impl App {
         while t0.elapsed() < timeout {
             if let Some(u) = engine.wait(Duration::from_millis(5)) {
                 let current = u.rung == self.rung && u.scene == self.scene && !u.starting;
+                self.pace.observe(&u);
                 self.update = Some(u);
                 if current {
                     return true;

@@ -12,6 +12,7 @@ mod curves;
 mod draw;
 mod headless;
 mod layout;
+pub mod pace;
 mod silo_view;
 pub(crate) mod status;
 mod terminal;

@@ -10,6 +10,7 @@ use siloscope_solvers::scene::Scene;
 
 use super::app::App;
 use super::layout::{Areas, SLIDER_LABEL, SLIDER_VALUE, slider_bar};
+use super::pace::pace_label;
 use super::theme;
 
 fn slider(frame: &mut Frame, row: Rect, label: &str, value: Option<f64>, range: (f64, f64)) {
@@ -120,6 +121,10 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         Some(s) if s.time_step_s > 0.0 => format!("dt {:.2e} s", s.time_step_s),
         _ => "dt —".into(),
     }));
+    if let Some(r) = app.pace.ratio().filter(|_| s.is_some()) {
+        first.push(sep());
+        first.push(field(pace_label(r)));
+    }
     if let Some(label) = s.and_then(stiffness_label) {
         first.push(sep());
         first.push(Span::styled(label, Style::new().fg(theme::WARNING)));
