@@ -3,6 +3,7 @@
 //! The command line is the headless surface that scripts and tests rely on (see `--help`).
 
 mod bench;
+mod liggghts;
 mod plot;
 mod run;
 mod sweep;
@@ -76,6 +77,16 @@ enum Command {
     /// Janssen and EN 1991-4 at each level and on a height grid, discharge pressure, rate against
     /// Beverloo, flow channel, mass balance and cost; `--fem KEY=VALUE` changes a FEM option.
     Validate(validate::ValidateArgs),
+    /// Hand a scene to another tool: `export liggghts` writes a LIGGGHTS deck and its STL walls.
+    Export {
+        #[command(subcommand)]
+        target: liggghts::ExportTarget,
+    },
+    /// Bring another tool's run back: `import liggghts DIR` writes siloscope's run files from it.
+    Import {
+        #[command(subcommand)]
+        target: liggghts::ImportTarget,
+    },
 }
 
 #[derive(Debug, Clone, Args)]
@@ -402,6 +413,8 @@ fn main() -> ExitCode {
         Some(Command::Run(args)) => run(&args),
         Some(Command::Sweep(args)) => sweep::sweep(&args),
         Some(Command::Validate(args)) => validate::validate(&args),
+        Some(Command::Export { target }) => liggghts::export(&target),
+        Some(Command::Import { target }) => liggghts::import(&target),
         Some(Command::Gui(s)) => gui(&s.preset, s.rung),
         Some(Command::Bench { quick, only, out }) => {
             catch_interrupts();

@@ -20,6 +20,10 @@ pub const COARSE_GRAIN_LADDER: [f64; 3] = [1.0, 1.2, 1.4];
 /// The coarse level's budget, s of one core: a what-if answer within about three minutes.
 pub const COARSE_BUDGET_S: f64 = 180.0;
 
+/// The discharged fraction the budget is reckoned to: the coarse level's choice belongs to the
+/// scene, not to one run's `--until`.
+pub const BUDGET_FRACTION: f64 = 0.8;
+
 /// Sphere-steps per second of one core, measured on the spheres-200-30 wedge (3.4·10⁶; three-sphere
 /// wheat clumps ran 1.8·10⁶ body-steps/s, which [`body_steps_per_s`] reproduces).
 pub const SPHERE_STEPS_PER_S: f64 = 3.4e6;
@@ -58,7 +62,8 @@ pub fn stiffness_divisor(pm: &ParticleMaterial, level: Resolution) -> f64 {
 
 /// The coarse-graining factor: the scene's `numerics.coarse_grain_factor`, else 1 at fine and
 /// medium, and at coarse the first factor of [`COARSE_GRAIN_LADDER`] whose estimated cost
-/// (`cost_s(f)`, s of one core) is within [`COARSE_BUDGET_S`] (the last one when none is).
+/// (`cost_s(f)`, s of one core to discharge [`BUDGET_FRACTION`] of the bed) is within
+/// [`COARSE_BUDGET_S`] (the last one when none is).
 pub fn coarse_grain(num: &Numerics, level: Resolution, cost_s: impl Fn(f64) -> f64) -> f64 {
     if let Some(f) = num.coarse_grain_factor {
         return f;

@@ -79,7 +79,9 @@ impl DemSetup {
         };
         // The level's shortcuts where the scene leaves them open (`level`): the sector, the
         // stiffness divisor, and the coarse-graining factor, the last chosen against the coarse
-        // level's budget from the bodies and steps each factor would need.
+        // level's budget from the bodies and steps each factor would need to empty 80 % of the
+        // bed (a property of the scene, not of this run's bound, so every coarse run of a scene
+        // models the same particles).
         let sector_deg = level::sector_deg(num, level);
         let wedge = Wedge::from_degrees(sector_deg);
         if wedge.is_none() && sector_deg < 359.999 {
@@ -96,13 +98,13 @@ impl DemSetup {
         } * sector_fraction;
         let d1 = base.volume_equivalent_diameter();
         let cost_s = |f: f64| {
-            let t = level::expected_simulated_time(scene, f * d1, opts.until_fraction, opts.discharge_time_s);
+            let t = level::expected_simulated_time(scene, f * d1, level::BUDGET_FRACTION, None);
             bodies_at(f) * t / (dt1 * f) / level::body_steps_per_s(base.centres.len())
         };
         let f = level::coarse_grain(num, level, cost_s);
         if level == Resolution::Coarse && cost_s(f) > level::COARSE_BUDGET_S {
             warnings.push(format!(
-                "the coarse level's estimate is {:.0} s of one core, over its {:.0} s budget",
+                "the coarse level's estimate is {:.0} s of one core to discharge 80 %, over its {:.0} s budget",
                 cost_s(f),
                 level::COARSE_BUDGET_S
             ));
@@ -252,6 +254,18 @@ impl DemSetup {
         })
     }
 
+    /// The number of the wall's height bands for this particle size: two diameters each, 8 to 40
+    /// of them (the LIGGGHTS import bins its wall stresses into the same bands).
+    pub fn wall_band_count(&self, g: &crate::scene::Geometry) -> usize {
+        ((g.top_z() / (2.0 * self.particle_diameter_m)).round() as usize).clamp(8, 40)
+    }
+
+    /// The divisor the scene's shear moduli were divided by for this run (1 when the scene
+    /// states its own reduction).
+    pub fn moduli_divisor(&self, pm: &crate::scene::ParticleMaterial) -> f64 {
+        self.stiffness_reduction / pm.stiffness_reduction.max(1.0)
+    }
+
     /// A system filled with the scene's bodies at rest in the insertion volume.
     pub fn build_system(&mut self) -> ParticleSystem {
         let b = self.params.template.bounding_radius;
@@ -340,9 +354,7 @@ impl DemSolver {
         }
         let g = &scene.geometry;
         let mass_total = sys.pos.len() as f64 * setup.params.template.mass / setup.sector_fraction;
-        let d = setup.particle_diameter_m;
-        let n_bands = ((g.top_z() / (2.0 * d)).round() as usize).clamp(8, 40);
-        let bands = WallBands::new(g, n_bands, setup.sector_fraction);
+        let bands = WallBands::new(g, setup.wall_band_count(g), setup.sector_fraction);
         let (nr, nz) = velocity_grid_dims(scene);
         let sample_every = ((0.005 / setup.params.dt).round() as u64).max(1);
         let pour_time = (2.0 * (setup.insertion.z_hi - setup.insertion.z_lo) / GRAVITY).sqrt();

@@ -1,0 +1,206 @@
+//! Past one machine: `siloscope export liggghts` writes a scene as a LIGGGHTS-PUBLIC deck (MPI,
+//! the established engine for this contact model), and `siloscope import liggghts` reads what the
+//! deck made LIGGGHTS write back into siloscope's own `summary.json`, `wall_pressure.csv` and
+//! `discharge.csv`, so that the views, the bench and the sweep read it like one of their runs.
+
+pub mod deck;
+pub mod import;
+pub mod stl;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Args, Subcommand};
+use siloscope_solvers::engine::{
+    RunOptions, clear_run_outputs, discharge_csv, summary_json, wall_pressure_csv,
+};
+use siloscope_solvers::scene::Resolution;
+
+use crate::fail;
+use crate::run::{Overrides, scene_from};
+
+/// What `export` writes for.
+#[derive(Debug, Subcommand)]
+pub enum ExportTarget {
+    /// A LIGGGHTS-PUBLIC 3.8 input deck (`in.siloscope`) and ASCII STL walls that fill, settle and
+    /// discharge the scene with its particles and contact law; run it with `liggghts -in
+    /// in.siloscope` or `mpirun -np N liggghts -in in.siloscope` in that folder.
+    Liggghts(ExportArgs),
+}
+
+/// What `import` reads.
+#[derive(Debug, Subcommand)]
+pub enum ImportTarget {
+    /// The outputs of an exported deck's LIGGGHTS run, written as siloscope's own run files.
+    Liggghts(ImportArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
+    #[arg(long, short, default_value = "classroom")]
+    pub preset: String,
+    /// The particle level whose model the deck runs (its coarse-graining and stiffness; always the
+    /// full circle).
+    #[arg(long, value_enum)]
+    pub resolution: Option<Resolution>,
+    /// Coarse-graining factor, ≥ 1 (overrides the level's; the scene's
+    /// `numerics.coarse_grain_factor`).
+    #[arg(long)]
+    pub cg: Option<f64>,
+    /// Simulated time from the insertion to the opening of the gate, s (default: the pour and
+    /// settling as siloscope estimates them).
+    #[arg(long)]
+    pub settle_s: Option<f64>,
+    /// Simulated discharge time, s (default: 1.5 × the time Beverloo's rate takes to empty the bed).
+    #[arg(long)]
+    pub discharge_s: Option<f64>,
+    /// A scene field set as a scene file would, PATH=VALUE (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Output folder for the deck (created if needed).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct ImportArgs {
+    /// The folder the deck ran in.
+    pub dir: PathBuf,
+    /// The scene the deck was exported from (a preset name or a scene TOML file).
+    #[arg(long, short)]
+    pub preset: String,
+    /// A scene field set as at the export, PATH=VALUE (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Output folder for summary.json, wall_pressure.csv and discharge.csv.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+fn positive(name: &str, v: Option<f64>) -> Result<(), String> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => {
+            Err(format!("{name}: must be a positive number of seconds, got {x}"))
+        }
+        _ => Ok(()),
+    }
+}
+
+fn write_all(dir: &Path, files: &[(String, String)]) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir.join("post"))?;
+    for (name, text) in files {
+        let part = dir.join(format!("{name}.part"));
+        std::fs::write(&part, text)?;
+        std::fs::rename(part, dir.join(name))?;
+    }
+    Ok(())
+}
+
+/// `siloscope export liggghts`.
+pub fn export(target: &ExportTarget) -> ExitCode {
+    let ExportTarget::Liggghts(a) = target;
+    let mut sets = a.set.clone();
+    if let Some(f) = a.cg {
+        if !(f.is_finite() && (1.0..=100.0).contains(&f)) {
+            return fail(format!("--cg: must lie in [1, 100], got {f}"));
+        }
+        sets.push(format!("numerics.coarse_grain_factor={f}"));
+    }
+    if let Err(e) = positive("--settle-s", a.settle_s).and(positive("--discharge-s", a.discharge_s)) {
+        return fail(e);
+    }
+    let scene =
+        match scene_from(&a.preset, &sets, Overrides { resolution: a.resolution, ..Overrides::default() }) {
+            Ok(s) => s,
+            Err(e) => return fail(e),
+        };
+    if scene.particles.is_none() {
+        return fail(format!(
+            "{}: the scene has no [particles] section: nothing for LIGGGHTS to run",
+            scene.name
+        ));
+    }
+    let opts = RunOptions { resolution: a.resolution, until_fraction: 1.0, discharge_time_s: None };
+    let mut export = match deck::export(&scene, &opts, None) {
+        Ok(e) => e,
+        Err(e) => return fail(e),
+    };
+    if a.settle_s.is_some() || a.discharge_s.is_some() {
+        let d = &export.meta;
+        let stages = deck::Stages {
+            settle_s: a.settle_s.unwrap_or(d.gate_open_s - d.dt_s),
+            discharge_s: a.discharge_s.unwrap_or(d.discharge_s),
+            dump_every_s: 0.05,
+        };
+        export = match deck::export(&scene, &opts, Some(stages)) {
+            Ok(e) => e,
+            Err(e) => return fail(e),
+        };
+    }
+    let mut files = export.files;
+    match serde_json::to_string_pretty(&export.meta) {
+        Ok(t) => files.push((deck::META.to_string(), t)),
+        Err(e) => return fail(format!("cannot write {}: {e}", deck::META)),
+    }
+    if let Err(e) = write_all(&a.out, &files) {
+        return fail(format!("{}: {e}", a.out.display()));
+    }
+    println!(
+        "wrote {} ({} bodies, dt {:.3e} s, gate at {:.3} s, {:.2} s of discharge) and {} wall meshes into {}\nrun: cd {} && liggghts -in {}",
+        deck::DECK,
+        export.meta.bodies,
+        export.meta.dt_s,
+        export.meta.gate_open_s,
+        export.meta.discharge_s,
+        files.iter().filter(|f| f.0.ends_with(".stl")).count(),
+        a.out.display(),
+        a.out.display(),
+        deck::DECK
+    );
+    ExitCode::SUCCESS
+}
+
+/// `siloscope import liggghts`.
+pub fn import(target: &ImportTarget) -> ExitCode {
+    let ImportTarget::Liggghts(a) = target;
+    let scene = match scene_from(&a.preset, &a.set, Overrides::default()) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let (snap, meta) = match import::read_run(&a.dir, &scene) {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    let mut summary = summary_json(&scene, &snap, None);
+    summary["solver"] = "liggghts".into();
+    summary["source"] = serde_json::json!({
+        "deck": a.dir.display().to_string(),
+        "exported_by": format!("siloscope {}", meta.siloscope_version),
+        "differences": meta.differences,
+    });
+    let files = [
+        ("wall_pressure.csv".to_string(), wall_pressure_csv(&scene, &snap)),
+        ("discharge.csv".to_string(), discharge_csv(&snap)),
+        ("summary.json".to_string(), serde_json::to_string_pretty(&summary).unwrap_or_default()),
+    ];
+    let written = clear_run_outputs(&a.out).and_then(|_| {
+        for (name, text) in &files {
+            let part = a.out.join(format!("{name}.part"));
+            std::fs::write(&part, text)?;
+            std::fs::rename(part, a.out.join(name))?;
+        }
+        Ok(())
+    });
+    if let Err(e) = written {
+        return fail(format!("{}: {e}", a.out.display()));
+    }
+    println!(
+        "read the LIGGGHTS run ({:.2} s simulated, {:.1} % out, rate {}) into {}",
+        snap.time_s,
+        100.0 * snap.discharged_fraction,
+        summary["discharge_rate_kg_s"].as_f64().map_or("—".to_string(), |r| format!("{r:.4} kg/s")),
+        a.out.display()
+    );
+    ExitCode::SUCCESS
+}
