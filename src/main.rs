@@ -8,6 +8,7 @@ mod plot;
 mod run;
 mod sweep;
 mod validate;
+mod vtk;
 
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -126,6 +127,11 @@ pub struct RunArgs {
     /// e.g. bulk.wall_friction_discharge=0.6, geometry.bottom.outlet_diameter_m=0.08).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
+    /// Write the run's field for ParaView every S s of simulated time: OUT/vtk/run.pvd over
+    /// frame_NNNNN.vtu (DEM spheres with velocity, radius and body id; the FEM mesh with stress,
+    /// pressure, plastic strain, density and velocity) and walls.vtu.
+    #[arg(long, value_name = "S", value_parser = parse_seconds)]
+    pub vtk_every: Option<f64>,
     /// Output folder (created if needed).
     #[arg(long)]
     pub out: std::path::PathBuf,
@@ -229,7 +235,7 @@ pub fn drive(
         Err(e) => return (fail(format!("--rung {}: {e}", args.rung.name())), None),
     };
     catch_interrupts();
-    match run::run_to_end(&scene, args.rung, solver, &opts, &args.out, &STOP) {
+    match run::run_to_end(&scene, args.rung, solver, &opts, &args.out, args.vtk_every, &STOP) {
         Ok((end, snap)) => {
             let code = match end {
                 run::RunEnd::Finished => ExitCode::SUCCESS,

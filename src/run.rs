@@ -9,6 +9,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, Solver, clear_run_outputs, write_run_outputs};
+
+use crate::vtk::VtkSeries;
 use siloscope_solvers::scene::{
     FemOutlet, Resolution, Scene, SceneError, resolve_preset, set_scene_field, validate_scene,
 };
@@ -120,6 +122,7 @@ pub fn run_to_end(
     mut solver: Box<dyn Solver>,
     opts: &RunOptions,
     out: &Path,
+    vtk_every: Option<f64>,
     stop: &AtomicBool,
 ) -> Result<(RunEnd, Snapshot), String> {
     // an earlier run's files go before this one starts: killed midway, it leaves no summary
@@ -136,9 +139,13 @@ pub fn run_to_end(
     } else {
         None
     };
+    let mut vtk = vtk_every.map(|every| VtkSeries::new(out, every, scene)).transpose()?;
     let start = Instant::now();
     let mut last_line = Instant::now();
     while !solver.finished() && !stop.load(Ordering::SeqCst) {
+        if let Some(series) = vtk.as_mut() {
+            series.offer(solver.snapshot().time_s, solver.as_ref())?;
+        }
         solver.advance(Duration::from_millis(100));
         if let Some(bar) = &bar {
             let s = solver.snapshot();
@@ -155,6 +162,7 @@ pub fn run_to_end(
     }
     let snap = solver.snapshot();
     let interrupted = !solver.finished();
+    let frames = vtk.map(|series| series.finish(solver.as_ref())).transpose()?;
     write_run_outputs(out, scene, &snap, interrupted.then_some("interrupted"))
         .map_err(|e| format!("{}: cannot write outputs: {e}", out.display()))?;
     eprintln!(
@@ -168,6 +176,9 @@ pub fn run_to_end(
         if interrupted { "interrupted, wrote what was computed to" } else { "wrote" },
         out.display()
     );
+    if let Some(n) = frames {
+        eprintln!("{n} VTK frames: {}", out.join(crate::vtk::VTK_DIR).join("run.pvd").display());
+    }
     for w in &snap.warnings {
         eprintln!("warning: {w}");
     }

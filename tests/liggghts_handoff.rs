@@ -13,43 +13,7 @@ use common::{fresh_dir, read_json, siloscope};
 /// A hopper silo of 60 mm with a 24 mm outlet and a shallow fill, about a thousand bodies of
 /// 4 mm: seconds of LIGGGHTS.
 fn small_scene(shape: &str) -> String {
-    format!(
-        r#"name = "small-handoff-silo"
-description = "test"
-[geometry]
-radius_m = 0.03
-cylinder_height_m = 0.04
-fill_height_m = 0.012
-bottom = {{ kind = "hopper", half_angle_deg = 30.0, outlet_diameter_m = 0.024 }}
-[bulk]
-density_kg_m3 = 1500.0
-youngs_modulus_pa = 5.0e6
-poisson_ratio = 0.3
-friction_angle_deg = 30.0
-wall_friction_filling = 0.3
-wall_friction_discharge = 0.3
-grain_diameter_m = 0.004
-[particles]
-shape = {shape}
-density_kg_m3 = 2500.0
-shear_modulus_pa = 2.0e6
-poisson_ratio = 0.3
-wall_shear_modulus_pa = 2.0e6
-wall_poisson_ratio = 0.3
-stiffness_reduction = 1000.0
-particle_particle = {{ restitution = 0.5, sliding_friction = 0.5, rolling_friction = 0.02 }}
-particle_wall = {{ restitution = 0.5, sliding_friction = 0.4, rolling_friction = 0.02 }}
-[[levels]]
-name = "T1"
-z_m = 0.031
-[[levels]]
-name = "C1"
-z_m = 0.04
-[numerics]
-coarse_grain_factor = 1.0
-seed = 7
-"#
-    )
+    common::small_particle_silo(0.03, 0.04, 0.012, 0.024, shape)
 }
 
 fn liggghts_present() -> bool {

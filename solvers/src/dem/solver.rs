@@ -7,7 +7,7 @@ use super::clump::BodyTemplate;
 use super::contact::{ContactLaw, hertz_contact_time, rayleigh_time};
 use super::filling::{InsertionVolume, random_packing};
 use super::level;
-use super::math::{Quat, V3, V3Ext};
+use super::math::{Quat, QuatExt, V3, V3Ext};
 use super::system::{OverlapStats, ParticleSystem, SystemParams, Wedge};
 use super::walls::{WallKind, WallSegment, blocked_by_insert};
 use crate::analytic::AnalyticModel;
@@ -726,5 +726,36 @@ impl Solver for DemSolver {
 
     fn finished(&self) -> bool {
         self.finished
+    }
+
+    /// Every sphere of every body in the modelled sector (a wedge's bodies only): its centre, its
+    /// radius, its body's velocity (m/s) and id.
+    fn field(&self) -> Option<crate::engine::field::FieldFrame> {
+        use crate::engine::field::{FieldArray, FieldCells, FieldFrame};
+        let t = &self.setup.params.template;
+        let s = &self.sys;
+        let bodies: Vec<usize> = (0..s.pos.len()).filter(|&i| s.active[i]).collect();
+        let mut points = Vec::with_capacity(bodies.len() * t.centres.len());
+        let (mut vel, mut radius, mut id) = (Vec::new(), Vec::new(), Vec::new());
+        for &i in &bodies {
+            for (c, r) in t.centres.iter().zip(&t.radii) {
+                let p = s.pos[i] + s.quat[i].rotate(*c);
+                points.push([p.x, p.y, p.z]);
+                vel.extend([s.vel[i].x, s.vel[i].y, s.vel[i].z]);
+                radius.push(*r);
+                id.push(s.id[i] as f64);
+            }
+        }
+        Some(FieldFrame {
+            time_s: s.time,
+            points,
+            cells: FieldCells::Points,
+            point_data: vec![
+                FieldArray { name: "velocity", components: 3, values: vel },
+                FieldArray { name: "radius", components: 1, values: radius },
+                FieldArray { name: "body_id", components: 1, values: id },
+            ],
+            cell_data: vec![],
+        })
     }
 }

@@ -6,6 +6,7 @@ mod analytic_solver;
 #[allow(clippy::module_inception)]
 mod engine;
 mod factory;
+pub mod field;
 mod figures;
 pub mod insert_edit;
 mod output;

@@ -12,6 +12,11 @@ pub trait Solver: Send {
     fn snapshot(&self) -> Snapshot;
     /// True once the run has reached its end; `advance` then does nothing.
     fn finished(&self) -> bool;
+    /// The full state as a field (points, cells, quantities) for a viewer; `None` for a rung
+    /// without one (the analytic rung).
+    fn field(&self) -> Option<super::field::FieldFrame> {
+        None
+    }
 }
 
 /// How far and how finely to run a simulated rung.

@@ -707,4 +707,8 @@ impl Solver for FemSolver {
     fn finished(&self) -> bool {
         matches!(self.phase, Phase::Done)
     }
+
+    fn field(&self) -> Option<crate::engine::field::FieldFrame> {
+        Some(self.field_frame())
+    }
 }

@@ -154,6 +154,41 @@ impl FemSolver {
         }
     }
 
+    /// The mesh as a field: the nodes in the (r, z) half-plane with their velocity, the active
+    /// elements with their stress (σ_rr, σ_zz, σ_θθ, σ_rz, Pa, tension positive), pressure
+    /// (−trace / 3, Pa, compression positive), equivalent plastic strain and density (kg/m³).
+    pub(super) fn field_frame(&self) -> crate::engine::field::FieldFrame {
+        use crate::engine::field::{FieldArray, FieldCells, FieldFrame};
+        let live: Vec<usize> = (0..self.quads.len()).filter(|&e| self.active[e]).collect();
+        let quads = live.iter().map(|&e| self.quads[e].map(|n| n as u32)).collect();
+        let per_cell = |name, components, f: &dyn Fn(usize) -> Vec<f64>| FieldArray {
+            name,
+            components,
+            values: live.iter().flat_map(|&e| f(e)).collect(),
+        };
+        FieldFrame {
+            time_s: self.t,
+            points: self.x.iter().map(|p| [p[0], 0.0, p[1]]).collect(),
+            cells: FieldCells::Quads(quads),
+            point_data: vec![FieldArray {
+                name: "velocity",
+                components: 3,
+                values: self.v.iter().flat_map(|v| [v[0], 0.0, v[1]]).collect(),
+            }],
+            cell_data: vec![
+                per_cell("stress", 4, &|e| self.stress[e].to_vec()),
+                per_cell("pressure", 1, &|e| {
+                    let s = self.stress[e];
+                    vec![-(s[0] + s[1] + s[2]) / 3.0]
+                }),
+                per_cell("plastic_strain", 1, &|e| vec![self.eps_p[e]]),
+                per_cell("density", 1, &|e| {
+                    vec![self.emass[e] / ale::element_volume(&self.mesh, &self.x, e).max(1e-300)]
+                }),
+            ],
+        }
+    }
+
     /// The rung's state as the front ends and the probes read it.
     pub(super) fn build_snapshot(&self) -> Snapshot {
         let mut s = Snapshot::empty(Rung::Fem, &self.scene.name);
