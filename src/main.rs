@@ -15,7 +15,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Args, Parser, Subcommand};
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, Solver, make_solver};
+use siloscope_solvers::engine::{RunCurves, RunOptions, Rung, Snapshot, Solver, make_solver};
 use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, preset_names, resolve_preset};
 use siloscope_ui::tui::{
     HeadlessOptions, TerminalError, TerminalOptions, no_tty_reason, run_headless, run_terminal,
@@ -266,6 +266,17 @@ struct Start {
         default_value = "analytic"
     )]
     rung: Rung,
+    /// A finished run's folder (siloscope's `run`, or a LIGGGHTS run from `import liggghts`) whose
+    /// filling and discharge pressure and mass out are drawn beside the live run.
+    #[arg(long, value_name = "DIR")]
+    reference: Option<std::path::PathBuf>,
+}
+
+impl Start {
+    /// The reference run's curves, read once; a one-line error names the file.
+    fn reference_curves(&self) -> Result<Option<RunCurves>, String> {
+        self.reference.as_deref().map(RunCurves::read).transpose().map_err(|e| format!("--reference {e}"))
+    }
 }
 
 #[derive(Debug, Clone, Args)]
@@ -292,7 +303,7 @@ struct TuiArgs {
 impl Default for TuiArgs {
     fn default() -> Self {
         TuiArgs {
-            start: Start { preset: "classroom".into(), rung: Rung::Analytic },
+            start: Start { preset: "classroom".into(), rung: Rung::Analytic, reference: None },
             headless: false,
             frames: 1,
             size: (120, 40),
@@ -313,7 +324,12 @@ fn parse_size(text: &str) -> Result<(u16, u16), String> {
 }
 
 fn headless(args: &TuiArgs, frames: usize) -> ExitCode {
+    let reference = match args.start.reference_curves() {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
     let opts = HeadlessOptions {
+        reference,
         frames,
         size: args.size,
         preset: args.start.preset.clone(),
@@ -353,7 +369,15 @@ fn tui(args: &TuiArgs) -> ExitCode {
         );
         return headless(args, 1);
     }
-    match run_terminal(&TerminalOptions { preset: args.start.preset.clone(), rung: args.start.rung }) {
+    let reference = match args.start.reference_curves() {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    match run_terminal(&TerminalOptions {
+        preset: args.start.preset.clone(),
+        rung: args.start.rung,
+        reference,
+    }) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e @ TerminalError::Setup(_)) => {
             println!("siloscope: {e}; printing one headless frame instead");
@@ -386,8 +410,12 @@ fn analytic(preset: &str, json: bool, grid: usize) -> ExitCode {
 }
 
 #[cfg(feature = "gui")]
-fn gui(preset: &str, solver: Rung) -> ExitCode {
-    let opts = siloscope_ui::gui::WindowOptions { preset: preset.to_string(), rung: solver };
+fn gui(start: &Start) -> ExitCode {
+    let reference = match start.reference_curves() {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    let opts = siloscope_ui::gui::WindowOptions { preset: start.preset.clone(), rung: start.rung, reference };
     match siloscope_ui::gui::run_window(&opts) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => fail(e),
@@ -395,7 +423,7 @@ fn gui(preset: &str, solver: Rung) -> ExitCode {
 }
 
 #[cfg(not(feature = "gui"))]
-fn gui(_preset: &str, _solver: Rung) -> ExitCode {
+fn gui(_start: &Start) -> ExitCode {
     fail(
         "gui: this siloscope was built without the window; build it with `cargo run --release --features gui -- gui`",
     )
@@ -421,7 +449,7 @@ fn main() -> ExitCode {
         Some(Command::Validate(args)) => validate::validate(&args),
         Some(Command::Export { target }) => liggghts::export(&target),
         Some(Command::Import { target }) => liggghts::import(&target),
-        Some(Command::Gui(s)) => gui(&s.preset, s.rung),
+        Some(Command::Gui(s)) => gui(&s),
         Some(Command::Bench { quick, only, out }) => {
             catch_interrupts();
             match bench::bench(quick, only.as_deref(), &out) {

@@ -186,3 +186,24 @@ fn a_rendered_frame_shows_the_silo_and_the_plots() {
         img.save(std::path::Path::new(&dir).join("gui-test-frame.png")).unwrap();
     }
 }
+
+/// A reference run (`--reference`, here an imported LIGGGHTS run) adds its filling and discharge
+/// profiles to the pressure plot, in kPa against m as the live curves, under LIGGGHTS' name.
+#[test]
+fn a_reference_run_adds_its_profiles_to_the_pressure_plot() {
+    use siloscope_solvers::engine::{RunCurves, WallProfile, WallSample};
+    let mut h = window("classroom", Rung::Analytic);
+    let profile =
+        |p: f64| WallProfile { samples: vec![WallSample { z_m: 0.2, p_normal_pa: p, p_shear_pa: 0.0 }] };
+    h.state_mut().model.reference = Some(RunCurves {
+        solver: "liggghts".into(),
+        filling: profile(1500.0),
+        discharge: profile(2500.0),
+        mass_out: vec![(0.0, 0.0), (1.0, 1.2)],
+    });
+    h.run_steps(2);
+    let curves = pressure_curves(&h.state().model);
+    let find = |n: &str| curves.iter().find(|c| c.0 == n).map(|c| c.2.clone());
+    assert_eq!(find("LIGGGHTS filling"), Some(vec![[1.5, 0.2]]));
+    assert_eq!(find("LIGGGHTS discharge (average)"), Some(vec![[2.5, 0.2]]));
+}

@@ -10,6 +10,7 @@ pub mod field;
 mod figures;
 pub mod insert_edit;
 mod output;
+mod run_files;
 mod snapshot;
 mod solver;
 
@@ -21,6 +22,7 @@ pub use output::{
     RUN_OUTPUT_FILES, clear_run_outputs, discharge_csv, normal_pressure_at, summary_json, tracers_csv,
     wall_pressure_csv, write_run_outputs,
 };
+pub use run_files::RunCurves;
 pub use snapshot::{
     EndReason, Material, ParticleDot, RateBasis, Rung, Snapshot, Stage, TracerDot, VelocityGrid, WallProfile,
     WallSample,

@@ -26,6 +26,8 @@ pub struct WindowOptions {
     /// Preset name or scene TOML path.
     pub preset: String,
     pub rung: Rung,
+    /// Another run's curves to draw beside the live one.
+    pub reference: Option<siloscope_solvers::engine::RunCurves>,
 }
 
 /// Opens the window and runs it until it is closed; a one-line error when the scene cannot load or
@@ -33,6 +35,7 @@ pub struct WindowOptions {
 pub fn run_window(opts: &WindowOptions) -> Result<(), String> {
     let scene = siloscope_solvers::scene::resolve_preset(&opts.preset).map_err(|e| e.to_string())?;
     let rung = opts.rung;
+    let reference = opts.reference.clone();
     let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
@@ -44,7 +47,9 @@ pub fn run_window(opts: &WindowOptions) -> Result<(), String> {
         "siloscope",
         native,
         Box::new(move |_cc| {
-            Ok(Box::new(Window(GuiApp::new(scene, rung), FrameStats::default())) as Box<dyn eframe::App>)
+            let mut app = GuiApp::new(scene, rung);
+            app.model.reference = reference;
+            Ok(Box::new(Window(app, FrameStats::default())) as Box<dyn eframe::App>)
         }),
     )
     .map_err(|e| format!("cannot open the window: {e}"))

@@ -41,6 +41,16 @@ pub fn pressure_curves(model: &App) -> Vec<(&'static str, egui::Color32, Vec<[f6
         }
         v.push(("simulated now", theme::SIM_NOW, profile_points(&s.wall_now, false)));
     }
+    if let Some(r) = &model.reference {
+        let liggghts = r.solver == "liggghts";
+        let (fill, avg) = if liggghts {
+            ("LIGGGHTS filling", "LIGGGHTS discharge (average)")
+        } else {
+            ("reference filling", "reference discharge (average)")
+        };
+        v.push((fill, theme::REFERENCE.gamma_multiply(0.6), profile_points(&r.filling, false)));
+        v.push((avg, theme::REFERENCE, profile_points(&r.discharge, false)));
+    }
     v
 }
 
@@ -108,6 +118,11 @@ pub fn live(ui: &mut egui::Ui, model: &App) {
             );
             if !series.is_empty() {
                 plot.line(Line::new("simulated", PlotPoints::from(series)).color(theme::SIM_NOW).width(2.0));
+            }
+            if let Some(r) = &model.reference {
+                let pts: Vec<[f64; 2]> = r.mass_out.iter().map(|&(t, m)| [t, m]).collect();
+                let name = if r.solver == "liggghts" { "LIGGGHTS" } else { "reference" };
+                plot.line(Line::new(name, PlotPoints::from(pts)).color(theme::REFERENCE).width(2.0));
             }
         });
 }

@@ -11,6 +11,8 @@ pub const SIM_NOW: Color32 = Color32::from_rgb(230, 180, 0);
 pub const SIM_AVG: Color32 = Color32::from_rgb(40, 160, 60);
 pub const SIM_FILL: Color32 = Color32::from_rgb(140, 140, 140);
 pub const BEVERLOO: Color32 = EN_FILL;
+/// Another run's curves drawn beside the live one (`--reference`, e.g. a LIGGGHTS run).
+pub const REFERENCE: Color32 = Color32::from_rgb(240, 110, 90);
 pub const WALL: Color32 = Color32::from_rgb(120, 120, 130);
 pub const OUTLET: Color32 = Color32::from_rgb(220, 40, 40);
 pub const INSERT: Color32 = Color32::from_rgb(200, 60, 200);

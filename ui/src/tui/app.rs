@@ -11,7 +11,7 @@ use ratatui::crossterm::event::{
 };
 use ratatui::layout::{Position, Rect};
 use siloscope_solvers::engine::{
-    Command, Engine, EngineConfig, Factory, Rung, Update, insert_edit, make_solver,
+    Command, Engine, EngineConfig, Factory, RunCurves, Rung, Update, insert_edit, make_solver,
 };
 use siloscope_solvers::scene::{Insert, Scene, preset_names, resolve_preset};
 
@@ -55,6 +55,9 @@ pub struct App {
     pub update: Option<Update>,
     /// How fast the run shown advances (simulated s per wall s), from the engine's updates.
     pub pace: Pace,
+    /// Another run's curves drawn beside the live run (`--reference DIR`: a run folder, e.g. a
+    /// LIGGGHTS run brought in by `import liggghts`).
+    pub reference: Option<RunCurves>,
     pub overlay: Overlay,
     /// A line for the status bar from the UI itself (e.g. why a key did nothing).
     pub note: Option<String>,
@@ -88,6 +91,7 @@ impl App {
             remembered_insert: None,
             update: None,
             pace: Pace::default(),
+            reference: None,
             overlay: Overlay::None,
             note: None,
             size: (80, 24),

@@ -11,7 +11,10 @@ use siloscope_solvers::engine::{Rung, Stage, WallProfile};
 
 use super::app::App;
 
-use super::theme::{BEVERLOO, EN_DISCHARGE, EN_FILL, JANSSEN, KINEMATIC, SIM_AVG, SIM_FILL, SIM_NOW};
+use super::theme::{
+    BEVERLOO, EN_DISCHARGE, EN_FILL, JANSSEN, KINEMATIC, REFERENCE, REFERENCE_FILL, SIM_AVG, SIM_FILL,
+    SIM_NOW,
+};
 
 /// A named, coloured curve of (x, y) points.
 type Curve<'a> = (&'static str, &'a [(f64, f64)], Color);
@@ -64,7 +67,19 @@ pub fn draw_pressure(frame: &mut Frame, area: Rect, app: &App) {
         .max(1e-3)
         * 1.05;
     let z_max = app.scene.geometry.top_z();
-    let all: [Curve; 7] = [
+    let (ref_fill, ref_avg) = app
+        .reference
+        .as_ref()
+        .map(|r| (profile_kpa(&r.filling), profile_kpa(&r.discharge)))
+        .unwrap_or_default();
+    let liggghts = app.reference.as_ref().is_some_and(|r| r.solver == "liggghts");
+    let ref_names = if liggghts { ("LIGGGHTS fill", "LIGGGHTS avg") } else { ("ref fill", "ref avg") };
+    let p_max = [&ref_fill, &ref_avg]
+        .iter()
+        .flat_map(|v| v.iter().map(|p| p.0))
+        .filter(|p| p.is_finite())
+        .fold(p_max, f64::max);
+    let all: [Curve; 9] = [
         ("Janssen", &c.janssen, JANSSEN),
         ("EN fill", &c.en_fill, EN_FILL),
         ("EN disch", &c.en_discharge, EN_DISCHARGE),
@@ -72,6 +87,8 @@ pub fn draw_pressure(frame: &mut Frame, area: Rect, app: &App) {
         ("sim fill", &kept, SIM_FILL),
         ("sim avg", &avg, SIM_AVG),
         ("sim now", &now, SIM_NOW),
+        (ref_names.0, &ref_fill, REFERENCE_FILL),
+        (ref_names.1, &ref_avg, REFERENCE),
     ];
     let datasets: Vec<Dataset> = all
         .iter()
@@ -117,6 +134,7 @@ pub fn draw_discharge(frame: &mut Frame, area: Rect, app: &App) {
         .filter(|u| u.rung != Rung::Analytic)
         .map(|u| u.snapshot.discharge_series.clone())
         .unwrap_or_default();
+    let reference = app.reference.as_ref().map(|r| r.mass_out.clone()).unwrap_or_default();
     let t_max = series.last().map_or(0.0, |p| p.0).max(c.t_empty_s).max(1e-3);
     let m_max = series.iter().map(|p| p.1).fold(c.mass_total_kg, f64::max).max(1e-6) * 1.05;
     let beverloo = [(0.0, 0.0), (c.t_empty_s, c.mass_total_kg)];
@@ -139,6 +157,18 @@ pub fn draw_discharge(frame: &mut Frame, area: Rect, app: &App) {
                 .data(&series),
         );
         shown.push(("sim", SIM_NOW));
+    }
+    if let Some(r) = app.reference.as_ref().filter(|_| !reference.is_empty()) {
+        let name = if r.solver == "liggghts" { "LIGGGHTS" } else { "ref" };
+        datasets.push(
+            Dataset::default()
+                .name(name)
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(Style::new().fg(REFERENCE))
+                .data(&reference),
+        );
+        shown.push((name, REFERENCE));
     }
     let title = format!(" mass out · Beverloo {:.3} kg/s ", c.beverloo_kg_s);
     let block = Block::bordered().title(title).title_bottom(legend(&shown));

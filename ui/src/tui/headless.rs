@@ -23,6 +23,8 @@ pub struct HeadlessOptions {
     pub rung: Rung,
     /// Wall-clock time the simulation advances between two frames.
     pub frame_period: Duration,
+    /// Another run's curves to draw beside the live one.
+    pub reference: Option<siloscope_solvers::engine::RunCurves>,
 }
 
 /// Timings of a headless run.
@@ -61,6 +63,7 @@ pub fn run_headless(opts: &HeadlessOptions, out: &mut dyn Write) -> Result<Headl
     let t0 = Instant::now();
     let scene = resolve_preset(&opts.preset).map_err(|e| e.to_string())?;
     let mut app = App::new(scene, opts.rung);
+    app.reference = opts.reference.clone();
     app.size = opts.size;
     app.wait_for_engine(Duration::from_secs(2));
     let (w, h) = opts.size;

@@ -22,6 +22,8 @@ use super::draw::draw;
 pub struct TerminalOptions {
     pub preset: String,
     pub rung: Rung,
+    /// Another run's curves to draw beside the live one.
+    pub reference: Option<siloscope_solvers::engine::RunCurves>,
 }
 
 /// Time between two frames.
@@ -92,6 +94,7 @@ pub fn run_terminal(opts: &TerminalOptions) -> Result<(), TerminalError> {
     let _restore = Restore;
     let mut terminal = setup().map_err(TerminalError::Setup)?;
     let mut app = App::new(scene, opts.rung);
+    app.reference = opts.reference.clone();
     let result = event_loop(&mut terminal, &mut app);
     app.shutdown();
     result.map_err(TerminalError::Io)

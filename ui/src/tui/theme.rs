@@ -20,6 +20,10 @@ pub const SIM_AVG: Color = Color::Green;
 pub const SIM_FILL: Color = Color::Gray;
 /// Beverloo's discharge line.
 pub const BEVERLOO: Color = Color::Cyan;
+/// Another run's curves drawn beside the live one (`--reference`, e.g. a LIGGGHTS run).
+pub const REFERENCE: Color = Color::LightRed;
+/// The reference run's filling profile.
+pub const REFERENCE_FILL: Color = Color::Rgb(150, 80, 60);
 
 // the silo view
 /// The silo's walls and hopper.
