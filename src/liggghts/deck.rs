@@ -69,36 +69,15 @@ fn contact_model(rolling: RollingModel) -> &'static str {
     }
 }
 
-/// Writes the export of `scene` at the level of `opts` (the full circle: LIGGGHTS has no
-/// rotational periodicity, so a wedge's bodies are multiplied out to the whole silo).
-pub fn export(scene: &Scene, opts: &RunOptions, stages: Option<Stages>) -> Result<Export, String> {
-    let setup = DemSetup::from_scene(scene, opts)?;
-    let pm = scene.particles.as_ref().ok_or("the scene has no [particles] section")?;
-    let g = &scene.geometry;
-    let t = &setup.params.template;
-    let b = t.bounding_radius;
-    let bodies = (setup.count as f64 / setup.sector_fraction).round() as u64;
-    let divisor = setup.moduli_divisor(pm);
-    let (g_p, g_w) = (pm.shear_modulus_pa / divisor, pm.wall_shear_modulus_pa / divisor);
-    let e_p = 2.0 * g_p * (1.0 + pm.poisson_ratio);
-    let e_w = 2.0 * g_w * (1.0 + pm.wall_poisson_ratio);
-    let dt = setup.params.dt;
-    let stages = stages.unwrap_or_else(|| {
-        // the pour and settling as siloscope's budget estimates them, and the whole bed at
-        // Beverloo's rate with half as much again
-        let pour = level::expected_simulated_time(scene, setup.particle_diameter_m, 0.0, None);
-        let empty = level::expected_simulated_time(scene, setup.particle_diameter_m, 1.0, None) - pour;
-        Stages { settle_s: pour.max(0.5), discharge_s: 1.5 * empty, dump_every_s: 0.05 }
-    });
-    let model = contact_model(pm.rolling_model);
-    let pp = &pm.particle_particle;
-    let pw = &pm.particle_wall;
-    let ins = &setup.insertion;
-    let wall_top = g.top_z().max(ins.z_hi + 2.0 * b);
-    let catch_z = setup.params.catch_z;
-    let (box_r, box_lo, box_hi) = (g.radius_m + 0.01, catch_z - 0.05, wall_top + 0.01);
+/// The STL files of the walls (the gate is a primitive plane, not a mesh) and the catch disc, and
+/// the names of the meshes that carry wall stress (cylinder, hopper) and of those that do not.
+fn wall_meshes(
+    setup: &DemSetup,
+    g: &siloscope_solvers::scene::Geometry,
+    wall_top: f64,
+) -> (Vec<(String, String)>, Vec<String>, Vec<String>) {
+    let (b, catch_z) = (setup.params.template.bounding_radius, setup.params.catch_z);
     let band_h = g.top_z() / 40.0;
-
     let mut files = Vec::new();
     let mut stress_meshes = Vec::new();
     let mut plain_meshes = Vec::new();
@@ -125,6 +104,14 @@ pub fn export(scene: &Scene, opts: &RunOptions, stages: Option<Stages>) -> Resul
     let r_catch = 0.5 * g.outlet_diameter() + 4.0 * b;
     files.push(("catch.stl".into(), stl::revolve("catch", [0.0, catch_z], [r_catch, catch_z], 1)));
 
+    (files, stress_meshes, plain_meshes)
+}
+
+/// Each way the deck's run differs from siloscope's own run of the same level, one line each.
+fn differences(scene: &Scene, setup: &DemSetup, stages: &Stages, bodies: u64) -> Vec<String> {
+    let (g, t, ins, catch_z) =
+        (&scene.geometry, &setup.params.template, &setup.insertion, setup.params.catch_z);
+    let rolling = scene.particles.as_ref().map(|p| p.rolling_model).unwrap_or_default();
     let mut differences = vec![
         format!(
             "the full circle with {bodies} bodies: LIGGGHTS has no rotational periodicity{}",
@@ -155,7 +142,7 @@ pub fn export(scene: &Scene, opts: &RunOptions, stages: Option<Stages>) -> Resul
             t.volume
         ));
     }
-    if pm.rolling_model == RollingModel::Epsd {
+    if rolling == RollingModel::Epsd {
         differences.push(
             "EPSD rolling resistance as LIGGGHTS epsd2 (spring capped at μr R* Fn, no viscous term)".into(),
         );
@@ -166,6 +153,42 @@ pub fn export(scene: &Scene, opts: &RunOptions, stages: Option<Stages>) -> Resul
                 .into(),
         );
     }
+
+    differences
+}
+
+/// Writes the export of `scene` at the level of `opts` (the full circle: LIGGGHTS has no
+/// rotational periodicity, so a wedge's bodies are multiplied out to the whole silo). Long because
+/// it writes the deck's commands one by one in the deck's order, so that it reads as the deck does.
+pub fn export(scene: &Scene, opts: &RunOptions, stages: Option<Stages>) -> Result<Export, String> {
+    let setup = DemSetup::from_scene(scene, opts)?;
+    let pm = scene.particles.as_ref().ok_or("the scene has no [particles] section")?;
+    let g = &scene.geometry;
+    let t = &setup.params.template;
+    let b = t.bounding_radius;
+    let bodies = (setup.count as f64 / setup.sector_fraction).round() as u64;
+    let divisor = setup.moduli_divisor(pm);
+    let (g_p, g_w) = (pm.shear_modulus_pa / divisor, pm.wall_shear_modulus_pa / divisor);
+    let e_p = 2.0 * g_p * (1.0 + pm.poisson_ratio);
+    let e_w = 2.0 * g_w * (1.0 + pm.wall_poisson_ratio);
+    let dt = setup.params.dt;
+    let stages = stages.unwrap_or_else(|| {
+        // the pour and settling as siloscope's budget estimates them, and the whole bed at
+        // Beverloo's rate with half as much again
+        let pour = level::expected_simulated_time(scene, setup.particle_diameter_m, 0.0, None);
+        let empty = level::expected_simulated_time(scene, setup.particle_diameter_m, 1.0, None) - pour;
+        Stages { settle_s: pour.max(0.5), discharge_s: 1.5 * empty, dump_every_s: 0.05 }
+    });
+    let model = contact_model(pm.rolling_model);
+    let pp = &pm.particle_particle;
+    let pw = &pm.particle_wall;
+    let ins = &setup.insertion;
+    let wall_top = g.top_z().max(ins.z_hi + 2.0 * b);
+    let catch_z = setup.params.catch_z;
+    let (box_r, box_lo, box_hi) = (g.radius_m + 0.01, catch_z - 0.05, wall_top + 0.01);
+
+    let (mut files, stress_meshes, plain_meshes) = wall_meshes(&setup, g, wall_top);
+    let differences = differences(scene, &setup, &stages, bodies);
 
     let mut d = String::new();
     let w = &mut d;
