@@ -18,7 +18,7 @@ use crate::probes::{
     JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE, VelocityAccumulator, WallAverage, WallBands,
     WallHistory, flow_channel, steady_rate,
 };
-use crate::scene::{Bottom, GRAVITY, InsertKind, ParticleShape, Resolution, Scene};
+use crate::scene::{Bottom, GRAVITY, ParticleShape, Resolution, Scene};
 
 /// Requested time steps above this fraction of the Rayleigh time are clamped to it (published silo
 /// DEM uses 10–40 %, the León paper of docs/theory.md §5(c) 30 %; docs/numerics.md §2.3).
@@ -193,20 +193,20 @@ impl DemSetup {
         }
         walls.push(WallSegment::new(WallKind::Gate, [0.0, 0.0], [r_out, 0.0]));
         if let Some(ins) = &g.insert {
-            let rw = 0.5 * ins.diameter_m;
-            let apex = ins.height_m + rw * ins.top_angle_deg.to_radians().tan();
-            walls.push(WallSegment::new(WallKind::Insert, [0.0, apex], [rw, ins.height_m]));
-            match ins.kind {
-                InsertKind::InvertedCone => {
-                    walls.push(WallSegment::new(WallKind::Insert, [0.0, ins.height_m], [rw, ins.height_m]))
-                }
-                InsertKind::ConeTopTruncatedBottom => {
-                    let rb = 0.5 * ins.bottom_diameter_m.unwrap_or(0.0);
-                    let zb =
-                        ins.height_m - (rw - rb) * ins.bottom_angle_deg.unwrap_or(45.0).to_radians().tan();
-                    walls.push(WallSegment::new(WallKind::Insert, [rw, ins.height_m], [rb, zb]));
-                    if rb > 0.0 {
-                        walls.push(WallSegment::new(WallKind::Insert, [0.0, zb], [rb, zb]));
+            // the insert's outline (`scene::Insert`): the top cone, then its flat underside or the
+            // CTC insert's truncated lower cone and the flat below it
+            let (rw, h) = (ins.radius(), ins.height_m);
+            walls.push(WallSegment::new(WallKind::Insert, [0.0, ins.tip_z()], [rw, h]));
+            match ins.lower_cone() {
+                None => walls.push(WallSegment::new(WallKind::Insert, [0.0, h], [rw, h])),
+                Some(c) => {
+                    walls.push(WallSegment::new(WallKind::Insert, [rw, h], [c.radius_m, c.bottom_z]));
+                    if c.radius_m > 0.0 {
+                        walls.push(WallSegment::new(
+                            WallKind::Insert,
+                            [0.0, c.bottom_z],
+                            [c.radius_m, c.bottom_z],
+                        ));
                     }
                 }
             }
