@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
-use siloscope_solvers::dem::DemSetup;
-use siloscope_solvers::engine::{EndReason, RunOptions, Rung, Snapshot, Stage, WallProfile};
+use siloscope_solvers::dem::wall_band_count;
+use siloscope_solvers::engine::{EndReason, Rung, Snapshot, Stage, WallProfile};
 use siloscope_solvers::probes::{WallAverage, WallBands, WallHistory};
 use siloscope_solvers::scene::Scene;
 
@@ -178,9 +178,8 @@ pub fn read_run(dir: &Path, scene: &Scene) -> Result<(Snapshot, ExportMeta), Str
         .filter(|(t, _)| opened(*t))
         .map(|&(t, m)| (t - meta.gate_open_s, (m - m0).max(0.0)))
         .collect();
-    let setup_opts = RunOptions { resolution: None, until_fraction: 1.0, discharge_time_s: None };
-    let n_bands =
-        DemSetup::from_scene(scene, &setup_opts).map(|s| s.wall_band_count(&scene.geometry)).unwrap_or(20);
+    // the bands siloscope's DEM uses for the exported particles, over the full circle
+    let n_bands = wall_band_count(&scene.geometry, meta.body_diameter_m);
     let mut bands = WallBands::new(&scene.geometry, n_bands, 1.0);
     let post = dir.join("post");
     let mut dumps: Vec<(f64, std::path::PathBuf)> = std::fs::read_dir(&post)

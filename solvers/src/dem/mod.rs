@@ -23,4 +23,4 @@ pub mod solver;
 pub mod system;
 pub mod walls;
 
-pub use solver::{DemSetup, DemSolver};
+pub use solver::{DemSetup, DemSolver, wall_band_count};

@@ -32,6 +32,12 @@ pub const SETTLED_SPEED_RATIO: f64 = 0.01;
 /// ... for this long without a break, s.
 pub const SETTLED_FOR_S: f64 = 0.1;
 
+/// The number of the wall's height bands for particles of diameter `d` (m): two diameters each,
+/// 8 to 40 of them (the LIGGGHTS import bins its wall stresses into the same bands).
+pub fn wall_band_count(g: &crate::scene::Geometry, d: f64) -> usize {
+    ((g.top_z() / (2.0 * d)).round() as usize).clamp(8, 40)
+}
+
 /// The most bodies a DEM run may hold (about 1 GB with their contact lists); a scene that needs
 /// more is refused with its estimate.
 pub const MAX_BODIES: usize = 2_000_000;
@@ -254,10 +260,9 @@ impl DemSetup {
         })
     }
 
-    /// The number of the wall's height bands for this particle size: two diameters each, 8 to 40
-    /// of them (the LIGGGHTS import bins its wall stresses into the same bands).
+    /// The number of the wall's height bands for this run's particles ([`wall_band_count`]).
     pub fn wall_band_count(&self, g: &crate::scene::Geometry) -> usize {
-        ((g.top_z() / (2.0 * self.particle_diameter_m)).round() as usize).clamp(8, 40)
+        wall_band_count(g, self.particle_diameter_m)
     }
 
     /// The divisor the scene's shear moduli were divided by for this run (1 when the scene
