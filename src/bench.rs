@@ -523,9 +523,7 @@ pub fn bench(quick: bool, only: Option<&str>, out: &Path) -> Result<(), String> 
         );
     }
     let csv_path = out.join("bench.csv");
-    let part = out.join("bench.csv.part");
-    std::fs::write(&part, bench_csv(&rows, &machine)?)
-        .and_then(|_| std::fs::rename(&part, &csv_path))
+    siloscope_solvers::engine::write_atomically(out, "bench.csv", &bench_csv(&rows, &machine)?)
         .map_err(|e| format!("{}: {e}", csv_path.display()))?;
     plot(&rows, out)?;
     eprintln!("wrote {}, bench.svg and bench.png", csv_path.display());

@@ -12,7 +12,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
 use siloscope_solvers::engine::{
-    RunOptions, clear_run_outputs, discharge_csv, summary_json, wall_pressure_csv,
+    RunOptions, clear_run_outputs, discharge_csv, summary_json, wall_pressure_csv, write_atomically,
 };
 use siloscope_solvers::scene::Resolution;
 
@@ -89,12 +89,7 @@ fn positive(name: &str, v: Option<f64>) -> Result<(), String> {
 
 fn write_all(dir: &Path, files: &[(String, String)]) -> std::io::Result<()> {
     std::fs::create_dir_all(dir.join("post"))?;
-    for (name, text) in files {
-        let part = dir.join(format!("{name}.part"));
-        std::fs::write(&part, text)?;
-        std::fs::rename(part, dir.join(name))?;
-    }
-    Ok(())
+    files.iter().try_for_each(|(name, text)| write_atomically(dir, name, text))
 }
 
 /// `siloscope export liggghts`.
@@ -184,14 +179,8 @@ pub fn import(target: &ImportTarget) -> ExitCode {
         ("discharge.csv".to_string(), discharge_csv(&snap)),
         ("summary.json".to_string(), serde_json::to_string_pretty(&summary).unwrap_or_default()),
     ];
-    let written = clear_run_outputs(&a.out).and_then(|_| {
-        for (name, text) in &files {
-            let part = a.out.join(format!("{name}.part"));
-            std::fs::write(&part, text)?;
-            std::fs::rename(part, a.out.join(name))?;
-        }
-        Ok(())
-    });
+    let written = clear_run_outputs(&a.out)
+        .and_then(|_| files.iter().try_for_each(|(name, text)| write_atomically(&a.out, name, text)));
     if let Err(e) = written {
         return fail(format!("{}: {e}", a.out.display()));
     }

@@ -20,7 +20,7 @@ pub use factory::make_solver;
 pub use figures::{FlowChannelHeight, LevelFigures, PeakRatio, RunFigures};
 pub use output::{
     RUN_OUTPUT_FILES, clear_run_outputs, discharge_csv, normal_pressure_at, summary_json, tracers_csv,
-    wall_pressure_csv, write_run_outputs,
+    wall_pressure_csv, write_atomically, write_run_outputs,
 };
 pub use run_files::RunCurves;
 pub use snapshot::{

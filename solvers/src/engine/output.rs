@@ -159,6 +159,14 @@ pub fn tracers_csv(snap: &Snapshot) -> String {
 /// The files a run writes into its folder, `summary.json` last.
 pub const RUN_OUTPUT_FILES: [&str; 4] = ["wall_pressure.csv", "discharge.csv", "tracers.csv", "summary.json"];
 
+/// Writes `text` to `dir/name` atomically: into `name.part` first, then renamed, so a reader (or a
+/// killed writer) never leaves a half-written file under the real name.
+pub fn write_atomically(dir: &Path, name: &str, text: &str) -> std::io::Result<()> {
+    let part = dir.join(format!("{name}.part"));
+    std::fs::write(&part, text)?;
+    std::fs::rename(part, dir.join(name))
+}
+
 /// Empties `dir` of an earlier run's outputs (and of any `.part` files a killed run left), the
 /// summary first: from the start of a new run into the folder until its own summary is written,
 /// the folder holds no file that passes for a finished run, old or new. Creates `dir` if needed.
@@ -190,11 +198,7 @@ pub fn write_run_outputs(
     if summary.exists() {
         std::fs::remove_file(&summary)?;
     }
-    let put = |name: &str, text: &str| -> std::io::Result<()> {
-        let part = dir.join(format!("{name}.part"));
-        std::fs::write(&part, text)?;
-        std::fs::rename(part, dir.join(name))
-    };
+    let put = |name: &str, text: &str| write_atomically(dir, name, text);
     put("wall_pressure.csv", &wall_pressure_csv(scene, snap))?;
     put("discharge.csv", &discharge_csv(snap))?;
     put("tracers.csv", &tracers_csv(snap))?;

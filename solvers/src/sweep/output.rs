@@ -6,6 +6,7 @@ use std::path::Path;
 use serde_json::{Value, json};
 
 use super::{CaseRow, SweepReport};
+use crate::engine::write_atomically;
 use crate::scene::Scene;
 
 /// The columns before the per-level ones.
@@ -130,10 +131,7 @@ pub fn sweep_json(report: &SweepReport, scene: &Scene) -> Value {
 /// first; `sweep.json`, which says whether the sweep finished, comes last.
 pub fn write_sweep_outputs(dir: &Path, report: &SweepReport, scene: &Scene) -> Result<(), String> {
     let put = |name: &str, text: &str| -> Result<(), String> {
-        let part = dir.join(format!("{name}.part"));
-        std::fs::write(&part, text)
-            .and_then(|_| std::fs::rename(&part, dir.join(name)))
-            .map_err(|e| format!("{}: {e}", dir.join(name).display()))
+        write_atomically(dir, name, text).map_err(|e| format!("{}: {e}", dir.join(name).display()))
     };
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     put("sweep.csv", &sweep_csv(report, scene)?)?;
