@@ -18,16 +18,17 @@ pub const DECK: &str = "in.siloscope";
 /// What the import needs to know of the export, written beside the deck.
 pub const META: &str = "siloscope-export.json";
 
+/// Interval of the wall-stress dumps, s of simulated time (the particle dumps come at twice it).
+pub const DUMP_EVERY_S: f64 = 0.05;
+
 /// How long LIGGGHTS runs each stage, s of simulated time.
 #[derive(Debug, Clone, Copy)]
-pub struct Stages {
+struct Stages {
     /// From the insertion to the opening of the gate: siloscope ends its storage on a settled bed
     /// (r.m.s. speed under 1 % of √(g d) for 0.1 s); LIGGGHTS has no such stop, so a fixed time.
-    pub settle_s: f64,
+    settle_s: f64,
     /// From the opening of the gate to the end of the run.
-    pub discharge_s: f64,
-    /// Interval of the wall-stress and particle dumps.
-    pub dump_every_s: f64,
+    discharge_s: f64,
 }
 
 /// The export's record for the import: the scene's name, the model's numbers, the stage times.
@@ -160,25 +161,31 @@ fn differences(scene: &Scene, setup: &DemSetup, stages: &Stages, bodies: u64) ->
 /// Writes the export of `scene` at the level of `opts` (the full circle: LIGGGHTS has no
 /// rotational periodicity, so a wedge's bodies are multiplied out to the whole silo). Long because
 /// it writes the deck's commands one by one in the deck's order, so that it reads as the deck does.
-pub fn export(scene: &Scene, opts: &RunOptions, stages: Option<Stages>) -> Result<Export, String> {
+pub fn export(
+    scene: &Scene,
+    opts: &RunOptions,
+    settle_s: Option<f64>,
+    discharge_s: Option<f64>,
+) -> Result<Export, String> {
     let setup = DemSetup::from_scene(scene, opts)?;
     let pm = scene.particles.as_ref().ok_or("the scene has no [particles] section")?;
     let g = &scene.geometry;
     let t = &setup.params.template;
     let b = t.bounding_radius;
     let bodies = (setup.count as f64 / setup.sector_fraction).round() as u64;
-    let divisor = setup.moduli_divisor(pm);
+    let divisor = setup.moduli_divisor;
     let (g_p, g_w) = (pm.shear_modulus_pa / divisor, pm.wall_shear_modulus_pa / divisor);
     let e_p = 2.0 * g_p * (1.0 + pm.poisson_ratio);
     let e_w = 2.0 * g_w * (1.0 + pm.wall_poisson_ratio);
     let dt = setup.params.dt;
-    let stages = stages.unwrap_or_else(|| {
-        // the pour and settling as siloscope's budget estimates them, and the whole bed at
-        // Beverloo's rate with half as much again
-        let pour = level::expected_simulated_time(scene, setup.particle_diameter_m, 0.0, None);
-        let empty = level::expected_simulated_time(scene, setup.particle_diameter_m, 1.0, None) - pour;
-        Stages { settle_s: pour.max(0.5), discharge_s: 1.5 * empty, dump_every_s: 0.05 }
-    });
+    // unless given: the pour and settling as siloscope's budget estimates them, and the whole bed
+    // at Beverloo's rate with half as much again
+    let pour = level::expected_simulated_time(scene, setup.particle_diameter_m, 0.0, None);
+    let empty = level::expected_simulated_time(scene, setup.particle_diameter_m, 1.0, None) - pour;
+    let stages = Stages {
+        settle_s: settle_s.unwrap_or(pour.max(0.5)),
+        discharge_s: discharge_s.unwrap_or(1.5 * empty),
+    };
     let model = contact_model(pm.rolling_model);
     let pp = &pm.particle_particle;
     let pw = &pm.particle_wall;
@@ -213,7 +220,7 @@ pub fn export(scene: &Scene, opts: &RunOptions, stages: Option<Stages>) -> Resul
     let _ = writeln!(
         w,
         "# Stages: settle {:.3} s, gate removed at t = {:.3} s, discharge {:.3} s; wall stress and particles dumped every {:.3} s",
-        stages.settle_s, stages.settle_s, stages.discharge_s, stages.dump_every_s
+        stages.settle_s, stages.settle_s, stages.discharge_s, DUMP_EVERY_S
     );
     let _ = writeln!(w, "# Where this deck differs from siloscope's own run:");
     for diff in &differences {
@@ -323,13 +330,13 @@ pub fn export(scene: &Scene, opts: &RunOptions, stages: Option<Stages>) -> Resul
     let _ = writeln!(
         w,
         "dump walls all mesh/vtk {} post/walls_*.vtk stress {}",
-        every(stages.dump_every_s),
+        every(DUMP_EVERY_S),
         stress_meshes.join(" ")
     );
     let _ = writeln!(
         w,
         "dump bodies all custom/vtk {} post/particles_*.vtk id type x y z vx vy vz radius",
-        every(2.0 * stages.dump_every_s)
+        every(2.0 * DUMP_EVERY_S)
     );
     let _ = writeln!(
         w,
@@ -380,7 +387,7 @@ mod tests {
         let opts =
             RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 1.0, discharge_time_s: None };
         let setup = DemSetup::from_scene(&scene, &opts).unwrap();
-        let e = export(&scene, &opts, None).unwrap();
+        let e = export(&scene, &opts, None, None).unwrap();
         let deck = &e.files.iter().find(|f| f.0 == DECK).unwrap().1;
         let dt: f64 = line(deck, "timestep ").split_whitespace().nth(1).unwrap().parse().unwrap();
         assert!((dt / setup.params.dt - 1.0).abs() < 1e-6);

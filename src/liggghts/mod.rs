@@ -117,22 +117,10 @@ pub fn export(target: &ExportTarget) -> ExitCode {
         ));
     }
     let opts = RunOptions { resolution: a.resolution, until_fraction: 1.0, discharge_time_s: None };
-    let mut export = match deck::export(&scene, &opts, None) {
+    let export = match deck::export(&scene, &opts, a.settle_s, a.discharge_s) {
         Ok(e) => e,
         Err(e) => return fail(e),
     };
-    if a.settle_s.is_some() || a.discharge_s.is_some() {
-        let d = &export.meta;
-        let stages = deck::Stages {
-            settle_s: a.settle_s.unwrap_or(d.gate_open_s - d.dt_s),
-            discharge_s: a.discharge_s.unwrap_or(d.discharge_s),
-            dump_every_s: 0.05,
-        };
-        export = match deck::export(&scene, &opts, Some(stages)) {
-            Ok(e) => e,
-            Err(e) => return fail(e),
-        };
-    }
     let mut files = export.files;
     match serde_json::to_string_pretty(&export.meta) {
         Ok(t) => files.push((deck::META.to_string(), t)),

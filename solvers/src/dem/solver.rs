@@ -52,8 +52,12 @@ pub struct DemSetup {
     pub insertion: InsertionVolume,
     /// Coarse-graining factor f actually used (radius × f).
     pub coarse_grain: f64,
-    /// Stiffness reduction the preset states (its moduli are the real ones divided by this).
+    /// Total stiffness reduction from the real material: the preset's stated reduction times the
+    /// level's divisor (its moduli are the real ones divided by this).
     pub stiffness_reduction: f64,
+    /// What this run divided the scene's shear moduli by (the level's divisor; 1 when the scene
+    /// states its own reduction).
+    pub moduli_divisor: f64,
     /// Rayleigh time of the (coarse) particles, s.
     pub rayleigh_time_s: f64,
     /// Modelled fraction of the full circle.
@@ -252,6 +256,7 @@ impl DemSetup {
             insertion,
             coarse_grain: f,
             stiffness_reduction: pm.stiffness_reduction.max(1.0) * level_reduction,
+            moduli_divisor: level_reduction,
             rayleigh_time_s: t_r,
             sector_fraction,
             particle_diameter_m: d_eq,
@@ -263,12 +268,6 @@ impl DemSetup {
     /// The number of the wall's height bands for this run's particles ([`wall_band_count`]).
     pub fn wall_band_count(&self, g: &crate::scene::Geometry) -> usize {
         wall_band_count(g, self.particle_diameter_m)
-    }
-
-    /// The divisor the scene's shear moduli were divided by for this run (1 when the scene
-    /// states its own reduction).
-    pub fn moduli_divisor(&self, pm: &crate::scene::ParticleMaterial) -> f64 {
-        self.stiffness_reduction / pm.stiffness_reduction.max(1.0)
     }
 
     /// A system filled with the scene's bodies at rest in the insertion volume.
