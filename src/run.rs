@@ -144,7 +144,7 @@ pub fn run_to_end(
     let mut last_line = Instant::now();
     while !solver.finished() && !stop.load(Ordering::SeqCst) {
         if let Some(series) = vtk.as_mut() {
-            series.offer(solver.snapshot().time_s, solver.as_ref())?;
+            series.offer(solver.time_s(), solver.as_ref())?;
         }
         solver.advance(Duration::from_millis(100));
         if let Some(bar) = &bar {

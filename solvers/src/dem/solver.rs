@@ -732,6 +732,10 @@ impl Solver for DemSolver {
         self.finished
     }
 
+    fn time_s(&self) -> f64 {
+        self.sys.time
+    }
+
     /// Every sphere of every body in the modelled sector (a wedge's bodies only): its centre, its
     /// radius, its body's velocity (m/s) and id.
     fn field(&self) -> Option<crate::engine::field::FieldFrame> {

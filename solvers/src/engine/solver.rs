@@ -12,6 +12,11 @@ pub trait Solver: Send {
     fn snapshot(&self) -> Snapshot;
     /// True once the run has reached its end; `advance` then does nothing.
     fn finished(&self) -> bool;
+    /// Simulated time, s: `snapshot().time_s` without building the snapshot (a rung whose
+    /// snapshot is costly overrides it).
+    fn time_s(&self) -> f64 {
+        self.snapshot().time_s
+    }
     /// The full state as a field (points, cells, quantities) for a viewer; `None` for a rung
     /// without one (the analytic rung).
     fn field(&self) -> Option<super::field::FieldFrame> {

@@ -711,4 +711,8 @@ impl Solver for FemSolver {
     fn field(&self) -> Option<crate::engine::field::FieldFrame> {
         Some(self.field_frame())
     }
+
+    fn time_s(&self) -> f64 {
+        self.t
+    }
 }
