@@ -11,10 +11,9 @@
 
 use std::time::{Duration, Instant};
 
-use siloscope_solvers::engine::{
-    Material, ParticleDot, RunOptions, Rung, Snapshot, Solver, Stage, WallProfile, WallSample,
-};
 use siloscope_solvers::scene::{Scene, resolve_preset};
+use siloscope_solvers::snapshot::{Material, ParticleDot, Rung, Snapshot, Stage, WallProfile, WallSample};
+use siloscope_solvers::solver::{RunOptions, Solver};
 use siloscope_ui::ratatui::Terminal;
 use siloscope_ui::ratatui::backend::TestBackend;
 use siloscope_ui::tui::{App, draw};

@@ -12,8 +12,8 @@ use std::time::Duration;
 
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont, point};
 use image::{Rgb, RgbImage};
-use siloscope_solvers::engine::Rung;
 use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::snapshot::Rung;
 use siloscope_ui::ratatui::buffer::{Buffer, Cell};
 use siloscope_ui::ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
 use siloscope_ui::ratatui::style::{Color, Modifier};

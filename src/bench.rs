@@ -7,9 +7,11 @@ use std::time::{Duration, Instant};
 
 use plotters::prelude::*;
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::engine::{RunFigures, RunOptions, Rung, Snapshot, make_solver};
+use siloscope_solvers::engine::{RunFigures, make_solver};
 use siloscope_solvers::probes::steady_rate;
 use siloscope_solvers::scene::{Resolution, Scene, resolve_preset};
+use siloscope_solvers::snapshot::{Rung, Snapshot};
+use siloscope_solvers::solver::RunOptions;
 
 /// One benchmark case: a rung on a scene at a resolution, run to a discharged fraction.
 struct Case {
@@ -123,7 +125,7 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
         Rung::Fem if own < 1.0 => format!("{} E×{own}", label_of(c)),
         _ => label_of(c),
     };
-    let metric = |k: &str| snap.metrics.get(k).copied();
+    let (fem, dem) = (snap.metrics.fem(), snap.metrics.dem());
     // a discharge case measures its outflow: the steady rate against Beverloo's
     let beverloo_fit = |lo: f64, hi: f64| {
         let beverloo = AnalyticModel::new(&scene).beverloo_kg_s;
@@ -132,15 +134,12 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
     };
     const BEVERLOO: &str = "Beverloo (C 0.58, k 1.5, Rose–Tanaka)";
     let mesh_note = || {
-        let stepping = if metric("subcycle_levels").unwrap_or(0.0) > 0.0 {
-            "subcycled"
-        } else {
-            "single steps at the end"
-        };
+        let stepping =
+            if fem.is_some_and(|m| m.subcycle_levels > 0) { "subcycled" } else { "single steps at the end" };
         format!(
             "{} elements ({:.0} % of element-steps updated, {stepping})",
-            metric("elements").unwrap_or(f64::NAN),
-            100.0 * metric("element_update_fraction").unwrap_or(f64::NAN)
+            fem.map_or(f64::NAN, |m| m.elements as f64),
+            100.0 * fem.map_or(f64::NAN, |m| m.element_update_fraction)
         )
     };
     let (work_per_s, error, reference, note) = match c.rung {
@@ -148,7 +147,7 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
             // (the filling's error against Janssen goes in the note)
             let (err, rate, beverloo) = beverloo_fit(0.2 * c.until, c.until);
             (
-                metric("element_steps_per_s"),
+                fem.map(|m| m.element_steps_per_s),
                 err,
                 BEVERLOO,
                 format!(
@@ -159,7 +158,7 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
             )
         }
         Rung::Fem => (
-            metric("element_steps_per_s"),
+            fem.map(|m| m.element_steps_per_s),
             filling_error(&scene, &snap),
             "Janssen (filling, 25–75 % of the fill height)",
             mesh_note(),
@@ -167,12 +166,12 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
         Rung::Dem => {
             let (err, rate, beverloo) = beverloo_fit(0.2, 0.8);
             (
-                metric("particle_steps_per_s"),
+                dem.map(|m| m.particle_steps_per_s),
                 err,
                 BEVERLOO,
                 format!(
                     "{} particles, {rate:.3} kg/s vs {beverloo:.3}",
-                    metric("particles").unwrap_or(f64::NAN)
+                    dem.map_or(f64::NAN, |m| m.model.particles as f64)
                 ),
             )
         }
@@ -277,7 +276,7 @@ fn stiffness_rows(c: &Case, mut scene: Scene) -> Result<Vec<Row>, String> {
             label: format!("{base} E×{s}"),
             wall_s,
             steps: soft.steps,
-            work_per_s: soft.metrics.get("element_steps_per_s").copied(),
+            work_per_s: soft.metrics.fem().map(|m| m.element_steps_per_s),
             error: level_difference(&a, &b),
             reference: "the same scene at E × 1 (filling and steady discharge pressure at the levels)",
             note: format!(

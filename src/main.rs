@@ -15,8 +15,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Args, Parser, Subcommand};
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::engine::{RunCurves, RunOptions, Rung, Snapshot, Solver, make_solver};
+use siloscope_solvers::engine::{RunCurves, make_solver};
 use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, preset_names, resolve_preset};
+use siloscope_solvers::snapshot::{Rung, Snapshot};
+use siloscope_solvers::solver::{RunOptions, Solver};
 use siloscope_ui::tui::{
     HeadlessOptions, TerminalError, TerminalOptions, no_tty_reason, run_headless, run_terminal,
 };

@@ -8,7 +8,9 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use siloscope_solvers::engine::{RunOptions, Rung, Snapshot, Solver, clear_run_outputs, write_run_outputs};
+use siloscope_solvers::engine::{clear_run_outputs, write_run_outputs};
+use siloscope_solvers::snapshot::{Rung, Snapshot};
+use siloscope_solvers::solver::{RunOptions, Solver};
 
 use crate::vtk::VtkSeries;
 use siloscope_solvers::scene::{

@@ -7,8 +7,9 @@ use std::process::ExitCode;
 use std::sync::Mutex;
 
 use clap::Args;
-use siloscope_solvers::engine::{RunOptions, Rung};
 use siloscope_solvers::scene::{FemOutlet, Resolution};
+use siloscope_solvers::snapshot::Rung;
+use siloscope_solvers::solver::RunOptions;
 use siloscope_solvers::sweep::{
     CaseRow, CaseStatus, SweepReport, SweepSpec, Vary, run_sweep, write_sweep_outputs,
 };

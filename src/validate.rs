@@ -9,10 +9,12 @@ use std::process::ExitCode;
 
 use clap::Args;
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::engine::{RunFigures, Rung, Snapshot, Solver, make_solver, normal_pressure_at};
+use siloscope_solvers::engine::{RunFigures, make_solver};
 use siloscope_solvers::fem::{FemOptions, FemSolver};
 use siloscope_solvers::probes::{steady_start_s, steady_wall_intersection};
 use siloscope_solvers::scene::Scene;
+use siloscope_solvers::snapshot::{Rung, Snapshot};
+use siloscope_solvers::solver::Solver;
 
 use crate::{RunArgs, drive, fail};
 
@@ -75,7 +77,6 @@ fn kpa(p: Option<f64>) -> String {
 pub fn report(scene: &Scene, rung: Rung, snap: &Snapshot, grid: u16) -> String {
     let model = AnalyticModel::new(scene);
     let figures = RunFigures::of(scene, snap);
-    let m = &snap.metrics;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -92,31 +93,35 @@ pub fn report(scene: &Scene, rung: Rung, snap: &Snapshot, grid: u16) -> String {
         "cost: {:.1} s wall, {:.3} s simulated, {} steps, dt {:.3e} s",
         snap.wall_time_s, snap.time_s, snap.steps, snap.time_step_s
     );
-    let keys: &[&str] = match rung {
-        Rung::Fem => &[
-            "elements",
-            "element_steps",
-            "own_step_element_updates",
-            "subcycle_overshoots",
-            "stiffness_scale",
-            "mass_balance_error",
-            "hourglass_energy_ratio",
-            "remap_courant_max",
+    let fem = snap.metrics.fem();
+    let shown: Vec<(&str, Option<f64>)> = match (fem, snap.metrics.particle_model()) {
+        (Some(m), _) => vec![
+            ("elements", Some(m.elements as f64)),
+            ("element_steps", Some(m.element_steps as f64)),
+            ("own_step_element_updates", Some(m.own_step_element_updates)),
+            ("subcycle_overshoots", Some(m.subcycle_overshoots as f64)),
+            ("stiffness_scale", Some(m.stiffness_scale)),
+            ("mass_balance_error", m.mass_balance_error),
+            ("hourglass_energy_ratio", Some(m.hourglass_energy_ratio)),
+            ("remap_courant_max", Some(m.remap_courant_max)),
         ],
-        Rung::Dem => &[
-            "particles",
-            "particles_full_silo",
-            "particle_steps_per_s",
-            "coarse_grain_factor",
-            "sector_angle_deg",
-            "bulk_density_kg_m3",
-            "mean_overlap_ratio",
-            "max_overlap_ratio",
-        ],
-        Rung::Analytic => &[],
+        (None, Some(p)) => {
+            let d = snap.metrics.dem();
+            vec![
+                ("particles", Some(p.particles as f64)),
+                ("particles_full_silo", d.map(|d| d.particles_full_silo)),
+                ("particle_steps_per_s", d.map(|d| d.particle_steps_per_s)),
+                ("coarse_grain_factor", Some(p.coarse_grain_factor)),
+                ("sector_angle_deg", Some(p.sector_angle_deg)),
+                ("bulk_density_kg_m3", p.bulk_density_kg_m3),
+                ("mean_overlap_ratio", d.map(|d| d.mean_overlap_ratio)),
+                ("max_overlap_ratio", d.map(|d| d.max_overlap_ratio)),
+            ]
+        }
+        _ => Vec::new(),
     };
     let shown: Vec<String> =
-        keys.iter().filter_map(|k| m.get(*k).map(|v| format!("{k} {}", short(*v)))).collect();
+        shown.into_iter().filter_map(|(k, v)| v.map(|v| format!("{k} {}", short(v)))).collect();
     if !shown.is_empty() {
         let _ = writeln!(out, "{}", shown.join(" · "));
     }
@@ -128,9 +133,9 @@ pub fn report(scene: &Scene, rung: Rung, snap: &Snapshot, grid: u16) -> String {
         rung.rate_basis(scene).name(),
         model.beverloo_kg_s,
         pct(rate, Some(model.beverloo_kg_s)),
-        m.get("free_fall_arch_rate_kg_s").map_or(String::new(), |a| format!(
+        fem.map(|m| m.free_fall_arch_rate_kg_s).map_or(String::new(), |a| format!(
             " · the arch at the bulk density {a:.4} kg/s ({} %)",
-            pct(rate, Some(*a))
+            pct(rate, Some(a))
         ))
     );
     let from = steady_start_s(&snap.fcb_windows);
@@ -144,7 +149,7 @@ pub fn report(scene: &Scene, rung: Rung, snap: &Snapshot, grid: u16) -> String {
             w.met,
             w.windows,
             from,
-            m.get("stagnant_volume_m3").map_or("—".into(), |v| format!("{v:.4} m³"))
+            fem.map_or("—".into(), |m| format!("{:.4} m³", m.stagnant_volume_m3))
         );
     }
     let _ = writeln!(
@@ -159,8 +164,8 @@ pub fn report(scene: &Scene, rung: Rung, snap: &Snapshot, grid: u16) -> String {
     for (name, z) in heights {
         let a = model.at(z);
         let janssen = a.janssen.map(|j| 1e-3 * j.p_hf);
-        let fill = snap.wall_filling.as_ref().and_then(|p| normal_pressure_at(p, z)).map(|p| 1e-3 * p);
-        let disch = snap.wall_discharge_avg.as_ref().and_then(|p| normal_pressure_at(p, z)).map(|p| 1e-3 * p);
+        let fill = snap.wall_filling.as_ref().and_then(|p| p.normal_pressure_at(z)).map(|p| 1e-3 * p);
+        let disch = snap.wall_discharge_avg.as_ref().and_then(|p| p.normal_pressure_at(z)).map(|p| 1e-3 * p);
         let level = figures.level(&name);
         let ratio = match (disch, fill) {
             (Some(d), Some(f)) if f > 0.0 => format!("{:.2}", d / f),

@@ -5,9 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-use siloscope_solvers::engine::Solver;
-use siloscope_solvers::engine::field::{FieldArray, FieldCells, FieldFrame};
 use siloscope_solvers::scene::Scene;
+use siloscope_solvers::snapshot::{FieldArray, FieldCells, FieldFrame};
+use siloscope_solvers::solver::Solver;
 use vtkio::model::{
     Attribute, Attributes, ByteOrder, CellType, Cells, DataArray, DataSet, ElementType, IOBuffer,
     UnstructuredGridPiece, Version, VertexNumbers, Vtk,

@@ -5,8 +5,8 @@
 //! case takes milliseconds.
 
 use proptest::prelude::*;
-use siloscope_solvers::engine::Rung;
 use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::snapshot::Rung;
 use siloscope_ui::ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };

@@ -3,8 +3,8 @@
 
 use std::time::Duration;
 
-use siloscope_solvers::engine::Rung;
 use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::snapshot::Rung;
 use siloscope_ui::ratatui::buffer::Buffer;
 use siloscope_ui::ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
 use siloscope_ui::ratatui::layout::Rect;

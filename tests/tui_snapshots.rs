@@ -4,8 +4,8 @@
 
 use std::time::Duration;
 
-use siloscope_solvers::engine::Rung;
 use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::snapshot::Rung;
 use siloscope_ui::ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
 use siloscope_ui::tui::{App, Overlay, buffer_text, handle, render_app};
 
@@ -81,7 +81,7 @@ fn follows_resizes() {
 /// speed colour only right of it.
 #[test]
 fn the_tracer_layers_fill_the_left_half_of_the_silo() {
-    use siloscope_solvers::engine::{Material, TracerDot};
+    use siloscope_solvers::snapshot::{Material, TracerDot};
     use siloscope_ui::ratatui::style::Color;
     let mut app = classroom_app();
     let u = app.update.as_mut().expect("an update");

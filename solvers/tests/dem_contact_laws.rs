@@ -6,8 +6,7 @@ use siloscope_solvers::dem::contact::{ContactLaw, hertz_normal_force};
 use siloscope_solvers::dem::math::{Quat, V3, V3Ext};
 use siloscope_solvers::dem::system::{ParticleSystem, SystemParams};
 use siloscope_solvers::dem::walls::{WallKind, WallSegment};
-use siloscope_solvers::scene::ContactPair;
-use siloscope_solvers::scene::RollingModel;
+use siloscope_solvers::scene::{ContactPair, RollingModel};
 
 const G: f64 = 9.81;
 

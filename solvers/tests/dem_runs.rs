@@ -2,8 +2,9 @@
 //! bed that never gains energy, jamming of a narrow outlet.
 
 use siloscope_solvers::dem::DemSolver;
-use siloscope_solvers::engine::{Material, RunOptions, Solver, Stage};
 use siloscope_solvers::scene::{Scene, parse_scene};
+use siloscope_solvers::snapshot::{Material, Stage};
+use siloscope_solvers::solver::{RunOptions, Solver};
 
 /// A small 30° hopper silo (R 30 mm) with 5 mm glass-like spheres in a 90° wedge.
 fn small_silo(outlet_m: f64, fill_m: f64, sector_deg: f64) -> Scene {

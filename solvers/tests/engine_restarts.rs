@@ -5,8 +5,9 @@
 
 use std::time::{Duration, Instant};
 
-use siloscope_solvers::engine::{Command, Engine, EngineConfig, Rung, Update};
+use siloscope_solvers::engine::{Command, Engine, EngineConfig, Update};
 use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::snapshot::Rung;
 
 /// Threads of this process.
 fn threads() -> usize {

@@ -3,9 +3,16 @@
 //! go through `siloscope validate`, docs/validation.md).
 
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::engine::{RunFigures, RunOptions, Solver, Stage};
+use siloscope_solvers::engine::RunFigures;
 use siloscope_solvers::fem::{FemOptions, FemSolver};
 use siloscope_solvers::scene::{FemOutlet, GRAVITY, Resolution, Scene, parse_scene, resolve_preset};
+use siloscope_solvers::snapshot::{FemMetrics, Snapshot, Stage};
+use siloscope_solvers::solver::{RunOptions, Solver};
+
+/// The FEM figures of a FEM run's snapshot.
+fn fem(s: &Snapshot) -> &FemMetrics {
+    s.metrics.fem().expect("a FEM run's figures")
+}
 
 fn column(mu: f64, e: f64, layers: u32) -> Scene {
     let toml = format!(
@@ -88,7 +95,7 @@ fn edinburgh_coarse_filling_matches_janssen_within_5_percent() {
     let snap = f.snapshot();
     assert_eq!(snap.stage, Stage::Done);
     let model = AnalyticModel::new(&scene);
-    let fill = snap.wall_filling.expect("the filling profile is recorded at the end of storage");
+    let fill = snap.wall_filling.clone().expect("the filling profile is recorded at the end of storage");
     let mut n = 0;
     for s in fill.samples.iter().filter(|s| (1.0..=3.0).contains(&s.z_m)) {
         let j = model.at(s.z_m).janssen.unwrap().p_hf;
@@ -98,7 +105,7 @@ fn edinburgh_coarse_filling_matches_janssen_within_5_percent() {
         n += 1;
     }
     assert!(n >= 5);
-    assert!(snap.metrics["element_steps_per_s"] > 0.0);
+    assert!(fem(&snap).element_steps_per_s > 0.0);
 }
 
 /// A requested time step ten times the stability limit is clamped to the limit and reported;
@@ -114,7 +121,7 @@ fn a_requested_step_above_the_limit_is_clamped_and_reported() {
     let s = f.snapshot();
     assert!(s.time_step_s < 1e-2 && s.time_step_s > 0.0);
     assert!(s.warnings.iter().any(|w| w.contains("clamped")), "{:?}", s.warnings);
-    assert!(s.time_step_s <= s.metrics["time_step_limit_s"] * (1.0 + 1e-12));
+    assert!(s.time_step_s <= fem(&s).time_step_limit_s * (1.0 + 1e-12));
 }
 
 /// Stiff material (E × 100) on the coarse mesh: a tenfold smaller stable step, the filling still
@@ -151,11 +158,11 @@ fn a_short_discharge_conserves_mass_and_keeps_the_mesh_valid() {
     .unwrap();
     f.run_to_end();
     let s = f.snapshot();
-    assert!(s.metrics["mass_out_kg"] > 0.0, "nothing flowed out");
-    assert!(s.metrics["mass_balance_error"].abs() < 1e-9, "{}", s.metrics["mass_balance_error"]);
-    assert_eq!(s.metrics["inverted_element_steps"], 0.0);
+    assert!(fem(&s).mass_out_kg > 0.0, "nothing flowed out");
+    assert!(fem(&s).mass_balance_error.unwrap().abs() < 1e-9, "{}", fem(&s).mass_balance_error.unwrap());
+    assert_eq!(fem(&s).inverted_element_steps, 0);
     assert!(s.discharge_series.windows(2).all(|w| w[1].1 >= w[0].1 && w[1].0 >= w[0].0));
-    assert!(matches!(s.material, siloscope_solvers::engine::Material::Mesh { .. }));
+    assert!(matches!(s.material, siloscope_solvers::snapshot::Material::Mesh { .. }));
 }
 
 /// The corn silo with its CTC insert (docs/theory.md §5(b)), stored: the walls, the hopper and the
@@ -167,13 +174,14 @@ fn a_short_discharge_conserves_mass_and_keeps_the_mesh_valid() {
 fn the_walls_and_the_insert_carry_the_stored_weight() {
     let scene = resolve_preset("corn-hopper-insert").unwrap();
     let f = fill_only(&scene);
-    let m = f.snapshot().metrics;
-    let (support, weight) = (m["support_load_n"], m["weight_n"]);
+    let snap = f.snapshot();
+    let m = fem(&snap);
+    let (support, weight) = (m.support_load_n, m.weight_n);
     assert!((support / weight - 1.0).abs() < 0.01, "support {support:.1} N, weight {weight:.1} N");
     let ins = scene.geometry.insert.clone().unwrap();
     let footprint = std::f64::consts::PI * (0.5 * ins.diameter_m).powi(2);
     let column = scene.bulk.density() * GRAVITY * footprint * (scene.geometry.surface_z() - ins.height_m);
-    let load = m["insert_load_filling_n"];
+    let load = m.insert_load_filling_n.unwrap();
     eprintln!("support {support:.1} N, weight {weight:.1} N, insert {load:.1} N of column {column:.1} N");
     assert!(load > 0.05 * column && load < column, "insert load {load:.1} N, column {column:.1} N");
 }
@@ -193,9 +201,9 @@ fn the_solid_flows_round_the_insert_and_none_enters_it() {
     .unwrap();
     f.run_to_end();
     let s = f.snapshot();
-    assert!(s.metrics["mass_out_kg"] > 0.0, "nothing flowed out");
-    assert!(s.metrics["mass_balance_error"].abs() < 1e-9, "{}", s.metrics["mass_balance_error"]);
-    assert_eq!(s.metrics["inverted_element_steps"], 0.0);
+    assert!(fem(&s).mass_out_kg > 0.0, "nothing flowed out");
+    assert!(fem(&s).mass_balance_error.unwrap().abs() < 1e-9, "{}", fem(&s).mass_balance_error.unwrap());
+    assert_eq!(fem(&s).inverted_element_steps, 0);
     let outline = siloscope_solvers::fem::insert::InsertOutline::of(scene.geometry.insert.as_ref().unwrap());
     for (c, _) in f.element_states() {
         assert!(!outline.contains(c), "an element of the solid has its centre in the insert at {c:?}");
@@ -208,7 +216,7 @@ fn column_discharge(
     subcycle_levels: u8,
     ceiling_fraction: f64,
     seconds: f64,
-) -> siloscope_solvers::engine::Snapshot {
+) -> siloscope_solvers::snapshot::Snapshot {
     let scene = column(0.4, 2.0e6, 2);
     let opts = FemOptions {
         max_discharge_time_s: seconds,
@@ -227,7 +235,7 @@ fn column_discharge(
 }
 
 /// The outflow rate between `t0` and `t1` seconds of discharge, kg/s (least squares).
-fn rate_between(s: &siloscope_solvers::engine::Snapshot, t0: f64, t1: f64) -> f64 {
+fn rate_between(s: &Snapshot, t0: f64, t1: f64) -> f64 {
     let pts: Vec<(f64, f64)> =
         s.discharge_series.iter().copied().filter(|p| p.0 >= t0 && p.0 <= t1).collect();
     let n = pts.len() as f64;
@@ -247,10 +255,10 @@ fn rate_between(s: &siloscope_solvers::engine::Snapshot, t0: f64, t1: f64) -> f6
 #[test]
 fn the_short_column_passes_the_imposed_arch_flux_instead_of_holding_a_dome() {
     let s = column_discharge(3, 0.3, 3.0);
-    let arch = s.metrics["free_fall_arch_rate_kg_s"];
+    let arch = fem(&s).free_fall_arch_rate_kg_s;
     let rate = rate_between(&s, 1.5, 3.0);
     assert!((rate / arch - 1.0).abs() < 0.10, "FEM {rate:.3} kg/s against the imposed arch's {arch:.3}");
-    assert!(s.metrics["mass_balance_error"].abs() < 1e-9);
+    assert!(fem(&s).mass_balance_error.unwrap().abs() < 1e-9);
     let jammed = column_discharge(3, 0.0, 1.5);
     assert!(rate_between(&jammed, 1.0, 1.5) < 0.05 * arch, "{}", rate_between(&jammed, 1.0, 1.5));
 }
@@ -275,14 +283,14 @@ fn subcycling_leaves_the_stored_pressure_and_the_outflow_unchanged() {
         worst = worst.max((b.p_normal_pa / a.p_normal_pa - 1.0).abs());
     }
     let (r1, r3) = (rate_between(&one, 1.5, 3.0), rate_between(&sub, 1.5, 3.0));
-    let updates = sub.metrics["element_steps"] / (sub.metrics["elements"] * sub.steps as f64);
+    let updates = (fem(&sub).element_steps as f64) / ((fem(&sub).elements as f64) * sub.steps as f64);
     eprintln!(
         "stored pressure worst {worst:.4}, steady outflow {r1:.4} vs {r3:.4} kg/s, updates {updates:.3}"
     );
     assert!(worst < 0.005, "stored wall pressure differs by {:.2} %", 100.0 * worst);
     assert!((r3 / r1 - 1.0).abs() < 0.06, "steady outflow {r3} kg/s subcycled vs {r1} kg/s");
-    assert!(sub.metrics["mass_balance_error"].abs() < 1e-9);
-    assert_eq!(sub.metrics["inverted_element_steps"], 0.0);
+    assert!(fem(&sub).mass_balance_error.unwrap().abs() < 1e-9);
+    assert_eq!(fem(&sub).inverted_element_steps, 0);
     assert!(updates < 0.85, "{updates}");
 }
 
@@ -299,7 +307,7 @@ fn the_damping_does_not_throttle_the_classroom_hoppers_imposed_outflow() {
     let s = coarse_run(&scene, 0.1).snapshot();
     let (t, out) = *s.discharge_series.last().unwrap();
     let rate = out / t;
-    let arch = s.metrics["free_fall_arch_rate_kg_s"];
+    let arch = fem(&s).free_fall_arch_rate_kg_s;
     assert!(s.discharged_fraction >= 0.1, "stopped at {:.3}", s.discharged_fraction);
     assert!((rate / arch - 1.0).abs() < 0.10, "FEM {rate:.3} kg/s against the imposed arch's {arch:.3}");
 }
@@ -322,7 +330,11 @@ fn a_free_outlets_predicted_rate_grows_as_the_outlet_diameter_to_the_two_and_a_h
                 siloscope_solvers::scene::Bottom::Hopper { half_angle_deg: 30.0, outlet_diameter_m: d };
             scene.numerics.fem_outlet = FemOutlet::Free;
             let s = coarse_run(&scene, 0.3).snapshot();
-            assert!(!s.jammed && s.metrics["mass_balance_error"].abs() < 1e-9, "D = {d}: {:?}", s.warnings);
+            assert!(
+                !s.jammed && fem(&s).mass_balance_error.unwrap().abs() < 1e-9,
+                "D = {d}: {:?}",
+                s.warnings
+            );
             let rate = RunFigures::of(&scene, &s).discharge_rate_kg_s.expect("a steady rate");
             (d.ln(), rate.ln())
         })
@@ -348,7 +360,7 @@ fn a_hopper_discharged_to_the_end_stops_cleanly_when_the_rest_has_loosened() {
     assert!(!s.warnings.iter().any(|w| w.contains("NaN") || w.contains("diverged")), "{:?}", s.warnings);
     assert!(s.discharged_fraction > 0.8, "ended at {:.3}", s.discharged_fraction);
     assert!(s.wall_discharge_avg.is_some(), "the discharge average was dropped");
-    assert!(s.metrics["mass_balance_error"].abs() < 1e-9, "{}", s.metrics["mass_balance_error"]);
+    assert!(fem(&s).mass_balance_error.unwrap().abs() < 1e-9, "{}", fem(&s).mass_balance_error.unwrap());
 }
 
 /// The TUI advances the solver in slices of one frame's wall time, scripts in one call: the
@@ -373,13 +385,13 @@ fn a_run_is_the_same_however_its_advance_calls_are_sliced() {
     let sliced = f.snapshot();
     assert!(calls > 100, "{calls} calls");
     assert_eq!(whole.steps, sliced.steps);
-    let nodes = |s: &siloscope_solvers::engine::Snapshot| match &s.material {
-        siloscope_solvers::engine::Material::Mesh { nodes, .. } => nodes.clone(),
+    let nodes = |s: &siloscope_solvers::snapshot::Snapshot| match &s.material {
+        siloscope_solvers::snapshot::Material::Mesh { nodes, .. } => nodes.clone(),
         _ => panic!("a mesh"),
     };
     assert_eq!(nodes(&whole), nodes(&sliced));
-    assert_eq!(whole.metrics["mass_out_kg"].to_bits(), sliced.metrics["mass_out_kg"].to_bits());
-    let p = |s: &siloscope_solvers::engine::Snapshot| {
+    assert_eq!(fem(&whole).mass_out_kg.to_bits(), fem(&sliced).mass_out_kg.to_bits());
+    let p = |s: &siloscope_solvers::snapshot::Snapshot| {
         s.wall_discharge_avg
             .as_ref()
             .unwrap()
@@ -413,7 +425,7 @@ fn the_tracers_leave_the_silo_with_the_material() {
     let seeded = f.tracers();
     assert!(seeded.len() > 300, "{} tracers", seeded.len());
     let g = &scene.geometry;
-    let weight = |t: &siloscope_solvers::engine::TracerDot| t.r_m * g.wall_radius_at(t.z_m);
+    let weight = |t: &siloscope_solvers::snapshot::TracerDot| t.r_m * g.wall_radius_at(t.z_m);
     f.run_to_end();
     let s = f.snapshot();
     let left: std::collections::HashSet<u32> = s.tracers.iter().map(|t| t.id).collect();
@@ -436,12 +448,11 @@ fn the_tracers_leave_the_silo_with_the_material() {
 /// implies; the hopper below it (H4) and the cylinder above (C1) change by less.
 #[test]
 fn the_insert_lowers_the_stored_pressure_at_the_transition() {
-    use siloscope_solvers::engine::normal_pressure_at;
     let t1 = |name: &str| {
         let scene = resolve_preset(name).unwrap();
         let z = scene.levels.iter().find(|l| l.name == "T1").unwrap().z_m;
         let s = fill_only(&scene).snapshot();
-        normal_pressure_at(s.wall_filling.as_ref().unwrap(), z).unwrap()
+        s.wall_filling.as_ref().unwrap().normal_pressure_at(z).unwrap()
     };
     let (without, with) = (t1("corn-hopper"), t1("corn-hopper-insert"));
     assert!(with < 0.85 * without, "T1 {with:.0} Pa with the insert against {without:.0} Pa without");
@@ -465,12 +476,10 @@ fn a_softer_continuum_steps_longer_and_stores_the_same_wall_pressure() {
     assert!((ratio - 2.0).abs() < 1e-9, "step ratio {ratio}");
     let (a, b) = (coarse_run(&stiff, 0.0).snapshot(), coarse_run(&soft, 0.0).snapshot());
     assert!(b.warnings.iter().any(|w| w.contains("reduced stiffness")), "{:?}", b.warnings);
-    assert_eq!(b.metrics["stiffness_scale"], 0.25);
+    assert_eq!(fem(&b).stiffness_scale, 0.25);
     let (pa, pb) = (a.wall_filling.unwrap(), b.wall_filling.unwrap());
     for level in &soft.levels {
-        let at = |p: &siloscope_solvers::engine::WallProfile| {
-            siloscope_solvers::engine::normal_pressure_at(p, level.z_m).unwrap()
-        };
+        let at = |p: &siloscope_solvers::snapshot::WallProfile| p.normal_pressure_at(level.z_m).unwrap();
         let (x, y) = (at(&pa), at(&pb));
         assert!((y / x - 1.0).abs() < 0.02, "{}: {y:.0} Pa at s = 0.25 against {x:.0} Pa", level.name);
     }

@@ -10,9 +10,9 @@
 use proptest::prelude::*;
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::dem::DemSetup;
-use siloscope_solvers::engine::RunOptions;
 use siloscope_solvers::fem::FemSolver;
 use siloscope_solvers::scene::{Resolution, parse_scene};
+use siloscope_solvers::solver::RunOptions;
 
 const PRESETS: [&str; 6] = [
     include_str!("../../presets/classroom.toml"),

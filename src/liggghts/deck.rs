@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 use siloscope_solvers::dem::DemSetup;
 use siloscope_solvers::dem::level;
 use siloscope_solvers::dem::walls::WallKind;
-use siloscope_solvers::engine::RunOptions;
 use siloscope_solvers::scene::{GRAVITY, RollingModel, Scene};
+use siloscope_solvers::solver::RunOptions;
 
 use super::stl;
 
@@ -226,9 +226,11 @@ pub fn export(
     for diff in &differences {
         let _ = writeln!(w, "#  - {diff}");
     }
+    // LIGGGHTS refuses a Young's modulus under 5 MPa or over 1 GPa in SI units unless told: the
+    // divided particle moduli fall under the first, steel walls (208 GPa ÷ 100) over the second.
     let _ = writeln!(
         w,
-        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\nsoft_particles yes\nprocessors * * *"
+        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\nsoft_particles yes\nhard_particles yes\nprocessors * * *"
     );
     let _ = writeln!(
         w,

@@ -6,9 +6,11 @@
 use std::path::Path;
 
 use siloscope_solvers::dem::wall_band_count;
-use siloscope_solvers::engine::{EndReason, Rung, Snapshot, Stage, WallProfile};
-use siloscope_solvers::probes::{WallAverage, WallBands, WallHistory};
+use siloscope_solvers::probes::{WallAverage, WallBands};
 use siloscope_solvers::scene::Scene;
+use siloscope_solvers::snapshot::{
+    EndReason, ParticleModel, Rung, RungMetrics, Snapshot, Stage, WallHistory, WallProfile,
+};
 
 use super::deck::{ExportMeta, META};
 
@@ -227,17 +229,16 @@ pub fn read_run(dir: &Path, scene: &Scene) -> Result<(Snapshot, ExportMeta), Str
         Some(if snap.discharged_fraction >= 0.999 { EndReason::Fraction } else { EndReason::DischargeTime });
     snap.wall_time_s =
         std::fs::read_to_string(dir.join("log.liggghts")).map(|l| loop_time(&l)).unwrap_or(f64::NAN);
-    let m = &mut snap.metrics;
-    m.insert("particles".into(), meta.bodies as f64);
-    m.insert("coarse_grain_factor".into(), meta.coarse_grain_factor);
-    m.insert("stiffness_reduction".into(), meta.moduli_divisor);
-    m.insert("sector_angle_deg".into(), 360.0);
-    m.insert("particle_diameter_m".into(), meta.body_diameter_m);
-    if let Some(rho) =
-        std::fs::read_to_string(dir.join("settled.dump")).ok().and_then(|t| bulk_density(&t, scene, &meta))
-    {
-        m.insert("bulk_density_kg_m3".into(), rho);
-    }
+    let bulk_density_kg_m3 =
+        std::fs::read_to_string(dir.join("settled.dump")).ok().and_then(|t| bulk_density(&t, scene, &meta));
+    snap.metrics = RungMetrics::Imported(ParticleModel {
+        particles: meta.bodies,
+        particle_diameter_m: meta.body_diameter_m,
+        coarse_grain_factor: meta.coarse_grain_factor,
+        stiffness_reduction: meta.moduli_divisor,
+        sector_angle_deg: 360.0,
+        bulk_density_kg_m3,
+    });
     snap.warnings = meta.differences.iter().map(|d| format!("LIGGGHTS deck: {d}")).collect();
     Ok((snap, meta))
 }

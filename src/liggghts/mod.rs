@@ -12,9 +12,10 @@ use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
 use siloscope_solvers::engine::{
-    RunOptions, clear_run_outputs, discharge_csv, summary_json, wall_pressure_csv, write_atomically,
+    clear_run_outputs, discharge_csv, summary_json, wall_pressure_csv, write_atomically,
 };
 use siloscope_solvers::scene::Resolution;
+use siloscope_solvers::solver::RunOptions;
 
 use crate::fail;
 use crate::run::{Overrides, scene_from};

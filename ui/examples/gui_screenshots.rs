@@ -10,8 +10,8 @@ use std::time::{Duration, Instant};
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use siloscope_solvers::engine::{Rung, Stage};
 use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::snapshot::{Rung, Stage};
 use siloscope_ui::gui::{GuiApp, Tab};
 
 fn harness(app: GuiApp) -> Harness<'static, GuiApp> {

@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use siloscope_solvers::engine::Rung;
 use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::snapshot::Rung;
 use siloscope_ui::gui::{GuiApp, Transform, pressure_curves};
 
 fn window(preset: &str, rung: Rung) -> Harness<'static, GuiApp> {
@@ -191,7 +191,8 @@ fn a_rendered_frame_shows_the_silo_and_the_plots() {
 /// profiles to the pressure plot, in kPa against m as the live curves, under LIGGGHTS' name.
 #[test]
 fn a_reference_run_adds_its_profiles_to_the_pressure_plot() {
-    use siloscope_solvers::engine::{RunCurves, WallProfile, WallSample};
+    use siloscope_solvers::engine::RunCurves;
+    use siloscope_solvers::snapshot::{WallProfile, WallSample};
     let mut h = window("classroom", Rung::Analytic);
     let profile =
         |p: f64| WallProfile { samples: vec![WallSample { z_m: 0.2, p_normal_pa: p, p_shear_pa: 0.0 }] };

@@ -145,7 +145,7 @@ mod tests {
     #[test]
     fn fine_runs_the_real_grain_in_the_full_circle() {
         use crate::dem::DemSetup;
-        use crate::engine::RunOptions;
+        use crate::solver::RunOptions;
         let s = resolve_preset("wheat-200-60").unwrap();
         let at = |level| {
             let opts = RunOptions { resolution: Some(level), until_fraction: 0.8, discharge_time_s: None };

@@ -11,14 +11,16 @@ use super::math::{Quat, QuatExt, V3, V3Ext};
 use super::system::{OverlapStats, ParticleSystem, SystemParams, Wedge};
 use super::walls::{WallKind, WallSegment, blocked_by_insert};
 use crate::analytic::AnalyticModel;
-use crate::engine::{
-    EndReason, Material, ParticleDot, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile,
-};
 use crate::probes::{
     JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE, VelocityAccumulator, WallAverage, WallBands,
-    WallHistory, flow_channel, steady_rate,
+    flow_channel, steady_rate,
 };
 use crate::scene::{Bottom, GRAVITY, ParticleShape, Resolution, Scene};
+use crate::snapshot::{
+    DemMetrics, EndReason, Material, ParticleDot, ParticleModel, Rung, RungMetrics, Snapshot, Stage,
+    VelocityGrid, WallHistory, WallProfile,
+};
+use crate::solver::{RunOptions, Solver};
 
 /// Requested time steps above this fraction of the Rayleigh time are clamped to it (published silo
 /// DEM uses 10–40 %, the León paper of docs/theory.md §5(c) 30 %; docs/numerics.md §2.3).
@@ -684,8 +686,6 @@ impl Solver for DemSolver {
         }
         s.jammed = self.jammed;
         let n = self.sys.len() as f64;
-        let m = &mut s.metrics;
-        m.insert("particles".into(), n);
         // where every inserted body is: in the silo (within its wall, above the catch plane), out
         // below the catch plane, or escaped elsewhere (through a wall: none should)
         let g = &self.scene.geometry;
@@ -702,29 +702,31 @@ impl Solver for DemSolver {
                 }
             }
         }
-        m.insert("bodies_inserted".into(), self.setup.count as f64);
-        m.insert("bodies_in_silo".into(), inside as f64);
-        m.insert("bodies_out".into(), self.sys.caught as f64);
-        m.insert("bodies_escaped".into(), escaped as f64);
-        m.insert("particles_full_silo".into(), n / self.setup.sector_fraction);
-        m.insert("particle_steps_per_s".into(), self.steps_per_s * n);
-        if let Some(b) = self.bulk_density {
-            m.insert("bulk_density_kg_m3".into(), b);
-        }
-        m.insert("particle_diameter_m".into(), self.setup.particle_diameter_m);
-        m.insert("mean_overlap_ratio".into(), mean_overlap);
-        m.insert("max_overlap_ratio".into(), self.overlap_max_seen);
-        m.insert("coarse_grain_factor".into(), self.setup.coarse_grain);
-        m.insert("stiffness_reduction".into(), self.setup.stiffness_reduction);
-        m.insert("rayleigh_time_s".into(), self.setup.rayleigh_time_s);
-        m.insert("time_step_rayleigh_fraction".into(), self.setup.params.dt / self.setup.rayleigh_time_s);
-        m.insert("sector_angle_deg".into(), 360.0 * self.setup.sector_fraction);
-        m.insert("kinetic_energy_j".into(), self.ke_last / self.setup.sector_fraction);
-        m.insert("neighbour_rebuilds".into(), self.sys.rebuilds as f64);
-        if let Some(fit) = self.steady_rate() {
-            m.insert("discharge_rate_kg_s".into(), fit.rate_kg_s);
-            m.insert("r_squared".into(), fit.r_squared);
-        }
+        let fit = self.steady_rate();
+        s.metrics = RungMetrics::Dem(Box::new(DemMetrics {
+            model: ParticleModel {
+                particles: self.sys.len() as u64,
+                particle_diameter_m: self.setup.particle_diameter_m,
+                coarse_grain_factor: self.setup.coarse_grain,
+                stiffness_reduction: self.setup.stiffness_reduction,
+                sector_angle_deg: 360.0 * self.setup.sector_fraction,
+                bulk_density_kg_m3: self.bulk_density,
+            },
+            bodies_inserted: self.setup.count as u64,
+            bodies_in_silo: inside,
+            bodies_out: self.sys.caught,
+            bodies_escaped: escaped,
+            particles_full_silo: n / self.setup.sector_fraction,
+            particle_steps_per_s: self.steps_per_s * n,
+            mean_overlap_ratio: mean_overlap,
+            max_overlap_ratio: self.overlap_max_seen,
+            rayleigh_time_s: self.setup.rayleigh_time_s,
+            time_step_rayleigh_fraction: self.setup.params.dt / self.setup.rayleigh_time_s,
+            kinetic_energy_j: self.ke_last / self.setup.sector_fraction,
+            neighbour_rebuilds: self.sys.rebuilds,
+            discharge_rate_kg_s: fit.map(|f| f.rate_kg_s),
+            r_squared: fit.map(|f| f.r_squared),
+        }));
         s
     }
 
@@ -738,8 +740,8 @@ impl Solver for DemSolver {
 
     /// Every sphere of every body in the modelled sector (a wedge's bodies only): its centre, its
     /// radius, its body's velocity (m/s) and id.
-    fn field(&self) -> Option<crate::engine::field::FieldFrame> {
-        use crate::engine::field::{FieldArray, FieldCells, FieldFrame};
+    fn field(&self) -> Option<crate::snapshot::FieldFrame> {
+        use crate::snapshot::{FieldArray, FieldCells, FieldFrame};
         let t = &self.setup.params.template;
         let s = &self.sys;
         let bodies: Vec<usize> = (0..s.pos.len()).filter(|&i| s.active[i]).collect();

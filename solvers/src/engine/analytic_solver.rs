@@ -4,10 +4,12 @@
 
 use std::time::Duration;
 
-use super::snapshot::{EndReason, Rung, Snapshot, Stage, WallProfile, WallSample};
-use super::solver::Solver;
 use crate::analytic::AnalyticModel;
 use crate::scene::Scene;
+use crate::snapshot::{
+    AnalyticMetrics, EndReason, Rung, RungMetrics, Snapshot, Stage, WallProfile, WallSample,
+};
+use crate::solver::Solver;
 
 /// Number of heights of the analytic wall profiles.
 const PROFILE_POINTS: usize = 121;
@@ -52,8 +54,10 @@ impl AnalyticSolver {
             })
             .collect();
         s.warnings = model.warnings.clone();
-        s.metrics.insert("beverloo_kg_s".into(), model.beverloo_kg_s);
-        s.metrics.insert("surface_z_m".into(), g.surface_z());
+        s.metrics = RungMetrics::Analytic(AnalyticMetrics {
+            beverloo_kg_s: model.beverloo_kg_s,
+            surface_z_m: g.surface_z(),
+        });
         AnalyticSolver { snapshot: s }
     }
 }

@@ -13,9 +13,9 @@ use std::time::{Duration, Instant};
 use crossbeam_channel::{Receiver, Sender, TryRecvError, bounded, unbounded};
 
 use super::factory::make_solver;
-use super::snapshot::{Rung, Snapshot};
-use super::solver::{RunOptions, Solver};
 use crate::scene::Scene;
+use crate::snapshot::{Rung, Snapshot};
+use crate::solver::{RunOptions, Solver};
 
 /// What a front end can ask of the engine.
 #[derive(Debug, Clone, PartialEq)]

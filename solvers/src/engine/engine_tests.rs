@@ -3,7 +3,9 @@
 use std::time::{Duration, Instant};
 
 use super::*;
-use crate::scene::{Scene, resolve_preset};
+use crate::scene::{Scene, insert_edit, resolve_preset};
+use crate::snapshot::{Rung, Snapshot, Stage};
+use crate::solver::{RunOptions, Solver};
 
 /// A solver that takes 50 ms of wall-clock time per `advance`, whatever the budget.
 struct SlowSolver {

@@ -2,9 +2,9 @@
 //! are wired in here.
 
 use super::analytic_solver::AnalyticSolver;
-use super::snapshot::Rung;
-use super::solver::{RunOptions, Solver};
 use crate::scene::Scene;
+use crate::snapshot::Rung;
+use crate::solver::{RunOptions, Solver};
 
 /// Builds the solver of `rung` for `scene`, or says in one line why it cannot.
 pub fn make_solver(rung: Rung, scene: &Scene, options: &RunOptions) -> Result<Box<dyn Solver>, String> {

@@ -5,11 +5,10 @@
 
 use serde::Serialize;
 
-use super::output::normal_pressure_at;
-use super::snapshot::{Rung, Snapshot, WallProfile};
 use crate::analytic::AnalyticModel;
-use crate::probes::{SteadyWindow, rate_over, steady_start_s, steady_wall_intersection, steady_window};
+use crate::probes::{rate_over, steady_start_s, steady_wall_intersection, steady_window};
 use crate::scene::Scene;
+use crate::snapshot::{Rung, Snapshot, SteadyWindow, WallProfile};
 
 /// Heights where the filling pressure is below this fraction of its peak are left out of the
 /// discharge/filling ratio (near the free surface both pressures go to zero and their ratio is
@@ -92,7 +91,7 @@ impl RunFigures {
         let fit = window.and_then(|w| rate_over(&snap.discharge_series, w));
         let rate = match fit {
             Some(f) => Some(f.rate_kg_s),
-            None if !simulated => snap.metrics.get("beverloo_kg_s").copied(),
+            None if !simulated => snap.metrics.analytic().map(|m| m.beverloo_kg_s),
             None => None,
         };
         let history = |z: f64| window.and_then(|w| snap.wall_history.level_mean_and_peak(z, w));
@@ -102,7 +101,7 @@ impl RunFigures {
             .levels
             .iter()
             .map(|l| {
-                let fill = snap.wall_filling.as_ref().and_then(|p| normal_pressure_at(p, l.z_m));
+                let fill = snap.wall_filling.as_ref().and_then(|p| p.normal_pressure_at(l.z_m));
                 let (fill, mean, peak) = match (&model, history(l.z_m)) {
                     (Some(m), _) => {
                         let a = m.at(l.z_m);
@@ -153,7 +152,8 @@ impl RunFigures {
             _ if snap.flow_channel.is_empty() => None,
             _ => Some("funnel"),
         };
-        let metric = |k: &str| snap.metrics.get(k).copied().filter(|v| v.is_finite());
+        let fem = snap.metrics.fem();
+        let finite = |v: Option<f64>| v.filter(|v| v.is_finite());
         RunFigures {
             steady_window: window,
             discharge_time_s,
@@ -164,9 +164,10 @@ impl RunFigures {
             peak_ratio,
             flow_channel,
             flow_pattern,
-            stagnant_volume_m3: metric("stagnant_volume_m3").filter(|_| snap.discharged_fraction > 0.0),
-            insert_load_discharge_n: metric("insert_load_discharge_n"),
-            insert_load_filling_n: metric("insert_load_filling_n"),
+            stagnant_volume_m3: finite(fem.map(|m| m.stagnant_volume_m3))
+                .filter(|_| snap.discharged_fraction > 0.0),
+            insert_load_discharge_n: finite(fem.and_then(|m| m.insert_load_discharge_n)),
+            insert_load_filling_n: finite(fem.and_then(|m| m.insert_load_filling_n)),
         }
     }
 
@@ -187,7 +188,7 @@ fn peak_ratio(discharge: &[(f64, f64)], filling: &WallProfile) -> Option<PeakRat
     discharge
         .iter()
         .filter_map(|&(z, pd)| {
-            let pf = normal_pressure_at(filling, z)?;
+            let pf = filling.normal_pressure_at(z)?;
             (pf >= RATIO_FLOOR * fill_peak && pd.is_finite()).then_some(PeakRatio { ratio: pd / pf, z_m: z })
         })
         .max_by(|a, b| a.ratio.total_cmp(&b.ratio))
@@ -196,8 +197,8 @@ fn peak_ratio(discharge: &[(f64, f64)], filling: &WallProfile) -> Option<PeakRat
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::{Stage, WallSample};
     use crate::scene::resolve_preset;
+    use crate::snapshot::{Stage, WallSample};
 
     fn linear(p_per_m: f64) -> WallProfile {
         WallProfile {

@@ -11,15 +11,10 @@ use std::path::Path;
 use serde_json::{Value, json};
 
 use super::figures::RunFigures;
-use super::snapshot::{Rung, Snapshot, WallProfile};
 use crate::analytic::AnalyticModel;
-use crate::probes::{interpolate_by, steady_start_s, steady_wall_intersection};
+use crate::probes::{steady_start_s, steady_wall_intersection};
 use crate::scene::Scene;
-
-/// Linear interpolation of the normal pressure of a profile at height z, Pa.
-pub fn normal_pressure_at(profile: &WallProfile, z: f64) -> Option<f64> {
-    interpolate_by(&profile.samples, z, |s| (s.z_m, s.p_normal_pa))
-}
+use crate::snapshot::{Rung, Snapshot, WallProfile};
 
 fn kpa(p: Option<f64>) -> Value {
     match p {
@@ -47,8 +42,8 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Va
             json!({
                 "name": l.name,
                 "z_m": l.z_m,
-                "p_fill_kpa": kpa(snap.wall_filling.as_ref().and_then(|p| normal_pressure_at(p, l.z_m))),
-                "p_discharge_kpa": kpa(snap.wall_discharge_avg.as_ref().and_then(|p| normal_pressure_at(p, l.z_m))),
+                "p_fill_kpa": kpa(snap.wall_filling.as_ref().and_then(|p| p.normal_pressure_at(l.z_m))),
+                "p_discharge_kpa": kpa(snap.wall_discharge_avg.as_ref().and_then(|p| p.normal_pressure_at(l.z_m))),
                 "p_discharge_mean_kpa": steady.and_then(|f| f.p_discharge_mean_kpa),
                 "p_discharge_peak_kpa": steady.and_then(|f| f.p_discharge_peak_kpa),
             })
@@ -99,9 +94,11 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Va
         v["fem_outlet"] = json!(scene.numerics.fem_outlet.name());
     }
     // the rung's own figures, except where they would overwrite one of the common ones above
-    for (k, x) in &snap.metrics {
-        if v.get(k.as_str()).is_none() {
-            v[k.as_str()] = if x.is_finite() { json!(x) } else { Value::Null };
+    if let Ok(Value::Object(metrics)) = serde_json::to_value(&snap.metrics) {
+        for (k, x) in metrics {
+            if v.get(k.as_str()).is_none() {
+                v[k.as_str()] = x;
+            }
         }
     }
     v
@@ -210,8 +207,8 @@ pub fn write_run_outputs(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::{Rung, Stage, WallSample};
     use crate::scene::resolve_preset;
+    use crate::snapshot::{FemMetrics, Rung, RungMetrics, Stage, WallSample};
 
     fn profile(p: f64) -> WallProfile {
         WallProfile {
@@ -255,11 +252,11 @@ mod tests {
         snap.discharge_series = (0..=45).map(|i| (i as f64, 2.0 * i as f64)).collect();
         snap.wall_filling = Some(profile(1000.0));
         snap.wall_discharge_avg = Some(profile(1200.0));
-        snap.metrics.insert("elements".into(), 42.0);
+        snap.metrics = RungMetrics::Fem(Box::new(FemMetrics { elements: 42, ..FemMetrics::default() }));
         let v = summary_json(&scene, &snap, None);
         assert!((v["discharge_rate_kg_s"].as_f64().unwrap() - 2.0).abs() < 1e-9);
         assert_eq!(v["solver"], "fem");
-        assert_eq!(v["elements"], 42.0);
+        assert_eq!(v["elements"], 42);
         assert!((v["peak_wall_pressure_kpa"]["filling"].as_f64().unwrap() - 4.0).abs() < 1e-9);
         assert!((v["peak_wall_pressure_kpa"]["discharge"].as_f64().unwrap() - 4.8).abs() < 1e-9);
         // A5 at 0.35 m: 0.35 × 1000 Pa = 0.35 kPa

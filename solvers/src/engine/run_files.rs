@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use super::snapshot::{WallProfile, WallSample};
+use crate::snapshot::{WallProfile, WallSample};
 
 /// The curves of a run folder.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -78,8 +78,9 @@ impl RunCurves {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::{Rung, Snapshot, write_run_outputs};
+    use crate::engine::write_run_outputs;
     use crate::scene::resolve_preset;
+    use crate::snapshot::{Rung, Snapshot};
 
     /// What `write_run_outputs` writes comes back as the same curves (to the files' rounding).
     #[test]

@@ -6,23 +6,10 @@
 //! monotone, second order), nodal velocities by linear interpolation in the upwind element.
 
 use super::mesh::Mesh;
+use super::polygon::polygon_moment;
 
 /// Number of remapped element fields: density, σ_rr, σ_zz, σ_θθ, σ_rz, equivalent plastic strain.
 pub const FIELDS: usize = 6;
-
-/// First moment ∫ r dA (volume per radian, m³/rad) of a polygon, signed (counter-clockwise positive):
-/// (1/6) Σ (r_i + r_{i+1}) (r_i z_{i+1} − r_{i+1} z_i).
-#[inline]
-pub fn polygon_moment(p: &[[f64; 2]]) -> f64 {
-    let n = p.len();
-    let mut s = 0.0;
-    for k in 0..n {
-        let a = p[k];
-        let b = p[(k + 1) % n];
-        s += (a[0] + b[0]) * (a[0] * b[1] - b[0] * a[1]);
-    }
-    s / 6.0
-}
 
 /// Exact volume per radian of element e for node positions x.
 #[inline]

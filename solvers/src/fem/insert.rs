@@ -7,7 +7,7 @@
 //! cut off at a quarter of the insert's radius (the cap it removes is 1/64 of the cone's volume),
 //! and a lower cone that would end in a point on the axis likewise; the run states both.
 
-use super::contact::polyline_closest;
+use super::polygon::{polygon_moment, polyline_closest};
 use crate::scene::{Insert, InsertKind};
 
 /// Fraction of the insert's radius at which a cone point on the axis is flattened for the mesh.
@@ -121,7 +121,7 @@ impl InsertOutline {
     /// Volume of the meshed insert, m³ (Pappus: 2π ∫ r dA of the section).
     pub fn volume(&self) -> f64 {
         // the section closed along the axis is clockwise (top → rim → underside → axis)
-        -2.0 * std::f64::consts::PI * super::ale::polygon_moment(&self.points)
+        -2.0 * std::f64::consts::PI * polygon_moment(&self.points)
     }
 }
 

@@ -409,7 +409,7 @@ mod tests {
     }
 
     fn insert_cut_volume(g: &Geometry, tolerance: f64) {
-        use crate::fem::ale::polygon_moment;
+        use crate::fem::polygon::polygon_moment;
         let pi = std::f64::consts::PI;
         let (r0, h) = (0.5 * g.outlet_diameter(), g.transition_z());
         let silo = pi * g.radius_m.powi(2) * (g.surface_z() - h)
@@ -474,7 +474,7 @@ mod tests {
             bottom_angle in 20.0f64..85.0,
             bottom_fraction in 0.0f64..0.9,
         ) {
-            use crate::engine::insert_edit::*;
+            use crate::scene::insert_edit::*;
             let name = ["classroom", "corn-hopper", "edinburgh-flat", "leon-wheat"][preset];
             let mut scene = resolve_preset(name).unwrap();
             let mut ins = default_insert(&scene);

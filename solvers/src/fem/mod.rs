@@ -3,7 +3,7 @@
 //! walls, layered filling, storage to rest, and discharge through an Eulerian outlet with uncoupled
 //! ALE, as in the FE-ALE papers of docs/theory.md §5(a) and §5(b).
 //!
-//! Contract: `FemSolver` implements `engine::Solver` for any valid `Scene`; it reports wall
+//! Contract: `FemSolver` implements `solver::Solver` for any valid `Scene`; it reports wall
 //! pressures, the velocity field, the flow channel, tracers and the mass out through the shared
 //! probes, names in the run's warnings the discharge rules it applies (free-fall zone,
 //! disconnected state, surface slope limiter, …), and ends a run it cannot carry on (jammed,
@@ -27,6 +27,7 @@ pub mod filling;
 pub mod insert;
 pub mod material;
 pub mod mesh;
+pub mod polygon;
 mod solver;
 
 pub use solver::{FemOptions, FemSolver, JAM_WINDOW_S};

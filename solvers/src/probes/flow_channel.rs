@@ -2,7 +2,7 @@
 //! docs/theory.md §6): a point flows if |v| / v_ref ≥ RCV, v_ref the largest speed at the same
 //! level — the centre-line speed.
 
-use crate::engine::VelocityGrid;
+use crate::snapshot::VelocityGrid;
 
 /// The flow channel found in a velocity grid.
 #[derive(Debug, Clone, PartialEq)]

@@ -14,6 +14,6 @@ pub use flow_channel::{
     FlowChannel, SteadyWallIntersection, flow_channel, steady_start_s, steady_wall_intersection,
 };
 pub use outflow::{EMPTYING_FRACTION, JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE};
-pub use steady::{PEAK_WINDOW_S, SteadyWindow, WallHistory, interpolate_by, rate_over, steady_window};
+pub use steady::{rate_over, steady_window};
 pub use velocity::VelocityAccumulator;
 pub use wall::{WallAverage, WallBands};

@@ -1,6 +1,6 @@
 //! Builds the (r, z) velocity grid from point samples (DEM particles, FEM nodes or element centres).
 
-use crate::engine::VelocityGrid;
+use crate::snapshot::VelocityGrid;
 
 /// Collects velocity samples into the cells of a regular (r, z) grid and averages them.
 #[derive(Debug, Clone)]

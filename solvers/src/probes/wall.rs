@@ -1,7 +1,7 @@
 //! Wall pressure per height band: contact forces summed over a band, divided by the band's wall area.
 
-use crate::engine::{WallProfile, WallSample};
 use crate::scene::Geometry;
+use crate::snapshot::{WallProfile, WallSample};
 
 /// Height bands along the wall (cylinder and hopper) that collect contact forces.
 #[derive(Debug, Clone)]

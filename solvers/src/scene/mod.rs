@@ -6,6 +6,7 @@
 //! hopper silo.
 
 pub mod drucker_prager;
+pub mod insert_edit;
 mod load;
 mod presets;
 mod validate;

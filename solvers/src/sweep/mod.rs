@@ -17,10 +17,10 @@ use serde::Serialize;
 
 pub use output::{sweep_csv, sweep_json, write_sweep_outputs};
 
-use crate::engine::{
-    EndReason, RunFigures, RunOptions, Rung, clear_run_outputs, make_solver, write_run_outputs,
-};
+use crate::engine::{RunFigures, clear_run_outputs, make_solver, write_run_outputs};
 use crate::scene::{Scene, SceneError, validate_scene};
+use crate::snapshot::{EndReason, Rung};
+use crate::solver::RunOptions;
 
 /// Most cases one sweep may hold (the grid of all `--vary` values).
 pub const MAX_CASES: usize = 1000;

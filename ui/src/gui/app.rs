@@ -4,8 +4,8 @@
 use std::time::Duration;
 
 use egui::{Key, RichText};
-use siloscope_solvers::engine::{Rung, Stage};
 use siloscope_solvers::scene::{Resolution, Scene, preset_catalogue, resolve_preset};
+use siloscope_solvers::snapshot::{Rung, Stage};
 
 use super::plots;
 use super::silo_view::SiloView;
@@ -281,7 +281,7 @@ impl GuiApp {
                             ui.label(format!("· {label}"));
                         }
                     }
-                    if let Some(load) = s.metrics.get("insert_load_n") {
+                    if let Some(load) = s.metrics.insert_load_n() {
                         ui.label(format!("· insert load {load:.1} N"));
                     }
                     if u.paused {

@@ -18,7 +18,7 @@ pub use plots::pressure_curves;
 pub use silo_view::{SiloView, Transform};
 pub use whatif::{PANELS, WhatIf};
 
-use siloscope_solvers::engine::Rung;
+use siloscope_solvers::snapshot::Rung;
 
 /// How to open the window.
 #[derive(Debug, Clone)]

@@ -3,7 +3,7 @@
 //! read-out is in kPa (or kg) and m (or s).
 
 use egui_plot::{HoverPosition, Legend, Line, Plot, PlotPoints};
-use siloscope_solvers::engine::WallProfile;
+use siloscope_solvers::snapshot::WallProfile;
 
 use super::theme;
 use crate::tui::App;
@@ -31,7 +31,8 @@ pub fn pressure_curves(model: &App) -> Vec<(&'static str, egui::Color32, Vec<[f6
         ("EN 1991-4 discharge", theme::EN_DISCHARGE, curve(&c.en_discharge)),
         ("kinematic (insert-aware)", theme::KINEMATIC, curve(&c.kinematic)),
     ];
-    if let Some(u) = model.current_update().filter(|u| u.rung != siloscope_solvers::engine::Rung::Analytic) {
+    if let Some(u) = model.current_update().filter(|u| u.rung != siloscope_solvers::snapshot::Rung::Analytic)
+    {
         let s = &u.snapshot;
         if let Some(f) = &s.wall_filling {
             v.push(("simulated filling", theme::SIM_FILL, profile_points(f, false)));
@@ -107,7 +108,7 @@ pub fn live(ui: &mut egui::Ui, model: &App) {
         .label_formatter(hover("s", "kg"))
         .show(ui, |plot| {
             let series: Vec<[f64; 2]> = update
-                .filter(|u| u.rung != siloscope_solvers::engine::Rung::Analytic)
+                .filter(|u| u.rung != siloscope_solvers::snapshot::Rung::Analytic)
                 .map(|u| u.snapshot.discharge_series.iter().map(|&(t, m)| [t, m]).collect())
                 .unwrap_or_default();
             let t_end = series.last().map_or(model.curves.t_empty_s.min(60.0), |p| p[0].max(1e-3));

@@ -4,8 +4,8 @@
 //! named levels. Wheel: zoom; right drag: pan; double click: reset.
 
 use egui::{Align2, Color32, FontId, Mesh, Pos2, Rect, Sense, Shape, Stroke, Vec2, pos2, vec2};
-use siloscope_solvers::engine::Material;
 use siloscope_solvers::scene::Geometry;
+use siloscope_solvers::snapshot::Material;
 
 use super::theme;
 use crate::tui::App;

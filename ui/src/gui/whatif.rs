@@ -9,8 +9,9 @@ use std::thread::JoinHandle;
 
 use crossbeam_channel::{Receiver, unbounded};
 use egui_plot::{HLine, Line, Plot, PlotPoints, Points};
-use siloscope_solvers::engine::{RunOptions, Rung};
 use siloscope_solvers::scene::{Resolution, Scene};
+use siloscope_solvers::snapshot::Rung;
+use siloscope_solvers::solver::RunOptions;
 use siloscope_solvers::sweep::{
     CaseRow, CaseStatus, DISCHARGE_RATE, FLOW_CHANNEL_HEIGHT, Figure, Parameter, STAGNANT_VOLUME, SweepSpec,
     TRANSITION_PRESSURE, Vary, run_sweep,
@@ -46,7 +47,7 @@ impl WhatIf {
             .geometry
             .insert
             .clone()
-            .unwrap_or_else(|| siloscope_solvers::engine::insert_edit::default_insert(scene));
+            .unwrap_or_else(|| siloscope_solvers::scene::insert_edit::default_insert(scene));
         let (lo, hi) = valid_heights(scene, &ins).unwrap_or((ins.height_m, ins.height_m));
         WhatIf {
             from_m: lo,
@@ -73,7 +74,7 @@ impl WhatIf {
         self.cancel_and_join();
         let mut scene = scene.clone();
         if scene.geometry.insert.is_none() {
-            scene.geometry.insert = Some(siloscope_solvers::engine::insert_edit::default_insert(&scene));
+            scene.geometry.insert = Some(siloscope_solvers::scene::insert_edit::default_insert(&scene));
         }
         let spec = SweepSpec {
             scene,
@@ -220,7 +221,7 @@ impl WhatIf {
 /// validation, m, found on 200 heights across the slider's range (the range's lower end can put a
 /// lower cone against a hopper wall).
 fn valid_heights(scene: &Scene, ins: &siloscope_solvers::scene::Insert) -> Option<(f64, f64)> {
-    let (lo, hi) = siloscope_solvers::engine::insert_edit::insert_height_range(scene, ins);
+    let (lo, hi) = siloscope_solvers::scene::insert_edit::insert_height_range(scene, ins);
     if !(lo.is_finite() && hi > lo) {
         return None;
     }

@@ -10,10 +10,9 @@ use ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
 use ratatui::layout::{Position, Rect};
-use siloscope_solvers::engine::{
-    Command, Engine, EngineConfig, Factory, RunCurves, Rung, Update, insert_edit, make_solver,
-};
-use siloscope_solvers::scene::{Insert, Scene, preset_names, resolve_preset};
+use siloscope_solvers::engine::{Command, Engine, EngineConfig, Factory, RunCurves, Update, make_solver};
+use siloscope_solvers::scene::{Insert, Scene, insert_edit, preset_names, resolve_preset};
+use siloscope_solvers::snapshot::Rung;
 
 use super::curves::Curves;
 use super::layout::{Areas, slider_bar};

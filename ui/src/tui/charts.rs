@@ -7,7 +7,7 @@ use ratatui::style::{Color, Style};
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType};
-use siloscope_solvers::engine::{Rung, Stage, WallProfile};
+use siloscope_solvers::snapshot::{Rung, Stage, WallProfile};
 
 use super::app::App;
 

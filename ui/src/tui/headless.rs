@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::buffer::Buffer;
-use siloscope_solvers::engine::Rung;
 use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::snapshot::Rung;
 
 use super::app::App;
 use super::draw::draw;

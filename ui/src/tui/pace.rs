@@ -4,7 +4,8 @@
 
 use std::collections::VecDeque;
 
-use siloscope_solvers::engine::{Stage, Update};
+use siloscope_solvers::engine::Update;
+use siloscope_solvers::snapshot::Stage;
 
 /// The window the pace is measured over, s of solver wall-clock time: long enough to span many of
 /// the engine's updates (one per frame, ~0.1 s), short enough to follow a change of stage (a
@@ -72,8 +73,8 @@ pub fn pace_label(ratio: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use siloscope_solvers::engine::{Rung, Snapshot};
     use siloscope_solvers::scene::resolve_preset;
+    use siloscope_solvers::snapshot::{Rung, Snapshot};
 
     fn update(generation: u64, wall: f64, sim: f64) -> Update {
         let mut snapshot = Snapshot::empty(Rung::Fem, "classroom");

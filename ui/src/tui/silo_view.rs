@@ -11,8 +11,8 @@ use ratatui::symbols::Marker;
 use ratatui::text::Line as TextLine;
 use ratatui::widgets::Block;
 use ratatui::widgets::canvas::{Canvas, Context, Line, Points};
-use siloscope_solvers::engine::Material;
 use siloscope_solvers::scene::Geometry;
+use siloscope_solvers::snapshot::Material;
 
 use super::app::App;
 

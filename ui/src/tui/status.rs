@@ -5,8 +5,8 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Style, Stylize};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
-use siloscope_solvers::engine::{RateBasis, Rung, Snapshot, Stage};
 use siloscope_solvers::scene::Scene;
+use siloscope_solvers::snapshot::{RateBasis, Rung, Snapshot, Stage};
 
 use super::app::App;
 use super::layout::{Areas, SLIDER_LABEL, SLIDER_VALUE, slider_bar};
@@ -62,7 +62,7 @@ fn field(text: String) -> Span<'static> {
 /// "E × s" when the FEM runs with a reduced stiffness (`numerics.fem_stiffness_scale` below 1),
 /// so that no figure on screen hides that its continuum is softer than the scene's solid.
 pub fn stiffness_label(snap: &Snapshot) -> Option<String> {
-    snap.metrics.get("stiffness_scale").filter(|s| **s < 1.0).map(|s| format!("E × {s}"))
+    snap.metrics.fem().map(|m| m.stiffness_scale).filter(|s| *s < 1.0).map(|s| format!("E × {s}"))
 }
 
 /// For the FEM, where its discharge rate comes from ("rate imposed (arch)" under the default
@@ -138,7 +138,7 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         });
     }
     // the load the solid puts on the insert (the FEM rung measures it from the contact impulses)
-    if let Some(load) = s.and_then(|s| s.metrics.get("insert_load_n")).filter(|f| f.is_finite()) {
+    if let Some(load) = s.and_then(|s| s.metrics.insert_load_n()).filter(|f| f.is_finite()) {
         first.push(sep());
         first.push(field(if load.abs() < 1e4 {
             format!("insert load {load:.0} N")

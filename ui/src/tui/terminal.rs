@@ -11,8 +11,8 @@ use ratatui::crossterm::execute;
 use ratatui::crossterm::terminal::{
     EnterAlternateScreen, LeaveAlternateScreen, disable_raw_mode, enable_raw_mode,
 };
-use siloscope_solvers::engine::Rung;
 use siloscope_solvers::scene::{SceneError, resolve_preset};
+use siloscope_solvers::snapshot::Rung;
 
 use super::app::{Action, App, handle};
 use super::draw::draw;

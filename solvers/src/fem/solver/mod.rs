@@ -2,7 +2,6 @@
 //! quasi-static state, discharge through the released outlet with uncoupled ALE — driving the
 //! shared probes and filling a `Snapshot`.
 
-use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
@@ -12,14 +11,16 @@ use super::element::{Kinematics, bulk_viscosity, critical_step, critical_step_of
 use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_step};
 use super::material::{DruckerPragerMaterial, Stress};
 use super::mesh::Mesh;
-use crate::engine::{
-    EndReason, Material, RunOptions, Rung, Snapshot, Solver, Stage, VelocityGrid, WallProfile,
-};
 use crate::probes::{
     JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE, VelocityAccumulator, WallAverage, WallBands,
-    WallHistory, flow_channel,
+    flow_channel,
 };
 use crate::scene::{Bottom, GRAVITY, Scene};
+use crate::snapshot::{
+    EndReason, FemMetrics, Material, Rung, RungMetrics, Snapshot, Stage, VelocityGrid, WallHistory,
+    WallProfile,
+};
+use crate::solver::{RunOptions, Solver};
 use subcycle::Subcycles;
 use tied_columns::NOT_TIED;
 
@@ -708,7 +709,7 @@ impl Solver for FemSolver {
         matches!(self.phase, Phase::Done)
     }
 
-    fn field(&self) -> Option<crate::engine::field::FieldFrame> {
+    fn field(&self) -> Option<crate::snapshot::FieldFrame> {
         Some(self.field_frame())
     }
 

@@ -157,8 +157,8 @@ impl FemSolver {
     /// The mesh as a field: the nodes in the (r, z) half-plane with their velocity, the active
     /// elements with their stress (σ_rr, σ_zz, σ_θθ, σ_rz, Pa, tension positive), pressure
     /// (−trace / 3, Pa, compression positive), equivalent plastic strain and density (kg/m³).
-    pub(super) fn field_frame(&self) -> crate::engine::field::FieldFrame {
-        use crate::engine::field::{FieldArray, FieldCells, FieldFrame};
+    pub(super) fn field_frame(&self) -> crate::snapshot::FieldFrame {
+        use crate::snapshot::{FieldArray, FieldCells, FieldFrame};
         let live: Vec<usize> = (0..self.quads.len()).filter(|&e| self.active[e]).collect();
         let quads = live.iter().map(|&e| self.quads[e].map(|n| n as u32)).collect();
         let per_cell = |name, components, f: &dyn Fn(usize) -> Vec<f64>| FieldArray {
@@ -253,69 +253,57 @@ impl FemSolver {
         s.jammed = self.warnings.iter().any(|w| w.contains("jammed"));
         let wall = self.wall_time.as_secs_f64();
         let (ke, el, hg) = self.energies();
-        let mut m = BTreeMap::new();
-        m.insert("elements".to_string(), self.quads.len() as f64);
-        m.insert("element_steps".to_string(), self.element_steps as f64);
-        m.insert(
-            "element_steps_per_s".to_string(),
-            if wall > 0.0 { self.element_steps as f64 / wall } else { 0.0 },
-        );
-        // subcycling (see `subcycle`): the highest level, and the element updates made as a
-        // fraction of what stepping every element at the fine step would have made
-        m.insert("subcycle_levels".to_string(), f64::from(self.sub.max_level));
-        m.insert("subcycle_overshoots".to_string(), self.sub.overshoots as f64);
-        m.insert("own_step_element_updates".to_string(), self.sub.own_step_updates);
-        m.insert(
-            "element_update_fraction".to_string(),
-            self.element_steps as f64 / (self.quads.len() as f64 * self.steps.max(1) as f64),
-        );
-        m.insert("stagnant_volume_m3".to_string(), self.stagnant_volume);
-        m.insert("rcv_reference_speed_m_s".to_string(), self.rcv_reference_speed);
-        m.insert("rcv".to_string(), self.scene.numerics.rcv);
-        m.insert("stiffness_scale".to_string(), self.scene.numerics.fem_stiffness());
-        m.insert("time_step_limit_s".to_string(), self.dt_limit);
-        m.insert("time_step_safety".to_string(), self.safety);
-        {
-            // where the stable step is set: the element's (i, j), density and length
-            let e = self.dt_element.min(self.quads.len() - 1);
-            let (r, z) = self.coords(e);
-            let k = Kinematics::of(&r, &z);
-            m.insert("dt_element_i".to_string(), (e % self.mesh.nr) as f64);
-            m.insert("dt_element_j".to_string(), (e / self.mesh.nr) as f64);
-            m.insert("dt_element_density".to_string(), self.emass[e] / k.volume().max(1e-300));
-            m.insert("dt_element_length_m".to_string(), k.characteristic_length(&r, &z));
-            m.insert("dt_element_dkk".to_string(), self.dt_element_dkk);
-        }
-        m.insert("added_mass_fraction_max".to_string(), self.added_mass_max);
-        m.insert("kinetic_energy_j".to_string(), ke);
-        m.insert("elastic_energy_j".to_string(), el);
-        m.insert("hourglass_energy_ratio".to_string(), if el > 0.0 { hg / el } else { 0.0 });
-        m.insert("mass_in_mesh_kg".to_string(), self.mass_in_mesh());
-        m.insert("mass_out_kg".to_string(), self.mass_out);
-        if self.mass_total > 0.0 {
-            m.insert(
-                "mass_balance_error".to_string(),
-                (self.mass_in_mesh() + self.mass_out - self.mass_total) / self.mass_total,
-            );
-        }
-        m.insert("remap_courant_max".to_string(), self.max_courant);
-        m.insert("surface_avalanche_remaps".to_string(), self.avalanche_count.get() as f64);
-        m.insert("ale_remaps".to_string(), self.remaps as f64);
-        m.insert("ale_remaps_split".to_string(), self.split_remaps as f64);
-        m.insert("inverted_element_steps".to_string(), self.inverted as f64);
-        m.insert("tracers".to_string(), self.tracers.len() as f64);
-        m.insert("disconnected_elements".to_string(), self.disconnected_now as f64);
-        m.insert("support_load_n".to_string(), self.support_load_now);
-        m.insert("weight_n".to_string(), 2.0 * PI * GRAVITY * self.emass.iter().sum::<f64>());
-        if self.mesh.cut.is_some() {
-            let mean = |(sum, n): (f64, u64)| if n > 0 { sum / n as f64 } else { f64::NAN };
-            m.insert("insert_load_n".to_string(), self.insert_load_now);
-            m.insert("insert_load_filling_n".to_string(), mean(self.insert_load_fill));
-            m.insert("insert_load_discharge_n".to_string(), mean(self.insert_load_discharge));
-        }
-        m.insert("last_outflow_time_s".to_string(), self.last_outflow_t);
-        m.insert("free_fall_arch_rate_kg_s".to_string(), self.outlet.flux() * self.scene.bulk.density());
-        s.metrics = m;
+        // where the stable step is set: the element's (i, j), density and length
+        let e = self.dt_element.min(self.quads.len() - 1);
+        let (r, z) = self.coords(e);
+        let k = Kinematics::of(&r, &z);
+        let with_insert = self.mesh.cut.is_some();
+        let mean = |(sum, n): (f64, u64)| if n > 0 { sum / n as f64 } else { f64::NAN };
+        s.metrics = RungMetrics::Fem(Box::new(FemMetrics {
+            elements: self.quads.len() as u64,
+            element_steps: self.element_steps,
+            element_steps_per_s: if wall > 0.0 { self.element_steps as f64 / wall } else { 0.0 },
+            // subcycling (see `subcycle`): the highest level, and the element updates made as a
+            // fraction of what stepping every element at the fine step would have made
+            subcycle_levels: u32::from(self.sub.max_level),
+            subcycle_overshoots: self.sub.overshoots,
+            own_step_element_updates: self.sub.own_step_updates,
+            element_update_fraction: self.element_steps as f64
+                / (self.quads.len() as f64 * self.steps.max(1) as f64),
+            stagnant_volume_m3: self.stagnant_volume,
+            rcv_reference_speed_m_s: self.rcv_reference_speed,
+            rcv: self.scene.numerics.rcv,
+            stiffness_scale: self.scene.numerics.fem_stiffness(),
+            time_step_limit_s: self.dt_limit,
+            time_step_safety: self.safety,
+            dt_element_i: (e % self.mesh.nr) as u64,
+            dt_element_j: (e / self.mesh.nr) as u64,
+            dt_element_density: self.emass[e] / k.volume().max(1e-300),
+            dt_element_length_m: k.characteristic_length(&r, &z),
+            dt_element_dkk: self.dt_element_dkk,
+            added_mass_fraction_max: self.added_mass_max,
+            kinetic_energy_j: ke,
+            elastic_energy_j: el,
+            hourglass_energy_ratio: if el > 0.0 { hg / el } else { 0.0 },
+            mass_in_mesh_kg: self.mass_in_mesh(),
+            mass_out_kg: self.mass_out,
+            mass_balance_error: (self.mass_total > 0.0)
+                .then(|| (self.mass_in_mesh() + self.mass_out - self.mass_total) / self.mass_total),
+            remap_courant_max: self.max_courant,
+            surface_avalanche_remaps: self.avalanche_count.get(),
+            ale_remaps: self.remaps,
+            ale_remaps_split: self.split_remaps,
+            inverted_element_steps: self.inverted,
+            tracers: self.tracers.len() as u64,
+            disconnected_elements: self.disconnected_now,
+            support_load_n: self.support_load_now,
+            weight_n: 2.0 * PI * GRAVITY * self.emass.iter().sum::<f64>(),
+            insert_load_n: with_insert.then_some(self.insert_load_now),
+            insert_load_filling_n: with_insert.then(|| mean(self.insert_load_fill)),
+            insert_load_discharge_n: with_insert.then(|| mean(self.insert_load_discharge)),
+            last_outflow_time_s: self.last_outflow_t,
+            free_fall_arch_rate_kg_s: self.outlet.flux() * self.scene.bulk.density(),
+        }));
         s
     }
 }

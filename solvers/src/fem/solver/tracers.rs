@@ -7,7 +7,7 @@
 //! it, then the inverse of the element's bilinear map.
 
 use super::*;
-use crate::engine::TracerDot;
+use crate::snapshot::TracerDot;
 
 /// Simulated time between tracer moves, s (the sub-steps inside keep a move under a quarter of
 /// the holding element).

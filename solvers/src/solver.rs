@@ -2,7 +2,7 @@
 
 use std::time::Duration;
 
-use super::snapshot::Snapshot;
+use crate::snapshot::{FieldFrame, Snapshot};
 
 /// A simulation that advances in small pieces and can show its state at any time.
 pub trait Solver: Send {
@@ -19,7 +19,7 @@ pub trait Solver: Send {
     }
     /// The full state as a field (points, cells, quantities) for a viewer; `None` for a rung
     /// without one (the analytic rung).
-    fn field(&self) -> Option<super::field::FieldFrame> {
+    fn field(&self) -> Option<FieldFrame> {
         None
     }
 }

@@ -3,11 +3,15 @@
 //! Every rung (analytic, FEM, DEM) fills the same structure; the UI and the headless writers read
 //! only this. SI units inside (m, Pa, s, kg).
 
-use std::collections::BTreeMap;
-
 use serde::Serialize;
 
-use crate::probes::WallHistory;
+mod field;
+mod metrics;
+mod wall;
+
+pub use field::{FieldArray, FieldCells, FieldFrame};
+pub use metrics::{AnalyticMetrics, DemMetrics, FemMetrics, ParticleModel, RungMetrics};
+pub use wall::{PEAK_WINDOW_S, SteadyWindow, WallHistory, WallProfile, WallSample, interpolate_by};
 
 /// Which rung of the model ladder produced a snapshot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -131,23 +135,6 @@ impl EndReason {
     }
 }
 
-/// Wall loads at one height.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct WallSample {
-    /// Height above the outlet plane, m.
-    pub z_m: f64,
-    /// Wall normal pressure, Pa (compression positive).
-    pub p_normal_pa: f64,
-    /// Wall shear traction, Pa.
-    pub p_shear_pa: f64,
-}
-
-/// Wall loads along the wall, ordered by height.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct WallProfile {
-    pub samples: Vec<WallSample>,
-}
-
 /// Speed of the solid on a regular (r, z) grid, cell centres from 0 to `r_max` and 0 to `z_max`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct VelocityGrid {
@@ -244,9 +231,8 @@ pub struct Snapshot {
     pub jammed: bool,
     /// Why the run ended; `None` while it runs.
     pub end: Option<EndReason>,
-    /// Rung-specific figures for `summary.json`, by their stable names (e.g. `elements`,
-    /// `element_steps_per_s`, `particles`, `particle_steps_per_s`, `bulk_density_kg_m3`).
-    pub metrics: BTreeMap<String, f64>,
+    /// The rung's own figures (`summary.json` carries them flat).
+    pub metrics: RungMetrics,
 }
 
 impl Snapshot {
@@ -277,7 +263,7 @@ impl Snapshot {
             warnings: Vec::new(),
             jammed: false,
             end: None,
-            metrics: BTreeMap::new(),
+            metrics: RungMetrics::None,
         }
     }
 }
