@@ -17,6 +17,7 @@ pub mod broad_phase;
 pub mod clump;
 pub mod contact;
 pub mod filling;
+mod force_loop;
 pub mod level;
 pub mod math;
 pub mod solver;

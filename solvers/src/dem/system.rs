@@ -5,21 +5,22 @@ use rayon::prelude::*;
 
 use super::broad_phase::{CellGrid, CellList, Neighbour};
 use super::clump::BodyTemplate;
-use super::contact::{ContactLaw, hertz_mindlin, rolling_resistance};
+use super::contact::ContactLaw;
+use super::force_loop::{ForceLoop, PairSlots};
 use super::math::{Quat, QuatExt, V3, V3Ext};
 use super::walls::WallSegment;
 use crate::scene::RollingModel;
 
 /// Tangential history of one contact, keyed by (partner, image, my sphere, partner sphere).
 #[derive(Debug, Clone, Copy)]
-struct History {
-    key: u64,
-    delta_t: V3,
+pub(super) struct History {
+    pub key: u64,
+    pub delta_t: V3,
     /// EPSD rolling spring torque, N m (zero for the constant-torque model).
-    m_roll: V3,
+    pub m_roll: V3,
 }
 
-const WALL_PARTNER: u64 = 0xFFFF_FFFF;
+pub(super) const WALL_PARTNER: u64 = 0xFFFF_FFFF;
 
 /// Mutable views of disjoint ranges of one slice, handed out to parallel tasks (each body owns
 /// the contiguous range of its pairs in the half list).
@@ -48,8 +49,10 @@ impl<'a, T> Ranges<'a, T> {
     }
 }
 
+/// The key of a contact's history: its partner's id (or `WALL_PARTNER`), the partner's periodic
+/// image (or the wall's index), and the two spheres.
 #[inline]
-fn key(partner: u64, image: u8, a: usize, b: usize) -> u64 {
+pub(super) fn key(partner: u64, image: u8, a: usize, b: usize) -> u64 {
     (partner << 32) | ((image as u64) << 16) | ((a as u64 & 0xFF) << 8) | (b as u64 & 0xFF)
 }
 
@@ -122,12 +125,14 @@ pub struct WallHit {
 
 /// Per-body output of the force loop.
 #[derive(Debug, Clone, Default)]
-struct Accumulator {
-    force: V3,
-    torque: V3,
-    hist: Vec<History>,
-    wall_hits: Vec<WallHit>,
-    stats: OverlapStats,
+pub(super) struct Accumulator {
+    /// Force, N, and torque, N m, on the body.
+    pub force: V3,
+    pub torque: V3,
+    /// Its wall-contact histories (and, during a rebuild, its pair histories by key).
+    pub hist: Vec<History>,
+    pub wall_hits: Vec<WallHit>,
+    pub stats: OverlapStats,
 }
 
 /// Everything the time step needs besides the bodies.
@@ -301,7 +306,29 @@ impl ParticleSystem {
     #[inline(never)]
     fn rebuild(&mut self) {
         self.rebuilds += 1;
-        // 0. Pair histories from their slots into each owner's keyed list (walls are there already).
+        self.stash_pair_histories();
+        if let Some(w) = self.params.wedge {
+            self.wrap_into_wedge(w);
+        }
+        if self.rebuilds % 16 == 1 {
+            self.compact_by_cell();
+        }
+        self.pos_at_build = self.pos.clone();
+        let (own_start, own, gather_start, gather) = self.pair_lists();
+        let (pair_hist, pair_roll) = self.restore_pair_histories(&own_start, &own);
+        self.reaction = vec![(V3::ZERO, V3::ZERO); own.len()];
+        self.own_start = own_start;
+        self.own = own;
+        self.pair_hist = pair_hist;
+        self.pair_roll = pair_roll;
+        self.gather_start = gather_start;
+        self.gather = gather;
+        self.wall_near = self.near_walls();
+    }
+
+    /// Pair histories from their slots into each owner's keyed list (walls are there already), so
+    /// that they survive the renumbering of the pairs.
+    fn stash_pair_histories(&mut self) {
         let ns = self.params.template.centres.len();
         let ns2 = ns * ns;
         let listed = self.own_start.len().saturating_sub(1).min(self.pos.len());
@@ -320,76 +347,83 @@ impl ParticleSystem {
                 }
             }
         });
-        // 1. Rotational periodicity: bring every body back into [0, Θ), rotating its state.
-        if let Some(w) = self.params.wedge {
-            let mut wrap_by_id = vec![0i64; self.next_id as usize];
-            for i in 0..self.pos.len() {
-                if w.contains(self.pos[i]) {
+    }
+
+    /// Rotational periodicity: brings every body back into [0, Θ), rotating its state and its
+    /// contacts' springs, and re-keys the contacts that now cross the cut.
+    fn wrap_into_wedge(&mut self, w: Wedge) {
+        let mut wrap_by_id = vec![0i64; self.next_id as usize];
+        for i in 0..self.pos.len() {
+            if w.contains(self.pos[i]) {
+                continue;
+            }
+            let phi = self.pos[i].y.atan2(self.pos[i].x);
+            let k = -(phi / w.angle).floor() as i64;
+            if k != 0 && self.active[i] {
+                let (c, s) = w.cos_sin(k);
+                self.pos[i] = self.pos[i].rot_z(c, s);
+                self.vel[i] = self.vel[i].rot_z(c, s);
+                self.omega[i] = self.omega[i].rot_z(c, s);
+                self.angmom[i] = self.angmom[i].rot_z(c, s);
+                let qz = Quat::from_axis_angle(V3::new(0.0, 0.0, 1.0), w.angle * k as f64);
+                self.quat[i] = (qz * self.quat[i]).normalize();
+                for h in &mut self.acc[i].hist {
+                    h.delta_t = h.delta_t.rot_z(c, s);
+                    h.m_roll = h.m_roll.rot_z(c, s);
+                }
+                wrap_by_id[self.id[i] as usize] = k;
+            }
+        }
+        // Contact keys follow the pair across the cut: image k' = k + w_i − w_j (mod sectors).
+        let n = w.sectors as i64;
+        for i in 0..self.pos.len() {
+            let wi = wrap_by_id[self.id[i] as usize];
+            for h in &mut self.acc[i].hist {
+                let partner = h.key >> 32;
+                if partner == WALL_PARTNER {
                     continue;
                 }
-                let phi = self.pos[i].y.atan2(self.pos[i].x);
-                let k = -(phi / w.angle).floor() as i64;
-                if k != 0 && self.active[i] {
-                    let (c, s) = w.cos_sin(k);
-                    self.pos[i] = self.pos[i].rot_z(c, s);
-                    self.vel[i] = self.vel[i].rot_z(c, s);
-                    self.omega[i] = self.omega[i].rot_z(c, s);
-                    self.angmom[i] = self.angmom[i].rot_z(c, s);
-                    let qz = Quat::from_axis_angle(V3::new(0.0, 0.0, 1.0), w.angle * k as f64);
-                    self.quat[i] = (qz * self.quat[i]).normalize();
-                    for h in &mut self.acc[i].hist {
-                        h.delta_t = h.delta_t.rot_z(c, s);
-                        h.m_roll = h.m_roll.rot_z(c, s);
-                    }
-                    wrap_by_id[self.id[i] as usize] = k;
+                let wj = wrap_by_id[partner as usize];
+                if wi == 0 && wj == 0 {
+                    continue;
                 }
-            }
-            // Contact keys follow the pair across the cut: image k' = k + w_i − w_j (mod sectors).
-            let n = w.sectors as i64;
-            for i in 0..self.pos.len() {
-                let wi = wrap_by_id[self.id[i] as usize];
-                for h in &mut self.acc[i].hist {
-                    let partner = h.key >> 32;
-                    if partner == WALL_PARTNER {
-                        continue;
-                    }
-                    let wj = wrap_by_id[partner as usize];
-                    if wi == 0 && wj == 0 {
-                        continue;
-                    }
-                    let image = ((h.key >> 16) & 0xFF) as i64;
-                    let new_image = (image + wi - wj).rem_euclid(n) as u8;
-                    h.key = key(partner, new_image, ((h.key >> 8) & 0xFF) as usize, (h.key & 0xFF) as usize);
-                }
+                let image = ((h.key >> 16) & 0xFF) as i64;
+                let new_image = (image + wi - wj).rem_euclid(n) as u8;
+                h.key = key(partner, new_image, ((h.key >> 8) & 0xFF) as usize, (h.key & 0xFF) as usize);
             }
         }
-        // 2. Every few builds: drop caught bodies and sort the rest by cell for memory locality.
-        if self.rebuilds % 16 == 1 {
-            let mut order: Vec<(usize, usize)> = (0..self.pos.len())
-                .filter(|&i| self.active[i])
-                .map(|i| (self.grid.index(self.grid.coords(self.pos[i])), i))
-                .collect();
-            order.sort_unstable();
-            let perm: Vec<usize> = order.into_iter().map(|(_, i)| i).collect();
-            macro_rules! permute {
-                ($v:expr) => {
-                    $v = perm.iter().map(|&i| $v[i]).collect()
-                };
-            }
-            permute!(self.id);
-            permute!(self.pos);
-            permute!(self.vel);
-            permute!(self.omega);
-            permute!(self.angmom);
-            permute!(self.quat);
-            let mut acc = std::mem::take(&mut self.acc);
-            self.acc = perm.iter().map(|&i| std::mem::take(&mut acc[i])).collect();
-            let mut old = std::mem::take(&mut self.hist_old);
-            self.hist_old = perm.iter().map(|&i| std::mem::take(&mut old[i])).collect();
-            self.active = vec![true; perm.len()];
+    }
+
+    /// Drops the caught bodies and sorts the rest by cell, for memory locality.
+    fn compact_by_cell(&mut self) {
+        let mut order: Vec<(usize, usize)> = (0..self.pos.len())
+            .filter(|&i| self.active[i])
+            .map(|i| (self.grid.index(self.grid.coords(self.pos[i])), i))
+            .collect();
+        order.sort_unstable();
+        let perm: Vec<usize> = order.into_iter().map(|(_, i)| i).collect();
+        macro_rules! permute {
+            ($v:expr) => {
+                $v = perm.iter().map(|&i| $v[i]).collect()
+            };
         }
-        self.pos_at_build = self.pos.clone();
-        // 3. Cell list with periodic images near the cut planes, then full neighbour lists.
+        permute!(self.id);
+        permute!(self.pos);
+        permute!(self.vel);
+        permute!(self.omega);
+        permute!(self.angmom);
+        permute!(self.quat);
+        let mut acc = std::mem::take(&mut self.acc);
+        self.acc = perm.iter().map(|&i| std::mem::take(&mut acc[i])).collect();
+        let mut old = std::mem::take(&mut self.hist_old);
+        self.hist_old = perm.iter().map(|&i| std::mem::take(&mut old[i])).collect();
+        self.active = vec![true; perm.len()];
+    }
+
+    /// The cell list with the periodic images near the cut planes, the pairs each body owns
+    /// (CSR: start, pairs) and the reactions each body gathers (CSR: start, pair slots).
+    #[allow(clippy::type_complexity)]
+    fn pair_lists(&self) -> (Vec<u32>, Vec<Neighbour>, Vec<u32>, Vec<u32>) {
         let range = 2.0 * self.params.template.bounding_radius + self.params.skin;
         let active = &self.active;
         let mut items: Vec<(V3, Neighbour)> = self
@@ -450,13 +484,21 @@ impl ParticleSystem {
             }
         }
         let gather_start = count;
-        // Pair histories back from the keyed lists into the new slots; the keyed lists keep walls.
+        (own_start, own, gather_start, gather)
+    }
+
+    /// Pair histories back from the keyed lists into the slots of the new pairs `own`: the
+    /// tangential and EPSD springs (the keyed lists keep the walls').
+    fn restore_pair_histories(&mut self, own_start: &[u32], own: &[Neighbour]) -> (Vec<V3>, Vec<V3>) {
+        let ns = self.params.template.centres.len();
+        let ns2 = ns * ns;
+        let n_bodies = self.pos.len();
         let mut pair_hist = vec![V3::ZERO; own.len() * ns2];
         let epsd = self.params.particle_particle.rolling == RollingModel::Epsd;
         let mut pair_roll = vec![V3::ZERO; if epsd { own.len() * ns2 } else { 0 }];
         {
             let (slots, rolls) = (Ranges::new(&mut pair_hist), Ranges::new(&mut pair_roll));
-            let (own_start, own, id) = (&own_start, &own, &self.id);
+            let id = &self.id;
             self.acc[..n_bodies].par_iter_mut().enumerate().for_each(|(i, acc)| {
                 let hist = &mut acc.hist;
                 if hist.is_empty() {
@@ -480,25 +522,21 @@ impl ParticleSystem {
                 hist.retain(|h| h.key >> 32 == WALL_PARTNER);
             });
         }
-        self.reaction = vec![(V3::ZERO, V3::ZERO); own.len()];
-        self.own_start = own_start;
-        self.own = own;
-        self.pair_hist = pair_hist;
-        self.pair_roll = pair_roll;
-        self.gather_start = gather_start;
-        self.gather = gather;
-        // Walls within reach of each body (bit mask over the wall list).
+        (pair_hist, pair_roll)
+    }
+
+    /// The walls within reach of each body, as a bit mask over the wall list.
+    fn near_walls(&self) -> Vec<u32> {
         let reach = self.params.template.bounding_radius + 0.5 * self.params.skin;
         let (walls, skin) = (&self.walls, self.params.skin);
-        self.wall_near = self
-            .pos
+        self.pos
             .par_iter()
             .map(|p| {
                 walls.iter().enumerate().fold(0u32, |m, (w, seg)| {
                     if seg.distance(*p) < reach + 0.5 * skin { m | (1 << w) } else { m }
                 })
             })
-            .collect();
+            .collect()
     }
 
     #[inline(never)]
@@ -518,8 +556,7 @@ impl ParticleSystem {
         if self.needs_rebuild() {
             self.rebuild();
         }
-        let p = &self.params;
-        let t = &p.template;
+        let t = &self.params.template;
         let ns_all = t.centres.len();
         // World positions of every body's spheres, once per step (clumps only).
         if !t.is_sphere() {
@@ -531,249 +568,57 @@ impl ParticleSystem {
                 }
             });
         }
-        let sphere_pos = &self.sphere_pos;
-        let (pos, vel, omega) = (&self.pos, &self.vel, &self.omega);
-        let (own_start, own, walls, wall_near) = (&self.own_start, &self.own, &self.walls, &self.wall_near);
-        let sample = self.sample;
-        let m_pp = 0.5 * t.mass;
-        let rot: Vec<(f64, f64)> = p
-            .wedge
-            .map(|w| (0..w.sectors as i64).map(|k| w.cos_sin(k)).collect())
-            .unwrap_or_else(|| vec![(1.0, 0.0)]);
-        let active = &self.active;
+        let epsd = !self.pair_roll.is_empty();
+        let forces = ForceLoop {
+            params: &self.params,
+            pos: &self.pos,
+            vel: &self.vel,
+            omega: &self.omega,
+            active: &self.active,
+            sphere_pos: &self.sphere_pos,
+            own_start: &self.own_start,
+            own: &self.own,
+            walls: &self.walls,
+            wall_near: &self.wall_near,
+            rot: self
+                .params
+                .wedge
+                .map(|w| (0..w.sectors as i64).map(|k| w.cos_sin(k)).collect())
+                .unwrap_or_else(|| vec![(1.0, 0.0)]),
+            sample: self.sample,
+            epsd,
+        };
         // Each body's owned pairs: their reaction slots and their sphere-pair history slots.
         let ns2 = ns_all * ns_all;
-        let epsd = !self.pair_roll.is_empty();
+        let own_start = &self.own_start;
         let reaction = Ranges::new(&mut self.reaction);
         let (pair_hist, pair_roll) = (Ranges::new(&mut self.pair_hist), Ranges::new(&mut self.pair_roll));
-        // Equivalent rolling inertia of a sphere pair (Ai et al. 2011, eq. 17), kg m²: each body
-        // as its smallest principal moment plus m r² about the contact; a wall is immovable.
-        let i_min = t.inertia.x.min(t.inertia.y).min(t.inertia.z);
-        let i_roll = |r: f64| i_min + t.mass * r * r;
-        let inertia_pair = |ra: f64, rb: f64| 1.0 / (1.0 / i_roll(ra) + 1.0 / i_roll(rb));
-        let body = |i: usize,
-                    acc: &mut Accumulator,
-                    old: &[History],
-                    react: &mut [(V3, V3)],
-                    (hist, roll): (&mut [V3], &mut [V3]),
-                    ns: usize| {
-            acc.hist.clear();
-            acc.wall_hits.clear();
-            acc.stats = OverlapStats::default();
-            if !active[i] {
-                acc.force = V3::ZERO;
-                acc.torque = V3::ZERO;
-                return;
-            }
-            let xi = pos[i];
-            let (vi, wi) = (vel[i], omega[i]);
-            let mut f = p.gravity * t.mass;
-            let mut tq = V3::ZERO;
-            let find = |k: u64| {
-                old.iter().find(|h| h.key == k).map(|h| (h.delta_t, h.m_roll)).unwrap_or((V3::ZERO, V3::ZERO))
-            };
-            let mut no_spring = V3::ZERO;
-            let spheres_i: &[V3] =
-                if ns == 1 { std::slice::from_ref(&pos[i]) } else { &sphere_pos[i * ns..(i + 1) * ns] };
-            let e0 = own_start[i] as usize;
-            for (l, n) in own[e0..own_start[i + 1] as usize].iter().enumerate() {
-                let j = n.index as usize;
-                let (c, s) = rot[n.image as usize];
-                let (mut f_j, mut t_j) = (V3::ZERO, V3::ZERO);
-                let xj = if n.image == 0 { pos[j] } else { pos[j].rot_z(c, s) };
-                let (vj, wj) = if n.image == 0 {
-                    (vel[j], omega[j])
-                } else {
-                    (vel[j].rot_z(c, s), omega[j].rot_z(c, s))
-                };
-                if ns == 1 {
-                    // Spheres: the body centres are the sphere centres, so the lever arms lie along n.
-                    let (ra, rb) = (t.radii[0], t.radii[0]);
-                    let d = xi - xj;
-                    let dist2 = d.norm2();
-                    let rs = ra + rb;
-                    if dist2 >= rs * rs || dist2 == 0.0 {
-                        hist[l] = V3::ZERO;
-                        if epsd {
-                            roll[l] = V3::ZERO;
-                        }
-                        react[l] = (V3::ZERO, V3::ZERO);
-                        continue;
-                    }
-                    let dist = dist2.sqrt();
-                    let nrm = d * (1.0 / dist);
-                    let overlap = rs - dist;
-                    // contact point cp = xᵢ − (rₐ − δ/2) n = xⱼ + (r_b − δ/2) n
-                    let (arm_i, arm_j) = (ra - 0.5 * overlap, rb - 0.5 * overlap);
-                    let v_rel = (vi - vj) - (wi * arm_i + wj * arm_j).cross(nrm);
-                    let r_eff = ra * rb / rs;
-                    let cf = hertz_mindlin(
-                        &p.particle_particle,
-                        r_eff,
-                        m_pp,
-                        overlap,
-                        nrm,
-                        v_rel,
-                        p.dt,
-                        &mut hist[l],
-                    );
-                    let spring = if epsd { &mut roll[l] } else { &mut no_spring };
-                    let law = &p.particle_particle;
-                    let roll =
-                        rolling_resistance(law, &cf, r_eff, inertia_pair(ra, rb), wi - wj, nrm, p.dt, spring);
-                    // (cp − xᵢ) × F = −arm_i n × Fₜ; the reaction's lever is +arm_j n.
-                    let nxf = nrm.cross(cf.tangential);
-                    f += cf.force;
-                    tq += roll - nxf * arm_i;
-                    let (f_j, t_j) = (-cf.force, -(nxf * arm_j) - roll);
-                    if sample {
-                        let ratio = overlap / ra;
-                        acc.stats.sum_ratio += ratio;
-                        acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
-                        acc.stats.contacts += 1;
-                    }
-                    react[l] = if n.image == 0 { (f_j, t_j) } else { (f_j.rot_z(c, -s), t_j.rot_z(c, -s)) };
-                    continue;
-                }
-                for a in 0..ns {
-                    let xa = spheres_i[a];
-                    let ra = t.radii[a];
-                    for b in 0..ns {
-                        let xb = if ns == 1 {
-                            xj
-                        } else if n.image == 0 {
-                            sphere_pos[j * ns + b]
-                        } else {
-                            sphere_pos[j * ns + b].rot_z(c, s)
-                        };
-                        let rb = t.radii[b];
-                        let d = xa - xb;
-                        let dist2 = d.norm2();
-                        let rs = ra + rb;
-                        let k = l * ns * ns + a * ns + b;
-                        let slot = &mut hist[k];
-                        if dist2 >= rs * rs || dist2 == 0.0 {
-                            *slot = V3::ZERO;
-                            if epsd {
-                                roll[k] = V3::ZERO;
-                            }
-                            continue;
-                        }
-                        let dist = dist2.sqrt();
-                        let nrm = d * (1.0 / dist);
-                        let overlap = rs - dist;
-                        // Contact point, written so both bodies compute the same point.
-                        let cp = (xa + xb) * 0.5 - nrm * (0.5 * (ra - rb));
-                        let v_rel = (vi + wi.cross(cp - xi)) - (vj + wj.cross(cp - xj));
-                        let r_eff = ra * rb / rs;
-                        let cf =
-                            hertz_mindlin(&p.particle_particle, r_eff, m_pp, overlap, nrm, v_rel, p.dt, slot);
-                        f += cf.force;
-                        tq += (cp - xi).cross(cf.force);
-                        let spring = if epsd { &mut roll[k] } else { &mut no_spring };
-                        let law = &p.particle_particle;
-                        let roll = rolling_resistance(
-                            law,
-                            &cf,
-                            r_eff,
-                            inertia_pair(ra, rb),
-                            wi - wj,
-                            nrm,
-                            p.dt,
-                            spring,
-                        );
-                        tq += roll;
-                        // Reaction on the partner (in the image's frame): −F at the same point, −τ_roll.
-                        f_j -= cf.force;
-                        t_j -= (cp - xj).cross(cf.force) + roll;
-                        if sample {
-                            let ratio = overlap / ra.min(rb);
-                            acc.stats.sum_ratio += ratio;
-                            acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
-                            acc.stats.contacts += 1;
-                        }
-                    }
-                }
-                // Back into the partner's own frame (rotate by −image).
-                react[l] = if n.image == 0 { (f_j, t_j) } else { (f_j.rot_z(c, -s), t_j.rot_z(c, -s)) };
-            }
-            let mask = wall_near[i];
-            if mask != 0 {
-                for (w, seg) in walls.iter().enumerate() {
-                    if mask & (1 << w) == 0 || !seg.active {
-                        continue;
-                    }
-                    for a in 0..ns {
-                        let ra = t.radii[a];
-                        let Some(touch) = seg.touch(spheres_i[a], ra) else { continue };
-                        let nrm = touch.normal;
-                        let cp = spheres_i[a] - nrm * (ra - 0.5 * touch.overlap);
-                        let v_rel = vi + wi.cross(cp - xi);
-                        let k = key(WALL_PARTNER, w as u8, a, 0);
-                        let (mut dt_hist, mut m_roll) = find(k);
-                        let cf = hertz_mindlin(
-                            &p.particle_wall,
-                            ra,
-                            t.mass,
-                            touch.overlap,
-                            nrm,
-                            v_rel,
-                            p.dt,
-                            &mut dt_hist,
-                        );
-                        f += cf.force;
-                        tq += (cp - xi).cross(cf.force);
-                        tq += rolling_resistance(
-                            &p.particle_wall,
-                            &cf,
-                            ra,
-                            i_roll(ra),
-                            wi,
-                            nrm,
-                            p.dt,
-                            &mut m_roll,
-                        );
-                        acc.hist.push(History { key: k, delta_t: dt_hist, m_roll });
-                        if sample {
-                            let ratio = touch.overlap / ra;
-                            acc.stats.sum_ratio += ratio;
-                            acc.stats.max_ratio = acc.stats.max_ratio.max(ratio);
-                            acc.stats.contacts += 1;
-                            if seg.is_silo_wall() {
-                                acc.wall_hits.push(WallHit {
-                                    z: touch.point.z,
-                                    normal: cf.normal,
-                                    shear: cf.tangential.norm(),
-                                });
-                            }
-                        }
-                    }
-                }
-            }
-            acc.force = f;
-            acc.torque = tq;
-        };
         self.acc.par_iter_mut().zip(self.hist_old.par_iter_mut()).enumerate().for_each(|(i, (acc, old))| {
             // last step's wall histories become `old`; this step's are written into acc.hist
             std::mem::swap(&mut acc.hist, old);
             let (a, b) = (own_start[i] as usize, own_start[i + 1] as usize);
             // SAFETY: own_start is non-decreasing, so the ranges of different bodies are disjoint.
-            let (react, hist, roll) = unsafe {
-                (
-                    reaction.range(a, b),
-                    pair_hist.range(a * ns2, b * ns2),
-                    if epsd { pair_roll.range(a * ns2, b * ns2) } else { pair_roll.range(0, 0) },
-                )
+            let slots = unsafe {
+                PairSlots {
+                    react: reaction.range(a, b),
+                    hist: pair_hist.range(a * ns2, b * ns2),
+                    roll: if epsd { pair_roll.range(a * ns2, b * ns2) } else { pair_roll.range(0, 0) },
+                }
             };
             match ns_all {
                 // the sphere and three-sphere bodies get their own compiled loops
-                1 => body(i, acc, old, react, (hist, roll), 1),
-                3 => body(i, acc, old, react, (hist, roll), 3),
-                ns => body(i, acc, old, react, (hist, roll), ns),
+                1 => forces.body(i, acc, old, slots, 1),
+                3 => forces.body(i, acc, old, slots, 3),
+                ns => forces.body(i, acc, old, slots, ns),
             }
         });
-        // Gather the reactions of the pairs this body does not own, in list order.
-        let (gather_start, gather, reaction) = (&self.gather_start, &self.gather, &self.reaction);
+        self.gather_reactions();
+    }
+
+    /// Adds to each body the reactions of the pairs it does not own, in list order.
+    fn gather_reactions(&mut self) {
+        let (gather_start, gather, reaction, active) =
+            (&self.gather_start, &self.gather, &self.reaction, &self.active);
         self.acc.par_iter_mut().enumerate().for_each(|(i, acc)| {
             if !active[i] {
                 return;
