@@ -61,6 +61,18 @@ impl ForceLoop<'_> {
         1.0 / (1.0 / self.i_roll(ra) + 1.0 / self.i_roll(rb))
     }
 
+    /// Position, velocity and angular velocity of the partner `n`, turned into its image's frame.
+    #[inline(always)]
+    fn partner_state(&self, n: Neighbour) -> (V3, V3, V3) {
+        let j = n.index as usize;
+        if n.image == 0 {
+            (self.pos[j], self.vel[j], self.omega[j])
+        } else {
+            let (c, s) = self.rot[n.image as usize];
+            (self.pos[j].rot_z(c, s), self.vel[j].rot_z(c, s), self.omega[j].rot_z(c, s))
+        }
+    }
+
     /// Force and torque on body `i` (of `ns` spheres) into `acc`, its wall-contact histories from
     /// `old` into `acc.hist`, and its owned pairs' reactions and springs into `slots`.
     #[inline(always)]
@@ -113,15 +125,8 @@ impl ForceLoop<'_> {
     ) -> (V3, V3) {
         let p = self.params;
         let t = &p.template;
-        let j = n.index as usize;
         let (c, s) = self.rot[n.image as usize];
-        let (xi, vi, wi) = (self.pos[i], self.vel[i], self.omega[i]);
-        let xj = if n.image == 0 { self.pos[j] } else { self.pos[j].rot_z(c, s) };
-        let (vj, wj) = if n.image == 0 {
-            (self.vel[j], self.omega[j])
-        } else {
-            (self.vel[j].rot_z(c, s), self.omega[j].rot_z(c, s))
-        };
+        let ((xi, vi, wi), (xj, vj, wj)) = ((self.pos[i], self.vel[i], self.omega[i]), self.partner_state(n));
         // Spheres: the body centres are the sphere centres, so the lever arms lie along n.
         let (ra, rb) = (t.radii[0], t.radii[0]);
         let d = xi - xj;
@@ -177,13 +182,7 @@ impl ForceLoop<'_> {
         let t = &p.template;
         let j = n.index as usize;
         let (c, s) = self.rot[n.image as usize];
-        let (xi, vi, wi) = (self.pos[i], self.vel[i], self.omega[i]);
-        let xj = if n.image == 0 { self.pos[j] } else { self.pos[j].rot_z(c, s) };
-        let (vj, wj) = if n.image == 0 {
-            (self.vel[j], self.omega[j])
-        } else {
-            (self.vel[j].rot_z(c, s), self.omega[j].rot_z(c, s))
-        };
+        let ((xi, vi, wi), (xj, vj, wj)) = ((self.pos[i], self.vel[i], self.omega[i]), self.partner_state(n));
         let (mut f_j, mut t_j) = (V3::ZERO, V3::ZERO);
         let mut no_spring = V3::ZERO;
         for a in 0..ns {
