@@ -20,8 +20,10 @@ pub mod filling;
 mod force_loop;
 pub mod level;
 pub mod math;
+pub mod setup;
 pub mod solver;
 pub mod system;
 pub mod walls;
 
-pub use solver::{DemSetup, DemSolver, wall_band_count};
+pub use setup::{DemSetup, wall_band_count};
+pub use solver::DemSolver;
