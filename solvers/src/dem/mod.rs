@@ -5,8 +5,10 @@
 //!
 //! Shape: `contact` (Hertz–Mindlin, rolling resistance: constant torque or EPSD) → `clump` (mass
 //! and inertia of a union of spheres) → `walls` (analytic segments swept about the axis) →
-//! `broad_phase` (cell list, Verlet skin) → `system` (bodies, half neighbour list with history
-//! slots, one step of velocity Verlet) → `solver` (filling, storage, discharge, probes).
+//! `broad_phase` (cell list, Verlet skin) → `force_loop` (one body's pairs, walls and gravity) →
+//! `system` (bodies, half neighbour list with history slots, one step of velocity Verlet) →
+//! `level` and `setup` (what a resolution level models; the template, laws, step, count and walls
+//! a run derives from its scene) → `solver` (filling, storage, discharge, probes).
 //!
 //! Each pair is computed once by its owner (the lower id) and the reaction gathered by the
 //! partner through a precomputed list, so no thread writes another body's sums and a run is
