@@ -139,6 +139,22 @@ const CASES: &[(&str, &str, &str, &str, &str)] = &[
         "geometry.insert.height_m",
         "not inside the solid",
     ),
+    // the insert's kind decides which fields it has: a CTC insert cannot lack its lower cone's
+    // angle, an inverted cone cannot be given one
+    (
+        "ctc_insert_without_its_angle",
+        "bottom_angle_deg = 60.0, ",
+        "",
+        "geometry.insert",
+        "bottom_angle_deg is required for a cone-top-truncated-bottom insert",
+    ),
+    (
+        "inverted_cone_with_a_lower_cone",
+        "kind = \"cone-top-truncated-bottom\"",
+        "kind = \"inverted-cone\"",
+        "geometry.insert",
+        "bottom_angle_deg and bottom_diameter_m belong to a cone-top-truncated-bottom insert",
+    ),
     (
         "insert_below_outlet",
         "bottom_angle_deg = 60.0",

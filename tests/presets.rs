@@ -212,14 +212,16 @@ fn corn_hopper_insert_is_the_same_silo_with_the_ctc_insert() {
     assert_eq!(s.geometry.bottom, plain.geometry.bottom);
     assert_eq!(s.geometry.cylinder_height_m, plain.geometry.cylinder_height_m);
     let ins = s.geometry.insert.as_ref().expect("insert");
-    assert_eq!(ins.kind, InsertKind::ConeTopTruncatedBottom);
+    let InsertKind::ConeTopTruncatedBottom { bottom_angle_deg, bottom_diameter_m } = ins.kind else {
+        panic!("corn's insert is a CTC: {:?}", ins.kind)
+    };
     close("insert diameter", ins.diameter_m, 0.8 / 4.0, 1e-12);
     assert_eq!(ins.top_angle_deg, 60.0);
-    assert_eq!(ins.bottom_angle_deg, Some(60.0));
+    assert_eq!(bottom_angle_deg, 60.0);
     let t = hopper_height(0.8, 0.025, 50.0);
     assert!((ins.height_m - t).abs() < 1e-3, "widest section at {} m, transition at {t} m", ins.height_m);
     // Lower cone ends above the outlet plane and clear of the hopper wall all the way down.
-    let (r, rb) = (0.5 * ins.diameter_m, 0.5 * ins.bottom_diameter_m.expect("bottom diameter"));
+    let (r, rb) = (0.5 * ins.diameter_m, 0.5 * bottom_diameter_m);
     let tan60 = 60f64.to_radians().tan();
     let bottom_z = ins.height_m - (r - rb) * tan60;
     assert!(bottom_z > 0.0);

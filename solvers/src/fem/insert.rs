@@ -45,9 +45,9 @@ impl InsertOutline {
             1e3 * flat * tan_top
         ));
         let mut points = vec![[0.0, z_top], [flat, z_top], [rw, zw]];
-        if ins.kind == InsertKind::ConeTopTruncatedBottom {
-            let tan_b = ins.bottom_angle().to_radians().tan();
-            let rb_scene = 0.5 * ins.bottom_diameter_m.unwrap_or(0.0);
+        if let InsertKind::ConeTopTruncatedBottom { bottom_angle_deg, bottom_diameter_m } = ins.kind {
+            let tan_b = bottom_angle_deg.to_radians().tan();
+            let rb_scene = 0.5 * bottom_diameter_m;
             let rb = rb_scene.max(flat);
             if rb > rb_scene {
                 simplifications.push(format!(

@@ -402,8 +402,6 @@ mod tests {
             diameter_m: 0.175,
             height_m: 0.06,
             top_angle_deg: 45.0,
-            bottom_angle_deg: None,
-            bottom_diameter_m: None,
         });
         insert_cut_volume(&flat, 1e-12);
     }
@@ -480,9 +478,10 @@ mod tests {
             let mut ins = default_insert(&scene);
             ins.top_angle_deg = top_angle;
             if ctc {
-                ins.kind = crate::scene::InsertKind::ConeTopTruncatedBottom;
-                ins.bottom_angle_deg = Some(bottom_angle);
-                ins.bottom_diameter_m = Some(bottom_fraction * ins.diameter_m);
+                ins.kind = crate::scene::InsertKind::ConeTopTruncatedBottom {
+                    bottom_angle_deg: bottom_angle,
+                    bottom_diameter_m: bottom_fraction * ins.diameter_m,
+                };
             }
             scene.geometry.insert = Some(ins);
             let (d_lo, d_hi) = (min_insert_diameter(&scene), max_insert_diameter(&scene));

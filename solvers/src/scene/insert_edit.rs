@@ -13,14 +13,7 @@ pub fn default_insert(scene: &Scene) -> Insert {
     let g = &scene.geometry;
     let d = 0.25 * g.diameter();
     let z = if g.transition_z() > 0.0 { g.transition_z() } else { 0.1 * g.fill_height() };
-    Insert {
-        kind: InsertKind::InvertedCone,
-        diameter_m: d,
-        height_m: z,
-        top_angle_deg: 60.0,
-        bottom_angle_deg: None,
-        bottom_diameter_m: None,
-    }
+    Insert { kind: InsertKind::InvertedCone, diameter_m: d, height_m: z, top_angle_deg: 60.0 }
 }
 
 /// True when the scene passes validation.
@@ -130,8 +123,9 @@ pub fn set_insert_diameter(scene: &mut Scene, d_m: f64) -> bool {
         return false;
     }
     ins.diameter_m = d_m.clamp(min_insert_diameter(scene), max_insert_diameter(scene));
-    if let Some(bd) = ins.bottom_diameter_m {
-        ins.bottom_diameter_m = Some(bd.min(0.9 * ins.diameter_m));
+    let widest = ins.diameter_m;
+    if let InsertKind::ConeTopTruncatedBottom { bottom_diameter_m, .. } = &mut ins.kind {
+        *bottom_diameter_m = bottom_diameter_m.min(0.9 * widest);
     }
     place(scene, ins)
 }

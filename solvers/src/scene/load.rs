@@ -3,8 +3,9 @@
 use std::fmt;
 use std::path::Path;
 
-use super::Scene;
 use super::presets::PRESETS;
+use super::{Insert, InsertKind, Scene};
+use serde::{Deserialize, Serialize};
 
 /// Why a scene could not be loaded: names the file, the field and what is wrong, on one line.
 #[derive(Debug, Clone, PartialEq)]
@@ -181,5 +182,70 @@ mod tests {
         let e = set_scene_field(&scene, "bulk.poisson_ratio", "0.7").unwrap_err();
         assert!(e.to_string().contains("bulk.poisson_ratio"), "{e}");
         assert!(set_scene_field(&scene, "bulk..x", "1").is_err());
+    }
+}
+
+/// An insert as a scene file writes it: one table holding `kind` and the fields of every kind
+/// ([`Insert`] keeps only its kind's).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct InsertFields {
+    kind: InsertKindName,
+    diameter_m: f64,
+    height_m: f64,
+    top_angle_deg: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    bottom_angle_deg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    bottom_diameter_m: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+enum InsertKindName {
+    InvertedCone,
+    ConeTopTruncatedBottom,
+}
+
+impl TryFrom<InsertFields> for Insert {
+    type Error = String;
+    /// A CTC insert without its lower cone's angle, or an inverted cone given one, is refused
+    /// naming the field.
+    fn try_from(f: InsertFields) -> Result<Insert, String> {
+        let kind = match (f.kind, f.bottom_angle_deg, f.bottom_diameter_m) {
+            (InsertKindName::InvertedCone, None, None) => InsertKind::InvertedCone,
+            (InsertKindName::InvertedCone, _, _) => {
+                return Err("bottom_angle_deg and bottom_diameter_m belong to a cone-top-truncated-bottom \
+                            insert, not an inverted cone"
+                    .into());
+            }
+            (InsertKindName::ConeTopTruncatedBottom, Some(angle), d) => InsertKind::ConeTopTruncatedBottom {
+                bottom_angle_deg: angle,
+                bottom_diameter_m: d.unwrap_or(0.0),
+            },
+            (InsertKindName::ConeTopTruncatedBottom, None, _) => {
+                return Err("bottom_angle_deg is required for a cone-top-truncated-bottom insert".into());
+            }
+        };
+        Ok(Insert { kind, diameter_m: f.diameter_m, height_m: f.height_m, top_angle_deg: f.top_angle_deg })
+    }
+}
+
+impl From<Insert> for InsertFields {
+    fn from(i: Insert) -> InsertFields {
+        let (kind, bottom_angle_deg, bottom_diameter_m) = match i.kind {
+            InsertKind::InvertedCone => (InsertKindName::InvertedCone, None, None),
+            InsertKind::ConeTopTruncatedBottom { bottom_angle_deg, bottom_diameter_m } => {
+                (InsertKindName::ConeTopTruncatedBottom, Some(bottom_angle_deg), Some(bottom_diameter_m))
+            }
+        };
+        InsertFields {
+            kind,
+            diameter_m: i.diameter_m,
+            height_m: i.height_m,
+            top_angle_deg: i.top_angle_deg,
+            bottom_angle_deg,
+            bottom_diameter_m,
+        }
     }
 }

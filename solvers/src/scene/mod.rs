@@ -89,20 +89,37 @@ pub enum Bottom {
     },
 }
 
-/// Shape of a flow-correcting insert.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+/// Shape of a flow-correcting insert, with what that shape needs besides the widest section and
+/// the top cone.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum InsertKind {
-    /// An inverted cone: a conical roof with its widest section at the bottom (open or flat below).
+    /// An inverted cone: a conical roof with its widest section at the bottom (flat below).
     InvertedCone,
     /// Cone top over a truncated-cone bottom (CTC, the corn silo's, docs/theory.md §5(b)): a double
     /// cone whose lower cone is cut off at `bottom_diameter_m`.
-    ConeTopTruncatedBottom,
+    ConeTopTruncatedBottom {
+        /// Inclination of the lower cone's surface to the horizontal, degrees (0–90).
+        bottom_angle_deg: f64,
+        /// Diameter of the lower cone's flat underside, m (0: a full cone to a point; a scene file
+        /// may leave it out).
+        bottom_diameter_m: f64,
+    },
 }
 
-/// A centred, axisymmetric flow-correcting insert.
+impl InsertKind {
+    /// The kind's name in a scene file.
+    pub fn name(&self) -> &'static str {
+        match self {
+            InsertKind::InvertedCone => "inverted-cone",
+            InsertKind::ConeTopTruncatedBottom { .. } => "cone-top-truncated-bottom",
+        }
+    }
+}
+
+/// A centred, axisymmetric flow-correcting insert. A scene file writes it as one table: `kind`,
+/// the fields below, and a CTC insert's `bottom_angle_deg` (required) and `bottom_diameter_m`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "load::InsertFields", into = "load::InsertFields")]
 pub struct Insert {
     pub kind: InsertKind,
     /// Diameter of the widest section, m.
@@ -111,12 +128,6 @@ pub struct Insert {
     pub height_m: f64,
     /// Inclination of the upper cone surface to the horizontal, degrees.
     pub top_angle_deg: f64,
-    /// Inclination of the lower (truncated) cone surface to the horizontal, degrees (CTC only).
-    #[serde(default)]
-    pub bottom_angle_deg: Option<f64>,
-    /// Diameter of the flat underside of the truncated lower cone, m (CTC only; 0 = full cone).
-    #[serde(default)]
-    pub bottom_diameter_m: Option<f64>,
 }
 
 /// The bulk solid as a continuum (for the analytic and FEM rungs).
@@ -424,10 +435,6 @@ impl Numerics {
 }
 
 impl Insert {
-    /// Angle of the lower cone to the horizontal when a cone-top/truncated-bottom insert leaves it
-    /// out, degrees.
-    pub const DEFAULT_BOTTOM_ANGLE_DEG: f64 = 45.0;
-
     /// The widest section's radius, m.
     pub fn radius(&self) -> f64 {
         0.5 * self.diameter_m
@@ -438,21 +445,18 @@ impl Insert {
         self.height_m + self.radius() * self.top_angle_deg.to_radians().tan()
     }
 
-    /// The lower cone's angle to the horizontal, degrees: the scene's (validation requires it for
-    /// a CTC insert), or [`Insert::DEFAULT_BOTTOM_ANGLE_DEG`] for a scene not yet validated.
-    pub fn bottom_angle(&self) -> f64 {
-        self.bottom_angle_deg.unwrap_or(Self::DEFAULT_BOTTOM_ANGLE_DEG)
-    }
-
     /// A CTC insert's truncated lower cone, `None` for an inverted cone (flat underside at the
     /// widest section).
     pub fn lower_cone(&self) -> Option<LowerCone> {
-        (self.kind == InsertKind::ConeTopTruncatedBottom).then(|| {
-            let radius_m = 0.5 * self.bottom_diameter_m.unwrap_or(0.0);
-            let bottom_z =
-                self.height_m - (self.radius() - radius_m).max(0.0) * self.bottom_angle().to_radians().tan();
-            LowerCone { radius_m, bottom_z }
-        })
+        match self.kind {
+            InsertKind::InvertedCone => None,
+            InsertKind::ConeTopTruncatedBottom { bottom_angle_deg, bottom_diameter_m } => {
+                let radius_m = 0.5 * bottom_diameter_m;
+                let bottom_z =
+                    self.height_m - (self.radius() - radius_m).max(0.0) * bottom_angle_deg.to_radians().tan();
+                Some(LowerCone { radius_m, bottom_z, angle_deg: bottom_angle_deg })
+            }
+        }
     }
 
     /// Height of the insert's underside, m (the widest section for an inverted cone).
@@ -506,6 +510,8 @@ pub struct LowerCone {
     pub radius_m: f64,
     /// Height of its underside, m.
     pub bottom_z: f64,
+    /// Inclination of its surface to the horizontal, degrees.
+    pub angle_deg: f64,
 }
 
 impl Geometry {
@@ -589,12 +595,10 @@ mod insert_tests {
     #[test]
     fn the_radius_at_a_height_follows_the_outline() {
         let ins = Insert {
-            kind: InsertKind::ConeTopTruncatedBottom,
+            kind: InsertKind::ConeTopTruncatedBottom { bottom_angle_deg: 60.0, bottom_diameter_m: 0.05 },
             diameter_m: 0.2,
             height_m: 0.5,
             top_angle_deg: 45.0,
-            bottom_angle_deg: Some(60.0),
-            bottom_diameter_m: Some(0.05),
         };
         let o = ins.outline();
         assert_eq!(o.len(), 4);
@@ -615,8 +619,7 @@ mod insert_tests {
             .map(|k| std::f64::consts::PI * ins.radius_at(lo + (k as f64 + 0.5) * dz).powi(2) * dz)
             .sum();
         assert!((integral / ins.volume() - 1.0).abs() < 1e-6, "{integral} vs {}", ins.volume());
-        let cone =
-            Insert { kind: InsertKind::InvertedCone, bottom_angle_deg: None, bottom_diameter_m: None, ..ins };
+        let cone = Insert { kind: InsertKind::InvertedCone, ..ins };
         assert_eq!(cone.lower_cone(), None);
         assert_eq!(cone.bottom_z(), 0.5);
         assert!((cone.volume() - std::f64::consts::PI * 0.1f64.powi(3) / 3.0).abs() < 1e-15);
@@ -636,8 +639,6 @@ mod insert_tests {
             diameter_m: 0.08,
             height_m: 0.2,
             top_angle_deg: 45.0,
-            bottom_angle_deg: None,
-            bottom_diameter_m: None,
         });
         let v = g.insert.as_ref().unwrap().volume();
         assert!((g.solid_volume() - (bed - v)).abs() < 1e-15);

@@ -99,15 +99,9 @@ pub(crate) fn validate(s: &Scene) -> Check {
                 ),
             ));
         }
-        if ins.kind == InsertKind::ConeTopTruncatedBottom {
-            let Some(b) = ins.bottom_angle_deg else {
-                return Err(SceneError::new(
-                    "geometry.insert.bottom_angle_deg",
-                    "required for a cone-top-truncated-bottom insert",
-                ));
-            };
+        if let InsertKind::ConeTopTruncatedBottom { bottom_angle_deg: b, bottom_diameter_m } = ins.kind {
             angle("geometry.insert.bottom_angle_deg", b)?;
-            let rb = 0.5 * ins.bottom_diameter_m.unwrap_or(0.0);
+            let rb = 0.5 * bottom_diameter_m;
             non_negative("geometry.insert.bottom_diameter_m", rb)?;
             if rb >= r {
                 return Err(SceneError::new(
