@@ -29,12 +29,19 @@ fn liggghts_present() -> bool {
     found
 }
 
-/// Exports the scene, runs the deck with `launcher` + `liggghts`, imports it; returns the summary.
-fn hand_off(name: &str, shape: &str, launcher: &[&str]) -> serde_json::Value {
+/// Exports the small scene of `shape` (changed by `edit`), runs the deck with `launcher` +
+/// `liggghts`, imports it; returns the summary.
+fn hand_off(
+    name: &str,
+    shape: &str,
+    edit: impl Fn(String) -> String,
+    launcher: &[&str],
+) -> serde_json::Value {
     let dir = fresh_dir("liggghts", name);
     std::fs::create_dir_all(&dir).unwrap();
     let scene = dir.join("scene.toml");
-    std::fs::write(&scene, small_scene(shape)).unwrap();
+    let text = edit(small_scene(shape));
+    std::fs::write(&scene, &text).unwrap();
     let deck = dir.join("deck");
     let s = scene.to_str().unwrap();
     let out = siloscope(&[
@@ -121,14 +128,22 @@ fn a_sphere_scene_runs_in_liggghts_and_comes_back() {
     if !liggghts_present() {
         return;
     }
-    check(&hand_off("spheres", r#"{ kind = "sphere", radius_m = 0.002 }"#, &[]));
+    check(&hand_off("spheres", r#"{ kind = "sphere", radius_m = 0.002 }"#, |s| s, &[]));
 }
 
+/// The clumps stand in steel walls (G = 80 GPa): LIGGGHTS refuses a Young's modulus over 1 GPa
+/// unless a deck declares `hard_particles yes`, and decks without it stopped at their first
+/// `fix` for every scene with real walls (the wheat presets), while the soft-walled small silo
+/// went through.
 #[test]
-fn a_clump_scene_runs_in_liggghts_on_two_processes_and_comes_back() {
+fn a_clump_scene_in_steel_walls_runs_in_liggghts_on_two_processes_and_comes_back() {
     if !liggghts_present() {
         return;
     }
     let clump = r#"{ kind = "clump", spheres = [[-0.001, 0.0, 0.0, 0.0018], [0.0, 0.0, 0.0, 0.002], [0.001, 0.0, 0.0, 0.0018]] }"#;
-    check(&hand_off("clumps", clump, &["mpirun", "--oversubscribe", "-np", "2"]));
+    let steel = |scene: String| {
+        assert!(scene.contains("wall_shear_modulus_pa = 2.0e6"), "the small silo's walls moved");
+        scene.replace("wall_shear_modulus_pa = 2.0e6", "wall_shear_modulus_pa = 8.0e10")
+    };
+    check(&hand_off("clumps", clump, steel, &["mpirun", "--oversubscribe", "-np", "2"]));
 }
