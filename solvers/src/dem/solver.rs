@@ -62,7 +62,6 @@ pub struct DemSolver {
     overlap: OverlapStats,
     overlap_max_seen: f64,
     bulk_density: Option<f64>,
-    jammed: bool,
     finished: bool,
     warnings: Vec<String>,
     wall_time: Duration,
@@ -116,7 +115,6 @@ impl DemSolver {
             overlap: OverlapStats::default(),
             overlap_max_seen: 0.0,
             bulk_density: None,
-            jammed: false,
             finished: false,
             warnings,
             wall_time: Duration::ZERO,
@@ -151,8 +149,9 @@ impl DemSolver {
     pub fn discharge_series(&self) -> &[(f64, f64)] {
         &self.series
     }
+    /// Whether the run ended on a jammed outlet (`probes::Outflow::Jammed`).
     pub fn jammed(&self) -> bool {
-        self.jammed
+        self.end == Some(EndReason::Jammed)
     }
     /// Discharged fraction of the full mass.
     pub fn discharged_fraction(&self) -> f64 {
@@ -292,7 +291,6 @@ impl DemSolver {
                     let emptied = outflow == Outflow::Emptied;
                     self.end = Some(if emptied { EndReason::ModelLimit } else { EndReason::Jammed });
                     if !emptied {
-                        self.jammed = true;
                         self.warnings.push(format!(
                             "jammed: outflow below {:.0} % of Beverloo's rate for {JAM_WINDOW_S} s at {:.1} % discharged (an arch over the outlet)",
                             100.0 * JAMMED_SHARE,
@@ -409,7 +407,7 @@ impl Solver for DemSolver {
                 100.0 * self.overlap_max_seen
             ));
         }
-        s.jammed = self.jammed;
+        s.jammed = self.jammed();
         let n = self.sys.len() as f64;
         // where every inserted body is: in the silo (within its wall, above the catch plane), out
         // below the catch plane, or escaped elsewhere (through a wall: none should)

@@ -227,7 +227,8 @@ pub struct Snapshot {
     /// Numerical trouble, in words (clamped time step, jammed outlet, distorted mesh, ...).
     pub warnings: Vec<String>,
     /// True when the open outlet jammed: under 1 % of the rung's free-flow rate over its window
-    /// (`probes::OutflowWatch`).
+    /// (`probes::OutflowWatch`); the run then ends with `EndReason::Jammed`, the one definition
+    /// both rungs use.
     pub jammed: bool,
     /// Why the run ended; `None` while it runs.
     pub end: Option<EndReason>,

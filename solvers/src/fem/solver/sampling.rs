@@ -250,7 +250,7 @@ impl FemSolver {
                 self.scaled_elements_max
             ));
         }
-        s.jammed = self.warnings.iter().any(|w| w.contains("jammed"));
+        s.jammed = self.end == Some(EndReason::Jammed);
         let wall = self.wall_time.as_secs_f64();
         let (ke, el, hg) = self.energies();
         // where the stable step is set: the element's (i, j), density and length
