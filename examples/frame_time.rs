@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use siloscope_solvers::scene::{Scene, resolve_preset};
 use siloscope_solvers::snapshot::{Material, ParticleDot, Rung, Snapshot, Stage, WallProfile, WallSample};
-use siloscope_solvers::solver::{RunOptions, Solver};
+use siloscope_solvers::solver::{RunOptions, SetupError, Solver};
 use siloscope_ui::ratatui::Terminal;
 use siloscope_ui::ratatui::backend::TestBackend;
 use siloscope_ui::tui::{App, draw};
@@ -113,11 +113,11 @@ impl Solver for Busy {
     }
 }
 
-fn mesh_factory(_: Rung, scene: &Scene, _: &RunOptions) -> Result<Box<dyn Solver>, String> {
+fn mesh_factory(_: Rung, scene: &Scene, _: &RunOptions) -> Result<Box<dyn Solver>, SetupError> {
     Ok(Box::new(Busy::new(scene, false)))
 }
 
-fn particle_factory(_: Rung, scene: &Scene, _: &RunOptions) -> Result<Box<dyn Solver>, String> {
+fn particle_factory(_: Rung, scene: &Scene, _: &RunOptions) -> Result<Box<dyn Solver>, SetupError> {
     Ok(Box::new(Busy::new(scene, true)))
 }
 

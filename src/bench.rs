@@ -303,7 +303,7 @@ fn simulate(
 ) -> Result<(Snapshot, f64), String> {
     let opts =
         RunOptions { resolution: Some(resolution), until_fraction: until, discharge_time_s: discharge_s };
-    let mut solver = make_solver(rung, scene, &opts)?;
+    let mut solver = make_solver(rung, scene, &opts).map_err(|e| e.to_string())?;
     let start = Instant::now();
     while !solver.finished() {
         if crate::STOP.load(std::sync::atomic::Ordering::SeqCst) {

@@ -18,7 +18,7 @@ use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::engine::{RunCurves, make_solver};
 use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, preset_names, resolve_preset};
 use siloscope_solvers::snapshot::{Rung, Snapshot};
-use siloscope_solvers::solver::{RunOptions, Solver};
+use siloscope_solvers::solver::{RunOptions, SetupError, Solver};
 use siloscope_ui::tui::{
     HeadlessOptions, TerminalError, TerminalOptions, no_tty_reason, run_headless, run_terminal,
 };
@@ -218,7 +218,7 @@ fn run(args: &RunArgs) -> ExitCode {
 /// run went through.
 pub fn drive(
     args: &RunArgs,
-    build: impl FnOnce(&Scene, &RunOptions) -> Result<Box<dyn Solver>, String>,
+    build: impl FnOnce(&Scene, &RunOptions) -> Result<Box<dyn Solver>, SetupError>,
 ) -> (ExitCode, Option<(Scene, Snapshot)>) {
     let scene = match scene_of(args) {
         Ok(s) => s,
@@ -234,6 +234,8 @@ pub fn drive(
     };
     let solver = match build(&scene, &opts) {
         Ok(s) => s,
+        // an invalid scene names its field; the rest say which rung could not run it
+        Err(SetupError::Scene(e)) => return (fail(e), None),
         Err(e) => return (fail(format!("--rung {}: {e}", args.rung.name())), None),
     };
     catch_interrupts();

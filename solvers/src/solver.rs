@@ -42,3 +42,40 @@ impl Default for RunOptions {
         RunOptions { resolution: None, until_fraction: 1.0, discharge_time_s: None }
     }
 }
+
+/// Why a rung's solver could not be built for a scene. Every case is the scene's: the command
+/// line reports it as bad input, naming the field to change.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SetupError {
+    /// The scene does not validate.
+    #[error("{0}")]
+    Scene(#[from] crate::scene::SceneError),
+    /// A particle rung for a scene without `[particles]`.
+    #[error("{scene}: scene has no [particles] section")]
+    NoParticles { scene: String },
+    /// A clump the DEM cannot build.
+    #[error("{scene}: particles.shape: a clump needs 1 to 8 spheres")]
+    Clump { scene: String },
+    /// A FEM mesh whose rows alone pass the element cap (checked before the mesh is built).
+    #[error(
+        "{scene}: the FEM mesh would have at least {rows:.2e} rows, more than its cap of {cap} elements: \
+         use a shorter fill (geometry.fill_height_m)"
+    )]
+    MeshRows { scene: String, rows: f64, cap: usize },
+    /// A FEM mesh over the element cap that bounds a run's memory and time.
+    #[error(
+        "{scene}: the FEM mesh would have {elements} elements, more than its cap of {cap}: use a coarser \
+         resolution (numerics.resolution) or a shorter fill (geometry.fill_height_m)"
+    )]
+    MeshElements { scene: String, elements: usize, cap: usize },
+    /// A particle model over the body cap.
+    #[error(
+        "{scene}: the DEM would need about {bodies:.2e} bodies, more than its cap of {cap:.0e}: coarse-grain \
+         the particles (numerics.coarse_grain_factor), run a wedge (numerics.sector_angle_deg) or fill less \
+         (geometry.fill_height_m)"
+    )]
+    TooManyBodies { scene: String, bodies: f64, cap: usize },
+    /// The insertion volume could not hold every body.
+    #[error("{scene}: could place only {placed} of {wanted} particles in the insertion volume")]
+    Placement { scene: String, placed: usize, wanted: usize },
+}

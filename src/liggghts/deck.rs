@@ -167,7 +167,7 @@ pub fn export(
     settle_s: Option<f64>,
     discharge_s: Option<f64>,
 ) -> Result<Export, String> {
-    let setup = DemSetup::from_scene(scene, opts)?;
+    let setup = DemSetup::from_scene(scene, opts).map_err(|e| e.to_string())?;
     let pm = scene.particles.as_ref().ok_or("the scene has no [particles] section")?;
     let g = &scene.geometry;
     let t = &setup.params.template;

@@ -11,7 +11,7 @@ use super::math::{Quat, V3};
 use super::system::{ParticleSystem, SystemParams, Wedge};
 use super::walls::{WallKind, WallSegment, blocked_by_insert};
 use crate::scene::{Bottom, GRAVITY, ParticleShape, Resolution, Scene};
-use crate::solver::RunOptions;
+use crate::solver::{RunOptions, SetupError};
 
 /// Requested time steps above this fraction of the Rayleigh time are clamped to it (published silo
 /// DEM uses 10–40 %, the León paper of docs/theory.md §5(c) 30 %; docs/numerics.md §2.3).
@@ -55,11 +55,9 @@ pub struct DemSetup {
 impl DemSetup {
     /// The setup of a run of `scene` at the level `opts.resolution` (or the scene's own); an
     /// error names the field that makes the scene unrunnable.
-    pub fn from_scene(scene: &Scene, opts: &RunOptions) -> Result<DemSetup, String> {
-        let pm = scene
-            .particles
-            .as_ref()
-            .ok_or_else(|| format!("{}: scene has no [particles] section", scene.name))?;
+    pub fn from_scene(scene: &Scene, opts: &RunOptions) -> Result<DemSetup, SetupError> {
+        let pm =
+            scene.particles.as_ref().ok_or_else(|| SetupError::NoParticles { scene: scene.name.clone() })?;
         let g = &scene.geometry;
         let num = &scene.numerics;
         let mut warnings = Vec::new();
@@ -101,12 +99,7 @@ impl DemSetup {
         // refused before anything is allocated: a scene of fine grains in a large silo can ask for
         // more bodies than memory holds (each costs some hundreds of bytes with its contacts)
         if bodies > MAX_BODIES as f64 {
-            return Err(format!(
-                "{}: the DEM would need about {bodies:.2e} bodies, more than its cap of {MAX_BODIES:.0e}: \
-                 coarse-grain the particles (numerics.coarse_grain_factor), run a wedge \
-                 (numerics.sector_angle_deg) or fill less (geometry.fill_height_m)",
-                scene.name
-            ));
+            return Err(SetupError::TooManyBodies { scene: scene.name.clone(), bodies, cap: MAX_BODIES });
         }
         let count = bodies as usize;
         let insertion =
@@ -203,12 +196,12 @@ impl DemSetup {
 }
 
 /// The scene's body at the real grain: a sphere, or a clump of 1 to 8 spheres.
-fn body_template(scene: &Scene, pm: &crate::scene::ParticleMaterial) -> Result<BodyTemplate, String> {
+fn body_template(scene: &Scene, pm: &crate::scene::ParticleMaterial) -> Result<BodyTemplate, SetupError> {
     Ok(match &pm.shape {
         ParticleShape::Sphere { radius_m } => BodyTemplate::sphere(*radius_m, pm.density_kg_m3),
         ParticleShape::Clump { spheres } => {
             if spheres.is_empty() || spheres.len() > 8 {
-                return Err(format!("{}: particles.shape: a clump needs 1 to 8 spheres", scene.name));
+                return Err(SetupError::Clump { scene: scene.name.clone() });
             }
             BodyTemplate::clump(spheres, pm.density_kg_m3, 96)
         }

@@ -17,7 +17,7 @@ use crate::snapshot::{
     DemMetrics, EndReason, Material, ParticleDot, ParticleModel, Rung, RungMetrics, Snapshot, Stage,
     VelocityGrid, WallHistory, WallProfile,
 };
-use crate::solver::{RunOptions, Solver};
+use crate::solver::{RunOptions, SetupError, Solver};
 
 /// The window over which the open outlet is judged jammed or throttled against Beverloo's rate
 /// (`probes::OutflowWatch`), s: grains leave one by one, so a second with (almost) none is an
@@ -71,16 +71,15 @@ pub struct DemSolver {
 }
 
 impl DemSolver {
-    pub fn new(scene: &Scene, opts: &RunOptions) -> Result<DemSolver, String> {
+    pub fn new(scene: &Scene, opts: &RunOptions) -> Result<DemSolver, SetupError> {
         let mut setup = DemSetup::from_scene(scene, opts)?;
         let sys = setup.build_system();
         if sys.pos.len() < setup.count {
-            return Err(format!(
-                "{}: could place only {} of {} particles in the insertion volume",
-                scene.name,
-                sys.pos.len(),
-                setup.count
-            ));
+            return Err(SetupError::Placement {
+                scene: scene.name.clone(),
+                placed: sys.pos.len(),
+                wanted: setup.count,
+            });
         }
         let g = &scene.geometry;
         let mass_total = sys.pos.len() as f64 * setup.params.template.mass / setup.sector_fraction;

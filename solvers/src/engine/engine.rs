@@ -15,7 +15,7 @@ use crossbeam_channel::{Receiver, Sender, TryRecvError, bounded, unbounded};
 use super::factory::make_solver;
 use crate::scene::Scene;
 use crate::snapshot::{Rung, Snapshot};
-use crate::solver::{RunOptions, Solver};
+use crate::solver::{RunOptions, SetupError, Solver};
 
 /// What a front end can ask of the engine.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,9 +141,9 @@ impl Drop for Engine {
 }
 
 /// Builds a solver for a rung and scene (see [`make_solver`]).
-pub type Factory = fn(Rung, &Scene, &RunOptions) -> Result<Box<dyn Solver>, String>;
+pub type Factory = fn(Rung, &Scene, &RunOptions) -> Result<Box<dyn Solver>, SetupError>;
 
-type Built = Result<Box<dyn Solver>, String>;
+type Built = Result<Box<dyn Solver>, SetupError>;
 
 struct Worker {
     scene: Scene,
@@ -280,7 +280,7 @@ impl Worker {
                         self.dirty = true;
                     }
                     Ok(Err(e)) => {
-                        self.error = Some(e);
+                        self.error = Some(e.to_string());
                         self.building = None;
                         self.dirty = true;
                     }

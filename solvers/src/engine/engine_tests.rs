@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 use super::*;
 use crate::scene::{Scene, insert_edit, resolve_preset};
 use crate::snapshot::{Rung, Snapshot, Stage};
-use crate::solver::{RunOptions, Solver};
+use crate::solver::{RunOptions, SetupError, Solver};
 
 /// A solver that takes 50 ms of wall-clock time per `advance`, whatever the budget.
 struct SlowSolver {
@@ -26,12 +26,12 @@ impl Solver for SlowSolver {
     }
 }
 
-fn slow_factory(rung: Rung, scene: &Scene, _o: &RunOptions) -> Result<Box<dyn Solver>, String> {
+fn slow_factory(rung: Rung, scene: &Scene, _o: &RunOptions) -> Result<Box<dyn Solver>, SetupError> {
     Ok(Box::new(SlowSolver { snapshot: Snapshot::empty(rung, &scene.name) }))
 }
 
 /// A factory that takes 2 s to build its solver (a big FEM mesh, say).
-fn slow_build_factory(rung: Rung, scene: &Scene, o: &RunOptions) -> Result<Box<dyn Solver>, String> {
+fn slow_build_factory(rung: Rung, scene: &Scene, o: &RunOptions) -> Result<Box<dyn Solver>, SetupError> {
     std::thread::sleep(Duration::from_secs(2));
     slow_factory(rung, scene, o)
 }
@@ -113,11 +113,13 @@ fn updates_arrive_at_most_at_the_frame_rate_and_latest_wins() {
     assert!(n <= 12, "{n} updates in 1 s at a 100 ms frame period");
 }
 
-/// A factory whose simulated rungs cannot run the scene (as the DEM cannot without particles).
-fn refusing_factory(rung: Rung, scene: &Scene, o: &RunOptions) -> Result<Box<dyn Solver>, String> {
+/// A factory whose simulated rungs cannot run the scene (a FEM mesh over its cap, a DEM without
+/// particles).
+fn refusing_factory(rung: Rung, scene: &Scene, o: &RunOptions) -> Result<Box<dyn Solver>, SetupError> {
     match rung {
         Rung::Analytic => super::make_solver(rung, scene, o),
-        _ => Err(format!("the {} rung cannot run this scene", rung.name())),
+        Rung::Fem => Err(SetupError::MeshElements { scene: scene.name.clone(), elements: 10, cap: 5 }),
+        Rung::Dem => Err(SetupError::NoParticles { scene: scene.name.clone() }),
     }
 }
 
@@ -125,7 +127,8 @@ fn refusing_factory(rung: Rung, scene: &Scene, o: &RunOptions) -> Result<Box<dyn
 fn a_rung_that_cannot_run_reports_why_and_analytic_runs() {
     let engine = Engine::start_with(classroom(), config(), refusing_factory);
     let u = wait_for(&engine, |u| u.error.is_some());
-    assert_eq!(u.error.as_deref(), Some("the fem rung cannot run this scene"));
+    let fem_error = SetupError::MeshElements { scene: "classroom".into(), elements: 10, cap: 5 };
+    assert_eq!(u.error, Some(fem_error.to_string()));
     engine.send(Command::SetRung(Rung::Analytic));
     let u = wait_for(&engine, |u| u.rung == Rung::Analytic && !u.starting);
     assert!(u.error.is_none());
@@ -133,7 +136,7 @@ fn a_rung_that_cannot_run_reports_why_and_analytic_runs() {
     assert!(!u.snapshot.wall_now.samples.is_empty());
     engine.send(Command::SetRung(Rung::Dem));
     let u = wait_for(&engine, |u| u.error.is_some());
-    assert_eq!(u.error.as_deref(), Some("the dem rung cannot run this scene"));
+    assert_eq!(u.error.as_deref(), Some("classroom: scene has no [particles] section"));
 }
 
 /// The real FEM rung through the real factory: it builds for the classroom scene and steps.

@@ -426,7 +426,7 @@ fn run_case(spec: &SweepSpec, case: &Case, out: Option<&Path>, cancel: &AtomicBo
     };
     let mut solver = match make_solver(spec.rung, &scene, &spec.run) {
         Ok(s) => s,
-        Err(e) => return failed(e),
+        Err(e) => return failed(e.to_string()),
     };
     while !solver.finished() && !cancel.load(Ordering::SeqCst) {
         solver.advance(Duration::from_millis(200));

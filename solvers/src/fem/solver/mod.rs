@@ -20,7 +20,7 @@ use crate::snapshot::{
     EndReason, FemMetrics, Material, Rung, RungMetrics, Snapshot, Stage, VelocityGrid, WallHistory,
     WallProfile,
 };
-use crate::solver::{RunOptions, Solver};
+use crate::solver::{RunOptions, SetupError, Solver};
 use subcycle::Subcycles;
 use tied_columns::NOT_TIED;
 
@@ -206,13 +206,17 @@ pub struct FemSolver {
 
 impl FemSolver {
     /// Sets up the rung for a validated scene with the default numerical options.
-    pub fn new(scene: &Scene, opts: &RunOptions) -> Result<FemSolver, String> {
+    pub fn new(scene: &Scene, opts: &RunOptions) -> Result<FemSolver, SetupError> {
         Self::with_options(scene, opts, FemOptions::default())
     }
 
     /// Sets up the rung with explicit numerical options.
-    pub fn with_options(scene: &Scene, run: &RunOptions, mut opts: FemOptions) -> Result<FemSolver, String> {
-        crate::scene::validate_scene(scene).map_err(|e| e.to_string())?;
+    pub fn with_options(
+        scene: &Scene,
+        run: &RunOptions,
+        mut opts: FemOptions,
+    ) -> Result<FemSolver, SetupError> {
+        crate::scene::validate_scene(scene)?;
         // the free-fall zone is the imposed arch's: a free outlet finds its own stress-free zone
         if !scene.numerics.fem_outlet.rate_is_imposed() {
             opts.free_fall_zone = false;
@@ -240,22 +244,21 @@ impl FemSolver {
         let rows_at_least = g.surface_z() / (sizes.dz_over_dr * g.radius_m);
         // (a NaN count is refused too)
         if rows_at_least.is_nan() || rows_at_least > MAX_ELEMENTS as f64 {
-            return Err(format!(
-                "{}: the FEM mesh would have at least {rows_at_least:.2e} rows, more than its cap of \
-                 {MAX_ELEMENTS} elements: use a shorter fill (geometry.fill_height_m)",
-                scene.name
-            ));
+            return Err(SetupError::MeshRows {
+                scene: scene.name.clone(),
+                rows: rows_at_least,
+                cap: MAX_ELEMENTS,
+            });
         }
         let mesh = Mesh::build_with(g, sizes, layers);
         // refused before the elements' state is allocated: a very slender or very tall silo
         // meshed at the resolution's element size would be a run of days
         if mesh.n_elements() > MAX_ELEMENTS {
-            return Err(format!(
-                "{}: the FEM mesh would have {} elements, more than its cap of {MAX_ELEMENTS}: use a \
-                 coarser resolution (numerics.resolution) or a shorter fill (geometry.fill_height_m)",
-                scene.name,
-                mesh.n_elements()
-            ));
+            return Err(SetupError::MeshElements {
+                scene: scene.name.clone(),
+                elements: mesh.n_elements(),
+                cap: MAX_ELEMENTS,
+            });
         }
         let mut mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
         mat.dilation_cutoff_strain = opts.dilation_cutoff_strain;
