@@ -3,8 +3,9 @@
 //! computed here from the papers' inputs (or quoted from docs/theory.md §5, which computed them
 //! independently), not read back from the solver.
 
+mod common;
+
 use std::path::Path;
-use std::process::Command;
 
 use serde_json::Value;
 use siloscope_solvers::scene::{Bottom, InsertKind, ParticleShape, Scene, load_scene, resolve_preset};
@@ -23,8 +24,9 @@ const PRESETS: &[(&str, usize)] = &[
     ("spheres-200-30", 3),
 ];
 
+/// The exit status, stdout and stderr of a `siloscope` command line.
 fn siloscope(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().expect("run siloscope");
+    let out = common::siloscope(args);
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
