@@ -15,7 +15,7 @@
 //! (one-point quadrilateral, hourglass control, stable step), `material` (Drucker–Prager),
 //! `contact` (walls and the outlet), `insert` (the insert cut out of the mesh), `filling` (layers,
 //! quasi-static criterion), `ale` (remap), `solver` (stages, time step, subcycling, tied columns,
-//! mass scaling, sampling, tracers). Options and their defaults: `FemOptions`.
+//! nodal masses, sampling, tracers). Options and their defaults: `FemOptions`.
 //!
 //! Methods and their sources: docs/numerics.md §1. Measured behaviour (mesh convergence, the
 //! discharge rules, speed, the insert): docs/validation.md, "The FEM rung: measured behaviour".

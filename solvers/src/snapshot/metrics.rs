@@ -100,8 +100,6 @@ pub struct FemMetrics {
     pub dt_element_length_m: f64,
     /// That element's volumetric strain rate d_kk (which sets its bulk viscosity), 1/s.
     pub dt_element_dkk: f64,
-    /// Largest added-mass fraction of selective mass scaling (0 when off).
-    pub added_mass_fraction_max: f64,
     /// Kinetic, elastic energy of the solid, J; hourglass energy over elastic energy.
     pub kinetic_energy_j: f64,
     pub elastic_energy_j: f64,

@@ -32,7 +32,7 @@ const OUTLET: u8 = 8;
 const INSERT: u8 = 16;
 
 mod ale_map;
-mod mass_scaling;
+mod nodal_mass;
 mod options;
 mod sampling;
 mod stages;
@@ -111,19 +111,13 @@ pub struct FemSolver {
     v: Vec<[f64; 2]>,
     f: Vec<[f64; 2]>,
     mass: Vec<f64>,
-    /// Nodal inertial mass (the lumped mass with the elements' selective mass scaling).
+    /// Nodal inertial mass (the lumped mass, with the tied nodes' moved onto their masters).
     imass: Vec<f64>,
     role: Vec<u8>,
     // elements (per radian)
     active: Vec<bool>,
     layer: Vec<usize>,
     emass: Vec<f64>,
-    /// Selective mass scaling factor of each element's inertia (1 = none).
-    mscale: Vec<f64>,
-    /// Largest added (inertial) mass of the selective scaling seen, as a fraction of the mass.
-    added_mass_max: f64,
-    /// Elements scaled when the added mass was largest.
-    scaled_elements_max: usize,
     stress: Vec<Stress>,
     eps_p: Vec<f64>,
     hg: Vec<[f64; 2]>,
@@ -314,11 +308,11 @@ impl FemSolver {
         let quads = (0..ne).map(|e| mesh.quad(e)).collect();
         let layer = (0..ne).map(|e| mesh.layer_of_row(e / mesh.nr)).collect();
         let safety = opts.safety.unwrap_or(scene.numerics.time_step_fraction).clamp(1e-3, 1.0);
-        // a requested step or selective mass scaling sets one step for all elements; a hopper's
+        // a requested step sets one step for all elements; a hopper's
         // outlet elements are compressed in bursts that outrun a long cycle (corn-hopper coarse
         // diverged after 10 s of discharge at three levels, ran 40 s at two)
         let subcycle_levels = match g.bottom {
-            _ if scene.numerics.time_step_s.is_some() || opts.mass_scaling_step_s.is_some() => 0,
+            _ if scene.numerics.time_step_s.is_some() => 0,
             Bottom::Hopper { .. } => opts.subcycle_levels.min(2),
             Bottom::Flat { .. } => opts.subcycle_levels.min(6),
         };
@@ -387,9 +381,6 @@ impl FemSolver {
             active: vec![false; ne],
             layer,
             emass: vec![0.0; ne],
-            mscale: vec![1.0; ne],
-            added_mass_max: 0.0,
-            scaled_elements_max: 0,
             stress: vec![[0.0; 4]; ne],
             eps_p: vec![0.0; ne],
             hg: vec![[0.0; 2]; ne],
@@ -454,7 +445,6 @@ impl FemSolver {
         };
         s.activate_layer(0);
         s.dt = s.stable_step_from_mesh();
-        s.update_mass_scaling();
         s.dt_initial = s.dt_limit;
         Ok(s)
     }

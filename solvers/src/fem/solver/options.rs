@@ -33,11 +33,6 @@ pub struct FemOptions {
     pub discharge_hopper_first_row: f64,
     /// Linear and quadratic bulk viscosity coefficients b₁, b₂.
     pub bulk_viscosity: (f64, f64),
-    /// Selective (variable) mass scaling, on request only: the elements whose stable step is
-    /// below this step get their inertia raised just enough to reach it (Abaqus/Explicit
-    /// "variable mass scaling"); gravity acts on the true mass, and the added-mass fraction is
-    /// stated in the warnings. `None` = off.
-    pub mass_scaling_step_s: Option<f64>,
     /// Time-step safety factor α on the stable step L_e / c (L_e = area / longest diagonal, bulk
     /// viscosity included); `None` = the scene's `time_step_fraction` (0.25 by default, a DEM
     /// Rayleigh-step figure). Default 0.8, within the 0.6–0.9 of docs/numerics.md §1.3.
@@ -112,7 +107,6 @@ impl Default for FemOptions {
             hourglass_energy_cap: 0.1,
             stiffness_damping: 0.1,
             bulk_viscosity: (0.06, 1.2),
-            mass_scaling_step_s: None,
             safety: Some(0.8),
             ale_interval: 5,
             ale_fraction: 0.03,
@@ -142,7 +136,6 @@ impl FemOptions {
         "outlet_elements",
         "discharge_outlet_elements",
         "discharge_hopper_first_row",
-        "mass_scaling_step_s",
         "safety",
         "ale_interval",
         "ale_fraction",
@@ -175,7 +168,6 @@ impl FemOptions {
             "outlet_elements" => self.outlet_elements = if none { None } else { Some(count()?.max(1)) },
             "discharge_outlet_elements" => self.discharge_outlet_elements = count()?.max(1),
             "discharge_hopper_first_row" => self.discharge_hopper_first_row = num()?,
-            "mass_scaling_step_s" => self.mass_scaling_step_s = if none { None } else { Some(num()?) },
             "safety" => self.safety = if none { None } else { Some(num()?) },
             "ale_interval" => self.ale_interval = count()?.max(1) as u64,
             "ale_fraction" => self.ale_fraction = num()?,

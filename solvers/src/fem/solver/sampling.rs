@@ -243,13 +243,6 @@ impl FemSolver {
                 ale::PIECE_COURANT
             ));
         }
-        if let Some(step) = self.opts.mass_scaling_step_s {
-            s.warnings.push(format!(
-                "selective mass scaling to a {step:.1e} s step (on request): up to {:.2} % added inertia on {} elements (gravity on the true mass)",
-                100.0 * self.added_mass_max,
-                self.scaled_elements_max
-            ));
-        }
         s.jammed = self.end == Some(EndReason::Jammed);
         let wall = self.wall_time.as_secs_f64();
         let (ke, el, hg) = self.energies();
@@ -281,7 +274,6 @@ impl FemSolver {
             dt_element_density: self.emass[e] / k.volume().max(1e-300),
             dt_element_length_m: k.characteristic_length(&r, &z),
             dt_element_dkk: self.dt_element_dkk,
-            added_mass_fraction_max: self.added_mass_max,
             kinetic_energy_j: ke,
             elastic_energy_j: el,
             hourglass_energy_ratio: if el > 0.0 { hg / el } else { 0.0 },

@@ -19,7 +19,6 @@ const SPEED_CAP_FREE_FALLS: f64 = 20.0;
 impl FemSolver {
     /// Stage logic, checked every few steps.
     pub(super) fn control(&mut self) {
-        self.update_mass_scaling();
         let rho = self.scene.bulk.density();
         match self.phase {
             Phase::Filling { layer, since } => {

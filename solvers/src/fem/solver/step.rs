@@ -321,7 +321,7 @@ impl FemSolver {
                 // it may carry stress again within the cycle: its level is that of the loosest
                 // density at which it does
                 let rho_min = self.opts.disconnect_density_fraction.clamp(0.05, 1.0) * rho_bulk;
-                let cw = (c.m_mod / (rho_min * self.mscale[e])).sqrt();
+                let cw = (c.m_mod / rho_min).sqrt();
                 let le = k.characteristic_length(&r, &z);
                 self.sub.dt_stable[e] = c.damp_dt * critical_step(le, cw, 0.0, c.bulk_viscosity.0, 0.0);
             }
@@ -344,7 +344,7 @@ impl FemSolver {
         // the element's transit time L / c, its stable step without bulk viscosity, from
         // L² and 1/c² = ρ / M (one square root), and c L = L² / (L / c)
         let le2 = k.characteristic_length_sq(&r, &z);
-        let transit = (le2 * rho * self.mscale[e] * c.inv_m_mod).sqrt();
+        let transit = (le2 * rho * c.inv_m_mod).sqrt();
         let c_le = le2 / transit;
         let dkk = d[0] + d[1] + d[2];
         let qbv = bulk_viscosity(rho, c_le, le2, dkk, b1, b2);

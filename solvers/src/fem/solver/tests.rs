@@ -1,4 +1,4 @@
-//! Regression tests of the rung's stages, ALE map and mass scaling (private API).
+//! Regression tests of the rung's stages and ALE map (private API).
 
 use super::ale_map::limit_surface_slope;
 use super::stages::cohesive_arch_span;
@@ -38,32 +38,6 @@ fn the_free_fall_zone_is_the_elements_under_the_oldal_arch() {
     }
     assert!(s.warnings.iter().any(|w| w.contains("free-fall zone")));
     assert!(s.warnings.iter().any(|w| w.contains("disconnected")));
-}
-
-/// Selective mass scaling, when requested, raises the stable step of the refined outlet mesh
-/// to the requested one by scaling only the inertia of the small elements: the true (gravity)
-/// mass is unchanged, the large elements keep their true inertia, and the result states the
-/// added-mass fraction. Without the request nothing is scaled.
-#[test]
-fn selective_mass_scaling_reaches_the_requested_step_on_the_small_elements_only() {
-    let scene = resolve_preset("edinburgh-flat").unwrap();
-    let run =
-        RunOptions { resolution: Some(Resolution::Coarse), until_fraction: 0.3, discharge_time_s: None };
-    let plain = FemSolver::with_options(&scene, &run, FemOptions::default()).unwrap();
-    let target = 3.0 * plain.dt_limit;
-    let opts = FemOptions { mass_scaling_step_s: Some(target), ..FemOptions::default() };
-    let mut s = FemSolver::with_options(&scene, &run, opts).unwrap();
-    s.step();
-    assert!(s.dt_limit >= 0.99 * target, "{} < {target}", s.dt_limit);
-    let (m_true, m_plain): (f64, f64) = (s.mass.iter().sum(), plain.mass.iter().sum());
-    assert!((m_true / m_plain - 1.0).abs() < 1e-12);
-    assert!(s.imass.iter().sum::<f64>() > m_true);
-    let scaled = s.mscale.iter().filter(|&&f| f > 1.0).count();
-    assert!(scaled > 0 && scaled < s.active.iter().filter(|&&a| a).count());
-    assert!(plain.mscale.iter().all(|&f| f == 1.0));
-    let w = s.snapshot().warnings;
-    assert!(w.iter().any(|w| w.contains("selective mass scaling")), "{w:?}");
-    assert!(!plain.snapshot().warnings.iter().any(|w| w.contains("mass scaling")));
 }
 
 /// Regression: the step collapse near 10 % discharged of edinburgh-flat coarse. The refined

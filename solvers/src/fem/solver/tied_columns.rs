@@ -178,7 +178,7 @@ impl FemSolver {
             if k.area <= 0.0 || elements.clone().any(|e| !self.active[e]) {
                 continue;
             }
-            let mass: f64 = elements.clone().map(|e| self.emass[e] * self.mscale[e]).sum();
+            let mass: f64 = elements.clone().map(|e| self.emass[e]).sum();
             let rho = (mass / k.volume()).max(0.05 * rho_bulk);
             let (d, _) = k.rates(&corners.map(|n| self.v[n][0]), &corners.map(|n| self.v[n][1]));
             let transit = (k.characteristic_length_sq(&r, &z) * rho * inv_m).sqrt();

@@ -1,0 +1,21 @@
+//! Nodal masses: each element's mass lumped to its four nodes, and the tied nodes' inertia moved
+//! onto their masters (`tie_masses`).
+
+use super::*;
+
+impl FemSolver {
+    /// The nodes' gravitational (`mass`) and inertial (`imass`) masses from the active elements.
+    pub(super) fn recompute_nodal_mass(&mut self) {
+        self.mass.iter_mut().for_each(|m| *m = 0.0);
+        self.imass.iter_mut().for_each(|m| *m = 0.0);
+        for e in 0..self.quads.len() {
+            if self.active[e] {
+                for n in self.quads[e] {
+                    self.mass[n] += 0.25 * self.emass[e];
+                    self.imass[n] += 0.25 * self.emass[e];
+                }
+            }
+        }
+        self.tie_masses();
+    }
+}
