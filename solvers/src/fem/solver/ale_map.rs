@@ -50,7 +50,7 @@ impl FemSolver {
             0
         };
         if avalanches > 0 {
-            self.avalanche_count.set(self.avalanche_count.get() + 1);
+            self.counters.surface_avalanches.set(self.counters.surface_avalanches.get() + 1);
         }
         let h_ref = m.z_ref[nz];
         let z_min_top = z_top.iter().copied().fold(f64::INFINITY, f64::min);
@@ -129,7 +129,7 @@ impl FemSolver {
             let first_kept = rows * (nr + 1);
             target[first_kept..].copy_from_slice(&self.x[first_kept..]);
         }
-        self.remaps += 1;
+        self.counters.remaps += 1;
         let ne = self.quads.len();
         let ne_moved = rows * nr;
         let mut q: Vec<[f64; ale::FIELDS]> = (0..ne)
@@ -163,7 +163,7 @@ impl FemSolver {
         let (rep, pieces) =
             ale::remap_in_pieces(&self.mesh, &self.x, &target, &mut q, &self.outlet_face, rows);
         if pieces > 1 {
-            self.split_remaps += 1;
+            self.counters.split_remaps += 1;
         }
         ale::remap_velocity(&self.mesh, &self.x, &target, &mut self.v);
         self.tied.follow(&mut self.v);

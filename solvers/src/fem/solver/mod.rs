@@ -32,6 +32,7 @@ const OUTLET: u8 = 8;
 const INSERT: u8 = 16;
 
 mod ale_map;
+mod counters;
 mod nodal_mass;
 mod options;
 mod sampling;
@@ -43,6 +44,7 @@ mod tests;
 mod tied_columns;
 mod tracers;
 
+pub use counters::FemCounters;
 pub use options::FemOptions;
 
 /// The most elements a FEM mesh may have (the fine Edinburgh mesh has 4 920); a scene that needs
@@ -134,8 +136,6 @@ pub struct FemSolver {
     /// Whether an element over an emptied cell carries no stress (`FemOptions::ceiling_fraction`;
     /// set when the outlet opens, off for a cohesion that can arch over the outlet).
     ceilings_fall: bool,
-    /// Element updates over an emptied cell that carried no stress (for the run's warnings).
-    ceiling_updates: u64,
     disconnected_now: u64,
     /// Element rows of the fixed (Eulerian) lower part of the ALE mesh.
     eulerian_rows: usize,
@@ -144,7 +144,8 @@ pub struct FemSolver {
     outlet_open: bool,
     t: f64,
     steps: u64,
-    element_steps: u64,
+    /// The numerical events counted so far.
+    counters: FemCounters,
     dt: f64,
     dt_limit: f64,
     requested_dt: Option<f64>,
@@ -152,14 +153,8 @@ pub struct FemSolver {
     damping: f64,
     wall_time: Duration,
     recent_rate: f64,
-    inverted: u64,
     /// The element that set the last stable step (for the diagnostics in the metrics).
     dt_element: usize,
-    /// ALE targets in which the free surface was steeper than the angle of repose somewhere.
-    avalanche_count: std::cell::Cell<u64>,
-    /// ALE remaps done, and those split into pieces (a face swept more than half its donor).
-    remaps: u64,
-    split_remaps: u64,
     /// Whether the outflow was reported throttled (under a tenth of the free-fall arch's).
     throttle_warned: bool,
     dt_element_dkk: f64,
@@ -391,14 +386,13 @@ impl FemSolver {
             free_fall: vec![false; ne],
             cell_density: vec![0.0; ne],
             ceilings_fall: false,
-            ceiling_updates: 0,
             disconnected_now: 0,
             eulerian_rows: 0,
             phase: Phase::Filling { layer: 0, since: 0.0 },
             outlet_open: false,
             t: 0.0,
             steps: 0,
-            element_steps: 0,
+            counters: FemCounters::default(),
             dt: 0.0,
             dt_limit: 0.0,
             requested_dt: scene.numerics.time_step_s,
@@ -406,11 +400,7 @@ impl FemSolver {
             damping: 0.0,
             wall_time: Duration::ZERO,
             recent_rate: 0.0,
-            inverted: 0,
             dt_element: 0,
-            avalanche_count: std::cell::Cell::new(0),
-            remaps: 0,
-            split_remaps: 0,
             throttle_warned: false,
             dt_element_dkk: 0.0,
             acc_n: vec![0.0; mesh.nz + 1],
@@ -605,6 +595,11 @@ impl FemSolver {
         self.quads.len()
     }
 
+    /// The numerical events counted so far.
+    pub fn counters(&self) -> &FemCounters {
+        &self.counters
+    }
+
     /// Mass in the mesh now, kg (full ring).
     pub fn mass_in_mesh(&self) -> f64 {
         2.0 * PI * self.emass.iter().zip(&self.active).filter(|(_, a)| **a).map(|(m, _)| m).sum::<f64>()
@@ -661,7 +656,7 @@ impl Solver for FemSolver {
                     || passed(10 * self.opts.ale_interval)
                 {
                     // the whole mesh every `WHOLE_REMAP_EVERY`-th time, else its Eulerian lower part
-                    if self.remaps.is_multiple_of(WHOLE_REMAP_EVERY) {
+                    if self.counters.remaps.is_multiple_of(WHOLE_REMAP_EVERY) {
                         self.ale_step();
                     } else {
                         self.ale_step_lower();

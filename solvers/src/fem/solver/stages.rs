@@ -251,10 +251,10 @@ impl FemSolver {
         if self.velocity_window.grid().v_r.iter().any(|v| v.is_finite()) {
             self.close_velocity_window();
         }
-        if self.ceiling_updates > 0 {
+        if self.counters.ceiling_updates > 0 {
             self.warn(format!(
                 "{} element updates over a cell emptied below {:.0} % of the bulk density carried no stress (a cohesionless solid holds no cavity ceiling)",
-                self.ceiling_updates,
+                self.counters.ceiling_updates,
                 100.0 * self.opts.ceiling_fraction
             ));
         }
@@ -326,8 +326,11 @@ impl FemSolver {
             }
             self.phase = Phase::Done;
         }
-        if self.inverted > 0 {
-            self.warn(format!("{} inverted element-steps (skipped): mesh distorted", self.inverted));
+        if self.counters.inverted_element_steps > 0 {
+            self.warn(format!(
+                "{} inverted element-steps (skipped): mesh distorted",
+                self.counters.inverted_element_steps
+            ));
         }
         !bad
     }

@@ -89,9 +89,9 @@ impl FemSolver {
         }
         self.dt_element = sums.dt_arg;
         self.dt_element_dkk = sums.dt_dkk;
-        self.element_steps += sums.updates;
+        self.counters.element_steps += sums.updates;
         self.disconnected_now = sums.disconnected;
-        self.ceiling_updates += sums.ceilings;
+        self.counters.ceiling_updates += sums.ceilings;
         self.floor_force += sums.floor;
         self.insert_force_z += sums.insert_z;
         self.support_force += sums.support;
@@ -280,7 +280,7 @@ impl FemSolver {
         let z = [p[0][1], p[1][1], p[2][1], p[3][1]];
         let k = Kinematics::of(&r, &z);
         if k.area <= 0.0 || k.r_bar <= 0.0 {
-            self.inverted += 1;
+            self.counters.inverted_element_steps += 1;
             return None;
         }
         let rho_bulk = c.rho_bulk;

@@ -274,7 +274,12 @@ mod tests {
         assert!(s.sub.level[axis] >= 2, "tied axis element at level {}", s.sub.level[axis]);
         assert_eq!(plain.sub.level[axis], 0);
         assert!((s.dt / plain.dt - 1.0).abs() < 0.1, "fine step {} vs {}", s.dt, plain.dt);
-        assert!(s.element_steps < plain.element_steps, "{} vs {}", s.element_steps, plain.element_steps);
+        assert!(
+            s.counters.element_steps < plain.counters.element_steps,
+            "{} vs {}",
+            s.counters.element_steps,
+            plain.counters.element_steps
+        );
         assert!(s.snapshot().warnings.iter().any(|w| w.contains("tied columns")));
     }
 }
