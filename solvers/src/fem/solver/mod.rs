@@ -33,8 +33,10 @@ const INSERT: u8 = 16;
 
 mod ale_map;
 mod counters;
+mod discharge_record;
 mod nodal_mass;
 mod options;
+mod probe_state;
 mod sampling;
 mod stages;
 mod step;
@@ -45,7 +47,9 @@ mod tied_columns;
 mod tracers;
 
 pub use counters::FemCounters;
+use discharge_record::DischargeRecord;
 pub use options::FemOptions;
+use probe_state::ProbeState;
 
 /// The most elements a FEM mesh may have (the fine Edinburgh mesh has 4 920); a scene that needs
 /// more is refused with its count.
@@ -80,23 +84,11 @@ pub struct FemSolver {
     discharge_time_s: Option<f64>,
     /// Why the run ended (set with `Phase::Done`).
     end: Option<EndReason>,
-    /// Wall normal pressure through the discharge, binned in time.
-    wall_history: WallHistory,
+    /// The probes' accumulators and their last readings (`sampling`).
+    probes: ProbeState,
     mat: DruckerPragerMaterial,
     mesh: Mesh,
     wall: SideWall,
-    /// Vertical force of the solid on the insert accumulated since the last wall sample, N/rad (the
-    /// radial part cancels round the ring).
-    insert_force_z: f64,
-    /// Upward force of all rigid surfaces (walls, floor, closed outlet, insert) on the solid
-    /// accumulated since the last wall sample, N/rad; and its last sample, N (full ring).
-    support_force: f64,
-    support_load_now: f64,
-    /// Downward force of the solid on the insert over the last wall sample, N (full ring).
-    insert_load_now: f64,
-    /// Sums and counts of the insert load over the filling capture and over the discharge.
-    insert_load_fill: (f64, u64),
-    insert_load_discharge: (f64, u64),
     outlet: FreeFallOutlet,
     outlet_scale: f64,
     ale_due: f64,
@@ -155,33 +147,9 @@ pub struct FemSolver {
     recent_rate: f64,
     /// The element that set the last stable step (for the diagnostics in the metrics).
     dt_element: usize,
-    /// Whether the outflow was reported throttled (under a tenth of the free-fall arch's).
-    throttle_warned: bool,
+    /// The mass out of the outlet and whether it flows.
+    discharge: DischargeRecord,
     dt_element_dkk: f64,
-    // probes
-    acc_n: Vec<f64>,
-    acc_s: Vec<f64>,
-    acc_count: u64,
-    floor_force: f64,
-    wall_now: WallProfile,
-    wall_filling: Option<WallProfile>,
-    capture: WallAverage,
-    discharge_avg: WallAverage,
-    velocity_window: VelocityAccumulator,
-    velocity_window_start: f64,
-    velocity: Option<VelocityGrid>,
-    flow_channel: Vec<[f64; 2]>,
-    fcb_wall_z: Option<f64>,
-    /// Each closed velocity window's wall intersection: (end after the outlet opened, s; m).
-    fcb_windows: Vec<(f64, Option<f64>)>,
-    stagnant_volume: f64,
-    rcv_reference_speed: f64,
-    mass_total: f64,
-    mass_out: f64,
-    discharge_series: Vec<(f64, f64)>,
-    last_outflow_t: f64,
-    /// Whether the open outlet flows (jammed, throttled), against the free-fall arch's rate.
-    outflow: OutflowWatch,
     max_courant: f64,
     warnings: Vec<String>,
     tracers: Vec<tracers::Tracer>,
@@ -346,15 +314,33 @@ impl FemSolver {
             until_fraction: run.until_fraction,
             discharge_time_s: run.discharge_time_s,
             end: None,
-            wall_history: WallHistory::default(),
+            probes: ProbeState {
+                acc_n: vec![0.0; mesh.nz + 1],
+                acc_s: vec![0.0; mesh.nz + 1],
+                acc_count: 0,
+                floor_force: 0.0,
+                insert_force_z: 0.0,
+                support_force: 0.0,
+                support_load_now: 0.0,
+                insert_load_now: 0.0,
+                insert_load_fill: (0.0, 0),
+                insert_load_discharge: (0.0, 0),
+                wall_now: WallProfile::default(),
+                wall_filling: None,
+                capture: WallAverage::default(),
+                discharge_avg: WallAverage::default(),
+                wall_history: WallHistory::default(),
+                velocity_window: VelocityAccumulator::new(nr_g, nz_g, r_grid, z_grid),
+                velocity_window_start: 0.0,
+                velocity: None,
+                flow_channel: Vec::new(),
+                fcb_wall_z: None,
+                fcb_windows: Vec::new(),
+                stagnant_volume: 0.0,
+                rcv_reference_speed: 0.0,
+            },
             mat,
             wall: SideWall::of(g),
-            insert_force_z: 0.0,
-            support_force: 0.0,
-            support_load_now: 0.0,
-            insert_load_now: 0.0,
-            insert_load_fill: (0.0, 0),
-            insert_load_discharge: (0.0, 0),
             outlet: FreeFallOutlet {
                 effective_diameter: (g.outlet_diameter() - scene.bulk.grain_diameter_m).max(0.0),
                 delta: crate::analytic::discharge_rate::OLDAL_DELTA,
@@ -401,29 +387,15 @@ impl FemSolver {
             wall_time: Duration::ZERO,
             recent_rate: 0.0,
             dt_element: 0,
-            throttle_warned: false,
+            discharge: DischargeRecord {
+                mass_total: 0.0,
+                mass_out: 0.0,
+                discharge_series: Vec::new(),
+                last_outflow_t: 0.0,
+                outflow: OutflowWatch::new(JAM_WINDOW_S, 1.0),
+                throttle_warned: false,
+            },
             dt_element_dkk: 0.0,
-            acc_n: vec![0.0; mesh.nz + 1],
-            acc_s: vec![0.0; mesh.nz + 1],
-            acc_count: 0,
-            floor_force: 0.0,
-            wall_now: WallProfile::default(),
-            wall_filling: None,
-            capture: WallAverage::default(),
-            discharge_avg: WallAverage::default(),
-            velocity_window: VelocityAccumulator::new(nr_g, nz_g, r_grid, z_grid),
-            velocity_window_start: 0.0,
-            velocity: None,
-            flow_channel: Vec::new(),
-            fcb_wall_z: None,
-            fcb_windows: Vec::new(),
-            stagnant_volume: 0.0,
-            rcv_reference_speed: 0.0,
-            mass_total: 0.0,
-            mass_out: 0.0,
-            discharge_series: Vec::new(),
-            last_outflow_t: 0.0,
-            outflow: OutflowWatch::new(JAM_WINDOW_S, 1.0),
             max_courant: 0.0,
             warnings,
             tracers: Vec::new(),

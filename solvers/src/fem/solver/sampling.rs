@@ -29,7 +29,7 @@ impl FemSolver {
     /// Turns the accumulated wall contact forces into a wall pressure profile (full ring), in
     /// `WALL_BANDS` bands.
     pub(super) fn sample_wall(&mut self) {
-        if self.acc_count == 0 {
+        if self.probes.acc_count == 0 {
             return;
         }
         let g = &self.scene.geometry;
@@ -41,29 +41,29 @@ impl FemSolver {
         let nz = self.mesh.nz;
         let nr = self.mesh.nr;
         let zs: Vec<f64> = (0..=nz).map(|j| self.x[self.mesh.node(nr, j)][1]).collect();
-        let inv = 2.0 * PI / self.acc_count as f64;
+        let inv = 2.0 * PI / self.probes.acc_count as f64;
         for j in 0..=nz {
             if self.mass[self.mesh.node(nr, j)] <= 0.0 {
                 continue;
             }
             let lo = if j == 0 { zs[0] } else { 0.5 * (zs[j - 1] + zs[j]) };
             let hi = if j == nz { zs[nz] } else { 0.5 * (zs[j] + zs[j + 1]) };
-            bands.add_spread(lo, hi, self.acc_n[j] * inv, self.acc_s[j] * inv);
+            bands.add_spread(lo, hi, self.probes.acc_n[j] * inv, self.probes.acc_s[j] * inv);
         }
         // only bands below the solid surface at the wall carry a pressure
         let top = self.top_wall_z();
         let mut p = bands.profile();
         p.samples.retain(|s| s.z_m <= top + 1e-9 || s.p_normal_pa != 0.0);
-        self.wall_now = p;
-        self.floor_force *= 2.0 * PI / self.acc_count as f64;
-        self.insert_load_now = -self.insert_force_z * inv;
-        self.insert_force_z = 0.0;
-        self.support_load_now = self.support_force * inv;
-        self.support_force = 0.0;
-        self.acc_n.iter_mut().for_each(|x| *x = 0.0);
-        self.acc_s.iter_mut().for_each(|x| *x = 0.0);
-        self.acc_count = 0;
-        self.floor_force = 0.0;
+        self.probes.wall_now = p;
+        self.probes.floor_force *= 2.0 * PI / self.probes.acc_count as f64;
+        self.probes.insert_load_now = -self.probes.insert_force_z * inv;
+        self.probes.insert_force_z = 0.0;
+        self.probes.support_load_now = self.probes.support_force * inv;
+        self.probes.support_force = 0.0;
+        self.probes.acc_n.iter_mut().for_each(|x| *x = 0.0);
+        self.probes.acc_s.iter_mut().for_each(|x| *x = 0.0);
+        self.probes.acc_count = 0;
+        self.probes.floor_force = 0.0;
     }
 
     pub(super) fn top_wall_z(&self) -> f64 {
@@ -95,58 +95,58 @@ impl FemSolver {
                         p[2] += sh * self.v[q[n]][0];
                         p[3] += sh * self.v[q[n]][1];
                     }
-                    self.velocity_window.add(p[0], p[1], p[2], p[3], w);
+                    self.probes.velocity_window.add(p[0], p[1], p[2], p[3], w);
                 }
             }
         }
     }
 
     pub(super) fn close_velocity_window(&mut self) {
-        let grid = self.velocity_window.grid();
+        let grid = self.probes.velocity_window.grid();
         let fc = flow_channel(&grid, self.scene.numerics.rcv, 1e-7);
-        self.fcb_wall_z = fc.wall_intersection_z;
+        self.probes.fcb_wall_z = fc.wall_intersection_z;
         if let Phase::Discharging { since } = self.phase {
-            self.fcb_windows.push((self.t - since, fc.wall_intersection_z));
+            self.probes.fcb_windows.push((self.t - since, fc.wall_intersection_z));
         }
-        self.stagnant_volume = fc.stagnant_volume_m3;
-        self.flow_channel = fc.boundary;
+        self.probes.stagnant_volume = fc.stagnant_volume_m3;
+        self.probes.flow_channel = fc.boundary;
         // reference: the centre-line (row-maximum) speed in the row where the boundary meets the
         // wall, or the lowest row with material
         let dz = grid.z_max / grid.nz as f64;
-        let row = self.fcb_wall_z.map_or(0, |z| ((z / dz) as usize).min(grid.nz - 1));
-        self.rcv_reference_speed = (0..grid.nr)
+        let row = self.probes.fcb_wall_z.map_or(0, |z| ((z / dz) as usize).min(grid.nz - 1));
+        self.probes.rcv_reference_speed = (0..grid.nr)
             .map(|i| {
                 let k = row * grid.nr + i;
                 (grid.v_r[k].powi(2) + grid.v_z[k].powi(2)).sqrt()
             })
             .filter(|s| s.is_finite())
             .fold(0.0, f64::max);
-        self.velocity = Some(grid);
+        self.probes.velocity = Some(grid);
         let g = &self.scene.geometry;
         let z_grid = g.top_z().max(g.surface_z());
         let nr_g = (2 * self.mesh.nr).max(10);
         let nz_g = ((z_grid / g.radius_m * nr_g as f64) / 2.0).round().clamp(20.0, 400.0) as usize;
-        self.velocity_window = VelocityAccumulator::new(nr_g, nz_g, g.radius_m, z_grid);
-        self.velocity_window_start = self.t;
+        self.probes.velocity_window = VelocityAccumulator::new(nr_g, nz_g, g.radius_m, z_grid);
+        self.probes.velocity_window_start = self.t;
     }
 
     pub(super) fn every_sample(&mut self) {
         self.sample_wall();
         match self.phase {
             Phase::Capturing { .. } => {
-                self.capture.add(&self.wall_now.clone());
-                self.insert_load_fill.0 += self.insert_load_now;
-                self.insert_load_fill.1 += 1;
+                self.probes.capture.add(&self.probes.wall_now.clone());
+                self.probes.insert_load_fill.0 += self.probes.insert_load_now;
+                self.probes.insert_load_fill.1 += 1;
             }
             Phase::Discharging { since } => {
-                self.discharge_avg.add(&self.wall_now.clone());
-                self.wall_history.add(self.t - since, &self.wall_now);
-                self.insert_load_discharge.0 += self.insert_load_now;
-                self.insert_load_discharge.1 += 1;
-                self.discharge_series.push((self.t - since, self.mass_out));
+                self.probes.discharge_avg.add(&self.probes.wall_now.clone());
+                self.probes.wall_history.add(self.t - since, &self.probes.wall_now);
+                self.probes.insert_load_discharge.0 += self.probes.insert_load_now;
+                self.probes.insert_load_discharge.1 += 1;
+                self.discharge.discharge_series.push((self.t - since, self.discharge.mass_out));
                 self.sample_velocity();
                 self.advect_tracers();
-                if self.t - self.velocity_window_start >= self.opts.fcb_window_s {
+                if self.t - self.probes.velocity_window_start >= self.opts.fcb_window_s {
                     self.close_velocity_window();
                 }
             }
@@ -199,13 +199,14 @@ impl FemSolver {
         s.steps_per_s = self.recent_rate;
         s.time_step_s = self.dt;
         s.discharged_fraction = self.discharged_fraction();
-        s.mass_total_kg = if self.mass_total > 0.0 { self.mass_total } else { self.mass_in_mesh() };
-        s.wall_now = self.wall_now.clone();
-        s.wall_filling = self.wall_filling.clone();
-        s.wall_discharge_avg = self.discharge_avg.mean();
-        s.wall_history = self.wall_history.clone();
+        s.mass_total_kg =
+            if self.discharge.mass_total > 0.0 { self.discharge.mass_total } else { self.mass_in_mesh() };
+        s.wall_now = self.probes.wall_now.clone();
+        s.wall_filling = self.probes.wall_filling.clone();
+        s.wall_discharge_avg = self.probes.discharge_avg.mean();
+        s.wall_history = self.probes.wall_history.clone();
         s.end = self.end;
-        s.velocity = self.velocity.clone();
+        s.velocity = self.probes.velocity.clone();
         let quads: Vec<[u32; 4]> = (0..self.quads.len())
             .filter(|&e| self.active[e])
             .map(|e| self.quads[e].map(|n| n as u32))
@@ -221,11 +222,11 @@ impl FemSolver {
             })
             .collect();
         s.material = Material::Mesh { nodes: self.x.clone(), quads, speed_m_s: speed };
-        s.flow_channel = self.flow_channel.clone();
-        s.fcb_wall_z_m = self.fcb_wall_z;
-        s.fcb_windows = self.fcb_windows.clone();
+        s.flow_channel = self.probes.flow_channel.clone();
+        s.fcb_wall_z_m = self.probes.fcb_wall_z;
+        s.fcb_windows = self.probes.fcb_windows.clone();
         s.tracers = self.tracers();
-        s.discharge_series = self.discharge_series.clone();
+        s.discharge_series = self.discharge.discharge_series.clone();
         s.warnings = self.warnings.clone();
         if self.counters.surface_avalanches.get() > 0 {
             s.warnings.push(format!(
@@ -263,8 +264,8 @@ impl FemSolver {
             own_step_element_updates: self.sub.own_step_updates,
             element_update_fraction: self.counters.element_steps as f64
                 / (self.quads.len() as f64 * self.steps.max(1) as f64),
-            stagnant_volume_m3: self.stagnant_volume,
-            rcv_reference_speed_m_s: self.rcv_reference_speed,
+            stagnant_volume_m3: self.probes.stagnant_volume,
+            rcv_reference_speed_m_s: self.probes.rcv_reference_speed,
             rcv: self.scene.numerics.rcv,
             stiffness_scale: self.scene.numerics.fem_stiffness(),
             time_step_limit_s: self.dt_limit,
@@ -278,9 +279,11 @@ impl FemSolver {
             elastic_energy_j: el,
             hourglass_energy_ratio: if el > 0.0 { hg / el } else { 0.0 },
             mass_in_mesh_kg: self.mass_in_mesh(),
-            mass_out_kg: self.mass_out,
-            mass_balance_error: (self.mass_total > 0.0)
-                .then(|| (self.mass_in_mesh() + self.mass_out - self.mass_total) / self.mass_total),
+            mass_out_kg: self.discharge.mass_out,
+            mass_balance_error: (self.discharge.mass_total > 0.0).then(|| {
+                (self.mass_in_mesh() + self.discharge.mass_out - self.discharge.mass_total)
+                    / self.discharge.mass_total
+            }),
             remap_courant_max: self.max_courant,
             surface_avalanche_remaps: self.counters.surface_avalanches.get(),
             ale_remaps: self.counters.remaps,
@@ -288,12 +291,12 @@ impl FemSolver {
             inverted_element_steps: self.counters.inverted_element_steps,
             tracers: self.tracers.len() as u64,
             disconnected_elements: self.disconnected_now,
-            support_load_n: self.support_load_now,
+            support_load_n: self.probes.support_load_now,
             weight_n: 2.0 * PI * GRAVITY * self.emass.iter().sum::<f64>(),
-            insert_load_n: with_insert.then_some(self.insert_load_now),
-            insert_load_filling_n: with_insert.then(|| mean(self.insert_load_fill)),
-            insert_load_discharge_n: with_insert.then(|| mean(self.insert_load_discharge)),
-            last_outflow_time_s: self.last_outflow_t,
+            insert_load_n: with_insert.then_some(self.probes.insert_load_now),
+            insert_load_filling_n: with_insert.then(|| mean(self.probes.insert_load_fill)),
+            insert_load_discharge_n: with_insert.then(|| mean(self.probes.insert_load_discharge)),
+            last_outflow_time_s: self.discharge.last_outflow_t,
             free_fall_arch_rate_kg_s: self.outlet.flux() * self.scene.bulk.density(),
         }));
         s

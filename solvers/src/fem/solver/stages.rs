@@ -52,14 +52,14 @@ impl FemSolver {
                     }
                     let n = ((t1 / self.dt).ceil() as u64).clamp(CAPTURE_STEPS.0, CAPTURE_STEPS.1);
                     self.sample_wall();
-                    self.capture = WallAverage::default();
+                    self.probes.capture = WallAverage::default();
                     self.phase = Phase::Capturing { until_step: self.steps + n };
                 }
             }
             Phase::Capturing { until_step } => {
                 if self.steps >= until_step {
-                    self.wall_filling = self.capture.mean();
-                    self.mass_total = 2.0 * PI * self.emass.iter().sum::<f64>();
+                    self.probes.wall_filling = self.probes.capture.mean();
+                    self.discharge.mass_total = 2.0 * PI * self.emass.iter().sum::<f64>();
                     if self.until_fraction <= 0.0 {
                         self.end = Some(EndReason::Stored);
                         self.phase = Phase::Done;
@@ -115,7 +115,7 @@ impl FemSolver {
     /// Ends a discharge whose outlet has jammed (one definition for every rung, `probes::Outflow`)
     /// and warns once of a throttled one; `t` s after the opening, `frac` discharged.
     fn judge_outflow(&mut self, t: f64, frac: f64) {
-        match self.outflow.observe(t, self.mass_out, frac) {
+        match self.discharge.outflow.observe(t, self.discharge.mass_out, frac) {
             Outflow::Emptied => {
                 self.warn(format!(
                     "outflow stopped at {:.1} % discharged: the silo has emptied to what stays on the floor",
@@ -131,8 +131,8 @@ impl FemSolver {
                 ));
                 self.finish(EndReason::Jammed);
             }
-            Outflow::Throttled { share } if !self.throttle_warned => {
-                self.throttle_warned = true;
+            Outflow::Throttled { share } if !self.discharge.throttle_warned => {
+                self.discharge.throttle_warned = true;
                 // Edinburgh's low cone: 0.03 kg/s on the coarse mesh, 0.56 on the medium
                 let insert = if self.mesh.cut.is_some() {
                     "; under an insert a mesh can hold a heap steeper than the angle of repose that seals the gap: check on a finer mesh"
@@ -232,10 +232,11 @@ impl FemSolver {
             ));
         }
         self.phase = Phase::Discharging { since: self.t };
-        self.last_outflow_t = self.t;
-        self.outflow = OutflowWatch::new(JAM_WINDOW_S, self.outlet.flux() * self.scene.bulk.density());
-        self.discharge_series.push((0.0, 0.0));
-        self.velocity_window_start = self.t;
+        self.discharge.last_outflow_t = self.t;
+        self.discharge.outflow =
+            OutflowWatch::new(JAM_WINDOW_S, self.outlet.flux() * self.scene.bulk.density());
+        self.discharge.discharge_series.push((0.0, 0.0));
+        self.probes.velocity_window_start = self.t;
         self.seed_tracers();
     }
 
@@ -244,11 +245,11 @@ impl FemSolver {
         self.end = Some(reason);
         // the mass-out curve ends where the discharge did, not at the last sample before it
         if let Phase::Discharging { since } = self.phase
-            && self.discharge_series.last().is_some_and(|p| p.0 < self.t - since)
+            && self.discharge.discharge_series.last().is_some_and(|p| p.0 < self.t - since)
         {
-            self.discharge_series.push((self.t - since, self.mass_out));
+            self.discharge.discharge_series.push((self.t - since, self.discharge.mass_out));
         }
-        if self.velocity_window.grid().v_r.iter().any(|v| v.is_finite()) {
+        if self.probes.velocity_window.grid().v_r.iter().any(|v| v.is_finite()) {
             self.close_velocity_window();
         }
         if self.counters.ceiling_updates > 0 {
@@ -262,7 +263,11 @@ impl FemSolver {
     }
 
     pub(super) fn discharged_fraction(&self) -> f64 {
-        if self.mass_total > 0.0 { self.mass_out / self.mass_total } else { 0.0 }
+        if self.discharge.mass_total > 0.0 {
+            self.discharge.mass_out / self.discharge.mass_total
+        } else {
+            0.0
+        }
     }
 
     /// A node speed beyond which the solution has diverged: 20 times the free-fall speed over
@@ -291,8 +296,9 @@ impl FemSolver {
         let collapsed = self.dt_limit > 0.0 && self.dt_limit < 1e-3 * self.dt_initial;
         // the remap conserves mass to rounding: a balance off by a millionth is a remap that
         // ran away (mass created where a density was clamped at zero)
-        let balance = if self.mass_total > 0.0 {
-            (self.mass_in_mesh() + self.mass_out - self.mass_total) / self.mass_total
+        let balance = if self.discharge.mass_total > 0.0 {
+            (self.mass_in_mesh() + self.discharge.mass_out - self.discharge.mass_total)
+                / self.discharge.mass_total
         } else {
             0.0
         };
@@ -320,8 +326,8 @@ impl FemSolver {
             self.end = Some(EndReason::Diverged);
             // what was averaged while the solution ran away is not a result
             if matches!(self.phase, Phase::Discharging { .. }) {
-                self.discharge_avg = WallAverage::default();
-                self.wall_history = WallHistory::default();
+                self.probes.discharge_avg = WallAverage::default();
+                self.probes.wall_history = WallHistory::default();
                 self.warn("discharge results dropped: the run diverged".to_string());
             }
             self.phase = Phase::Done;

@@ -92,9 +92,9 @@ impl FemSolver {
         self.counters.element_steps += sums.updates;
         self.disconnected_now = sums.disconnected;
         self.counters.ceiling_updates += sums.ceilings;
-        self.floor_force += sums.floor;
-        self.insert_force_z += sums.insert_z;
-        self.support_force += sums.support;
+        self.probes.floor_force += sums.floor;
+        self.probes.insert_force_z += sums.insert_z;
+        self.probes.support_force += sums.support;
         self.max_speed_solid = sums.vmax2.sqrt();
         self.outlet_speed = sums.vmax2_outlet.sqrt();
         if sums.dt_min.is_finite() && sums.dt_min > 0.0 {
@@ -158,7 +158,7 @@ impl FemSolver {
         if !self.tied.is_empty() {
             self.follow_masters();
         }
-        self.acc_count += 1;
+        self.probes.acc_count += 1;
         self.t += dt;
         self.steps += 1;
     }
@@ -242,7 +242,7 @@ impl FemSolver {
                 self.update_node(n, h, w, damp, c, sums);
             }
         }
-        self.acc_count += 1;
+        self.probes.acc_count += 1;
         self.t += dt;
         self.steps += 1;
     }
@@ -440,9 +440,9 @@ impl FemSolver {
             if let Some(cf) = kinematic_contact(self.x[n], &mut vn, mi, dt, cp, nrm, mu) {
                 let j = n / (self.mesh.nr + 1);
                 if j <= self.mesh.nz {
-                    self.acc_n[j] += w * cf.normal;
+                    self.probes.acc_n[j] += w * cf.normal;
                     // friction on the wall, positive downwards (the solid drags the wall down)
-                    self.acc_s[j] -= w * cf.shear;
+                    self.probes.acc_s[j] -= w * cf.shear;
                 }
             }
         }
