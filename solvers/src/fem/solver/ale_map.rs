@@ -15,7 +15,7 @@ impl FemSolver {
     pub(super) fn ale_targets_with(&self, limit_slope: bool) -> AleTargets {
         let m = &self.mesh;
         let (nr, nz) = (m.nr, m.nz);
-        let x = &self.x;
+        let x = &self.nodes.x;
         let mut t = x.clone();
         // wall nodes keep their (horizontal) gap to the wall: they slide along it
         let gap: Vec<f64> = (0..=nz)
@@ -75,7 +75,7 @@ impl FemSolver {
                 };
                 if j == 0 {
                     // the outlet is Eulerian; the floor keeps the solid's height (it may lift off)
-                    z = if self.role[n] & OUTLET != 0 { 0.0 } else { x[n][1].max(0.0) };
+                    z = if self.nodes.role[n] & OUTLET != 0 { 0.0 } else { x[n][1].max(0.0) };
                 }
                 let r_w = self.wall.radius_at(z) - gap[j];
                 // (the insert's outline nodes go back onto it: where the solid lifts off the
@@ -127,7 +127,7 @@ impl FemSolver {
         let rows = if whole { nz } else { eulerian_node_rows.min(nz) };
         if rows < nz {
             let first_kept = rows * (nr + 1);
-            target[first_kept..].copy_from_slice(&self.x[first_kept..]);
+            target[first_kept..].copy_from_slice(&self.nodes.x[first_kept..]);
         }
         self.counters.remaps += 1;
         let ne = self.quads.len();
@@ -137,16 +137,16 @@ impl FemSolver {
                 if e >= ne_moved {
                     return [0.0; ale::FIELDS];
                 }
-                let vol = ale::element_volume(&self.mesh, &self.x, e).max(1e-300);
-                let s = self.stress[e];
-                [self.emass[e] / vol, s[0], s[1], s[2], s[3], self.eps_p[e]]
+                let vol = ale::element_volume(&self.mesh, &self.nodes.x, e).max(1e-300);
+                let s = self.elements.stress[e];
+                [self.elements.emass[e] / vol, s[0], s[1], s[2], s[3], self.elements.eps_p[e]]
             })
             .collect();
         // the slopes of the highest remapped row read the row above it
         for e in ne_moved..(ne_moved + nr).min(ne) {
-            let vol = ale::element_volume(&self.mesh, &self.x, e).max(1e-300);
-            let s = self.stress[e];
-            q[e] = [self.emass[e] / vol, s[0], s[1], s[2], s[3], self.eps_p[e]];
+            let vol = ale::element_volume(&self.mesh, &self.nodes.x, e).max(1e-300);
+            let s = self.elements.stress[e];
+            q[e] = [self.elements.emass[e] / vol, s[0], s[1], s[2], s[3], self.elements.eps_p[e]];
         }
         // where the limiter evened out the free surface (an avalanche), the material keeps the
         // state it has on the targets without the limiter: the fields are remapped onto those,
@@ -155,29 +155,35 @@ impl FemSolver {
             let u = self.ale_targets_with(false).targets;
             let mut qu = q.clone();
             // (split like the main remap where a face would outrun its donor)
-            ale::remap_in_pieces(&self.mesh, &self.x, &u, &mut qu, &self.outlet_face, nz);
+            ale::remap_in_pieces(&self.mesh, &self.nodes.x, &u, &mut qu, &self.elements.outlet_face, nz);
             Some((u, qu))
         } else {
             None
         };
-        let (rep, pieces) =
-            ale::remap_in_pieces(&self.mesh, &self.x, &target, &mut q, &self.outlet_face, rows);
+        let (rep, pieces) = ale::remap_in_pieces(
+            &self.mesh,
+            &self.nodes.x,
+            &target,
+            &mut q,
+            &self.elements.outlet_face,
+            rows,
+        );
         if pieces > 1 {
             self.counters.split_remaps += 1;
         }
-        ale::remap_velocity(&self.mesh, &self.x, &target, &mut self.v);
-        self.tied.follow(&mut self.v);
+        ale::remap_velocity(&self.mesh, &self.nodes.x, &target, &mut self.nodes.v);
+        self.tied.follow(&mut self.nodes.v);
         if let Some((u, qu)) = unlimited {
             avalanche_fields(&self.mesh, &target, &u, &qu, &mut q);
         }
-        self.x = target;
+        self.nodes.x = target;
         for e in 0..ne_moved {
-            let vol = ale::element_volume(&self.mesh, &self.x, e);
+            let vol = ale::element_volume(&self.mesh, &self.nodes.x, e);
             if q[e][0].is_finite() && vol > 0.0 {
-                self.emass[e] = q[e][0].max(0.0) * vol;
-                self.cell_density[e] = q[e][0].max(0.0);
-                self.stress[e] = [q[e][1], q[e][2], q[e][3], q[e][4]];
-                self.eps_p[e] = q[e][5];
+                self.elements.emass[e] = q[e][0].max(0.0) * vol;
+                self.elements.cell_density[e] = q[e][0].max(0.0);
+                self.elements.stress[e] = [q[e][1], q[e][2], q[e][3], q[e][4]];
+                self.elements.eps_p[e] = q[e][5];
             }
         }
         self.recompute_nodal_mass();

@@ -34,7 +34,9 @@ const INSERT: u8 = 16;
 mod ale_map;
 mod counters;
 mod discharge_record;
+mod element_state;
 mod nodal_mass;
+mod node_state;
 mod options;
 mod probe_state;
 mod sampling;
@@ -48,6 +50,8 @@ mod tracers;
 
 pub use counters::FemCounters;
 use discharge_record::DischargeRecord;
+use element_state::ElementState;
+use node_state::NodeState;
 pub use options::FemOptions;
 use probe_state::ProbeState;
 
@@ -101,30 +105,11 @@ pub struct FemSolver {
     min_row_height: f64,
     quads: Vec<[usize; 4]>,
     // nodes
-    x: Vec<[f64; 2]>,
-    v: Vec<[f64; 2]>,
-    f: Vec<[f64; 2]>,
-    mass: Vec<f64>,
-    /// Nodal inertial mass (the lumped mass, with the tied nodes' moved onto their masters).
-    imass: Vec<f64>,
-    role: Vec<u8>,
+    /// The nodes: positions, velocities, forces, masses and roles.
+    nodes: NodeState,
     // elements (per radian)
-    active: Vec<bool>,
-    layer: Vec<usize>,
-    emass: Vec<f64>,
-    stress: Vec<Stress>,
-    eps_p: Vec<f64>,
-    hg: Vec<[f64; 2]>,
-    gravity_scale: Vec<f64>,
-    layer_start: Vec<f64>,
-    layer_ramp: Vec<f64>,
-    outlet_face: Vec<bool>,
-    /// Elements inside the free-fall arch over the outlet (set when the outlet opens).
-    free_fall: Vec<bool>,
-    /// Each element's density after the last ALE remap that moved it (at the outlet's opening
-    /// before the first), kg/m³: the fill of the Eulerian part's cells, the same for any
-    /// subcycling level.
-    cell_density: Vec<f64>,
+    /// The elements: their mass, material state and filling ramps.
+    elements: ElementState,
     /// Whether an element over an emptied cell carries no stress (`FemOptions::ceiling_fraction`;
     /// set when the outlet opens, off for a cohesion that can arch over the outlet).
     ceilings_fall: bool,
@@ -353,24 +338,28 @@ impl FemSolver {
             dt_initial: 0.0,
             min_row_height: 0.0,
             quads,
-            x,
-            v: vec![[0.0; 2]; nn],
-            f: vec![[0.0; 2]; nn],
-            mass: vec![0.0; nn],
-            imass: vec![0.0; nn],
-            role,
-            active: vec![false; ne],
-            layer,
-            emass: vec![0.0; ne],
-            stress: vec![[0.0; 4]; ne],
-            eps_p: vec![0.0; ne],
-            hg: vec![[0.0; 2]; ne],
-            gravity_scale: vec![0.0; layers],
-            layer_start: vec![0.0; layers],
-            layer_ramp: vec![1.0; layers],
-            outlet_face,
-            free_fall: vec![false; ne],
-            cell_density: vec![0.0; ne],
+            nodes: NodeState {
+                x,
+                v: vec![[0.0; 2]; nn],
+                f: vec![[0.0; 2]; nn],
+                mass: vec![0.0; nn],
+                imass: vec![0.0; nn],
+                role,
+            },
+            elements: ElementState {
+                active: vec![false; ne],
+                layer,
+                emass: vec![0.0; ne],
+                stress: vec![[0.0; 4]; ne],
+                eps_p: vec![0.0; ne],
+                hg: vec![[0.0; 2]; ne],
+                gravity_scale: vec![0.0; layers],
+                layer_start: vec![0.0; layers],
+                layer_ramp: vec![1.0; layers],
+                outlet_face,
+                free_fall: vec![false; ne],
+                cell_density: vec![0.0; ne],
+            },
             ceilings_fall: false,
             disconnected_now: 0,
             eulerian_rows: 0,
@@ -421,7 +410,7 @@ impl FemSolver {
         let c = self.wave_speed(rho);
         let mut dt = f64::INFINITY;
         for e in 0..self.quads.len() {
-            if !self.active[e] {
+            if !self.elements.active[e] {
                 continue;
             }
             let (r, z) = self.coords(e);
@@ -456,8 +445,8 @@ impl FemSolver {
     fn coords(&self, e: usize) -> ([f64; 4], [f64; 4]) {
         let q = self.quads[e];
         (
-            [self.x[q[0]][0], self.x[q[1]][0], self.x[q[2]][0], self.x[q[3]][0]],
-            [self.x[q[0]][1], self.x[q[1]][1], self.x[q[2]][1], self.x[q[3]][1]],
+            [self.nodes.x[q[0]][0], self.nodes.x[q[1]][0], self.nodes.x[q[2]][0], self.nodes.x[q[3]][0]],
+            [self.nodes.x[q[0]][1], self.nodes.x[q[1]][1], self.nodes.x[q[2]][1], self.nodes.x[q[3]][1]],
         )
     }
 
@@ -469,18 +458,18 @@ impl FemSolver {
         for j in (j0 + 1)..=j1 {
             for i in 0..=self.mesh.nr {
                 let n = self.mesh.node(i, j);
-                let base = self.x[self.mesh.node(i, j0)];
+                let base = self.nodes.x[self.mesh.node(i, j0)];
                 let rb = self.mesh.reference_position(&g, i, j0);
                 let rj = self.mesh.reference_position(&g, i, j);
-                self.x[n] = [base[0] + rj[0] - rb[0], base[1] + rj[1] - rb[1]];
+                self.nodes.x[n] = [base[0] + rj[0] - rb[0], base[1] + rj[1] - rb[1]];
                 if self.mesh.on_insert(i, j) || self.mesh.inside_insert(i, j) {
                     // the insert does not settle with the solid under it
-                    self.x[n] = rj;
+                    self.nodes.x[n] = rj;
                 }
                 if i == self.mesh.nr {
-                    self.x[n][0] = self.wall.radius_at(self.x[n][1]);
+                    self.nodes.x[n][0] = self.wall.radius_at(self.nodes.x[n][1]);
                 }
-                self.v[n] = [0.0; 2];
+                self.nodes.v[n] = [0.0; 2];
             }
         }
         let rho = self.scene.bulk.density();
@@ -490,12 +479,12 @@ impl FemSolver {
                 if self.mesh.is_void(e) {
                     continue;
                 }
-                self.active[e] = true;
-                self.stress[e] = [0.0; 4];
-                self.eps_p[e] = 0.0;
-                self.hg[e] = [0.0; 2];
+                self.elements.active[e] = true;
+                self.elements.stress[e] = [0.0; 4];
+                self.elements.eps_p[e] = 0.0;
+                self.elements.hg[e] = [0.0; 2];
                 let (r, z) = self.coords(e);
-                self.emass[e] = rho * Kinematics::of(&r, &z).volume();
+                self.elements.emass[e] = rho * Kinematics::of(&r, &z).volume();
                 // a new element sets the fine step until it has been updated once
                 self.sub.t_last[e] = self.t;
                 self.sub.dt_stable[e] = 0.0;
@@ -503,10 +492,10 @@ impl FemSolver {
         }
         self.reset_element_history(self.mesh.element(0, j0)..self.mesh.element(0, j1));
         self.recompute_nodal_mass();
-        let height = self.x[self.mesh.node(0, j1)][1].max(1e-3);
+        let height = self.nodes.x[self.mesh.node(0, j1)][1].max(1e-3);
         let c = self.wave_speed(rho);
-        self.layer_start[k] = self.t;
-        self.layer_ramp[k] = ramp_time(height, c).max(0.02);
+        self.elements.layer_start[k] = self.t;
+        self.elements.layer_ramp[k] = ramp_time(height, c).max(0.02);
         self.damping = critical_damping_rate(height, c);
         self.phase = Phase::Filling { layer: k, since: self.t };
     }
@@ -514,7 +503,7 @@ impl FemSolver {
     fn active_layer(&self, l: usize) -> bool {
         // the wall column: never inside an insert
         let e = self.mesh.element(self.mesh.nr - 1, self.mesh.layer_rows[l]);
-        self.active[e]
+        self.elements.active[e]
     }
 
     /// The current stage.
@@ -547,7 +536,7 @@ impl FemSolver {
         (0..=self.mesh.nr)
             .map(|i| {
                 let n = self.mesh.node(i, j);
-                (self.x[n], self.v[n])
+                (self.nodes.x[n], self.nodes.v[n])
             })
             .collect()
     }
@@ -557,7 +546,7 @@ impl FemSolver {
         (0..self.mesh.nr)
             .map(|i| {
                 let e = self.mesh.element(i, j);
-                self.emass[e] / ale::element_volume(&self.mesh, &self.x, e).max(1e-300)
+                self.elements.emass[e] / ale::element_volume(&self.mesh, &self.nodes.x, e).max(1e-300)
             })
             .collect()
     }
@@ -574,16 +563,24 @@ impl FemSolver {
 
     /// Mass in the mesh now, kg (full ring).
     pub fn mass_in_mesh(&self) -> f64 {
-        2.0 * PI * self.emass.iter().zip(&self.active).filter(|(_, a)| **a).map(|(m, _)| m).sum::<f64>()
+        2.0 * PI
+            * self
+                .elements
+                .emass
+                .iter()
+                .zip(&self.elements.active)
+                .filter(|(_, a)| **a)
+                .map(|(m, _)| m)
+                .sum::<f64>()
     }
 
     /// Stresses and positions of element centroids: (r, z, σ) for inspection and tests.
     pub fn element_states(&self) -> Vec<([f64; 2], Stress)> {
         (0..self.quads.len())
-            .filter(|&e| self.active[e])
+            .filter(|&e| self.elements.active[e])
             .map(|e| {
                 let (r, z) = self.coords(e);
-                ([0.25 * r.iter().sum::<f64>(), 0.25 * z.iter().sum::<f64>()], self.stress[e])
+                ([0.25 * r.iter().sum::<f64>(), 0.25 * z.iter().sum::<f64>()], self.elements.stress[e])
             })
             .collect()
     }

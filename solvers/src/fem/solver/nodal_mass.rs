@@ -6,13 +6,13 @@ use super::*;
 impl FemSolver {
     /// The nodes' gravitational (`mass`) and inertial (`imass`) masses from the active elements.
     pub(super) fn recompute_nodal_mass(&mut self) {
-        self.mass.iter_mut().for_each(|m| *m = 0.0);
-        self.imass.iter_mut().for_each(|m| *m = 0.0);
+        self.nodes.mass.iter_mut().for_each(|m| *m = 0.0);
+        self.nodes.imass.iter_mut().for_each(|m| *m = 0.0);
         for e in 0..self.quads.len() {
-            if self.active[e] {
+            if self.elements.active[e] {
                 for n in self.quads[e] {
-                    self.mass[n] += 0.25 * self.emass[e];
-                    self.imass[n] += 0.25 * self.emass[e];
+                    self.nodes.mass[n] += 0.25 * self.elements.emass[e];
+                    self.nodes.imass[n] += 0.25 * self.elements.emass[e];
                 }
             }
         }

@@ -6,21 +6,26 @@ use super::*;
 impl FemSolver {
     /// Kinetic and elastic strain energy, J (full ring).
     pub(super) fn energies(&self) -> (f64, f64, f64) {
-        let ke: f64 =
-            self.v.iter().zip(&self.imass).map(|(v, m)| 0.5 * m * (v[0] * v[0] + v[1] * v[1])).sum::<f64>();
+        let ke: f64 = self
+            .nodes
+            .v
+            .iter()
+            .zip(&self.nodes.imass)
+            .map(|(v, m)| 0.5 * m * (v[0] * v[0] + v[1] * v[1]))
+            .sum::<f64>();
         let mut el = 0.0;
         let mut hg = 0.0;
         let m_mod = self.mat.p_wave_modulus();
         for e in 0..self.quads.len() {
-            if !self.active[e] {
+            if !self.elements.active[e] {
                 continue;
             }
             let (r, z) = self.coords(e);
             let k = Kinematics::of(&r, &z);
-            el += k.volume().max(0.0) * self.mat.elastic_energy_density(&self.stress[e]);
+            el += k.volume().max(0.0) * self.mat.elastic_energy_density(&self.elements.stress[e]);
             let kh = k.hourglass_stiffness(self.opts.hourglass, m_mod);
             if kh > 0.0 {
-                hg += 0.5 * (self.hg[e][0].powi(2) + self.hg[e][1].powi(2)) / kh;
+                hg += 0.5 * (self.elements.hg[e][0].powi(2) + self.elements.hg[e][1].powi(2)) / kh;
             }
         }
         (2.0 * PI * ke, 2.0 * PI * el, 2.0 * PI * hg)
@@ -40,10 +45,10 @@ impl FemSolver {
         let mut bands = WallBands::new(g, WALL_BANDS, 1.0);
         let nz = self.mesh.nz;
         let nr = self.mesh.nr;
-        let zs: Vec<f64> = (0..=nz).map(|j| self.x[self.mesh.node(nr, j)][1]).collect();
+        let zs: Vec<f64> = (0..=nz).map(|j| self.nodes.x[self.mesh.node(nr, j)][1]).collect();
         let inv = 2.0 * PI / self.probes.acc_count as f64;
         for j in 0..=nz {
-            if self.mass[self.mesh.node(nr, j)] <= 0.0 {
+            if self.nodes.mass[self.mesh.node(nr, j)] <= 0.0 {
                 continue;
             }
             let lo = if j == 0 { zs[0] } else { 0.5 * (zs[j - 1] + zs[j]) };
@@ -71,8 +76,8 @@ impl FemSolver {
         (0..=self.mesh.nz)
             .rev()
             .map(|j| self.mesh.node(nr, j))
-            .find(|&n| self.mass[n] > 0.0)
-            .map_or(0.0, |n| self.x[n][1])
+            .find(|&n| self.nodes.mass[n] > 0.0)
+            .map_or(0.0, |n| self.nodes.x[n][1])
     }
 
     pub(super) fn sample_velocity(&mut self) {
@@ -80,20 +85,20 @@ impl FemSolver {
         let xi = [-1.0, 1.0, 1.0, -1.0];
         let eta = [-1.0, -1.0, 1.0, 1.0];
         for e in 0..self.quads.len() {
-            if !self.active[e] {
+            if !self.elements.active[e] {
                 continue;
             }
             let q = self.quads[e];
-            let w = self.emass[e] / 9.0;
+            let w = self.elements.emass[e] / 9.0;
             for &a in &PTS {
                 for &b in &PTS {
                     let mut p = [0.0; 4];
                     for n in 0..4 {
                         let sh = 0.25 * (1.0 + a * xi[n]) * (1.0 + b * eta[n]);
-                        p[0] += sh * self.x[q[n]][0];
-                        p[1] += sh * self.x[q[n]][1];
-                        p[2] += sh * self.v[q[n]][0];
-                        p[3] += sh * self.v[q[n]][1];
+                        p[0] += sh * self.nodes.x[q[n]][0];
+                        p[1] += sh * self.nodes.x[q[n]][1];
+                        p[2] += sh * self.nodes.v[q[n]][0];
+                        p[3] += sh * self.nodes.v[q[n]][1];
                     }
                     self.probes.velocity_window.add(p[0], p[1], p[2], p[3], w);
                 }
@@ -159,7 +164,7 @@ impl FemSolver {
     /// (−trace / 3, Pa, compression positive), equivalent plastic strain and density (kg/m³).
     pub(super) fn field_frame(&self) -> crate::snapshot::FieldFrame {
         use crate::snapshot::{FieldArray, FieldCells, FieldFrame};
-        let live: Vec<usize> = (0..self.quads.len()).filter(|&e| self.active[e]).collect();
+        let live: Vec<usize> = (0..self.quads.len()).filter(|&e| self.elements.active[e]).collect();
         let quads = live.iter().map(|&e| self.quads[e].map(|n| n as u32)).collect();
         let per_cell = |name, components, f: &dyn Fn(usize) -> Vec<f64>| FieldArray {
             name,
@@ -168,22 +173,25 @@ impl FemSolver {
         };
         FieldFrame {
             time_s: self.t,
-            points: self.x.iter().map(|p| [p[0], 0.0, p[1]]).collect(),
+            points: self.nodes.x.iter().map(|p| [p[0], 0.0, p[1]]).collect(),
             cells: FieldCells::Quads(quads),
             point_data: vec![FieldArray {
                 name: "velocity",
                 components: 3,
-                values: self.v.iter().flat_map(|v| [v[0], 0.0, v[1]]).collect(),
+                values: self.nodes.v.iter().flat_map(|v| [v[0], 0.0, v[1]]).collect(),
             }],
             cell_data: vec![
-                per_cell("stress", 4, &|e| self.stress[e].to_vec()),
+                per_cell("stress", 4, &|e| self.elements.stress[e].to_vec()),
                 per_cell("pressure", 1, &|e| {
-                    let s = self.stress[e];
+                    let s = self.elements.stress[e];
                     vec![-(s[0] + s[1] + s[2]) / 3.0]
                 }),
-                per_cell("plastic_strain", 1, &|e| vec![self.eps_p[e]]),
+                per_cell("plastic_strain", 1, &|e| vec![self.elements.eps_p[e]]),
                 per_cell("density", 1, &|e| {
-                    vec![self.emass[e] / ale::element_volume(&self.mesh, &self.x, e).max(1e-300)]
+                    vec![
+                        self.elements.emass[e]
+                            / ale::element_volume(&self.mesh, &self.nodes.x, e).max(1e-300),
+                    ]
                 }),
             ],
         }
@@ -208,20 +216,20 @@ impl FemSolver {
         s.end = self.end;
         s.velocity = self.probes.velocity.clone();
         let quads: Vec<[u32; 4]> = (0..self.quads.len())
-            .filter(|&e| self.active[e])
+            .filter(|&e| self.elements.active[e])
             .map(|e| self.quads[e].map(|n| n as u32))
             .collect();
         let speed = (0..self.quads.len())
-            .filter(|&e| self.active[e])
+            .filter(|&e| self.elements.active[e])
             .map(|e| {
                 let q = self.quads[e];
-                let (a, b) = q
-                    .iter()
-                    .fold((0.0, 0.0), |(a, b), &n| (a + 0.25 * self.v[n][0], b + 0.25 * self.v[n][1]));
+                let (a, b) = q.iter().fold((0.0, 0.0), |(a, b), &n| {
+                    (a + 0.25 * self.nodes.v[n][0], b + 0.25 * self.nodes.v[n][1])
+                });
                 (a * a + b * b).sqrt()
             })
             .collect();
-        s.material = Material::Mesh { nodes: self.x.clone(), quads, speed_m_s: speed };
+        s.material = Material::Mesh { nodes: self.nodes.x.clone(), quads, speed_m_s: speed };
         s.flow_channel = self.probes.flow_channel.clone();
         s.fcb_wall_z_m = self.probes.fcb_wall_z;
         s.fcb_windows = self.probes.fcb_windows.clone();
@@ -272,7 +280,7 @@ impl FemSolver {
             time_step_safety: self.safety,
             dt_element_i: (e % self.mesh.nr) as u64,
             dt_element_j: (e / self.mesh.nr) as u64,
-            dt_element_density: self.emass[e] / k.volume().max(1e-300),
+            dt_element_density: self.elements.emass[e] / k.volume().max(1e-300),
             dt_element_length_m: k.characteristic_length(&r, &z),
             dt_element_dkk: self.dt_element_dkk,
             kinetic_energy_j: ke,
@@ -292,7 +300,7 @@ impl FemSolver {
             tracers: self.tracers.len() as u64,
             disconnected_elements: self.disconnected_now,
             support_load_n: self.probes.support_load_now,
-            weight_n: 2.0 * PI * GRAVITY * self.emass.iter().sum::<f64>(),
+            weight_n: 2.0 * PI * GRAVITY * self.elements.emass.iter().sum::<f64>(),
             insert_load_n: with_insert.then_some(self.probes.insert_load_now),
             insert_load_filling_n: with_insert.then(|| mean(self.probes.insert_load_fill)),
             insert_load_discharge_n: with_insert.then(|| mean(self.probes.insert_load_discharge)),

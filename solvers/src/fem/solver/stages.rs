@@ -23,13 +23,13 @@ impl FemSolver {
         match self.phase {
             Phase::Filling { layer, since } => {
                 let elapsed = self.t - since;
-                let ramp = self.layer_ramp[layer];
+                let ramp = self.elements.layer_ramp[layer];
                 if elapsed < ramp {
                     return;
                 }
                 let (ke, el, _) = self.energies();
                 if is_quasi_static(ke, el, self.opts.layer_ke_ratio) || elapsed > LAYER_MAX_RAMPS * ramp {
-                    if layer + 1 < self.layer_ramp.len() {
+                    if layer + 1 < self.elements.layer_ramp.len() {
                         self.activate_layer(layer + 1);
                     } else {
                         self.phase = Phase::Settling { since: self.t };
@@ -59,7 +59,7 @@ impl FemSolver {
             Phase::Capturing { until_step } => {
                 if self.steps >= until_step {
                     self.probes.wall_filling = self.probes.capture.mean();
-                    self.discharge.mass_total = 2.0 * PI * self.emass.iter().sum::<f64>();
+                    self.discharge.mass_total = 2.0 * PI * self.elements.emass.iter().sum::<f64>();
                     if self.until_fraction <= 0.0 {
                         self.end = Some(EndReason::Stored);
                         self.phase = Phase::Done;
@@ -71,7 +71,7 @@ impl FemSolver {
             Phase::Discharging { since } => {
                 let frac = self.discharged_fraction();
                 let z_surface_min = (0..=self.mesh.nr)
-                    .map(|i| self.x[self.mesh.node(i, self.mesh.nz)][1])
+                    .map(|i| self.nodes.x[self.mesh.node(i, self.mesh.nz)][1])
                     .fold(f64::INFINITY, f64::min);
                 if frac >= self.until_fraction {
                     self.finish(EndReason::Fraction);
@@ -155,8 +155,8 @@ impl FemSolver {
     fn loosened_mean_density(&self) -> Option<f64> {
         let f = self.opts.disconnect_density_fraction;
         let volume: f64 = (0..self.quads.len())
-            .filter(|&e| self.active[e] && !self.mesh.is_void(e))
-            .map(|e| ale::element_volume(&self.mesh, &self.x, e).max(0.0))
+            .filter(|&e| self.elements.active[e] && !self.mesh.is_void(e))
+            .map(|e| ale::element_volume(&self.mesh, &self.nodes.x, e).max(0.0))
             .sum();
         let rho_mean = self.mass_in_mesh() / (2.0 * PI * volume).max(1e-300);
         (f > 0.0 && rho_mean < f * self.scene.bulk.density()).then_some(rho_mean)
@@ -168,8 +168,8 @@ impl FemSolver {
         let d0 = self.scene.geometry.outlet_diameter();
         self.ceilings_fall = self.opts.ceiling_fraction > 0.0 && arch.is_none_or(|(bc, _)| bc <= d0);
         for e in 0..self.quads.len() {
-            let vol = ale::element_volume(&self.mesh, &self.x, e);
-            self.cell_density[e] = if vol > 0.0 { self.emass[e] / vol } else { 0.0 };
+            let vol = ale::element_volume(&self.mesh, &self.nodes.x, e);
+            self.elements.cell_density[e] = if vol > 0.0 { self.elements.emass[e] / vol } else { 0.0 };
         }
         if let Some((bc, sigma_c)) = arch
             && bc > d0
@@ -184,13 +184,13 @@ impl FemSolver {
         }
         let mut r: Vec<f64> = (0..=self.mesh.nr)
             .map(|i| self.mesh.node(i, 0))
-            .filter(|&n| self.role[n] & OUTLET != 0)
-            .map(|n| self.x[n][0])
+            .filter(|&n| self.nodes.role[n] & OUTLET != 0)
+            .map(|n| self.nodes.x[n][0])
             .collect();
         if let Some(&rim) = (0..=self.mesh.nr)
             .map(|i| self.mesh.node(i, 0))
-            .find(|&n| self.role[n] & OUTLET == 0)
-            .map(|n| self.x[n][0])
+            .find(|&n| self.nodes.role[n] & OUTLET == 0)
+            .map(|n| self.nodes.x[n][0])
             .as_ref()
         {
             r.push(rim);
@@ -223,8 +223,8 @@ impl FemSolver {
                 let b = self.mesh.reference_position(&g, i + 1, j + 1);
                 let (rc, zc) = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
                 let h = delta * de * (1.0 - (2.0 * rc / de.max(1e-12)).powi(2));
-                self.free_fall[e] = (j == 0 && self.outlet_face[i]) || zc < h;
-                n += self.free_fall[e] as usize;
+                self.elements.free_fall[e] = (j == 0 && self.elements.outlet_face[i]) || zc < h;
+                n += self.elements.free_fall[e] as usize;
             }
             self.warn(format!(
                 "free-fall zone: {n} elements under the Oldal arch (apex {:.1} mm) over the outlet carry no stress",
@@ -288,7 +288,8 @@ impl FemSolver {
     }
 
     pub(super) fn healthy(&mut self) -> bool {
-        let nan = self.x.iter().chain(self.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()));
+        let nan =
+            self.nodes.x.iter().chain(self.nodes.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()));
         // blow-up: speeds far beyond free fall over the silo's height, or a collapsed time step
         let v_cap = self.speed_cap();
         let runaway = self.runaway_speed();

@@ -37,9 +37,9 @@ impl FemSolver {
     #[inline(always)]
     fn step_inlined(&mut self) {
         let c = self.step_constants();
-        for l in 0..self.gravity_scale.len() {
-            self.gravity_scale[l] = if self.layer_ramp[l] > 0.0 && self.active_layer(l) {
-                smooth_step((self.t - self.layer_start[l]) / self.layer_ramp[l])
+        for l in 0..self.elements.gravity_scale.len() {
+            self.elements.gravity_scale[l] = if self.elements.layer_ramp[l] > 0.0 && self.active_layer(l) {
+                smooth_step((self.t - self.elements.layer_start[l]) / self.elements.layer_ramp[l])
             } else {
                 0.0
             };
@@ -128,21 +128,23 @@ impl FemSolver {
     #[inline(always)]
     fn fine_step_all(&mut self, c: &StepConstants, sums: &mut StepSums) {
         let dt = self.dt;
-        for f in self.f.iter_mut() {
+        for f in self.nodes.f.iter_mut() {
             *f = [0.0; 2];
         }
         for e in 0..self.quads.len() {
-            if !self.active[e] {
+            if !self.elements.active[e] {
                 continue;
             }
             let q = self.quads[e];
-            let vr = [self.v[q[0]][0], self.v[q[1]][0], self.v[q[2]][0], self.v[q[3]][0]];
-            let vz = [self.v[q[0]][1], self.v[q[1]][1], self.v[q[2]][1], self.v[q[3]][1]];
-            let p = [self.x[q[0]], self.x[q[1]], self.x[q[2]], self.x[q[3]]];
+            let vr =
+                [self.nodes.v[q[0]][0], self.nodes.v[q[1]][0], self.nodes.v[q[2]][0], self.nodes.v[q[3]][0]];
+            let vz =
+                [self.nodes.v[q[0]][1], self.nodes.v[q[1]][1], self.nodes.v[q[2]][1], self.nodes.v[q[3]][1]];
+            let p = [self.nodes.x[q[0]], self.nodes.x[q[1]], self.nodes.x[q[2]], self.nodes.x[q[3]]];
             if let Some((fr, fz)) = self.update_element(e, &p, dt, c.inv_fine_dt, &vr, &vz, c, sums) {
                 for a in 0..4 {
-                    self.f[q[a]][0] += fr[a];
-                    self.f[q[a]][1] += fz[a];
+                    self.nodes.f[q[a]][0] += fr[a];
+                    self.nodes.f[q[a]][1] += fz[a];
                 }
             }
         }
@@ -150,7 +152,7 @@ impl FemSolver {
         if !self.tied.is_empty() {
             self.tie_forces(None);
         }
-        for n in 0..self.x.len() {
+        for n in 0..self.nodes.x.len() {
             if self.tied.tie_of[n] == NOT_TIED {
                 self.update_node(n, dt, 1.0, damp, c, sums);
             }
@@ -176,7 +178,7 @@ impl FemSolver {
         sums: &mut StepSums,
     ) {
         let dt = self.dt;
-        for f in self.f.iter_mut() {
+        for f in self.nodes.f.iter_mut() {
             *f = [0.0; 2];
         }
         for (k, list) in elements.iter().enumerate() {
@@ -213,8 +215,8 @@ impl FemSolver {
                 };
                 if let Some((fr, fz)) = self.update_element(e, &p, h, inv_h, &vr, &vz, c, sums) {
                     for a in 0..4 {
-                        self.f[q[a]][0] += fr[a];
-                        self.f[q[a]][1] += fz[a];
+                        self.nodes.f[q[a]][0] += fr[a];
+                        self.nodes.f[q[a]][1] += fz[a];
                     }
                 }
                 self.sub.x_last[e] = p;
@@ -254,7 +256,7 @@ impl FemSolver {
         // the fine steps to the end of the node's period 2^L: (−s) mod 2^L
         let ahead = s.wrapping_neg() & ((1u32 << self.sub.node_level[n]) - 1);
         let back = ahead as f64 * dt;
-        [self.x[n][0] - back * self.v[n][0], self.x[n][1] - back * self.v[n][1]]
+        [self.nodes.x[n][0] - back * self.nodes.v[n][0], self.nodes.x[n][1] - back * self.nodes.v[n][1]]
     }
 
     /// Updates element e's stress over h seconds from its nodes' velocities (Jaumann rate,
@@ -284,7 +286,8 @@ impl FemSolver {
             return None;
         }
         let rho_bulk = c.rho_bulk;
-        let wg = 0.25 * self.emass[e] * GRAVITY * self.gravity_scale[self.layer[e]];
+        let wg =
+            0.25 * self.elements.emass[e] * GRAVITY * self.elements.gravity_scale[self.elements.layer[e]];
         // only in the Eulerian lower part of the mesh (fixed control volumes, whose density is
         // the packing's): in the Lagrangian upper part an element's density also reflects the
         // mesh motion, and a loosened free-surface element would let its nodes fall freely
@@ -292,15 +295,15 @@ impl FemSolver {
         let disconnected = self.outlet_open
             && self.opts.disconnect_density_fraction > 0.0
             && eulerian
-            && self.emass[e] < self.opts.disconnect_density_fraction * rho_bulk * k.volume();
+            && self.elements.emass[e] < self.opts.disconnect_density_fraction * rho_bulk * k.volume();
         // over a cell emptied below `ceiling_fraction` of the bulk density: a cohesionless
         // cavity ceiling, which holds no stress (see `FemOptions::ceiling_fraction`)
         let nr = self.mesh.nr;
         let ceiling = self.ceilings_fall
             && eulerian
             && e >= nr
-            && self.active[e - nr]
-            && self.cell_density[e - nr] < self.opts.ceiling_fraction * rho_bulk;
+            && self.elements.active[e - nr]
+            && self.elements.cell_density[e - nr] < self.opts.ceiling_fraction * rho_bulk;
         if ceiling {
             sums.ceilings += 1;
         }
@@ -310,13 +313,14 @@ impl FemSolver {
         }
         // a free-falling element compacted beyond the bulk density is in contact again (the
         // grains above the arch fall onto it): it carries stress, and sets the step
-        let falling = c.free_fall_zone && self.free_fall[e] && self.emass[e] < rho_bulk * k.volume();
+        let falling =
+            c.free_fall_zone && self.elements.free_fall[e] && self.elements.emass[e] < rho_bulk * k.volume();
         if disconnected || falling {
             // below the free-fall arch, or loosened below the disconnection density, the grains
             // move without enduring contacts: no stress, no viscosity, no hourglass resistance;
             // only their weight acts on the nodes (and they set no stable-step limit)
-            self.stress[e] = [0.0; 4];
-            self.hg[e] = [0.0; 2];
+            self.elements.stress[e] = [0.0; 4];
+            self.elements.hg[e] = [0.0; 2];
             if self.sub.max_level > 0 {
                 // it may carry stress again within the cycle: its level is that of the loosest
                 // density at which it does
@@ -329,18 +333,18 @@ impl FemSolver {
         }
         let vol = k.volume();
         // an element emptied at the outlet keeps a floor on its density for the wave speed
-        let rho = (self.emass[e] * k.inv_r_bar * k.inv_area).max(0.05 * rho_bulk);
+        let rho = (self.elements.emass[e] * k.inv_r_bar * k.inv_area).max(0.05 * rho_bulk);
         let (d, w) = k.rates(vr, vz);
         // Jaumann rate: σ̇ = C:D + Wσ − σW
-        let s = &mut self.stress[e];
+        let s = &mut self.elements.stress[e];
         let (srr, szz, srz) = (s[0], s[1], s[3]);
         s[0] += h * 2.0 * w * srz;
         s[1] -= h * 2.0 * w * srz;
         s[3] += h * w * (szz - srr);
         let de = [d[0] * h, d[1] * h, d[2] * h, d[3] * h];
         let rotated = *s;
-        let (dl, _) = self.mat.update_at(s, &de, self.eps_p[e]);
-        self.eps_p[e] += dl;
+        let (dl, _) = self.mat.update_at(s, &de, self.elements.eps_p[e]);
+        self.elements.eps_p[e] += dl;
         // the element's transit time L / c, its stable step without bulk viscosity, from
         // L² and 1/c² = ρ / M (one square root), and c L = L² / (L / c)
         let le2 = k.characteristic_length_sq(&r, &z);
@@ -369,14 +373,15 @@ impl FemSolver {
             qz += gam[a] * vz[a];
         }
         let kh = k.hourglass_stiffness(c.kappa, m_mod);
-        let hgs = &mut self.hg[e];
+        let hgs = &mut self.elements.hg[e];
         hgs[0] += h * kh * qr;
         hgs[1] += h * kh * qz;
         // keep the hourglass energy ½|Q|²/k below `hourglass_energy_cap` of the element's
         // elastic energy: where material streams through an Eulerian element the stiffness
         // history would otherwise grow without bound
         if c.hg_cap.is_finite() {
-            let e_el = vol * self.mat.elastic_energy_density(&self.stress[e]) + 1e-12 * m_mod * vol * 1e-6;
+            let e_el =
+                vol * self.mat.elastic_energy_density(&self.elements.stress[e]) + 1e-12 * m_mod * vol * 1e-6;
             // ½|Q|²/k > cap e_el, multiplied out by k (k > 0 wherever Q is not zero)
             let q2 = 0.5 * (hgs[0] * hgs[0] + hgs[1] * hgs[1]);
             let allowed = c.hg_cap * e_el * kh;
@@ -405,39 +410,42 @@ impl FemSolver {
     /// the outlet and the insert, position); its contact forces count `w` fine steps.
     #[inline(always)]
     fn update_node(&mut self, n: usize, dt: f64, w: f64, damp: f64, c: &StepConstants, sums: &mut StepSums) {
-        let m = self.mass[n];
+        let m = self.nodes.mass[n];
         // a node of emptied cells (the cavity under an insert drained by the remap) can keep a
         // subnormal mass: dt / m then overflows to infinity, so it stays put like a massless one
         if m < f64::MIN_POSITIVE {
             return;
         }
-        let mi = self.imass[n];
+        let mi = self.nodes.imass[n];
         // mass-proportional damping acts on the velocity the node has, not on the force's
         // increment: at rest the contacts then take the whole force (damping the increment too
         // measured the walls' load low by the factor 1/(1 + η h))
         let dt_mi = dt / mi;
-        let mut vn = [self.v[n][0] * damp + dt_mi * self.f[n][0], self.v[n][1] * damp + dt_mi * self.f[n][1]];
-        let role = self.role[n];
+        let mut vn = [
+            self.nodes.v[n][0] * damp + dt_mi * self.nodes.f[n][0],
+            self.nodes.v[n][1] * damp + dt_mi * self.nodes.f[n][1],
+        ];
+        let role = self.nodes.role[n];
         if role & AXIS != 0 {
             vn[0] = 0.0;
         }
         let free_vz = vn[1];
         if (role & FLOOR != 0 || (role & OUTLET != 0 && !self.outlet_open))
             && let Some(cf) =
-                kinematic_contact(self.x[n], &mut vn, mi, dt, [0.0, 0.0], [0.0, -1.0], c.mu_floor)
+                kinematic_contact(self.nodes.x[n], &mut vn, mi, dt, [0.0, 0.0], [0.0, -1.0], c.mu_floor)
         {
             sums.floor += w * cf.normal;
         }
         if role & OUTLET != 0 && self.outlet_open && c.imposed_outlet {
             // Eulerian outflow face: the free-fall arch speed (see `FreeFallOutlet`); a free
             // outlet's nodes move as their forces say (`FemOutlet::Free`)
-            vn[1] = -self.outlet_scale * self.outlet.speed_at(self.x[n][0]);
+            vn[1] = -self.outlet_scale * self.outlet.speed_at(self.nodes.x[n][0]);
         }
         if role & WALL != 0 {
-            let xp = [self.x[n][0] + dt * vn[0], self.x[n][1] + dt * vn[1]];
+            let xp = [self.nodes.x[n][0] + dt * vn[0], self.nodes.x[n][1] + dt * vn[1]];
             let (cp, nrm, _) = self.wall.closest(xp);
-            let mu = self.wall_mu(self.x[n][1]);
-            if let Some(cf) = kinematic_contact(self.x[n], &mut vn, mi, dt, cp, nrm, mu) {
+            let mu = self.wall_mu(self.nodes.x[n][1]);
+            if let Some(cf) = kinematic_contact(self.nodes.x[n], &mut vn, mi, dt, cp, nrm, mu) {
                 let j = n / (self.mesh.nr + 1);
                 if j <= self.mesh.nz {
                     self.probes.acc_n[j] += w * cf.normal;
@@ -449,10 +457,10 @@ impl FemSolver {
         if role & INSERT != 0
             && let Some(o) = self.mesh.cut.as_ref().map(|c| &c.outline)
         {
-            let xp = [self.x[n][0] + dt * vn[0], self.x[n][1] + dt * vn[1]];
+            let xp = [self.nodes.x[n][0] + dt * vn[0], self.nodes.x[n][1] + dt * vn[1]];
             let (cp, nrm, _) = o.closest(xp);
             let vz_before = vn[1];
-            if kinematic_contact(self.x[n], &mut vn, mi, dt, cp, nrm, c.mu_insert).is_some() {
+            if kinematic_contact(self.nodes.x[n], &mut vn, mi, dt, cp, nrm, c.mu_insert).is_some() {
                 // the insert takes what the contact takes from the node
                 sums.insert_z -= mi * (vn[1] - vz_before) * c.inv_fine_dt;
             }
@@ -472,9 +480,9 @@ impl FemSolver {
         if v2.is_nan() || v2 > *vmax2 {
             *vmax2 = v2;
         }
-        self.v[n] = vn;
-        self.x[n][0] += dt * vn[0];
-        self.x[n][1] += dt * vn[1];
+        self.nodes.v[n] = vn;
+        self.nodes.x[n][0] += dt * vn[0];
+        self.nodes.x[n][1] += dt * vn[1];
     }
 }
 

@@ -75,13 +75,13 @@ impl FemSolver {
         let safety = self.safety;
         let sub = &mut self.sub;
         sub.node_level.clear();
-        sub.node_level.resize(self.x.len(), kmax);
+        sub.node_level.resize(self.nodes.x.len(), kmax);
         for list in sub.elements.iter_mut().chain(sub.nodes.iter_mut()).chain(sub.tied.iter_mut()) {
             list.clear();
         }
         let tied = &self.tied;
         for e in 0..self.quads.len() {
-            if !self.active[e] {
+            if !self.elements.active[e] {
                 continue;
             }
             // the highest level whose step fits (a tied block's step for its elements)
@@ -106,14 +106,14 @@ impl FemSolver {
             sub.node_level[t.node] = sub.node_level[t.node].min(l);
         }
         for e in 0..self.quads.len() {
-            if self.active[e] {
+            if self.elements.active[e] {
                 let l = self.quads[e].iter().map(|&n| sub.node_level[n]).min().unwrap_or(0);
                 sub.level[e] = l;
                 sub.elements[l as usize].push(e);
             }
         }
-        for n in 0..self.x.len() {
-            if self.mass[n] > 0.0 && tied.tie_of[n] == NOT_TIED {
+        for n in 0..self.nodes.x.len() {
+            if self.nodes.mass[n] > 0.0 && tied.tie_of[n] == NOT_TIED {
                 sub.nodes[sub.node_level[n] as usize].push(n);
             }
         }
@@ -142,7 +142,10 @@ impl FemSolver {
             let h = if h > 0.0 { h } else { self.dt };
             self.sub.t_last[e] = self.t - h;
             for (a, &n) in self.quads[e].iter().enumerate() {
-                self.sub.x_last[e][a] = [self.x[n][0] - h * self.v[n][0], self.x[n][1] - h * self.v[n][1]];
+                self.sub.x_last[e][a] = [
+                    self.nodes.x[n][0] - h * self.nodes.v[n][0],
+                    self.nodes.x[n][1] - h * self.nodes.v[n][1],
+                ];
             }
         }
     }

@@ -27,10 +27,10 @@ fn the_free_fall_zone_is_the_elements_under_the_oldal_arch() {
     let r_out = 0.5 * s.scene.geometry.outlet_diameter();
     assert!((s.mesh.xi[4] * s.scene.geometry.radius_m - r_out).abs() < 1e-12);
     let apex = s.outlet.delta * s.outlet.effective_diameter;
-    let marked: Vec<usize> = (0..s.quads.len()).filter(|&e| s.free_fall[e]).collect();
+    let marked: Vec<usize> = (0..s.quads.len()).filter(|&e| s.elements.free_fall[e]).collect();
     assert!(marked.len() >= 4, "{marked:?}");
     for i in 0..4 {
-        assert!(s.free_fall[s.mesh.element(i, 0)]);
+        assert!(s.elements.free_fall[s.mesh.element(i, 0)]);
     }
     for &e in &marked {
         let (r, z) = s.coords(e);
@@ -58,7 +58,7 @@ fn a_pit_at_the_axis_of_the_free_surface_does_not_shear_the_axis_column() {
     });
     let (nr, nz) = (s.mesh.nr, s.mesh.nz);
     let top_axis = s.mesh.node(0, nz);
-    s.x[top_axis][1] -= 0.05;
+    s.nodes.x[top_axis][1] -= 0.05;
     let t = s.ale_targets();
     let tan = s.scene.bulk.repose_angle().to_radians().tan();
     let surf: Vec<[f64; 2]> = (0..=nr).map(|i| t[s.mesh.node(i, nz)]).collect();
@@ -69,7 +69,7 @@ fn a_pit_at_the_axis_of_the_free_surface_does_not_shear_the_axis_column() {
     let vol = |p: &[[f64; 2]]| -> f64 {
         p.windows(2).map(|w| 0.5 * (w[0][1] + w[1][1]) * (w[1][0].powi(2) - w[0][0].powi(2))).sum()
     };
-    let lagr: Vec<[f64; 2]> = (0..=nr).map(|i| s.x[s.mesh.node(i, nz)]).collect();
+    let lagr: Vec<[f64; 2]> = (0..=nr).map(|i| s.nodes.x[s.mesh.node(i, nz)]).collect();
     assert!((vol(&surf) / vol(&lagr) - 1.0).abs() < 2e-3, "{} vs {}", vol(&surf), vol(&lagr));
     // the top element of the axis column keeps (nearly) its width as characteristic length
     let q = s.quads[s.mesh.element(0, nz - 1)];
@@ -82,8 +82,8 @@ fn a_pit_at_the_axis_of_the_free_surface_does_not_shear_the_axis_column() {
     // and the raised axis element keeps the bulk density instead of loosening
     let rho = s.scene.bulk.density();
     for e in 0..s.quads.len() {
-        s.active[e] = true;
-        s.emass[e] = rho * ale::element_volume(&s.mesh, &s.x, e);
+        s.elements.active[e] = true;
+        s.elements.emass[e] = rho * ale::element_volume(&s.mesh, &s.nodes.x, e);
     }
     let m0 = s.mass_in_mesh();
     s.ale_step();
@@ -160,17 +160,17 @@ fn a_discharging_hopper_mesh_starts_with_a_row_a_fraction_of_the_outlet_radius()
 fn a_loosened_element_carries_no_stress() {
     let mut s = edinburgh_discharging();
     for e in 0..s.quads.len() {
-        s.active[e] = true;
+        s.elements.active[e] = true;
         let (r, z) = s.coords(e);
-        s.emass[e] = s.scene.bulk.density() * Kinematics::of(&r, &z).volume();
-        s.stress[e] = [-1000.0, -2000.0, -1000.0, 0.0];
+        s.elements.emass[e] = s.scene.bulk.density() * Kinematics::of(&r, &z).volume();
+        s.elements.stress[e] = [-1000.0, -2000.0, -1000.0, 0.0];
     }
     let (loose, dense) = (s.mesh.element(6, 5), s.mesh.element(7, 5));
-    s.emass[loose] *= 0.5;
+    s.elements.emass[loose] *= 0.5;
     s.recompute_nodal_mass();
     s.step();
-    assert_eq!(s.stress[loose], [0.0; 4]);
-    assert!(s.stress[dense][1] < -1000.0);
+    assert_eq!(s.elements.stress[loose], [0.0; 4]);
+    assert!(s.elements.stress[dense][1] < -1000.0);
     assert!(s.disconnected_now >= 1);
 }
 
@@ -185,7 +185,7 @@ fn subcycling_levels_keep_every_element_within_its_stable_step() {
     let mut s = edinburgh_discharging();
     assert_eq!(s.sub.max_level, 3);
     // the whole silo filled (layers placed at once: the levels depend on the mesh, not the load)
-    for k in 1..s.layer_ramp.len() {
+    for k in 1..s.elements.layer_ramp.len() {
         s.activate_layer(k);
     }
     for _ in 0..3 {
@@ -193,7 +193,7 @@ fn subcycling_levels_keep_every_element_within_its_stable_step() {
     }
     s.assign_levels();
     let mut at_level = [0usize; 4];
-    for e in (0..s.quads.len()).filter(|&e| s.active[e]) {
+    for e in (0..s.quads.len()).filter(|&e| s.elements.active[e]) {
         let l = s.sub.level[e];
         let step = f64::from(1u32 << l) * s.dt;
         // (a tied block's elements: the block's stable step)
@@ -219,7 +219,7 @@ fn subcycling_levels_keep_every_element_within_its_stable_step() {
 #[test]
 fn an_overshooting_cycle_falls_back_to_single_steps() {
     let mut s = edinburgh_discharging();
-    for k in 1..s.layer_ramp.len() {
+    for k in 1..s.elements.layer_ramp.len() {
         s.activate_layer(k);
     }
     s.step();
@@ -242,7 +242,7 @@ fn an_overshooting_cycle_falls_back_to_single_steps() {
     let n = s.steps;
     s.step();
     assert_eq!(s.steps - n, 8, "cycles again");
-    assert!(s.x.iter().all(|p| p[0].is_finite() && p[1].is_finite()));
+    assert!(s.nodes.x.iter().all(|p| p[0].is_finite() && p[1].is_finite()));
 }
 
 /// The ALE step of the mesh's lower part (`ale_step_lower`, seven remaps in eight during
@@ -256,38 +256,38 @@ fn the_lower_remap_moves_only_the_eulerian_rows_and_keeps_the_mass() {
     let (nr, nz) = (s.mesh.nr, s.mesh.nz);
     let rho = s.scene.bulk.density();
     for e in 0..s.quads.len() {
-        s.active[e] = true;
-        s.emass[e] = rho * ale::element_volume(&s.mesh, &s.x, e);
-        s.stress[e] = [-1e3, -2e3 - e as f64, -1e3, 10.0];
+        s.elements.active[e] = true;
+        s.elements.emass[e] = rho * ale::element_volume(&s.mesh, &s.nodes.x, e);
+        s.elements.stress[e] = [-1e3, -2e3 - e as f64, -1e3, 10.0];
     }
     // the Lagrangian motion since the last remap: every interior node sank a little, the outlet's
     // more
     for j in 0..nz {
         for i in 0..nr {
             let n = s.mesh.node(i, j);
-            s.x[n][1] -= if j == 0 { 1e-3 } else { 2e-4 * (1 + (i + j) % 3) as f64 };
+            s.nodes.x[n][1] -= if j == 0 { 1e-3 } else { 2e-4 * (1 + (i + j) % 3) as f64 };
         }
     }
     let rows = s.ale_targets_with(false).eulerian_node_rows;
     assert!(rows > 4 && rows < nz, "{rows} of {nz} rows");
     let targets = s.ale_targets();
-    let (x0, stress0) = (s.x.clone(), s.stress.clone());
+    let (x0, stress0) = (s.nodes.x.clone(), s.elements.stress.clone());
     let m0 = s.mass_in_mesh();
     s.ale_step_lower();
     assert!(s.discharge.mass_out > 0.0);
     let m1 = s.mass_in_mesh() + s.discharge.mass_out;
     assert!((m1 / m0 - 1.0).abs() < 1e-12, "{m1} vs {m0}, out {}", s.discharge.mass_out);
-    for n in 0..s.x.len() {
+    for n in 0..s.nodes.x.len() {
         if n >= rows * (nr + 1) {
-            assert_eq!(s.x[n], x0[n], "node {n} above the Eulerian rows moved");
+            assert_eq!(s.nodes.x[n], x0[n], "node {n} above the Eulerian rows moved");
         } else {
-            assert_eq!(s.x[n], targets[n], "node {n} is not on its target");
+            assert_eq!(s.nodes.x[n], targets[n], "node {n} is not on its target");
         }
     }
     for e in (rows * nr)..s.quads.len() {
-        assert_eq!(s.stress[e], stress0[e], "element {e} above the Eulerian rows remapped");
+        assert_eq!(s.elements.stress[e], stress0[e], "element {e} above the Eulerian rows remapped");
     }
-    assert!((0..rows * nr).any(|e| s.stress[e] != stress0[e]));
+    assert!((0..rows * nr).any(|e| s.elements.stress[e] != stress0[e]));
 }
 
 /// Regression: corn-hopper coarse diverged after 21 s of discharge on a rounding change (a
@@ -300,7 +300,7 @@ fn the_lower_remap_moves_only_the_eulerian_rows_and_keeps_the_mass() {
 fn a_diverging_node_stops_the_run_before_a_remap_spreads_it() {
     let mut s = classroom_discharging();
     let n = s.mesh.node(2, 3);
-    s.v[n] = [0.0, -10.0 * s.speed_cap()];
+    s.nodes.v[n] = [0.0, -10.0 * s.speed_cap()];
     let steps = s.steps;
     s.advance(Duration::from_secs(10));
     assert!(s.finished() && s.steps - steps <= 8, "{} steps after the kick", s.steps - steps);
@@ -336,7 +336,7 @@ fn classroom_discharging_with(opts: FemOptions) -> FemSolver {
 fn a_nan_node_stops_the_run_at_once() {
     let mut s = classroom_discharging();
     let n = s.mesh.node(2, 3);
-    s.v[n] = [f64::NAN, 0.0];
+    s.nodes.v[n] = [f64::NAN, 0.0];
     let steps = s.steps;
     s.advance(Duration::from_secs(10));
     assert!(s.finished() && s.steps - steps <= 8, "{} steps after the NaN", s.steps - steps);
@@ -359,15 +359,15 @@ fn a_node_of_drained_cells_with_a_subnormal_mass_keeps_the_run_finite() {
     for e in 0..s.quads.len() {
         if s.quads[e].contains(&n) {
             // the mass taken out of the mesh leaves the balance (full ring)
-            s.discharge.mass_total -= 2.0 * PI * s.emass[e];
-            s.emass[e] = 1e-320;
+            s.discharge.mass_total -= 2.0 * PI * s.elements.emass[e];
+            s.elements.emass[e] = 1e-320;
         }
     }
     s.recompute_nodal_mass();
-    assert!(s.mass[n] > 0.0 && s.mass[n] < f64::MIN_POSITIVE, "mass {:e}", s.mass[n]);
+    assert!(s.nodes.mass[n] > 0.0 && s.nodes.mass[n] < f64::MIN_POSITIVE, "mass {:e}", s.nodes.mass[n]);
     s.advance(Duration::ZERO);
     assert!(!s.finished(), "{:?}", s.snapshot().warnings);
-    assert!(s.x.iter().chain(&s.v).flatten().all(|c| c.is_finite()));
+    assert!(s.nodes.x.iter().chain(&s.nodes.v).flatten().all(|c| c.is_finite()));
 }
 
 /// With two elements across Edinburgh's outlet radius the coarse mesh jammed at 0.00 %
@@ -384,14 +384,14 @@ fn an_element_over_an_emptied_cell_carries_no_stress() {
             classroom_discharging_with(FemOptions { ceiling_fraction: fraction, ..FemOptions::default() });
         let (below, above) = (s.mesh.element(1, 1), s.mesh.element(1, 2));
         assert!(above < s.eulerian_rows * s.mesh.nr && s.ceilings_fall == falls);
-        assert!(s.stress[above].iter().any(|&c| c < -1.0), "{:?}", s.stress[above]);
-        s.discharge.mass_total -= 2.0 * PI * s.emass[below];
-        s.emass[below] = 0.0;
-        s.cell_density[below] = 0.0;
+        assert!(s.elements.stress[above].iter().any(|&c| c < -1.0), "{:?}", s.elements.stress[above]);
+        s.discharge.mass_total -= 2.0 * PI * s.elements.emass[below];
+        s.elements.emass[below] = 0.0;
+        s.elements.cell_density[below] = 0.0;
         s.recompute_nodal_mass();
         s.step();
-        let stressed = s.stress[above].iter().any(|&c| c != 0.0);
-        assert_eq!(stressed, !falls, "ceiling fraction {fraction}: {:?}", s.stress[above]);
+        let stressed = s.elements.stress[above].iter().any(|&c| c != 0.0);
+        assert_eq!(stressed, !falls, "ceiling fraction {fraction}: {:?}", s.elements.stress[above]);
     }
 }
 

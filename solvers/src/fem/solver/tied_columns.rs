@@ -128,10 +128,10 @@ impl FemSolver {
     /// Moves the tied nodes' inertial mass onto their masters (after the lumped masses are built).
     pub(super) fn tie_masses(&mut self) {
         for t in &self.tied.nodes {
-            let m = self.imass[t.node];
-            self.imass[t.lo] += (1.0 - t.w) * m;
-            self.imass[t.hi] += t.w * m;
-            self.imass[t.node] = 0.0;
+            let m = self.nodes.imass[t.node];
+            self.nodes.imass[t.lo] += (1.0 - t.w) * m;
+            self.nodes.imass[t.hi] += t.w * m;
+            self.nodes.imass[t.node] = 0.0;
         }
     }
 
@@ -141,11 +141,11 @@ impl FemSolver {
         let n = self.tied.nodes.len();
         let mut move_force = |k: usize| {
             let t = self.tied.nodes[k];
-            let f = std::mem::take(&mut self.f[t.node]);
-            self.f[t.lo][0] += (1.0 - t.w) * f[0];
-            self.f[t.lo][1] += (1.0 - t.w) * f[1];
-            self.f[t.hi][0] += t.w * f[0];
-            self.f[t.hi][1] += t.w * f[1];
+            let f = std::mem::take(&mut self.nodes.f[t.node]);
+            self.nodes.f[t.lo][0] += (1.0 - t.w) * f[0];
+            self.nodes.f[t.lo][1] += (1.0 - t.w) * f[1];
+            self.nodes.f[t.hi][0] += t.w * f[0];
+            self.nodes.f[t.hi][1] += t.w * f[1];
         };
         match which {
             Some(w) => w.iter().for_each(|&k| move_force(k)),
@@ -156,8 +156,8 @@ impl FemSolver {
     /// Puts the tied nodes back on their masters' line, with their masters' interpolated
     /// velocity.
     pub(super) fn follow_masters(&mut self) {
-        self.tied.follow(&mut self.x);
-        self.tied.follow(&mut self.v);
+        self.tied.follow(&mut self.nodes.x);
+        self.tied.follow(&mut self.nodes.v);
     }
 
     /// The blocks' stable steps (their corners' quadrilateral, its mean density, its own rate of
@@ -171,16 +171,16 @@ impl FemSolver {
         for &(j, lo, hi) in &self.tied.blocks {
             let m = &self.mesh;
             let corners = [m.node(lo, j), m.node(hi, j), m.node(hi, j + 1), m.node(lo, j + 1)];
-            let r = corners.map(|n| self.x[n][0]);
-            let z = corners.map(|n| self.x[n][1]);
+            let r = corners.map(|n| self.nodes.x[n][0]);
+            let z = corners.map(|n| self.nodes.x[n][1]);
             let k = Kinematics::of(&r, &z);
             let elements = (lo..hi).map(|i| m.element(i, j));
-            if k.area <= 0.0 || elements.clone().any(|e| !self.active[e]) {
+            if k.area <= 0.0 || elements.clone().any(|e| !self.elements.active[e]) {
                 continue;
             }
-            let mass: f64 = elements.clone().map(|e| self.emass[e]).sum();
+            let mass: f64 = elements.clone().map(|e| self.elements.emass[e]).sum();
             let rho = (mass / k.volume()).max(0.05 * rho_bulk);
-            let (d, _) = k.rates(&corners.map(|n| self.v[n][0]), &corners.map(|n| self.v[n][1]));
+            let (d, _) = k.rates(&corners.map(|n| self.nodes.v[n][0]), &corners.map(|n| self.nodes.v[n][1]));
             let transit = (k.characteristic_length_sq(&r, &z) * rho * inv_m).sqrt();
             let dt = damp_dt * critical_step_of_transit(transit, d[0] + d[1] + d[2], b1, b2);
             for e in elements {
@@ -228,22 +228,24 @@ mod tests {
     fn tying_keeps_the_total_force_the_power_and_the_mass() {
         let mut s = edinburgh_discharging(Some(10.0));
         assert!(!s.tied.is_empty());
-        let (m, mi): (f64, f64) = (s.mass.iter().sum(), s.imass.iter().sum());
+        let (m, mi): (f64, f64) = (s.nodes.mass.iter().sum(), s.nodes.imass.iter().sum());
         assert!((mi / m - 1.0).abs() < 1e-12, "{mi} vs {m}");
-        assert!(s.tied.nodes.iter().all(|t| s.imass[t.node] == 0.0));
-        for (n, f) in s.f.iter_mut().enumerate() {
+        assert!(s.tied.nodes.iter().all(|t| s.nodes.imass[t.node] == 0.0));
+        for (n, f) in s.nodes.f.iter_mut().enumerate() {
             *f = [(n as f64 * 0.37).sin(), (n as f64 * 0.11).cos() - 0.3];
-            s.v[n] = [(n as f64 * 0.23).cos(), (n as f64 * 0.05).sin()];
+            s.nodes.v[n] = [(n as f64 * 0.23).cos(), (n as f64 * 0.05).sin()];
         }
-        s.tied.follow(&mut s.v);
-        let total = |s: &FemSolver| s.f.iter().fold([0.0, 0.0], |a, f| [a[0] + f[0], a[1] + f[1]]);
-        let power = |s: &FemSolver| s.f.iter().zip(&s.v).map(|(f, v)| f[0] * v[0] + f[1] * v[1]).sum::<f64>();
+        s.tied.follow(&mut s.nodes.v);
+        let total = |s: &FemSolver| s.nodes.f.iter().fold([0.0, 0.0], |a, f| [a[0] + f[0], a[1] + f[1]]);
+        let power = |s: &FemSolver| {
+            s.nodes.f.iter().zip(&s.nodes.v).map(|(f, v)| f[0] * v[0] + f[1] * v[1]).sum::<f64>()
+        };
         let (f0, p0) = (total(&s), power(&s));
         s.tie_forces(None);
         let (f1, p1) = (total(&s), power(&s));
         assert!((f1[0] - f0[0]).abs() < 1e-9 && (f1[1] - f0[1]).abs() < 1e-9, "{f0:?} → {f1:?}");
         assert!((p1 - p0).abs() < 1e-9 * p0.abs().max(1.0), "{p0} → {p1}");
-        assert!(s.tied.nodes.iter().all(|t| s.f[t.node] == [0.0, 0.0]));
+        assert!(s.tied.nodes.iter().all(|t| s.nodes.f[t.node] == [0.0, 0.0]));
     }
 
     /// Through subcycled discharge cycles and ALE remaps a tied node stays on its masters' line
@@ -264,8 +266,8 @@ mod tests {
             if k % 10 == 9 {
                 s.ale_step();
             }
-            assert_on_masters_line(&s, &s.x, "position");
-            assert_on_masters_line(&s, &s.v, "velocity");
+            assert_on_masters_line(&s, &s.nodes.x, "position");
+            assert_on_masters_line(&s, &s.nodes.v, "velocity");
         }
         let m1 = s.mass_in_mesh() + s.discharge.mass_out;
         assert!((m1 / m0 - 1.0).abs() < 1e-12, "{m1} vs {m0}");

@@ -124,8 +124,9 @@ impl FemSolver {
                 tr.elem = e;
                 let n = shape(l);
                 let q = self.quads[e];
-                let v = (0..4)
-                    .fold([0.0, 0.0], |a, k| [a[0] + n[k] * self.v[q[k]][0], a[1] + n[k] * self.v[q[k]][1]]);
+                let v = (0..4).fold([0.0, 0.0], |a, k| {
+                    [a[0] + n[k] * self.nodes.v[q[k]][0], a[1] + n[k] * self.nodes.v[q[k]][1]]
+                });
                 let speed = v[0].hypot(v[1]);
                 let (r, z) = self.coords(e);
                 let size = Kinematics::of(&r, &z).characteristic_length(&r, &z);
@@ -154,7 +155,7 @@ impl FemSolver {
         let mut e = start.min(self.quads.len() - 1);
         for _ in 0..4 * (nr + nz) {
             let q = self.quads[e];
-            let x = [self.x[q[0]], self.x[q[1]], self.x[q[2]], self.x[q[3]]];
+            let x = [self.nodes.x[q[0]], self.nodes.x[q[1]], self.nodes.x[q[2]], self.nodes.x[q[3]]];
             // signed distance of p inside each edge (counter-clockwise: inside is on the left)
             let mut worst = (0.0, 4);
             for k in 0..4 {
@@ -170,7 +171,7 @@ impl FemSolver {
             // the neighbour across edge k: 0 bottom, 1 outer, 2 top, 3 inner
             let next = match worst.1 {
                 0 if j == 0 => {
-                    let outlet = self.outlet_face[i] && self.outlet_open;
+                    let outlet = self.elements.outlet_face[i] && self.outlet_open;
                     return if outlet { Found::Out } else { Found::In(e, local_coordinates(&x, p)) };
                 }
                 0 => Some(e - nr),
@@ -180,12 +181,18 @@ impl FemSolver {
                 _ => None,
             };
             match next {
-                Some(n) if self.active[n] && !self.mesh.is_void(n) => e = n,
+                Some(n) if self.elements.active[n] && !self.mesh.is_void(n) => e = n,
                 _ => return Found::In(e, local_coordinates(&x, p)),
             }
         }
         let q = self.quads[e];
-        Found::In(e, local_coordinates(&[self.x[q[0]], self.x[q[1]], self.x[q[2]], self.x[q[3]]], p))
+        Found::In(
+            e,
+            local_coordinates(
+                &[self.nodes.x[q[0]], self.nodes.x[q[1]], self.nodes.x[q[2]], self.nodes.x[q[3]]],
+                p,
+            ),
+        )
     }
 
     /// The tracer points, carried with the material since the outlet opened, as the snapshot
