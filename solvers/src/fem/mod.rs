@@ -14,8 +14,10 @@
 //! Modules are named after the physical thing: `mesh` (structured (r, z) mesh), `element`
 //! (one-point quadrilateral, hourglass control, stable step), `material` (Drucker–Prager),
 //! `contact` (walls and the outlet), `insert` (the insert cut out of the mesh), `filling` (layers,
-//! quasi-static criterion), `ale` (remap), `solver` (stages, time step, subcycling, tied columns,
-//! nodal masses, sampling, tracers). Options and their defaults: `FemOptions`.
+//! quasi-static criterion), `ale` (remap), `polygon` ((r, z) plane geometry), `solver` (stages,
+//! time step, subcycling, tied columns, nodal masses, sampling, tracers). `FemSolver` owns its
+//! state in parts: `NodeState`, `ElementState`, `ProbeState`, `DischargeRecord`, `FemCounters`
+//! beside the mesh, the walls and the subcycling levels. Options and their defaults: `FemOptions`.
 //!
 //! Methods and their sources: docs/numerics.md §1. Measured behaviour (mesh convergence, the
 //! discharge rules, speed, the insert): docs/validation.md, "The FEM rung: measured behaviour".
