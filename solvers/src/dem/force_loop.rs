@@ -25,7 +25,11 @@ pub(super) struct ForceLoop<'a> {
     /// Walls within reach of each body (bit mask over `walls`).
     pub wall_near: &'a [u32],
     /// Rotation (cos, sin) of each periodic image.
-    pub rot: Vec<(f64, f64)>,
+    pub rot: &'a [(f64, f64)],
+    /// Effective mass of a particle pair, kg (two equal bodies: half a body's mass).
+    pub m_pair: f64,
+    /// A body's smallest principal moment of inertia, kg m².
+    pub i_min: f64,
     /// Whether this step collects wall hits and overlap statistics.
     pub sample: bool,
     /// Whether the rolling law keeps an EPSD spring per contact.
@@ -41,18 +45,11 @@ pub(super) struct PairSlots<'s> {
 }
 
 impl ForceLoop<'_> {
-    /// Effective mass of a particle pair, kg (two equal bodies).
-    #[inline(always)]
-    fn m_pair(&self) -> f64 {
-        0.5 * self.params.template.mass
-    }
-
     /// Rolling inertia of a body about a contact at lever `r`, kg m²: its smallest principal moment
     /// plus m r² (Ai et al. 2011, Powder Technol. 206:269, eq. 17).
     #[inline(always)]
     fn i_roll(&self, r: f64) -> f64 {
-        let t = &self.params.template;
-        t.inertia.x.min(t.inertia.y).min(t.inertia.z) + t.mass * r * r
+        self.i_min + self.params.template.mass * r * r
     }
 
     /// Equivalent rolling inertia of a sphere pair, kg m² (Ai et al. 2011, eq. 17).
@@ -147,7 +144,7 @@ impl ForceLoop<'_> {
         let v_rel = (vi - vj) - (wi * arm_i + wj * arm_j).cross(nrm);
         let r_eff = ra * rb / rs;
         let law = &p.particle_particle;
-        let cf = hertz_mindlin(law, r_eff, self.m_pair(), overlap, nrm, v_rel, p.dt, hist);
+        let cf = hertz_mindlin(law, r_eff, self.m_pair, overlap, nrm, v_rel, p.dt, hist);
         let mut no_spring = V3::ZERO;
         let spring = roll.unwrap_or(&mut no_spring);
         let roll = rolling_resistance(law, &cf, r_eff, self.inertia_pair(ra, rb), wi - wj, nrm, p.dt, spring);
@@ -214,7 +211,7 @@ impl ForceLoop<'_> {
                 let v_rel = (vi + wi.cross(cp - xi)) - (vj + wj.cross(cp - xj));
                 let r_eff = ra * rb / rs;
                 let law = &p.particle_particle;
-                let cf = hertz_mindlin(law, r_eff, self.m_pair(), overlap, nrm, v_rel, p.dt, &mut hist[k]);
+                let cf = hertz_mindlin(law, r_eff, self.m_pair, overlap, nrm, v_rel, p.dt, &mut hist[k]);
                 *f += cf.force;
                 *tq += (cp - xi).cross(cf.force);
                 let spring = if self.epsd { &mut roll[k] } else { &mut no_spring };

@@ -199,12 +199,18 @@ pub struct ParticleSystem {
     sphere_pos: Vec<V3>,
     /// The force and torque each owned pair leaves for its partner (partner's frame), N, N m.
     reaction: Vec<(V3, V3)>,
+    /// Rotation (cos, sin) of each periodic image of the wedge (the identity alone without one).
+    image_rot: Vec<(f64, f64)>,
 }
 
 impl ParticleSystem {
     pub fn new(params: SystemParams, walls: Vec<WallSegment>) -> Self {
         let cell = 2.0 * params.template.bounding_radius + params.skin;
         let grid = CellGrid::new(params.grid_lo, params.grid_hi, cell);
+        let image_rot = params
+            .wedge
+            .map(|w| (0..w.sectors as i64).map(|k| w.cos_sin(k)).collect())
+            .unwrap_or_else(|| vec![(1.0, 0.0)]);
         ParticleSystem {
             params,
             walls,
@@ -235,6 +241,7 @@ impl ParticleSystem {
             sample: false,
             sphere_pos: Vec::new(),
             reaction: Vec::new(),
+            image_rot,
         }
     }
 
@@ -580,11 +587,9 @@ impl ParticleSystem {
             own: &self.own,
             walls: &self.walls,
             wall_near: &self.wall_near,
-            rot: self
-                .params
-                .wedge
-                .map(|w| (0..w.sectors as i64).map(|k| w.cos_sin(k)).collect())
-                .unwrap_or_else(|| vec![(1.0, 0.0)]),
+            rot: &self.image_rot,
+            m_pair: 0.5 * t.mass,
+            i_min: t.inertia.x.min(t.inertia.y).min(t.inertia.z),
             sample: self.sample,
             epsd,
         };
