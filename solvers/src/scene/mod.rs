@@ -106,16 +106,6 @@ pub enum InsertKind {
     },
 }
 
-impl InsertKind {
-    /// The kind's name in a scene file.
-    pub fn name(&self) -> &'static str {
-        match self {
-            InsertKind::InvertedCone => "inverted-cone",
-            InsertKind::ConeTopTruncatedBottom { .. } => "cone-top-truncated-bottom",
-        }
-    }
-}
-
 /// A centred, axisymmetric flow-correcting insert. A scene file writes it as one table: `kind`,
 /// the fields below, and a CTC insert's `bottom_angle_deg` (required) and `bottom_diameter_m`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
