@@ -10,7 +10,7 @@ use super::level;
 use super::math::{Quat, V3};
 use super::system::{ParticleSystem, SystemParams, Wedge};
 use super::walls::{WallKind, WallSegment, blocked_by_insert};
-use crate::scene::{Bottom, GRAVITY, ParticleShape, Resolution, Scene};
+use crate::scene::{Bottom, GRAVITY, ParticleMaterial, ParticleShape, Resolution, Scene};
 use crate::solver::{RunOptions, SetupError};
 
 /// Requested time steps above this fraction of the Rayleigh time are clamped to it (published silo
@@ -73,7 +73,7 @@ impl DemSetup {
         let sector_fraction = wedge.map(|w| 1.0 / w.sectors as f64).unwrap_or(1.0);
         let level_reduction = level::stiffness_divisor(pm, level);
         let g_p = pm.shear_modulus_pa / level_reduction;
-        let f = coarse_grain(scene, &base, level, g_p, sector_fraction, &mut warnings);
+        let f = coarse_grain(scene, pm, &base, level, g_p, sector_fraction, &mut warnings);
         // Coarse-graining by similarity (Thakur, Ooi & Ahmadian 2016, Powder Technol. 293:130;
         // Nasato et al. 2015, Procedia Eng. 102:1484): radius × f with the same density, moduli,
         // friction, rolling friction and restitution, so bulk density and the dimensionless contact
@@ -95,7 +95,7 @@ impl DemSetup {
         let angle = wedge.map(|w| w.angle).unwrap_or(2.0 * std::f64::consts::PI);
         let b = template.bounding_radius;
         // Count: the preset's (full silo) or the bed of the fill height at a solid fraction of 0.6.
-        let bodies = bodies_at(scene, &base, f, sector_fraction).round().max(1.0);
+        let bodies = bodies_at(scene, pm, &base, f, sector_fraction).round().max(1.0);
         // refused before anything is allocated: a scene of fine grains in a large silo can ask for
         // more bodies than memory holds (each costs some hundreds of bytes with its contacts)
         if bodies > MAX_BODIES as f64 {
@@ -196,7 +196,7 @@ impl DemSetup {
 }
 
 /// The scene's body at the real grain: a sphere, or a clump of 1 to 8 spheres.
-fn body_template(scene: &Scene, pm: &crate::scene::ParticleMaterial) -> Result<BodyTemplate, SetupError> {
+fn body_template(scene: &Scene, pm: &ParticleMaterial) -> Result<BodyTemplate, SetupError> {
     Ok(match &pm.shape {
         ParticleShape::Sphere { radius_m } => BodyTemplate::sphere(*radius_m, pm.density_kg_m3),
         ParticleShape::Clump { spheres } => {
@@ -210,8 +210,7 @@ fn body_template(scene: &Scene, pm: &crate::scene::ParticleMaterial) -> Result<B
 
 /// Bodies of the modelled sector (`sector_fraction` of the circle) at coarse-graining `f`: the
 /// scene's count (full silo), or its bed at a solid fraction of 0.6.
-fn bodies_at(scene: &Scene, base: &BodyTemplate, f: f64, sector_fraction: f64) -> f64 {
-    let pm = scene.particles.as_ref().expect("a particle scene");
+fn bodies_at(scene: &Scene, pm: &ParticleMaterial, base: &BodyTemplate, f: f64, sector_fraction: f64) -> f64 {
     let full = match pm.count {
         Some(c) => c as f64 / f.powi(3),
         None => scene.geometry.bed_volume() * 0.6 / (base.volume * f.powi(3)),
@@ -225,19 +224,20 @@ fn bodies_at(scene: &Scene, base: &BodyTemplate, f: f64, sector_fraction: f64) -
 /// estimate is over budget and of the rate bias a coarse grain brings.
 fn coarse_grain(
     scene: &Scene,
+    pm: &ParticleMaterial,
     base: &BodyTemplate,
     level: Resolution,
     g_p: f64,
     sector_fraction: f64,
     warnings: &mut Vec<String>,
 ) -> f64 {
-    let (pm, num) = (scene.particles.as_ref().expect("a particle scene"), &scene.numerics);
+    let num = &scene.numerics;
     let t_r1 = rayleigh_time(base.min_radius(), pm.density_kg_m3, g_p, pm.poisson_ratio);
     let dt1 = num.time_step_s.unwrap_or(num.time_step_fraction * t_r1).min(MAX_RAYLEIGH_FRACTION * t_r1);
     let d1 = base.volume_equivalent_diameter();
     let cost_s = |f: f64| {
         let t = level::expected_simulated_time(scene, f * d1, level::BUDGET_FRACTION, None);
-        bodies_at(scene, base, f, sector_fraction) * t
+        bodies_at(scene, pm, base, f, sector_fraction) * t
             / (dt1 * f)
             / level::body_steps_per_s(base.centres.len())
     };
