@@ -63,6 +63,12 @@ enum Command {
         /// Only the cases whose name contains this text (e.g. "E×", "classroom").
         #[arg(long)]
         only: Option<String>,
+        /// A run folder of a preset (an imported LIGGGHTS run, or siloscope's own) that every
+        /// case of that preset is set against — steady rate and wall pressure at the levels; a
+        /// preset without a case gets a DEM case with the folder's particle model (repeatable;
+        /// the LIGGGHTS run of spheres-200-30 in tools/liggghts/results/imported is always one).
+        #[arg(long = "reference", value_name = "DIR")]
+        references: Vec<std::path::PathBuf>,
         /// Folder for bench.csv and bench.svg.
         #[arg(long, default_value = "target/bench")]
         out: std::path::PathBuf,
@@ -381,6 +387,7 @@ fn tui(args: &TuiArgs) -> ExitCode {
         preset: args.start.preset.clone(),
         rung: args.start.rung,
         reference,
+        reference_dir: args.start.reference.clone(),
     }) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e @ TerminalError::Setup(_)) => {
@@ -454,9 +461,13 @@ fn main() -> ExitCode {
         Some(Command::Export { target }) => liggghts::export(&target),
         Some(Command::Import { target }) => liggghts::import(&target),
         Some(Command::Gui(s)) => gui(&s),
-        Some(Command::Bench { quick, only, out }) => {
+        Some(Command::Bench { quick, only, references, out }) => {
+            let plan = match bench::plan(quick, &references) {
+                Ok(p) => p,
+                Err(e) => return fail(e),
+            };
             catch_interrupts();
-            match bench::bench(quick, only.as_deref(), &out) {
+            match bench::bench(plan, only.as_deref(), &out) {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) => {
                     eprintln!("error: {e}");

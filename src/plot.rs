@@ -60,7 +60,13 @@ fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, S
     top.titled(&title, ("sans-serif", 22)).map_err(e)?;
     let reference = report.rows.iter().find(|r| !r.case.insert && r.status == CaseStatus::Ok);
     let x_of = |r: &CaseRow| r.case.values.iter().find(|(p, _)| *p == first.parameter).map(|p| p.1);
-    let (lo, hi) = (first.from.min(first.to), first.from.max(first.to));
+    // the range of the cases, widened to a reference run's insert outside it
+    let (lo, hi) = report
+        .references
+        .iter()
+        .filter(|r| r.row.case.insert)
+        .filter_map(|r| x_of(&r.row))
+        .fold((first.from.min(first.to), first.from.max(first.to)), |(a, b), x| (a.min(x), b.max(x)));
     let pad = if hi > lo { 0.05 * (hi - lo) } else { 0.05 * hi.abs().max(0.1) };
     let (x0, x1) = (lo - pad, hi + pad);
     for (area, panel) in body.split_evenly((2, 2)).iter().zip(PANELS) {
@@ -73,7 +79,20 @@ fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, S
             .filter_map(x_of)
             .collect();
         let ref_y = reference.and_then(|r| (panel.value)(r));
-        let ys = pts.iter().map(|p| p.1).chain(ref_y);
+        // the reference runs (`--reference`): a marker at their insert's value, a dashed line for
+        // one without insert
+        let others: Vec<(&str, Option<f64>, f64)> = report
+            .references
+            .iter()
+            .filter_map(|r| {
+                Some((
+                    r.label.as_str(),
+                    r.row.case.insert.then(|| x_of(&r.row)).flatten(),
+                    (panel.value)(&r.row)?,
+                ))
+            })
+            .collect();
+        let ys = pts.iter().map(|p| p.1).chain(ref_y).chain(others.iter().map(|o| o.2));
         let (mut y0, mut y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
         if !y0.is_finite() {
             (y0, y1) = (0.0, 1.0);
@@ -113,6 +132,21 @@ fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, S
         chart
             .draw_series(failed.iter().map(|&x| Cross::new((x, y0 - 0.5 * ypad), 5, RED.stroke_width(2))))
             .map_err(e)?;
+        for (label, x, y) in &others {
+            let colour = RGBColor(230, 110, 40);
+            match x {
+                Some(x) => chart
+                    .draw_series([TriangleMarker::new((*x, *y), 7, colour.filled())])
+                    .map_err(e)?
+                    .label(*label)
+                    .legend(move |(px, py)| TriangleMarker::new((px + 8, py), 6, colour.filled())),
+                None => chart
+                    .draw_series(DashedLineSeries::new([(x0, *y), (x1, *y)], 8, 5, colour.stroke_width(2)))
+                    .map_err(e)?
+                    .label(format!("{label} without the insert"))
+                    .legend(move |(px, py)| PathElement::new([(px, py), (px + 16, py)], colour)),
+            };
+        }
         chart
             .configure_series_labels()
             .label_font(("sans-serif", 12))

@@ -11,7 +11,7 @@ use siloscope_solvers::scene::{FemOutlet, Resolution};
 use siloscope_solvers::snapshot::Rung;
 use siloscope_solvers::solver::RunOptions;
 use siloscope_solvers::sweep::{
-    CaseRow, CaseStatus, SweepReport, SweepSpec, Vary, run_sweep, write_sweep_outputs,
+    CaseRow, CaseStatus, SweepReport, SweepSpec, Vary, reference_row, run_sweep, write_sweep_outputs,
 };
 
 use crate::{STOP, fail, parse_fraction, parse_seconds, parse_stiffness};
@@ -46,6 +46,11 @@ pub struct SweepArgs {
     /// Adds the scene without its insert as one more case (the plots' reference line).
     #[arg(long)]
     no_insert_case: bool,
+    /// Another run of the same scene to set beside the cases, DIR a run folder (`siloscope run`'s
+    /// or one that `import liggghts` wrote): a row `R1`, `R2`, … in sweep.csv and a marker at its
+    /// insert's values in the plots (repeatable).
+    #[arg(long = "reference", value_name = "DIR")]
+    references: Vec<PathBuf>,
     /// Each case stops once this fraction of the mass has been discharged.
     #[arg(long, value_parser = parse_fraction)]
     until: Option<f64>,
@@ -93,6 +98,13 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
         Ok(c) => c.len(),
         Err(e) => return fail(e),
     };
+    let mut references = Vec::with_capacity(args.references.len());
+    for (i, dir) in args.references.iter().enumerate() {
+        match reference_row(dir, i, &scene.name, &spec.vary) {
+            Ok(r) => references.push(r),
+            Err(e) => return fail(e),
+        }
+    }
     if let Err(e) = std::fs::create_dir_all(&args.out) {
         return fail(format!("--out {}: {e}", args.out.display()));
     }
@@ -121,10 +133,11 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
             None => eprintln!("[{}/{n_cases}] {line}", k.unwrap_or(0)),
         }
     };
-    let report = match run_sweep(&spec, Some(&args.out), &STOP, &on_finished) {
+    let mut report = match run_sweep(&spec, Some(&args.out), &STOP, &on_finished) {
         Ok(r) => r,
         Err(e) => return fail(e),
     };
+    report.references = references;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -138,7 +151,7 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
     }
     let failed = report.rows.iter().filter(|r| r.status == CaseStatus::Failed).count();
     eprintln!(
-        "sweep of {} on {}: {} cases in {:.1} s wall ({} jobs), {} failed{}; wrote {}",
+        "sweep of {} on {}: {} cases in {:.1} s wall ({} jobs), {} failed{}{}; wrote {}",
         spec.rung.name(),
         scene.name,
         report.rows.len(),
@@ -146,6 +159,10 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
         jobs.min(n_cases),
         failed,
         if report.finished { "" } else { ", interrupted" },
+        match report.references.len() {
+            0 => String::new(),
+            n => format!(", {n} reference run(s) beside them"),
+        },
         args.out.display()
     );
     if !report.finished {

@@ -35,3 +35,23 @@ fn bench_writes_its_rows_as_numbers_and_the_worked_examples_agree() {
         assert!(std::fs::metadata(dir.join(plot)).unwrap().len() > 1000, "{plot}");
     }
 }
+
+/// A `--reference` folder that cannot be read stops the bench before any case runs: exit status
+/// 2 and one line naming the option and the file.
+#[test]
+fn a_bench_reference_that_cannot_be_read_is_refused_naming_the_option() {
+    let dir = common::fresh_dir("bench_cli", "bad_reference");
+    let missing = dir.join("no-such-run");
+    let out = common::siloscope(&[
+        "bench",
+        "--reference",
+        missing.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--reference") && err.contains("summary.json"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(!dir.join("out").join("bench.csv").exists());
+}

@@ -296,3 +296,26 @@ fn a_run_is_bit_identical_when_repeated_and_on_any_thread_count() {
     let (one, two) = (files(&one), files(&two));
     assert_eq!(one, two, "the DEM on one thread and on two ({})", scene.name);
 }
+
+/// The analytic rung's `summary.json` read its level pressures off its plotted profile, which
+/// interpolates across the jump of EN 1991-4 pressures at the transition: classroom's T1, 1 mm
+/// above the transition, read 1.883 kPa filling where `siloscope analytic` (the model at the level)
+/// prints 1.213. Every level's filling and discharge pressure in the summary is now the one the
+/// analytic table prints, to its 0.1 Pa rounding.
+#[test]
+fn analytic_level_pressures_are_evaluated_at_the_level_not_across_the_transition() {
+    let dir = out_dir("analytic_levels");
+    run("classroom", "analytic", &[], &dir);
+    let s = summary(&dir);
+    let out = common::siloscope(&["analytic", "--preset", "classroom", "--json"]);
+    let table: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let levels = s["levels"].as_array().unwrap();
+    assert_eq!(levels.len(), 4);
+    for (l, t) in levels.iter().zip(table["levels"].as_array().unwrap()) {
+        assert_eq!(l["name"], t["name"]);
+        for (ours, theirs) in [("p_fill_kpa", "p_fill_kpa"), ("p_discharge_kpa", "p_discharge_kpa")] {
+            let (a, b) = (number(l, ours), t["en1991"][theirs].as_f64().unwrap());
+            assert!((a - b).abs() <= 1e-4, "{} {ours}: {a} against the table's {b}", l["name"]);
+        }
+    }
+}

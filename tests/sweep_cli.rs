@@ -29,6 +29,21 @@ fn read_csv(dir: &Path) -> (Vec<String>, Vec<HashMap<String, String>>) {
 /// An analytic sweep of corn-hopper-insert over `n` insert heights from 0.4118 to 0.9252 m into
 /// `dir`, with `extra` arguments; it must succeed.
 fn analytic_sweep(dir: &Path, n: usize, extra: &[&str]) {
+    let out = analytic_sweep_output(dir, n, extra);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// A refused sweep: exit status 2, one line on stderr holding each of `words`, no `sweep.csv`.
+fn assert_refused(out: &std::process::Output, dir: &Path, words: &[&str]) {
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(words.iter().all(|w| err.contains(w)), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(!dir.join("sweep.csv").exists());
+}
+
+/// The same sweep's process output, whether it succeeded or not.
+fn analytic_sweep_output(dir: &Path, n: usize, extra: &[&str]) -> std::process::Output {
     let vary = format!("insert.height=0.4118:0.9252:{n}");
     let mut args = vec![
         "sweep",
@@ -42,8 +57,7 @@ fn analytic_sweep(dir: &Path, n: usize, extra: &[&str]) {
         dir.to_str().unwrap(),
     ];
     args.extend_from_slice(extra);
-    let out = siloscope(&args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    siloscope(&args)
 }
 
 fn num(row: &HashMap<String, String>, k: &str) -> f64 {
@@ -145,11 +159,7 @@ fn a_sweep_of_a_scene_without_insert_is_refused_naming_the_field() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("--vary") && err.contains("no insert"), "{err}");
-    assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(!dir.join("sweep.csv").exists());
+    assert_refused(&out, &dir, &["--vary", "no insert"]);
 }
 
 /// A sweep into the folder of an earlier, larger sweep leaves none of the earlier cases behind:
@@ -173,4 +183,56 @@ fn a_smaller_sweep_into_an_old_folder_leaves_no_stale_case() {
     assert!(dir.join("case-005").join("notes.txt").exists());
     let (_, rows) = read_csv(&dir);
     assert_eq!(rows.len(), 2);
+}
+
+/// Another run set beside a sweep (`--reference`) comes back through its folder with every
+/// figure it had: the second case folder of one sweep, given as the reference of a second sweep
+/// of the same heights, is row `R1` at the same height with the same figures as case 2; the
+/// scene without its insert is placed as such; a run of another scene is refused naming the
+/// option, with exit status 2 and no sweep written.
+#[test]
+fn a_reference_run_comes_back_with_the_figures_of_its_own_case() {
+    let first = out_dir("reference_source");
+    analytic_sweep(&first, 3, &["--no-insert-case"]);
+    let case2 = first.join("case-002");
+    let no_insert = first.join("case-004");
+    let dir = out_dir("reference");
+    analytic_sweep(
+        &dir,
+        3,
+        &["--reference", case2.to_str().unwrap(), "--reference", no_insert.to_str().unwrap()],
+    );
+    let (header, rows) = read_csv(&dir);
+    assert_eq!(rows.len(), 5, "three cases, two references");
+    let (case, r1, r2) = (&rows[1], &rows[3], &rows[4]);
+    assert_eq!(
+        (r1["case"].as_str(), r1["status"].as_str(), r1["source"].as_str()),
+        ("R1", "reference", "analytic")
+    );
+    assert_eq!(r1["folder"], case2.display().to_string());
+    let mut columns: Vec<&str> = header
+        .iter()
+        .map(String::as_str)
+        .filter(|k| k.ends_with("_kpa") || k.ends_with("_kg_s") || k.starts_with("fcb_wall"))
+        .collect();
+    columns.extend(["insert.height_m", "insert", "flow_pattern", "peak_ratio", "peak_ratio_z_m", "warnings"]);
+    for k in &columns {
+        assert_eq!(case[*k], r1[*k], "{k}");
+    }
+    let compared = columns.len();
+    assert!(compared > 20, "{compared} columns compared");
+    assert_eq!(
+        (r2["case"].as_str(), r2["insert"].as_str(), r2["insert.height_m"].as_str()),
+        ("R2", "no", "")
+    );
+    let json = json(&dir.join("sweep.json"));
+    assert_eq!(json["references"].as_array().map(Vec::len), Some(2));
+
+    let other = out_dir("reference_other");
+    let out =
+        siloscope(&["run", "--preset", "classroom", "--rung", "analytic", "--out", other.to_str().unwrap()]);
+    assert!(out.status.success());
+    let refused = out_dir("reference_refused");
+    let out = analytic_sweep_output(&refused, 3, &["--reference", other.to_str().unwrap()]);
+    assert_refused(&out, &refused, &["--reference", "\"classroom\""]);
 }

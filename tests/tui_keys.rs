@@ -152,3 +152,42 @@ fn mouse_drags_the_height_slider_and_preset_picker_loads_a_preset() {
     assert!(app.wait_for_engine(Duration::from_secs(5)), "the engine runs the new preset");
     assert_eq!(app.current_update().unwrap().scene.name, second);
 }
+
+/// `o` reads the reference folder again: a folder whose mass-out curve grew since the start
+/// (a LIGGGHTS run imported anew) shows the longer curve; a folder that has become unreadable
+/// keeps the curve already read and says why; without `--reference` the key says there is none.
+#[test]
+fn the_o_key_reads_the_reference_folder_again() {
+    let dir = std::env::temp_dir().join(format!("siloscope-tui-reload-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |points: usize| {
+        std::fs::write(
+            dir.join("summary.json"),
+            r#"{"preset": "classroom", "solver": "liggghts", "levels": []}"#,
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("wall_pressure.csv"),
+            "stage,z_m,p_normal_kpa,p_shear_kpa\nfilling,0.1,1.0,0.2\n",
+        )
+        .unwrap();
+        let rows: String = (0..points).map(|i| format!("{}.0,{}.0\n", i, i)).collect();
+        std::fs::write(dir.join("discharge.csv"), format!("t_s,mass_out_kg\n{rows}")).unwrap();
+    };
+    let mut app = app();
+    assert_eq!(handle(&mut app, key(KeyCode::Char('o'))), Action::Redraw);
+    assert!(app.note.as_deref().unwrap().contains("no reference folder"), "{:?}", app.note);
+    write(3);
+    app.reference_dir = Some(dir.clone());
+    app.reload_reference();
+    assert_eq!(app.reference.as_ref().map(|r| r.mass_out.len()), Some(3));
+    write(7);
+    handle(&mut app, key(KeyCode::Char('o')));
+    assert_eq!(app.reference.as_ref().map(|r| r.mass_out.len()), Some(7));
+    assert!(app.note.as_deref().unwrap().contains("LIGGGHTS, 7 mass-out points"), "{:?}", app.note);
+    std::fs::write(dir.join("discharge.csv"), "t_s,mass_out_kg\n1,x\n").unwrap();
+    handle(&mut app, key(KeyCode::Char('o')));
+    assert_eq!(app.reference.as_ref().map(|r| r.mass_out.len()), Some(7), "the old curve stays");
+    assert!(app.note.as_deref().unwrap().contains("line 2"), "{:?}", app.note);
+    let _ = std::fs::remove_dir_all(&dir);
+}

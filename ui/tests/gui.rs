@@ -142,11 +142,8 @@ fn the_rung_buttons_and_the_preset_picker_switch_the_run() {
     wait_for_restart(&mut h, g1);
 }
 
-/// The what-if tab runs the analytic sweep of the insert height (six heights and the silo
-/// without insert) through the sweep library and fills its four plots' points.
-#[test]
-fn the_what_if_tab_runs_a_sweep_and_fills_its_plots() {
-    let mut h = window("corn-hopper-insert", Rung::Analytic);
+/// Opens the what-if tab, runs its sweep and waits (10 s at most) for its seven rows.
+fn run_what_if_sweep(h: &mut Harness<'static, GuiApp>) {
     h.get_by_label("what-if").click();
     h.run_steps(2);
     h.get_by_label("run sweep").click();
@@ -154,6 +151,14 @@ fn the_what_if_tab_runs_a_sweep_and_fills_its_plots() {
     while h.state().whatif.rows.len() < 7 && t0.elapsed() < Duration::from_secs(10) {
         h.step();
     }
+}
+
+/// The what-if tab runs the analytic sweep of the insert height (six heights and the silo
+/// without insert) through the sweep library and fills its four plots' points.
+#[test]
+fn the_what_if_tab_runs_a_sweep_and_fills_its_plots() {
+    let mut h = window("corn-hopper-insert", Rung::Analytic);
+    run_what_if_sweep(&mut h);
     h.step();
     let w = &h.state().whatif;
     assert_eq!(w.rows.len(), 7, "six heights and the silo without insert");
@@ -162,6 +167,36 @@ fn the_what_if_tab_runs_a_sweep_and_fills_its_plots() {
     assert!((siloscope_ui::gui::PANELS[0].value)(reference).is_some(), "{reference:?}");
     let heights: Vec<f64> = w.points(siloscope_ui::gui::PANELS[3].value).iter().map(|p| p[0]).collect();
     assert!((heights[0] - w.from_m).abs() < 1e-9 && (heights[5] - w.to_m).abs() < 1e-9, "{heights:?}");
+}
+
+/// A reference run of the same scene (`--reference`, here siloscope's analytic run with the
+/// insert at 0.6 m, written and read back through its folder) is set into the what-if plots at its
+/// insert's height with its own figure — EN 1991-4's transition pressure, which no insert height
+/// changes, so the sweep's cases have the same; a run of another scene is not placed.
+#[test]
+fn the_what_if_tab_places_a_reference_run_at_its_insert_height() {
+    let mut h = window("corn-hopper-insert", Rung::Analytic);
+    run_what_if_sweep(&mut h);
+    let mut scene = resolve_preset("corn-hopper-insert").unwrap();
+    scene.geometry.insert.as_mut().unwrap().height_m = 0.6;
+    let dir = std::env::temp_dir().join(format!("siloscope-gui-reference-{}", std::process::id()));
+    let mut solver = siloscope_solvers::engine::AnalyticSolver::new(&scene);
+    siloscope_solvers::solver::Solver::advance(&mut solver, Duration::from_millis(10));
+    let snap = siloscope_solvers::solver::Solver::snapshot(&solver);
+    siloscope_solvers::engine::write_run_outputs(&dir, &scene, &snap, None).unwrap();
+    let run = siloscope_solvers::engine::RunCurves::read(&dir).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    h.state_mut().model.reference = Some(run.clone());
+    h.run_steps(2);
+    let state = h.state();
+    let r = state.whatif.reference_row(&run, &state.model.scene).expect("a run of the same scene");
+    let panel = siloscope_ui::gui::PANELS[0];
+    assert_eq!(r.row.case.values.first().map(|v| v.1), Some(0.6));
+    let cases = state.whatif.points(panel.value);
+    let y = (panel.value)(&r.row).expect("the reference's transition pressure");
+    assert!(cases.iter().all(|p| (p[1] - y).abs() < 1e-9), "{y} against {cases:?}");
+    let edinburgh = resolve_preset("edinburgh-flat").unwrap();
+    assert!(state.whatif.reference_row(&run, &edinburgh).is_none());
 }
 
 /// One frame rendered by wgpu (a software adapter in CI): the picture is not blank — the silo
@@ -201,6 +236,7 @@ fn a_reference_run_adds_its_profiles_to_the_pressure_plot() {
         filling: profile(1500.0),
         discharge: profile(2500.0),
         mass_out: vec![(0.0, 0.0), (1.0, 1.2)],
+        ..RunCurves::default()
     });
     h.run_steps(2);
     let curves = pressure_curves(&h.state().model);

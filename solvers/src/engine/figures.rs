@@ -3,7 +3,7 @@
 //! load — read from a finished (or stopped) run's `Snapshot` with one set of definitions for
 //! every rung. `summary.json` and the sweep's rows both carry them.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::analytic::AnalyticModel;
 use crate::probes::{rate_over, steady_start_s, steady_wall_intersection, steady_window};
@@ -16,7 +16,7 @@ use crate::snapshot::{Rung, Snapshot, SteadyWindow, WallProfile};
 const RATIO_FLOOR: f64 = 0.25;
 
 /// Wall normal pressure at one named level, kPa.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LevelFigures {
     pub name: String,
     /// Height above the outlet plane, m.
@@ -30,7 +30,7 @@ pub struct LevelFigures {
 }
 
 /// The largest ratio of steady discharge to filling pressure along the wall, and where.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PeakRatio {
     pub ratio: f64,
     /// Height of the ratio, m above the outlet plane.
@@ -38,7 +38,7 @@ pub struct PeakRatio {
 }
 
 /// The flow channel's meeting with the wall over the steady windows, m.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FlowChannelHeight {
     pub median_m: f64,
     pub min_m: f64,
@@ -46,7 +46,7 @@ pub struct FlowChannelHeight {
 }
 
 /// The comparable figures of one run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct RunFigures {
     /// The part of the discharge the rate and discharge pressures are taken over; `None` for a
     /// run that did not discharge, and for the analytic rung (its curves are steady by
@@ -77,7 +77,8 @@ pub struct RunFigures {
     pub insert_load_filling_n: Option<f64>,
 }
 
-fn kpa(p: Option<f64>) -> Option<f64> {
+/// `p` Pa in kPa rounded to 0.1 Pa (`None` when not finite), as the run files write it.
+pub(super) fn kpa(p: Option<f64>) -> Option<f64> {
     p.filter(|v| v.is_finite()).map(|v| (v * 1e-3 * 1e4).round() / 1e4)
 }
 

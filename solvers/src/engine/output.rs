@@ -10,7 +10,7 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
-use super::figures::RunFigures;
+use super::figures::{self, RunFigures};
 use crate::analytic::AnalyticModel;
 use crate::probes::{steady_start_s, steady_wall_intersection};
 use crate::scene::Scene;
@@ -39,11 +39,17 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Va
         .iter()
         .map(|l| {
             let steady = figures.level(&l.name);
+            // the analytic rung's pressures at a level are evaluated there (its plotted profile
+            // would interpolate across the jump at the transition)
+            let discharge = match snap.rung {
+                Rung::Analytic => steady.and_then(|f| f.p_discharge_mean_kpa),
+                _ => figures::kpa(snap.wall_discharge_avg.as_ref().and_then(|p| p.normal_pressure_at(l.z_m))),
+            };
             json!({
                 "name": l.name,
                 "z_m": l.z_m,
-                "p_fill_kpa": kpa(snap.wall_filling.as_ref().and_then(|p| p.normal_pressure_at(l.z_m))),
-                "p_discharge_kpa": kpa(snap.wall_discharge_avg.as_ref().and_then(|p| p.normal_pressure_at(l.z_m))),
+                "p_fill_kpa": steady.and_then(|f| f.p_fill_kpa),
+                "p_discharge_kpa": discharge,
                 "p_discharge_mean_kpa": steady.and_then(|f| f.p_discharge_mean_kpa),
                 "p_discharge_peak_kpa": steady.and_then(|f| f.p_discharge_peak_kpa),
             })
@@ -52,6 +58,7 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Va
     let mut v = json!({
         "preset": scene.name,
         "solver": snap.rung.name(),
+        "insert": scene.geometry.insert,
         "wall_time_s": snap.wall_time_s,
         "simulated_time_s": snap.time_s,
         "steps": snap.steps,

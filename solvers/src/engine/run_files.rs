@@ -1,22 +1,120 @@
-//! A finished run's folder read back — `summary.json`'s solver, `wall_pressure.csv`'s filling and
-//! discharge profiles, `discharge.csv`'s mass-out curve — so that a front end can draw another
-//! run (siloscope's own, or a LIGGGHTS run brought in by `import liggghts`) beside a live one.
+//! A finished run's folder read back — `summary.json`'s solver, scene, insert and figures,
+//! `wall_pressure.csv`'s filling and discharge profiles, `discharge.csv`'s mass-out curve — so
+//! that a front end, the bench and the sweep can set another run (siloscope's own, or a LIGGGHTS
+//! run brought in by `import liggghts`) beside their own.
 
 use std::path::Path;
 
-use crate::snapshot::{WallProfile, WallSample};
+use serde::Deserialize;
 
-/// The curves of a run folder.
+use super::figures::{FlowChannelHeight, LevelFigures, PeakRatio, RunFigures};
+use crate::scene::Insert;
+use crate::snapshot::{Rung, SteadyWindow, WallProfile, WallSample};
+
+/// What a run folder holds.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RunCurves {
     /// `summary.json`'s `solver` ("fem", "dem", "liggghts", …).
     pub solver: String,
+    /// `summary.json`'s `preset`: the scene's name.
+    pub preset: String,
+    /// The scene's insert (`None`: the silo without one, or a folder that does not say).
+    pub insert: Option<Insert>,
+    /// Whether `summary.json` says which insert the run had (false for a folder written before
+    /// it did).
+    pub insert_recorded: bool,
+    /// The figures `summary.json` reports, as [`RunFigures::of`] computed them for the run.
+    pub figures: RunFigures,
+    /// Fraction of the filled mass discharged, 0–1.
+    pub discharged_fraction: f64,
+    /// What the run cost, s of wall-clock time.
+    pub wall_time_s: Option<f64>,
+    /// The run's warnings (for a LIGGGHTS run: each way its deck differs from siloscope's model).
+    pub warnings: Vec<String>,
     /// The wall at the end of storage.
     pub filling: WallProfile,
     /// The wall averaged over the discharge.
     pub discharge: WallProfile,
     /// (t s after the outlet opened, mass out kg).
     pub mass_out: Vec<(f64, f64)>,
+}
+
+/// The part of `summary.json` that [`RunCurves`] reads; the figures keep the names they have
+/// there (see `engine::summary_json`).
+#[derive(Deserialize)]
+struct SummaryFile {
+    #[serde(default)]
+    solver: Option<String>,
+    /// Empty when absent (the overlay needs only the curves; the sweep and the bench check it).
+    #[serde(default)]
+    preset: String,
+    /// `None` when the key is absent (a folder written before it existed), `Some(None)` for
+    /// `null` (no insert).
+    #[serde(default, deserialize_with = "present")]
+    insert: Option<Option<Insert>>,
+    steady_window: Option<SteadyWindow>,
+    #[serde(default)]
+    discharge_time_s: f64,
+    #[serde(default)]
+    discharged_fraction: f64,
+    discharge_rate_kg_s: Option<f64>,
+    discharge_rate_r_squared: Option<f64>,
+    #[serde(default)]
+    levels: Vec<LevelFigures>,
+    transition_level: Option<String>,
+    peak_discharge_fill_ratio: Option<PeakRatio>,
+    fcb_wall_intersection_m: Option<f64>,
+    fcb_wall_intersection_steady: Option<FlowChannelHeight>,
+    flow_pattern: Option<String>,
+    stagnant_volume_m3: Option<f64>,
+    #[serde(default)]
+    insert_load_n: InsertLoads,
+    wall_time_s: Option<f64>,
+    #[serde(default)]
+    warnings: Vec<String>,
+}
+
+/// A key that is present, even as `null`, reads as `Some` (serde reads `null` as an absent key).
+fn present<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<Option<T>, D::Error> {
+    T::deserialize(d).map(Some)
+}
+
+#[derive(Deserialize, Default)]
+struct InsertLoads {
+    filling: Option<f64>,
+    discharge: Option<f64>,
+}
+
+impl SummaryFile {
+    /// The figures as [`RunFigures::of`] made them: the flow channel's steady range, or where a
+    /// run without windows (or the analytic rung) saw it meet the wall once it discharged.
+    fn figures(&self) -> RunFigures {
+        let analytic = self.solver.as_deref() == Some(Rung::Analytic.name());
+        let once = self
+            .fcb_wall_intersection_m
+            .filter(|_| self.discharged_fraction > 0.0 || analytic)
+            .map(|z| FlowChannelHeight { median_m: z, min_m: z, max_m: z });
+        RunFigures {
+            steady_window: self.steady_window,
+            discharge_time_s: self.discharge_time_s,
+            discharge_rate_kg_s: self.discharge_rate_kg_s,
+            discharge_rate_r_squared: self.discharge_rate_r_squared,
+            levels: self.levels.clone(),
+            transition_level: self.transition_level.clone(),
+            peak_ratio: self.peak_discharge_fill_ratio,
+            flow_channel: self.fcb_wall_intersection_steady.or(once),
+            flow_pattern: match self.flow_pattern.as_deref() {
+                Some("mass") => Some("mass"),
+                Some("funnel") => Some("funnel"),
+                _ => None,
+            },
+            stagnant_volume_m3: self
+                .stagnant_volume_m3
+                .filter(|v| v.is_finite() && self.discharged_fraction > 0.0),
+            insert_load_discharge_n: self.insert_load_n.discharge,
+            insert_load_filling_n: self.insert_load_n.filling,
+        }
+    }
 }
 
 impl RunCurves {
@@ -27,19 +125,37 @@ impl RunCurves {
             let p = dir.join(name);
             std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))
         };
-        let summary: serde_json::Value = serde_json::from_str(&read("summary.json")?)
-            .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
+        RunCurves::parse(dir, &read("summary.json")?, &read("wall_pressure.csv")?, &read("discharge.csv")?)
+    }
+
+    /// The run in the three files' texts; `dir` names them in an error.
+    pub fn parse(
+        dir: &Path,
+        summary: &str,
+        wall_pressure: &str,
+        discharge: &str,
+    ) -> Result<RunCurves, String> {
+        let name = |file: &str| dir.join(file).display().to_string();
+        let summary: SummaryFile =
+            serde_json::from_str(summary).map_err(|e| format!("{}: {e}", name("summary.json")))?;
         let mut curves = RunCurves {
-            solver: summary["solver"].as_str().unwrap_or("run").to_string(),
+            solver: summary.solver.clone().unwrap_or_else(|| "run".into()),
+            preset: summary.preset.clone(),
+            insert: summary.insert.clone().flatten(),
+            figures: summary.figures(),
+            discharged_fraction: summary.discharged_fraction,
+            wall_time_s: summary.wall_time_s,
+            warnings: summary.warnings.clone(),
             ..RunCurves::default()
         };
-        for (i, line) in read("wall_pressure.csv")?.lines().enumerate().skip(1) {
+        curves.insert_recorded = summary.insert.is_some();
+        for (i, line) in wall_pressure.lines().enumerate().skip(1) {
             let f: Vec<&str> = line.split(',').collect();
             let num = |k: usize| f.get(k).and_then(|s| s.parse::<f64>().ok());
             let (Some(z), Some(p), Some(t)) = (num(1), num(2), num(3)) else {
                 return Err(format!(
                     "{}: line {}: not stage,z_m,p_normal_kpa,p_shear_kpa,…",
-                    dir.join("wall_pressure.csv").display(),
+                    name("wall_pressure.csv"),
                     i + 1
                 ));
             };
@@ -50,17 +166,11 @@ impl RunCurves {
                 _ => {}
             }
         }
-        for (i, line) in read("discharge.csv")?.lines().enumerate().skip(1) {
+        for (i, line) in discharge.lines().enumerate().skip(1) {
             let mut it = line.split(',').map(|s| s.parse::<f64>());
             match (it.next(), it.next()) {
                 (Some(Ok(t)), Some(Ok(m))) => curves.mass_out.push((t, m)),
-                _ => {
-                    return Err(format!(
-                        "{}: line {}: not t_s,mass_out_kg",
-                        dir.join("discharge.csv").display(),
-                        i + 1
-                    ));
-                }
+                _ => return Err(format!("{}: line {}: not t_s,mass_out_kg", name("discharge.csv"), i + 1)),
             }
         }
         Ok(curves)
@@ -80,7 +190,7 @@ mod tests {
     use super::*;
     use crate::engine::write_run_outputs;
     use crate::scene::resolve_preset;
-    use crate::snapshot::{Rung, Snapshot};
+    use crate::snapshot::Snapshot;
 
     /// What `write_run_outputs` writes comes back as the same curves (to the files' rounding).
     #[test]
@@ -105,5 +215,61 @@ mod tests {
         std::fs::write(dir.join("discharge.csv"), "t_s,mass_out_kg\n0,x\n").unwrap();
         assert!(RunCurves::read(&dir).unwrap_err().contains("line 2"));
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// A FEM-like discharge of a silo with an insert (10 s at 2 kg/s, the wall at 1.2× then 1.5×
+    /// its filling pressure, the flow channel meeting the wall at 0.9 m in every window) read back
+    /// from its folder gives the figures computed from the run itself: every figure the sweep and
+    /// the bench compare passes through `summary.json` unchanged, and so does the insert.
+    #[test]
+    fn a_written_run_reads_back_as_its_figures_and_insert() {
+        let scene = resolve_preset("corn-hopper-insert").unwrap();
+        let mut snap = Snapshot::empty(Rung::Fem, "corn-hopper-insert");
+        let linear = |k: f64| WallProfile {
+            samples: (0..9)
+                .map(|i| WallSample { z_m: 0.3 * i as f64, p_normal_pa: k * 0.3 * i as f64, p_shear_pa: 0.0 })
+                .collect(),
+        };
+        snap.mass_total_kg = 1000.0;
+        snap.discharged_fraction = 0.02;
+        snap.wall_filling = Some(linear(1000.0));
+        snap.wall_discharge_avg = Some(linear(1300.0));
+        snap.discharge_series = (0..=1000).map(|i| (0.01 * i as f64, 0.02 * i as f64)).collect();
+        for i in 0..1000 {
+            let t = 0.01 * i as f64 + 0.005;
+            snap.wall_history.add(t, &linear(if t < 6.0 { 1200.0 } else { 1500.0 }));
+        }
+        snap.fcb_windows = (1..=10).map(|i| (i as f64, Some(0.9))).collect();
+        snap.flow_channel = vec![[0.0, 0.0], [0.5, 0.9]];
+        let expected = RunFigures::of(&scene, &snap);
+        assert!(expected.discharge_rate_kg_s.is_some() && expected.flow_channel.is_some());
+        let dir = std::env::temp_dir().join(format!("siloscope-run-figures-{}", std::process::id()));
+        write_run_outputs(&dir, &scene, &snap, None).unwrap();
+        let c = RunCurves::read(&dir).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(c.figures, expected);
+        assert_eq!((c.preset.as_str(), c.solver.as_str()), ("corn-hopper-insert", "fem"));
+        assert!(c.insert_recorded);
+        assert_eq!(c.insert, scene.geometry.insert);
+    }
+
+    /// A folder whose `summary.json` has no `insert` key (written before it existed) reads with
+    /// the insert unknown; `"insert": null` is a silo without one.
+    #[test]
+    fn an_absent_insert_key_is_unknown_and_null_is_none() {
+        let files = |insert: &str| {
+            let summary = format!(r#"{{"preset": "classroom", "solver": "dem", {insert} "levels": []}}"#);
+            RunCurves::parse(
+                Path::new("x"),
+                &summary,
+                "stage,z_m,p_normal_kpa,p_shear_kpa\n",
+                "t_s,mass_out_kg\n",
+            )
+        };
+        let old = files("").unwrap();
+        assert!(!old.insert_recorded && old.insert.is_none());
+        let none = files(r#""insert": null,"#).unwrap();
+        assert!(none.insert_recorded && none.insert.is_none());
+        assert!(files(r#""insert": 3,"#).unwrap_err().starts_with("x/summary.json"));
     }
 }

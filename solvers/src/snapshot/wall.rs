@@ -1,7 +1,7 @@
 //! The wall's loads in a snapshot: one profile along the wall, and its history through a discharge
 //! binned in time, from which the steady window's mean and peak are read.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Width of the windows whose mean wall pressure gives a level's peak discharge pressure, s of
 /// simulated time (the flow channel's velocity window; the source papers of docs/theory.md §5
@@ -15,7 +15,7 @@ const FIRST_BIN_S: f64 = 0.25;
 const MAX_BINS: usize = 256;
 
 /// The part of a discharge that the steady figures are taken over, s after the outlet opened.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SteadyWindow {
     pub start_s: f64,
     pub end_s: f64,

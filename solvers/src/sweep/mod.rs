@@ -7,6 +7,7 @@
 //! its row with the reason; a cancelled sweep keeps the rows that finished and marks the rest.
 
 mod output;
+mod reference;
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -16,9 +17,10 @@ use std::time::{Duration, Instant};
 use serde::Serialize;
 
 pub use output::{sweep_csv, sweep_json, write_sweep_outputs};
+pub use reference::{ReferenceRow, reference_row};
 
 use crate::engine::{RunFigures, clear_run_outputs, make_solver, write_run_outputs};
-use crate::scene::{Scene, SceneError, validate_scene};
+use crate::scene::{Insert, Scene, SceneError, validate_scene};
 use crate::snapshot::{EndReason, Rung};
 use crate::solver::RunOptions;
 
@@ -68,6 +70,15 @@ impl Parameter {
         [Parameter::InsertHeight, Parameter::InsertDiameter, Parameter::InsertAngle]
             .into_iter()
             .find(|p| p.name() == name || p.column() == name)
+    }
+
+    /// The insert's value of this parameter (m, or degrees for the angle).
+    pub fn value_of(self, insert: &Insert) -> f64 {
+        match self {
+            Parameter::InsertHeight => insert.height_m,
+            Parameter::InsertDiameter => insert.diameter_m,
+            Parameter::InsertAngle => insert.top_angle_deg,
+        }
     }
 
     fn apply(self, scene: &mut Scene, value: f64) {
@@ -255,6 +266,8 @@ pub struct SweepReport {
     pub wall_time_s: f64,
     /// The cases in order.
     pub rows: Vec<CaseRow>,
+    /// Other runs of the scene set beside the cases (`--reference`), in the order given.
+    pub references: Vec<ReferenceRow>,
 }
 
 impl SweepReport {
@@ -395,6 +408,7 @@ pub fn run_sweep(
         finished: !rows.iter().any(|r| matches!(r.status, CaseStatus::Interrupted | CaseStatus::NotRun)),
         wall_time_s: start.elapsed().as_secs_f64(),
         rows,
+        references: Vec::new(),
     })
 }
 

@@ -1,5 +1,7 @@
-//! `sweep.csv` and `sweep.json`: one row per case, the same columns for every rung (empty where a
-//! rung has no such figure). Written under temporary names and renamed, `sweep.json` last.
+//! `sweep.csv` and `sweep.json`: one row per case, then one per reference run (`R1`, `R2`, … with
+//! status `reference`), the same columns for every rung (empty where a rung has no such figure)
+//! and a `source` column naming who computed the row. Written under temporary names and renamed,
+//! `sweep.json` last.
 
 use std::path::Path;
 
@@ -30,7 +32,7 @@ const HEAD: [&str; 16] = [
 ];
 
 /// The columns after the per-level ones.
-const TAIL: [&str; 7] = [
+const TAIL: [&str; 8] = [
     "peak_ratio",
     "peak_ratio_z_m",
     "insert_load_filling_n",
@@ -38,6 +40,7 @@ const TAIL: [&str; 7] = [
     "end_reason",
     "reason",
     "warnings",
+    "source",
 ];
 
 fn num(x: Option<f64>) -> String {
@@ -60,9 +63,18 @@ pub fn sweep_header(report: &SweepReport, scene: &Scene) -> Vec<String> {
     h
 }
 
-fn record(report: &SweepReport, scene: &Scene, row: &CaseRow) -> Vec<String> {
+/// A row of `sweep.csv`: `id` its first column, `status` its second, `source` the solver that
+/// computed it.
+fn record(
+    report: &SweepReport,
+    scene: &Scene,
+    row: &CaseRow,
+    id: String,
+    status: &str,
+    source: &str,
+) -> Vec<String> {
     let f = row.figures.as_ref();
-    let mut r = vec![(row.case.index + 1).to_string(), row.status.name().to_string()];
+    let mut r = vec![id, status.to_string()];
     for v in &report.vary {
         let x = row.case.values.iter().find(|(p, _)| *p == v.parameter).map(|p| p.1);
         r.push(num(x));
@@ -100,6 +112,7 @@ fn record(report: &SweepReport, scene: &Scene, row: &CaseRow) -> Vec<String> {
         row.end_reason.unwrap_or_default().to_string(),
         row.reason.clone().unwrap_or_default(),
         row.warnings.join(" | "),
+        source.to_string(),
         row.folder.as_ref().map_or(String::new(), |p| p.display().to_string()),
     ]);
     r
@@ -110,7 +123,14 @@ pub fn sweep_csv(report: &SweepReport, scene: &Scene) -> Result<String, String> 
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(sweep_header(report, scene)).map_err(|e| e.to_string())?;
     for row in &report.rows {
-        w.write_record(record(report, scene, row)).map_err(|e| e.to_string())?;
+        let id = (row.case.index + 1).to_string();
+        w.write_record(record(report, scene, row, id, row.status.name(), report.rung.name()))
+            .map_err(|e| e.to_string())?;
+    }
+    for r in &report.references {
+        let id = format!("R{}", r.row.case.index + 1);
+        w.write_record(record(report, scene, &r.row, id, "reference", &r.solver))
+            .map_err(|e| e.to_string())?;
     }
     let bytes = w.into_inner().map_err(|e| e.to_string())?;
     String::from_utf8(bytes).map_err(|e| e.to_string())

@@ -81,7 +81,7 @@ impl GuiApp {
             ui.separator();
             match self.tab {
                 Tab::Live => plots::live(ui, &self.model),
-                Tab::WhatIf => self.whatif.ui(ui, &self.model.scene),
+                Tab::WhatIf => self.whatif.ui(ui, &self.model.scene, self.model.reference.as_ref()),
             }
         });
         egui::CentralPanel::default().show(ui, |ui| self.silo.ui(ui, &mut self.model));

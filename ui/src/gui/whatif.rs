@@ -8,13 +8,14 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 
 use crossbeam_channel::{Receiver, unbounded};
-use egui_plot::{HLine, Line, Plot, PlotPoints, Points};
+use egui_plot::{HLine, Line, LineStyle, MarkerShape, Plot, PlotPoints, Points};
+use siloscope_solvers::engine::RunCurves;
 use siloscope_solvers::scene::{Resolution, Scene};
 use siloscope_solvers::snapshot::Rung;
 use siloscope_solvers::solver::RunOptions;
 use siloscope_solvers::sweep::{
-    CaseRow, CaseStatus, DISCHARGE_RATE, FLOW_CHANNEL_HEIGHT, Figure, Parameter, STAGNANT_VOLUME, SweepSpec,
-    TRANSITION_PRESSURE, Vary, run_sweep,
+    CaseRow, CaseStatus, DISCHARGE_RATE, FLOW_CHANNEL_HEIGHT, Figure, Parameter, ReferenceRow,
+    STAGNANT_VOLUME, SweepSpec, TRANSITION_PRESSURE, Vary, run_sweep,
 };
 
 use super::theme;
@@ -135,7 +136,7 @@ impl WhatIf {
     }
 
     /// The settings, the run / cancel button and the four plots.
-    pub fn ui(&mut self, ui: &mut egui::Ui, scene: &Scene) {
+    pub fn ui(&mut self, ui: &mut egui::Ui, scene: &Scene, reference: Option<&RunCurves>) {
         let running = self.running();
         ui.add_enabled_ui(!running, |ui| {
             egui::Grid::new("whatif settings").num_columns(2).show(ui, |ui| {
@@ -182,7 +183,15 @@ impl WhatIf {
                 format!("case {}: {}", r.case.index + 1, r.reason.clone().unwrap_or_default()),
             );
         }
-        ui.small("green: with the insert, by height; grey line: the silo without it");
+        let other = reference.and_then(|r| self.reference_row(r, scene));
+        ui.small(match &other {
+            Some(r) => format!(
+                "green: with the insert, by height; grey line: the silo without it; {}: {}",
+                r.label,
+                if r.row.case.insert { "the triangle" } else { "the dashed line" }
+            ),
+            None => "green: with the insert, by height; grey line: the silo without it".to_string(),
+        });
         // four plots, each under its title line
         let h = ((ui.available_height() - 4.0 * 24.0) / 4.0).max(70.0);
         for panel in PANELS {
@@ -200,8 +209,33 @@ impl WhatIf {
                 }
                 plot.line(Line::new("with the insert", PlotPoints::from(pts.clone())).color(theme::SIM_AVG));
                 plot.points(Points::new("cases", PlotPoints::from(pts)).radius(4.0).color(theme::SIM_AVG));
+                if let Some(r) = &other
+                    && let Some(y) = (panel.value)(&r.row)
+                {
+                    match r.row.case.values.first() {
+                        Some(&(_, x)) => plot.points(
+                            Points::new(r.label.as_str(), vec![[x, y]])
+                                .shape(MarkerShape::Up)
+                                .radius(6.0)
+                                .color(theme::REFERENCE),
+                        ),
+                        None => plot.hline(
+                            HLine::new(format!("{} without the insert", r.label), y)
+                                .style(LineStyle::dashed_loose())
+                                .color(theme::REFERENCE),
+                        ),
+                    }
+                }
             });
         }
+    }
+
+    /// The reference run (`--reference`) as a row of this sweep, when it is a run of `scene` that
+    /// says its insert.
+    pub fn reference_row(&self, run: &RunCurves, scene: &Scene) -> Option<ReferenceRow> {
+        let height =
+            Vary { parameter: Parameter::InsertHeight, from: self.from_m, to: self.to_m, count: self.count };
+        (run.preset == scene.name && run.insert_recorded).then(|| ReferenceRow::of(run, 0, &[height], None))
     }
 
     /// (insert height, figure) of the finished cases with an insert, by height.

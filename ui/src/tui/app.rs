@@ -4,6 +4,7 @@
 //! analytic curves at once, and sends the same move to the engine, which restarts the simulation in
 //! the background. What the engine last sent is in `update`.
 
+use std::path::PathBuf;
 use std::time::Duration;
 
 use ratatui::crossterm::event::{
@@ -57,6 +58,9 @@ pub struct App {
     /// Another run's curves drawn beside the live run (`--reference DIR`: a run folder, e.g. a
     /// LIGGGHTS run brought in by `import liggghts`).
     pub reference: Option<RunCurves>,
+    /// The folder the reference was read from; `o` reads it again (e.g. once a LIGGGHTS run has
+    /// been imported anew).
+    pub reference_dir: Option<PathBuf>,
     pub overlay: Overlay,
     /// A line for the status bar from the UI itself (e.g. why a key did nothing).
     pub note: Option<String>,
@@ -91,6 +95,7 @@ impl App {
             update: None,
             pace: Pace::default(),
             reference: None,
+            reference_dir: None,
             overlay: Overlay::None,
             note: None,
             size: (80, 24),
@@ -355,6 +360,7 @@ fn handle_key(app: &mut App, k: KeyEvent) -> Action {
         }
         KeyCode::Char(' ') => app.toggle_pause(),
         KeyCode::Char('R') | KeyCode::F(5) => app.restart(),
+        KeyCode::Char('o') => app.reload_reference(),
         _ => return Action::None,
     }
     Action::Redraw
@@ -409,6 +415,27 @@ fn handle_mouse(app: &mut App, m: MouseEvent) -> Action {
 }
 
 impl App {
+    /// Reads the reference folder again: the new curves replace the old, and the status line
+    /// says so; a folder that cannot be read keeps the old curves and the status line says why.
+    pub fn reload_reference(&mut self) {
+        let Some(dir) = &self.reference_dir else {
+            self.note = Some("no reference folder to read again (start with --reference DIR)".into());
+            return;
+        };
+        match RunCurves::read(dir) {
+            Ok(run) => {
+                self.note = Some(format!(
+                    "read the reference {} again ({}, {} mass-out points)",
+                    dir.display(),
+                    run.label(),
+                    run.mass_out.len()
+                ));
+                self.reference = Some(run);
+            }
+            Err(e) => self.note = Some(format!("reference not read again, the old one stays: {e}")),
+        }
+    }
+
     /// Range of the height slider, m.
     pub fn height_range(&self) -> (f64, f64) {
         match &self.scene.geometry.insert {

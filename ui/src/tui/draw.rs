@@ -62,6 +62,7 @@ const KEYS: &[(&str, &str)] = &[
     ("p", "preset picker (↑ ↓ Enter)"),
     ("Space", "pause / resume"),
     ("R  F5", "restart the run"),
+    ("o", "read the --reference folder again"),
     ("mouse", "drag the sliders; wheel over the silo moves the insert"),
     ("?", "this help (any key closes it)"),
     ("q Esc ^C", "quit"),

@@ -24,6 +24,8 @@ pub struct TerminalOptions {
     pub rung: Rung,
     /// Another run's curves to draw beside the live one.
     pub reference: Option<siloscope_solvers::engine::RunCurves>,
+    /// The folder it was read from (the `o` key reads it again).
+    pub reference_dir: Option<std::path::PathBuf>,
 }
 
 /// Time between two frames.
@@ -95,6 +97,7 @@ pub fn run_terminal(opts: &TerminalOptions) -> Result<(), TerminalError> {
     let mut terminal = setup().map_err(TerminalError::Setup)?;
     let mut app = App::new(scene, opts.rung);
     app.reference = opts.reference.clone();
+    app.reference_dir = opts.reference_dir.clone();
     let result = event_loop(&mut terminal, &mut app);
     app.shutdown();
     result.map_err(TerminalError::Io)

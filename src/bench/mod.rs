@@ -2,7 +2,9 @@
 //! a table on stdout, `bench.csv` and a log–log plot `bench.svg` / `bench.png` (wall time against
 //! error), with the machine they ran on.
 
-use std::path::Path;
+mod reference;
+
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use plotters::prelude::*;
@@ -11,11 +13,14 @@ use siloscope_solvers::engine::{RunFigures, make_solver};
 use siloscope_solvers::probes::steady_rate;
 use siloscope_solvers::scene::{Resolution, Scene, resolve_preset};
 use siloscope_solvers::snapshot::{Rung, Snapshot};
+
+use reference::Reference;
 use siloscope_solvers::solver::RunOptions;
 
 /// One benchmark case: a rung on a scene at a resolution, run to a discharged fraction.
+#[derive(Clone)]
 struct Case {
-    preset: &'static str,
+    preset: String,
     rung: Rung,
     resolution: Resolution,
     until: f64,
@@ -32,9 +37,9 @@ struct Case {
 }
 
 impl Case {
-    fn new(preset: &'static str, rung: Rung, resolution: Resolution, until: f64) -> Case {
+    fn new(preset: &str, rung: Rung, resolution: Resolution, until: f64) -> Case {
         Case {
-            preset,
+            preset: preset.to_string(),
             rung,
             resolution,
             until,
@@ -47,13 +52,14 @@ impl Case {
 }
 
 /// What a case cost and how far it was from its reference.
+#[derive(Clone)]
 struct Row {
     label: String,
     wall_s: f64,
     steps: u64,
     work_per_s: Option<f64>,
     error: Option<f64>,
-    reference: &'static str,
+    reference: String,
     note: String,
 }
 
@@ -108,8 +114,8 @@ fn filling_error(scene: &Scene, snap: &Snapshot) -> Option<f64> {
         .reduce(f64::max)
 }
 
-fn run_case(c: &Case) -> Result<Vec<Row>, String> {
-    let mut scene = resolve_preset(c.preset).map_err(|e| e.to_string())?;
+fn run_case(c: &Case, references: &[Reference]) -> Result<Vec<Row>, String> {
+    let mut scene = resolve_preset(&c.preset).map_err(|e| e.to_string())?;
     scene.numerics.resolution = c.resolution;
     if let Some((wedge, cg)) = c.wedge_cg {
         scene.numerics.sector_angle_deg = Some(wedge);
@@ -149,7 +155,7 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
             (
                 fem.map(|m| m.element_steps_per_s),
                 err,
-                BEVERLOO,
+                BEVERLOO.into(),
                 format!(
                     "{}, {rate:.3} kg/s vs {beverloo:.3}; filling {:.1} % off Janssen",
                     mesh_note(),
@@ -160,7 +166,7 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
         Rung::Fem => (
             fem.map(|m| m.element_steps_per_s),
             filling_error(&scene, &snap),
-            "Janssen (filling, 25–75 % of the fill height)",
+            "Janssen (filling, 25–75 % of the fill height)".into(),
             mesh_note(),
         ),
         Rung::Dem => {
@@ -168,14 +174,14 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
             (
                 dem.map(|m| m.particle_steps_per_s),
                 err,
-                BEVERLOO,
+                BEVERLOO.into(),
                 format!(
                     "{} particles, {rate:.3} kg/s vs {beverloo:.3}",
                     dem.map_or(f64::NAN, |m| m.model.particles as f64)
                 ),
             )
         }
-        Rung::Analytic => (None, None, "—", String::new()),
+        Rung::Analytic => (None, None, "—".into(), String::new()),
     };
     let mut rows =
         vec![Row { label: label.clone(), wall_s, steps: snap.steps, work_per_s, error, reference, note }];
@@ -200,7 +206,7 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
             steps: snap.steps,
             work_per_s,
             error,
-            reference: "the same scene on the medium mesh (steady discharge pressure at the levels)",
+            reference: "the same scene on the medium mesh (steady discharge pressure at the levels)".into(),
             note: format!(
                 "medium run {fine_wall:.1} s wall; flow channel at the wall {} vs {}",
                 fcb(&a),
@@ -217,25 +223,26 @@ fn run_case(c: &Case) -> Result<Vec<Row>, String> {
             steps: snap.steps,
             work_per_s,
             error: fcb.map(|f| (f.median_m / 0.7 - 1.0).abs()),
-            reference: "Wang, Lu & Ooi 2015: flow channel meets the wall at 0.7 m",
+            reference: "Wang, Lu & Ooi 2015: flow channel meets the wall at 0.7 m".into(),
             note: fcb.map_or("no steady window met the wall".into(), |f| {
                 format!("steady median {:.2} m ({:.2}–{:.2})", f.median_m, f.min_m, f.max_m)
             }),
         });
     }
-    // the same scene run by LIGGGHTS (tools/liggghts): the rate against its recorded curve
-    if c.rung == Rung::Dem && c.preset == "spheres-200-30" {
-        let fit = steady_rate(&snap.discharge_series, snap.mass_total_kg, 0.2, 0.8).map(|f| f.rate_kg_s);
-        let reference_rate = liggghts_spheres_rate()?;
-        rows.push(Row {
-            label: format!("{label} vs LIGGGHTS"),
+    // the same scene run by another code (a LIGGGHTS run kept in the repository, `--reference`)
+    if c.rung != Rung::Analytic {
+        let own = Row {
+            label,
             wall_s,
             steps: snap.steps,
             work_per_s,
-            error: fit.map(|r| (r / reference_rate - 1.0).abs()),
-            reference: "LIGGGHTS 3.8.0, same scene (tools/liggghts/results)",
-            note: format!("{:.4} kg/s vs {reference_rate:.4}", fit.unwrap_or(f64::NAN)),
-        });
+            error: None,
+            reference: String::new(),
+            note: String::new(),
+        };
+        for r in references.iter().filter(|r| r.run.preset == c.preset) {
+            rows.extend(r.rows(&own, &scene, &snap));
+        }
     }
     Ok(rows)
 }
@@ -266,7 +273,7 @@ fn stiffness_rows(c: &Case, mut scene: Scene) -> Result<Vec<Row>, String> {
     let b = RunFigures::of(&scene, &stiff);
     let rate = |f: &RunFigures| f.discharge_rate_kg_s.map_or("—".to_string(), |r| format!("{r:.3}"));
     let fcb = |f: &RunFigures| f.flow_channel.map_or("none".to_string(), |c| format!("{:.2} m", c.median_m));
-    let base = label_of(&Case { stiffness: &[], ..*c });
+    let base = label_of(&Case { stiffness: &[], ..c.clone() });
     let mut rows = Vec::new();
     for &s in c.stiffness {
         scene.numerics.fem_stiffness_scale = Some(s);
@@ -278,7 +285,7 @@ fn stiffness_rows(c: &Case, mut scene: Scene) -> Result<Vec<Row>, String> {
             steps: soft.steps,
             work_per_s: soft.metrics.fem().map(|m| m.element_steps_per_s),
             error: level_difference(&a, &b),
-            reference: "the same scene at E × 1 (filling and steady discharge pressure at the levels)",
+            reference: "the same scene at E × 1 (filling and steady discharge pressure at the levels)".into(),
             note: format!(
                 "{:.2}× faster ({stiff_wall:.1} s at E × 1); rate {} vs {} kg/s; flow channel at the wall {} vs {}",
                 stiff_wall / wall_s.max(1e-9),
@@ -314,32 +321,6 @@ fn simulate(
     Ok((solver.snapshot(), start.elapsed().as_secs_f64()))
 }
 
-/// The mass-out curve LIGGGHTS recorded for `spheres-200-30` and the mass it started with, as
-/// kept in `tools/liggghts/results` with the deck that produced it.
-const LIGGGHTS_SPHERES_CURVE: &str =
-    include_str!("../tools/liggghts/results/liggghts-spheres-200-30-discharge.csv");
-const LIGGGHTS_SPHERES_SUMMARY: &str = include_str!("../tools/liggghts/results/liggghts-spheres-200-30.txt");
-
-/// LIGGGHTS' steady rate on `spheres-200-30`, kg/s: the same least-squares fit between 20 % and
-/// 80 % discharged as siloscope's, on its recorded curve.
-fn liggghts_spheres_rate() -> Result<f64, String> {
-    let total: f64 = LIGGGHTS_SPHERES_SUMMARY
-        .split("mass ")
-        .nth(1)
-        .and_then(|t| t.split_whitespace().next())
-        .and_then(|t| t.parse().ok())
-        .ok_or("the LIGGGHTS summary has no total mass")?;
-    let mut reader = csv::Reader::from_reader(LIGGGHTS_SPHERES_CURVE.as_bytes());
-    let series: Vec<(f64, f64)> = reader
-        .records()
-        .filter_map(Result::ok)
-        .filter_map(|r| Some((r.get(0)?.parse().ok()?, r.get(1)?.parse().ok()?)))
-        .collect();
-    steady_rate(&series, total, 0.2, 0.8)
-        .map(|f| f.rate_kg_s)
-        .ok_or_else(|| "the LIGGGHTS curve has no steady part".into())
-}
-
 /// The analytic rung: two worked examples computed by hand (to three significant figures: a
 /// rounding error up to 0.25 % is the reference's own), and evaluations of the whole wall profile
 /// per second on each preset.
@@ -359,7 +340,7 @@ fn analytic_rows() -> Vec<Row> {
         steps: 1,
         work_per_s: None,
         error: Some((p_hf / 19.9 - 1.0).abs()),
-        reference: "hand calculation, 3 significant figures",
+        reference: "hand calculation, 3 significant figures".into(),
         note: format!("p_hf {p_hf:.3} kPa vs 19.9"),
     });
     // B1: Beverloo, ρ_b 1600 kg/m³, D_0 0.10 m, d 2 mm, C 0.58, k 1.5 → 8.52 kg/s
@@ -370,7 +351,7 @@ fn analytic_rows() -> Vec<Row> {
         steps: 1,
         work_per_s: None,
         error: Some((w / 8.52 - 1.0).abs()),
-        reference: "hand calculation, 3 significant figures",
+        reference: "hand calculation, 3 significant figures".into(),
         note: format!("{w:.3} kg/s vs 8.52"),
     });
     for name in ["edinburgh-flat", "leon-wheat"] {
@@ -393,7 +374,7 @@ fn analytic_rows() -> Vec<Row> {
             steps: 1,
             work_per_s: Some(n as f64 * heights.len() as f64 / wall),
             error: None,
-            reference: "is the reference",
+            reference: "is the reference".into(),
             note: "points per second in the work column".into(),
         });
     }
@@ -485,15 +466,45 @@ fn bench_csv(rows: &[Row], machine: &str) -> Result<String, String> {
     String::from_utf8(w.into_inner().map_err(|e| e.to_string())?).map_err(|e| e.to_string())
 }
 
+/// What a bench runs: its cases and the references from other codes.
+pub struct Plan {
+    references: Vec<Reference>,
+    cases: Vec<Case>,
+}
+
+/// The bench's references from other codes — the LIGGGHTS run kept in the repository, then each
+/// `--reference` folder — and the cases to run: `cases(quick)` plus, for a reference of a preset
+/// that none of them runs, a DEM case of its preset with its particle model (wedge, coarse
+/// graining), run to 80 % discharged. A folder that cannot be read is a one-line error naming
+/// `--reference`.
+pub fn plan(quick: bool, folders: &[PathBuf]) -> Result<Plan, String> {
+    let mut refs = vec![Reference::built_in()?];
+    for dir in folders {
+        refs.push(Reference::read(dir)?);
+    }
+    let mut cases = cases(quick);
+    for r in &refs[1..] {
+        if cases.iter().any(|c| c.preset == r.run.preset) {
+            continue;
+        }
+        let scene = resolve_preset(&r.run.preset)
+            .map_err(|e| format!("--reference {}: its preset: {e}", r.source))?;
+        let case = Case::new(&r.run.preset, Rung::Dem, scene.numerics.resolution, 0.8);
+        cases.push(Case { wedge_cg: r.model, ..case });
+    }
+    Ok(Plan { references: refs, cases })
+}
+
 /// Runs the benchmark and writes `bench.csv`, `bench.svg` and `bench.png` into `out`; an error
 /// when a case failed (its row is left out, the others are written), or when Ctrl-C stopped it.
-pub fn bench(quick: bool, only: Option<&str>, out: &Path) -> Result<(), String> {
+pub fn bench(plan: Plan, only: Option<&str>, out: &Path) -> Result<(), String> {
+    let Plan { references, cases } = plan;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let machine = machine();
     println!("machine: {machine}");
     let mut rows = analytic_rows();
     let mut failed = Vec::new();
-    for c in cases(quick) {
+    for c in cases {
         if only.is_some_and(|o| !label_of(&c).contains(o)) {
             continue;
         }
@@ -501,7 +512,7 @@ pub fn bench(quick: bool, only: Option<&str>, out: &Path) -> Result<(), String> 
             failed.push(format!("{} {}: not run (interrupted)", c.rung.name(), c.preset));
             continue;
         }
-        match run_case(&c) {
+        match run_case(&c, &references) {
             Ok(r) => rows.extend(r),
             Err(e) => {
                 eprintln!("failed: {} {}: {e}", c.rung.name(), c.preset);
@@ -537,12 +548,26 @@ pub fn bench(quick: bool, only: Option<&str>, out: &Path) -> Result<(), String> 
 mod tests {
     use super::*;
 
-    /// The LIGGGHTS reference kept in the repository: our fit of its recorded mass-out curve gives
-    /// the rate its own analysis script printed (1.1879 kg/s, 20–80 % discharged).
+    /// The LIGGGHTS run kept in the repository reads as a run of spheres-200-30 with the figures
+    /// its mass-out curve gives: the steady window and slope fitted anew from its discharge.csv
+    /// (kg to 6 decimals) by the library's own definitions give the rate its summary.json
+    /// reports to 0.01 %; it has the scene's three levels, each with a filling and a steady
+    /// discharge pressure, and the particle model of the export (the full circle, grain × 1).
     #[test]
-    fn the_liggghts_reference_rate_is_the_one_its_log_reports() {
-        let rate = liggghts_spheres_rate().unwrap();
-        assert!((rate - 1.1879).abs() < 5e-4, "{rate}");
+    fn the_liggghts_run_in_the_repository_reads_as_its_own_curve() {
+        use siloscope_solvers::probes::{rate_over, steady_window};
+        let r = Reference::built_in().unwrap();
+        assert_eq!((r.run.preset.as_str(), r.run.label()), ("spheres-200-30", "LIGGGHTS"));
+        let total = r.run.mass_out.last().unwrap().1 / r.run.discharged_fraction;
+        let window = steady_window(&r.run.mass_out, total).unwrap();
+        let refit = rate_over(&r.run.mass_out, window).unwrap().rate_kg_s;
+        let reported = r.run.figures.discharge_rate_kg_s.unwrap();
+        assert!((refit / reported - 1.0).abs() < 1e-4, "{refit} against {reported}");
+        assert_eq!(r.run.figures.levels.len(), 3);
+        assert!(
+            r.run.figures.levels.iter().all(|l| l.p_fill_kpa.is_some() && l.p_discharge_mean_kpa.is_some())
+        );
+        assert_eq!(r.model, Some((360.0, 1.0)));
     }
 
     /// A note or reference with commas and quotes stays one field: every row of `bench.csv` has the
@@ -555,7 +580,7 @@ mod tests {
             steps: 10,
             work_per_s: None,
             error: Some(0.034),
-            reference: "Beverloo (C 0.58, k 1.5, Rose–Tanaka)",
+            reference: "Beverloo (C 0.58, k 1.5, Rose–Tanaka)".into(),
             note: "690 elements, \"subcycled\", 0.71 kg/s vs 0.80".into(),
         }];
         let text = bench_csv(&rows, "some CPU, 2 cores").unwrap();
