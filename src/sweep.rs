@@ -102,7 +102,7 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
     for (i, dir) in args.references.iter().enumerate() {
         match reference_row(dir, i, &scene.name, &spec.vary) {
             Ok(r) => references.push(r),
-            Err(e) => return fail(e),
+            Err(e) => return fail(format!("--reference {e}")),
         }
     }
     if let Err(e) = std::fs::create_dir_all(&args.out) {

@@ -36,15 +36,16 @@ const BUILT_IN_DISCHARGE: &str =
 impl Reference {
     /// The LIGGGHTS run of `spheres-200-30` kept in the repository.
     pub fn built_in() -> Result<Reference, String> {
-        let run = RunCurves::parse(Path::new(BUILT_IN), BUILT_IN_SUMMARY, BUILT_IN_WALL, BUILT_IN_DISCHARGE)?;
+        let run = RunCurves::parse(Path::new(BUILT_IN), BUILT_IN_SUMMARY, BUILT_IN_WALL, BUILT_IN_DISCHARGE)
+            .map_err(|e| e.to_string())?;
         Reference::of(run, BUILT_IN_SUMMARY, format!("{BUILT_IN} (in the repository)"))
     }
 
     /// The run folder `dir` (`--reference DIR`); a one-line error names the option and the file.
     pub fn read(dir: &Path) -> Result<Reference, String> {
-        let bad = |e: String| format!("--reference {e}");
-        let run = RunCurves::read(dir).map_err(bad)?;
-        let summary = std::fs::read_to_string(dir.join("summary.json")).map_err(|e| bad(e.to_string()))?;
+        let run = RunCurves::read(dir).map_err(|e| format!("--reference {e}"))?;
+        let summary = std::fs::read_to_string(dir.join("summary.json"))
+            .map_err(|e| format!("--reference {}: {e}", dir.join("summary.json").display()))?;
         Reference::of(run, &summary, dir.display().to_string())
     }
 

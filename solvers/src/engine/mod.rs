@@ -18,7 +18,7 @@ pub use output::{
     RUN_OUTPUT_FILES, clear_run_outputs, discharge_csv, summary_json, tracers_csv, wall_pressure_csv,
     write_atomically, write_run_outputs,
 };
-pub use run_files::RunCurves;
+pub use run_files::{RunCurves, RunFileError};
 
 #[cfg(test)]
 mod engine_tests;

@@ -3,13 +3,27 @@
 //! that a front end, the bench and the sweep can set another run (siloscope's own, or a LIGGGHTS
 //! run brought in by `import liggghts`) beside their own.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
 use super::figures::{FlowChannelHeight, LevelFigures, PeakRatio, RunFigures};
 use crate::scene::Insert;
 use crate::snapshot::{Rung, SteadyWindow, WallProfile, WallSample};
+
+/// Why a run folder cannot be read; each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum RunFileError {
+    /// The file is missing or unreadable.
+    #[error("{}: {source}", path.display())]
+    Read { path: PathBuf, source: std::io::Error },
+    /// `summary.json` is not JSON, or a field has the wrong type.
+    #[error("{}: {message}", path.display())]
+    Summary { path: PathBuf, message: String },
+    /// A CSV line without the columns it needs (`line` from 1, the header being line 1).
+    #[error("{}: line {line}: not {expected}", path.display())]
+    Line { path: PathBuf, line: usize, expected: &'static str },
+}
 
 /// What a run folder holds.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -120,10 +134,10 @@ impl SummaryFile {
 impl RunCurves {
     /// Reads a folder that `write_run_outputs` (or `import liggghts`) wrote; a one-line error names
     /// the file and the line that cannot be read.
-    pub fn read(dir: &Path) -> Result<RunCurves, String> {
+    pub fn read(dir: &Path) -> Result<RunCurves, RunFileError> {
         let read = |name: &str| {
-            let p = dir.join(name);
-            std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))
+            let path = dir.join(name);
+            std::fs::read_to_string(&path).map_err(|source| RunFileError::Read { path, source })
         };
         RunCurves::parse(dir, &read("summary.json")?, &read("wall_pressure.csv")?, &read("discharge.csv")?)
     }
@@ -134,30 +148,30 @@ impl RunCurves {
         summary: &str,
         wall_pressure: &str,
         discharge: &str,
-    ) -> Result<RunCurves, String> {
-        let name = |file: &str| dir.join(file).display().to_string();
-        let summary: SummaryFile =
-            serde_json::from_str(summary).map_err(|e| format!("{}: {e}", name("summary.json")))?;
+    ) -> Result<RunCurves, RunFileError> {
+        let summary: SummaryFile = serde_json::from_str(summary)
+            .map_err(|e| RunFileError::Summary { path: dir.join("summary.json"), message: e.to_string() })?;
         let mut curves = RunCurves {
             solver: summary.solver.clone().unwrap_or_else(|| "run".into()),
             preset: summary.preset.clone(),
             insert: summary.insert.clone().flatten(),
+            insert_recorded: summary.insert.is_some(),
             figures: summary.figures(),
             discharged_fraction: summary.discharged_fraction,
             wall_time_s: summary.wall_time_s,
             warnings: summary.warnings.clone(),
             ..RunCurves::default()
         };
-        curves.insert_recorded = summary.insert.is_some();
+        let bad_line = |file: &str, i: usize, expected| RunFileError::Line {
+            path: dir.join(file),
+            line: i + 1,
+            expected,
+        };
         for (i, line) in wall_pressure.lines().enumerate().skip(1) {
             let f: Vec<&str> = line.split(',').collect();
             let num = |k: usize| f.get(k).and_then(|s| s.parse::<f64>().ok());
             let (Some(z), Some(p), Some(t)) = (num(1), num(2), num(3)) else {
-                return Err(format!(
-                    "{}: line {}: not stage,z_m,p_normal_kpa,p_shear_kpa,…",
-                    name("wall_pressure.csv"),
-                    i + 1
-                ));
+                return Err(bad_line("wall_pressure.csv", i, "stage,z_m,p_normal_kpa,p_shear_kpa,…"));
             };
             let sample = WallSample { z_m: z, p_normal_pa: 1e3 * p, p_shear_pa: 1e3 * t };
             match f[0] {
@@ -170,7 +184,7 @@ impl RunCurves {
             let mut it = line.split(',').map(|s| s.parse::<f64>());
             match (it.next(), it.next()) {
                 (Some(Ok(t)), Some(Ok(m))) => curves.mass_out.push((t, m)),
-                _ => return Err(format!("{}: line {}: not t_s,mass_out_kg", name("discharge.csv"), i + 1)),
+                _ => return Err(bad_line("discharge.csv", i, "t_s,mass_out_kg")),
             }
         }
         Ok(curves)
@@ -213,7 +227,7 @@ mod tests {
         assert!((c.discharge.samples[2].p_normal_pa - 4500.0).abs() < 0.1);
         assert_eq!(c.mass_out, snap.discharge_series);
         std::fs::write(dir.join("discharge.csv"), "t_s,mass_out_kg\n0,x\n").unwrap();
-        assert!(RunCurves::read(&dir).unwrap_err().contains("line 2"));
+        assert!(RunCurves::read(&dir).unwrap_err().to_string().contains("line 2"));
         let _ = std::fs::remove_dir_all(&dir);
     }
 
@@ -270,6 +284,6 @@ mod tests {
         assert!(!old.insert_recorded && old.insert.is_none());
         let none = files(r#""insert": null,"#).unwrap();
         assert!(none.insert_recorded && none.insert.is_none());
-        assert!(files(r#""insert": 3,"#).unwrap_err().starts_with("x/summary.json"));
+        assert!(matches!(files(r#""insert": 3,"#), Err(RunFileError::Summary { .. })));
     }
 }

@@ -16,8 +16,8 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
-pub use output::{sweep_csv, sweep_json, write_sweep_outputs};
-pub use reference::{ReferenceRow, reference_row};
+pub use output::{SweepOutputError, sweep_csv, sweep_json, write_sweep_outputs};
+pub use reference::{ReferenceError, ReferenceRow, reference_row};
 
 use crate::engine::{RunFigures, clear_run_outputs, make_solver, write_run_outputs};
 use crate::scene::{Insert, Scene, SceneError, validate_scene};
@@ -311,8 +311,8 @@ pub fn cases(spec: &SweepSpec) -> Result<Vec<Case>, SceneError> {
     Ok(out)
 }
 
-/// The scene of one case, checked; `Err` with the reason when the values do not fit the silo.
-pub fn case_scene(spec: &SweepSpec, case: &Case) -> Result<Scene, String> {
+/// The scene of one case, checked; `Err` naming the field when the values do not fit the silo.
+pub fn case_scene(spec: &SweepSpec, case: &Case) -> Result<Scene, SceneError> {
     let mut scene = spec.scene.clone();
     if !case.insert {
         scene.geometry.insert = None;
@@ -322,7 +322,7 @@ pub fn case_scene(spec: &SweepSpec, case: &Case) -> Result<Scene, String> {
     }
     validate_scene(&scene).map_err(|mut e| {
         e.source = scene.name.clone();
-        e.to_string()
+        e
     })?;
     Ok(scene)
 }
@@ -436,7 +436,7 @@ fn run_case(spec: &SweepSpec, case: &Case, out: Option<&Path>, cancel: &AtomicBo
     };
     let scene = match case_scene(spec, case) {
         Ok(s) => s,
-        Err(e) => return failed(e),
+        Err(e) => return failed(e.to_string()),
     };
     let mut solver = match make_solver(spec.rung, &scene, &spec.run) {
         Ok(s) => s,

@@ -3,7 +3,7 @@
 //! and a `source` column naming who computed the row. Written under temporary names and renamed,
 //! `sweep.json` last.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
 
@@ -118,22 +118,35 @@ fn record(
     r
 }
 
+/// Why a sweep's files could not be written; each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepOutputError {
+    /// The folder or a file could not be created or written.
+    #[error("{}: {source}", path.display())]
+    Write { path: PathBuf, source: std::io::Error },
+    /// A row could not be written as CSV.
+    #[error("sweep.csv: {0}")]
+    Csv(#[from] csv::Error),
+    /// The report could not be written as JSON.
+    #[error("sweep.json: {0}")]
+    Json(#[from] serde_json::Error),
+}
+
 /// `sweep.csv` as text.
-pub fn sweep_csv(report: &SweepReport, scene: &Scene) -> Result<String, String> {
+pub fn sweep_csv(report: &SweepReport, scene: &Scene) -> Result<String, SweepOutputError> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(sweep_header(report, scene)).map_err(|e| e.to_string())?;
+    w.write_record(sweep_header(report, scene))?;
     for row in &report.rows {
         let id = (row.case.index + 1).to_string();
-        w.write_record(record(report, scene, row, id, row.status.name(), report.rung.name()))
-            .map_err(|e| e.to_string())?;
+        w.write_record(record(report, scene, row, id, row.status.name(), report.rung.name()))?;
     }
     for r in &report.references {
         let id = format!("R{}", r.row.case.index + 1);
-        w.write_record(record(report, scene, &r.row, id, "reference", &r.solver))
-            .map_err(|e| e.to_string())?;
+        w.write_record(record(report, scene, &r.row, id, "reference", &r.solver))?;
     }
-    let bytes = w.into_inner().map_err(|e| e.to_string())?;
-    String::from_utf8(bytes).map_err(|e| e.to_string())
+    let bytes = w.into_inner().map_err(|e| csv::Error::from(e.into_error()))?;
+    // every field is a Rust string, so the bytes are UTF-8
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
 /// `sweep.json`: the whole report (every row with its figures) plus the scene's name and levels.
@@ -149,12 +162,13 @@ pub fn sweep_json(report: &SweepReport, scene: &Scene) -> Value {
 
 /// Writes `sweep.csv` and `sweep.json` into `dir` (created if needed), each under a `.part` name
 /// first; `sweep.json`, which says whether the sweep finished, comes last.
-pub fn write_sweep_outputs(dir: &Path, report: &SweepReport, scene: &Scene) -> Result<(), String> {
-    let put = |name: &str, text: &str| -> Result<(), String> {
-        write_atomically(dir, name, text).map_err(|e| format!("{}: {e}", dir.join(name).display()))
+pub fn write_sweep_outputs(dir: &Path, report: &SweepReport, scene: &Scene) -> Result<(), SweepOutputError> {
+    let put = |name: &str, text: &str| {
+        write_atomically(dir, name, text)
+            .map_err(|source| SweepOutputError::Write { path: dir.join(name), source })
     };
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir)
+        .map_err(|source| SweepOutputError::Write { path: dir.to_path_buf(), source })?;
     put("sweep.csv", &sweep_csv(report, scene)?)?;
-    let text = serde_json::to_string_pretty(&sweep_json(report, scene)).map_err(|e| e.to_string())?;
-    put("sweep.json", &text)
+    put("sweep.json", &serde_json::to_string_pretty(&sweep_json(report, scene))?)
 }

@@ -2,12 +2,30 @@
 //! LIGGGHTS run brought in by `import liggghts`, read back with its insert and its figures, so
 //! that the table and the plots show it at its own insert's values.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
 use super::{Case, CaseRow, CaseStatus, Vary};
-use crate::engine::RunCurves;
+use crate::engine::{RunCurves, RunFileError};
+
+/// Why a run folder cannot be set beside a sweep; each names the folder.
+#[derive(Debug, thiserror::Error)]
+pub enum ReferenceError {
+    /// The folder cannot be read as a run.
+    #[error(transparent)]
+    Run(#[from] RunFileError),
+    /// A run of another scene.
+    #[error("{}: a run of {found:?}, not of the swept scene {swept:?}", dir.display())]
+    OtherScene { dir: PathBuf, found: String, swept: String },
+    /// A folder whose `summary.json` does not say which insert the run had.
+    #[error(
+        "{}: its summary.json does not say which insert the run had (written before siloscope recorded \
+         it: run or import it again)",
+        dir.display()
+    )]
+    InsertUnknown { dir: PathBuf },
+}
 
 /// A run set beside a sweep's cases.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -22,18 +40,23 @@ pub struct ReferenceRow {
 }
 
 /// Reads the run folder `dir` as a reference of a sweep of `preset` over `vary`; the `index`-th
-/// reference (from 0). A one-line error names `--reference`, the folder and what does not fit:
-/// a run of another scene, or a folder that does not say which insert it had.
-pub fn reference_row(dir: &Path, index: usize, preset: &str, vary: &[Vary]) -> Result<ReferenceRow, String> {
-    let bad = |what: String| format!("--reference {}: {what}", dir.display());
-    let run = RunCurves::read(dir).map_err(&bad)?;
+/// reference (from 0). It must be a run of the swept scene that says which insert it had.
+pub fn reference_row(
+    dir: &Path,
+    index: usize,
+    preset: &str,
+    vary: &[Vary],
+) -> Result<ReferenceRow, ReferenceError> {
+    let run = RunCurves::read(dir)?;
     if run.preset != preset {
-        return Err(bad(format!("a run of {:?}, not of the swept scene {preset:?}", run.preset)));
+        return Err(ReferenceError::OtherScene {
+            dir: dir.to_path_buf(),
+            found: run.preset.clone(),
+            swept: preset.to_string(),
+        });
     }
     if !run.insert_recorded {
-        return Err(bad("its summary.json does not say which insert the run had (written before siloscope \
-                        recorded it: run or import it again)"
-            .into()));
+        return Err(ReferenceError::InsertUnknown { dir: dir.to_path_buf() });
     }
     Ok(ReferenceRow::of(&run, index, vary, Some(dir)))
 }
