@@ -188,10 +188,7 @@ impl FemSolver {
         }
         self.recompute_nodal_mass();
         self.reset_element_history(0..ne_moved);
-        if rep.mass_out > 0.0 {
-            self.discharge.last_outflow_t = self.t;
-        }
-        self.discharge.mass_out += 2.0 * PI * rep.mass_out;
+        self.discharge.record_outflow(self.t, 2.0 * PI * rep.mass_out);
         self.max_courant = self.max_courant.max(rep.courant);
         if rep.courant > ale::PIECE_COURANT {
             self.warn(format!(

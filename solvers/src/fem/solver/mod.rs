@@ -12,8 +12,7 @@ use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_s
 use super::material::{DruckerPragerMaterial, Stress};
 use super::mesh::Mesh;
 use crate::probes::{
-    JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE, VelocityAccumulator, WallAverage, WallBands,
-    flow_channel,
+    JAMMED_SHARE, Outflow, THROTTLED_SHARE, VelocityAccumulator, WallAverage, WallBands, flow_channel,
 };
 use crate::scene::{Bottom, GRAVITY, Scene};
 use crate::snapshot::{
@@ -376,14 +375,7 @@ impl FemSolver {
             wall_time: Duration::ZERO,
             recent_rate: 0.0,
             dt_element: 0,
-            discharge: DischargeRecord {
-                mass_total: 0.0,
-                mass_out: 0.0,
-                discharge_series: Vec::new(),
-                last_outflow_t: 0.0,
-                outflow: OutflowWatch::new(JAM_WINDOW_S, 1.0),
-                throttle_warned: false,
-            },
+            discharge: DischargeRecord::new(),
             dt_element_dkk: 0.0,
             max_courant: 0.0,
             warnings,

@@ -148,7 +148,7 @@ impl FemSolver {
                 self.probes.wall_history.add(self.t - since, &self.probes.wall_now);
                 self.probes.insert_load_discharge.0 += self.probes.insert_load_now;
                 self.probes.insert_load_discharge.1 += 1;
-                self.discharge.discharge_series.push((self.t - since, self.discharge.mass_out));
+                self.discharge.append_sample(self.t - since);
                 self.sample_velocity();
                 self.advect_tracers();
                 if self.t - self.probes.velocity_window_start >= self.opts.fcb_window_s {
@@ -207,8 +207,8 @@ impl FemSolver {
         s.steps_per_s = self.recent_rate;
         s.time_step_s = self.dt;
         s.discharged_fraction = self.discharged_fraction();
-        s.mass_total_kg =
-            if self.discharge.mass_total > 0.0 { self.discharge.mass_total } else { self.mass_in_mesh() };
+        let filled = self.discharge.mass_total();
+        s.mass_total_kg = if filled > 0.0 { filled } else { self.mass_in_mesh() };
         s.wall_now = self.probes.wall_now.clone();
         s.wall_filling = self.probes.wall_filling.clone();
         s.wall_discharge_avg = self.probes.discharge_avg.mean();
@@ -234,7 +234,7 @@ impl FemSolver {
         s.fcb_wall_z_m = self.probes.fcb_wall_z;
         s.fcb_windows = self.probes.fcb_windows.clone();
         s.tracers = self.tracers();
-        s.discharge_series = self.discharge.discharge_series.clone();
+        s.discharge_series = self.discharge.series().to_vec();
         s.warnings = self.warnings.clone();
         if self.counters.surface_avalanches.get() > 0 {
             s.warnings.push(format!(
@@ -287,11 +287,8 @@ impl FemSolver {
             elastic_energy_j: el,
             hourglass_energy_ratio: if el > 0.0 { hg / el } else { 0.0 },
             mass_in_mesh_kg: self.mass_in_mesh(),
-            mass_out_kg: self.discharge.mass_out,
-            mass_balance_error: (self.discharge.mass_total > 0.0).then(|| {
-                (self.mass_in_mesh() + self.discharge.mass_out - self.discharge.mass_total)
-                    / self.discharge.mass_total
-            }),
+            mass_out_kg: self.discharge.mass_out(),
+            mass_balance_error: self.discharge.balance_error(self.mass_in_mesh()),
             remap_courant_max: self.max_courant,
             surface_avalanche_remaps: self.counters.surface_avalanches.get(),
             ale_remaps: self.counters.remaps,
@@ -304,7 +301,7 @@ impl FemSolver {
             insert_load_n: with_insert.then_some(self.probes.insert_load_now),
             insert_load_filling_n: with_insert.then(|| mean(self.probes.insert_load_fill)),
             insert_load_discharge_n: with_insert.then(|| mean(self.probes.insert_load_discharge)),
-            last_outflow_time_s: self.discharge.last_outflow_t,
+            last_outflow_time_s: self.discharge.last_outflow_t(),
             free_fall_arch_rate_kg_s: self.outlet.flux() * self.scene.bulk.density(),
         }));
         s

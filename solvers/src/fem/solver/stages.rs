@@ -59,7 +59,7 @@ impl FemSolver {
             Phase::Capturing { until_step } => {
                 if self.steps >= until_step {
                     self.probes.wall_filling = self.probes.capture.mean();
-                    self.discharge.mass_total = 2.0 * PI * self.elements.emass.iter().sum::<f64>();
+                    self.discharge.record_filled_mass(2.0 * PI * self.elements.emass.iter().sum::<f64>());
                     if self.until_fraction <= 0.0 {
                         self.end = Some(EndReason::Stored);
                         self.phase = Phase::Done;
@@ -113,17 +113,18 @@ impl FemSolver {
     }
 
     /// Ends a discharge whose outlet has jammed (one definition for every rung, `probes::Outflow`)
-    /// and warns once of a throttled one; `t` s after the opening, `frac` discharged.
+    /// and warns once of a throttled one (`DischargeRecord::judge`); `t` s after the opening,
+    /// `frac` discharged.
     fn judge_outflow(&mut self, t: f64, frac: f64) {
-        match self.discharge.outflow.observe(t, self.discharge.mass_out, frac) {
-            Outflow::Emptied => {
+        match self.discharge.judge(t) {
+            Some(Outflow::Emptied) => {
                 self.warn(format!(
                     "outflow stopped at {:.1} % discharged: the silo has emptied to what stays on the floor",
                     100.0 * frac
                 ));
                 self.finish(EndReason::ModelLimit);
             }
-            Outflow::Jammed { .. } => {
+            Some(Outflow::Jammed { .. }) => {
                 self.warn(format!(
                     "outflow below {:.0} % of the free-fall arch rate for {JAM_WINDOW_S:.0} s: the mesh holds an arch over the outlet (jammed) at {:.2} % discharged",
                     100.0 * JAMMED_SHARE,
@@ -131,8 +132,7 @@ impl FemSolver {
                 ));
                 self.finish(EndReason::Jammed);
             }
-            Outflow::Throttled { share } if !self.discharge.throttle_warned => {
-                self.discharge.throttle_warned = true;
+            Some(Outflow::Throttled { share }) => {
                 // Edinburgh's low cone: 0.03 kg/s on the coarse mesh, 0.56 on the medium
                 let insert = if self.mesh.cut.is_some() {
                     "; under an insert a mesh can hold a heap steeper than the angle of repose that seals the gap: check on a finer mesh"
@@ -232,10 +232,7 @@ impl FemSolver {
             ));
         }
         self.phase = Phase::Discharging { since: self.t };
-        self.discharge.last_outflow_t = self.t;
-        self.discharge.outflow =
-            OutflowWatch::new(JAM_WINDOW_S, self.outlet.flux() * self.scene.bulk.density());
-        self.discharge.discharge_series.push((0.0, 0.0));
+        self.discharge.open(self.t, self.outlet.flux() * self.scene.bulk.density());
         self.probes.velocity_window_start = self.t;
         self.seed_tracers();
     }
@@ -244,10 +241,8 @@ impl FemSolver {
     pub(super) fn finish(&mut self, reason: EndReason) {
         self.end = Some(reason);
         // the mass-out curve ends where the discharge did, not at the last sample before it
-        if let Phase::Discharging { since } = self.phase
-            && self.discharge.discharge_series.last().is_some_and(|p| p.0 < self.t - since)
-        {
-            self.discharge.discharge_series.push((self.t - since, self.discharge.mass_out));
+        if let Phase::Discharging { since } = self.phase {
+            self.discharge.close_series(self.t - since);
         }
         if self.probes.velocity_window.grid().v_r.iter().any(|v| v.is_finite()) {
             self.close_velocity_window();
@@ -263,11 +258,7 @@ impl FemSolver {
     }
 
     pub(super) fn discharged_fraction(&self) -> f64 {
-        if self.discharge.mass_total > 0.0 {
-            self.discharge.mass_out / self.discharge.mass_total
-        } else {
-            0.0
-        }
+        self.discharge.discharged_fraction()
     }
 
     /// A node speed beyond which the solution has diverged: 20 times the free-fall speed over
@@ -297,12 +288,7 @@ impl FemSolver {
         let collapsed = self.dt_limit > 0.0 && self.dt_limit < 1e-3 * self.dt_initial;
         // the remap conserves mass to rounding: a balance off by a millionth is a remap that
         // ran away (mass created where a density was clamped at zero)
-        let balance = if self.discharge.mass_total > 0.0 {
-            (self.mass_in_mesh() + self.discharge.mass_out - self.discharge.mass_total)
-                / self.discharge.mass_total
-        } else {
-            0.0
-        };
+        let balance = self.discharge.balance_error(self.mass_in_mesh()).unwrap_or(0.0);
         let lost_mass = balance.is_nan() || balance.abs() > 1e-6;
         let bad = nan || fast || collapsed || lost_mass;
         if nan {

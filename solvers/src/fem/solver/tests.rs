@@ -87,8 +87,8 @@ fn a_pit_at_the_axis_of_the_free_surface_does_not_shear_the_axis_column() {
     }
     let m0 = s.mass_in_mesh();
     s.ale_step();
-    let m1 = s.mass_in_mesh() + s.discharge.mass_out;
-    assert!((m1 / m0 - 1.0).abs() < 1e-12, "{m1} vs {m0}, out {}", s.discharge.mass_out);
+    let m1 = s.mass_in_mesh() + s.discharge.mass_out();
+    assert!((m1 / m0 - 1.0).abs() < 1e-12, "{m1} vs {m0}, out {}", s.discharge.mass_out());
     let d = s.density_row(nz - 1);
     assert!((d[0] / rho - 1.0).abs() < 0.05, "axis top density {} of {rho}", d[0]);
     assert!(d.iter().all(|&x| x > 0.9 * rho && x < 1.1 * rho), "{d:?}");
@@ -274,9 +274,9 @@ fn the_lower_remap_moves_only_the_eulerian_rows_and_keeps_the_mass() {
     let (x0, stress0) = (s.nodes.x.clone(), s.elements.stress.clone());
     let m0 = s.mass_in_mesh();
     s.ale_step_lower();
-    assert!(s.discharge.mass_out > 0.0);
-    let m1 = s.mass_in_mesh() + s.discharge.mass_out;
-    assert!((m1 / m0 - 1.0).abs() < 1e-12, "{m1} vs {m0}, out {}", s.discharge.mass_out);
+    assert!(s.discharge.mass_out() > 0.0);
+    let m1 = s.mass_in_mesh() + s.discharge.mass_out();
+    assert!((m1 / m0 - 1.0).abs() < 1e-12, "{m1} vs {m0}, out {}", s.discharge.mass_out());
     for n in 0..s.nodes.x.len() {
         if n >= rows * (nr + 1) {
             assert_eq!(s.nodes.x[n], x0[n], "node {n} above the Eulerian rows moved");
@@ -304,7 +304,7 @@ fn a_diverging_node_stops_the_run_before_a_remap_spreads_it() {
     let steps = s.steps;
     s.advance(Duration::from_secs(10));
     assert!(s.finished() && s.steps - steps <= 8, "{} steps after the kick", s.steps - steps);
-    let balance = (s.mass_in_mesh() + s.discharge.mass_out - s.discharge.mass_total) / s.discharge.mass_total;
+    let balance = s.discharge.balance_error(s.mass_in_mesh()).unwrap();
     assert!(balance.abs() < 1e-12, "mass balance {balance}");
     let w = s.snapshot().warnings;
     assert!(w.iter().any(|w| w.contains("diverged, run stopped")), "{w:?}");
@@ -359,7 +359,7 @@ fn a_node_of_drained_cells_with_a_subnormal_mass_keeps_the_run_finite() {
     for e in 0..s.quads.len() {
         if s.quads[e].contains(&n) {
             // the mass taken out of the mesh leaves the balance (full ring)
-            s.discharge.mass_total -= 2.0 * PI * s.elements.emass[e];
+            s.discharge.record_filled_mass(s.discharge.mass_total() - 2.0 * PI * s.elements.emass[e]);
             s.elements.emass[e] = 1e-320;
         }
     }
@@ -385,7 +385,7 @@ fn an_element_over_an_emptied_cell_carries_no_stress() {
         let (below, above) = (s.mesh.element(1, 1), s.mesh.element(1, 2));
         assert!(above < s.eulerian_rows * s.mesh.nr && s.ceilings_fall == falls);
         assert!(s.elements.stress[above].iter().any(|&c| c < -1.0), "{:?}", s.elements.stress[above]);
-        s.discharge.mass_total -= 2.0 * PI * s.elements.emass[below];
+        s.discharge.record_filled_mass(s.discharge.mass_total() - 2.0 * PI * s.elements.emass[below]);
         s.elements.emass[below] = 0.0;
         s.elements.cell_density[below] = 0.0;
         s.recompute_nodal_mass();

@@ -269,7 +269,7 @@ mod tests {
             assert_on_masters_line(&s, &s.nodes.x, "position");
             assert_on_masters_line(&s, &s.nodes.v, "velocity");
         }
-        let m1 = s.mass_in_mesh() + s.discharge.mass_out;
+        let m1 = s.mass_in_mesh() + s.discharge.mass_out();
         assert!((m1 / m0 - 1.0).abs() < 1e-12, "{m1} vs {m0}");
         let axis = s.mesh.element(0, s.tied.first_row + 1);
         assert!(s.tied.in_block[axis]);
