@@ -11,14 +11,9 @@ use super::element::{Kinematics, bulk_viscosity, critical_step, critical_step_of
 use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_step};
 use super::material::{DruckerPragerMaterial, Stress};
 use super::mesh::Mesh;
-use crate::probes::{
-    JAMMED_SHARE, Outflow, THROTTLED_SHARE, VelocityAccumulator, WallAverage, WallBands, flow_channel,
-};
+use crate::probes::{JAMMED_SHARE, Outflow, THROTTLED_SHARE, WallBands};
 use crate::scene::{Bottom, GRAVITY, Scene};
-use crate::snapshot::{
-    EndReason, FemMetrics, Material, Rung, RungMetrics, Snapshot, Stage, VelocityGrid, WallHistory,
-    WallProfile,
-};
+use crate::snapshot::{EndReason, FemMetrics, Material, Rung, RungMetrics, Snapshot, Stage};
 use crate::solver::{RunOptions, SetupError, Solver};
 use subcycle::Subcycles;
 use tied_columns::NOT_TIED;
@@ -288,41 +283,12 @@ impl FemSolver {
                 tied.blocks.len() / (mesh.nz - tied.first_row).max(1)
             ));
         }
-        let r_grid = g.radius_m;
-        let z_grid = g.top_z().max(g.surface_z());
-        let nr_g = (2 * mesh.nr).max(10);
-        // (at most 400 rows, as the DEM's grid: a very slender silo would ask for millions)
-        let nz_g = ((z_grid / r_grid * nr_g as f64) / 2.0).round().clamp(20.0, 400.0) as usize;
         let mut s = FemSolver {
             scene: scene.clone(),
             until_fraction: run.until_fraction,
             discharge_time_s: run.discharge_time_s,
             end: None,
-            probes: ProbeState {
-                acc_n: vec![0.0; mesh.nz + 1],
-                acc_s: vec![0.0; mesh.nz + 1],
-                acc_count: 0,
-                floor_force: 0.0,
-                insert_force_z: 0.0,
-                support_force: 0.0,
-                support_load_now: 0.0,
-                insert_load_now: 0.0,
-                insert_load_fill: (0.0, 0),
-                insert_load_discharge: (0.0, 0),
-                wall_now: WallProfile::default(),
-                wall_filling: None,
-                capture: WallAverage::default(),
-                discharge_avg: WallAverage::default(),
-                wall_history: WallHistory::default(),
-                velocity_window: VelocityAccumulator::new(nr_g, nz_g, r_grid, z_grid),
-                velocity_window_start: 0.0,
-                velocity: None,
-                flow_channel: Vec::new(),
-                fcb_wall_z: None,
-                fcb_windows: Vec::new(),
-                stagnant_volume: 0.0,
-                rcv_reference_speed: 0.0,
-            },
+            probes: ProbeState::new(mesh.nz + 1, ProbeState::velocity_grid_for(g, mesh.nr)),
             mat,
             wall: SideWall::of(g),
             outlet: FreeFallOutlet {

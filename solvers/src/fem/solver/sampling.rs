@@ -32,43 +32,39 @@ impl FemSolver {
     }
 
     /// Turns the accumulated wall contact forces into a wall pressure profile (full ring), in
-    /// `WALL_BANDS` bands.
+    /// `WALL_BANDS` bands, and the insert's and the supports' loads (`ProbeState::take_wall_sample`).
     pub(super) fn sample_wall(&mut self) {
-        if self.probes.acc_count == 0 {
+        if !self.probes.has_steps() {
             return;
         }
-        let g = &self.scene.geometry;
         // bands finer than the wall's rows (each wall node's force spread over its own stretch of
         // wall), so that a level reads the pressure at its height: bands as tall as half the
         // silo's radius averaged the transition's cylinder side with the hopper below it (corn,
         // T1 with the insert: 6.36 kPa in 0.2 m bands, 3.12 resolved)
-        let mut bands = WallBands::new(g, WALL_BANDS, 1.0);
+        let bands = WallBands::new(&self.scene.geometry, WALL_BANDS, 1.0);
+        let stretches = self.wall_stretches();
+        // only bands below the solid surface at the wall carry a pressure
+        let top = self.top_wall_z();
+        self.probes.take_wall_sample(bands, &stretches, top);
+    }
+
+    /// The wall nodes that carry solid, each with the stretch of wall it stands for: (row j, z
+    /// half-way to the node below or the lowest node's own, z half-way to the node above or the
+    /// highest node's own), m.
+    fn wall_stretches(&self) -> Vec<(usize, f64, f64)> {
         let nz = self.mesh.nz;
         let nr = self.mesh.nr;
         let zs: Vec<f64> = (0..=nz).map(|j| self.nodes.x[self.mesh.node(nr, j)][1]).collect();
-        let inv = 2.0 * PI / self.probes.acc_count as f64;
+        let mut stretches = Vec::with_capacity(nz + 1);
         for j in 0..=nz {
             if self.nodes.mass[self.mesh.node(nr, j)] <= 0.0 {
                 continue;
             }
             let lo = if j == 0 { zs[0] } else { 0.5 * (zs[j - 1] + zs[j]) };
             let hi = if j == nz { zs[nz] } else { 0.5 * (zs[j] + zs[j + 1]) };
-            bands.add_spread(lo, hi, self.probes.acc_n[j] * inv, self.probes.acc_s[j] * inv);
+            stretches.push((j, lo, hi));
         }
-        // only bands below the solid surface at the wall carry a pressure
-        let top = self.top_wall_z();
-        let mut p = bands.profile();
-        p.samples.retain(|s| s.z_m <= top + 1e-9 || s.p_normal_pa != 0.0);
-        self.probes.wall_now = p;
-        self.probes.floor_force *= 2.0 * PI / self.probes.acc_count as f64;
-        self.probes.insert_load_now = -self.probes.insert_force_z * inv;
-        self.probes.insert_force_z = 0.0;
-        self.probes.support_load_now = self.probes.support_force * inv;
-        self.probes.support_force = 0.0;
-        self.probes.acc_n.iter_mut().for_each(|x| *x = 0.0);
-        self.probes.acc_s.iter_mut().for_each(|x| *x = 0.0);
-        self.probes.acc_count = 0;
-        self.probes.floor_force = 0.0;
+        stretches
     }
 
     pub(super) fn top_wall_z(&self) -> f64 {
@@ -100,58 +96,32 @@ impl FemSolver {
                         p[2] += sh * self.nodes.v[q[n]][0];
                         p[3] += sh * self.nodes.v[q[n]][1];
                     }
-                    self.probes.velocity_window.add(p[0], p[1], p[2], p[3], w);
+                    self.probes.add_velocity(p[0], p[1], p[2], p[3], w);
                 }
             }
         }
     }
 
+    /// Closes the velocity window now and opens the next (`ProbeState::close_velocity_window`).
     pub(super) fn close_velocity_window(&mut self) {
-        let grid = self.probes.velocity_window.grid();
-        let fc = flow_channel(&grid, self.scene.numerics.rcv, 1e-7);
-        self.probes.fcb_wall_z = fc.wall_intersection_z;
-        if let Phase::Discharging { since } = self.phase {
-            self.probes.fcb_windows.push((self.t - since, fc.wall_intersection_z));
-        }
-        self.probes.stagnant_volume = fc.stagnant_volume_m3;
-        self.probes.flow_channel = fc.boundary;
-        // reference: the centre-line (row-maximum) speed in the row where the boundary meets the
-        // wall, or the lowest row with material
-        let dz = grid.z_max / grid.nz as f64;
-        let row = self.probes.fcb_wall_z.map_or(0, |z| ((z / dz) as usize).min(grid.nz - 1));
-        self.probes.rcv_reference_speed = (0..grid.nr)
-            .map(|i| {
-                let k = row * grid.nr + i;
-                (grid.v_r[k].powi(2) + grid.v_z[k].powi(2)).sqrt()
-            })
-            .filter(|s| s.is_finite())
-            .fold(0.0, f64::max);
-        self.probes.velocity = Some(grid);
-        let g = &self.scene.geometry;
-        let z_grid = g.top_z().max(g.surface_z());
-        let nr_g = (2 * self.mesh.nr).max(10);
-        let nz_g = ((z_grid / g.radius_m * nr_g as f64) / 2.0).round().clamp(20.0, 400.0) as usize;
-        self.probes.velocity_window = VelocityAccumulator::new(nr_g, nz_g, g.radius_m, z_grid);
-        self.probes.velocity_window_start = self.t;
+        let since_open = match self.phase {
+            Phase::Discharging { since } => Some(self.t - since),
+            _ => None,
+        };
+        let fresh = ProbeState::velocity_grid_for(&self.scene.geometry, self.mesh.nr);
+        self.probes.close_velocity_window(self.scene.numerics.rcv, since_open, self.t, fresh);
     }
 
     pub(super) fn every_sample(&mut self) {
         self.sample_wall();
         match self.phase {
-            Phase::Capturing { .. } => {
-                self.probes.capture.add(&self.probes.wall_now.clone());
-                self.probes.insert_load_fill.0 += self.probes.insert_load_now;
-                self.probes.insert_load_fill.1 += 1;
-            }
+            Phase::Capturing { .. } => self.probes.add_capture_sample(),
             Phase::Discharging { since } => {
-                self.probes.discharge_avg.add(&self.probes.wall_now.clone());
-                self.probes.wall_history.add(self.t - since, &self.probes.wall_now);
-                self.probes.insert_load_discharge.0 += self.probes.insert_load_now;
-                self.probes.insert_load_discharge.1 += 1;
+                self.probes.add_discharge_sample(self.t - since);
                 self.discharge.append_sample(self.t - since);
                 self.sample_velocity();
                 self.advect_tracers();
-                if self.t - self.probes.velocity_window_start >= self.opts.fcb_window_s {
+                if self.probes.velocity_window_due(self.t, self.opts.fcb_window_s) {
                     self.close_velocity_window();
                 }
             }
@@ -209,12 +179,8 @@ impl FemSolver {
         s.discharged_fraction = self.discharged_fraction();
         let filled = self.discharge.mass_total();
         s.mass_total_kg = if filled > 0.0 { filled } else { self.mass_in_mesh() };
-        s.wall_now = self.probes.wall_now.clone();
-        s.wall_filling = self.probes.wall_filling.clone();
-        s.wall_discharge_avg = self.probes.discharge_avg.mean();
-        s.wall_history = self.probes.wall_history.clone();
+        self.probes.write_snapshot(&mut s);
         s.end = self.end;
-        s.velocity = self.probes.velocity.clone();
         let quads: Vec<[u32; 4]> = (0..self.quads.len())
             .filter(|&e| self.elements.active[e])
             .map(|e| self.quads[e].map(|n| n as u32))
@@ -230,9 +196,6 @@ impl FemSolver {
             })
             .collect();
         s.material = Material::Mesh { nodes: self.nodes.x.clone(), quads, speed_m_s: speed };
-        s.flow_channel = self.probes.flow_channel.clone();
-        s.fcb_wall_z_m = self.probes.fcb_wall_z;
-        s.fcb_windows = self.probes.fcb_windows.clone();
         s.tracers = self.tracers();
         s.discharge_series = self.discharge.series().to_vec();
         s.warnings = self.warnings.clone();
@@ -260,7 +223,8 @@ impl FemSolver {
         let (r, z) = self.coords(e);
         let k = Kinematics::of(&r, &z);
         let with_insert = self.mesh.cut.is_some();
-        let mean = |(sum, n): (f64, u64)| if n > 0 { sum / n as f64 } else { f64::NAN };
+        let (insert_now, insert_filling, insert_discharge) = self.probes.insert_loads();
+        let (stagnant_volume, rcv_reference_speed) = self.probes.stagnant_zone();
         s.metrics = RungMetrics::Fem(Box::new(FemMetrics {
             elements: self.quads.len() as u64,
             element_steps: self.counters.element_steps,
@@ -272,8 +236,8 @@ impl FemSolver {
             own_step_element_updates: self.sub.own_step_updates,
             element_update_fraction: self.counters.element_steps as f64
                 / (self.quads.len() as f64 * self.steps.max(1) as f64),
-            stagnant_volume_m3: self.probes.stagnant_volume,
-            rcv_reference_speed_m_s: self.probes.rcv_reference_speed,
+            stagnant_volume_m3: stagnant_volume,
+            rcv_reference_speed_m_s: rcv_reference_speed,
             rcv: self.scene.numerics.rcv,
             stiffness_scale: self.scene.numerics.fem_stiffness(),
             time_step_limit_s: self.dt_limit,
@@ -296,11 +260,11 @@ impl FemSolver {
             inverted_element_steps: self.counters.inverted_element_steps,
             tracers: self.tracers.len() as u64,
             disconnected_elements: self.disconnected_now,
-            support_load_n: self.probes.support_load_now,
+            support_load_n: self.probes.support_load(),
             weight_n: 2.0 * PI * GRAVITY * self.elements.emass.iter().sum::<f64>(),
-            insert_load_n: with_insert.then_some(self.probes.insert_load_now),
-            insert_load_filling_n: with_insert.then(|| mean(self.probes.insert_load_fill)),
-            insert_load_discharge_n: with_insert.then(|| mean(self.probes.insert_load_discharge)),
+            insert_load_n: with_insert.then_some(insert_now),
+            insert_load_filling_n: with_insert.then_some(insert_filling),
+            insert_load_discharge_n: with_insert.then_some(insert_discharge),
             last_outflow_time_s: self.discharge.last_outflow_t(),
             free_fall_arch_rate_kg_s: self.outlet.flux() * self.scene.bulk.density(),
         }));

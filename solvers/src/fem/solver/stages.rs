@@ -52,13 +52,13 @@ impl FemSolver {
                     }
                     let n = ((t1 / self.dt).ceil() as u64).clamp(CAPTURE_STEPS.0, CAPTURE_STEPS.1);
                     self.sample_wall();
-                    self.probes.capture = WallAverage::default();
+                    self.probes.start_capture();
                     self.phase = Phase::Capturing { until_step: self.steps + n };
                 }
             }
             Phase::Capturing { until_step } => {
                 if self.steps >= until_step {
-                    self.probes.wall_filling = self.probes.capture.mean();
+                    self.probes.end_capture();
                     self.discharge.record_filled_mass(2.0 * PI * self.elements.emass.iter().sum::<f64>());
                     if self.until_fraction <= 0.0 {
                         self.end = Some(EndReason::Stored);
@@ -233,7 +233,7 @@ impl FemSolver {
         }
         self.phase = Phase::Discharging { since: self.t };
         self.discharge.open(self.t, self.outlet.flux() * self.scene.bulk.density());
-        self.probes.velocity_window_start = self.t;
+        self.probes.restart_velocity_window_at(self.t);
         self.seed_tracers();
     }
 
@@ -244,7 +244,7 @@ impl FemSolver {
         if let Phase::Discharging { since } = self.phase {
             self.discharge.close_series(self.t - since);
         }
-        if self.probes.velocity_window.grid().v_r.iter().any(|v| v.is_finite()) {
+        if self.probes.velocity_window_holds_flow() {
             self.close_velocity_window();
         }
         if self.counters.ceiling_updates > 0 {
@@ -313,8 +313,7 @@ impl FemSolver {
             self.end = Some(EndReason::Diverged);
             // what was averaged while the solution ran away is not a result
             if matches!(self.phase, Phase::Discharging { .. }) {
-                self.probes.discharge_avg = WallAverage::default();
-                self.probes.wall_history = WallHistory::default();
+                self.probes.drop_discharge_results();
                 self.warn("discharge results dropped: the run diverged".to_string());
             }
             self.phase = Phase::Done;

@@ -92,9 +92,7 @@ impl FemSolver {
         self.counters.element_steps += sums.updates;
         self.disconnected_now = sums.disconnected;
         self.counters.ceiling_updates += sums.ceilings;
-        self.probes.floor_force += sums.floor;
-        self.probes.insert_force_z += sums.insert_z;
-        self.probes.support_force += sums.support;
+        self.probes.add_step_forces(sums.floor, sums.insert_z, sums.support);
         self.max_speed_solid = sums.vmax2.sqrt();
         self.outlet_speed = sums.vmax2_outlet.sqrt();
         if sums.dt_min.is_finite() && sums.dt_min > 0.0 {
@@ -160,7 +158,7 @@ impl FemSolver {
         if !self.tied.is_empty() {
             self.follow_masters();
         }
-        self.probes.acc_count += 1;
+        self.probes.count_step();
         self.t += dt;
         self.steps += 1;
     }
@@ -244,7 +242,7 @@ impl FemSolver {
                 self.update_node(n, h, w, damp, c, sums);
             }
         }
-        self.probes.acc_count += 1;
+        self.probes.count_step();
         self.t += dt;
         self.steps += 1;
     }
@@ -448,9 +446,7 @@ impl FemSolver {
             if let Some(cf) = kinematic_contact(self.nodes.x[n], &mut vn, mi, dt, cp, nrm, mu) {
                 let j = n / (self.mesh.nr + 1);
                 if j <= self.mesh.nz {
-                    self.probes.acc_n[j] += w * cf.normal;
-                    // friction on the wall, positive downwards (the solid drags the wall down)
-                    self.probes.acc_s[j] -= w * cf.shear;
+                    self.probes.add_wall_contact(j, w * cf.normal, w * cf.shear);
                 }
             }
         }
