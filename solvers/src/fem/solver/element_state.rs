@@ -32,3 +32,34 @@ pub(super) struct ElementState {
     /// subcycling level.
     pub(super) cell_density: Vec<f64>,
 }
+
+impl ElementState {
+    /// The elements of `mesh`, filled in `layers` layers (≥ 1), none active yet: massless and
+    /// stress-free, no layer's gravity on, each layer's ramp 1 s until it is placed. A bottom-row
+    /// column's lower face is part of the outlet where its inner node (`role`, by node) is an
+    /// outlet node, or its outer node is one and not on the floor.
+    pub(super) fn new(mesh: &Mesh, role: &[u8], layers: usize) -> ElementState {
+        let ne = mesh.n_elements();
+        let outlet_face = (0..mesh.nr)
+            .map(|i| {
+                let a = role[mesh.node(i, 0)];
+                let b = role[mesh.node(i + 1, 0)];
+                (a & OUTLET != 0) || (b & OUTLET != 0 && b & FLOOR == 0)
+            })
+            .collect();
+        ElementState {
+            active: vec![false; ne],
+            layer: (0..ne).map(|e| mesh.layer_of_row(e / mesh.nr)).collect(),
+            emass: vec![0.0; ne],
+            stress: vec![[0.0; 4]; ne],
+            eps_p: vec![0.0; ne],
+            hg: vec![[0.0; 2]; ne],
+            gravity_scale: vec![0.0; layers],
+            layer_start: vec![0.0; layers],
+            layer_ramp: vec![1.0; layers],
+            outlet_face,
+            free_fall: vec![false; ne],
+            cell_density: vec![0.0; ne],
+        }
+    }
+}

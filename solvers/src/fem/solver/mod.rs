@@ -34,6 +34,7 @@ mod node_state;
 mod options;
 mod probe_state;
 mod sampling;
+mod setup;
 mod stages;
 mod step;
 mod subcycle;
@@ -158,131 +159,20 @@ impl FemSolver {
             opts.free_fall_zone = false;
         }
         let g = &scene.geometry;
-        let res = run.resolution.unwrap_or(scene.numerics.resolution);
         let layers = scene.numerics.fill_layers.max(1) as usize;
-        let mut sizes = super::mesh::MeshSizes::of(res);
-        if let Some(n) = opts.outlet_elements {
-            sizes.outlet_elements = n.max(1);
-        } else if run.until_fraction > 0.0 && matches!(g.bottom, Bottom::Flat { .. }) {
-            sizes.outlet_elements = sizes.outlet_elements.max(opts.discharge_outlet_elements);
-        }
-        if run.until_fraction > 0.0 && matches!(g.bottom, Bottom::Hopper { .. }) {
-            sizes.hopper_first_row_m = Some(opts.discharge_hopper_first_row * 0.5 * g.outlet_diameter());
-        }
-        if run.until_fraction > 0.0 {
-            sizes.fan_out = opts.fan_out;
-        }
-        if let Some(a) = opts.row_aspect {
-            sizes.dz_over_dr = a;
-        }
-        // no row is taller than dz_over_dr column widths, and no column wider than the radius: a
-        // lower bound on the rows, checked before the mesh is built
-        let rows_at_least = g.surface_z() / (sizes.dz_over_dr * g.radius_m);
-        // (a NaN count is refused too)
-        if rows_at_least.is_nan() || rows_at_least > MAX_ELEMENTS as f64 {
-            return Err(SetupError::MeshRows {
-                scene: scene.name.clone(),
-                rows: rows_at_least,
-                cap: MAX_ELEMENTS,
-            });
-        }
-        let mesh = Mesh::build_with(g, sizes, layers);
-        // refused before the elements' state is allocated: a very slender or very tall silo
-        // meshed at the resolution's element size would be a run of days
-        if mesh.n_elements() > MAX_ELEMENTS {
-            return Err(SetupError::MeshElements {
-                scene: scene.name.clone(),
-                elements: mesh.n_elements(),
-                cap: MAX_ELEMENTS,
-            });
-        }
-        let mut mat = DruckerPragerMaterial::from_bulk(&scene.bulk);
-        mat.dilation_cutoff_strain = opts.dilation_cutoff_strain;
+        let sizes = setup::mesh_sizes(scene, run, &opts);
+        let mesh = setup::build_mesh(scene, sizes, layers)?;
         let mut warnings = Vec::new();
-        let stiffness = scene.numerics.fem_stiffness();
-        if stiffness != 1.0 {
-            mat.bulk *= stiffness;
-            mat.shear *= stiffness;
-            warnings.push(format!(
-                "reduced stiffness: the bulk's E × {stiffness} ({:.3} MPa; the stable step × {:.2})",
-                scene.bulk.youngs_modulus_pa * stiffness * 1e-6,
-                1.0 / stiffness.sqrt()
-            ));
-        }
+        let mat = setup::material(scene, &opts, &mut warnings);
         if let Some(c) = &mesh.cut {
             warnings.extend(c.outline.simplifications.iter().cloned());
         }
-        let nn = mesh.n_nodes();
-        let ne = mesh.n_elements();
-        let mut x = vec![[0.0; 2]; nn];
-        let mut role = vec![0u8; nn];
-        let r_out = 0.5 * g.outlet_diameter();
-        for j in 0..=mesh.nz {
-            for i in 0..=mesh.nr {
-                let n = mesh.node(i, j);
-                x[n] = mesh.reference_position(g, i, j);
-                if i == 0 {
-                    role[n] |= AXIS;
-                }
-                if i == mesh.nr {
-                    role[n] |= WALL;
-                }
-                if mesh.on_insert(i, j) {
-                    role[n] |= INSERT;
-                }
-                if j == 0 {
-                    match g.bottom {
-                        Bottom::Flat { .. } => {
-                            role[n] |= if x[n][0] < r_out - 1e-9 { OUTLET } else { FLOOR };
-                        }
-                        Bottom::Hopper { .. } => role[n] |= OUTLET,
-                    }
-                }
-            }
-        }
-        let outlet_face = (0..mesh.nr)
-            .map(|i| {
-                let a = role[mesh.node(i, 0)];
-                let b = role[mesh.node(i + 1, 0)];
-                (a & OUTLET != 0) || (b & OUTLET != 0 && b & FLOOR == 0)
-            })
-            .collect();
-        let quads = (0..ne).map(|e| mesh.quad(e)).collect();
-        let layer = (0..ne).map(|e| mesh.layer_of_row(e / mesh.nr)).collect();
+        let nodes = NodeState::at_reference(&mesh, g);
+        let elements = ElementState::new(&mesh, &nodes.role, layers);
+        let quads = (0..mesh.n_elements()).map(|e| mesh.quad(e)).collect();
         let safety = opts.safety.unwrap_or(scene.numerics.time_step_fraction).clamp(1e-3, 1.0);
-        // a requested step sets one step for all elements; a hopper's
-        // outlet elements are compressed in bursts that outrun a long cycle (corn-hopper coarse
-        // diverged after 10 s of discharge at three levels, ran 40 s at two)
-        let subcycle_levels = match g.bottom {
-            _ if scene.numerics.time_step_s.is_some() => 0,
-            Bottom::Hopper { .. } => opts.subcycle_levels.min(2),
-            Bottom::Flat { .. } => opts.subcycle_levels.min(6),
-        };
-        // the narrow columns over a refined flat outlet, tied above its converging flow
-        let mut tied = match (opts.tie_columns_above, &g.bottom) {
-            (Some(h), Bottom::Flat { .. })
-                if run.until_fraction > 0.0
-                    && subcycle_levels > 0
-                    && mesh.cut.is_none()
-                    && mesh.fan_z[1] <= mesh.fan_z[0]
-                    && sizes.outlet_elements >= 2 =>
-            {
-                let d0 = r_out / sizes.outlet_elements as f64;
-                let first_row = mesh.z_ref.iter().position(|&z| z >= h * r_out - 1e-9).unwrap_or(mesh.nz);
-                tied_columns::TiedColumns::build(&mesh, g.radius_m, opts.tie_width * d0, first_row)
-            }
-            _ => tied_columns::TiedColumns::default(),
-        };
-        tied.tie_of.resize(nn, tied_columns::NOT_TIED);
-        tied.in_block.resize(ne, false);
-        tied.block_dt.resize(ne, 0.0);
-        if !tied.is_empty() {
-            warnings.push(format!(
-                "tied columns: above {:.2} m the narrow columns over the outlet move as {} blocks per row (multi-point constraint)",
-                mesh.z_ref[tied.first_row],
-                tied.blocks.len() / (mesh.nz - tied.first_row).max(1)
-            ));
-        }
+        let subcycle_levels = setup::subcycle_levels(scene, &opts);
+        let tied = setup::tie_columns(scene, run, &opts, &mesh, sizes, subcycle_levels, &mut warnings);
         let mut s = FemSolver {
             scene: scene.clone(),
             until_fraction: run.until_fraction,
@@ -303,28 +193,8 @@ impl FemSolver {
             dt_initial: 0.0,
             min_row_height: 0.0,
             quads,
-            nodes: NodeState {
-                x,
-                v: vec![[0.0; 2]; nn],
-                f: vec![[0.0; 2]; nn],
-                mass: vec![0.0; nn],
-                imass: vec![0.0; nn],
-                role,
-            },
-            elements: ElementState {
-                active: vec![false; ne],
-                layer,
-                emass: vec![0.0; ne],
-                stress: vec![[0.0; 4]; ne],
-                eps_p: vec![0.0; ne],
-                hg: vec![[0.0; 2]; ne],
-                gravity_scale: vec![0.0; layers],
-                layer_start: vec![0.0; layers],
-                layer_ramp: vec![1.0; layers],
-                outlet_face,
-                free_fall: vec![false; ne],
-                cell_density: vec![0.0; ne],
-            },
+            nodes,
+            elements,
             ceilings_fall: false,
             disconnected_now: 0,
             eulerian_rows: 0,
@@ -347,7 +217,7 @@ impl FemSolver {
             warnings,
             tracers: Vec::new(),
             tracer_t: 0.0,
-            sub: Subcycles::new(subcycle_levels, ne),
+            sub: Subcycles::new(subcycle_levels, mesh.n_elements()),
             tied,
             mesh,
             opts,

@@ -216,6 +216,13 @@ impl FemSolver {
             ));
         }
         s.jammed = self.end == Some(EndReason::Jammed);
+        s.metrics = RungMetrics::Fem(Box::new(self.metrics()));
+        s
+    }
+
+    /// The rung's figures: its cost, subcycling, time step and the element that sets it,
+    /// energies, mass balance, remaps, loads and the discharge's reference rate.
+    fn metrics(&self) -> FemMetrics {
         let wall = self.wall_time.as_secs_f64();
         let (ke, el, hg) = self.energies();
         // where the stable step is set: the element's (i, j), density and length
@@ -225,7 +232,7 @@ impl FemSolver {
         let with_insert = self.mesh.cut.is_some();
         let (insert_now, insert_filling, insert_discharge) = self.probes.insert_loads();
         let (stagnant_volume, rcv_reference_speed) = self.probes.stagnant_zone();
-        s.metrics = RungMetrics::Fem(Box::new(FemMetrics {
+        FemMetrics {
             elements: self.quads.len() as u64,
             element_steps: self.counters.element_steps,
             element_steps_per_s: if wall > 0.0 { self.counters.element_steps as f64 / wall } else { 0.0 },
@@ -267,8 +274,7 @@ impl FemSolver {
             insert_load_discharge_n: with_insert.then_some(insert_discharge),
             last_outflow_time_s: self.discharge.last_outflow_t(),
             free_fall_arch_rate_kg_s: self.outlet.flux() * self.scene.bulk.density(),
-        }));
-        s
+        }
     }
 }
 

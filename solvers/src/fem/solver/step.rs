@@ -274,8 +274,6 @@ impl FemSolver {
         sums: &mut StepSums,
     ) -> Option<([f64; 4], [f64; 4])> {
         sums.updates += 1;
-        let (b1, b2) = c.bulk_viscosity;
-        let m_mod = c.m_mod;
         let r = [p[0][0], p[1][0], p[2][0], p[3][0]];
         let z = [p[0][1], p[1][1], p[2][1], p[3][1]];
         let k = Kinematics::of(&r, &z);
@@ -283,9 +281,38 @@ impl FemSolver {
             self.counters.inverted_element_steps += 1;
             return None;
         }
-        let rho_bulk = c.rho_bulk;
         let wg =
             0.25 * self.elements.emass[e] * GRAVITY * self.elements.gravity_scale[self.elements.layer[e]];
+        if self.stress_free_now(e, &k, c, sums) {
+            self.release_stress(e, &k, (&r, &z), c);
+            return Some(([0.0; 4], [-wg; 4]));
+        }
+        let (sig, transit, dkk) = self.update_stress(e, &k, (&r, &z), (h, inv_h), (vr, vz), c);
+        let (mut fr, mut fz) = k.internal_forces(&sig);
+        let gam = k.hourglass_gamma(&r, &z);
+        let (hr, hz) = self.update_hourglass(e, &k, &gam, h, (vr, vz), c);
+        for a in 0..4 {
+            fr[a] -= hr * gam[a];
+            fz[a] -= hz * gam[a] + wg;
+        }
+        let (b1, b2) = c.bulk_viscosity;
+        let dt_e = c.damp_dt * critical_step_of_transit(transit, dkk, b1, b2);
+        self.sub.dt_stable[e] = dt_e;
+        if dt_e < sums.dt_min && !self.tied.in_block[e] {
+            sums.dt_min = dt_e;
+            sums.dt_arg = e;
+            sums.dt_dkk = dkk;
+        }
+        Some((fr, fz))
+    }
+
+    /// Whether element e (kinematics `k`) carries no stress on this update: in the Eulerian part
+    /// of the open silo, loosened below the disconnection density or over a cell emptied below
+    /// `FemOptions::ceiling_fraction` of the bulk density (each counted in `sums`); or inside the
+    /// free-fall arch and looser than the bulk.
+    #[inline(always)]
+    fn stress_free_now(&self, e: usize, k: &Kinematics, c: &StepConstants, sums: &mut StepSums) -> bool {
+        let rho_bulk = c.rho_bulk;
         // only in the Eulerian lower part of the mesh (fixed control volumes, whose density is
         // the packing's): in the Lagrangian upper part an element's density also reflects the
         // mesh motion, and a loosened free-surface element would let its nodes fall freely
@@ -313,25 +340,52 @@ impl FemSolver {
         // grains above the arch fall onto it): it carries stress, and sets the step
         let falling =
             c.free_fall_zone && self.elements.free_fall[e] && self.elements.emass[e] < rho_bulk * k.volume();
-        if disconnected || falling {
-            // below the free-fall arch, or loosened below the disconnection density, the grains
-            // move without enduring contacts: no stress, no viscosity, no hourglass resistance;
-            // only their weight acts on the nodes (and they set no stable-step limit)
-            self.elements.stress[e] = [0.0; 4];
-            self.elements.hg[e] = [0.0; 2];
-            if self.sub.max_level > 0 {
-                // it may carry stress again within the cycle: its level is that of the loosest
-                // density at which it does
-                let rho_min = self.opts.disconnect_density_fraction.clamp(0.05, 1.0) * rho_bulk;
-                let cw = (c.m_mod / rho_min).sqrt();
-                let le = k.characteristic_length(&r, &z);
-                self.sub.dt_stable[e] = c.damp_dt * critical_step(le, cw, 0.0, c.bulk_viscosity.0, 0.0);
-            }
-            return Some(([0.0; 4], [-wg; 4]));
+        disconnected || falling
+    }
+
+    /// Clears the stress and the hourglass forces of element e (kinematics `k`, nodes at `(r,
+    /// z)`), which carries no stress on this update; with subcycling its stable step is that of
+    /// the loosest density at which it carries stress again.
+    #[inline(always)]
+    fn release_stress(
+        &mut self,
+        e: usize,
+        k: &Kinematics,
+        (r, z): (&[f64; 4], &[f64; 4]),
+        c: &StepConstants,
+    ) {
+        // below the free-fall arch, or loosened below the disconnection density, the grains
+        // move without enduring contacts: no stress, no viscosity, no hourglass resistance;
+        // only their weight acts on the nodes (and they set no stable-step limit)
+        self.elements.stress[e] = [0.0; 4];
+        self.elements.hg[e] = [0.0; 2];
+        if self.sub.max_level > 0 {
+            // it may carry stress again within the cycle: its level is that of the loosest
+            // density at which it does
+            let rho_min = self.opts.disconnect_density_fraction.clamp(0.05, 1.0) * c.rho_bulk;
+            let cw = (c.m_mod / rho_min).sqrt();
+            let le = k.characteristic_length(r, z);
+            self.sub.dt_stable[e] = c.damp_dt * critical_step(le, cw, 0.0, c.bulk_viscosity.0, 0.0);
         }
-        let vol = k.volume();
+    }
+
+    /// Advances element e's stress over `h` s (`inv_h` = 1/h) at the rates of its nodes'
+    /// velocities `(vr, vz)` (Jaumann rotation, Drucker–Prager return, plastic strain) and returns
+    /// the stress that acts on its nodes — with bulk viscosity and stiffness damping, Pa — its
+    /// transit time L/c, s, and its volumetric strain rate, 1/s.
+    #[inline(always)]
+    fn update_stress(
+        &mut self,
+        e: usize,
+        k: &Kinematics,
+        (r, z): (&[f64; 4], &[f64; 4]),
+        (h, inv_h): (f64, f64),
+        (vr, vz): (&[f64; 4], &[f64; 4]),
+        c: &StepConstants,
+    ) -> ([f64; 4], f64, f64) {
+        let (b1, b2) = c.bulk_viscosity;
         // an element emptied at the outlet keeps a floor on its density for the wave speed
-        let rho = (self.elements.emass[e] * k.inv_r_bar * k.inv_area).max(0.05 * rho_bulk);
+        let rho = (self.elements.emass[e] * k.inv_r_bar * k.inv_area).max(0.05 * c.rho_bulk);
         let (d, w) = k.rates(vr, vz);
         // Jaumann rate: σ̇ = C:D + Wσ − σW
         let s = &mut self.elements.stress[e];
@@ -345,7 +399,7 @@ impl FemSolver {
         self.elements.eps_p[e] += dl;
         // the element's transit time L / c, its stable step without bulk viscosity, from
         // L² and 1/c² = ρ / M (one square root), and c L = L² / (L / c)
-        let le2 = k.characteristic_length_sq(&r, &z);
+        let le2 = k.characteristic_length_sq(r, z);
         let transit = (le2 * rho * c.inv_m_mod).sqrt();
         let c_le = le2 / transit;
         let dkk = d[0] + d[1] + d[2];
@@ -361,9 +415,24 @@ impl FemSolver {
             s[2] - qbv + beta_h * (s[2] - rotated[2]),
             s[3] + beta_h * (s[3] - rotated[3]),
         ];
-        let (mut fr, mut fz) = k.internal_forces(&sig);
-        // Flanagan–Belytschko stiffness hourglass control: Q̇ = k q, f_a = −Q γ_a
-        let gam = k.hourglass_gamma(&r, &z);
+        (sig, transit, dkk)
+    }
+
+    /// Advances element e's hourglass resisting forces over `h` s from its nodes' velocities
+    /// `(vr, vz)` along the hourglass vector `gam` (Flanagan–Belytschko stiffness control, Q̇ = k q,
+    /// their energy capped at `FemOptions::hourglass_energy_cap` of the element's elastic energy
+    /// once the outlet is open) and returns them, N/rad; each node a then takes −Q γ_a.
+    #[inline(always)]
+    fn update_hourglass(
+        &mut self,
+        e: usize,
+        k: &Kinematics,
+        gam: &[f64; 4],
+        h: f64,
+        (vr, vz): (&[f64; 4], &[f64; 4]),
+        c: &StepConstants,
+    ) -> (f64, f64) {
+        let m_mod = c.m_mod;
         let mut qr = 0.0;
         let mut qz = 0.0;
         for a in 0..4 {
@@ -378,6 +447,7 @@ impl FemSolver {
         // elastic energy: where material streams through an Eulerian element the stiffness
         // history would otherwise grow without bound
         if c.hg_cap.is_finite() {
+            let vol = k.volume();
             let e_el =
                 vol * self.mat.elastic_energy_density(&self.elements.stress[e]) + 1e-12 * m_mod * vol * 1e-6;
             // ½|Q|²/k > cap e_el, multiplied out by k (k > 0 wherever Q is not zero)
@@ -389,19 +459,7 @@ impl FemSolver {
                 hgs[1] *= f;
             }
         }
-        let (hr, hz) = (hgs[0], hgs[1]);
-        for a in 0..4 {
-            fr[a] -= hr * gam[a];
-            fz[a] -= hz * gam[a] + wg;
-        }
-        let dt_e = c.damp_dt * critical_step_of_transit(transit, dkk, b1, b2);
-        self.sub.dt_stable[e] = dt_e;
-        if dt_e < sums.dt_min && !self.tied.in_block[e] {
-            sums.dt_min = dt_e;
-            sums.dt_arg = e;
-            sums.dt_dkk = dkk;
-        }
-        Some((fr, fz))
+        (hgs[0], hgs[1])
     }
 
     /// Integrates node n over h seconds (velocity, damping, contact with the walls, the floor,
