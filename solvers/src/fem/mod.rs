@@ -32,4 +32,4 @@ pub mod mesh;
 pub mod polygon;
 mod solver;
 
-pub use solver::{FemCounters, FemOptions, FemSolver, JAM_WINDOW_S};
+pub use solver::{FemCounters, FemOptionError, FemOptions, FemSolver, JAM_WINDOW_S};

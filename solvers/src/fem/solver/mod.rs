@@ -47,7 +47,7 @@ pub use counters::FemCounters;
 use discharge_record::DischargeRecord;
 use element_state::ElementState;
 use node_state::NodeState;
-pub use options::FemOptions;
+pub use options::{FemOptionError, FemOptions};
 use probe_state::ProbeState;
 
 /// The most elements a FEM mesh may have (the fine Edinburgh mesh has 4 920); a scene that needs

@@ -125,6 +125,17 @@ impl Default for FemOptions {
     }
 }
 
+/// Why [`FemOptions::set`] refused an option; each names the key.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FemOptionError {
+    /// No option has this name.
+    #[error("{key}: not a FEM option (known: {})", FemOptions::KEYS.join(", "))]
+    UnknownKey { key: String },
+    /// The text is not a value of the option's kind.
+    #[error("{key}: {value:?} is not {expected}")]
+    BadValue { key: String, value: String, expected: &'static str },
+}
+
 impl FemOptions {
     /// The option names [`FemOptions::set`] takes, for a command line's help and errors.
     pub const KEYS: &'static [&'static str] = &[
@@ -152,8 +163,12 @@ impl FemOptions {
 
     /// Sets the option named `key` (a field name above) from its text: a number, `true`/`false`,
     /// `none` for an optional one, `A,B` for `fan_out`; a one-line error names the key.
-    pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
-        let bad = |what: &str| format!("{key}: {value:?} is not {what}");
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), FemOptionError> {
+        let bad = |expected: &'static str| FemOptionError::BadValue {
+            key: key.to_string(),
+            value: value.to_string(),
+            expected,
+        };
         let num = || value.trim().parse::<f64>().ok().filter(|x| !x.is_nan()).ok_or_else(|| bad("a number"));
         let count = || value.trim().parse::<usize>().map_err(|_| bad("a whole number"));
         let none = value.trim() == "none";
@@ -188,7 +203,7 @@ impl FemOptions {
             "tie_width" => self.tie_width = num()?,
             "row_aspect" => self.row_aspect = if none { None } else { Some(num()?) },
             "ceiling_fraction" => self.ceiling_fraction = num()?,
-            _ => return Err(format!("{key}: not a FEM option (known: {})", Self::KEYS.join(", "))),
+            _ => return Err(FemOptionError::UnknownKey { key: key.to_string() }),
         }
         Ok(())
     }
@@ -213,7 +228,12 @@ mod tests {
             assert_ne!(o, FemOptions::default(), "{key}");
         }
         let mut o = FemOptions::default();
-        assert!(o.set("hourglas", "1").unwrap_err().starts_with("hourglas: not a FEM option"));
-        assert!(o.set("hourglass", "much").unwrap_err().contains("not a number"));
+        let unknown = o.set("hourglas", "1").unwrap_err();
+        assert_eq!(unknown, FemOptionError::UnknownKey { key: "hourglas".into() });
+        assert!(
+            unknown.to_string().starts_with("hourglas: not a FEM option (known: hourglass, "),
+            "{unknown}"
+        );
+        assert!(o.set("hourglass", "much").unwrap_err().to_string().contains("not a number"));
     }
 }
