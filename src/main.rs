@@ -426,7 +426,12 @@ fn gui(start: &Start) -> ExitCode {
         Ok(r) => r,
         Err(e) => return fail(e),
     };
-    let opts = siloscope_ui::gui::WindowOptions { preset: start.preset.clone(), rung: start.rung, reference };
+    let opts = siloscope_ui::gui::WindowOptions {
+        preset: start.preset.clone(),
+        rung: start.rung,
+        reference,
+        reference_dir: start.reference.clone(),
+    };
     match siloscope_ui::gui::run_window(&opts) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => fail(e),

@@ -199,6 +199,29 @@ fn the_what_if_tab_places_a_reference_run_at_its_insert_height() {
     assert!(state.whatif.reference_row(&run, &edinburgh).is_none());
 }
 
+/// With a reference folder, the top bar's "reload reference" reads it again: a folder whose
+/// mass-out curve grew (a LIGGGHTS run imported anew) replaces the curves drawn.
+#[test]
+fn the_reload_reference_button_reads_the_folder_again() {
+    let dir = std::env::temp_dir().join(format!("siloscope-gui-reload-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("summary.json"), r#"{"preset": "classroom", "solver": "liggghts"}"#).unwrap();
+    std::fs::write(
+        dir.join("wall_pressure.csv"),
+        "stage,z_m,p_normal_kpa,p_shear_kpa\nfilling,0.1,1.0,0.2\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("discharge.csv"), "t_s,mass_out_kg\n0,0\n1,1.5\n2,3.0\n").unwrap();
+    let mut h = window("classroom", Rung::Analytic);
+    h.state_mut().model.reference_dir = Some(dir.clone());
+    h.run_steps(2);
+    h.get_by_label("reload reference").click();
+    h.run_steps(2);
+    let _ = std::fs::remove_dir_all(&dir);
+    let r = h.state().model.reference.as_ref().expect("read on the click");
+    assert_eq!((r.label(), r.mass_out.len()), ("LIGGGHTS", 3));
+}
+
 /// One frame rendered by wgpu (a software adapter in CI): the picture is not blank — the silo
 /// view's magenta insert and the plot lines are there.
 #[test]

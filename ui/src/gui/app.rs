@@ -171,6 +171,11 @@ impl GuiApp {
             if ui.button("restart").clicked() {
                 self.model.restart();
             }
+            if self.model.reference_dir.is_some()
+                && ui.button("reload reference").on_hover_text("read the --reference folder again").clicked()
+            {
+                self.model.reload_reference();
+            }
             ui.separator();
             if ui.button("A-").on_hover_text("smaller type").clicked() {
                 self.zoom = (self.zoom / 1.2).max(0.5);

@@ -28,6 +28,8 @@ pub struct WindowOptions {
     pub rung: Rung,
     /// Another run's curves to draw beside the live one.
     pub reference: Option<siloscope_solvers::engine::RunCurves>,
+    /// The folder they were read from (the "reload reference" button reads it again).
+    pub reference_dir: Option<std::path::PathBuf>,
 }
 
 /// Opens the window and runs it until it is closed; a one-line error when the scene cannot load or
@@ -36,6 +38,7 @@ pub fn run_window(opts: &WindowOptions) -> Result<(), String> {
     let scene = siloscope_solvers::scene::resolve_preset(&opts.preset).map_err(|e| e.to_string())?;
     let rung = opts.rung;
     let reference = opts.reference.clone();
+    let reference_dir = opts.reference_dir.clone();
     let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
@@ -49,6 +52,7 @@ pub fn run_window(opts: &WindowOptions) -> Result<(), String> {
         Box::new(move |_cc| {
             let mut app = GuiApp::new(scene, rung);
             app.model.reference = reference;
+            app.model.reference_dir = reference_dir;
             Ok(Box::new(Window(app, FrameStats::default())) as Box<dyn eframe::App>)
         }),
     )
