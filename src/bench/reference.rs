@@ -38,7 +38,7 @@ impl Reference {
     pub fn built_in() -> Result<Reference, String> {
         let run = RunCurves::parse(Path::new(BUILT_IN), BUILT_IN_SUMMARY, BUILT_IN_WALL, BUILT_IN_DISCHARGE)
             .map_err(|e| e.to_string())?;
-        Reference::of(run, BUILT_IN_SUMMARY, format!("{BUILT_IN} (in the repository)"))
+        Reference::of(run, BUILT_IN_SUMMARY, format!("{BUILT_IN}, kept in the repository"))
     }
 
     /// The run folder `dir` (`--reference DIR`); a one-line error names the option and the file.
