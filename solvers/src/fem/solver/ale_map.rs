@@ -50,7 +50,7 @@ impl FemSolver {
             0
         };
         if avalanches > 0 {
-            self.counters.surface_avalanches.set(self.counters.surface_avalanches.get() + 1);
+            self.counters.surface_evened_out();
         }
         let h_ref = m.z_ref[nz];
         let z_min_top = z_top.iter().copied().fold(f64::INFINITY, f64::min);
@@ -129,7 +129,7 @@ impl FemSolver {
             let first_kept = rows * (nr + 1);
             target[first_kept..].copy_from_slice(&self.nodes.x[first_kept..]);
         }
-        self.counters.remaps += 1;
+        self.counters.remapped();
         let ne = self.quads.len();
         let ne_moved = rows * nr;
         let mut q: Vec<[f64; ale::FIELDS]> = (0..ne)
@@ -169,7 +169,7 @@ impl FemSolver {
             rows,
         );
         if pieces > 1 {
-            self.counters.split_remaps += 1;
+            self.counters.split_remap();
         }
         ale::remap_velocity(&self.mesh, &self.nodes.x, &target, &mut self.nodes.v);
         self.tied.follow(&mut self.nodes.v);

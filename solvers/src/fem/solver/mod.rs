@@ -453,7 +453,7 @@ impl Solver for FemSolver {
                     || passed(10 * self.opts.ale_interval)
                 {
                     // the whole mesh every `WHOLE_REMAP_EVERY`-th time, else its Eulerian lower part
-                    if self.counters.remaps.is_multiple_of(WHOLE_REMAP_EVERY) {
+                    if self.counters.remaps().is_multiple_of(WHOLE_REMAP_EVERY) {
                         self.ale_step();
                     } else {
                         self.ale_step_lower();

@@ -199,19 +199,19 @@ impl FemSolver {
         s.tracers = self.tracers();
         s.discharge_series = self.discharge.series().to_vec();
         s.warnings = self.warnings.clone();
-        if self.counters.surface_avalanches.get() > 0 {
+        if self.counters.surface_avalanches() > 0 {
             s.warnings.push(format!(
                 "free surface steeper than the angle of repose ({:.0}°) evened out in {} of {} ALE remaps (mass-conserving avalanche)",
                 self.scene.bulk.repose_angle(),
-                self.counters.surface_avalanches.get(),
-                self.counters.remaps.max(self.counters.surface_avalanches.get())
+                self.counters.surface_avalanches(),
+                self.counters.remaps().max(self.counters.surface_avalanches())
             ));
         }
-        if self.counters.split_remaps > 0 {
+        if self.counters.split_remaps() > 0 {
             s.warnings.push(format!(
                 "{} of {} ALE remaps split into pieces: a face swept more than {} of its donor element (a squashed element)",
-                self.counters.split_remaps,
-                self.counters.remaps,
+                self.counters.split_remaps(),
+                self.counters.remaps(),
                 ale::PIECE_COURANT
             ));
         }
@@ -234,14 +234,14 @@ impl FemSolver {
         let (stagnant_volume, rcv_reference_speed) = self.probes.stagnant_zone();
         FemMetrics {
             elements: self.quads.len() as u64,
-            element_steps: self.counters.element_steps,
-            element_steps_per_s: if wall > 0.0 { self.counters.element_steps as f64 / wall } else { 0.0 },
+            element_steps: self.counters.element_steps(),
+            element_steps_per_s: if wall > 0.0 { self.counters.element_steps() as f64 / wall } else { 0.0 },
             // subcycling (see `subcycle`): the highest level, and the element updates made as a
             // fraction of what stepping every element at the fine step would have made
             subcycle_levels: u32::from(self.sub.max_level),
             subcycle_overshoots: self.sub.overshoots,
             own_step_element_updates: self.sub.own_step_updates,
-            element_update_fraction: self.counters.element_steps as f64
+            element_update_fraction: self.counters.element_steps() as f64
                 / (self.quads.len() as f64 * self.steps.max(1) as f64),
             stagnant_volume_m3: stagnant_volume,
             rcv_reference_speed_m_s: rcv_reference_speed,
@@ -261,10 +261,10 @@ impl FemSolver {
             mass_out_kg: self.discharge.mass_out(),
             mass_balance_error: self.discharge.balance_error(self.mass_in_mesh()),
             remap_courant_max: self.max_courant,
-            surface_avalanche_remaps: self.counters.surface_avalanches.get(),
-            ale_remaps: self.counters.remaps,
-            ale_remaps_split: self.counters.split_remaps,
-            inverted_element_steps: self.counters.inverted_element_steps,
+            surface_avalanche_remaps: self.counters.surface_avalanches(),
+            ale_remaps: self.counters.remaps(),
+            ale_remaps_split: self.counters.split_remaps(),
+            inverted_element_steps: self.counters.inverted_element_steps(),
             tracers: self.tracers.len() as u64,
             disconnected_elements: self.disconnected_now,
             support_load_n: self.probes.support_load(),

@@ -247,10 +247,10 @@ impl FemSolver {
         if self.probes.velocity_window_holds_flow() {
             self.close_velocity_window();
         }
-        if self.counters.ceiling_updates > 0 {
+        if self.counters.ceiling_updates() > 0 {
             self.warn(format!(
                 "{} element updates over a cell emptied below {:.0} % of the bulk density carried no stress (a cohesionless solid holds no cavity ceiling)",
-                self.counters.ceiling_updates,
+                self.counters.ceiling_updates(),
                 100.0 * self.opts.ceiling_fraction
             ));
         }
@@ -318,10 +318,10 @@ impl FemSolver {
             }
             self.phase = Phase::Done;
         }
-        if self.counters.inverted_element_steps > 0 {
+        if self.counters.inverted_element_steps() > 0 {
             self.warn(format!(
                 "{} inverted element-steps (skipped): mesh distorted",
-                self.counters.inverted_element_steps
+                self.counters.inverted_element_steps()
             ));
         }
         !bad

@@ -89,9 +89,9 @@ impl FemSolver {
         }
         self.dt_element = sums.dt_arg;
         self.dt_element_dkk = sums.dt_dkk;
-        self.counters.element_steps += sums.updates;
+        self.counters.add_element_updates(sums.updates);
         self.disconnected_now = sums.disconnected;
-        self.counters.ceiling_updates += sums.ceilings;
+        self.counters.add_ceiling_updates(sums.ceilings);
         self.probes.add_step_forces(sums.floor, sums.insert_z, sums.support);
         self.max_speed_solid = sums.vmax2.sqrt();
         self.outlet_speed = sums.vmax2_outlet.sqrt();
@@ -278,7 +278,7 @@ impl FemSolver {
         let z = [p[0][1], p[1][1], p[2][1], p[3][1]];
         let k = Kinematics::of(&r, &z);
         if k.area <= 0.0 || k.r_bar <= 0.0 {
-            self.counters.inverted_element_steps += 1;
+            self.counters.inverted_element_step();
             return None;
         }
         let wg =

@@ -277,10 +277,10 @@ mod tests {
         assert_eq!(plain.sub.level[axis], 0);
         assert!((s.dt / plain.dt - 1.0).abs() < 0.1, "fine step {} vs {}", s.dt, plain.dt);
         assert!(
-            s.counters.element_steps < plain.counters.element_steps,
+            s.counters.element_steps() < plain.counters.element_steps(),
             "{} vs {}",
-            s.counters.element_steps,
-            plain.counters.element_steps
+            s.counters.element_steps(),
+            plain.counters.element_steps()
         );
         assert!(s.snapshot().warnings.iter().any(|w| w.contains("tied columns")));
     }
