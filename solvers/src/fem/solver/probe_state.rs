@@ -17,9 +17,6 @@ pub(super) struct ProbeState {
     acc_n: Vec<f64>,
     acc_s: Vec<f64>,
     acc_count: u64,
-    /// Force on the floor and the closed outlet over the same steps, N/rad (cleared at each
-    /// sample; no probe reads it).
-    floor_force: f64,
     /// Vertical force of the solid on the insert accumulated since the last wall sample, N/rad (the
     /// radial part cancels round the ring).
     insert_force_z: f64,
@@ -65,7 +62,6 @@ impl ProbeState {
             acc_n: vec![0.0; wall_nodes],
             acc_s: vec![0.0; wall_nodes],
             acc_count: 0,
-            floor_force: 0.0,
             insert_force_z: 0.0,
             support_force: 0.0,
             support_load_now: 0.0,
@@ -109,10 +105,9 @@ impl ProbeState {
         self.acc_s[j] -= shear;
     }
 
-    /// Adds a step's (or a subcycled cycle's) forces of the floor and the closed outlet, of the
-    /// insert (vertical, on the solid) and of all rigid surfaces (upward, on the solid), N/rad.
-    pub(super) fn add_step_forces(&mut self, floor: f64, insert_z: f64, support: f64) {
-        self.floor_force += floor;
+    /// Adds a step's (or a subcycled cycle's) forces of the insert (vertical, on the solid) and
+    /// of all rigid surfaces (upward, on the solid), N/rad.
+    pub(super) fn add_step_forces(&mut self, insert_z: f64, support: f64) {
         self.insert_force_z += insert_z;
         self.support_force += support;
     }
@@ -156,7 +151,6 @@ impl ProbeState {
         self.acc_n.iter_mut().for_each(|x| *x = 0.0);
         self.acc_s.iter_mut().for_each(|x| *x = 0.0);
         self.acc_count = 0;
-        self.floor_force = 0.0;
     }
 
     /// Starts the end-of-storage capture: its average of wall profiles restarts empty.
@@ -327,7 +321,7 @@ mod tests {
             for j in 0..=BANDS {
                 p.add_wall_contact(j, f, s);
             }
-            p.add_step_forces(1.0, -w, u);
+            p.add_step_forces(-w, u);
             p.count_step();
         }
         p.take_wall_sample(WallBands::new(&g, BANDS, 1.0), &stretches(BANDS), 1.2);
@@ -386,7 +380,7 @@ mod tests {
             for j in 0..=BANDS {
                 p.add_wall_contact(j, 3.0, 0.0);
             }
-            p.add_step_forces(0.0, -1.0, 0.0);
+            p.add_step_forces(-1.0, 0.0);
             p.count_step();
             p.take_wall_sample(WallBands::new(&g, BANDS, 1.0), &stretches(BANDS), 1.2);
             p.add_capture_sample();

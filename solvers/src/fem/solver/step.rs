@@ -92,7 +92,7 @@ impl FemSolver {
         self.counters.add_element_updates(sums.updates);
         self.disconnected_now = sums.disconnected;
         self.counters.add_ceiling_updates(sums.ceilings);
-        self.probes.add_step_forces(sums.floor, sums.insert_z, sums.support);
+        self.probes.add_step_forces(sums.insert_z, sums.support);
         self.max_speed_solid = sums.vmax2.sqrt();
         self.outlet_speed = sums.vmax2_outlet.sqrt();
         if sums.dt_min.is_finite() && sums.dt_min > 0.0 {
@@ -486,11 +486,8 @@ impl FemSolver {
             vn[0] = 0.0;
         }
         let free_vz = vn[1];
-        if (role & FLOOR != 0 || (role & OUTLET != 0 && !self.outlet_open))
-            && let Some(cf) =
-                kinematic_contact(self.nodes.x[n], &mut vn, mi, dt, [0.0, 0.0], [0.0, -1.0], c.mu_floor)
-        {
-            sums.floor += w * cf.normal;
+        if role & FLOOR != 0 || (role & OUTLET != 0 && !self.outlet_open) {
+            kinematic_contact(self.nodes.x[n], &mut vn, mi, dt, [0.0, 0.0], [0.0, -1.0], c.mu_floor);
         }
         if role & OUTLET != 0 && self.outlet_open && c.imposed_outlet {
             // Eulerian outflow face: the free-fall arch speed (see `FreeFallOutlet`); a free
@@ -577,7 +574,6 @@ struct StepSums {
     disconnected: u64,
     /// Elements over an emptied cell that carried no stress.
     ceilings: u64,
-    floor: f64,
     insert_z: f64,
     support: f64,
     /// Largest squared speed of the solid's nodes and of the (prescribed) outlet nodes, m²/s².
