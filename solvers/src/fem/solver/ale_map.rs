@@ -21,7 +21,7 @@ impl FemSolver {
         let gap: Vec<f64> = (0..=nz)
             .map(|j| {
                 let p = x[m.node(nr, j)];
-                (self.wall.radius_at(p[1]) - p[0]).max(0.0)
+                (self.walls.side_wall().radius_at(p[1]) - p[0]).max(0.0)
             })
             .collect();
         // free surface: Lagrangian heights, read at the regular radii
@@ -40,7 +40,7 @@ impl FemSolver {
             surf[surf.len() - 1][1]
         };
         let z_wall_top = x[m.node(nr, nz)][1];
-        let r_wall_top = self.wall.radius_at(z_wall_top) - gap[nz];
+        let r_wall_top = self.walls.side_wall().radius_at(z_wall_top) - gap[nz];
         let r_top: Vec<f64> = (0..=nr).map(|i| m.radius_at(i, z_wall_top, r_wall_top)).collect();
         let mut z_top: Vec<f64> =
             (0..=nr).map(|i| if i == nr { z_wall_top } else { interp(r_top[i]) }).collect();
@@ -77,7 +77,7 @@ impl FemSolver {
                     // the outlet is Eulerian; the floor keeps the solid's height (it may lift off)
                     z = if self.nodes.role[n] & OUTLET != 0 { 0.0 } else { x[n][1].max(0.0) };
                 }
-                let r_w = self.wall.radius_at(z) - gap[j];
+                let r_w = self.walls.side_wall().radius_at(z) - gap[j];
                 // (the insert's outline nodes go back onto it: where the solid lifts off the
                 // insert, under its flat underside above all, the elements there lose density
                 // instead — an Eulerian cavity — and the nodes never drift into the rows below)

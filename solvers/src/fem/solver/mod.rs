@@ -6,7 +6,6 @@ use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
 use super::ale;
-use super::contact::{FreeFallOutlet, SideWall, kinematic_contact};
 use super::element::{Kinematics, bulk_viscosity, critical_step, critical_step_of_transit};
 use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_step};
 use super::material::{DruckerPragerMaterial, Stress};
@@ -26,6 +25,7 @@ const OUTLET: u8 = 8;
 const INSERT: u8 = 16;
 
 mod ale_map;
+mod boundaries;
 mod counters;
 mod discharge_record;
 mod element_state;
@@ -43,6 +43,7 @@ mod tests;
 mod tied_columns;
 mod tracers;
 
+use boundaries::Boundaries;
 pub use counters::FemCounters;
 use discharge_record::DischargeRecord;
 use element_state::ElementState;
@@ -87,9 +88,8 @@ pub struct FemSolver {
     probes: ProbeState,
     mat: DruckerPragerMaterial,
     mesh: Mesh,
-    wall: SideWall,
-    outlet: FreeFallOutlet,
-    outlet_scale: f64,
+    /// The side wall, the floor, the outlet and the insert, and the nodes' contact with them.
+    walls: Boundaries,
     ale_due: f64,
     /// Fastest node of the solid (the outlet nodes left out) and fastest outlet node, m/s.
     max_speed_solid: f64,
@@ -113,7 +113,6 @@ pub struct FemSolver {
     eulerian_rows: usize,
     // state
     phase: Phase,
-    outlet_open: bool,
     t: f64,
     steps: u64,
     /// The numerical events counted so far.
@@ -180,12 +179,7 @@ impl FemSolver {
             end: None,
             probes: ProbeState::new(mesh.nz + 1, ProbeState::velocity_grid_for(g, mesh.nr)),
             mat,
-            wall: SideWall::of(g),
-            outlet: FreeFallOutlet {
-                effective_diameter: (g.outlet_diameter() - scene.bulk.grain_diameter_m).max(0.0),
-                delta: crate::analytic::discharge_rate::OLDAL_DELTA,
-            },
-            outlet_scale: 1.0,
+            walls: Boundaries::of(scene, mesh.cut.as_ref().map(|c| &c.outline)),
             ale_due: 0.0,
             max_speed_solid: 0.0,
             outlet_speed: 0.0,
@@ -199,7 +193,6 @@ impl FemSolver {
             disconnected_now: 0,
             eulerian_rows: 0,
             phase: Phase::Filling { layer: 0, since: 0.0 },
-            outlet_open: false,
             t: 0.0,
             steps: 0,
             counters: FemCounters::default(),
@@ -295,7 +288,7 @@ impl FemSolver {
                     self.nodes.x[n] = rj;
                 }
                 if i == self.mesh.nr {
-                    self.nodes.x[n][0] = self.wall.radius_at(self.nodes.x[n][1]);
+                    self.nodes.x[n][0] = self.walls.side_wall().radius_at(self.nodes.x[n][1]);
                 }
                 self.nodes.v[n] = [0.0; 2];
             }

@@ -273,7 +273,7 @@ impl FemSolver {
             insert_load_filling_n: with_insert.then_some(insert_filling),
             insert_load_discharge_n: with_insert.then_some(insert_discharge),
             last_outflow_time_s: self.discharge.last_outflow_t(),
-            free_fall_arch_rate_kg_s: self.outlet.flux() * self.scene.bulk.density(),
+            free_fall_arch_rate_kg_s: self.walls.outlet().flux() * self.scene.bulk.density(),
         }
     }
 }

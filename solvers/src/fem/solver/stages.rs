@@ -163,7 +163,6 @@ impl FemSolver {
     }
 
     pub(super) fn open_outlet(&mut self) {
-        self.outlet_open = true;
         let arch = cohesive_arch_span(&self.scene);
         let d0 = self.scene.geometry.outlet_diameter();
         self.ceilings_fall = self.opts.ceiling_fraction > 0.0 && arch.is_none_or(|(bc, _)| bc <= d0);
@@ -195,7 +194,7 @@ impl FemSolver {
         {
             r.push(rim);
         }
-        self.outlet_scale = self.outlet.nodal_scale(&r);
+        self.walls.open_outlet(&r);
         // the smallest grid spacing at the outlet, vertical or radial
         let dr0 = self.mesh.xi[1] * self.scene.geometry.wall_radius_at(0.0);
         self.min_row_height = (self.mesh.z_ref[1] - self.mesh.z_ref[0]).min(dr0);
@@ -215,7 +214,7 @@ impl FemSolver {
             // the Eulerian elements whose centroid lies below Oldal's arch z < δ D_e (1 − (2r/D_e)²),
             // and at least those on the outlet face
             let g = self.scene.geometry.clone();
-            let (de, delta) = (self.outlet.effective_diameter, self.outlet.delta);
+            let (de, delta) = (self.walls.outlet().effective_diameter, self.walls.outlet().delta);
             let mut n = 0;
             for e in 0..self.quads.len() {
                 let (i, j) = (e % self.mesh.nr, e / self.mesh.nr);
@@ -232,7 +231,7 @@ impl FemSolver {
             ));
         }
         self.phase = Phase::Discharging { since: self.t };
-        self.discharge.open(self.t, self.outlet.flux() * self.scene.bulk.density());
+        self.discharge.open(self.t, self.walls.outlet().flux() * self.scene.bulk.density());
         self.probes.restart_velocity_window_at(self.t);
         self.seed_tracers();
     }

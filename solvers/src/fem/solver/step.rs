@@ -1,6 +1,7 @@
 //! One explicit central-difference step: element stresses (Jaumann rate, Drucker–Prager return,
 //! bulk viscosity, stiffness damping, hourglass control), nodal forces, and the nodes' update with
-//! the walls', the floor's, the outlet's and the insert's contact (docs/numerics.md §1.3, §1.7).
+//! the walls', the floor's, the outlet's and the insert's contact (`Boundaries`;
+//! docs/numerics.md §1.3, §1.7).
 
 use super::*;
 
@@ -14,18 +15,6 @@ fn step_for_this_cpu(solver: &mut FemSolver) {
 }
 
 impl FemSolver {
-    pub(super) fn wall_mu(&self, z: f64) -> f64 {
-        let b = &self.scene.bulk;
-        let hopper = self.scene.geometry.hopper_half_angle().is_some() && z < self.wall.transition_z;
-        if hopper {
-            b.mu_hopper()
-        } else if self.outlet_open {
-            b.wall_friction_discharge
-        } else {
-            b.wall_friction_filling
-        }
-    }
-
     /// One explicit central-difference step (docs/numerics.md §1.3); with subcycling
     /// (`FemOptions::subcycle_levels`) one cycle of 2^L_max fine steps (see `subcycle`). Runs the
     /// copy of the step compiled for the processor's vector extensions (see `step_for_this_cpu`).
@@ -102,22 +91,18 @@ impl FemSolver {
     }
 
     fn step_constants(&self) -> StepConstants {
-        let xi_k = if self.outlet_open { self.opts.stiffness_damping } else { 0.0 };
+        let xi_k = if self.walls.outlet_open() { self.opts.stiffness_damping } else { 0.0 };
         StepConstants {
             bulk_viscosity: self.opts.bulk_viscosity,
             m_mod: self.mat.p_wave_modulus(),
             inv_m_mod: 1.0 / self.mat.p_wave_modulus(),
             kappa: self.opts.hourglass,
-            free_fall_zone: self.outlet_open && self.opts.free_fall_zone,
-            imposed_outlet: self.scene.numerics.fem_outlet.rate_is_imposed(),
-            hg_cap: if self.outlet_open { self.opts.hourglass_energy_cap } else { f64::INFINITY },
+            free_fall_zone: self.walls.outlet_open() && self.opts.free_fall_zone,
+            hg_cap: if self.walls.outlet_open() { self.opts.hourglass_energy_cap } else { f64::INFINITY },
             xi_k,
             // the stable step with stiffness damping ξ: Δt ≤ (2/ω)(√(1 + ξ²) − ξ) (Belytschko et al.)
             damp_dt: (1.0 + xi_k * xi_k).sqrt() - xi_k,
             rho_bulk: self.scene.bulk.density(),
-            mu_floor: self.wall_mu(self.wall.transition_z + 1.0),
-            // the insert is taken as steel, like the hopper wall
-            mu_insert: self.scene.bulk.mu_hopper(),
             inv_fine_dt: 1.0 / self.dt,
         }
     }
@@ -152,7 +137,16 @@ impl FemSolver {
         }
         for n in 0..self.nodes.x.len() {
             if self.tied.tie_of[n] == NOT_TIED {
-                self.update_node(n, dt, 1.0, damp, c, sums);
+                update_node(
+                    &mut self.nodes,
+                    &self.walls,
+                    &mut self.probes,
+                    &self.mesh,
+                    n,
+                    (dt, 1.0, damp),
+                    c,
+                    sums,
+                );
             }
         }
         if !self.tied.is_empty() {
@@ -239,7 +233,16 @@ impl FemSolver {
             let h = w * dt;
             let damp = 1.0 / (1.0 + self.damping * h);
             for &n in list {
-                self.update_node(n, h, w, damp, c, sums);
+                update_node(
+                    &mut self.nodes,
+                    &self.walls,
+                    &mut self.probes,
+                    &self.mesh,
+                    n,
+                    (h, w, damp),
+                    c,
+                    sums,
+                );
             }
         }
         self.probes.count_step();
@@ -317,7 +320,7 @@ impl FemSolver {
         // the packing's): in the Lagrangian upper part an element's density also reflects the
         // mesh motion, and a loosened free-surface element would let its nodes fall freely
         let eulerian = e < self.eulerian_rows * self.mesh.nr;
-        let disconnected = self.outlet_open
+        let disconnected = self.walls.outlet_open()
             && self.opts.disconnect_density_fraction > 0.0
             && eulerian
             && self.elements.emass[e] < self.opts.disconnect_density_fraction * rho_bulk * k.volume();
@@ -461,80 +464,70 @@ impl FemSolver {
         }
         (hgs[0], hgs[1])
     }
+}
 
-    /// Integrates node n over h seconds (velocity, damping, contact with the walls, the floor,
-    /// the outlet and the insert, position); its contact forces count `w` fine steps.
-    #[inline(always)]
-    fn update_node(&mut self, n: usize, dt: f64, w: f64, damp: f64, c: &StepConstants, sums: &mut StepSums) {
-        let m = self.nodes.mass[n];
-        // a node of emptied cells (the cavity under an insert drained by the remap) can keep a
-        // subnormal mass: dt / m then overflows to infinity, so it stays put like a massless one
-        if m < f64::MIN_POSITIVE {
-            return;
-        }
-        let mi = self.nodes.imass[n];
-        // mass-proportional damping acts on the velocity the node has, not on the force's
-        // increment: at rest the contacts then take the whole force (damping the increment too
-        // measured the walls' load low by the factor 1/(1 + η h))
-        let dt_mi = dt / mi;
-        let mut vn = [
-            self.nodes.v[n][0] * damp + dt_mi * self.nodes.f[n][0],
-            self.nodes.v[n][1] * damp + dt_mi * self.nodes.f[n][1],
-        ];
-        let role = self.nodes.role[n];
-        if role & AXIS != 0 {
-            vn[0] = 0.0;
-        }
-        let free_vz = vn[1];
-        if role & FLOOR != 0 || (role & OUTLET != 0 && !self.outlet_open) {
-            kinematic_contact(self.nodes.x[n], &mut vn, mi, dt, [0.0, 0.0], [0.0, -1.0], c.mu_floor);
-        }
-        if role & OUTLET != 0 && self.outlet_open && c.imposed_outlet {
-            // Eulerian outflow face: the free-fall arch speed (see `FreeFallOutlet`); a free
-            // outlet's nodes move as their forces say (`FemOutlet::Free`)
-            vn[1] = -self.outlet_scale * self.outlet.speed_at(self.nodes.x[n][0]);
-        }
-        if role & WALL != 0 {
-            let xp = [self.nodes.x[n][0] + dt * vn[0], self.nodes.x[n][1] + dt * vn[1]];
-            let (cp, nrm, _) = self.wall.closest(xp);
-            let mu = self.wall_mu(self.nodes.x[n][1]);
-            if let Some(cf) = kinematic_contact(self.nodes.x[n], &mut vn, mi, dt, cp, nrm, mu) {
-                let j = n / (self.mesh.nr + 1);
-                if j <= self.mesh.nz {
-                    self.probes.add_wall_contact(j, w * cf.normal, w * cf.shear);
-                }
-            }
-        }
-        if role & INSERT != 0
-            && let Some(o) = self.mesh.cut.as_ref().map(|c| &c.outline)
-        {
-            let xp = [self.nodes.x[n][0] + dt * vn[0], self.nodes.x[n][1] + dt * vn[1]];
-            let (cp, nrm, _) = o.closest(xp);
-            let vz_before = vn[1];
-            if kinematic_contact(self.nodes.x[n], &mut vn, mi, dt, cp, nrm, c.mu_insert).is_some() {
-                // the insert takes what the contact takes from the node
-                sums.insert_z -= mi * (vn[1] - vz_before) * c.inv_fine_dt;
-            }
-        }
-        if role & AXIS != 0 {
-            vn[0] = 0.0;
-        }
-        if role & OUTLET == 0 || !self.outlet_open {
-            // w / dt: 1 / (the fine step)
-            sums.support += mi * (vn[1] - free_vz) * c.inv_fine_dt;
-        }
-        let v2 = vn[0] * vn[0] + vn[1] * vn[1];
-        // the largest, or NaN once any is (f64::max would drop a NaN, and the step's divergence
-        // check with it)
-        let vmax2 =
-            if role & OUTLET != 0 && self.outlet_open { &mut sums.vmax2_outlet } else { &mut sums.vmax2 };
-        if v2.is_nan() || v2 > *vmax2 {
-            *vmax2 = v2;
-        }
-        self.nodes.v[n] = vn;
-        self.nodes.x[n][0] += dt * vn[0];
-        self.nodes.x[n][1] += dt * vn[1];
+/// Integrates node n of `nodes` over `dt` seconds (velocity, mass-proportional damping by the
+/// factor `damp`, the `walls`' contact, position); the side wall's contact forces count `w` fine
+/// steps into the `probes`' rows of `mesh`, the insert's and the rigid surfaces' support into
+/// `sums`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn update_node(
+    nodes: &mut NodeState,
+    walls: &Boundaries,
+    probes: &mut ProbeState,
+    mesh: &Mesh,
+    n: usize,
+    (dt, w, damp): (f64, f64, f64),
+    c: &StepConstants,
+    sums: &mut StepSums,
+) {
+    let m = nodes.mass[n];
+    // a node of emptied cells (the cavity under an insert drained by the remap) can keep a
+    // subnormal mass: dt / m then overflows to infinity, so it stays put like a massless one
+    if m < f64::MIN_POSITIVE {
+        return;
     }
+    let mi = nodes.imass[n];
+    // mass-proportional damping acts on the velocity the node has, not on the force's
+    // increment: at rest the contacts then take the whole force (damping the increment too
+    // measured the walls' load low by the factor 1/(1 + η h))
+    let dt_mi = dt / mi;
+    let mut vn = [nodes.v[n][0] * damp + dt_mi * nodes.f[n][0], nodes.v[n][1] * damp + dt_mi * nodes.f[n][1]];
+    let role = nodes.role[n];
+    if role & AXIS != 0 {
+        vn[0] = 0.0;
+    }
+    let free_vz = vn[1];
+    let contact = walls.contact(role, nodes.x[n], &mut vn, mi, dt);
+    if let Some(cf) = contact.wall {
+        let j = n / (mesh.nr + 1);
+        if j <= mesh.nz {
+            probes.add_wall_contact(j, w * cf.normal, w * cf.shear);
+        }
+    }
+    if let Some(dvz) = contact.insert_dvz {
+        // the insert takes what the contact takes from the node
+        sums.insert_z -= mi * dvz * c.inv_fine_dt;
+    }
+    if role & AXIS != 0 {
+        vn[0] = 0.0;
+    }
+    let open_outlet_node = role & OUTLET != 0 && walls.outlet_open();
+    if !open_outlet_node {
+        // w / dt: 1 / (the fine step)
+        sums.support += mi * (vn[1] - free_vz) * c.inv_fine_dt;
+    }
+    let v2 = vn[0] * vn[0] + vn[1] * vn[1];
+    // the largest, or NaN once any is (f64::max would drop a NaN, and the step's divergence
+    // check with it)
+    let vmax2 = if open_outlet_node { &mut sums.vmax2_outlet } else { &mut sums.vmax2 };
+    if v2.is_nan() || v2 > *vmax2 {
+        *vmax2 = v2;
+    }
+    nodes.v[n] = vn;
+    nodes.x[n][0] += dt * vn[0];
+    nodes.x[n][1] += dt * vn[1];
 }
 
 /// Fine steps taken without subcycling after a cycle in which an element's stable step fell below
@@ -552,14 +545,10 @@ struct StepConstants {
     inv_m_mod: f64,
     kappa: f64,
     free_fall_zone: bool,
-    /// The open outlet's nodes move at the free-fall arch's speed (`FemOutlet::Arch`).
-    imposed_outlet: bool,
     hg_cap: f64,
     xi_k: f64,
     damp_dt: f64,
     rho_bulk: f64,
-    mu_floor: f64,
-    mu_insert: f64,
     /// 1 / the fine step, 1/s.
     inv_fine_dt: f64,
 }

@@ -26,7 +26,7 @@ fn the_free_fall_zone_is_the_elements_under_the_oldal_arch() {
     let s = edinburgh_discharging();
     let r_out = 0.5 * s.scene.geometry.outlet_diameter();
     assert!((s.mesh.xi[4] * s.scene.geometry.radius_m - r_out).abs() < 1e-12);
-    let apex = s.outlet.delta * s.outlet.effective_diameter;
+    let apex = s.walls.outlet().delta * s.walls.outlet().effective_diameter;
     let marked: Vec<usize> = (0..s.quads.len()).filter(|&e| s.elements.free_fall[e]).collect();
     assert!(marked.len() >= 4, "{marked:?}");
     for i in 0..4 {

@@ -171,7 +171,7 @@ impl FemSolver {
             // the neighbour across edge k: 0 bottom, 1 outer, 2 top, 3 inner
             let next = match worst.1 {
                 0 if j == 0 => {
-                    let outlet = self.elements.outlet_face[i] && self.outlet_open;
+                    let outlet = self.elements.outlet_face[i] && self.walls.outlet_open();
                     return if outlet { Found::Out } else { Found::In(e, local_coordinates(&x, p)) };
                 }
                 0 => Some(e - nr),
