@@ -43,6 +43,7 @@ mod tests;
 mod tied_columns;
 mod tracers;
 
+use ale_map::AleRemapper;
 use boundaries::Boundaries;
 pub use counters::FemCounters;
 use discharge_record::DischargeRecord;
@@ -90,14 +91,12 @@ pub struct FemSolver {
     mesh: Mesh,
     /// The side wall, the floor, the outlet and the insert, and the nodes' contact with them.
     walls: Boundaries,
-    ale_due: f64,
+    /// The ALE remapper: when the next remap is due, the Eulerian rows, the largest Courant number.
+    ale: AleRemapper,
     /// Fastest node of the solid (the outlet nodes left out) and fastest outlet node, m/s.
     max_speed_solid: f64,
     outlet_speed: f64,
-    /// Outlet nodes' travel since the last remap, m.
-    outlet_due: f64,
     dt_initial: f64,
-    min_row_height: f64,
     quads: Vec<[usize; 4]>,
     // nodes
     /// The nodes: positions, velocities, forces, masses and roles.
@@ -109,8 +108,6 @@ pub struct FemSolver {
     /// set when the outlet opens, off for a cohesion that can arch over the outlet).
     ceilings_fall: bool,
     disconnected_now: u64,
-    /// Element rows of the fixed (Eulerian) lower part of the ALE mesh.
-    eulerian_rows: usize,
     // state
     phase: Phase,
     t: f64,
@@ -129,7 +126,6 @@ pub struct FemSolver {
     /// The mass out of the outlet and whether it flows.
     discharge: DischargeRecord,
     dt_element_dkk: f64,
-    max_courant: f64,
     warnings: Vec<String>,
     tracers: Vec<tracers::Tracer>,
     /// When the tracers last moved, s.
@@ -180,18 +176,15 @@ impl FemSolver {
             probes: ProbeState::new(mesh.nz + 1, ProbeState::velocity_grid_for(g, mesh.nr)),
             mat,
             walls: Boundaries::of(scene, mesh.cut.as_ref().map(|c| &c.outline)),
-            ale_due: 0.0,
+            ale: AleRemapper::new(scene.bulk.repose_angle()),
             max_speed_solid: 0.0,
             outlet_speed: 0.0,
-            outlet_due: 0.0,
             dt_initial: 0.0,
-            min_row_height: 0.0,
             quads,
             nodes,
             elements,
             ceilings_fall: false,
             disconnected_now: 0,
-            eulerian_rows: 0,
             phase: Phase::Filling { layer: 0, since: 0.0 },
             t: 0.0,
             steps: 0,
@@ -206,7 +199,6 @@ impl FemSolver {
             dt_element: 0,
             discharge: DischargeRecord::new(),
             dt_element_dkk: 0.0,
-            max_courant: 0.0,
             warnings,
             tracers: Vec::new(),
             tracer_t: 0.0,
@@ -439,20 +431,14 @@ impl Solver for FemSolver {
                 // through the stress-free elements over the outlet) have moved a quarter of it (the
                 // outlet face's remap Courant number), or after `ale_interval` × 10 steps
                 let elapsed = self.dt * (self.steps - before) as f64;
-                self.ale_due += elapsed * self.max_speed_solid;
-                self.outlet_due += elapsed * self.outlet_speed;
-                if self.ale_due >= self.opts.ale_fraction * self.min_row_height
-                    || self.outlet_due >= 0.25 * self.min_row_height
-                    || passed(10 * self.opts.ale_interval)
-                {
+                self.ale.add_travel(elapsed, self.max_speed_solid, self.outlet_speed);
+                if self.ale.due(self.opts.ale_fraction) || passed(10 * self.opts.ale_interval) {
                     // the whole mesh every `WHOLE_REMAP_EVERY`-th time, else its Eulerian lower part
                     if self.counters.remaps().is_multiple_of(WHOLE_REMAP_EVERY) {
                         self.ale_step();
                     } else {
                         self.ale_step_lower();
                     }
-                    self.ale_due = 0.0;
-                    self.outlet_due = 0.0;
                 }
             }
             if passed(SAMPLE_EVERY) {

@@ -260,7 +260,7 @@ impl FemSolver {
             mass_in_mesh_kg: self.mass_in_mesh(),
             mass_out_kg: self.discharge.mass_out(),
             mass_balance_error: self.discharge.balance_error(self.mass_in_mesh()),
-            remap_courant_max: self.max_courant,
+            remap_courant_max: self.ale.max_courant(),
             surface_avalanche_remaps: self.counters.surface_avalanches(),
             ale_remaps: self.counters.remaps(),
             ale_remaps_split: self.counters.split_remaps(),

@@ -77,7 +77,7 @@ impl FemSolver {
                     self.finish(EndReason::Fraction);
                 } else if self.discharge_time_s.is_some_and(|t| self.t - since >= t) {
                     self.finish(EndReason::DischargeTime);
-                } else if !self.insert_has_room(z_surface_min) {
+                } else if !ale_map::insert_has_room(&self.mesh, z_surface_min) {
                     // the ALE map keeps the rows round the insert fixed; those above are squeezed
                     self.warn(format!(
                         "discharge stopped at {:.1} % discharged: the free surface came down to the insert ({:.2} m), which the FEM mesh cannot follow",
@@ -197,17 +197,18 @@ impl FemSolver {
         self.walls.open_outlet(&r);
         // the smallest grid spacing at the outlet, vertical or radial
         let dr0 = self.mesh.xi[1] * self.scene.geometry.wall_radius_at(0.0);
-        self.min_row_height = (self.mesh.z_ref[1] - self.mesh.z_ref[0]).min(dr0);
+        let min_row_height = (self.mesh.z_ref[1] - self.mesh.z_ref[0]).min(dr0);
         // the filling's mass-proportional damping ends with the storage: the discharge's own is
         // the stiffness-proportional damping of the elements (`FemOptions::stiffness_damping`)
         self.damping = 0.0;
         let z_fix = EULERIAN_HEIGHT_FRACTION * self.mesh.z_ref[self.mesh.nz];
-        self.eulerian_rows = (0..self.mesh.nz).take_while(|&j| self.mesh.z_ref[j + 1] <= z_fix).count();
+        let eulerian_rows = (0..self.mesh.nz).take_while(|&j| self.mesh.z_ref[j + 1] <= z_fix).count();
+        self.ale.open(min_row_height, eulerian_rows);
         if self.opts.disconnect_density_fraction > 0.0 {
             self.warn(format!(
                 "elements below {:.0} % of the bulk density in the lowest {:.2} m carry no stress (disconnected granular state)",
                 100.0 * self.opts.disconnect_density_fraction,
-                self.mesh.z_ref[self.eulerian_rows]
+                self.mesh.z_ref[eulerian_rows]
             ));
         }
         if self.opts.free_fall_zone {

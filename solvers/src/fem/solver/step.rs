@@ -319,7 +319,7 @@ impl FemSolver {
         // only in the Eulerian lower part of the mesh (fixed control volumes, whose density is
         // the packing's): in the Lagrangian upper part an element's density also reflects the
         // mesh motion, and a loosened free-surface element would let its nodes fall freely
-        let eulerian = e < self.eulerian_rows * self.mesh.nr;
+        let eulerian = e < self.ale.eulerian_rows() * self.mesh.nr;
         let disconnected = self.walls.outlet_open()
             && self.opts.disconnect_density_fraction > 0.0
             && eulerian

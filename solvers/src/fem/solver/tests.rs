@@ -383,7 +383,7 @@ fn an_element_over_an_emptied_cell_carries_no_stress() {
         let mut s =
             classroom_discharging_with(FemOptions { ceiling_fraction: fraction, ..FemOptions::default() });
         let (below, above) = (s.mesh.element(1, 1), s.mesh.element(1, 2));
-        assert!(above < s.eulerian_rows * s.mesh.nr && s.ceilings_fall == falls);
+        assert!(above < s.ale.eulerian_rows() * s.mesh.nr && s.ceilings_fall == falls);
         assert!(s.elements.stress[above].iter().any(|&c| c < -1.0), "{:?}", s.elements.stress[above]);
         s.discharge.record_filled_mass(s.discharge.mass_total() - 2.0 * PI * s.elements.emass[below]);
         s.elements.emass[below] = 0.0;
