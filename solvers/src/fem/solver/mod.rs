@@ -6,7 +6,6 @@ use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
 use super::ale;
-use super::contact::{FreeFallOutlet, SideWall, kinematic_contact};
 use super::element::{Kinematics, bulk_viscosity, critical_step, critical_step_of_transit};
 use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_step};
 use super::material::{DruckerPragerMaterial, Stress};
@@ -26,6 +25,7 @@ const OUTLET: u8 = 8;
 const INSERT: u8 = 16;
 
 mod ale_map;
+mod boundaries;
 mod counters;
 mod discharge_record;
 mod element_state;
@@ -43,6 +43,8 @@ mod tests;
 mod tied_columns;
 mod tracers;
 
+use ale_map::AleRemapper;
+use boundaries::Boundaries;
 pub use counters::FemCounters;
 use discharge_record::DischargeRecord;
 use element_state::ElementState;
@@ -87,17 +89,14 @@ pub struct FemSolver {
     probes: ProbeState,
     mat: DruckerPragerMaterial,
     mesh: Mesh,
-    wall: SideWall,
-    outlet: FreeFallOutlet,
-    outlet_scale: f64,
-    ale_due: f64,
+    /// The side wall, the floor, the outlet and the insert, and the nodes' contact with them.
+    walls: Boundaries,
+    /// The ALE remapper: when the next remap is due, the Eulerian rows, the largest Courant number.
+    ale: AleRemapper,
     /// Fastest node of the solid (the outlet nodes left out) and fastest outlet node, m/s.
     max_speed_solid: f64,
     outlet_speed: f64,
-    /// Outlet nodes' travel since the last remap, m.
-    outlet_due: f64,
     dt_initial: f64,
-    min_row_height: f64,
     quads: Vec<[usize; 4]>,
     // nodes
     /// The nodes: positions, velocities, forces, masses and roles.
@@ -109,11 +108,8 @@ pub struct FemSolver {
     /// set when the outlet opens, off for a cohesion that can arch over the outlet).
     ceilings_fall: bool,
     disconnected_now: u64,
-    /// Element rows of the fixed (Eulerian) lower part of the ALE mesh.
-    eulerian_rows: usize,
     // state
     phase: Phase,
-    outlet_open: bool,
     t: f64,
     steps: u64,
     /// The numerical events counted so far.
@@ -130,7 +126,6 @@ pub struct FemSolver {
     /// The mass out of the outlet and whether it flows.
     discharge: DischargeRecord,
     dt_element_dkk: f64,
-    max_courant: f64,
     warnings: Vec<String>,
     tracers: Vec<tracers::Tracer>,
     /// When the tracers last moved, s.
@@ -180,26 +175,17 @@ impl FemSolver {
             end: None,
             probes: ProbeState::new(mesh.nz + 1, ProbeState::velocity_grid_for(g, mesh.nr)),
             mat,
-            wall: SideWall::of(g),
-            outlet: FreeFallOutlet {
-                effective_diameter: (g.outlet_diameter() - scene.bulk.grain_diameter_m).max(0.0),
-                delta: crate::analytic::discharge_rate::OLDAL_DELTA,
-            },
-            outlet_scale: 1.0,
-            ale_due: 0.0,
+            walls: Boundaries::of(scene, mesh.cut.as_ref().map(|c| &c.outline)),
+            ale: AleRemapper::new(scene.bulk.repose_angle()),
             max_speed_solid: 0.0,
             outlet_speed: 0.0,
-            outlet_due: 0.0,
             dt_initial: 0.0,
-            min_row_height: 0.0,
             quads,
             nodes,
             elements,
             ceilings_fall: false,
             disconnected_now: 0,
-            eulerian_rows: 0,
             phase: Phase::Filling { layer: 0, since: 0.0 },
-            outlet_open: false,
             t: 0.0,
             steps: 0,
             counters: FemCounters::default(),
@@ -213,7 +199,6 @@ impl FemSolver {
             dt_element: 0,
             discharge: DischargeRecord::new(),
             dt_element_dkk: 0.0,
-            max_courant: 0.0,
             warnings,
             tracers: Vec::new(),
             tracer_t: 0.0,
@@ -295,7 +280,7 @@ impl FemSolver {
                     self.nodes.x[n] = rj;
                 }
                 if i == self.mesh.nr {
-                    self.nodes.x[n][0] = self.wall.radius_at(self.nodes.x[n][1]);
+                    self.nodes.x[n][0] = self.walls.side_wall().radius_at(self.nodes.x[n][1]);
                 }
                 self.nodes.v[n] = [0.0; 2];
             }
@@ -446,20 +431,14 @@ impl Solver for FemSolver {
                 // through the stress-free elements over the outlet) have moved a quarter of it (the
                 // outlet face's remap Courant number), or after `ale_interval` × 10 steps
                 let elapsed = self.dt * (self.steps - before) as f64;
-                self.ale_due += elapsed * self.max_speed_solid;
-                self.outlet_due += elapsed * self.outlet_speed;
-                if self.ale_due >= self.opts.ale_fraction * self.min_row_height
-                    || self.outlet_due >= 0.25 * self.min_row_height
-                    || passed(10 * self.opts.ale_interval)
-                {
+                self.ale.add_travel(elapsed, self.max_speed_solid, self.outlet_speed);
+                if self.ale.due(self.opts.ale_fraction) || passed(10 * self.opts.ale_interval) {
                     // the whole mesh every `WHOLE_REMAP_EVERY`-th time, else its Eulerian lower part
-                    if self.counters.remaps.is_multiple_of(WHOLE_REMAP_EVERY) {
+                    if self.counters.remaps().is_multiple_of(WHOLE_REMAP_EVERY) {
                         self.ale_step();
                     } else {
                         self.ale_step_lower();
                     }
-                    self.ale_due = 0.0;
-                    self.outlet_due = 0.0;
                 }
             }
             if passed(SAMPLE_EVERY) {

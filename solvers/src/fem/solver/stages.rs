@@ -77,7 +77,7 @@ impl FemSolver {
                     self.finish(EndReason::Fraction);
                 } else if self.discharge_time_s.is_some_and(|t| self.t - since >= t) {
                     self.finish(EndReason::DischargeTime);
-                } else if !self.insert_has_room(z_surface_min) {
+                } else if !ale_map::insert_has_room(&self.mesh, z_surface_min) {
                     // the ALE map keeps the rows round the insert fixed; those above are squeezed
                     self.warn(format!(
                         "discharge stopped at {:.1} % discharged: the free surface came down to the insert ({:.2} m), which the FEM mesh cannot follow",
@@ -163,7 +163,6 @@ impl FemSolver {
     }
 
     pub(super) fn open_outlet(&mut self) {
-        self.outlet_open = true;
         let arch = cohesive_arch_span(&self.scene);
         let d0 = self.scene.geometry.outlet_diameter();
         self.ceilings_fall = self.opts.ceiling_fraction > 0.0 && arch.is_none_or(|(bc, _)| bc <= d0);
@@ -195,27 +194,28 @@ impl FemSolver {
         {
             r.push(rim);
         }
-        self.outlet_scale = self.outlet.nodal_scale(&r);
+        self.walls.open_outlet(&r);
         // the smallest grid spacing at the outlet, vertical or radial
         let dr0 = self.mesh.xi[1] * self.scene.geometry.wall_radius_at(0.0);
-        self.min_row_height = (self.mesh.z_ref[1] - self.mesh.z_ref[0]).min(dr0);
+        let min_row_height = (self.mesh.z_ref[1] - self.mesh.z_ref[0]).min(dr0);
         // the filling's mass-proportional damping ends with the storage: the discharge's own is
         // the stiffness-proportional damping of the elements (`FemOptions::stiffness_damping`)
         self.damping = 0.0;
         let z_fix = EULERIAN_HEIGHT_FRACTION * self.mesh.z_ref[self.mesh.nz];
-        self.eulerian_rows = (0..self.mesh.nz).take_while(|&j| self.mesh.z_ref[j + 1] <= z_fix).count();
+        let eulerian_rows = (0..self.mesh.nz).take_while(|&j| self.mesh.z_ref[j + 1] <= z_fix).count();
+        self.ale.open(min_row_height, eulerian_rows);
         if self.opts.disconnect_density_fraction > 0.0 {
             self.warn(format!(
                 "elements below {:.0} % of the bulk density in the lowest {:.2} m carry no stress (disconnected granular state)",
                 100.0 * self.opts.disconnect_density_fraction,
-                self.mesh.z_ref[self.eulerian_rows]
+                self.mesh.z_ref[eulerian_rows]
             ));
         }
         if self.opts.free_fall_zone {
             // the Eulerian elements whose centroid lies below Oldal's arch z < δ D_e (1 − (2r/D_e)²),
             // and at least those on the outlet face
             let g = self.scene.geometry.clone();
-            let (de, delta) = (self.outlet.effective_diameter, self.outlet.delta);
+            let (de, delta) = (self.walls.outlet().effective_diameter, self.walls.outlet().delta);
             let mut n = 0;
             for e in 0..self.quads.len() {
                 let (i, j) = (e % self.mesh.nr, e / self.mesh.nr);
@@ -232,7 +232,7 @@ impl FemSolver {
             ));
         }
         self.phase = Phase::Discharging { since: self.t };
-        self.discharge.open(self.t, self.outlet.flux() * self.scene.bulk.density());
+        self.discharge.open(self.t, self.walls.outlet().flux() * self.scene.bulk.density());
         self.probes.restart_velocity_window_at(self.t);
         self.seed_tracers();
     }
@@ -247,10 +247,10 @@ impl FemSolver {
         if self.probes.velocity_window_holds_flow() {
             self.close_velocity_window();
         }
-        if self.counters.ceiling_updates > 0 {
+        if self.counters.ceiling_updates() > 0 {
             self.warn(format!(
                 "{} element updates over a cell emptied below {:.0} % of the bulk density carried no stress (a cohesionless solid holds no cavity ceiling)",
-                self.counters.ceiling_updates,
+                self.counters.ceiling_updates(),
                 100.0 * self.opts.ceiling_fraction
             ));
         }
@@ -318,10 +318,10 @@ impl FemSolver {
             }
             self.phase = Phase::Done;
         }
-        if self.counters.inverted_element_steps > 0 {
+        if self.counters.inverted_element_steps() > 0 {
             self.warn(format!(
                 "{} inverted element-steps (skipped): mesh distorted",
-                self.counters.inverted_element_steps
+                self.counters.inverted_element_steps()
             ));
         }
         !bad

@@ -26,7 +26,7 @@ fn the_free_fall_zone_is_the_elements_under_the_oldal_arch() {
     let s = edinburgh_discharging();
     let r_out = 0.5 * s.scene.geometry.outlet_diameter();
     assert!((s.mesh.xi[4] * s.scene.geometry.radius_m - r_out).abs() < 1e-12);
-    let apex = s.outlet.delta * s.outlet.effective_diameter;
+    let apex = s.walls.outlet().delta * s.walls.outlet().effective_diameter;
     let marked: Vec<usize> = (0..s.quads.len()).filter(|&e| s.elements.free_fall[e]).collect();
     assert!(marked.len() >= 4, "{marked:?}");
     for i in 0..4 {
@@ -383,7 +383,7 @@ fn an_element_over_an_emptied_cell_carries_no_stress() {
         let mut s =
             classroom_discharging_with(FemOptions { ceiling_fraction: fraction, ..FemOptions::default() });
         let (below, above) = (s.mesh.element(1, 1), s.mesh.element(1, 2));
-        assert!(above < s.eulerian_rows * s.mesh.nr && s.ceilings_fall == falls);
+        assert!(above < s.ale.eulerian_rows() * s.mesh.nr && s.ceilings_fall == falls);
         assert!(s.elements.stress[above].iter().any(|&c| c < -1.0), "{:?}", s.elements.stress[above]);
         s.discharge.record_filled_mass(s.discharge.mass_total() - 2.0 * PI * s.elements.emass[below]);
         s.elements.emass[below] = 0.0;
