@@ -43,6 +43,22 @@ pub fn sweep_plots(report: &SweepReport, dir: &Path) -> Result<(), String> {
     root.present().map_err(|e| e.to_string())
 }
 
+/// A panel's value axis for the values `ys`: their range (0–1 for none), a spread under 4 % of
+/// the value drawn as ±2 % so that noise does not look like a trend, and the padding above and
+/// below (a tenth of the range).
+fn value_range(ys: impl Iterator<Item = f64>) -> (f64, f64, f64) {
+    let (mut y0, mut y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
+    if !y0.is_finite() {
+        (y0, y1) = (0.0, 1.0);
+    }
+    let mid = 0.5 * (y0 + y1);
+    if y1 - y0 < 0.04 * mid.abs() {
+        (y0, y1) = (mid - 0.02 * mid.abs(), mid + 0.02 * mid.abs());
+    }
+    let ypad = if y1 > y0 { 0.1 * (y1 - y0) } else { 0.1 * y1.abs().max(1e-3) };
+    (y0, y1, ypad)
+}
+
 fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
     root.fill(&WHITE).map_err(e)?;
@@ -92,17 +108,8 @@ fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, S
                 ))
             })
             .collect();
-        let ys = pts.iter().map(|p| p.1).chain(ref_y).chain(others.iter().map(|o| o.2));
-        let (mut y0, mut y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
-        if !y0.is_finite() {
-            (y0, y1) = (0.0, 1.0);
-        }
-        // a spread under 4 % of the value is drawn as ±2 %, so that noise does not look like a trend
-        let mid = 0.5 * (y0 + y1);
-        if y1 - y0 < 0.04 * mid.abs() {
-            (y0, y1) = (mid - 0.02 * mid.abs(), mid + 0.02 * mid.abs());
-        }
-        let ypad = if y1 > y0 { 0.1 * (y1 - y0) } else { 0.1 * y1.abs().max(1e-3) };
+        let (y0, y1, ypad) =
+            value_range(pts.iter().map(|p| p.1).chain(ref_y).chain(others.iter().map(|o| o.2)));
         let mut chart = ChartBuilder::on(area)
             .caption(format!("{} [{}]", panel.title, panel.unit), ("sans-serif", 16))
             .margin(12)

@@ -69,6 +69,10 @@ pub struct SweepArgs {
 /// Simulated discharge time per case when neither --until nor --discharge-s is given, s.
 const DEFAULT_DISCHARGE_S: f64 = 10.0;
 
+/// `siloscope sweep`: the cases of the scene over the varied parameters, run `--jobs` at a time
+/// with a line (or a progress bar on a terminal) per finished case, set beside the `--reference`
+/// runs, written as sweep.csv, sweep.json and the plots. Exit status 0, 1 when a case failed or an
+/// output could not be written, 2 for bad input, `run::INTERRUPTED` when interrupted.
 pub fn sweep(args: &SweepArgs) -> ExitCode {
     let overrides = crate::run::Overrides {
         resolution: args.resolution,
@@ -109,15 +113,7 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
         return fail(format!("--out {}: {e}", args.out.display()));
     }
     crate::catch_interrupts();
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let bar = indicatif::ProgressBar::new(n_cases as u64);
-        if let Ok(style) =
-            indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} cases {msg}")
-        {
-            bar.set_style(style.progress_chars("=> "));
-        }
-        bar
-    });
+    let bar = progress_bar(n_cases);
     let done = Mutex::new(0usize);
     let on_finished = |row: &CaseRow| {
         let k = done.lock().map(|mut d| {
@@ -172,6 +168,20 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// The sweep's progress bar over `n_cases` cases on a terminal; none when standard error is not
+/// one (a line per case is printed instead).
+fn progress_bar(n_cases: usize) -> Option<indicatif::ProgressBar> {
+    std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(n_cases as u64);
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} cases {msg}")
+        {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar
+    })
 }
 
 /// One line for a finished case: its values, status, cost and the transition level's pressure.

@@ -94,34 +94,7 @@ pub fn report(scene: &Scene, rung: Rung, snap: &Snapshot, grid: u16) -> String {
         snap.wall_time_s, snap.time_s, snap.steps, snap.time_step_s
     );
     let fem = snap.metrics.fem();
-    let shown: Vec<(&str, Option<f64>)> = match (fem, snap.metrics.particle_model()) {
-        (Some(m), _) => vec![
-            ("elements", Some(m.elements as f64)),
-            ("element_steps", Some(m.element_steps as f64)),
-            ("own_step_element_updates", Some(m.own_step_element_updates)),
-            ("subcycle_overshoots", Some(m.subcycle_overshoots as f64)),
-            ("stiffness_scale", Some(m.stiffness_scale)),
-            ("mass_balance_error", m.mass_balance_error),
-            ("hourglass_energy_ratio", Some(m.hourglass_energy_ratio)),
-            ("remap_courant_max", Some(m.remap_courant_max)),
-        ],
-        (None, Some(p)) => {
-            let d = snap.metrics.dem();
-            vec![
-                ("particles", Some(p.particles as f64)),
-                ("particles_full_silo", d.map(|d| d.particles_full_silo)),
-                ("particle_steps_per_s", d.map(|d| d.particle_steps_per_s)),
-                ("coarse_grain_factor", Some(p.coarse_grain_factor)),
-                ("sector_angle_deg", Some(p.sector_angle_deg)),
-                ("bulk_density_kg_m3", p.bulk_density_kg_m3),
-                ("mean_overlap_ratio", d.map(|d| d.mean_overlap_ratio)),
-                ("max_overlap_ratio", d.map(|d| d.max_overlap_ratio)),
-            ]
-        }
-        _ => Vec::new(),
-    };
-    let shown: Vec<String> =
-        shown.into_iter().filter_map(|(k, v)| v.map(|v| format!("{k} {}", short(v)))).collect();
+    let shown = solver_figures(snap);
     if !shown.is_empty() {
         let _ = writeln!(out, "{}", shown.join(" · "));
     }
@@ -192,6 +165,41 @@ pub fn report(scene: &Scene, rung: Rung, snap: &Snapshot, grid: u16) -> String {
         }
     }
     out
+}
+
+/// The rung's own figures the report shows beside the cost, "name value" each: the FEM's mesh,
+/// stepping and conservation figures, or the DEM's particles, coarse-graining and overlaps.
+fn solver_figures(snap: &Snapshot) -> Vec<String> {
+    let fem = snap.metrics.fem();
+    let shown: Vec<(&str, Option<f64>)> = match (fem, snap.metrics.particle_model()) {
+        (Some(m), _) => vec![
+            ("elements", Some(m.elements as f64)),
+            ("element_steps", Some(m.element_steps as f64)),
+            ("own_step_element_updates", Some(m.own_step_element_updates)),
+            ("subcycle_overshoots", Some(m.subcycle_overshoots as f64)),
+            ("stiffness_scale", Some(m.stiffness_scale)),
+            ("mass_balance_error", m.mass_balance_error),
+            ("hourglass_energy_ratio", Some(m.hourglass_energy_ratio)),
+            ("remap_courant_max", Some(m.remap_courant_max)),
+        ],
+        (None, Some(p)) => {
+            let d = snap.metrics.dem();
+            vec![
+                ("particles", Some(p.particles as f64)),
+                ("particles_full_silo", d.map(|d| d.particles_full_silo)),
+                ("particle_steps_per_s", d.map(|d| d.particle_steps_per_s)),
+                ("coarse_grain_factor", Some(p.coarse_grain_factor)),
+                ("sector_angle_deg", Some(p.sector_angle_deg)),
+                ("bulk_density_kg_m3", p.bulk_density_kg_m3),
+                ("mean_overlap_ratio", d.map(|d| d.mean_overlap_ratio)),
+                ("max_overlap_ratio", d.map(|d| d.max_overlap_ratio)),
+            ]
+        }
+        _ => Vec::new(),
+    };
+    let shown: Vec<String> =
+        shown.into_iter().filter_map(|(k, v)| v.map(|v| format!("{k} {}", short(v)))).collect();
+    shown
 }
 
 /// A number in a few significant digits.

@@ -131,60 +131,9 @@ fn run_case(c: &Case, references: &[Reference]) -> Result<Vec<Row>, String> {
         Rung::Fem if own < 1.0 => format!("{} E×{own}", label_of(c)),
         _ => label_of(c),
     };
-    let (fem, dem) = (snap.metrics.fem(), snap.metrics.dem());
-    // a discharge case measures its outflow: the steady rate against Beverloo's
-    let beverloo_fit = |lo: f64, hi: f64| {
-        let beverloo = AnalyticModel::new(&scene).beverloo_kg_s;
-        let fit = steady_rate(&snap.discharge_series, snap.mass_total_kg, lo, hi).map(|f| f.rate_kg_s);
-        (fit.map(|r| (r / beverloo - 1.0).abs()), fit.unwrap_or(f64::NAN), beverloo)
-    };
-    const BEVERLOO: &str = "Beverloo (C 0.58, k 1.5, Rose–Tanaka)";
-    let mesh_note = || {
-        let stepping =
-            if fem.is_some_and(|m| m.subcycle_levels > 0) { "subcycled" } else { "single steps at the end" };
-        format!(
-            "{} elements ({:.0} % of element-steps updated, {stepping})",
-            fem.map_or(f64::NAN, |m| m.elements as f64),
-            100.0 * fem.map_or(f64::NAN, |m| m.element_update_fraction)
-        )
-    };
-    let (work_per_s, error, reference, note) = match c.rung {
-        Rung::Fem if c.until > 0.0 => {
-            // (the filling's error against Janssen goes in the note)
-            let (err, rate, beverloo) = beverloo_fit(0.2 * c.until, c.until);
-            (
-                fem.map(|m| m.element_steps_per_s),
-                err,
-                BEVERLOO.into(),
-                format!(
-                    "{}, {rate:.3} kg/s vs {beverloo:.3}; filling {:.1} % off Janssen",
-                    mesh_note(),
-                    100.0 * filling_error(&scene, &snap).unwrap_or(f64::NAN)
-                ),
-            )
-        }
-        Rung::Fem => (
-            fem.map(|m| m.element_steps_per_s),
-            filling_error(&scene, &snap),
-            "Janssen (filling, 25–75 % of the fill height)".into(),
-            mesh_note(),
-        ),
-        Rung::Dem => {
-            let (err, rate, beverloo) = beverloo_fit(0.2, 0.8);
-            (
-                dem.map(|m| m.particle_steps_per_s),
-                err,
-                BEVERLOO.into(),
-                format!(
-                    "{} particles, {rate:.3} kg/s vs {beverloo:.3}",
-                    dem.map_or(f64::NAN, |m| m.model.particles as f64)
-                ),
-            )
-        }
-        Rung::Analytic => (None, None, "—".into(), String::new()),
-    };
-    let mut rows =
-        vec![Row { label: label.clone(), wall_s, steps: snap.steps, work_per_s, error, reference, note }];
+    let first = own_row(c, &scene, &snap, wall_s, label.clone());
+    let work_per_s = first.work_per_s;
+    let mut rows = vec![first];
     // the same scene on the medium mesh: the steady discharge pressure at the named levels and the
     // flow channel's height (the FEM's rate is imposed at its outlet, so it is no test of the model)
     if c.medium_reference {
@@ -245,6 +194,65 @@ fn run_case(c: &Case, references: &[Reference]) -> Result<Vec<Row>, String> {
         }
     }
     Ok(rows)
+}
+
+/// The case's own row: its speed (element- or particle-steps per second), and its error against
+/// its reference — Beverloo's rate for a discharge, Janssen's filling pressure for a filling — with
+/// a note on the mesh or the particles.
+fn own_row(c: &Case, scene: &Scene, snap: &Snapshot, wall_s: f64, label: String) -> Row {
+    let (fem, dem) = (snap.metrics.fem(), snap.metrics.dem());
+    // a discharge case measures its outflow: the steady rate against Beverloo's
+    let beverloo_fit = |lo: f64, hi: f64| {
+        let beverloo = AnalyticModel::new(scene).beverloo_kg_s;
+        let fit = steady_rate(&snap.discharge_series, snap.mass_total_kg, lo, hi).map(|f| f.rate_kg_s);
+        (fit.map(|r| (r / beverloo - 1.0).abs()), fit.unwrap_or(f64::NAN), beverloo)
+    };
+    const BEVERLOO: &str = "Beverloo (C 0.58, k 1.5, Rose–Tanaka)";
+    let mesh_note = || {
+        let stepping =
+            if fem.is_some_and(|m| m.subcycle_levels > 0) { "subcycled" } else { "single steps at the end" };
+        format!(
+            "{} elements ({:.0} % of element-steps updated, {stepping})",
+            fem.map_or(f64::NAN, |m| m.elements as f64),
+            100.0 * fem.map_or(f64::NAN, |m| m.element_update_fraction)
+        )
+    };
+    let (work_per_s, error, reference, note) = match c.rung {
+        Rung::Fem if c.until > 0.0 => {
+            // (the filling's error against Janssen goes in the note)
+            let (err, rate, beverloo) = beverloo_fit(0.2 * c.until, c.until);
+            (
+                fem.map(|m| m.element_steps_per_s),
+                err,
+                BEVERLOO.into(),
+                format!(
+                    "{}, {rate:.3} kg/s vs {beverloo:.3}; filling {:.1} % off Janssen",
+                    mesh_note(),
+                    100.0 * filling_error(scene, snap).unwrap_or(f64::NAN)
+                ),
+            )
+        }
+        Rung::Fem => (
+            fem.map(|m| m.element_steps_per_s),
+            filling_error(scene, snap),
+            "Janssen (filling, 25–75 % of the fill height)".into(),
+            mesh_note(),
+        ),
+        Rung::Dem => {
+            let (err, rate, beverloo) = beverloo_fit(0.2, 0.8);
+            (
+                dem.map(|m| m.particle_steps_per_s),
+                err,
+                BEVERLOO.into(),
+                format!(
+                    "{} particles, {rate:.3} kg/s vs {beverloo:.3}",
+                    dem.map_or(f64::NAN, |m| m.model.particles as f64)
+                ),
+            )
+        }
+        Rung::Analytic => (None, None, "—".into(), String::new()),
+    };
+    Row { label, wall_s, steps: snap.steps, work_per_s, error, reference, note }
 }
 
 /// The case's name in the table: rung, scene, resolution, its bound and its cheaper model.

@@ -115,7 +115,6 @@ impl AnalyticModel {
         let factors = en1991::discharge_factors(hc_over_dc);
         let z_o = janssen::characteristic_depth(a_over_u, k, mu);
         let p_ho = janssen::asymptotic_pressure(gamma, a_over_u, k, mu);
-        let mut warnings = Vec::new();
         let vertical_at_transition =
             en1991::wall_filling(slenderness, a_over_u, gamma, k, mu, d_c, b.repose_angle(), h_c).p_vf;
         let hopper = g.hopper_half_angle().map(|beta| {
@@ -149,22 +148,6 @@ impl AnalyticModel {
             g.hopper_half_angle().map_or(1.0, |t| discharge_rate::rose_tanaka(t, STAGNANT_ANGLE_DEG));
         let beverloo_kg_s = discharge_rate::beverloo(BEVERLOO_C, rho_b, d0, BEVERLOO_K, d) * rose_tanaka;
         let oldal_kg_s = discharge_rate::oldal(OLDAL_DELTA, rho_b, d0, d);
-        if d0 < 6.0 * d {
-            warnings.push(format!(
-                "outlet is {:.1} grain diameters (< 6): Beverloo/Oldal out of range, arching or jamming likely",
-                d0 / d
-            ));
-        }
-        if d_c < 2.5 * d0 {
-            warnings
-                .push("silo diameter < 2.5 outlet diameters: Beverloo's wall-free assumption fails".into());
-        }
-        if g.insert.is_some() {
-            warnings.push(
-                "EN 1991-4 has no insert loads: the insert moves only the kinematic flow-channel curve"
-                    .into(),
-            );
-        }
         let drucker_prager = drucker_prager::from_mohr_coulomb(
             b.friction_angle_deg,
             b.cohesion_pa,
@@ -178,23 +161,8 @@ impl AnalyticModel {
             en1991::patch_loads(c_op, hc_over_dc, 0.0, d_c, p_hf, factors.c_h * p_hf)
         });
         let kinematic_b = kinematic::B_PER_GRAIN_DIAMETER * d;
-        let (flow_channel, effective_transition) = if pattern == FlowPattern::Mass {
-            // Mass flow: the whole hopper and cylinder flow; the channel is the wall itself.
-            let top = g.surface_z();
-            let line = (0..=40).map(|i| top * i as f64 / 40.0).map(|z| [g.wall_radius_at(z), z]).collect();
-            (line, Some(0.0))
-        } else {
-            let insert = g.insert.as_ref().map(|i| (0.5 * i.diameter_m, i.height_m));
-            kinematic::flow_channel(
-                |z| g.wall_radius_at(z),
-                0.5 * d0,
-                g.surface_z(),
-                kinematic_b,
-                scene.numerics.rcv,
-                insert,
-                81,
-            )
-        };
+        let (flow_channel, effective_transition) = flow_channel_of(scene, pattern, kinematic_b);
+        let warnings = range_warnings(scene);
         AnalyticModel {
             flow_channel,
             effective_transition,
@@ -322,4 +290,53 @@ impl AnalyticModel {
         let n = n.max(2);
         (0..n).map(|i| top * i as f64 / (n - 1) as f64).collect()
     }
+}
+
+/// The kinematic flow channel of `scene` for its flow pattern, (r, z) points from the outlet up,
+/// m, and the effective transition's height, m: the wall itself for mass flow, else the kinematic
+/// model's channel (`kinematic_b`, m, its diffusion length), widened by an insert.
+fn flow_channel_of(scene: &Scene, pattern: FlowPattern, kinematic_b: f64) -> (Vec<[f64; 2]>, Option<f64>) {
+    let g = &scene.geometry;
+    let d0 = g.outlet_diameter();
+    if pattern == FlowPattern::Mass {
+        // Mass flow: the whole hopper and cylinder flow; the channel is the wall itself.
+        let top = g.surface_z();
+        let line = (0..=40).map(|i| top * i as f64 / 40.0).map(|z| [g.wall_radius_at(z), z]).collect();
+        (line, Some(0.0))
+    } else {
+        let insert = g.insert.as_ref().map(|i| (0.5 * i.diameter_m, i.height_m));
+        kinematic::flow_channel(
+            |z| g.wall_radius_at(z),
+            0.5 * d0,
+            g.surface_z(),
+            kinematic_b,
+            scene.numerics.rcv,
+            insert,
+            81,
+        )
+    }
+}
+
+/// The scene's departures from the closed forms' range: an outlet under six grains (Beverloo and
+/// Oldal), a silo under 2.5 outlets wide (Beverloo's wall-free flow), an insert (EN 1991-4 has no
+/// insert loads).
+fn range_warnings(scene: &Scene) -> Vec<String> {
+    let g = &scene.geometry;
+    let (d_c, d0, d) = (g.diameter(), g.outlet_diameter(), scene.bulk.grain_diameter_m);
+    let mut warnings = Vec::new();
+    if d0 < 6.0 * d {
+        warnings.push(format!(
+            "outlet is {:.1} grain diameters (< 6): Beverloo/Oldal out of range, arching or jamming likely",
+            d0 / d
+        ));
+    }
+    if d_c < 2.5 * d0 {
+        warnings.push("silo diameter < 2.5 outlet diameters: Beverloo's wall-free assumption fails".into());
+    }
+    if g.insert.is_some() {
+        warnings.push(
+            "EN 1991-4 has no insert loads: the insert moves only the kinematic flow-channel curve".into(),
+        );
+    }
+    warnings
 }

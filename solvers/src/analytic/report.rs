@@ -107,8 +107,63 @@ impl AnalyticModel {
     pub fn to_table(&self, grid_points: usize) -> String {
         use std::fmt::Write;
         let s = &self.scene;
-        let g = &s.geometry;
         let mut o = String::new();
+        self.write_figures(&mut o);
+        let header = format!(
+            "{:<6} {:>7} {:<9} {:>9} {:>9} {:>9} {:>11} {:>13}",
+            "level", "z [m]", "region", "p_hf Jan", "p_vf Jan", "p_wf Jan", "EN fill", "EN discharge"
+        );
+        let row = |o: &mut String, name: &str, p: &WallPoint| {
+            let region = match p.region {
+                Region::Hopper => "hopper",
+                Region::Cylinder => "cylinder",
+                Region::AboveSolid => "above",
+            };
+            let (h, v, w) = match p.janssen {
+                Some(j) => (
+                    format!("{:9.3}", j.p_hf * KPA),
+                    format!("{:9.3}", j.p_vf * KPA),
+                    format!("{:9.3}", j.p_wf * KPA),
+                ),
+                None => ("        —".into(), "        —".into(), "        —".into()),
+            };
+            let _ = writeln!(
+                o,
+                "{:<6} {:>7.3} {:<9} {} {} {} {:>11.3} {:>13.3}",
+                name,
+                p.z,
+                region,
+                h,
+                v,
+                w,
+                p.en_fill * KPA,
+                p.en_discharge * KPA
+            );
+        };
+        if !s.levels.is_empty() {
+            let _ = writeln!(o, "\nat the measurement levels (pressures in kPa):");
+            let _ = writeln!(o, "{header}");
+            for l in &s.levels {
+                row(&mut o, &l.name, &self.at(l.z_m));
+            }
+        }
+        let _ = writeln!(o, "\non a height grid (pressures in kPa):");
+        let _ = writeln!(o, "{header}");
+        for z in self.grid_heights(grid_points) {
+            row(&mut o, "", &self.at(z));
+        }
+        for w in &self.warnings {
+            let _ = writeln!(o, "warning: {w}");
+        }
+        o
+    }
+
+    /// The table's head: the scene, the silo's sizes, the EN 1991-4 and Janssen parameters, the
+    /// hopper's, the flow pattern and the rates, the Drucker–Prager match and the patch loads.
+    fn write_figures(&self, o: &mut String) {
+        use std::fmt::Write;
+        let s = &self.scene;
+        let g = &s.geometry;
         let _ = writeln!(o, "{} — {}", s.name, s.description);
         if !s.source.is_empty() {
             let _ = writeln!(o, "source: {}", s.source);
@@ -173,52 +228,5 @@ impl AnalyticModel {
                 p.p_pe * KPA
             );
         }
-        let header = format!(
-            "{:<6} {:>7} {:<9} {:>9} {:>9} {:>9} {:>11} {:>13}",
-            "level", "z [m]", "region", "p_hf Jan", "p_vf Jan", "p_wf Jan", "EN fill", "EN discharge"
-        );
-        let row = |o: &mut String, name: &str, p: &WallPoint| {
-            let region = match p.region {
-                Region::Hopper => "hopper",
-                Region::Cylinder => "cylinder",
-                Region::AboveSolid => "above",
-            };
-            let (h, v, w) = match p.janssen {
-                Some(j) => (
-                    format!("{:9.3}", j.p_hf * KPA),
-                    format!("{:9.3}", j.p_vf * KPA),
-                    format!("{:9.3}", j.p_wf * KPA),
-                ),
-                None => ("        —".into(), "        —".into(), "        —".into()),
-            };
-            let _ = writeln!(
-                o,
-                "{:<6} {:>7.3} {:<9} {} {} {} {:>11.3} {:>13.3}",
-                name,
-                p.z,
-                region,
-                h,
-                v,
-                w,
-                p.en_fill * KPA,
-                p.en_discharge * KPA
-            );
-        };
-        if !s.levels.is_empty() {
-            let _ = writeln!(o, "\nat the measurement levels (pressures in kPa):");
-            let _ = writeln!(o, "{header}");
-            for l in &s.levels {
-                row(&mut o, &l.name, &self.at(l.z_m));
-            }
-        }
-        let _ = writeln!(o, "\non a height grid (pressures in kPa):");
-        let _ = writeln!(o, "{header}");
-        for z in self.grid_heights(grid_points) {
-            row(&mut o, "", &self.at(z));
-        }
-        for w in &self.warnings {
-            let _ = writeln!(o, "warning: {w}");
-        }
-        o
     }
 }

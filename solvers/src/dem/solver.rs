@@ -187,7 +187,29 @@ impl DemSolver {
         n as f64 * self.setup.params.template.mass / vol
     }
 
+    /// After each sampling step: the wall's band profile, the overlap statistics and the velocity
+    /// field read off the particles, then the stage's own test — the end of the pour, the bed at
+    /// rest (the outlet opens), the discharge's bounds, a jam or a throttled outlet.
     fn after_sample(&mut self) {
+        let ke = self.take_samples();
+        let t = self.sys.time;
+        match self.stage {
+            Stage::Filling => {
+                if t >= self.pour_time {
+                    self.stage = Stage::Storage;
+                    self.storage_start = t;
+                }
+            }
+            Stage::Storage => self.storage_sample(t, ke),
+            Stage::Discharge => self.discharge_sample(t),
+            Stage::Done => {}
+        }
+    }
+
+    /// Reads the sampled wall contacts into the band profile, the overlaps into their statistics
+    /// and the particles' velocities into the velocity grid (and the discharge's average);
+    /// returns the kinetic energy, J.
+    fn take_samples(&mut self) -> f64 {
         let (hits, stats) = self.sys.sampled();
         self.bands.clear();
         for h in &hits {
@@ -198,7 +220,6 @@ impl DemSolver {
         self.overlap.contacts += stats.contacts;
         self.overlap.max_ratio = stats.max_ratio;
         self.overlap_max_seen = self.overlap_max_seen.max(stats.max_ratio);
-        let t = self.sys.time;
         let ke = self.sys.kinetic_energy();
         self.ke_last = ke;
         let (nr, nz) = velocity_grid_dims(&self.scene);
@@ -220,97 +241,96 @@ impl DemSolver {
             self.vel_avg_samples += 1;
         }
         self.vel_now = acc.grid();
+        ke
+    }
+
+    /// A sample of the storage: once the bed has been at rest for `SETTLED_FOR_S` (or after 3 s),
+    /// the bulk density and the filling's wall profile are taken and the gate opens (or the run
+    /// ends, for a run to storage only).
+    fn storage_sample(&mut self, t: f64, ke: f64) {
         let n = self.sys.len().max(1) as f64;
         let d = self.setup.particle_diameter_m;
         let v_settled = SETTLED_SPEED_RATIO * (GRAVITY * d).sqrt();
-        match self.stage {
-            Stage::Filling => {
-                if t >= self.pour_time {
-                    self.stage = Stage::Storage;
-                    self.storage_start = t;
+        let v_rms = (2.0 * ke / (n * self.setup.params.template.mass)).sqrt();
+        let waited = t - self.storage_start;
+        if v_rms >= v_settled {
+            self.settled_since = None;
+        } else if self.settled_since.is_none() {
+            self.settled_since = Some(t);
+        }
+        // Settled: below the threshold without a break for SETTLED_FOR_S.
+        let settled = self.settled_since.is_some_and(|t0| t - t0 >= SETTLED_FOR_S);
+        if settled || waited > 3.0 {
+            if v_rms >= v_settled {
+                self.warnings.push(format!(
+                    "bed not settled after 3 s of storage (r.m.s. speed {v_rms:.2e} m/s): discharging anyway"
+                ));
+            }
+            self.bulk_density = Some(self.measure_bulk_density());
+            self.wall_filling = Some(self.wall_now.clone());
+            if self.until_fraction <= 0.0 {
+                self.stage = Stage::Done;
+                self.finished = true;
+                self.end = Some(EndReason::Stored);
+                return;
+            }
+            for w in &mut self.sys.walls {
+                if w.kind == WallKind::Gate {
+                    w.active = false;
                 }
             }
-            Stage::Storage => {
-                let v_rms = (2.0 * ke / (n * self.setup.params.template.mass)).sqrt();
-                let waited = t - self.storage_start;
-                if v_rms >= v_settled {
-                    self.settled_since = None;
-                } else if self.settled_since.is_none() {
-                    self.settled_since = Some(t);
-                }
-                // Settled: below the threshold without a break for SETTLED_FOR_S.
-                let settled = self.settled_since.is_some_and(|t0| t - t0 >= SETTLED_FOR_S);
-                if settled || waited > 3.0 {
-                    if v_rms >= v_settled {
-                        self.warnings.push(format!(
-                            "bed not settled after 3 s of storage (r.m.s. speed {v_rms:.2e} m/s): discharging anyway"
-                        ));
-                    }
-                    self.bulk_density = Some(self.measure_bulk_density());
-                    self.wall_filling = Some(self.wall_now.clone());
-                    if self.until_fraction <= 0.0 {
-                        self.stage = Stage::Done;
-                        self.finished = true;
-                        self.end = Some(EndReason::Stored);
-                        return;
-                    }
-                    for w in &mut self.sys.walls {
-                        if w.kind == WallKind::Gate {
-                            w.active = false;
-                        }
-                    }
-                    self.stage = Stage::Discharge;
-                    self.discharge_start = Some(t);
-                    self.series.push((0.0, 0.0));
-                }
+            self.stage = Stage::Discharge;
+            self.discharge_start = Some(t);
+            self.series.push((0.0, 0.0));
+        }
+    }
+
+    /// A sample of the discharge: the outflow series and the wall's averages, then the run's
+    /// bounds (fraction, simulated time), a jammed or emptied outlet, a throttled one (a warning).
+    fn discharge_sample(&mut self, t: f64) {
+        let t0 = self.discharge_start.unwrap_or(t);
+        let out = self.sys.caught_mass / self.setup.sector_fraction;
+        self.series.push((t - t0, out));
+        if t - t0 > 0.2 {
+            self.wall_avg.add(&self.wall_now);
+        }
+        self.wall_history.add(t - t0, &self.wall_now);
+        let frac = self.discharged_fraction();
+        let outflow = self.outflow.observe(t - t0, out, frac);
+        if frac >= self.until_fraction.min(1.0) - 1e-12 || self.sys.is_empty() {
+            self.stage = Stage::Done;
+            self.finished = true;
+            self.end = Some(if self.sys.is_empty() && frac < self.until_fraction - 1e-12 {
+                EndReason::ModelLimit
+            } else {
+                EndReason::Fraction
+            });
+        } else if self.discharge_time_s.is_some_and(|d| t - t0 >= d) {
+            self.stage = Stage::Done;
+            self.finished = true;
+            self.end = Some(EndReason::DischargeTime);
+        } else if let Outflow::Jammed { .. } | Outflow::Emptied = outflow {
+            let emptied = outflow == Outflow::Emptied;
+            self.end = Some(if emptied { EndReason::ModelLimit } else { EndReason::Jammed });
+            if !emptied {
+                self.warnings.push(format!(
+                    "jammed: outflow below {:.0} % of Beverloo's rate for {JAM_WINDOW_S} s at {:.1} % discharged (an arch over the outlet)",
+                    100.0 * JAMMED_SHARE,
+                    100.0 * frac
+                ));
             }
-            Stage::Discharge => {
-                let t0 = self.discharge_start.unwrap_or(t);
-                let out = self.sys.caught_mass / self.setup.sector_fraction;
-                self.series.push((t - t0, out));
-                if t - t0 > 0.2 {
-                    self.wall_avg.add(&self.wall_now);
-                }
-                self.wall_history.add(t - t0, &self.wall_now);
-                let frac = self.discharged_fraction();
-                let outflow = self.outflow.observe(t - t0, out, frac);
-                if frac >= self.until_fraction.min(1.0) - 1e-12 || self.sys.is_empty() {
-                    self.stage = Stage::Done;
-                    self.finished = true;
-                    self.end = Some(if self.sys.is_empty() && frac < self.until_fraction - 1e-12 {
-                        EndReason::ModelLimit
-                    } else {
-                        EndReason::Fraction
-                    });
-                } else if self.discharge_time_s.is_some_and(|d| t - t0 >= d) {
-                    self.stage = Stage::Done;
-                    self.finished = true;
-                    self.end = Some(EndReason::DischargeTime);
-                } else if let Outflow::Jammed { .. } | Outflow::Emptied = outflow {
-                    let emptied = outflow == Outflow::Emptied;
-                    self.end = Some(if emptied { EndReason::ModelLimit } else { EndReason::Jammed });
-                    if !emptied {
-                        self.warnings.push(format!(
-                            "jammed: outflow below {:.0} % of Beverloo's rate for {JAM_WINDOW_S} s at {:.1} % discharged (an arch over the outlet)",
-                            100.0 * JAMMED_SHARE,
-                            100.0 * frac
-                        ));
-                    }
-                    self.stage = Stage::Done;
-                    self.finished = true;
-                } else if let Outflow::Throttled { share } = outflow
-                    && !self.throttle_warned
-                {
-                    self.throttle_warned = true;
-                    self.warnings.push(format!(
-                        "outflow {:.1} % of Beverloo's rate over {JAM_WINDOW_S} s (under {:.0} %): something throttles the outlet (an insert close over it, or a partial arch) at {:.1} % discharged",
-                        100.0 * share,
-                        100.0 * THROTTLED_SHARE,
-                        100.0 * frac
-                    ));
-                }
-            }
-            Stage::Done => {}
+            self.stage = Stage::Done;
+            self.finished = true;
+        } else if let Outflow::Throttled { share } = outflow
+            && !self.throttle_warned
+        {
+            self.throttle_warned = true;
+            self.warnings.push(format!(
+                "outflow {:.1} % of Beverloo's rate over {JAM_WINDOW_S} s (under {:.0} %): something throttles the outlet (an insert close over it, or a partial arch) at {:.1} % discharged",
+                100.0 * share,
+                100.0 * THROTTLED_SHARE,
+                100.0 * frac
+            ));
         }
     }
 

@@ -178,63 +178,9 @@ impl Mesh {
                 None => (2.0 * r_out / nr as f64).max(0.25 * dz_max).min(dz_max),
             },
         };
-        let top = g.surface_z();
-        let layers = layers.max(1);
-        // the rows end on the layer tops and on the insert's corners; a layer top within half a
-        // row of a corner moves onto it
-        let mut stops: Vec<(f64, bool)> =
-            (0..layers).map(|k| (top * (k + 1) as f64 / layers as f64, true)).collect();
-        // the hopper's transition is a corner of the wall: a row ends there too
-        // (unless an insert corner is within a tenth of a row of it: no sliver rows)
-        let mut corners: Vec<f64> = outline.iter().flat_map(|o| o.corner_heights()).collect();
-        let tz = g.transition_z();
-        if matches!(g.bottom, Bottom::Hopper { .. })
-            && tz < top
-            && corners.iter().all(|z| (z - tz).abs() >= 0.1 * dz_max)
-        {
-            corners.push(tz);
-        }
-        corners.sort_by(f64::total_cmp);
-        corners.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
-        let mut moved = vec![false; layers];
-        for &zc in &corners {
-            let near = (0..layers - 1)
-                .filter(|&k| !moved[k])
-                .min_by(|&a, &b| (stops[a].0 - zc).abs().total_cmp(&(stops[b].0 - zc).abs()))
-                .filter(|&k| (stops[k].0 - zc).abs() < 0.5 * dz_max);
-            match near {
-                Some(k) => {
-                    stops[k].0 = zc;
-                    moved[k] = true;
-                }
-                None => stops.push((zc, false)),
-            }
-        }
-        stops.sort_by(|a, b| a.0.total_cmp(&b.0));
-        stops.dedup_by(|a, b| {
-            (a.0 - b.0).abs() < 1e-9 && {
-                b.1 |= a.1;
-                true
-            }
-        });
-        let mut z_ref = vec![0.0];
-        let mut layer_rows = vec![0];
+        let stops = row_stops(g, outline.as_ref(), layers, dz_max);
         let span = outline.as_ref().map(|o| (o.bottom_z(), o.top_z()));
-        for &(z1, layer_top) in &stops {
-            let h_last = if z_ref.len() > 1 { z_ref[z_ref.len() - 1] - z_ref[z_ref.len() - 2] } else { dz0 };
-            let start = z_ref.len();
-            let z0 = z_ref[start - 1];
-            // along the insert, at least two rows per face between its corners
-            let h_max = match span {
-                Some((lo, hi)) if z0 >= lo - 1e-9 && z1 <= hi + 1e-9 => dz_max.min(0.5 * (z1 - z0)),
-                _ => dz_max,
-            };
-            graded_to(&mut z_ref, z1, h_last.min(h_max), h_max, s.growth);
-            debug_assert!(z_ref.len() > start);
-            if layer_top {
-                layer_rows.push(z_ref.len() - 1);
-            }
-        }
+        let (z_ref, layer_rows) = row_heights(&stops, span, dz0, dz_max, s.growth);
         let row_of = |z: f64| z_ref.iter().position(|&y| (y - z).abs() < 1e-9).unwrap_or(0);
         let cut = outline.zip(column).map(|(o, column)| {
             let (row_bottom, row_top) = (row_of(o.bottom_z()), row_of(o.top_z()));
@@ -341,6 +287,83 @@ fn snap_column(xi: &mut Vec<f64>, target: f64, rim: Option<usize>) -> usize {
     }
     xi[k] = target;
     k
+}
+
+/// The heights the element rows of a mesh of `g` end on, m, each with whether it tops a filling
+/// layer: the tops of the `layers` layers, the insert's corners (`outline`) and a hopper's
+/// transition; a layer top within half a row (`dz_max`, m) of a corner moves onto it.
+fn row_stops(g: &Geometry, outline: Option<&InsertOutline>, layers: usize, dz_max: f64) -> Vec<(f64, bool)> {
+    let top = g.surface_z();
+    let layers = layers.max(1);
+    // the rows end on the layer tops and on the insert's corners; a layer top within half a
+    // row of a corner moves onto it
+    let mut stops: Vec<(f64, bool)> =
+        (0..layers).map(|k| (top * (k + 1) as f64 / layers as f64, true)).collect();
+    // the hopper's transition is a corner of the wall: a row ends there too
+    // (unless an insert corner is within a tenth of a row of it: no sliver rows)
+    let mut corners: Vec<f64> = outline.iter().flat_map(|o| o.corner_heights()).collect();
+    let tz = g.transition_z();
+    if matches!(g.bottom, Bottom::Hopper { .. })
+        && tz < top
+        && corners.iter().all(|z| (z - tz).abs() >= 0.1 * dz_max)
+    {
+        corners.push(tz);
+    }
+    corners.sort_by(f64::total_cmp);
+    corners.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let mut moved = vec![false; layers];
+    for &zc in &corners {
+        let near = (0..layers - 1)
+            .filter(|&k| !moved[k])
+            .min_by(|&a, &b| (stops[a].0 - zc).abs().total_cmp(&(stops[b].0 - zc).abs()))
+            .filter(|&k| (stops[k].0 - zc).abs() < 0.5 * dz_max);
+        match near {
+            Some(k) => {
+                stops[k].0 = zc;
+                moved[k] = true;
+            }
+            None => stops.push((zc, false)),
+        }
+    }
+    stops.sort_by(|a, b| a.0.total_cmp(&b.0));
+    stops.dedup_by(|a, b| {
+        (a.0 - b.0).abs() < 1e-9 && {
+            b.1 |= a.1;
+            true
+        }
+    });
+    stops
+}
+
+/// The rows' reference heights from the outlet up, m, graded from the first row's `dz0` to at
+/// most `dz_max` (`growth` the ratio of neighbouring rows) and ending on each of `stops`, at least
+/// two rows per face along the insert's span `span` (bottom, top), m; and the row that tops each
+/// filling layer.
+fn row_heights(
+    stops: &[(f64, bool)],
+    span: Option<(f64, f64)>,
+    dz0: f64,
+    dz_max: f64,
+    growth: f64,
+) -> (Vec<f64>, Vec<usize>) {
+    let mut z_ref = vec![0.0];
+    let mut layer_rows = vec![0];
+    for &(z1, layer_top) in stops {
+        let h_last = if z_ref.len() > 1 { z_ref[z_ref.len() - 1] - z_ref[z_ref.len() - 2] } else { dz0 };
+        let start = z_ref.len();
+        let z0 = z_ref[start - 1];
+        // along the insert, at least two rows per face between its corners
+        let h_max = match span {
+            Some((lo, hi)) if z0 >= lo - 1e-9 && z1 <= hi + 1e-9 => dz_max.min(0.5 * (z1 - z0)),
+            _ => dz_max,
+        };
+        graded_to(&mut z_ref, z1, h_last.min(h_max), h_max, growth);
+        debug_assert!(z_ref.len() > start);
+        if layer_top {
+            layer_rows.push(z_ref.len() - 1);
+        }
+    }
+    (z_ref, layer_rows)
 }
 
 /// Appends points to `x` (ending at its last value) up to `end`, with steps growing by `growth`

@@ -1,7 +1,9 @@
 //! Checks a parsed `Scene` for values no rung can work with: NaN, non-positive sizes, angles out of
 //! range, an outlet or insert that does not fit in the silo.
 
-use super::{Bottom, InsertKind, ParticleShape, Scene, SceneError};
+use super::{
+    Bottom, Geometry, Insert, InsertKind, Numerics, ParticleMaterial, ParticleShape, Scene, SceneError,
+};
 
 type Check = Result<(), SceneError>;
 
@@ -37,12 +39,31 @@ fn within(field: &str, v: f64, lo: f64, hi: f64, what: &str) -> Check {
     if v >= lo && v <= hi { Ok(()) } else { Err(SceneError::new(field, format!("{what}, got {v}"))) }
 }
 
-/// Validates a whole scene; the first problem found is returned.
+/// A Poisson's ratio: in [0, 0.499] (0.5, incompressible, has no finite P-wave speed).
+fn poisson_ratio(field: &str, v: f64) -> Check {
+    within(field, v, 0.0, 0.499, "Poisson's ratio must lie in [0, 0.499]")
+}
+
+/// Validates a whole scene; the first problem found is returned, the checks running section by
+/// section in the file's order (geometry, insert, bulk solid, particles, wall, levels, numerics).
 pub(crate) fn validate(s: &Scene) -> Check {
     if s.name.trim().is_empty() {
         return Err(SceneError::new("name", "must not be empty"));
     }
-    let g = &s.geometry;
+    validate_geometry(&s.geometry)?;
+    if let Some(ins) = &s.geometry.insert {
+        validate_insert(&s.geometry, ins)?;
+    }
+    validate_bulk(s)?;
+    if let Some(p) = &s.particles {
+        validate_particles(p)?;
+    }
+    validate_wall_and_levels(s)?;
+    validate_numerics(&s.numerics)
+}
+
+/// The silo's `[geometry]` without its insert: sizes, fill height, bottom and outlet.
+fn validate_geometry(g: &Geometry) -> Check {
     positive("geometry.radius_m", g.radius_m)?;
     positive("geometry.cylinder_height_m", g.cylinder_height_m)?;
     if let Some(h) = g.fill_height_m {
@@ -68,68 +89,74 @@ pub(crate) fn validate(s: &Scene) -> Check {
             format!("outlet ({outlet} m) must be smaller than the silo diameter ({} m)", g.diameter()),
         ));
     }
-    if let Some(ins) = &g.insert {
-        positive("geometry.insert.diameter_m", ins.diameter_m)?;
-        if ins.diameter_m >= g.diameter() {
+    Ok(())
+}
+
+/// `[geometry.insert]`: its sizes and angles, inside the solid and clear of the wall in `g`.
+fn validate_insert(g: &Geometry, ins: &Insert) -> Check {
+    positive("geometry.insert.diameter_m", ins.diameter_m)?;
+    if ins.diameter_m >= g.diameter() {
+        return Err(SceneError::new(
+            "geometry.insert.diameter_m",
+            format!("insert ({} m) must be narrower than the silo ({} m)", ins.diameter_m, g.diameter()),
+        ));
+    }
+    positive("geometry.insert.height_m", ins.height_m)?;
+    angle("geometry.insert.top_angle_deg", ins.top_angle_deg)?;
+    let r = 0.5 * ins.diameter_m;
+    let top = ins.height_m + r * ins.top_angle_deg.to_radians().tan();
+    if top >= g.surface_z() {
+        return Err(SceneError::new(
+            "geometry.insert.height_m",
+            format!("insert tip at {top:.3} m is not inside the solid (surface at {:.3} m)", g.surface_z()),
+        ));
+    }
+    if r >= g.wall_radius_at(ins.height_m) {
+        return Err(SceneError::new(
+            "geometry.insert.height_m",
+            format!(
+                "insert (radius {r} m) touches the hopper wall at height {} m (wall radius {:.3} m)",
+                ins.height_m,
+                g.wall_radius_at(ins.height_m)
+            ),
+        ));
+    }
+    if let InsertKind::ConeTopTruncatedBottom { bottom_angle_deg: b, bottom_diameter_m } = ins.kind {
+        angle("geometry.insert.bottom_angle_deg", b)?;
+        let rb = 0.5 * bottom_diameter_m;
+        non_negative("geometry.insert.bottom_diameter_m", rb)?;
+        if rb >= r {
             return Err(SceneError::new(
-                "geometry.insert.diameter_m",
-                format!("insert ({} m) must be narrower than the silo ({} m)", ins.diameter_m, g.diameter()),
+                "geometry.insert.bottom_diameter_m",
+                "must be smaller than the insert diameter",
             ));
         }
-        positive("geometry.insert.height_m", ins.height_m)?;
-        angle("geometry.insert.top_angle_deg", ins.top_angle_deg)?;
-        let r = 0.5 * ins.diameter_m;
-        let top = ins.height_m + r * ins.top_angle_deg.to_radians().tan();
-        if top >= g.surface_z() {
+        let bottom = ins.bottom_z();
+        if bottom <= 0.0 {
             return Err(SceneError::new(
-                "geometry.insert.height_m",
-                format!(
-                    "insert tip at {top:.3} m is not inside the solid (surface at {:.3} m)",
-                    g.surface_z()
-                ),
+                "geometry.insert.bottom_angle_deg",
+                format!("the lower cone reaches below the outlet plane (to {bottom:.3} m)"),
             ));
         }
-        if r >= g.wall_radius_at(ins.height_m) {
-            return Err(SceneError::new(
-                "geometry.insert.height_m",
-                format!(
-                    "insert (radius {r} m) touches the hopper wall at height {} m (wall radius {:.3} m)",
-                    ins.height_m,
-                    g.wall_radius_at(ins.height_m)
-                ),
-            ));
-        }
-        if let InsertKind::ConeTopTruncatedBottom { bottom_angle_deg: b, bottom_diameter_m } = ins.kind {
-            angle("geometry.insert.bottom_angle_deg", b)?;
-            let rb = 0.5 * bottom_diameter_m;
-            non_negative("geometry.insert.bottom_diameter_m", rb)?;
-            if rb >= r {
-                return Err(SceneError::new(
-                    "geometry.insert.bottom_diameter_m",
-                    "must be smaller than the insert diameter",
-                ));
-            }
-            let bottom = ins.bottom_z();
-            if bottom <= 0.0 {
+        // The lower cone must stay clear of the hopper wall all the way down.
+        for i in 0..=20 {
+            let z = bottom + (ins.height_m - bottom) * i as f64 / 20.0;
+            let radius = rb + (z - bottom) / b.to_radians().tan();
+            if radius >= g.wall_radius_at(z) {
                 return Err(SceneError::new(
                     "geometry.insert.bottom_angle_deg",
-                    format!("the lower cone reaches below the outlet plane (to {bottom:.3} m)"),
+                    format!("the lower cone touches the hopper wall at {z:.3} m"),
                 ));
-            }
-            // The lower cone must stay clear of the hopper wall all the way down.
-            for i in 0..=20 {
-                let z = bottom + (ins.height_m - bottom) * i as f64 / 20.0;
-                let radius = rb + (z - bottom) / b.to_radians().tan();
-                if radius >= g.wall_radius_at(z) {
-                    return Err(SceneError::new(
-                        "geometry.insert.bottom_angle_deg",
-                        format!("the lower cone touches the hopper wall at {z:.3} m"),
-                    ));
-                }
             }
         }
     }
+    Ok(())
+}
 
+/// `[bulk]`: unit weight or density, stiffness, friction and dilation (the dilation admissible
+/// against the friction angle), wall frictions (a hopper's below the internal friction).
+fn validate_bulk(s: &Scene) -> Check {
+    let g = &s.geometry;
     let b = &s.bulk;
     match (b.unit_weight_n_m3, b.density_kg_m3) {
         (None, None) => {
@@ -145,7 +172,7 @@ pub(crate) fn validate(s: &Scene) -> Check {
         (None, Some(r)) => positive("bulk.density_kg_m3", r)?,
     }
     positive("bulk.youngs_modulus_pa", b.youngs_modulus_pa)?;
-    within("bulk.poisson_ratio", b.poisson_ratio, 0.0, 0.499, "Poisson's ratio must lie in [0, 0.499]")?;
+    poisson_ratio("bulk.poisson_ratio", b.poisson_ratio)?;
     angle("bulk.friction_angle_deg", b.friction_angle_deg)?;
     within(
         "bulk.dilation_angle_deg",
@@ -206,56 +233,48 @@ pub(crate) fn validate(s: &Scene) -> Check {
             ));
         }
     }
+    Ok(())
+}
 
-    if let Some(p) = &s.particles {
-        match &p.shape {
-            ParticleShape::Sphere { radius_m } => positive("particles.shape.radius_m", *radius_m)?,
-            ParticleShape::Clump { spheres } => {
-                if spheres.is_empty() {
-                    return Err(SceneError::new(
-                        "particles.shape.spheres",
-                        "a clump needs at least one sphere",
-                    ));
+/// `[particles]`: the template's spheres, moduli, restitution and frictions.
+fn validate_particles(p: &ParticleMaterial) -> Check {
+    match &p.shape {
+        ParticleShape::Sphere { radius_m } => positive("particles.shape.radius_m", *radius_m)?,
+        ParticleShape::Clump { spheres } => {
+            if spheres.is_empty() {
+                return Err(SceneError::new("particles.shape.spheres", "a clump needs at least one sphere"));
+            }
+            for (i, sp) in spheres.iter().enumerate() {
+                for (j, v) in sp.iter().enumerate() {
+                    finite(&format!("particles.shape.spheres[{i}][{j}]"), *v)?;
                 }
-                for (i, sp) in spheres.iter().enumerate() {
-                    for (j, v) in sp.iter().enumerate() {
-                        finite(&format!("particles.shape.spheres[{i}][{j}]"), *v)?;
-                    }
-                    positive(&format!("particles.shape.spheres[{i}][3]"), sp[3])?;
-                }
+                positive(&format!("particles.shape.spheres[{i}][3]"), sp[3])?;
             }
         }
-        positive("particles.density_kg_m3", p.density_kg_m3)?;
-        positive("particles.shear_modulus_pa", p.shear_modulus_pa)?;
-        within(
-            "particles.poisson_ratio",
-            p.poisson_ratio,
-            0.0,
-            0.499,
-            "Poisson's ratio must lie in [0, 0.499]",
-        )?;
-        positive("particles.wall_shear_modulus_pa", p.wall_shear_modulus_pa)?;
-        within(
-            "particles.wall_poisson_ratio",
-            p.wall_poisson_ratio,
-            0.0,
-            0.499,
-            "Poisson's ratio must lie in [0, 0.499]",
-        )?;
-        for (name, pair) in [("particle_particle", &p.particle_particle), ("particle_wall", &p.particle_wall)]
-        {
-            within(
-                &format!("particles.{name}.restitution"),
-                pair.restitution,
-                1e-3,
-                1.0,
-                "restitution must lie in (0, 1]",
-            )?;
-            non_negative(&format!("particles.{name}.sliding_friction"), pair.sliding_friction)?;
-            non_negative(&format!("particles.{name}.rolling_friction"), pair.rolling_friction)?;
-        }
-        positive("particles.stiffness_reduction", p.stiffness_reduction)?;
     }
+    positive("particles.density_kg_m3", p.density_kg_m3)?;
+    positive("particles.shear_modulus_pa", p.shear_modulus_pa)?;
+    poisson_ratio("particles.poisson_ratio", p.poisson_ratio)?;
+    positive("particles.wall_shear_modulus_pa", p.wall_shear_modulus_pa)?;
+    poisson_ratio("particles.wall_poisson_ratio", p.wall_poisson_ratio)?;
+    for (name, pair) in [("particle_particle", &p.particle_particle), ("particle_wall", &p.particle_wall)] {
+        within(
+            &format!("particles.{name}.restitution"),
+            pair.restitution,
+            1e-3,
+            1.0,
+            "restitution must lie in (0, 1]",
+        )?;
+        non_negative(&format!("particles.{name}.sliding_friction"), pair.sliding_friction)?;
+        non_negative(&format!("particles.{name}.rolling_friction"), pair.rolling_friction)?;
+    }
+    positive("particles.stiffness_reduction", p.stiffness_reduction)?;
+    Ok(())
+}
+
+/// `[wall]` and `[[levels]]`: the wall's thickness and modulus, each level named and inside the silo.
+fn validate_wall_and_levels(s: &Scene) -> Check {
+    let g = &s.geometry;
     if let Some(w) = &s.wall {
         positive("wall.thickness_m", w.thickness_m)?;
         if let Some(e) = w.youngs_modulus_pa {
@@ -274,7 +293,11 @@ pub(crate) fn validate(s: &Scene) -> Check {
             "level must lie between the outlet plane and the silo top",
         )?;
     }
-    let n = &s.numerics;
+    Ok(())
+}
+
+/// `[numerics]`: coarse-graining, time step, sector, fill layers, the FEM's options.
+fn validate_numerics(n: &Numerics) -> Check {
     if let Some(f) = n.coarse_grain_factor {
         within("numerics.coarse_grain_factor", f, 1.0, 100.0, "must lie in [1, 100]")?;
     }
