@@ -3,9 +3,15 @@
 //! and the remap onto it, by the `AleRemapper`, which owns when the next remap is due and the
 //! mesh's Eulerian rows.
 
+use super::counters::FemCounters;
+use super::element_state::ElementState;
+use super::node_state::NodeState;
 use super::tied_columns::TiedColumns;
-use super::*;
+use super::{EULERIAN_HEIGHT_FRACTION, FemSolver, OUTLET};
+use crate::fem::ale;
 use crate::fem::contact::SideWall;
+use crate::fem::mesh::Mesh;
+use std::f64::consts::PI;
 
 /// The parts of the rung a remap reads and does not change: the grid, the side wall its wall
 /// nodes slide along, and the tied columns whose nodes stay on their masters' line.

@@ -2,7 +2,9 @@
 //! mass, stress and plastic strain, hourglass forces, the filling layer and its gravity ramp, and
 //! the outlet's and the remap's flags and densities.
 
-use super::*;
+use super::{FLOOR, OUTLET};
+use crate::fem::material::Stress;
+use crate::fem::mesh::Mesh;
 
 /// The elements, by element index (the filling layers by layer); masses in kg/rad, stresses in Pa
 /// (tension positive), times in s.

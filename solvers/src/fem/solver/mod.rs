@@ -6,16 +6,14 @@ use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
 use super::ale;
-use super::element::{Kinematics, bulk_viscosity, critical_step, critical_step_of_transit};
-use super::filling::{critical_damping_rate, is_quasi_static, ramp_time, smooth_step};
+use super::element::Kinematics;
+use super::filling::{critical_damping_rate, ramp_time};
 use super::material::{DruckerPragerMaterial, Stress};
 use super::mesh::Mesh;
-use crate::probes::{JAMMED_SHARE, Outflow, THROTTLED_SHARE, WallBands};
-use crate::scene::{Bottom, GRAVITY, Scene};
-use crate::snapshot::{EndReason, FemMetrics, Material, Rung, RungMetrics, Snapshot, Stage};
+use crate::scene::Scene;
+use crate::snapshot::{EndReason, Snapshot, Stage};
 use crate::solver::{RunOptions, SetupError, Solver};
 use subcycle::Subcycles;
-use tied_columns::NOT_TIED;
 
 const AXIS: u8 = 1;
 const WALL: u8 = 2;

@@ -1,7 +1,7 @@
 //! Nodal masses: each element's mass lumped to its four nodes, and the tied nodes' inertia moved
 //! onto their masters (`tie_masses`).
 
-use super::*;
+use super::FemSolver;
 
 impl FemSolver {
     /// The nodes' gravitational (`mass`) and inertial (`imass`) masses from the active elements.

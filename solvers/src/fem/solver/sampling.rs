@@ -1,7 +1,14 @@
 //! What the rung measures: energies, the wall pressure profile from the contact forces, the
 //! velocity field and the flow channel.
 
-use super::*;
+use super::probe_state::ProbeState;
+use super::{FemSolver, Phase};
+use crate::fem::ale;
+use crate::fem::element::Kinematics;
+use crate::probes::WallBands;
+use crate::scene::GRAVITY;
+use crate::snapshot::{EndReason, FemMetrics, Material, Rung, RungMetrics, Snapshot};
+use std::f64::consts::PI;
 
 impl FemSolver {
     /// Kinetic and elastic strain energy, J (full ring).

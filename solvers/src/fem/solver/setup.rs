@@ -2,9 +2,14 @@
 //! the mesh with its size caps, the material with its stiffness scale, the subcycling levels and
 //! the tied columns over a refined flat outlet.
 
+use super::MAX_ELEMENTS;
+use super::options::FemOptions;
 use super::tied_columns::{NOT_TIED, TiedColumns};
-use super::*;
+use crate::fem::material::DruckerPragerMaterial;
+use crate::fem::mesh::Mesh;
 use crate::fem::mesh::MeshSizes;
+use crate::scene::{Bottom, Scene};
+use crate::solver::{RunOptions, SetupError};
 
 /// The element sizes of the run's resolution with the options' and the discharge's refinements:
 /// the elements across the outlet (a flat outlet's at least `discharge_outlet_elements` for a

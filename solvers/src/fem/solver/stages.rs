@@ -1,7 +1,13 @@
 //! The stages of a run — layered filling, storage to a quasi-static state, the wall-load capture,
 //! discharge — and the health checks that end a run that went wrong.
 
-use super::*;
+use super::{EULERIAN_HEIGHT_FRACTION, FemSolver, JAM_WINDOW_S, OUTLET, Phase, ale_map};
+use crate::fem::ale;
+use crate::fem::filling::is_quasi_static;
+use crate::probes::{JAMMED_SHARE, Outflow, THROTTLED_SHARE};
+use crate::scene::{GRAVITY, Scene};
+use crate::snapshot::EndReason;
+use std::f64::consts::PI;
 
 /// A filling layer ends at the latest this many of its gravity ramp times after it was placed,
 /// quasi-static or not (a layer that keeps ringing still gets its successor).

@@ -3,7 +3,16 @@
 //! the walls', the floor's, the outlet's and the insert's contact (`Boundaries`;
 //! docs/numerics.md §1.3, §1.7).
 
-use super::*;
+use super::boundaries::Boundaries;
+use super::node_state::NodeState;
+use super::probe_state::ProbeState;
+use super::subcycle::Subcycles;
+use super::tied_columns::NOT_TIED;
+use super::{AXIS, FemSolver, OUTLET};
+use crate::fem::element::{Kinematics, bulk_viscosity, critical_step, critical_step_of_transit};
+use crate::fem::filling::smooth_step;
+use crate::fem::mesh::Mesh;
+use crate::scene::GRAVITY;
 
 /// The FEM's step compiled twice — for the x86-64 baseline and for processors with AVX2 and FMA
 /// (chosen once at run time, `multiversion`) — so one portable binary runs the hot loop with the

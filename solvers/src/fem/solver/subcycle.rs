@@ -9,7 +9,8 @@
 //! An element updated after h seconds takes its strain increment from the displacement of its
 //! nodes since its last update, (x − x_last) / h: its true mean rate over its own interval.
 
-use super::*;
+use super::FemSolver;
+use super::tied_columns::NOT_TIED;
 
 /// Per element and node: the subcycling levels and what an element holds between its updates.
 #[derive(Debug, Clone)]

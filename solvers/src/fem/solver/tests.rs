@@ -1,9 +1,16 @@
 //! Regression tests of the rung's stages and ALE map (private API).
 
 use super::ale_map::limit_surface_slope;
+use super::options::FemOptions;
 use super::stages::cohesive_arch_span;
-use super::*;
+use super::{FemSolver, Phase};
+use crate::fem::ale;
+use crate::fem::element::Kinematics;
 use crate::scene::{Resolution, resolve_preset};
+use crate::solver::RunOptions;
+use crate::solver::Solver;
+use std::f64::consts::PI;
+use std::time::Duration;
 
 fn edinburgh_discharging() -> FemSolver {
     edinburgh_discharging_with(FemOptions::default())

@@ -28,7 +28,9 @@
 //! radii, the blocks sit in the converging flow, the outlet's bursts overshoot and the run
 //! single-steps.
 
-use super::*;
+use super::FemSolver;
+use crate::fem::element::{Kinematics, critical_step_of_transit};
+use crate::fem::mesh::Mesh;
 
 /// `TiedColumns::tie_of` of a free node.
 pub(super) const NOT_TIED: u32 = u32::MAX;
@@ -194,8 +196,10 @@ impl FemSolver {
 
 #[cfg(test)]
 mod tests {
+    use super::super::options::FemOptions;
     use super::*;
     use crate::scene::{Resolution, resolve_preset};
+    use crate::solver::{RunOptions, Solver};
 
     fn edinburgh_discharging(tie: Option<f64>) -> FemSolver {
         let scene = resolve_preset("edinburgh-flat").unwrap();

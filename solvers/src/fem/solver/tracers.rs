@@ -6,7 +6,8 @@
 //! time it moves: a walk across the structured grid from its last element to the one that holds
 //! it, then the inverse of the element's bilinear map.
 
-use super::*;
+use super::FemSolver;
+use crate::fem::element::Kinematics;
 use crate::snapshot::TracerDot;
 
 /// Simulated time between tracer moves, s (the sub-steps inside keep a move under a quarter of
