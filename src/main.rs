@@ -20,7 +20,7 @@ use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, preset_names, resol
 use siloscope_solvers::snapshot::{Rung, Snapshot};
 use siloscope_solvers::solver::{RunOptions, SetupError, Solver};
 use siloscope_ui::tui::{
-    HeadlessOptions, TerminalError, TerminalOptions, no_tty_reason, run_headless, run_terminal,
+    HeadlessError, HeadlessOptions, TerminalError, TerminalOptions, no_tty_reason, run_headless, run_terminal,
 };
 
 /// siloscope — silo filling and discharge, from the textbook formula to a particle simulation.
@@ -362,7 +362,8 @@ fn headless(args: &TuiArgs, frames: usize) -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Err(e) => fail(e),
+        Err(e @ HeadlessError::Scene(_)) => fail(e),
+        Err(e @ HeadlessError::Write(_)) => run_failed(e),
     }
 }
 
@@ -394,13 +395,22 @@ fn tui(args: &TuiArgs) -> ExitCode {
             println!("siloscope: {e}; printing one headless frame instead");
             headless(args, 1)
         }
-        Err(e) => fail(e),
+        Err(e @ TerminalError::Scene(_)) => fail(e),
+        Err(e @ TerminalError::Io(_)) => run_failed(e),
     }
 }
 
+/// Bad input (a field, a file, an option): the one-line message on stderr and exit status 2.
 pub fn fail(message: impl std::fmt::Display) -> ExitCode {
     eprintln!("error: {message}");
     ExitCode::from(2)
+}
+
+/// A run that failed on its own (no display, a closed output) rather than on its input: the
+/// message on stderr and exit status 1.
+fn run_failed(message: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::from(1)
 }
 
 fn analytic(preset: &str, json: bool, grid: usize) -> ExitCode {
@@ -434,7 +444,8 @@ fn gui(start: &Start) -> ExitCode {
     };
     match siloscope_ui::gui::run_window(&opts) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => fail(e),
+        Err(e @ siloscope_ui::gui::WindowError::Scene(_)) => fail(e),
+        Err(e @ siloscope_ui::gui::WindowError::Open(_)) => run_failed(e),
     }
 }
 

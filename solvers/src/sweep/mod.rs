@@ -92,6 +92,29 @@ impl Parameter {
     }
 }
 
+/// Why a `--vary` value cannot be read; each message quotes the text at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum VaryError {
+    /// No `=` between the name and the range.
+    #[error("{0:?}: expected NAME=A:B:N, e.g. insert.height=0.4:0.9:8")]
+    Form(String),
+    /// A name that is not one of the insert's parameters.
+    #[error("{0:?}: unknown parameter (insert.height, insert.diameter, insert.angle_deg)")]
+    UnknownParameter(String),
+    /// A range that is not three parts separated by `:`.
+    #[error("{0:?}: expected A:B:N")]
+    Range(String),
+    /// An end of the range that is not a finite number.
+    #[error("{0:?} is not a finite number")]
+    NotANumber(String),
+    /// A count that is not a whole number.
+    #[error("{0:?} is not a whole number of values")]
+    NotACount(String),
+    /// A count outside 1..=100.
+    #[error("the number of values must lie in 1..=100, got {0}")]
+    CountOutOfRange(usize),
+}
+
 /// One varied parameter: `count` values from `from` to `to`, both included.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Vary {
@@ -103,26 +126,23 @@ pub struct Vary {
 
 impl Vary {
     /// Parses `NAME=A:B:N` (N from 1 to 100; N = 1 takes A alone).
-    pub fn parse(text: &str) -> Result<Vary, String> {
-        let (name, range) = text
-            .split_once('=')
-            .ok_or_else(|| format!("{text:?}: expected NAME=A:B:N, e.g. insert.height=0.4:0.9:8"))?;
-        let parameter = Parameter::parse(name.trim()).ok_or_else(|| {
-            format!("{:?}: unknown parameter (insert.height, insert.diameter, insert.angle_deg)", name.trim())
-        })?;
+    pub fn parse(text: &str) -> Result<Vary, VaryError> {
+        let (name, range) = text.split_once('=').ok_or_else(|| VaryError::Form(text.to_string()))?;
+        let parameter = Parameter::parse(name.trim())
+            .ok_or_else(|| VaryError::UnknownParameter(name.trim().to_string()))?;
         let parts: Vec<&str> = range.split(':').map(str::trim).collect();
         let [a, b, n] = parts[..] else {
-            return Err(format!("{range:?}: expected A:B:N"));
+            return Err(VaryError::Range(range.to_string()));
         };
-        let num = |s: &str| -> Result<f64, String> {
+        let num = |s: &str| -> Result<f64, VaryError> {
             s.parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("{s:?} is not a finite number"))
+                .ok_or_else(|| VaryError::NotANumber(s.to_string()))
         };
-        let count: usize = n.parse().map_err(|_| format!("{n:?} is not a whole number of values"))?;
+        let count: usize = n.parse().map_err(|_| VaryError::NotACount(n.to_string()))?;
         if !(1..=100).contains(&count) {
-            return Err(format!("the number of values must lie in 1..=100, got {count}"));
+            return Err(VaryError::CountOutOfRange(count));
         }
         Ok(Vary { parameter, from: num(a)?, to: num(b)?, count })
     }
@@ -505,12 +525,17 @@ mod tests {
         assert!(c[6].values.is_empty() && !c[6].insert && c[6].index == 6);
     }
 
+    /// Each malformed `--vary` is refused with its own reason, quoting the part at fault.
     #[test]
     fn a_bad_vary_is_refused_with_its_reason() {
-        assert!(Vary::parse("insert.height=0.4:0.6").unwrap_err().contains("A:B:N"));
-        assert!(Vary::parse("insert.depth=0.4:0.6:3").unwrap_err().contains("unknown parameter"));
-        assert!(Vary::parse("insert.height=0.4:nan:3").unwrap_err().contains("finite"));
-        assert!(Vary::parse("insert.height=0.4:0.6:0").unwrap_err().contains("1..=100"));
+        let err = |t: &str| Vary::parse(t).unwrap_err();
+        assert_eq!(err("insert.height"), VaryError::Form("insert.height".into()));
+        assert_eq!(err("insert.height=0.4:0.6"), VaryError::Range("0.4:0.6".into()));
+        assert_eq!(err("insert.depth=0.4:0.6:3"), VaryError::UnknownParameter("insert.depth".into()));
+        assert_eq!(err("insert.height=0.4:nan:3"), VaryError::NotANumber("nan".into()));
+        assert_eq!(err("insert.height=0.4:0.6:2.5"), VaryError::NotACount("2.5".into()));
+        assert_eq!(err("insert.height=0.4:0.6:0"), VaryError::CountOutOfRange(0));
+        assert!(err("insert.height=0.4:0.6").to_string().contains("A:B:N"));
         let mut s = spec(&["insert.height=0.4:0.6:3"], false);
         s.scene.geometry.insert = None;
         assert!(cases(&s).unwrap_err().to_string().contains("no insert"));

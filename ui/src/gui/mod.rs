@@ -32,10 +32,21 @@ pub struct WindowOptions {
     pub reference_dir: Option<std::path::PathBuf>,
 }
 
-/// Opens the window and runs it until it is closed; a one-line error when the scene cannot load or
-/// no window can be made (no display, no GPU or GL driver).
-pub fn run_window(opts: &WindowOptions) -> Result<(), String> {
-    let scene = siloscope_solvers::scene::resolve_preset(&opts.preset).map_err(|e| e.to_string())?;
+/// Why the window did not run.
+#[derive(Debug, thiserror::Error)]
+pub enum WindowError {
+    /// The scene could not be loaded (bad input).
+    #[error(transparent)]
+    Scene(#[from] siloscope_solvers::scene::SceneError),
+    /// No window could be made (no display, no GPU or GL driver), or eframe failed while it ran.
+    #[error("cannot open the window: {0}")]
+    Open(#[from] eframe::Error),
+}
+
+/// Opens the window and runs it until it is closed; an error when the scene cannot load or no
+/// window can be made.
+pub fn run_window(opts: &WindowOptions) -> Result<(), WindowError> {
+    let scene = siloscope_solvers::scene::resolve_preset(&opts.preset)?;
     let rung = opts.rung;
     let reference = opts.reference.clone();
     let reference_dir = opts.reference_dir.clone();
@@ -56,7 +67,7 @@ pub fn run_window(opts: &WindowOptions) -> Result<(), String> {
             Ok(Box::new(Window(app, FrameStats::default())) as Box<dyn eframe::App>)
         }),
     )
-    .map_err(|e| format!("cannot open the window: {e}"))
+    .map_err(WindowError::from)
 }
 
 /// The eframe shell around [`GuiApp`]; with `SILOSCOPE_FRAME_STATS` set it prints, every 300

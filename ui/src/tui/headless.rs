@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::buffer::Buffer;
-use siloscope_solvers::scene::resolve_preset;
+use siloscope_solvers::scene::{SceneError, resolve_preset};
 use siloscope_solvers::snapshot::Rung;
 
 use super::app::App;
@@ -57,17 +57,28 @@ pub fn render_app(app: &App, w: u16, h: u16) -> Buffer {
     terminal.backend().buffer().clone()
 }
 
+/// Why a headless run stopped early.
+#[derive(Debug, thiserror::Error)]
+pub enum HeadlessError {
+    /// The scene could not be loaded (bad input).
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A frame could not be written to the output.
+    #[error("cannot write the frame: {0}")]
+    Write(#[from] std::io::Error),
+}
+
 /// Runs the app for `frames` frames and writes each as text to `out`, the simulation advancing in
 /// the background between frames.
-pub fn run_headless(opts: &HeadlessOptions, out: &mut dyn Write) -> Result<HeadlessStats, String> {
+pub fn run_headless(opts: &HeadlessOptions, out: &mut dyn Write) -> Result<HeadlessStats, HeadlessError> {
     let t0 = Instant::now();
-    let scene = resolve_preset(&opts.preset).map_err(|e| e.to_string())?;
+    let scene = resolve_preset(&opts.preset)?;
     let mut app = App::new(scene, opts.rung);
     app.reference = opts.reference.clone();
     app.size = opts.size;
     app.wait_for_engine(Duration::from_secs(2));
     let (w, h) = opts.size;
-    let mut terminal = Terminal::new(TestBackend::new(w, h)).map_err(|e| e.to_string())?;
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).expect("TestBackend never fails");
     let mut stats = HeadlessStats::default();
     for i in 0..opts.frames {
         if i > 0 {
@@ -75,7 +86,7 @@ pub fn run_headless(opts: &HeadlessOptions, out: &mut dyn Write) -> Result<Headl
             app.poll_engine();
         }
         let t = Instant::now();
-        terminal.draw(|f| draw(f, &app)).map_err(|e| e.to_string())?;
+        terminal.draw(|f| draw(f, &app)).expect("TestBackend never fails");
         stats.draw_times.push(t.elapsed());
         if i == 0 {
             stats.first_frame = t0.elapsed();
@@ -83,8 +94,7 @@ pub fn run_headless(opts: &HeadlessOptions, out: &mut dyn Write) -> Result<Headl
         let text = buffer_text(terminal.backend().buffer());
         let sim_t = app.current_update().map_or(0.0, |u| u.snapshot.time_s);
         writeln!(out, "── frame {}/{} ({w}×{h}, simulated t {sim_t:.3} s) ──", i + 1, opts.frames)
-            .and_then(|_| out.write_all(text.as_bytes()))
-            .map_err(|e| format!("cannot write the frame: {e}"))?;
+            .and_then(|_| out.write_all(text.as_bytes()))?;
     }
     app.shutdown();
     Ok(stats)

@@ -21,6 +21,6 @@ pub mod theme;
 pub use app::{Action, App, Overlay, RUNGS, handle};
 pub use curves::Curves;
 pub use draw::draw;
-pub use headless::{HeadlessOptions, buffer_text, render_app, run_headless};
+pub use headless::{HeadlessError, HeadlessOptions, buffer_text, render_app, run_headless};
 pub use layout::{Areas, MIN_SIZE};
 pub use terminal::{TerminalError, TerminalOptions, no_tty_reason, run_terminal};
