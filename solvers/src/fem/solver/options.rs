@@ -1,97 +1,89 @@
 //! The numerical knobs of the FEM rung beyond the scene's `numerics`.
 
-/// Numerical knobs of the FEM rung beyond the scene's `numerics` (defaults are what the TUI runs).
+/// Numerical knobs of the FEM rung beyond the scene's `numerics`; the defaults are what every
+/// front end runs, and `siloscope validate --fem KEY=VALUE` sets one by name (`FemOptions::KEYS`).
+/// The measurements behind each default are in docs/validation.md (F2, F6, F8, F9).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FemOptions {
-    /// Flanagan–Belytschko hourglass stiffness coefficient κ.
+    /// Flanagan–Belytschko hourglass stiffness coefficient κ, typically 0.05–0.15 (default: 0.05).
     pub hourglass: f64,
-    /// Stiffness-proportional damping during discharge, as a fraction ξ of critical damping at
-    /// each element's highest frequency (0 = none). It acts on the elastic strain rate (the
+    /// Stiffness-proportional damping during discharge, a fraction ξ of critical damping at each
+    /// element's highest frequency, 0–1 (default: 0.1). It acts on the elastic strain rate (the
     /// stress rate after the return), not on plastic flow.
     pub stiffness_damping: f64,
     /// During discharge, the largest hourglass energy of an element as a fraction of its elastic
-    /// energy (docs/numerics.md §1.1: keep it under ~10 %).
+    /// energy (default: 0.1; docs/numerics.md §1.1: keep it under ~10 %).
     pub hourglass_energy_cap: f64,
     /// During discharge, the elements inside the free-fall arch of Oldal et al. (2012) over the
-    /// open outlet carry no stress (the free-fall zone: grains there fall without contacts).
+    /// open outlet carry no stress: grains there fall without contacts (default: true).
     pub free_fall_zone: bool,
     /// During discharge, an element whose density has fallen below this fraction of the bulk
-    /// density carries no stress until it is compacted back (the disconnected, contact-free state
-    /// of granular matter below its loosest packing; Dunatunga & Kamrin 2015, JFM 779:483).
-    /// 0 = off.
+    /// density carries no stress until it is compacted back — the disconnected state of granular
+    /// matter below its loosest packing (Dunatunga & Kamrin 2015, JFM 779:483); 0 = off, 0–1
+    /// (default: 0.8).
     pub disconnect_density_fraction: f64,
-    /// Elements across the outlet radius on a flat floor (`None` = the resolution's own, raised to
-    /// `discharge_outlet_elements` when the run discharges).
+    /// Elements across the outlet radius on a flat floor (default: `None`, the resolution's own,
+    /// raised to `discharge_outlet_elements` when the run discharges).
     pub outlet_elements: Option<usize>,
     /// When the run discharges a flat-floored silo, at least this many elements across the outlet
-    /// radius (graded refinement towards the outlet rim): one element across holds an
-    /// element-scale arch over the outlet.
+    /// radius, graded towards the rim (default: 4): one element across holds an element-scale arch
+    /// over the outlet.
     pub discharge_outlet_elements: usize,
-    /// When the run discharges a hopper, the first element row over the outlet is at most this
-    /// fraction of the outlet radius high (graded upwards): a first row much taller than the
-    /// outlet holds an element-scale arch (a plate) over the emptied outlet row.
+    /// When the run discharges a hopper, the height of the first element row over the outlet as a
+    /// fraction of the outlet radius at most, graded upwards (default: 0.2): a first row much
+    /// taller than the outlet holds an element-scale arch (a plate) over the emptied outlet row.
     pub discharge_hopper_first_row: f64,
-    /// Linear and quadratic bulk viscosity coefficients b₁, b₂.
+    /// Linear and quadratic bulk viscosity coefficients b₁, b₂ (default: (0.06, 1.2)).
     pub bulk_viscosity: (f64, f64),
     /// Time-step safety factor α on the stable step L_e / c (L_e = area / longest diagonal, bulk
-    /// viscosity included); `None` = the scene's `time_step_fraction` (0.25 by default, a DEM
-    /// Rayleigh-step figure). Default 0.8, within the 0.6–0.9 of docs/numerics.md §1.3.
+    /// viscosity included), within the 0.6–0.9 of docs/numerics.md §1.3 (default: `Some(0.8)`);
+    /// `None` takes the scene's `time_step_fraction`, a DEM Rayleigh-step figure.
     pub safety: Option<f64>,
-    /// Lagrangian steps between ALE remaps during discharge, at most ten times this.
+    /// Lagrangian steps between ALE remaps during discharge, at most ten times this (default: 5).
     pub ale_interval: u64,
-    /// Remap once the fastest outlet node has moved this fraction of the bottom row height.
+    /// A remap falls due once the fastest node of the solid has moved this fraction of the bottom
+    /// row height, 0–1 (default: 0.03; 0.15 saves under 5 % of the wall time at −3 % rate).
     pub ale_fraction: f64,
-    /// Kinetic/elastic energy ratio that ends a filling layer and the storage.
+    /// Kinetic/elastic energy ratio under which a filling layer has settled (default: 1e-3).
     pub layer_ke_ratio: f64,
+    /// Kinetic/elastic energy ratio under which the storage has settled (default: 1e-4).
     pub storage_ke_ratio: f64,
-    /// Equivalent plastic strain beyond which the flow is isochoric (the material's dilation
-    /// cut-off, see `DruckerPragerMaterial::dilation_cutoff_strain`; default: ∞, off).
+    /// Equivalent plastic strain beyond which the flow is isochoric, the material's dilation
+    /// cut-off (`DruckerPragerMaterial::dilation_cutoff_strain`; default: ∞, off — for a strongly
+    /// dilatant bulk only).
     pub dilation_cutoff_strain: f64,
-    /// Window over which the velocity field is averaged for the flow channel, s.
+    /// Window over which the velocity field is averaged for the flow channel, s (default: 2).
     pub fcb_window_s: f64,
-    /// Give up the discharge after this much simulated time, s.
+    /// The discharge gives up after this much simulated time, s (default: 3000).
     pub max_discharge_time_s: f64,
-    /// Subcycling: elements whose stable step is 2, 4, … 2^L times the smallest are updated that
-    /// much less often (see `solver::subcycle`); 0 = off. Off when a time step or selective mass
-    /// scaling is requested; at most 2 in a hopper. The ALE remap comes at the end of a cycle
-    /// (2^L fine steps) at the earliest.
+    /// Subcycling levels L: elements whose stable step is 2, 4, … 2^L times the smallest are
+    /// updated that much less often (`solver::subcycle`), 0 = off, at most 6 over a flat floor
+    /// and 2 over a hopper, off when a time step is requested (default: 3). The ALE remap comes at
+    /// the end of a cycle.
     pub subcycle_levels: u8,
     /// On a flat floor refined for discharge, the heights between which the columns widen above
-    /// the outlet (`Mesh::xi_top`), in outlet radii; `None` (the default): no fan. On request
-    /// only: `Some([8.0, 30.0])` makes Edinburgh coarse to 10 % 1.5× faster with subcycling
-    /// (which then updates a third of the element-steps). At 2 % discharged its discharge
-    /// pressure is within 4.5 % of the medium mesh without the fan (the coarse mesh without it:
-    /// 2.5 %), but averaged to 10 % it is 5–7 % below the unfanned coarse mesh at 0.35, 0.70 and
-    /// 3.5 m, and the flow channel meets the wall at 0.47 m instead of 0.77 m (figures against
-    /// the untied mesh; a fan turns the tied columns off, and the tied mesh is faster still
-    /// without the fan's pressure error: see `tie_columns_above`).
+    /// the outlet (`Mesh::xi_top`), in outlet radii (default: `None`, no fan). On request only: a
+    /// trade of accuracy for speed (`Some([8.0, 30.0])`: Edinburgh 1.5× faster, its wall pressure
+    /// 5–7 % lower; docs/validation.md F9); a fan turns the tied columns off.
     pub fan_out: Option<[f64; 2]>,
     /// On a flat floor refined for discharge (no insert, no fan, subcycling on), the height above
     /// the outlet, in outlet radii, from which the narrow columns over the outlet are tied into
-    /// blocks `tie_width` outlet elements wide (see `solver::tied_columns`); `None`: not tied.
-    /// Default 10: Edinburgh coarse to 10 % takes half the element updates, with the discharge
-    /// pressures within 0.8 % of the untied mesh; from 5 the blocks sit in the converging flow
-    /// and the outlet's bursts overshoot (the run single-steps).
+    /// blocks `tie_width` outlet elements wide (`solver::tied_columns`; default: `Some(10.0)`,
+    /// `None` not tied): half the element updates on Edinburgh at the same pressures; from 5 radii
+    /// the blocks sit in the converging flow (docs/validation.md F8).
     pub tie_columns_above: Option<f64>,
-    /// Width of a block of tied columns, in outlet elements (at most the mesh's widest column).
+    /// Width of a block of tied columns, in outlet elements, at most the mesh's widest column
+    /// (default: 8).
     pub tie_width: f64,
-    /// The largest row height as a multiple of the largest column width (`None`: the
-    /// resolution's `MeshSizes::dz_over_dr`, 2). On request only: 4 gives Edinburgh coarse to
-    /// 10 % 390 elements instead of 690 and 27 % fewer element updates (the outlet's region,
-    /// which sets the cost, keeps its rows), but its discharge pressure at A5 and B5 is 4–5 %
-    /// lower and its 2 s means scatter twice as far (peaks 6.0–6.8 kPa against 5.4).
+    /// The largest row height as a multiple of the largest column width (default: `None`, the
+    /// resolution's `MeshSizes::dz_over_dr`, 2). On request only: 4 has 27 % fewer element updates
+    /// and 4–5 % lower discharge pressures (docs/validation.md F9).
     pub row_aspect: Option<f64>,
     /// During discharge, an element of the Eulerian lower part whose cell below has emptied under
-    /// this fraction of the bulk density (after the last remap) carries no stress (0 = off).
-    /// A cohesionless solid holds no cavity ceiling (Jenike), but a one-point element over an
-    /// emptied cell is traction-free at its lower nodes only, and one element thick it can stand
-    /// as a dome. Measured without the rule: the short test column jammed after 0.08 kg (with
-    /// it, 0.79 kg/s against Beverloo's 0.79), and 2 or 3 elements across Edinburgh's outlet
-    /// radius jammed. With it, Edinburgh coarse to 10 % with 4 elements (the default) is
-    /// unchanged; with 2 / 3 elements it is 1.8× / 1.4× faster, its discharge pressures within
-    /// 2.2 % / 0.7 %, but its outflow 17 % / 8 % lower (0.59 / 0.65 kg/s against 0.71). Off
-    /// where the bulk's cohesion can hold an arch over the outlet (Jenike's B_c > the outlet
-    /// diameter).
+    /// this fraction of the bulk density carries no stress, 0 = off, 0–1 (default: 0.3): a
+    /// cohesionless solid holds no cavity ceiling (Jenike), but a one-point element over an
+    /// emptied cell can stand as a dome and jam the outlet (docs/validation.md F2). Off where the
+    /// bulk's cohesion can hold an arch over the outlet (Jenike's B_c over the outlet diameter).
     pub ceiling_fraction: f64,
 }
 
