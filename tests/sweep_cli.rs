@@ -215,7 +215,15 @@ fn a_reference_run_comes_back_with_the_figures_of_its_own_case() {
         .map(String::as_str)
         .filter(|k| k.ends_with("_kpa") || k.ends_with("_kg_s") || k.starts_with("fcb_wall"))
         .collect();
-    columns.extend(["insert.height_m", "insert", "flow_pattern", "peak_ratio", "peak_ratio_z_m", "warnings"]);
+    columns.extend([
+        "insert.height_m",
+        "insert",
+        "flow_pattern",
+        "peak_ratio",
+        "peak_ratio_z_m",
+        "warnings",
+        "end_reason",
+    ]);
     for k in &columns {
         assert_eq!(case[*k], r1[*k], "{k}");
     }
@@ -235,4 +243,52 @@ fn a_reference_run_comes_back_with_the_figures_of_its_own_case() {
     let refused = out_dir("reference_refused");
     let out = analytic_sweep_output(&refused, 3, &["--reference", other.to_str().unwrap()]);
     assert_refused(&out, &refused, &["--reference", "\"classroom\""]);
+}
+
+/// The LIGGGHTS run kept in the repository (`tools/liggghts/results/imported/classroom-insert-np1`,
+/// the classroom silo with an inverted cone at 0.085 m) set beside a sweep of its scene's insert
+/// height: row `R1`, source `liggghts`, stands at 0.085 m between the cases at 0.07 and 0.10 m and
+/// carries the rate, the steady window and the transition's pressures of the run's own
+/// `summary.json`.
+#[test]
+fn the_liggghts_insert_run_stands_at_its_own_height_in_a_sweep_of_its_scene() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/liggghts/results/imported");
+    let (scene, run) = (root.join("classroom-insert.toml"), root.join("classroom-insert-np1"));
+    let dir = out_dir("liggghts_reference");
+    let out = siloscope(&[
+        "sweep",
+        "--preset",
+        scene.to_str().unwrap(),
+        "--rung",
+        "analytic",
+        "--vary",
+        "insert.height=0.07:0.10:3",
+        "--reference",
+        run.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (_, rows) = read_csv(&dir);
+    assert_eq!(rows.len(), 4, "three cases and the reference");
+    let r1 = &rows[3];
+    assert_eq!((r1["case"].as_str(), r1["source"].as_str()), ("R1", "liggghts"));
+    let heights: Vec<f64> = rows.iter().map(|r| num(r, "insert.height_m")).collect();
+    assert!(heights[0] < heights[3] && heights[3] < heights[2], "{heights:?}");
+    assert!((heights[3] - 0.085).abs() < 1e-12);
+    let summary = json(&run.join("summary.json"));
+    assert_eq!(summary["solver"], "liggghts");
+    assert_eq!(r1["end_reason"], summary["end_reason"].as_str().unwrap());
+    let rate = summary["discharge_rate_kg_s"].as_f64().unwrap();
+    assert!(
+        (num(r1, "discharge_rate_kg_s") / rate - 1.0).abs() < 1e-12,
+        "rate {}",
+        r1["discharge_rate_kg_s"]
+    );
+    let t1 = summary["levels"].as_array().unwrap().iter().find(|l| l["name"] == "T1").unwrap();
+    assert_eq!(num(r1, "transition_p_discharge_mean_kpa"), t1["p_discharge_mean_kpa"].as_f64().unwrap());
+    assert_eq!(num(r1, "T1_p_fill_kpa"), t1["p_fill_kpa"].as_f64().unwrap());
+    let window = summary["steady_window"].clone();
+    let w = format!("{:.3}-{:.3}", window["start_s"].as_f64().unwrap(), window["end_s"].as_f64().unwrap());
+    assert_eq!(r1["steady_window_s"], w);
 }

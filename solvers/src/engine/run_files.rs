@@ -9,7 +9,7 @@ use serde::Deserialize;
 
 use super::figures::{FlowChannelHeight, LevelFigures, PeakRatio, RunFigures};
 use crate::scene::Insert;
-use crate::snapshot::{Rung, SteadyWindow, WallProfile, WallSample};
+use crate::snapshot::{EndReason, Rung, SteadyWindow, WallProfile, WallSample};
 
 /// Why a run folder cannot be read; each names the file.
 #[derive(Debug, thiserror::Error)]
@@ -43,6 +43,8 @@ pub struct RunCurves {
     pub discharged_fraction: f64,
     /// What the run cost, s of wall-clock time.
     pub wall_time_s: Option<f64>,
+    /// Why the run ended, as its `summary.json` says (`None`: interrupted, or not said).
+    pub end: Option<EndReason>,
     /// The run's warnings (for a LIGGGHTS run: each way its deck differs from siloscope's model).
     pub warnings: Vec<String>,
     /// The wall at the end of storage.
@@ -84,6 +86,8 @@ struct SummaryFile {
     #[serde(default)]
     insert_load_n: InsertLoads,
     wall_time_s: Option<f64>,
+    #[serde(default)]
+    end_reason: Option<String>,
     #[serde(default)]
     warnings: Vec<String>,
 }
@@ -159,6 +163,7 @@ impl RunCurves {
             figures: summary.figures(),
             discharged_fraction: summary.discharged_fraction,
             wall_time_s: summary.wall_time_s,
+            end: summary.end_reason.as_deref().and_then(EndReason::from_name),
             warnings: summary.warnings.clone(),
             ..RunCurves::default()
         };

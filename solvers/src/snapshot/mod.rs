@@ -121,6 +121,23 @@ pub enum EndReason {
 }
 
 impl EndReason {
+    /// Every reason, in declaration order.
+    pub const ALL: [EndReason; 7] = [
+        EndReason::Fraction,
+        EndReason::DischargeTime,
+        EndReason::Stored,
+        EndReason::ClosedForm,
+        EndReason::Jammed,
+        EndReason::ModelLimit,
+        EndReason::Diverged,
+    ];
+
+    /// The reason whose [`EndReason::name`] is `name`; `None` for any other text (an interrupted
+    /// run's `"interrupted"`, a folder's missing key).
+    pub fn from_name(name: &str) -> Option<EndReason> {
+        EndReason::ALL.into_iter().find(|e| e.name() == name)
+    }
+
     /// The stable name written into `summary.json` and `sweep.csv`.
     pub fn name(self) -> &'static str {
         match self {
