@@ -163,7 +163,7 @@ fn an_outlet_of_three_particle_diameters_jams_and_is_reported() {
     dem.run_to_end(8.0);
     let snap = dem.snapshot();
     assert!(dem.finished(), "stopped at t = {} s", snap.time_s);
-    assert!(snap.jammed && dem.jammed());
+    assert!(snap.jammed(), "ended {:?}", snap.end);
     assert!(snap.discharged_fraction < 0.9, "{}", snap.discharged_fraction);
     assert!(snap.warnings.iter().any(|w| w.contains("jammed")), "{:?}", snap.warnings);
     assert!(snap.warnings.iter().any(|w| w.contains("six particle diameters")), "{:?}", snap.warnings);

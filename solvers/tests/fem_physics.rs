@@ -331,7 +331,7 @@ fn a_free_outlets_predicted_rate_grows_as_the_outlet_diameter_to_the_two_and_a_h
             scene.numerics.fem_outlet = FemOutlet::Free;
             let s = coarse_run(&scene, 0.3).snapshot();
             assert!(
-                !s.jammed && fem(&s).mass_balance_error.unwrap().abs() < 1e-9,
+                !s.jammed() && fem(&s).mass_balance_error.unwrap().abs() < 1e-9,
                 "D = {d}: {:?}",
                 s.warnings
             );

@@ -148,10 +148,6 @@ impl DemSolver {
     pub fn discharge_series(&self) -> &[(f64, f64)] {
         &self.series
     }
-    /// Whether the run ended on a jammed outlet (`probes::Outflow::Jammed`).
-    pub fn jammed(&self) -> bool {
-        self.end == Some(EndReason::Jammed)
-    }
     /// Discharged fraction of the full mass.
     pub fn discharged_fraction(&self) -> f64 {
         self.sys.caught_mass / self.setup.sector_fraction / self.mass_total
@@ -426,7 +422,6 @@ impl Solver for DemSolver {
                 100.0 * self.overlap_max_seen
             ));
         }
-        s.jammed = self.jammed();
         let n = self.sys.len() as f64;
         // where every inserted body is: in the silo (within its wall, above the catch plane), out
         // below the catch plane, or escaped elsewhere (through a wall: none should)

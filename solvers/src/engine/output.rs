@@ -87,7 +87,7 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Va
             "windows_meeting_wall": s.met,
             "from_discharge_time_s": steady_from,
         })),
-        "jammed": snap.jammed,
+        "jammed": snap.jammed(),
         "warnings": snap.warnings,
         "levels": levels,
         "transition_level": figures.transition_level,

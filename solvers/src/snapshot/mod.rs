@@ -243,10 +243,6 @@ pub struct Snapshot {
     pub discharge_series: Vec<(f64, f64)>,
     /// Numerical trouble, in words (clamped time step, jammed outlet, distorted mesh, ...).
     pub warnings: Vec<String>,
-    /// True when the open outlet jammed: under 1 % of the rung's free-flow rate over its window
-    /// (`probes::OutflowWatch`); the run then ends with `EndReason::Jammed`, the one definition
-    /// both rungs use.
-    pub jammed: bool,
     /// Why the run ended; `None` while it runs.
     pub end: Option<EndReason>,
     /// The rung's own figures (`summary.json` carries them flat).
@@ -254,6 +250,13 @@ pub struct Snapshot {
 }
 
 impl Snapshot {
+    /// Whether the open outlet jammed: under 1 % of the rung's free-flow rate over its window
+    /// (`probes::OutflowWatch`), which ends the run with `EndReason::Jammed` — the one definition
+    /// both rungs use.
+    pub fn jammed(&self) -> bool {
+        self.end == Some(EndReason::Jammed)
+    }
+
     /// An empty snapshot of a rung for a scene, at time zero.
     pub fn empty(rung: Rung, preset: &str) -> Self {
         Snapshot {
@@ -279,7 +282,6 @@ impl Snapshot {
             tracers: Vec::new(),
             discharge_series: Vec::new(),
             warnings: Vec::new(),
-            jammed: false,
             end: None,
             metrics: RungMetrics::None,
         }

@@ -154,7 +154,7 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
     if let Some(n) = &app.note {
         warnings.push((n.clone(), theme::NOTE));
     }
-    if s.is_some_and(|s| s.jammed) {
+    if s.is_some_and(Snapshot::jammed) {
         warnings.push(("jammed outlet".into(), theme::ERROR));
     }
     if let Some(s) = snap {

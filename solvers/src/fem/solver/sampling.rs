@@ -7,7 +7,7 @@ use crate::fem::ale;
 use crate::fem::element::Kinematics;
 use crate::probes::WallBands;
 use crate::scene::GRAVITY;
-use crate::snapshot::{EndReason, FemMetrics, Material, Rung, RungMetrics, Snapshot};
+use crate::snapshot::{FemMetrics, Material, Rung, RungMetrics, Snapshot};
 use std::f64::consts::PI;
 
 impl FemSolver {
@@ -222,7 +222,6 @@ impl FemSolver {
                 ale::PIECE_COURANT
             ));
         }
-        s.jammed = self.end == Some(EndReason::Jammed);
         s.metrics = RungMetrics::Fem(Box::new(self.metrics()));
         s
     }
