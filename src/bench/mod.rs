@@ -245,8 +245,9 @@ fn own_row(c: &Case, scene: &Scene, snap: &Snapshot, wall_s: f64, label: String)
                 err,
                 BEVERLOO.into(),
                 format!(
-                    "{} particles, {rate:.3} kg/s vs {beverloo:.3}",
-                    dem.map_or(f64::NAN, |m| m.model.particles as f64)
+                    "{} bodies modelled ({:.0}° sector), {rate:.3} kg/s vs {beverloo:.3}",
+                    dem.map_or(f64::NAN, |m| m.bodies_inserted as f64),
+                    dem.map_or(f64::NAN, |m| m.model.sector_angle_deg)
                 ),
             )
         }
