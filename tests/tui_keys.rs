@@ -191,3 +191,98 @@ fn the_o_key_reads_the_reference_folder_again() {
     assert!(app.note.as_deref().unwrap().contains("line 2"), "{:?}", app.note);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Waits until the what-if sweep has every case in.
+fn sweep_done(app: &mut App) {
+    let t0 = std::time::Instant::now();
+    loop {
+        app.poll_engine();
+        let s = app.whatif.sweep.as_ref().expect("the w key made a sweep");
+        if !s.running() && s.rows.len() == s.total {
+            return;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(30), "{} of {} cases", s.rows.len(), s.total);
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+/// `w` sweeps the insert's height on the rung shown into a table over the charts: on the analytic
+/// rung every case comes back at once, and each row shows the figures that the sweep library's
+/// own `run_sweep` computes for that height, at the table's decimals; the silo without the insert
+/// has its row. Moving the insert up keeps the sweep current (it varies the height), widening it
+/// marks the table for re-running, `W` re-runs it and `w` hides the table.
+#[test]
+fn the_w_key_sweeps_the_insert_height_into_a_table_of_the_librarys_figures() {
+    use siloscope_solvers::solver::RunOptions;
+    use siloscope_solvers::sweep::{Parameter, SweepSpec, Vary, run_sweep};
+    use siloscope_ui::whatif::PANELS;
+
+    let mut app = app_on("corn-hopper-insert");
+    handle(&mut app, key(KeyCode::Char('w')));
+    assert!(app.whatif.shown);
+    sweep_done(&mut app);
+    let s = app.whatif.sweep.as_ref().unwrap();
+    assert_eq!(s.total, s.count + 1, "the heights and the silo without the insert");
+    let text = siloscope_ui::tui::buffer_text(&render_app(&app, 140, 40));
+    assert!(text.contains(&format!("{}/{} cases done", s.total, s.total)), "{text}");
+    assert!(text.contains("no insert"), "{text}");
+    let spec = SweepSpec {
+        scene: app.scene.clone(),
+        rung: Rung::Analytic,
+        run: RunOptions {
+            until_fraction: 1.0,
+            discharge_time_s: Some(s.discharge_s),
+            ..RunOptions::default()
+        },
+        vary: vec![Vary { parameter: Parameter::InsertHeight, from: s.from_m, to: s.to_m, count: s.count }],
+        no_insert_case: true,
+        jobs: 1,
+    };
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let report = run_sweep(&spec, None, &stop, &|_| ()).unwrap();
+    let mut checked = 0;
+    for row in report.rows.iter().filter(|r| r.case.insert) {
+        let line = text
+            .lines()
+            .find(|l| l.contains(&format!("│{:.3} ", row.case.values[0].1)))
+            .unwrap_or_else(|| panic!("no row at {:?}:\n{text}", row.case.values));
+        for p in PANELS {
+            if let Some(v) = (p.value)(row) {
+                assert!(line.contains(&format!("{v:.prec$}", prec = p.decimals)), "{}: {line}", p.title);
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 2 * s.count, "{checked} figures compared");
+
+    handle(&mut app, key(KeyCode::Char('k')));
+    assert!(!app.whatif.stale(&app.scene, app.rung), "moving the insert's height keeps the sweep");
+    handle(&mut app, key(KeyCode::Char('l')));
+    assert!(app.whatif.stale(&app.scene, app.rung), "a wider insert is another scene");
+    assert!(siloscope_ui::tui::buffer_text(&render_app(&app, 140, 40)).contains("W runs it again"));
+    handle(&mut app, key(KeyCode::Char('W')));
+    sweep_done(&mut app);
+    assert!(!app.whatif.stale(&app.scene, app.rung));
+    handle(&mut app, key(KeyCode::Char('w')));
+    assert!(!app.whatif.shown);
+}
+
+/// The `--reference` run stands in the what-if table at its own insert's height: the LIGGGHTS run
+/// of the classroom silo with its cone at 0.085 m (kept in the repository) is the row `▲ 0.085`
+/// with the rate of its `summary.json`, 1.700 kg/s, under the analytic rung's cases.
+#[test]
+fn the_what_if_table_shows_the_reference_run_at_its_insert_height() {
+    use siloscope_solvers::engine::RunCurves;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/liggghts/results/imported");
+    let scene = siloscope_solvers::scene::load_scene(&root.join("classroom-insert.toml")).unwrap();
+    let mut app = App::new(scene, Rung::Analytic);
+    let run = RunCurves::read(&root.join("classroom-insert-np1")).unwrap();
+    let rate = run.figures.discharge_rate_kg_s.unwrap();
+    app.reference = Some(run);
+    handle(&mut app, key(KeyCode::Char('w')));
+    sweep_done(&mut app);
+    let text = siloscope_ui::tui::buffer_text(&render_app(&app, 120, 40));
+    assert!(text.contains("▲ LIGGGHTS"), "{text}");
+    let line = text.lines().find(|l| l.contains("│▲ 0.085")).unwrap_or_else(|| panic!("{text}"));
+    assert!(line.contains(&format!("{rate:.3}")) && format!("{rate:.3}") == "1.700", "{line}");
+}

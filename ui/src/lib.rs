@@ -4,6 +4,7 @@
 #[cfg(feature = "gui")]
 pub mod gui;
 pub mod tui;
+pub mod whatif;
 
 /// The ratatui version this crate draws with (for tools that render its buffers, e.g. to PNG).
 pub use ratatui;

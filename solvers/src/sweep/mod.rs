@@ -232,8 +232,13 @@ pub struct CaseRow {
 /// A figure of a case that a what-if plots against the varied parameter.
 #[derive(Debug, Clone, Copy)]
 pub struct Figure {
+    /// The plot's title.
     pub title: &'static str,
+    /// A table column's heading: a few words.
+    pub short: &'static str,
     pub unit: &'static str,
+    /// Decimals a table shows of it (its values' resolution in `unit`).
+    pub decimals: usize,
     /// The case's value, `None` where the case has none (failed, or a rung without it).
     pub value: fn(&CaseRow) -> Option<f64>,
 }
@@ -241,7 +246,9 @@ pub struct Figure {
 /// Steady mean discharge pressure at the named level nearest the transition.
 pub const TRANSITION_PRESSURE: Figure = Figure {
     title: "transition wall pressure, discharge (steady mean)",
+    short: "p transition",
     unit: "kPa",
+    decimals: 3,
     value: |r| {
         let f = r.figures.as_ref()?;
         f.level(f.transition_level.as_ref()?)?.p_discharge_mean_kpa
@@ -251,24 +258,38 @@ pub const TRANSITION_PRESSURE: Figure = Figure {
 /// The largest ratio of steady discharge to filling pressure along the wall.
 pub const PEAK_RATIO: Figure = Figure {
     title: "largest discharge / filling pressure ratio",
+    short: "p_dis / p_fill",
     unit: "-",
+    decimals: 2,
     value: |r| r.figures.as_ref()?.peak_ratio.map(|p| p.ratio),
 };
 
 /// Where the flow channel meets the wall, steady median.
 pub const FLOW_CHANNEL_HEIGHT: Figure = Figure {
     title: "flow channel meets the wall (steady median)",
+    short: "channel at wall",
     unit: "m",
+    decimals: 3,
     value: |r| r.figures.as_ref()?.flow_channel.map(|c| c.median_m),
 };
 
 /// Volume of stagnant solid.
-pub const STAGNANT_VOLUME: Figure =
-    Figure { title: "stagnant volume", unit: "m³", value: |r| r.figures.as_ref()?.stagnant_volume_m3 };
+pub const STAGNANT_VOLUME: Figure = Figure {
+    title: "stagnant volume",
+    short: "stagnant",
+    unit: "m³",
+    decimals: 5,
+    value: |r| r.figures.as_ref()?.stagnant_volume_m3,
+};
 
 /// Steady discharge rate.
-pub const DISCHARGE_RATE: Figure =
-    Figure { title: "discharge rate", unit: "kg/s", value: |r| r.figures.as_ref()?.discharge_rate_kg_s };
+pub const DISCHARGE_RATE: Figure = Figure {
+    title: "discharge rate",
+    short: "rate",
+    unit: "kg/s",
+    decimals: 3,
+    value: |r| r.figures.as_ref()?.discharge_rate_kg_s,
+};
 
 /// A whole sweep's result.
 #[derive(Debug, Clone, Serialize)]

@@ -18,6 +18,7 @@ use siloscope_solvers::snapshot::Rung;
 use super::curves::Curves;
 use super::layout::{Areas, slider_bar};
 use super::pace::Pace;
+use super::whatif_view::WhatIfView;
 
 /// What the event loop should do after an event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -66,6 +67,8 @@ pub struct App {
     pub note: Option<String>,
     /// Terminal size, columns × rows (for the mouse).
     pub size: (u16, u16),
+    /// The what-if table: a sweep of the insert's height on the rung shown (`w`, `W`).
+    pub whatif: WhatIfView,
     engine: Option<Engine>,
 }
 
@@ -99,19 +102,22 @@ impl App {
             overlay: Overlay::None,
             note: None,
             size: (80, 24),
+            whatif: WhatIfView::default(),
             engine: None,
         }
     }
 
-    /// Takes the engine's newest update, if any; never blocks. Returns true if there was one.
+    /// Takes the engine's newest update and the what-if cases finished since, if any; never
+    /// blocks. Returns true if there was anything new.
     pub fn poll_engine(&mut self) -> bool {
+        let swept = self.whatif.poll();
         match self.engine.as_ref().and_then(|e| e.latest()) {
             Some(u) => {
                 self.pace.observe(&u);
                 self.update = Some(u);
                 true
             }
-            None => false,
+            None => swept,
         }
     }
 
@@ -361,6 +367,8 @@ fn handle_key(app: &mut App, k: KeyEvent) -> Action {
         KeyCode::Char(' ') => app.toggle_pause(),
         KeyCode::Char('R') | KeyCode::F(5) => app.restart(),
         KeyCode::Char('o') => app.reload_reference(),
+        KeyCode::Char('w') => app.whatif.toggle(&app.scene, app.rung),
+        KeyCode::Char('W') => app.whatif.run(&app.scene, app.rung),
         _ => return Action::None,
     }
     Action::Redraw

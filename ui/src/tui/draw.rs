@@ -14,6 +14,7 @@ use super::layout::{Areas, MIN_SIZE};
 use super::silo_view::draw_silo;
 use super::status::{draw_controls, draw_status};
 use super::theme;
+use super::whatif_view::draw_whatif;
 
 /// Draws one frame.
 pub fn draw(frame: &mut Frame, app: &App) {
@@ -25,6 +26,9 @@ pub fn draw(frame: &mut Frame, app: &App) {
     draw_silo(frame, areas.silo, app);
     draw_pressure(frame, areas.pressure, app);
     draw_discharge(frame, areas.discharge, app);
+    if app.whatif.shown {
+        draw_whatif(frame, areas.pressure.union(areas.discharge), app);
+    }
     draw_controls(frame, &areas, app);
     draw_status(frame, areas.status, app);
     match app.overlay {
@@ -63,6 +67,7 @@ const KEYS: &[(&str, &str)] = &[
     ("Space", "pause / resume"),
     ("R  F5", "restart the run"),
     ("o", "read the --reference folder again"),
+    ("w  W", "what-if table of insert heights on this rung / sweep again"),
     ("mouse", "drag the sliders; wheel over the silo moves the insert"),
     ("?", "this help (any key closes it)"),
     ("q Esc ^C", "quit"),

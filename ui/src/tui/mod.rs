@@ -17,6 +17,7 @@ mod silo_view;
 pub(crate) mod status;
 mod terminal;
 pub mod theme;
+mod whatif_view;
 
 pub use app::{Action, App, Overlay, RUNGS, handle};
 pub use curves::Curves;
@@ -24,3 +25,4 @@ pub use draw::draw;
 pub use headless::{HeadlessError, HeadlessOptions, buffer_text, render_app, run_headless};
 pub use layout::{Areas, MIN_SIZE};
 pub use terminal::{TerminalError, TerminalOptions, no_tty_reason, run_terminal};
+pub use whatif_view::WhatIfView;
