@@ -6,6 +6,8 @@
 //! cargo run --release --example screenshot -- --preset classroom --size 120x40 \
 //!     --keys i,Up,Up --out screenshots/tui-classroom.png
 //! ```
+//! (`--reference DIR` gives the app another run's folder; after a `w` it waits for the what-if
+//! sweep's cases.)
 //! (`scripts/screenshot.sh` makes the README's pictures.)
 
 use std::time::Duration;
@@ -193,6 +195,7 @@ fn main() -> Result<(), String> {
     let mut keys = String::new();
     let mut out = "screenshots/tui.png".to_string();
     let mut run_s = 3.0_f64;
+    let mut reference: Option<String> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut val = || args.next().ok_or(format!("{a} needs a value"));
@@ -214,6 +217,7 @@ fn main() -> Result<(), String> {
             "--keys" => keys = val()?,
             "--run-s" => run_s = val()?.parse().map_err(|_| "--run-s takes seconds".to_string())?,
             "--out" => out = val()?,
+            "--reference" => reference = Some(val()?),
             _ => return Err(format!("unknown argument {a}")),
         }
     }
@@ -230,11 +234,23 @@ fn main() -> Result<(), String> {
     let scene = resolve_preset(&preset).map_err(|e| e.to_string())?;
     let mut app = App::new(scene, rung);
     app.size = size;
+    if let Some(dir) = &reference {
+        let run = siloscope_solvers::engine::RunCurves::read(std::path::Path::new(dir))
+            .map_err(|e| format!("--reference {e}"))?;
+        app.reference = Some(run);
+    }
     app.wait_for_engine(Duration::from_secs(5));
     for k in keys.split(',').filter(|k| !k.is_empty()) {
         handle(&mut app, Event::Key(KeyEvent::new(key(k)?, KeyModifiers::NONE)));
     }
     app.wait_for_engine(Duration::from_secs(5));
+    // A what-if sweep (`w`) fills its table as its cases finish: wait for them (at most five minutes).
+    let t0 = std::time::Instant::now();
+    while app.whatif.sweep.as_ref().is_some_and(|s| s.running()) && t0.elapsed() < Duration::from_secs(300) {
+        std::thread::sleep(Duration::from_millis(20));
+        app.poll_engine();
+    }
+    app.poll_engine();
     // Let a simulated rung run for a moment so the picture shows it live.
     if rung != Rung::Analytic {
         std::thread::sleep(Duration::from_secs_f64(run_s));

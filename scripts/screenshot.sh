@@ -9,3 +9,6 @@ cargo run --release --example screenshot -- --preset edinburgh-flat --size 120x4
     --keys i,Up,Up,Up,Up,Up,Up,Right,Right --out screenshots/tui-edinburgh-insert.png
 cargo run --release --example screenshot -- --preset classroom --rung fem --size 120x40 \
     --run-s 2 --out screenshots/tui-classroom-fem.png
+cargo run --release --example screenshot -- --preset tools/liggghts/results/imported/classroom-insert.toml \
+    --rung fem --run-s 0 --size 120x40 --keys w \
+    --reference tools/liggghts/results/imported/classroom-insert-np1 --out screenshots/tui-whatif-classroom-insert.png
