@@ -210,7 +210,8 @@ fn sweep_done(app: &mut App) {
 /// rung every case comes back at once, and each row shows the figures that the sweep library's
 /// own `run_sweep` computes for that height, at the table's decimals; the silo without the insert
 /// has its row. Moving the insert up keeps the sweep current (it varies the height), widening it
-/// marks the table for re-running, `W` re-runs it and `w` hides the table.
+/// marks the table for re-running, `W` re-runs it, a case that ended early is named under the
+/// table, and `w` hides the table.
 #[test]
 fn the_w_key_sweeps_the_insert_height_into_a_table_of_the_librarys_figures() {
     use siloscope_solvers::solver::RunOptions;
@@ -263,6 +264,12 @@ fn the_w_key_sweeps_the_insert_height_into_a_table_of_the_librarys_figures() {
     handle(&mut app, key(KeyCode::Char('W')));
     sweep_done(&mut app);
     assert!(!app.whatif.stale(&app.scene, app.rung));
+    // a case that ended before its bound is named under the table with its height
+    let s = app.whatif.sweep.as_mut().unwrap();
+    s.rows[2].end_reason = Some("model-limit");
+    let at = format!("{:.3}", s.rows[2].case.values[0].1);
+    let text = siloscope_ui::tui::buffer_text(&render_app(&app, 140, 40));
+    assert!(text.contains(&format!("ended early: model-limit at {at} ")), "{text}");
     handle(&mut app, key(KeyCode::Char('w')));
     assert!(!app.whatif.shown);
 }

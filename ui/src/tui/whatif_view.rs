@@ -82,9 +82,18 @@ pub fn draw_whatif(frame: &mut Frame, area: Rect, app: &App) {
         let h = |r: &CaseRow| r.case.values.first().map_or(f64::INFINITY, |v| v.1);
         h(a).total_cmp(&h(b))
     });
+    // heights whose case ended before its bound, by reason
+    let mut early: std::collections::BTreeMap<&str, Vec<String>> = Default::default();
     for r in cases {
         let height = r.case.values.first().map_or("no insert".to_string(), |v| format!("{:.3}", v.1));
-        rows.push(table_row(height, r, Style::new()));
+        let style = match r.end_reason {
+            Some(e @ ("model-limit" | "jammed" | "diverged")) => {
+                early.entry(e).or_default().push(height.clone());
+                Style::new().fg(theme::WARNING)
+            }
+            _ => Style::new(),
+        };
+        rows.push(table_row(height, r, style));
     }
     let other = app.reference.as_ref().and_then(|run| sweep.reference_row(run, &app.scene));
     if let Some(other) = &other {
@@ -115,6 +124,10 @@ pub fn draw_whatif(frame: &mut Frame, area: Rect, app: &App) {
         None if view.stale(&app.scene, app.rung) => {
             Line::from(" the insert or the rung changed since: W runs it again · w closes ")
                 .fg(theme::WARNING)
+        }
+        None if !early.is_empty() => {
+            let said: Vec<String> = early.iter().map(|(e, hs)| format!("{e} at {}", hs.join(", "))).collect();
+            Line::from(format!(" ended early: {} · w closes ", said.join("; "))).fg(theme::WARNING)
         }
         None => Line::from(" w closes · W runs it again ").dark_gray(),
     };
