@@ -158,6 +158,13 @@ impl WhatIf {
     }
 }
 
+/// Why a case ended before its bound — `"jammed"`, `"diverged"`, or the rung's own `"model-limit"`
+/// (the FEM's free surface reaching the insert, an emptied silo) — or `None` for a case that ran
+/// to its bound (or has not ended).
+pub fn ended_early(row: &CaseRow) -> Option<&'static str> {
+    row.end_reason.filter(|e| matches!(*e, "model-limit" | "jammed" | "diverged"))
+}
+
 /// The lowest and highest height of the insert's widest section at which the scene passes its
 /// validation, m, found on 200 heights across the slider's range (the range's lower end can put a
 /// lower cone against a hopper wall).

@@ -8,6 +8,7 @@ use siloscope_solvers::snapshot::Rung;
 use siloscope_solvers::sweep::CaseStatus;
 
 use super::theme;
+use crate::whatif::ended_early;
 pub use crate::whatif::{PANELS, WhatIf};
 
 impl WhatIf {
@@ -52,6 +53,15 @@ impl WhatIf {
         });
         if let Some(e) = &self.error {
             ui.colored_label(ui.visuals().error_fg_color, e);
+        }
+        // (a jammed or diverged case is failed, with its reason below)
+        for r in self.rows.iter().filter(|r| r.status == CaseStatus::Ok) {
+            if let (Some(e), Some(&(_, z))) = (ended_early(r), r.case.values.first()) {
+                ui.colored_label(
+                    ui.visuals().warn_fg_color,
+                    format!("case {} (insert at {z:.3} m) ended early: {e}", r.case.index + 1),
+                );
+            }
         }
         for r in self.rows.iter().filter(|r| r.status == CaseStatus::Failed) {
             ui.colored_label(

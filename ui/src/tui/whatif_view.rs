@@ -13,7 +13,7 @@ use siloscope_solvers::sweep::{CaseRow, CaseStatus};
 
 use super::app::App;
 use super::theme;
-use crate::whatif::{PANELS, WhatIf};
+use crate::whatif::{PANELS, WhatIf, ended_early};
 
 /// The what-if view's state: whether it is shown, and the sweep with the scene and rung it ran on.
 #[derive(Default)]
@@ -86,12 +86,12 @@ pub fn draw_whatif(frame: &mut Frame, area: Rect, app: &App) {
     let mut early: std::collections::BTreeMap<&str, Vec<String>> = Default::default();
     for r in cases {
         let height = r.case.values.first().map_or("no insert".to_string(), |v| format!("{:.3}", v.1));
-        let style = match r.end_reason {
-            Some(e @ ("model-limit" | "jammed" | "diverged")) => {
+        let style = match ended_early(r) {
+            Some(e) => {
                 early.entry(e).or_default().push(height.clone());
                 Style::new().fg(theme::WARNING)
             }
-            _ => Style::new(),
+            None => Style::new(),
         };
         rows.push(table_row(height, r, style));
     }
