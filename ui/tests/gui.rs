@@ -267,3 +267,24 @@ fn a_reference_run_adds_its_profiles_to_the_pressure_plot() {
     assert_eq!(find("LIGGGHTS filling"), Some(vec![[1.5, 0.2]]));
     assert_eq!(find("LIGGGHTS discharge (average)"), Some(vec![[2.5, 0.2]]));
 }
+
+/// The terminal's what-if keys in the window: `w` switches to the what-if tab and back, `W` runs
+/// its sweep there (the analytic rung: every case in at once, six heights and the silo without
+/// the insert).
+#[test]
+fn the_w_keys_open_the_what_if_tab_and_run_its_sweep() {
+    let mut h = window("corn-hopper-insert", Rung::Analytic);
+    h.key_press(egui::Key::W);
+    h.run_steps(2);
+    assert_eq!(h.state().tab, siloscope_ui::gui::Tab::WhatIf);
+    h.key_press(egui::Key::W);
+    h.run_steps(2);
+    assert_eq!(h.state().tab, siloscope_ui::gui::Tab::Live);
+    h.key_press_modifiers(egui::Modifiers::SHIFT, egui::Key::W);
+    let t0 = Instant::now();
+    while h.state().whatif.rows.len() < 7 && t0.elapsed() < Duration::from_secs(10) {
+        h.step();
+    }
+    assert_eq!(h.state().tab, siloscope_ui::gui::Tab::WhatIf);
+    assert_eq!(h.state().whatif.rows.len(), 7, "six heights and the silo without the insert");
+}

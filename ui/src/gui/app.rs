@@ -128,6 +128,17 @@ impl GuiApp {
         if pressed(Key::Space) {
             self.model.toggle_pause();
         }
+        if pressed(Key::O) {
+            self.model.reload_reference();
+        }
+        // the terminal's what-if table is the window's what-if tab: `w` switches to it and back,
+        // `W` runs its sweep
+        if pressed(Key::W) && shift {
+            self.tab = Tab::WhatIf;
+            self.whatif.start(&self.model.scene);
+        } else if pressed(Key::W) {
+            self.tab = if self.tab == Tab::WhatIf { Tab::Live } else { Tab::WhatIf };
+        }
     }
 
     fn top_bar(&mut self, ui: &mut egui::Ui) {
