@@ -24,6 +24,8 @@ pub struct WhatIfView {
     pub sweep: Option<WhatIf>,
     /// The scene and rung of the last sweep started.
     swept: Option<(Scene, Rung)>,
+    /// The sweep's rows and whether it ran, at the last `poll`.
+    seen: (usize, bool),
 }
 
 impl WhatIfView {
@@ -62,12 +64,15 @@ impl WhatIfView {
         *swept_rung != rung || now != *swept
     }
 
-    /// Takes the cases that finished since the last call; true when there were any.
+    /// Takes the cases that finished since the last call; true when there were any, or when the
+    /// sweep has ended since (its title then says so).
     pub fn poll(&mut self) -> bool {
         let Some(s) = &mut self.sweep else { return false };
-        let before = s.rows.len();
         s.poll();
-        s.rows.len() != before
+        let now = (s.rows.len(), s.running());
+        let changed = now != self.seen;
+        self.seen = now;
+        changed
     }
 }
 
