@@ -40,7 +40,12 @@ impl Busy {
             samples: (0..60)
                 .map(|i| {
                     let z = g.surface_z() * i as f64 / 59.0;
-                    WallSample { z_m: z, p_normal_pa: 1000.0 * (g.surface_z() - z), p_shear_pa: 0.0 }
+                    WallSample {
+                        z_m: z,
+                        p_normal_pa: 1000.0 * (g.surface_z() - z),
+                        p_shear_pa: 0.0,
+                        slip_m_s: 0.0,
+                    }
                 })
                 .collect(),
         };

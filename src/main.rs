@@ -3,6 +3,8 @@
 //! The command line is the headless surface that scripts and tests rely on (see `--help`).
 
 mod bench;
+mod calibrate;
+mod compare;
 mod liggghts;
 mod plot;
 mod run;
@@ -86,6 +88,14 @@ enum Command {
     /// Janssen and EN 1991-4 at each level and on a height grid, discharge pressure, rate against
     /// Beverloo, flow channel, mass balance and cost; `--fem KEY=VALUE` changes a FEM option.
     Validate(validate::ValidateArgs),
+    /// Derive a scene's continuum material from its particles: DEM tests at the scene's level (a
+    /// settled column's K and wall friction, its compaction, the heap it leaves) and the FEM's ν
+    /// for the particles' K; writes the scene with those [bulk] values, each commented.
+    Calibrate(calibrate::CalibrateArgs),
+    /// Two run folders of one scene side by side, band by band: filling and steady-discharge
+    /// wall pressure, their ratio, the flow channel, stagnant volume, rate and each run's cost;
+    /// `--out` writes compare.csv and a plot.
+    Compare(compare::CompareArgs),
     /// Hand a scene to another tool: `export liggghts` writes a LIGGGHTS deck and its STL walls.
     Export {
         #[command(subcommand)]
@@ -474,6 +484,8 @@ fn main() -> ExitCode {
         Some(Command::Run(args)) => run(&args),
         Some(Command::Sweep(args)) => sweep::sweep(&args),
         Some(Command::Validate(args)) => validate::validate(&args),
+        Some(Command::Calibrate(args)) => calibrate::calibrate_command(&args),
+        Some(Command::Compare(args)) => compare::compare_command(&args),
         Some(Command::Export { target }) => liggghts::export(&target),
         Some(Command::Import { target }) => liggghts::import(&target),
         Some(Command::Gui(s)) => gui(&s),

@@ -245,7 +245,7 @@ fn each_bad_field_is_named_with_exit_status_2() {
 #[test]
 fn bad_command_line_arguments_exit_with_status_2() {
     // each bad command line, and the word its error must name ("" for clap's own usage error)
-    let cases: [(&[&str], &str); 8] = [
+    let cases: [(&[&str], &str); 13] = [
         (&["analytic", "--grid", "1"], ""),
         (&["no-such-command"], ""),
         (&["run", "--rung", "fem", "--stiffness-scale", "0", "--out", "unused"], "--stiffness-scale"),
@@ -254,6 +254,19 @@ fn bad_command_line_arguments_exit_with_status_2() {
         (&["run", "--rung", "fem", "--set", "bulk.poisson_ratio", "--out", "unused"], "PATH=VALUE"),
         (&["validate", "--rung", "fem", "--fem", "hourglas=1", "--out", "unused"], "hourglas"),
         (&["validate", "--rung", "dem", "--fem", "hourglass=1", "--out", "unused"], "--fem"),
+        // calibrate: a scene without particles, a folder that is not there, a bad field
+        (&["calibrate", "--preset", "edinburgh-flat", "--out", "unused.toml"], "[particles]"),
+        (&["calibrate", "--out", "no/such/folder/x.toml"], "--out"),
+        (
+            &["calibrate", "--set", "numerics.dem_fill_layers=500", "--out", "unused.toml"],
+            "numerics.dem_fill_layers",
+        ),
+        // compare: a folder that holds no run
+        (&["compare", "no-such-run-a", "no-such-run-b"], "A:"),
+        (
+            &["run", "--rung", "fem", "--set", "bulk.wall_friction_decay_m_s=-1", "--out", "unused"],
+            "bulk.wall_friction_decay_m_s",
+        ),
     ];
     for (args, names) in cases {
         let out = Command::new(env!("CARGO_BIN_EXE_siloscope")).args(args).output().unwrap();

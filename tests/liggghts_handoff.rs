@@ -83,7 +83,8 @@ fn hand_off(
     assert!(bodies > 100, "{bodies}");
     let inserted: u64 = screen
         .lines()
-        .filter_map(|l| l.strip_prefix("INFO: Particle insertion ins: inserted "))
+        .filter_map(|l| l.strip_prefix("INFO: Particle insertion ins"))
+        .filter_map(|l| l.split_once(": inserted ").map(|(_, n)| n))
         .filter_map(|l| l.split_whitespace().next()?.parse::<u64>().ok())
         .sum();
     assert!(inserted as f64 >= 0.95 * bodies as f64, "inserted {inserted} of {bodies}:\n{}", tail(&screen));

@@ -14,6 +14,7 @@ use siloscope_solvers::scene::{Bottom, InsertKind, ParticleShape, Scene, load_sc
 const PRESETS: &[(&str, usize)] = &[
     ("classroom", 4),
     ("edinburgh-flat", 7),
+    ("flat-model", 5),
     ("corn-hopper", 9),
     ("corn-hopper-insert", 9),
     ("leon-wheat", 6),

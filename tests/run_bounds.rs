@@ -122,7 +122,7 @@ fn a_killed_rerun_leaves_no_stale_summary() {
     let args = ["run", "--preset", "edinburgh-flat", "--rung", "fem", "--until", "0.3", "--out", d];
     let (code, _, _) = interrupt(&args, "-KILL", Duration::from_millis(1500));
     assert_eq!(code, None, "killed by the signal");
-    for name in ["summary.json", "wall_pressure.csv", "discharge.csv", "tracers.csv"] {
+    for name in ["summary.json", "wall_pressure.csv", "discharge.csv", "tracers.csv", "bed_state.csv"] {
         assert!(!dir.join(name).exists(), "{name} of the earlier run is still there");
     }
 }

@@ -27,9 +27,14 @@ fn run_writes_the_four_files() {
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let csv = std::fs::read_to_string(dir.join("wall_pressure.csv")).unwrap();
-    assert!(csv.starts_with("stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa\n"));
+    assert!(csv.starts_with("stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa,slip_mm_s\n"));
     assert!(std::fs::read_to_string(dir.join("discharge.csv")).unwrap().starts_with("t_s,mass_out_kg\n"));
     assert_eq!(std::fs::read_to_string(dir.join("tracers.csv")).unwrap(), "id,band,r_m,z_m\n");
+    // the analytic rung is told K and μ: its bed state is the header alone
+    assert_eq!(
+        std::fs::read_to_string(dir.join("bed_state.csv")).unwrap(),
+        "stage,z_m,sigma_v_kpa,p_normal_kpa,p_shear_kpa,lateral_ratio,wall_friction\n"
+    );
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(v["preset"], "edinburgh-flat");

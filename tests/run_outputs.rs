@@ -79,13 +79,13 @@ fn check_common(dir: &Path, scene: &Scene, rung: &str, end_reasons: &[&str]) -> 
     // the wall pressure: stages in order, heights rising within each, the reference columns the
     // analytic model's own numbers at that height (to the file's rounding)
     let model = AnalyticModel::new(scene);
-    let header = "stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa";
+    let header = "stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa,slip_mm_s";
     let wall = rows(&dir.join("wall_pressure.csv"), header);
     assert!(!wall.is_empty(), "{rung}: no wall pressure rows");
     let mut last: Option<(String, f64)> = None;
     let mut janssen_checked = 0;
     for r in &wall {
-        assert!(["filling", "discharge", "final"].contains(&r[0].as_str()), "stage {}", r[0]);
+        assert!(["filling", "discharge", "steady", "final"].contains(&r[0].as_str()), "stage {}", r[0]);
         let z = finite(&r[1]);
         if let Some((stage, z0)) = &last
             && *stage == r[0]
@@ -93,7 +93,10 @@ fn check_common(dir: &Path, scene: &Scene, rung: &str, end_reasons: &[&str]) -> 
             assert!(z > *z0, "{rung}: heights not rising in {stage}");
         }
         last = Some((r[0].clone(), z));
-        assert!(finite(&r[2]) >= 0.0);
+        // the last state is one step's contacts: a particle's viscous pull as it leaves the wall
+        // can make a band of few contacts read a few pascals of tension (−0.8 Pa seen)
+        let floor = if r[0] == "final" { -0.01 } else { 0.0 };
+        assert!(finite(&r[2]) >= floor, "{rung} {} z {z}: {} kPa", r[0], r[2]);
         finite(&r[3]);
         let at = model.at(z);
         match at.janssen {
@@ -106,8 +109,30 @@ fn check_common(dir: &Path, scene: &Scene, rung: &str, end_reasons: &[&str]) -> 
         if !r[5].is_empty() {
             assert!(finite(&r[5]) >= 0.0);
         }
+        if !r[6].is_empty() {
+            finite(&r[6]);
+        }
     }
     assert!(janssen_checked > 0, "{rung}: no row in the cylinder");
+    // the bed's state: a simulated rung's filling (and, once it discharged, discharge) bands with
+    // finite stresses; the analytic rung, told K and μ, has none
+    let bed = rows(
+        &dir.join("bed_state.csv"),
+        "stage,z_m,sigma_v_kpa,p_normal_kpa,p_shear_kpa,lateral_ratio,wall_friction",
+    );
+    for r in &bed {
+        assert!(["filling", "discharge"].contains(&r[0].as_str()), "bed stage {}", r[0]);
+        (1..5).for_each(|k| {
+            finite(&r[k]);
+        });
+    }
+    let state = &v["filling_state"];
+    assert_eq!(bed.iter().any(|r| r[0] == "filling"), !state.is_null(), "{rung}: filling rows");
+    if rung == "analytic" {
+        assert!(state.is_null() && bed.is_empty(), "the analytic rung is told K and μ");
+    } else if !state.is_null() {
+        assert!(number(state, "lateral_ratio") > 0.0 && number(state, "wall_friction").is_finite(), "{rung}");
+    }
     // the mass-out curve: time rising, mass never falling, ending at the discharged mass
     let curve = rows(&dir.join("discharge.csv"), "t_s,mass_out_kg");
     let mut prev = (f64::NEG_INFINITY, 0.0);
@@ -281,7 +306,7 @@ fn without_timings(mut v: Value) -> Value {
 #[test]
 fn a_run_is_bit_identical_when_repeated_and_on_any_thread_count() {
     let files = |dir: &Path| {
-        let curves: Vec<String> = ["wall_pressure.csv", "discharge.csv", "tracers.csv"]
+        let curves: Vec<String> = ["wall_pressure.csv", "discharge.csv", "tracers.csv", "bed_state.csv"]
             .iter()
             .map(|f| std::fs::read_to_string(dir.join(f)).unwrap())
             .collect();

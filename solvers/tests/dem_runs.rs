@@ -69,7 +69,8 @@ fn results_do_not_depend_on_the_rayon_pool_size() {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
             let mut dem = DemSolver::new(&scene, &RunOptions::default()).unwrap();
-            for _ in 0..1500 {
+            // through the release of several slabs of the fill (each on a calm bed)
+            for _ in 0..6000 {
                 dem.step();
             }
             state(&dem)
@@ -85,7 +86,8 @@ fn results_do_not_depend_on_the_rayon_pool_size() {
 }
 
 /// With the EPSD rolling spring (rolling and twisting): once the bed has
-/// settled, its kinetic energy never rises above where it started over 10⁵ steps, each block of
+/// settled, its kinetic energy never rises above where it started (its largest over the first
+/// 10³ steps) over 10⁵ steps, each block of
 /// 10⁴ steps peaks lower than the one before, and the bed comes to rest. With the constant-torque
 /// model this fails: the torque flips with ω at rest and a particle spinning on the floor is not
 /// resisted, so the energy jumps 10⁴-fold (next test).
@@ -100,7 +102,13 @@ fn a_settled_bed_with_epsd_rolling_never_gains_kinetic_energy_over_1e5_steps() {
     let sys = dem.system_mut();
     let n = sys.len();
     assert!(n > 80, "{n} bodies");
-    let ke0 = sys.kinetic_energy();
+    // a settled bed still rings: its kinetic energy swaps with the contacts' elastic energy, so
+    // the start is the envelope, the largest over the first 10³ steps
+    let mut ke0 = sys.kinetic_energy();
+    for _ in 0..1_000 {
+        sys.step();
+        ke0 = ke0.max(sys.kinetic_energy());
+    }
     let mut block_max = vec![0.0f64; 10];
     for step in 0..100_000usize {
         sys.step();

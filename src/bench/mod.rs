@@ -2,6 +2,7 @@
 //! a table on stdout, `bench.csv` and a log–log plot `bench.svg` / `bench.png` (wall time against
 //! error), with the machine they ran on.
 
+mod fem_dem;
 mod reference;
 
 use std::path::{Path, PathBuf};
@@ -34,6 +35,9 @@ struct Case {
     stiffness: &'static [f64],
     /// Ends the discharge after this much simulated time, s (`None`: at `until` only).
     discharge_s: Option<f64>,
+    /// Fills the DEM all at once (`numerics.dem_fill_layers = 1`), as the LIGGGHTS runs it is set
+    /// against were filled.
+    poured: bool,
 }
 
 impl Case {
@@ -47,6 +51,7 @@ impl Case {
             medium_reference: false,
             stiffness: &[],
             discharge_s: None,
+            poured: false,
         }
     }
 }
@@ -74,10 +79,12 @@ fn cases(quick: bool) -> Vec<Case> {
         v.push(Case::new("edinburgh-flat", Rung::Fem, Medium, 0.0));
         v.push(Case::new("edinburgh-flat", Rung::Fem, Coarse, 0.1));
         v.push(Case { medium_reference: true, ..Case::new("classroom", Rung::Fem, Coarse, 0.3) });
-        v.push(Case::new("spheres-200-30", Rung::Dem, Fine, 0.8));
+        // poured at once, as the LIGGGHTS run they are set against (docs/validation.md D2, D4)
+        v.push(Case { poured: true, ..Case::new("spheres-200-30", Rung::Dem, Fine, 0.8) });
         // the ladder of cheaper particle models of the same scene, against the same references
         for wedge_cg in [(90.0, 1.0), (90.0, 1.2), (90.0, 1.4)] {
-            v.push(Case { wedge_cg: Some(wedge_cg), ..Case::new("spheres-200-30", Rung::Dem, Coarse, 0.8) });
+            let case = Case::new("spheres-200-30", Rung::Dem, Coarse, 0.8);
+            v.push(Case { wedge_cg: Some(wedge_cg), poured: true, ..case });
         }
         // the reduced-stiffness ladder of the continuum, each against the same scene at s = 1
         v.push(Case { stiffness: &[0.25, 0.1], ..Case::new("classroom", Rung::Fem, Coarse, 0.3) });
@@ -120,6 +127,9 @@ fn run_case(c: &Case, references: &[Reference]) -> Result<Vec<Row>, String> {
     if let Some((wedge, cg)) = c.wedge_cg {
         scene.numerics.sector_angle_deg = Some(wedge);
         scene.numerics.coarse_grain_factor = Some(cg);
+    }
+    if c.poured {
+        scene.numerics.dem_fill_layers = 1;
     }
     if !c.stiffness.is_empty() {
         return stiffness_rows(c, scene);
@@ -259,7 +269,7 @@ fn own_row(c: &Case, scene: &Scene, snap: &Snapshot, wall_s: f64, label: String)
 /// The case's name in the table: rung, scene, resolution, its bound and its cheaper model.
 fn label_of(c: &Case) -> String {
     format!(
-        "{} {} {:?}{}{}{}",
+        "{} {} {:?}{}{}{}{}",
         c.rung.name(),
         c.preset,
         c.resolution,
@@ -269,6 +279,7 @@ fn label_of(c: &Case) -> String {
             None => String::new(),
         },
         c.wedge_cg.map_or(String::new(), |(w, cg)| format!(" wedge {w:.0}° cg {cg}")),
+        if c.poured { " poured" } else { "" },
         c.stiffness.iter().map(|s| format!(" E×{s}")).collect::<String>()
     )
 }
@@ -479,6 +490,8 @@ fn bench_csv(rows: &[Row], machine: &str) -> Result<String, String> {
 pub struct Plan {
     references: Vec<Reference>,
     cases: Vec<Case>,
+    /// The scenes of the FEM-against-DEM rows (`fem_dem`), with the fraction each runs to.
+    fem_dem: Vec<(&'static str, f64)>,
 }
 
 /// The bench's references from other codes — the LIGGGHTS run kept in the repository, then each
@@ -501,13 +514,14 @@ pub fn plan(quick: bool, folders: &[PathBuf]) -> Result<Plan, String> {
         let case = Case::new(&r.run.preset, Rung::Dem, scene.numerics.resolution, 0.8);
         cases.push(Case { wedge_cg: r.model, ..case });
     }
-    Ok(Plan { references: refs, cases })
+    let fem_dem = if quick { Vec::new() } else { fem_dem::SCENES.to_vec() };
+    Ok(Plan { references: refs, cases, fem_dem })
 }
 
 /// Runs the benchmark and writes `bench.csv`, `bench.svg` and `bench.png` into `out`; an error
 /// when a case failed (its row is left out, the others are written), or when Ctrl-C stopped it.
 pub fn bench(plan: Plan, only: Option<&str>, out: &Path) -> Result<(), String> {
-    let Plan { references, cases } = plan;
+    let Plan { references, cases, fem_dem } = plan;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let machine = machine();
     println!("machine: {machine}");
@@ -526,6 +540,22 @@ pub fn bench(plan: Plan, only: Option<&str>, out: &Path) -> Result<(), String> {
             Err(e) => {
                 eprintln!("failed: {} {}: {e}", c.rung.name(), c.preset);
                 failed.push(format!("{} {}: {e}", c.rung.name(), c.preset));
+            }
+        }
+    }
+    for (preset, until) in fem_dem {
+        if only.is_some_and(|o| !fem_dem::label(preset, until).contains(o)) {
+            continue;
+        }
+        if crate::STOP.load(std::sync::atomic::Ordering::SeqCst) {
+            failed.push(format!("{}: not run (interrupted)", fem_dem::label(preset, until)));
+            continue;
+        }
+        match fem_dem::rows(preset, until) {
+            Ok(r) => rows.extend(r),
+            Err(e) => {
+                eprintln!("failed: {}: {e}", fem_dem::label(preset, until));
+                failed.push(format!("{}: {e}", fem_dem::label(preset, until)));
             }
         }
     }

@@ -122,7 +122,12 @@ mod tests {
     fn run(rate: f64, fill: f64) -> Snapshot {
         let linear = |k: f64| WallProfile {
             samples: (0..9)
-                .map(|i| WallSample { z_m: 0.5 * i as f64, p_normal_pa: k * 0.5 * i as f64, p_shear_pa: 0.0 })
+                .map(|i| WallSample {
+                    z_m: 0.5 * i as f64,
+                    p_normal_pa: k * 0.5 * i as f64,
+                    p_shear_pa: 0.0,
+                    slip_m_s: 0.0,
+                })
                 .collect(),
         };
         let mut snap = Snapshot::empty(Rung::Dem, "edinburgh-flat");

@@ -108,8 +108,75 @@ fn wall_meshes(
     (files, stress_meshes, plain_meshes)
 }
 
+/// One slab of a layered fill in the deck: its insertion region's heights, m, its bodies (the
+/// full circle), the seed of its packing and how long it runs before the next, s.
+struct Slab {
+    z_lo: f64,
+    z_hi: f64,
+    bodies: u64,
+    seed: u64,
+    run_s: f64,
+}
+
+/// The deck's fill as siloscope's (`numerics.dem_fill_layers`, `dem::filling::slab_count`): the
+/// insertion volume's height cut into slabs of equal count; slab k's region starts a bounding
+/// radius over the bed the k slabs before it make at a solid fraction of 0.6 in the silo's section
+/// (its bodies' centres a radius further up), never below the insertion volume's bottom, and
+/// runs `level::SLAB_FALLS` free falls of a slab's height (LIGGGHTS has no stop on a calm bed).
+/// One slab is the whole volume at once.
+fn slabs(scene: &Scene, setup: &DemSetup, bodies: u64) -> Vec<Slab> {
+    let ins = &setup.insertion;
+    let (b, volume) = (setup.params.template.bounding_radius, setup.params.template.volume);
+    let n = siloscope_solvers::dem::filling::slab_count(
+        scene.numerics.dem_fill_layers,
+        ins.z_hi - ins.z_lo,
+        setup.particle_diameter_m,
+    )
+    .min(bodies.max(1) as usize);
+    let h = (ins.z_hi - ins.z_lo) / n as f64;
+    let seeds = primes_above(32452867, n);
+    let g = &scene.geometry;
+    (0..n)
+        .map(|k| {
+            let (before, here) = (bodies * k as u64 / n as u64, bodies * (k as u64 + 1) / n as u64);
+            // over a hopper still filling, a slab (as wide as the cylinder) stays at the transition
+            let z_lo = if k == 0 {
+                ins.z_lo
+            } else {
+                (g.level_height_of_volume(before as f64 * volume / 0.6) + b).max(ins.z_lo)
+            };
+            // the slab's centres span h, as siloscope's cut of one packing; whole bodies (all_in)
+            // need more room at either end (two bounding radii each: LIGGGHTS packs a thin region
+            // of clumps looser than 0.28)
+            Slab {
+                z_lo,
+                z_hi: z_lo + h + 4.0 * b,
+                bodies: here - before,
+                seed: seeds[k],
+                run_s: level::SLAB_FALLS * (2.0 * h / GRAVITY).sqrt(),
+            }
+        })
+        .collect()
+}
+
+/// Writes the region `name` (a cylinder of radius `r` between the heights `z`, m) and the
+/// `fix name … insert/pack` that fills it with `bodies` bodies at rest, seeded by `seed`.
+fn insertion(w: &mut String, name: &str, r: f64, (z_lo, z_hi): (f64, f64), seed: u64, bodies: u64) {
+    let _ = writeln!(w, "region {name} cylinder z 0.0 0.0 {r:.6} {z_lo:.6} {z_hi:.6} units box");
+    let _ = writeln!(
+        w,
+        "fix {name} all insert/pack seed {seed} distributiontemplate pdd vel constant 0.0 0.0 0.0 insert_every once overlapcheck yes all_in yes particles_in_region {bodies} region {name} ntry_mc 100000"
+    );
+}
+
+/// The first `n` primes above `from` (LIGGGHTS' insertion seeds must be primes over 10 000).
+fn primes_above(from: u64, n: usize) -> Vec<u64> {
+    let is_prime = |x: u64| x > 1 && (2..).take_while(|d| d * d <= x).all(|d| !x.is_multiple_of(d));
+    (from + 1..).filter(|&x| is_prime(x)).take(n).collect()
+}
+
 /// Each way the deck's run differs from siloscope's own run of the same level, one line each.
-fn differences(scene: &Scene, setup: &DemSetup, stages: &Stages, bodies: u64) -> Vec<String> {
+fn differences(scene: &Scene, setup: &DemSetup, stages: &Stages, bodies: u64, slabs: usize) -> Vec<String> {
     let (g, t, ins, catch_z) =
         (&scene.geometry, &setup.params.template, &setup.insertion, setup.params.catch_z);
     let rolling = scene.particles.as_ref().map(|p| p.rolling_model).unwrap_or_default();
@@ -117,7 +184,11 @@ fn differences(scene: &Scene, setup: &DemSetup, stages: &Stages, bodies: u64) ->
         format!(
             "the full circle with {bodies} bodies: LIGGGHTS has no rotational periodicity{}",
             if setup.sector_fraction < 1.0 {
-                format!(" (siloscope runs a {:.0}° wedge of {} bodies at this level)", 360.0 * setup.sector_fraction, setup.count)
+                format!(
+                    " (siloscope runs a {:.0}° wedge of {} bodies at this level)",
+                    360.0 * setup.sector_fraction,
+                    setup.count
+                )
             } else {
                 String::new()
             }
@@ -126,9 +197,16 @@ fn differences(scene: &Scene, setup: &DemSetup, stages: &Stages, bodies: u64) ->
             "walls are triangulated ({} facets per turn, chords within 0.1 % of the radius), not analytic surfaces of revolution",
             stl::FACETS_PER_TURN
         ),
-        "the fill: fix insert/pack places the bodies at rest at random in the same insertion volume (another random packing, overlap-checked by LIGGGHTS)".into(),
+        if slabs > 1 {
+            format!(
+                "the fill: fix insert/pack places each of the {slabs} slabs at rest at random in its slab of the insertion volume, over the bed the slabs before make at a solid fraction of 0.6, for {:.1} free falls of a slab's height each (siloscope: just over the bed's highest body, once the bed is calm)",
+                level::SLAB_FALLS
+            )
+        } else {
+            "the fill: fix insert/pack places the bodies at rest at random in the same insertion volume, all at once (another random packing, overlap-checked by LIGGGHTS)".into()
+        },
         format!(
-            "storage ends after a fixed {:.2} s from the insertion (siloscope: when the r.m.s. speed stays under 1 % of sqrt(g d) for 0.1 s)",
+            "storage ends after a fixed {:.2} s from the last insertion (siloscope: when the r.m.s. speed stays under 1 % of sqrt(g d) for 0.1 s)",
             stages.settle_s
         ),
         format!(
@@ -180,7 +258,7 @@ pub fn export(
     let dt = setup.params.dt;
     // unless given: the pour and settling as siloscope's budget estimates them, and the whole bed
     // at Beverloo's rate with half as much again
-    let pour = level::expected_simulated_time(scene, setup.particle_diameter_m, 0.0, None);
+    let pour = level::expected_filling_time(scene, setup.particle_diameter_m).0;
     let empty = level::expected_simulated_time(scene, setup.particle_diameter_m, 1.0, None) - pour;
     let stages = Stages {
         settle_s: settle_s.unwrap_or(pour.max(0.5)),
@@ -195,7 +273,8 @@ pub fn export(
     let (box_r, box_lo, box_hi) = (g.radius_m + 0.01, catch_z - 0.05, wall_top + 0.01);
 
     let (mut files, stress_meshes, plain_meshes) = wall_meshes(&setup, g, wall_top);
-    let differences = differences(scene, &setup, &stages, bodies);
+    let slabs = slabs(scene, &setup, bodies);
+    let differences = differences(scene, &setup, &stages, bodies, slabs.len());
 
     let mut d = String::new();
     let w = &mut d;
@@ -217,10 +296,15 @@ pub fn export(
         setup.coarse_grain,
         100.0 * dt / setup.rayleigh_time_s
     );
+    let fill_s = slabs.iter().filter(|_| slabs.len() > 1).fold(0.0, |t, s| t + s.run_s);
     let _ = writeln!(
         w,
-        "# Stages: settle {:.3} s, gate removed at t = {:.3} s, discharge {:.3} s; wall stress and particles dumped every {:.3} s",
-        stages.settle_s, stages.settle_s, stages.discharge_s, DUMP_EVERY_S
+        "# Stages: fill {fill_s:.3} s in {} slab(s), settle {:.3} s, gate removed at t = {:.3} s, discharge {:.3} s; wall stress and particles dumped every {:.3} s",
+        slabs.len(),
+        stages.settle_s,
+        fill_s + stages.settle_s,
+        stages.discharge_s,
+        DUMP_EVERY_S
     );
     let _ = writeln!(w, "# Where this deck differs from siloscope's own run:");
     for diff in &differences {
@@ -303,18 +387,11 @@ pub fn export(
         );
     }
     let _ = writeln!(w, "fix pdd all particledistribution/discrete 32452843 1 pts 1.0");
-    // the insertion volume holds whole bodies (all_in), a hair inside the cylinder wall
-    let _ = writeln!(
-        w,
-        "region ins cylinder z 0.0 0.0 {:.6} {:.6} {:.6} units box",
-        ins.r_max - 0.01 * b,
-        ins.z_lo,
-        ins.z_hi
-    );
-    let _ = writeln!(
-        w,
-        "fix ins all insert/pack seed 32452867 distributiontemplate pdd vel constant 0.0 0.0 0.0 insert_every once overlapcheck yes all_in yes particles_in_region {bodies} region ins ntry_mc 100000"
-    );
+    // an insertion volume holds whole bodies (all_in), a hair inside the cylinder wall
+    let r_ins = ins.r_max - 0.01 * b;
+    if slabs.len() == 1 {
+        insertion(w, "ins", r_ins, (ins.z_lo, ins.z_hi), 32452867, bodies);
+    }
     if t.is_sphere() {
         let _ = writeln!(w, "fix integr all nve/sphere");
     } else {
@@ -345,6 +422,17 @@ pub fn export(
         "thermo_style custom step time atoms ke cpu\nthermo {}\nthermo_modify lost ignore norm no",
         every(0.1)
     );
+    if slabs.len() > 1 {
+        let _ = writeln!(
+            w,
+            "# the fill in {} slabs of the insertion volume, each released over the bed of the ones before (siloscope's dem_fill_layers)",
+            slabs.len()
+        );
+    }
+    for (k, s) in slabs.iter().enumerate().filter(|_| slabs.len() > 1) {
+        insertion(w, &format!("ins{k}"), r_ins, (s.z_lo, s.z_hi), s.seed, s.bodies);
+        let _ = writeln!(w, "run {}\nunfix ins{k}", every(s.run_s));
+    }
     let _ = writeln!(w, "run {}", every(stages.settle_s));
     let _ = writeln!(
         w,
@@ -352,7 +440,8 @@ pub fn export(
     );
     let _ = writeln!(w, "unfix gate\nrun {}", every(stages.discharge_s));
     files.insert(0, (DECK.to_string(), d));
-    let gate_open_s = (every(stages.settle_s) + 1) as f64 * dt;
+    let fill_steps: u64 = slabs.iter().filter(|_| slabs.len() > 1).map(|s| every(s.run_s)).sum();
+    let gate_open_s = (fill_steps + every(stages.settle_s) + 1) as f64 * dt;
     let meta = ExportMeta {
         preset: scene.name.clone(),
         siloscope_version: env!("CARGO_PKG_VERSION").into(),
@@ -382,7 +471,8 @@ mod tests {
 
     /// The deck runs the model siloscope's own coarse wheat run uses — the same time step, the
     /// moduli ÷ 100 (E = 2 G (1 + ν)), the same clump of three spheres, four times the wedge's
-    /// bodies — and says where it differs (the full circle instead of the wedge).
+    /// bodies, poured in slabs that rise over one another (or at once, if the scene says so) —
+    /// and says where it differs (the full circle instead of the wedge).
     #[test]
     fn the_deck_runs_the_model_of_siloscopes_own_run() {
         let scene = resolve_preset("wheat-200-60").unwrap();
@@ -399,7 +489,28 @@ mod tests {
             line(deck, "fix pts ").contains("multisphere") && line(deck, "fix pts ").contains("nspheres 3")
         );
         assert_eq!(e.meta.bodies, (setup.count as f64 * 4.0).round() as u64);
-        assert!(line(deck, "fix ins ").contains(&format!("particles_in_region {}", e.meta.bodies)));
+        // the fill in slabs: every body in one of them, each slab's region over the last
+        let count = |l: &str| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            let k = w.iter().position(|x| *x == "particles_in_region").unwrap();
+            w[k + 1].parse::<u64>().unwrap()
+        };
+        let slabs: Vec<&str> = deck.lines().filter(|l| l.starts_with("fix ins")).collect();
+        assert!(slabs.len() > 5, "{} slabs", slabs.len());
+        assert_eq!(slabs.iter().map(|l| count(l)).sum::<u64>(), e.meta.bodies);
+        let lows: Vec<f64> = deck
+            .lines()
+            .filter(|l| l.starts_with("region ins"))
+            .map(|l| l.split_whitespace().nth(7).unwrap().parse().unwrap())
+            .collect();
+        assert!(lows.windows(2).all(|w| w[1] >= w[0]), "slabs rise: {lows:?}");
+        assert!(e.meta.gate_open_s > lows.len() as f64 * 0.01, "the gate opens after the fill");
+        // all at once when the scene asks for it
+        let mut poured = scene.clone();
+        poured.numerics.dem_fill_layers = 1;
+        let p = export(&poured, &opts, None, None).unwrap();
+        let deck1 = &p.files.iter().find(|f| f.0 == DECK).unwrap().1;
+        assert!(line(deck1, "fix ins ").contains(&format!("particles_in_region {}", e.meta.bodies)));
         assert!(e.meta.differences.iter().any(|d| d.contains("90° wedge")));
         // every wall the deck names is a file of the export
         for m in line(deck, "fix walls ").split_whitespace().skip_while(|w| *w != "meshes").skip(1) {

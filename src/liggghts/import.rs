@@ -93,7 +93,7 @@ fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 pub fn wall_profile(dump: &WallDump, bands: &mut WallBands) -> WallProfile {
     bands.clear();
     for &(z, area, sn, ss) in &dump.faces {
-        bands.add(z, sn * area, ss.abs() * area);
+        bands.add(z, sn * area, ss.abs() * area, f64::NAN);
     }
     bands.profile()
 }

@@ -252,8 +252,9 @@ fn a_reference_run_adds_its_profiles_to_the_pressure_plot() {
     use siloscope_solvers::engine::RunCurves;
     use siloscope_solvers::snapshot::{WallProfile, WallSample};
     let mut h = window("classroom", Rung::Analytic);
-    let profile =
-        |p: f64| WallProfile { samples: vec![WallSample { z_m: 0.2, p_normal_pa: p, p_shear_pa: 0.0 }] };
+    let profile = |p: f64| WallProfile {
+        samples: vec![WallSample { z_m: 0.2, p_normal_pa: p, p_shear_pa: 0.0, slip_m_s: 0.0 }],
+    };
     h.state_mut().model.reference = Some(RunCurves {
         solver: "liggghts".into(),
         filling: profile(1500.0),

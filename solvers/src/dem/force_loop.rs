@@ -280,10 +280,13 @@ impl ForceLoop<'_> {
                 if self.sample {
                     count_overlap(&mut acc.stats, touch.overlap / ra);
                     if seg.is_silo_wall() {
+                        // the friction on the wall is −Fₜ; its share down the wall's meridian
+                        let down = seg.meridian_tangent(touch.point);
                         acc.wall_hits.push(WallHit {
                             z: touch.point.z,
                             normal: cf.normal,
-                            shear: cf.tangential.norm(),
+                            shear: -cf.tangential.dot(down),
+                            slip: v_rel.dot(down),
                         });
                     }
                 }

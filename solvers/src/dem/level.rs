@@ -77,18 +77,57 @@ pub fn coarse_grain(num: &Numerics, level: Resolution, cost_s: impl Fn(f64) -> f
     }
 }
 
-/// Simulated time the run is expected to take, s: the pour and settling (three free falls from
-/// the top of the bed, measured 0.4–0.6 s on the wheat silos) and the discharge of
-/// `until_fraction` of the bed at Beverloo's rate for grains of diameter `d` (capped at
-/// `discharge_time_s`); infinite when `d` closes the outlet.
+/// Free-fall times of a slab's height a layered filling takes per slab, landing and calming
+/// included (measured 2.3 on the flat model silo's 2 d slabs: docs/validation.md D4).
+pub const SLAB_FALLS: f64 = 2.3;
+
+/// Simulated time the filling and storage are expected to take for bodies of diameter `d`, m,
+/// and the share of it the bodies' cost counts (a layered filling's bed grows from none, so its
+/// slabs weigh half): (s, s). The pour of the whole packing at once takes three free falls from
+/// the top of the bed (measured 0.4–0.6 s on the wheat silos); slabs take `SLAB_FALLS` free falls
+/// of a slab's height each, and storage two free falls of the bed's.
+pub fn expected_filling_time(scene: &Scene, d: f64) -> (f64, f64) {
+    let g = &scene.geometry;
+    let fall = |h: f64| (2.0 * h / crate::scene::GRAVITY).sqrt();
+    let layers = scene.numerics.dem_fill_layers;
+    if layers == 1 {
+        let pour = 3.0 * fall(g.surface_z());
+        return (pour, pour);
+    }
+    // the loose packing the slabs are cut from is 0.6 / FILL_FRACTION times the bed's height
+    let loose = g.surface_z() * 0.6 / super::filling::FILL_FRACTION;
+    let slabs = super::filling::slab_count(layers, loose, d) as f64;
+    let fill = slabs * SLAB_FALLS * fall(loose / slabs);
+    let storage = 2.0 * fall(g.surface_z());
+    (fill + storage, 0.5 * fill + storage)
+}
+
+/// Simulated time the run is expected to take, s: the filling and storage
+/// ([`expected_filling_time`]) and the discharge of `until_fraction` of the bed at Beverloo's rate
+/// for grains of diameter `d` (capped at `discharge_time_s`); infinite when `d` closes the outlet.
 pub fn expected_simulated_time(
     scene: &Scene,
     d: f64,
     until_fraction: f64,
     discharge_time_s: Option<f64>,
 ) -> f64 {
+    expected_filling_time(scene, d).0 + expected_discharge_time(scene, d, until_fraction, discharge_time_s)
+}
+
+/// The bodies' share of [`expected_simulated_time`], s: the time a full bed would cost as much
+/// as the run — a layered filling's slabs at half weight, and the discharge at the mean share of
+/// the bodies still in the silo, 1 − until_fraction / 2 (a full bed over the whole discharge
+/// overestimated spheres-200-30's coarse run to 80 %, 97 s measured, by half).
+pub fn expected_body_time(scene: &Scene, d: f64, until_fraction: f64, discharge_time_s: Option<f64>) -> f64 {
+    let left = 1.0 - 0.5 * until_fraction.clamp(0.0, 1.0);
+    expected_filling_time(scene, d).1
+        + left * expected_discharge_time(scene, d, until_fraction, discharge_time_s)
+}
+
+/// The discharge of `until_fraction` of the bed at Beverloo's rate for grains of diameter `d`
+/// (capped at `discharge_time_s`), s; infinite when `d` closes the outlet.
+fn expected_discharge_time(scene: &Scene, d: f64, until_fraction: f64, discharge_time_s: Option<f64>) -> f64 {
     let g = &scene.geometry;
-    let pour = 3.0 * (2.0 * g.surface_z() / crate::scene::GRAVITY).sqrt();
     let f_rt = g.hopper_half_angle().map(|b| rose_tanaka(b, STAGNANT_ANGLE_DEG)).unwrap_or(1.0);
     let rate = beverloo(BEVERLOO_C, scene.bulk.density(), g.outlet_diameter(), BEVERLOO_K, d) * f_rt;
     let mass = until_fraction.clamp(0.0, 1.0) * g.bed_volume() * scene.bulk.density();
@@ -99,7 +138,7 @@ pub fn expected_simulated_time(
     } else {
         f64::INFINITY
     };
-    pour + discharge_time_s.map_or(discharge, |t| discharge.min(t))
+    discharge_time_s.map_or(discharge, |t| discharge.min(t))
 }
 
 /// Beverloo's prediction of what coarse-graining by `f` does to the rate, as a fraction (negative:

@@ -8,7 +8,8 @@
 //! `broad_phase` (cell list, Verlet skin) → `force_loop` (one body's pairs, walls and gravity) →
 //! `system` (bodies, half neighbour list with history slots, one step of velocity Verlet) →
 //! `level` and `setup` (what a resolution level models; the template, laws, step, count and walls
-//! a run derives from its scene) → `solver` (filling, storage, discharge, probes).
+//! a run derives from its scene) → `solver` (filling, storage, discharge, probes); `stress` (the
+//! bed's Love–Weber stress on a grid of rings, for the calibration).
 //!
 //! Each pair is computed once by its owner (the lower id) and the reaction gathered by the
 //! partner through a precomputed list, so no thread writes another body's sums and a run is
@@ -24,6 +25,7 @@ pub mod level;
 pub mod math;
 pub mod setup;
 pub mod solver;
+pub mod stress;
 pub mod system;
 pub mod walls;
 

@@ -5,7 +5,7 @@
 
 use super::clump::BodyTemplate;
 use super::contact::{ContactLaw, hertz_contact_time, rayleigh_time};
-use super::filling::{InsertionVolume, random_packing};
+use super::filling::{InsertionVolume, LayeredFill, random_packing, slab_count};
 use super::level;
 use super::math::{Quat, V3};
 use super::system::{ParticleSystem, SystemParams, Wedge};
@@ -164,8 +164,10 @@ impl DemSetup {
         wall_band_count(g, self.particle_diameter_m)
     }
 
-    /// A system filled with the scene's bodies at rest in the insertion volume.
-    pub fn build_system(&mut self) -> ParticleSystem {
+    /// An empty system and the bodies that fill it: the random packing of the insertion volume,
+    /// cut into slabs (`LayeredFill`; `layers` is the scene's `numerics.dem_fill_layers`, 0 for
+    /// slabs of `filling::LAYER_SLAB_DIAMETERS`), and the number of bodies placed.
+    pub fn build_system(&mut self, layers: u32) -> (ParticleSystem, LayeredFill, usize) {
         let b = self.params.template.bounding_radius;
         // no body starts in or against the insert (the insertion volume holds it when the insert
         // stands in the cylinder): one placed inside was trapped there, pressed to 76 % of its radius
@@ -186,12 +188,12 @@ impl DemSetup {
             }
         }
         self.params.grid_hi.z = self.params.grid_hi.z.max(self.insertion.z_hi + 4.0 * b);
-        let mut sys = ParticleSystem::new(self.params.clone(), self.walls.clone());
-        for (p, q) in placed {
-            let q = if self.params.template.is_sphere() { Quat::IDENTITY } else { q };
-            sys.add_body(p, q, V3::ZERO, V3::ZERO);
-        }
-        sys
+        let sys = ParticleSystem::new(self.params.clone(), self.walls.clone());
+        let spheres = self.params.template.is_sphere();
+        let n = placed.len();
+        let placed = placed.into_iter().map(|(p, q)| (p, if spheres { Quat::IDENTITY } else { q })).collect();
+        let slabs = slab_count(layers, self.insertion.z_hi - self.insertion.z_lo, self.particle_diameter_m);
+        (sys, LayeredFill::new(placed, &self.insertion, slabs, b), n)
     }
 }
 
@@ -236,7 +238,7 @@ fn coarse_grain(
     let dt1 = num.time_step_s.unwrap_or(num.time_step_fraction * t_r1).min(MAX_RAYLEIGH_FRACTION * t_r1);
     let d1 = base.volume_equivalent_diameter();
     let cost_s = |f: f64| {
-        let t = level::expected_simulated_time(scene, f * d1, level::BUDGET_FRACTION, None);
+        let t = level::expected_body_time(scene, f * d1, level::BUDGET_FRACTION, None);
         bodies_at(scene, pm, base, f, sector_fraction) * t
             / (dt1 * f)
             / level::body_steps_per_s(base.centres.len())

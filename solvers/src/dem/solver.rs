@@ -3,19 +3,20 @@
 
 use std::time::{Duration, Instant};
 
-use super::math::{QuatExt, V3Ext};
+use super::filling::{LAYER_RELEASE_SPEED_RATIO, LayeredFill};
+use super::math::{QuatExt, V3, V3Ext};
 use super::setup::DemSetup;
 use super::system::{OverlapStats, ParticleSystem};
 use super::walls::WallKind;
 use crate::analytic::AnalyticModel;
 use crate::probes::{
-    JAMMED_SHARE, Outflow, OutflowWatch, THROTTLED_SHARE, VelocityAccumulator, WallAverage, WallBands,
-    flow_channel, steady_rate,
+    JAMMED_SHARE, Outflow, OutflowWatch, SectionAverage, SectionStress, THROTTLED_SHARE, VelocityAccumulator,
+    WallAverage, WallBands, filling_state, flow_channel, steady_rate,
 };
 use crate::scene::{GRAVITY, Scene};
 use crate::snapshot::{
-    DemMetrics, EndReason, Material, ParticleDot, ParticleModel, Rung, RungMetrics, Snapshot, Stage,
-    VelocityGrid, WallHistory, WallProfile,
+    DemMetrics, EndReason, FillingState, Material, ParticleDot, ParticleModel, Rung, RungMetrics, Snapshot,
+    Stage, VelocityGrid, WallHistory, WallProfile,
 };
 use crate::solver::{RunOptions, SetupError, Solver};
 
@@ -44,7 +45,12 @@ pub struct DemSolver {
     /// Full-silo mass at the start, kg.
     mass_total: f64,
     sample_every: u64,
-    pour_time: f64,
+    /// The slabs of bodies still to pour, and when the pour has landed.
+    fill: LayeredFill,
+    /// K and the mobilised wall friction of the stored bed (`probes::filling_state`).
+    filling_state: Option<FillingState>,
+    /// The discharge's mean section stress (beside `wall_avg`).
+    section_avg: SectionAverage,
     storage_start: f64,
     discharge_start: Option<f64>,
     /// Whether the open outlet flows (jammed, throttled), against Beverloo's rate.
@@ -72,21 +78,28 @@ pub struct DemSolver {
 
 impl DemSolver {
     pub fn new(scene: &Scene, opts: &RunOptions) -> Result<DemSolver, SetupError> {
-        let mut setup = DemSetup::from_scene(scene, opts)?;
-        let sys = setup.build_system();
-        if sys.pos.len() < setup.count {
-            return Err(SetupError::Placement {
-                scene: scene.name.clone(),
-                placed: sys.pos.len(),
-                wanted: setup.count,
-            });
+        Self::from_setup(scene, opts, DemSetup::from_scene(scene, opts)?)
+    }
+
+    /// A run of `scene` from a setup made for it and changed by the caller (the calibration's
+    /// heap pours a narrower stream onto a floor without wall).
+    pub fn from_setup(
+        scene: &Scene,
+        opts: &RunOptions,
+        mut setup: DemSetup,
+    ) -> Result<DemSolver, SetupError> {
+        let (mut sys, mut fill, placed) = setup.build_system(scene.numerics.dem_fill_layers);
+        if placed < setup.count {
+            return Err(SetupError::Placement { scene: scene.name.clone(), placed, wanted: setup.count });
+        }
+        for (p, q) in fill.release(0.0, true, None).unwrap_or_default() {
+            sys.add_body(p, q, V3::ZERO, V3::ZERO);
         }
         let g = &scene.geometry;
-        let mass_total = sys.pos.len() as f64 * setup.params.template.mass / setup.sector_fraction;
+        let mass_total = placed as f64 * setup.params.template.mass / setup.sector_fraction;
         let bands = WallBands::new(g, setup.wall_band_count(g), setup.sector_fraction);
         let (nr, nz) = velocity_grid_dims(scene);
         let sample_every = ((0.005 / setup.params.dt).round() as u64).max(1);
-        let pour_time = (2.0 * (setup.insertion.z_hi - setup.insertion.z_lo) / GRAVITY).sqrt();
         let warnings = setup.warnings.clone();
         Ok(DemSolver {
             scene: scene.clone(),
@@ -98,7 +111,9 @@ impl DemSolver {
             wall_history: WallHistory::default(),
             mass_total,
             sample_every,
-            pour_time,
+            fill,
+            filling_state: None,
+            section_avg: SectionAverage::default(),
             storage_start: 0.0,
             discharge_start: None,
             outflow: OutflowWatch::new(JAM_WINDOW_S, AnalyticModel::new(scene).beverloo_kg_s),
@@ -191,7 +206,17 @@ impl DemSolver {
         let t = self.sys.time;
         match self.stage {
             Stage::Filling => {
-                if t >= self.pour_time {
+                let n = self.sys.len().max(1) as f64;
+                let v_rms = (2.0 * ke / (n * self.setup.params.template.mass)).sqrt();
+                let calm =
+                    v_rms < LAYER_RELEASE_SPEED_RATIO * (GRAVITY * self.setup.particle_diameter_m).sqrt();
+                if self.fill.pending() > 0 {
+                    let bed_top = self.sys.pos.iter().zip(&self.sys.active).filter(|(_, a)| **a);
+                    let bed_top = bed_top.map(|(p, _)| p.z).fold(f64::NEG_INFINITY, f64::max);
+                    for (p, q) in self.fill.release(t, calm, Some(bed_top)).unwrap_or_default() {
+                        self.sys.add_body(p, q, V3::ZERO, V3::ZERO);
+                    }
+                } else if self.fill.landed(t) {
                     self.stage = Stage::Storage;
                     self.storage_start = t;
                 }
@@ -209,7 +234,7 @@ impl DemSolver {
         let (hits, stats) = self.sys.sampled();
         self.bands.clear();
         for h in &hits {
-            self.bands.add(h.z, h.normal, h.shear);
+            self.bands.add(h.z, h.normal, h.shear, h.slip);
         }
         self.wall_now = self.bands.profile();
         self.overlap.sum_ratio += stats.sum_ratio;
@@ -264,6 +289,7 @@ impl DemSolver {
             }
             self.bulk_density = Some(self.measure_bulk_density());
             self.wall_filling = Some(self.wall_now.clone());
+            self.filling_state = filling_state(&self.scene.geometry, &self.wall_now, &self.section_stress());
             if self.until_fraction <= 0.0 {
                 self.stage = Stage::Done;
                 self.finished = true;
@@ -289,6 +315,7 @@ impl DemSolver {
         self.series.push((t - t0, out));
         if t - t0 > 0.2 {
             self.wall_avg.add(&self.wall_now);
+            self.section_avg.add(&self.section_stress());
         }
         self.wall_history.add(t - t0, &self.wall_now);
         let frac = self.discharged_fraction();
@@ -328,6 +355,14 @@ impl DemSolver {
                 100.0 * frac
             ));
         }
+    }
+
+    /// The section's mean vertical stress now, in the wall profile's bands.
+    fn section_stress(&self) -> Vec<crate::probes::SectionSample> {
+        let g = &self.scene.geometry;
+        let mut section = SectionStress::new(g, self.setup.wall_band_count(g), self.setup.sector_fraction);
+        self.sys.add_vertical_stress(&mut section);
+        section.profile()
     }
 
     /// Runs until the run is finished or `max_time_s` of simulated time has passed.
@@ -386,6 +421,11 @@ impl Solver for DemSolver {
         s.wall_now = self.wall_now.clone();
         s.wall_filling = self.wall_filling.clone();
         s.wall_discharge_avg = self.wall_avg.mean();
+        s.filling_state = self.filling_state.clone();
+        s.discharge_state = s
+            .wall_discharge_avg
+            .as_ref()
+            .and_then(|w| filling_state(&self.scene.geometry, w, &self.section_avg.mean()));
         s.wall_history = self.wall_history.clone();
         s.end = self.end;
         let grid = if self.vel_avg_samples > 0 { self.vel_avg.grid() } else { self.vel_now.clone() };
@@ -461,6 +501,7 @@ impl Solver for DemSolver {
             time_step_rayleigh_fraction: self.setup.params.dt / self.setup.rayleigh_time_s,
             kinetic_energy_j: self.ke_last / self.setup.sector_fraction,
             neighbour_rebuilds: self.sys.rebuilds,
+            stagnant_volume_m3: (self.vel_avg_samples > 0).then_some(fc.stagnant_volume_m3),
             discharge_rate_kg_s: fit.map(|f| f.rate_kg_s),
             r_squared: fit.map(|f| f.r_squared),
         }));

@@ -119,8 +119,12 @@ pub struct WallHit {
     pub z: f64,
     /// Normal force, N (compression positive).
     pub normal: f64,
-    /// Tangential force magnitude, N.
+    /// Friction force on the wall along its meridian, N: positive down the wall (the solid
+    /// hangs on it), the sign convention of the FEM's wall traction.
     pub shear: f64,
+    /// Sliding speed of the body's contact point along the wall's meridian, m/s, positive
+    /// downwards.
+    pub slip: f64,
 }
 
 /// Per-body output of the force loop.
@@ -296,6 +300,58 @@ impl ParticleSystem {
             s.max_ratio = s.max_ratio.max(a.stats.max_ratio);
         }
         (hits, s)
+    }
+
+    /// Adds every body pair's share of the vertical stress of the last force computation to
+    /// `section`: f_z l_z (N m = Pa m³, compression positive) at the pair's mid-height, f the
+    /// pair's force on its owner and l the branch from the partner's centre to the owner's
+    /// (Love–Weber, σ = (1/V) Σ f ⊗ l; for clumps the pair's summed force between the body
+    /// centres, which gives the same sum). A rotation about the axis (a periodic image) changes
+    /// neither f_z nor l_z. Wall contacts are left out: their branch is horizontal on the
+    /// cylinder, so only the floor's and the hopper's bands lack their share.
+    pub fn add_vertical_stress(&self, section: &mut crate::probes::SectionStress) {
+        let listed = self.own_start.len().saturating_sub(1).min(self.pos.len());
+        for i in 0..listed {
+            if !self.active[i] {
+                continue;
+            }
+            for e in self.own_start[i] as usize..self.own_start[i + 1] as usize {
+                let j = self.own[e].index as usize;
+                // the reaction is the force on the partner: the owner's is its opposite
+                let f_z = -self.reaction[e].0.z;
+                if f_z == 0.0 || !self.active[j] {
+                    continue;
+                }
+                let (zi, zj) = (self.pos[i].z, self.pos[j].z);
+                section.add(0.5 * (zi + zj), f_z * (zi - zj));
+            }
+        }
+    }
+
+    /// Adds every body pair's f ⊗ l of the last force computation to `grid` at the pair's
+    /// midpoint (`dem::stress`), f the force on the owner, l the branch from the partner's centre
+    /// (in the owner's frame: a periodic image turned back) to the owner's. Wall contacts are
+    /// left out.
+    pub fn add_pair_stress(&self, grid: &mut super::stress::StressGrid) {
+        let listed = self.own_start.len().saturating_sub(1).min(self.pos.len());
+        for i in 0..listed {
+            if !self.active[i] {
+                continue;
+            }
+            for e in self.own_start[i] as usize..self.own_start[i + 1] as usize {
+                let n = self.own[e];
+                let j = n.index as usize;
+                let f_partner = self.reaction[e].0;
+                if f_partner == V3::ZERO || !self.active[j] {
+                    continue;
+                }
+                let (c, s) = self.image_rot[n.image as usize];
+                let (xj, f) = (self.pos[j].rot_z(c, s), -f_partner.rot_z(c, s));
+                let xi = self.pos[i];
+                grid.add_pair((xi + xj) * 0.5, f, xi - xj);
+            }
+        }
+        grid.count_sample();
     }
 
     /// Contact force currently on each body (N), for tests.

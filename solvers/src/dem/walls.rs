@@ -64,6 +64,20 @@ impl WallSegment {
         (q, ((r - q[0]).powi(2) + (z - q[1]).powi(2)).sqrt())
     }
 
+    /// The unit vector along the surface at the point `p`, m, in `p`'s meridian plane, pointing
+    /// from the segment's end `b` to its end `a` — down the silo wall, whose segments run
+    /// upwards (the cylinder from the transition, the hopper from the outlet's rim).
+    pub fn meridian_tangent(&self, p: V3) -> V3 {
+        let (dr, dz) = (self.a[0] - self.b[0], self.a[1] - self.b[1]);
+        let len = (dr * dr + dz * dz).sqrt();
+        if len <= 0.0 {
+            return V3::ZERO;
+        }
+        let r = (p.x * p.x + p.y * p.y).sqrt();
+        let (ux, uy) = if r > 1e-12 { (p.x / r, p.y / r) } else { (1.0, 0.0) };
+        V3::new(dr / len * ux, dr / len * uy, dz / len)
+    }
+
     /// Distance from a point to the surface, m.
     pub fn distance(&self, p: V3) -> f64 {
         self.nearest((p.x * p.x + p.y * p.y).sqrt(), p.z).1

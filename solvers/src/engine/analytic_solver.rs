@@ -28,7 +28,7 @@ impl AnalyticSolver {
                 .iter()
                 .map(|&z| {
                     let (n, t) = f(&model.at(z));
-                    WallSample { z_m: z, p_normal_pa: n, p_shear_pa: t }
+                    WallSample { z_m: z, p_normal_pa: n, p_shear_pa: t, slip_m_s: f64::NAN }
                 })
                 .collect(),
         };

@@ -69,7 +69,8 @@ pub struct RunFigures {
     /// `"mass"` when the flow channel meets the wall at the transition (within 5 % of the radius),
     /// else `"funnel"`; `None` before any discharge or without a flow channel.
     pub flow_pattern: Option<&'static str>,
-    /// Volume of stagnant solid, m³ (FEM; `None` elsewhere).
+    /// Volume of stagnant solid, m³ (the FEM's and the DEM's velocity grids by the same
+    /// criterion; `None` for the analytic rung and before the discharge).
     pub stagnant_volume_m3: Option<f64>,
     /// Mean downward load on the insert during the discharge, N (FEM with an insert).
     pub insert_load_discharge_n: Option<f64>,
@@ -166,6 +167,7 @@ impl RunFigures {
             flow_channel,
             flow_pattern,
             stagnant_volume_m3: finite(fem.map(|m| m.stagnant_volume_m3))
+                .or(finite(snap.metrics.dem().and_then(|m| m.stagnant_volume_m3)))
                 .filter(|_| snap.discharged_fraction > 0.0),
             insert_load_discharge_n: finite(fem.and_then(|m| m.insert_load_discharge_n)),
             insert_load_filling_n: finite(fem.and_then(|m| m.insert_load_filling_n)),
@@ -208,6 +210,7 @@ mod tests {
                     z_m: 0.5 * i as f64,
                     p_normal_pa: p_per_m * 0.5 * i as f64,
                     p_shear_pa: 0.0,
+                    slip_m_s: 0.0,
                 })
                 .collect(),
         }

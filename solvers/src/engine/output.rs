@@ -1,4 +1,5 @@
-//! The files `siloscope run` writes: `summary.json`, `wall_pressure.csv`, `discharge.csv`
+//! The files `siloscope run` writes: `summary.json`, `wall_pressure.csv`, `discharge.csv`,
+//! `tracers.csv`, `bed_state.csv`
 //! (names and columns are a stable interface for scripts, listed in README.md, "Commands").
 //!
 //! Each file is written under a temporary name (`NAME.part`) and renamed into place, and
@@ -92,6 +93,15 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Va
         "levels": levels,
         "transition_level": figures.transition_level,
         "peak_discharge_fill_ratio": figures.peak_ratio,
+        "calibration": scene.calibration,
+        "filling_state": snap.filling_state.as_ref().map(|f| json!({
+            "lateral_ratio": f.lateral_ratio,
+            "wall_friction": f.wall_friction,
+        })),
+        "discharge_state": snap.discharge_state.as_ref().map(|f| json!({
+            "lateral_ratio": f.lateral_ratio,
+            "wall_friction": f.wall_friction,
+        })),
         "insert_load_n": json!({
             "filling": figures.insert_load_filling_n,
             "discharge": figures.insert_load_discharge_n,
@@ -111,14 +121,23 @@ pub fn summary_json(scene: &Scene, snap: &Snapshot, stopped: Option<&str>) -> Va
     v
 }
 
-/// `wall_pressure.csv`: `stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa`, with rows for
-/// the end of storage (`filling`), the discharge average (`discharge`) and the last state (`final`).
+/// `wall_pressure.csv`: `stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa,slip_mm_s`, with
+/// rows for the end of storage (`filling`), the discharge average (`discharge`), the mean over the
+/// steady window (`steady`, once there is one) and the last state (`final`); `slip_mm_s` is the
+/// solid's sliding speed down the wall (empty where unknown).
 pub fn wall_pressure_csv(scene: &Scene, snap: &Snapshot) -> String {
     let model = AnalyticModel::new(scene);
-    let mut out = String::from("stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa\n");
+    let mut out = String::from("stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa,slip_mm_s\n");
+    let steady = match snap.rung {
+        Rung::Analytic => None,
+        _ => RunFigures::of(scene, snap)
+            .steady_window
+            .and_then(|w| snap.wall_history.profile_between(w.start_s, w.end_s)),
+    };
     let stages = [
         ("filling", snap.wall_filling.as_ref()),
         ("discharge", snap.wall_discharge_avg.as_ref()),
+        ("steady", steady.as_ref()),
         ("final", Some(&snap.wall_now)),
     ];
     for (stage, profile) in stages {
@@ -126,14 +145,42 @@ pub fn wall_pressure_csv(scene: &Scene, snap: &Snapshot) -> String {
         for s in &p.samples {
             let a = model.at(s.z_m);
             let janssen = a.janssen.map(|j| format!("{:.4}", j.p_hf * 1e-3)).unwrap_or_default();
-            let en = if stage == "discharge" { a.en_discharge } else { a.en_fill };
+            let en = if matches!(stage, "discharge" | "steady") { a.en_discharge } else { a.en_fill };
+            let slip =
+                if s.slip_m_s.is_finite() { format!("{:.4}", s.slip_m_s * 1e3) } else { String::new() };
             let _ = writeln!(
                 out,
-                "{stage},{:.4},{:.4},{:.4},{janssen},{:.4}",
+                "{stage},{:.4},{:.4},{:.4},{janssen},{:.4},{slip}",
                 s.z_m,
                 s.p_normal_pa * 1e-3,
                 s.p_shear_pa * 1e-3,
                 en * 1e-3
+            );
+        }
+    }
+    out
+}
+
+/// `bed_state.csv`: `stage,z_m,sigma_v_kpa,p_normal_kpa,p_shear_kpa,lateral_ratio,wall_friction` —
+/// per band the section-mean vertical stress, wall pressure and wall friction, with
+/// K = p_h / σ̄_v and μ = p_w / p_h (`probes::filling_state`), at the end of storage (`filling`)
+/// and averaged over the discharge (`discharge`); the header only for a rung without them (the
+/// analytic rung) or a run that has not finished storage.
+pub fn bed_state_csv(snap: &Snapshot) -> String {
+    let mut out =
+        String::from("stage,z_m,sigma_v_kpa,p_normal_kpa,p_shear_kpa,lateral_ratio,wall_friction\n");
+    let ratio = |a: f64, b: f64| if b > 0.0 { format!("{:.4}", a / b) } else { String::new() };
+    for (stage, state) in [("filling", &snap.filling_state), ("discharge", &snap.discharge_state)] {
+        for b in state.iter().flat_map(|f| &f.bands) {
+            let _ = writeln!(
+                out,
+                "{stage},{:.4},{:.4},{:.4},{:.4},{},{}",
+                b.z_m,
+                b.sigma_v_pa * 1e-3,
+                b.p_normal_pa * 1e-3,
+                b.p_shear_pa * 1e-3,
+                ratio(b.p_normal_pa, b.sigma_v_pa),
+                ratio(b.p_shear_pa, b.p_normal_pa)
             );
         }
     }
@@ -161,7 +208,8 @@ pub fn tracers_csv(snap: &Snapshot) -> String {
 }
 
 /// The files a run writes into its folder, `summary.json` last.
-pub const RUN_OUTPUT_FILES: [&str; 4] = ["wall_pressure.csv", "discharge.csv", "tracers.csv", "summary.json"];
+pub const RUN_OUTPUT_FILES: [&str; 5] =
+    ["wall_pressure.csv", "discharge.csv", "tracers.csv", "bed_state.csv", "summary.json"];
 
 /// Writes `text` to `dir/name` atomically: into `name.part` first, then renamed, so a reader (or a
 /// killed writer) never leaves a half-written file under the real name.
@@ -187,7 +235,7 @@ pub fn clear_run_outputs(dir: &Path) -> std::io::Result<()> {
     Ok(())
 }
 
-/// Writes the four files into `dir` (created if needed), atomically per file: each is written to a
+/// Writes the five files into `dir` (created if needed), atomically per file: each is written to a
 /// `.part` file and renamed, and `summary.json` — the file that marks a complete run — comes last.
 /// `stopped` as for [`summary_json`].
 pub fn write_run_outputs(
@@ -206,6 +254,7 @@ pub fn write_run_outputs(
     put("wall_pressure.csv", &wall_pressure_csv(scene, snap))?;
     put("discharge.csv", &discharge_csv(snap))?;
     put("tracers.csv", &tracers_csv(snap))?;
+    put("bed_state.csv", &bed_state_csv(snap))?;
     let text =
         serde_json::to_string_pretty(&summary_json(scene, snap, stopped)).map_err(std::io::Error::other)?;
     put("summary.json", &text)
@@ -220,7 +269,12 @@ mod tests {
     fn profile(p: f64) -> WallProfile {
         WallProfile {
             samples: (0..5)
-                .map(|i| WallSample { z_m: i as f64, p_normal_pa: p * i as f64, p_shear_pa: 0.0 })
+                .map(|i| WallSample {
+                    z_m: i as f64,
+                    p_normal_pa: p * i as f64,
+                    p_shear_pa: 0.0,
+                    slip_m_s: 0.0,
+                })
                 .collect(),
         }
     }
@@ -281,7 +335,43 @@ mod tests {
             assert!(v.get(k).is_some(), "{k}");
         }
         let csv = wall_pressure_csv(&scene, &snap);
-        assert!(csv.starts_with("stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa\n"));
+        assert!(csv.starts_with("stage,z_m,p_normal_kpa,p_shear_kpa,janssen_kpa,en1991_kpa,slip_mm_s\n"));
         assert_eq!(csv.lines().filter(|l| l.starts_with("filling,")).count(), 5);
+    }
+
+    /// The bed's state is written band by band with K = p_h / σ̄_v and μ = p_w / p_h, filling then
+    /// discharge, and `summary.json` carries both states' K and μ; the steady window's mean wall
+    /// profile (1.5 kPa per m of height over the window, 3 kPa per m after it) is the `steady`
+    /// rows, and the slip column is empty where the history keeps none.
+    #[test]
+    fn the_bed_state_and_the_steady_profile_are_written() {
+        use crate::snapshot::{FillingBand, FillingState};
+        let scene = resolve_preset("edinburgh-flat").unwrap();
+        let mut snap = Snapshot::empty(Rung::Fem, "edinburgh-flat");
+        let band = |z: f64| FillingBand { z_m: z, sigma_v_pa: 10e3, p_normal_pa: 4.8e3, p_shear_pa: 2.88e3 };
+        snap.filling_state =
+            Some(FillingState { lateral_ratio: 0.48, wall_friction: 0.6, bands: vec![band(1.0), band(2.0)] });
+        let csv = bed_state_csv(&snap);
+        assert_eq!(
+            csv.lines().next(),
+            Some("stage,z_m,sigma_v_kpa,p_normal_kpa,p_shear_kpa,lateral_ratio,wall_friction")
+        );
+        assert_eq!(csv.lines().nth(1), Some("filling,1.0000,10.0000,4.8000,2.8800,0.4800,0.6000"));
+        assert_eq!(csv.lines().count(), 3);
+        let v = summary_json(&scene, &snap, None);
+        assert_eq!(v["filling_state"]["lateral_ratio"], 0.48);
+        assert!(v["discharge_state"].is_null());
+        snap.discharged_fraction = 0.1;
+        snap.mass_total_kg = 100.0;
+        snap.discharge_series = (0..=50).map(|i| (0.2 * i as f64, 0.2 * i as f64)).collect();
+        for i in 0..100 {
+            let t = 0.1 * i as f64 + 0.05;
+            snap.wall_history.add(t, &profile(if t < 10.0 { 1500.0 } else { 3000.0 }));
+        }
+        let csv = wall_pressure_csv(&scene, &snap);
+        let steady: Vec<&str> = csv.lines().filter(|l| l.starts_with("steady,")).collect();
+        assert_eq!(steady.len(), 5, "{csv}");
+        assert!(steady[2].starts_with("steady,2.0000,3.0000,0.0000,"), "{}", steady[2]);
+        assert!(steady[2].ends_with(','), "no slip in the history: {}", steady[2]);
     }
 }

@@ -1,5 +1,5 @@
 //! A finished run's folder read back — `summary.json`'s solver, scene, insert and figures,
-//! `wall_pressure.csv`'s filling and discharge profiles, `discharge.csv`'s mass-out curve — so
+//! `wall_pressure.csv`'s filling, discharge and steady-window profiles, `discharge.csv`'s mass-out curve — so
 //! that a front end, the bench and the sweep can set another run (siloscope's own, or a LIGGGHTS
 //! run brought in by `import liggghts`) beside their own.
 
@@ -51,6 +51,9 @@ pub struct RunCurves {
     pub filling: WallProfile,
     /// The wall averaged over the discharge.
     pub discharge: WallProfile,
+    /// The wall averaged over the steady window (empty for a folder written before the files had
+    /// it, or a run without one).
+    pub steady: WallProfile,
     /// (t s after the outlet opened, mass out kg).
     pub mass_out: Vec<(f64, f64)>,
 }
@@ -178,10 +181,11 @@ impl RunCurves {
             let (Some(z), Some(p), Some(t)) = (num(1), num(2), num(3)) else {
                 return Err(bad_line("wall_pressure.csv", i, "stage,z_m,p_normal_kpa,p_shear_kpa,…"));
             };
-            let sample = WallSample { z_m: z, p_normal_pa: 1e3 * p, p_shear_pa: 1e3 * t };
+            let sample = WallSample { z_m: z, p_normal_pa: 1e3 * p, p_shear_pa: 1e3 * t, slip_m_s: f64::NAN };
             match f[0] {
                 "filling" => curves.filling.samples.push(sample),
                 "discharge" => curves.discharge.samples.push(sample),
+                "steady" => curves.steady.samples.push(sample),
                 _ => {}
             }
         }
@@ -193,6 +197,31 @@ impl RunCurves {
             }
         }
         Ok(curves)
+    }
+
+    /// A run in memory as its folder would read back: its figures, profiles (the steady one over
+    /// its steady window) and cost, from the scene and the run's last snapshot.
+    pub fn of(scene: &crate::scene::Scene, snap: &crate::snapshot::Snapshot) -> RunCurves {
+        let figures = RunFigures::of(scene, snap);
+        let steady = figures
+            .steady_window
+            .and_then(|w| snap.wall_history.profile_between(w.start_s, w.end_s))
+            .unwrap_or_default();
+        RunCurves {
+            solver: snap.rung.name().to_string(),
+            preset: scene.name.clone(),
+            insert: scene.geometry.insert.clone(),
+            insert_recorded: true,
+            figures,
+            discharged_fraction: snap.discharged_fraction,
+            wall_time_s: Some(snap.wall_time_s),
+            end: snap.end,
+            warnings: snap.warnings.clone(),
+            filling: snap.wall_filling.clone().unwrap_or_default(),
+            discharge: snap.wall_discharge_avg.clone().unwrap_or_default(),
+            steady,
+            mass_out: snap.discharge_series.clone(),
+        }
     }
 
     /// The name a legend gives it: "LIGGGHTS" for an imported LIGGGHTS run, else the rung.
@@ -218,7 +247,12 @@ mod tests {
         let mut snap = Snapshot::empty(Rung::Dem, "classroom");
         let profile = |p: f64| WallProfile {
             samples: (1..4)
-                .map(|i| WallSample { z_m: 0.1 * i as f64, p_normal_pa: p * i as f64, p_shear_pa: 0.1 * p })
+                .map(|i| WallSample {
+                    z_m: 0.1 * i as f64,
+                    p_normal_pa: p * i as f64,
+                    p_shear_pa: 0.1 * p,
+                    slip_m_s: 0.0,
+                })
                 .collect(),
         };
         snap.wall_filling = Some(profile(1000.0));
@@ -246,7 +280,12 @@ mod tests {
         let mut snap = Snapshot::empty(Rung::Fem, "corn-hopper-insert");
         let linear = |k: f64| WallProfile {
             samples: (0..9)
-                .map(|i| WallSample { z_m: 0.3 * i as f64, p_normal_pa: k * 0.3 * i as f64, p_shear_pa: 0.0 })
+                .map(|i| WallSample {
+                    z_m: 0.3 * i as f64,
+                    p_normal_pa: k * 0.3 * i as f64,
+                    p_shear_pa: 0.0,
+                    slip_m_s: 0.0,
+                })
                 .collect(),
         };
         snap.mass_total_kg = 1000.0;

@@ -23,6 +23,8 @@ pub struct ContactForce {
     pub normal: f64,
     /// Tangential (friction) force on the wall, N/rad, signed along the wall's upward tangent.
     pub shear: f64,
+    /// The node's sliding speed along the wall after the contact, m/s, positive downwards.
+    pub slip: f64,
 }
 
 impl SideWall {
@@ -148,7 +150,7 @@ pub fn kinematic_contact(
     v[1] += dvt * t[1];
     // the force on the wall along the upward tangent t' (t' points up for the side wall)
     let up = if t[1] >= 0.0 { 1.0 } else { -1.0 };
-    Some(ContactForce { normal: f_n, shear: up * f_t })
+    Some(ContactForce { normal: f_n, shear: up * f_t, slip: -up * (vt + dvt) })
 }
 
 #[cfg(test)]

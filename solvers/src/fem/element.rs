@@ -125,6 +125,14 @@ fn longest_diagonal_sq(r: &[f64; 4], z: &[f64; 4]) -> f64 {
     d1.max(d2)
 }
 
+/// The linear bulk viscosity pressure of an expanding element (D_kk > 0), as Abaqus/Explicit
+/// applies it, Pa (compression positive, so a tension here): q = −b₁ ρ (c L) D_kk; 0 in
+/// compression, where [`bulk_viscosity`] acts.
+#[inline]
+pub fn bulk_viscosity_in_expansion(rho: f64, c_times_length: f64, d_kk: f64, b1: f64) -> f64 {
+    if d_kk > 0.0 { -rho * d_kk * b1 * c_times_length } else { 0.0 }
+}
+
 /// Linear + quadratic bulk viscosity pressure (compression positive), Pa:
 /// q = ρ L (b₁ c |D_kk| + b₂ L D_kk²) when the element is compressed (D_kk < 0), else 0
 /// (von Neumann–Richtmyer quadratic and Landshoff linear terms, as in common explicit codes),

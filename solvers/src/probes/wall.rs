@@ -12,6 +12,9 @@ pub struct WallBands {
     area: Vec<f64>,
     normal: Vec<f64>,
     shear: Vec<f64>,
+    /// Σ N v_slip and Σ N over the contacts that report a slip, N m/s and N.
+    slip: Vec<f64>,
+    slip_weight: Vec<f64>,
 }
 
 impl WallBands {
@@ -31,17 +34,28 @@ impl WallBands {
                 std::f64::consts::PI * (r1 + r2) * slant * sector_fraction
             })
             .collect();
-        WallBands { edges, area, normal: vec![0.0; n], shear: vec![0.0; n] }
+        WallBands {
+            edges,
+            area,
+            normal: vec![0.0; n],
+            shear: vec![0.0; n],
+            slip: vec![0.0; n],
+            slip_weight: vec![0.0; n],
+        }
     }
 
     /// Clears the collected forces.
     pub fn clear(&mut self) {
         self.normal.iter_mut().for_each(|f| *f = 0.0);
         self.shear.iter_mut().for_each(|f| *f = 0.0);
+        self.slip.iter_mut().for_each(|f| *f = 0.0);
+        self.slip_weight.iter_mut().for_each(|f| *f = 0.0);
     }
 
-    /// Adds a wall contact force at height z: normal (compression positive) and shear magnitude, N.
-    pub fn add(&mut self, z: f64, f_normal: f64, f_shear: f64) {
+    /// Adds a wall contact force at height z: normal (compression positive) and friction along
+    /// the wall (`WallSample::p_shear_pa`'s sign), N, with the solid's slip speed there, m/s
+    /// (positive downwards; NaN when unknown).
+    pub fn add(&mut self, z: f64, f_normal: f64, f_shear: f64, slip: f64) {
         let n = self.normal.len();
         let top = *self.edges.last().unwrap_or(&1.0);
         if !(z.is_finite()) || z < 0.0 || z > top {
@@ -50,18 +64,28 @@ impl WallBands {
         let i = ((z / top * n as f64) as usize).min(n - 1);
         self.normal[i] += f_normal;
         self.shear[i] += f_shear;
+        self.add_slip(i, f_normal, slip);
+    }
+
+    /// Adds the slip `slip` (m/s) of a contact of normal force `f_normal` (N) to band `i`.
+    #[inline]
+    fn add_slip(&mut self, i: usize, f_normal: f64, slip: f64) {
+        if slip.is_finite() && f_normal > 0.0 {
+            self.slip[i] += f_normal * slip;
+            self.slip_weight[i] += f_normal;
+        }
     }
 
     /// Adds a wall contact force that acts over the wall between heights `z_lo` and `z_hi` (a
-    /// node's tributary segment), split among the bands in proportion to the overlap, N. Falls
-    /// back to `add` at the midpoint for a zero-length segment.
-    pub fn add_spread(&mut self, z_lo: f64, z_hi: f64, f_normal: f64, f_shear: f64) {
+    /// node's tributary segment), split among the bands in proportion to the overlap, N, with its
+    /// slip speed (m/s, as for `add`). Falls back to `add` at the low end for a zero-length segment.
+    pub fn add_spread(&mut self, z_lo: f64, z_hi: f64, f_normal: f64, f_shear: f64, slip: f64) {
         let (lo, hi) = (z_lo.min(z_hi), z_lo.max(z_hi));
         if !(lo.is_finite() && hi.is_finite()) {
             return;
         }
         if hi - lo <= 0.0 {
-            self.add(lo, f_normal, f_shear);
+            self.add(lo, f_normal, f_shear, slip);
             return;
         }
         let top = *self.edges.last().unwrap_or(&1.0);
@@ -77,6 +101,7 @@ impl WallBands {
             let w = overlap / (hi - lo);
             self.normal[i] += w * f_normal;
             self.shear[i] += w * f_shear;
+            self.add_slip(i, w * f_normal, slip);
         }
     }
 
@@ -90,6 +115,11 @@ impl WallBands {
                 z_m: 0.5 * (w[0] + w[1]),
                 p_normal_pa: self.normal[i] / self.area[i],
                 p_shear_pa: self.shear[i] / self.area[i],
+                slip_m_s: if self.slip_weight[i] > 0.0 {
+                    self.slip[i] / self.slip_weight[i]
+                } else {
+                    f64::NAN
+                },
             })
             .collect();
         WallProfile { samples }
@@ -101,8 +131,9 @@ impl WallBands {
 /// profiles that had it.
 #[derive(Debug, Clone, Default)]
 pub struct WallAverage {
-    /// Per height seen, by height: (z m, summed normal Pa, summed shear Pa, profiles counted).
-    sum: Vec<(f64, f64, f64, u32)>,
+    /// Per height seen, by height: (z m, summed normal Pa, summed shear Pa, profiles counted,
+    /// summed slip m/s, profiles with a slip).
+    sum: Vec<(f64, f64, f64, u32, f64, u32)>,
     count: usize,
 }
 
@@ -116,7 +147,7 @@ impl WallAverage {
             let k = match self.sum.binary_search_by(|e| e.0.total_cmp(&s.z_m)) {
                 Ok(k) => k,
                 Err(k) => {
-                    self.sum.insert(k, (s.z_m, 0.0, 0.0, 0));
+                    self.sum.insert(k, (s.z_m, 0.0, 0.0, 0, 0.0, 0));
                     k
                 }
             };
@@ -124,6 +155,10 @@ impl WallAverage {
             e.1 += s.p_normal_pa;
             e.2 += s.p_shear_pa;
             e.3 += 1;
+            if s.slip_m_s.is_finite() {
+                e.4 += s.slip_m_s;
+                e.5 += 1;
+            }
         }
         self.count += 1;
     }
@@ -135,10 +170,11 @@ impl WallAverage {
                 .sum
                 .iter()
                 .filter(|e| e.3 > 0)
-                .map(|&(z_m, n, t, c)| WallSample {
+                .map(|&(z_m, n, t, c, v, cv)| WallSample {
                     z_m,
                     p_normal_pa: n / f64::from(c),
                     p_shear_pa: t / f64::from(c),
+                    slip_m_s: if cv > 0 { v / f64::from(cv) } else { f64::NAN },
                 })
                 .collect(),
         })
@@ -160,7 +196,7 @@ mod tests {
     fn a_spread_force_splits_by_overlap_and_sums_to_the_whole() {
         let g = crate::scene::resolve_preset("edinburgh-flat").unwrap().geometry;
         let mut b = WallBands::new(&g, 4, 1.0);
-        b.add_spread(1.5, 2.5, 10.0, 4.0);
+        b.add_spread(1.5, 2.5, 10.0, 4.0, 0.01);
         let p = b.profile();
         let area = 2.0 * std::f64::consts::PI * 0.35 * 1.0;
         assert!((p.samples[1].p_normal_pa * area - 5.0).abs() < 1e-9);
@@ -174,7 +210,9 @@ mod tests {
     #[test]
     fn the_average_keeps_going_when_a_profile_drops_its_top_band() {
         let profile = |n: usize, p: f64| WallProfile {
-            samples: (0..n).map(|i| WallSample { z_m: i as f64, p_normal_pa: p, p_shear_pa: 0.0 }).collect(),
+            samples: (0..n)
+                .map(|i| WallSample { z_m: i as f64, p_normal_pa: p, p_shear_pa: 0.0, slip_m_s: 0.0 })
+                .collect(),
         };
         let mut avg = WallAverage::default();
         avg.add(&profile(3, 1000.0));

@@ -5,12 +5,14 @@
 //! plane: the flat floor of a flat-bottomed silo, or the outlet (the truncated hopper tip) of a
 //! hopper silo.
 
+mod calibration;
 pub mod drucker_prager;
 pub mod insert_edit;
 mod load;
 mod presets;
 mod validate;
 
+pub use calibration::Calibration;
 pub use load::{
     SceneError, load_scene, parse_scene, preset_catalogue, preset_names, resolve_preset, set_scene_field,
 };
@@ -52,6 +54,10 @@ pub struct Scene {
     pub levels: Vec<Level>,
     #[serde(default)]
     pub numerics: Numerics,
+    /// Where the `[bulk]` values came from when `siloscope calibrate` derived them from the
+    /// `[particles]` (absent for a scene whose bulk values are given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<Calibration>,
 }
 
 /// Silo geometry: a vertical cylinder over a flat floor or a conical hopper, with an optional insert.
@@ -153,6 +159,16 @@ pub struct BulkMaterial {
     pub wall_friction_filling: f64,
     /// Wall friction coefficient μ on the vertical wall during discharge.
     pub wall_friction_discharge: f64,
+    /// Slip speed v_c, m/s, of a cylinder wall friction that decays with the solid's sliding
+    /// speed v along it during discharge, μ = μ_d + (μ_f − μ_d) exp(−v / v_c), μ_f the filling's
+    /// and μ_d the discharge's value (Abaqus' "exponential decay" friction; Oden & Martins 1985,
+    /// *Comput. Methods Appl. Mech. Eng.* 52:527), so that where the solid sticks to the wall it
+    /// keeps its filling friction and where it slides it has the discharge's: 0–100 (default:
+    /// 1e-4; a stuck node of the FEM does not move along the wall at all, so any v_c from 1e-5 to
+    /// 1e-3 gives the same run, docs/validation.md F13). 0 switches the whole wall to μ_d when
+    /// the outlet opens. FEM only; no effect where μ_f = μ_d.
+    #[serde(default = "default_wall_friction_decay")]
+    pub wall_friction_decay_m_s: f64,
     /// Wall friction coefficient on the hopper wall; defaults to `wall_friction_filling`.
     #[serde(default)]
     pub hopper_wall_friction: Option<f64>,
@@ -195,6 +211,10 @@ impl BulkMaterial {
     pub fn repose_angle(&self) -> f64 {
         self.repose_angle_deg.unwrap_or(self.friction_angle_deg)
     }
+}
+
+fn default_wall_friction_decay() -> f64 {
+    1e-4
 }
 
 /// Standard gravity, m/s².
@@ -332,6 +352,14 @@ pub struct Numerics {
     /// Number of filling layers (FEM).
     #[serde(default = "default_layers")]
     pub fill_layers: u32,
+    /// DEM: the number of slabs the bodies are poured in, 0–200 (default: 0). 0 cuts the loose
+    /// packing of the insertion volume by height into slabs about two body diameters tall; n
+    /// into n slabs of equal count. Each slab is released just above the bed once the one before
+    /// has landed and the bed is calm, so bodies fall a slab's height onto a bed at rest, as in a
+    /// slow filling. 1 releases the whole packing at once (LIGGGHTS' `insert/pack` decks): the
+    /// column lands at speed and its wall friction stays unmobilised (docs/validation.md D4).
+    #[serde(default = "default_dem_layers")]
+    pub dem_fill_layers: u32,
     /// Velocity-ratio criterion threshold for the flow channel boundary (Wang, Lu & Ooi 2015,
     /// Powder Technol. 282:43–54: 0.001; docs/theory.md §6).
     #[serde(default = "default_rcv")]
@@ -395,6 +423,9 @@ fn default_dt_fraction() -> f64 {
 fn default_layers() -> u32 {
     8
 }
+fn default_dem_layers() -> u32 {
+    0
+}
 fn default_rcv() -> f64 {
     0.001
 }
@@ -409,6 +440,7 @@ impl Default for Numerics {
             sector_angle_deg: None,
             seed: 0,
             fill_layers: default_layers(),
+            dem_fill_layers: default_dem_layers(),
             rcv: default_rcv(),
             fem_stiffness_scale: None,
             fem_outlet: FemOutlet::Arch,
@@ -555,6 +587,25 @@ impl Geometry {
         let pi = std::f64::consts::PI;
         let (r, r_o, h_h) = (self.radius_m, 0.5 * self.outlet_diameter(), self.transition_z());
         pi * h_h / 3.0 * (r * r + r * r_o + r_o * r_o) + pi * r * r * self.fill_height()
+    }
+    /// The height of a level surface over `volume` m³ in the silo (the hopper's frustum, then the
+    /// cylinder; the insert not taken off), m; the fill's own surface for [`Geometry::bed_volume`].
+    pub fn level_height_of_volume(&self, volume: f64) -> f64 {
+        let pi = std::f64::consts::PI;
+        let frustum = |z: f64| {
+            let (r0, r1) = (self.wall_radius_at(0.0), self.wall_radius_at(z));
+            pi * z / 3.0 * (r0 * r0 + r0 * r1 + r1 * r1)
+        };
+        let z_t = self.transition_z();
+        if volume >= frustum(z_t) {
+            return z_t + (volume - frustum(z_t)) / (pi * self.radius_m * self.radius_m);
+        }
+        let (mut lo, mut hi) = (0.0, z_t);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if frustum(mid) < volume { lo = mid } else { hi = mid }
+        }
+        0.5 * (lo + hi)
     }
     /// Volume of the solid in the silo when full, m³: [`Geometry::bed_volume`] less the insert's.
     pub fn solid_volume(&self) -> f64 {

@@ -4,6 +4,7 @@
 pub(crate) const PRESETS: &[(&str, &str)] = &[
     ("classroom", include_str!("../../../presets/classroom.toml")),
     ("edinburgh-flat", include_str!("../../../presets/edinburgh-flat.toml")),
+    ("flat-model", include_str!("../../../presets/flat-model.toml")),
     ("corn-hopper", include_str!("../../../presets/corn-hopper.toml")),
     ("corn-hopper-insert", include_str!("../../../presets/corn-hopper-insert.toml")),
     ("leon-wheat", include_str!("../../../presets/leon-wheat.toml")),

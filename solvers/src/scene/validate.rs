@@ -197,6 +197,13 @@ fn validate_bulk(s: &Scene) -> Check {
         ));
     }
     non_negative("bulk.cohesion_pa", b.cohesion_pa)?;
+    within(
+        "bulk.wall_friction_decay_m_s",
+        b.wall_friction_decay_m_s,
+        0.0,
+        100.0,
+        "must lie in [0, 100] m/s",
+    )?;
     if let Some(k) = b.lateral_pressure_ratio {
         within("bulk.lateral_pressure_ratio", k, 1e-6, 10.0, "K must lie in (0, 10]")?;
     }
@@ -310,6 +317,12 @@ fn validate_numerics(n: &Numerics) -> Check {
     }
     if n.fill_layers == 0 {
         return Err(SceneError::new("numerics.fill_layers", "must be at least 1"));
+    }
+    if n.dem_fill_layers > 200 {
+        return Err(SceneError::new(
+            "numerics.dem_fill_layers",
+            "must lie in 0–200 (0: slabs of four body diameters)",
+        ));
     }
     within("numerics.rcv", n.rcv, 1e-9, 0.999, "must lie in (0, 1)")?;
     if let Some(s) = n.fem_stiffness_scale {

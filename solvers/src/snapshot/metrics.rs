@@ -182,6 +182,10 @@ pub struct DemMetrics {
     pub kinetic_energy_j: f64,
     /// Neighbour list rebuilds.
     pub neighbour_rebuilds: u64,
+    /// Volume of the solid the discharge's mean velocity grid holds still (the flow channel's
+    /// criterion, `probes::flow_channel`), m³ (full circle; absent before the discharge).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stagnant_volume_m3: Option<f64>,
     /// The steady discharge rate, kg/s, and its fit's R² (absent before the discharge).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub discharge_rate_kg_s: Option<f64>,

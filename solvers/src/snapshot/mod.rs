@@ -6,10 +6,12 @@
 use serde::Serialize;
 
 mod field;
+mod filling;
 mod metrics;
 mod wall;
 
 pub use field::{FieldArray, FieldCells, FieldFrame};
+pub use filling::{FillingBand, FillingState};
 pub use metrics::{AnalyticMetrics, DemMetrics, FemMetrics, ParticleModel, RungMetrics};
 pub use wall::{PEAK_WINDOW_S, SteadyWindow, WallHistory, WallProfile, WallSample, interpolate_by};
 
@@ -225,6 +227,11 @@ pub struct Snapshot {
     pub wall_filling: Option<WallProfile>,
     /// Wall loads averaged over the discharge so far.
     pub wall_discharge_avg: Option<WallProfile>,
+    /// The stored bed's K and mobilised wall friction (`probes::filling_state`), once storage
+    /// has ended; `None` for the analytic rung, which is told both.
+    pub filling_state: Option<FillingState>,
+    /// The same of the discharge so far: its mean wall profile over its mean section stress.
+    pub discharge_state: Option<FillingState>,
     /// Wall normal pressure through the discharge, binned in time (for the steady window's mean
     /// and peak, `probes::steady_window`).
     pub wall_history: WallHistory,
@@ -273,6 +280,8 @@ impl Snapshot {
             wall_now: WallProfile::default(),
             wall_filling: None,
             wall_discharge_avg: None,
+            filling_state: None,
+            discharge_state: None,
             wall_history: WallHistory::default(),
             velocity: None,
             material: Material::None,

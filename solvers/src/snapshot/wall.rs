@@ -35,8 +35,13 @@ pub struct WallSample {
     pub z_m: f64,
     /// Wall normal pressure, Pa (compression positive).
     pub p_normal_pa: f64,
-    /// Wall shear traction, Pa.
+    /// Wall friction traction along the wall's meridian, Pa: positive when the solid drags the wall
+    /// down (towards the outlet on a hopper), as EN 1991-4's p_w.
     pub p_shear_pa: f64,
+    /// The solid's sliding speed along the wall's meridian, m/s, positive downwards: the mean over
+    /// the band's contacts weighted by their normal forces (NaN where the rung does not say, as an
+    /// imported run).
+    pub slip_m_s: f64,
 }
 
 /// Wall loads along the wall, ordered by height.
@@ -53,7 +58,7 @@ impl WallProfile {
     }
 }
 
-/// Wall normal pressure along the wall through a discharge, summed into bins of simulated time so
+/// Wall normal pressure and friction along the wall through a discharge, summed into bins of simulated time so
 /// that the mean over any window, and the peak of its 2 s means, can be read afterwards at bounded
 /// memory: bins start 0.25 s wide and double (pairs merged) whenever there would be more than 256.
 /// Heights are kept one by one: a profile may leave some out (the FEM drops the bands above the
@@ -64,8 +69,9 @@ pub struct WallHistory {
     z_m: Vec<f64>,
     /// Width of every bin, s (0 before the first profile).
     bin_s: f64,
-    /// Per bin and height: summed normal pressure, Pa, and the number of profiles summed.
-    bins: Vec<Vec<(f64, u32)>>,
+    /// Per bin and height: summed normal pressure and friction, Pa, and the number of profiles
+    /// summed.
+    bins: Vec<Vec<(f64, f64, u32)>>,
 }
 
 impl WallHistory {
@@ -84,20 +90,21 @@ impl WallHistory {
         }
         let n = self.z_m.len();
         if self.bins.len() <= k {
-            self.bins.resize(k + 1, vec![(0.0, 0); n]);
+            self.bins.resize(k + 1, vec![(0.0, 0.0, 0); n]);
         }
         for s in profile.samples.iter().filter(|s| s.z_m.is_finite()) {
             let i = match self.z_m.binary_search_by(|z| z.total_cmp(&s.z_m)) {
                 Ok(i) => i,
                 Err(i) => {
                     self.z_m.insert(i, s.z_m);
-                    self.bins.iter_mut().for_each(|b| b.insert(i, (0.0, 0)));
+                    self.bins.iter_mut().for_each(|b| b.insert(i, (0.0, 0.0, 0)));
                     i
                 }
             };
             let cell = &mut self.bins[k][i];
             cell.0 += s.p_normal_pa;
-            cell.1 += 1;
+            cell.1 += s.p_shear_pa;
+            cell.2 += 1;
         }
     }
 
@@ -111,6 +118,7 @@ impl WallHistory {
                     sum.iter_mut().zip(b).for_each(|(a, x)| {
                         a.0 += x.0;
                         a.1 += x.1;
+                        a.2 += x.2;
                     });
                 }
                 sum
@@ -128,24 +136,36 @@ impl WallHistory {
     /// Mean normal pressure per height over the bins whose middle lies in `[a, b]`, `(z m, Pa)`,
     /// for the heights seen there; `None` when no profile fell there.
     pub fn mean_between(&self, a: f64, b: f64) -> Option<Vec<(f64, f64)>> {
-        let mut sum = vec![(0.0, 0u32); self.z_m.len()];
+        self.profile_between(a, b).map(|p| p.samples.iter().map(|s| (s.z_m, s.p_normal_pa)).collect())
+    }
+
+    /// The mean wall profile — normal pressure and friction per height — over the bins whose
+    /// middle lies in `[a, b]` (the slip is not kept: NaN); `None` when no profile fell there.
+    pub fn profile_between(&self, a: f64, b: f64) -> Option<WallProfile> {
+        let mut sum = vec![(0.0, 0.0, 0u32); self.z_m.len()];
         for (k, bin) in self.bins.iter().enumerate() {
             let mid = (k as f64 + 0.5) * self.bin_s;
             if mid >= a && mid <= b {
                 sum.iter_mut().zip(bin).for_each(|(acc, x)| {
                     acc.0 += x.0;
                     acc.1 += x.1;
+                    acc.2 += x.2;
                 });
             }
         }
-        let out: Vec<(f64, f64)> = self
+        let samples: Vec<WallSample> = self
             .z_m
             .iter()
             .zip(&sum)
-            .filter(|(_, s)| s.1 > 0)
-            .map(|(z, s)| (*z, s.0 / f64::from(s.1)))
+            .filter(|(_, s)| s.2 > 0)
+            .map(|(z, s)| WallSample {
+                z_m: *z,
+                p_normal_pa: s.0 / f64::from(s.2),
+                p_shear_pa: s.1 / f64::from(s.2),
+                slip_m_s: f64::NAN,
+            })
             .collect();
-        (!out.is_empty()).then_some(out)
+        (!samples.is_empty()).then_some(WallProfile { samples })
     }
 
     /// Mean over `window` and the largest of its consecutive `PEAK_WINDOW_S` means (from the
@@ -196,7 +216,9 @@ mod tests {
 
     fn flat(p: f64) -> WallProfile {
         WallProfile {
-            samples: (0..3).map(|i| WallSample { z_m: i as f64, p_normal_pa: p, p_shear_pa: 0.0 }).collect(),
+            samples: (0..3)
+                .map(|i| WallSample { z_m: i as f64, p_normal_pa: p, p_shear_pa: 0.0, slip_m_s: 0.0 })
+                .collect(),
         }
     }
 

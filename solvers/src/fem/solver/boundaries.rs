@@ -33,6 +33,10 @@ pub(super) struct Boundaries {
     /// Friction of the cylinder and the floor while the outlet is closed, and once it is open.
     mu_filling: f64,
     mu_discharge: f64,
+    /// The slip speed v_c of a cylinder friction that decays from the filling's to the
+    /// discharge's value with the node's sliding speed once the outlet is open, m/s
+    /// (`BulkMaterial::wall_friction_decay_m_s`; `None`: the discharge's at once).
+    friction_decay_m_s: Option<f64>,
 }
 
 /// What the boundaries did to one node on one step: the forces of the contacts that touched it.
@@ -65,6 +69,7 @@ impl Boundaries {
             mu_hopper: b.mu_hopper(),
             mu_filling: b.wall_friction_filling,
             mu_discharge: b.wall_friction_discharge,
+            friction_decay_m_s: (b.wall_friction_decay_m_s > 0.0).then_some(b.wall_friction_decay_m_s),
         }
     }
 
@@ -97,33 +102,45 @@ impl Boundaries {
         self.outlet_scale
     }
 
-    /// The side wall's friction coefficient at height z, m: the hopper's on its cone, else the
-    /// cylinder's (the discharge's once the outlet is open, the filling's before).
+    /// The side wall's friction coefficient at height z, m, for a node sliding along it at
+    /// `slip` m/s: the hopper's on its cone, else the cylinder's — the filling's while the outlet
+    /// is closed; once it is open the discharge's, or with a decay speed v_c
+    /// μ_d + (μ_f − μ_d) exp(−slip / v_c).
     #[inline(always)]
-    pub(super) fn wall_mu(&self, z: f64) -> f64 {
+    pub(super) fn wall_mu(&self, z: f64, slip: f64) -> f64 {
         if self.has_hopper && z < self.wall.transition_z {
             self.mu_hopper
-        } else if self.outlet_open {
-            self.mu_discharge
-        } else {
+        } else if !self.outlet_open {
             self.mu_filling
+        } else if let Some(v_c) = self.friction_decay_m_s {
+            self.mu_discharge + (self.mu_filling - self.mu_discharge) * (-slip.abs() / v_c).exp()
+        } else {
+            self.mu_discharge
         }
     }
 
     /// The floor's (and the closed gate's) friction coefficient: the cylinder's.
     #[inline(always)]
     pub(super) fn floor_mu(&self) -> f64 {
-        self.wall_mu(self.wall.transition_z + 1.0)
+        self.wall_mu(self.wall.transition_z + 1.0, 0.0)
     }
 
     /// Applies the boundaries' contacts to a node with the boundary role `role` (the bits `WALL`,
     /// `FLOOR`, `OUTLET`, `INSERT`), mass `m`, kg/rad, at `x`, m, whose velocity for the step `dt`,
-    /// s, is `v`, m/s: the floor and the closed gate stop it (Coulomb friction), the open outlet
+    /// s, is `v`, m/s, and was `v_old` over the step before (its slip for a decaying friction): the floor and the closed gate stop it (Coulomb friction), the open outlet
     /// sets its vertical velocity to the arch's (where imposed), the side wall and the insert put
     /// it back on their surface with Coulomb friction (`kinematic_contact`). `v` is corrected in
     /// place; returns the side wall's and the insert's share.
     #[inline(always)]
-    pub(super) fn contact(&self, role: u8, x: [f64; 2], v: &mut [f64; 2], m: f64, dt: f64) -> NodeContact {
+    pub(super) fn contact(
+        &self,
+        role: u8,
+        x: [f64; 2],
+        v: &mut [f64; 2],
+        v_old: [f64; 2],
+        m: f64,
+        dt: f64,
+    ) -> NodeContact {
         let mut out = NodeContact { wall: None, insert_dvz: None };
         if role & FLOOR != 0 || (role & OUTLET != 0 && !self.outlet_open) {
             kinematic_contact(x, v, m, dt, [0.0, 0.0], [0.0, -1.0], self.floor_mu());
@@ -136,7 +153,9 @@ impl Boundaries {
         if role & WALL != 0 {
             let xp = [x[0] + dt * v[0], x[1] + dt * v[1]];
             let (cp, nrm, _) = self.wall.closest(xp);
-            out.wall = kinematic_contact(x, v, m, dt, cp, nrm, self.wall_mu(x[1]));
+            // the speed along the wall (its tangent is the normal turned a right angle)
+            let slip = v_old[0] * -nrm[1] + v_old[1] * nrm[0];
+            out.wall = kinematic_contact(x, v, m, dt, cp, nrm, self.wall_mu(x[1], slip));
         }
         if role & INSERT != 0
             && let Some(o) = &self.insert
@@ -160,8 +179,8 @@ mod tests {
     /// A node on the cylinder wall moving into it (edinburgh-flat: a flat bottom, no hopper) has
     /// its normal velocity removed, with the normal force m v_n / dt on the wall, and slides on
     /// down against a Coulomb friction force μ N: the wall is dragged down by μ N, the node's
-    /// downward speed falls by μ N dt / m. The friction is the filling's until the outlet opens,
-    /// the discharge's after.
+    /// downward speed falls by μ N dt / m, and it slides on at that speed. The friction is the
+    /// filling's until the outlet opens, the discharge's after for a node that was sliding.
     #[test]
     fn a_node_pressed_into_the_side_wall_stops_and_slides_against_coulomb_friction() {
         let scene = resolve_preset("edinburgh-flat").unwrap();
@@ -174,9 +193,10 @@ mod tests {
             if open {
                 b.open_outlet(&[0.0, 0.01]);
             }
-            assert!(mu > 0.0 && b.wall_mu(0.5) == mu);
+            // the node was sliding down at 1 m/s (its friction the discharge's once open)
+            assert!(mu > 0.0 && (b.wall_mu(0.5, vt0) - mu).abs() < 1e-12);
             let mut v = [vn0, vt0];
-            let c = b.contact(WALL, [r_wall, 0.5], &mut v, m, dt);
+            let c = b.contact(WALL, [r_wall, 0.5], &mut v, [0.0, vt0], m, dt);
             let n = m * vn0 / dt;
             let f = c.wall.expect("the node touches the wall");
             assert!((f.normal / n - 1.0).abs() < 1e-12, "N = {} (closed form {n})", f.normal);
@@ -185,12 +205,34 @@ mod tests {
             assert!((f.shear + mu * n).abs() < 1e-9 * n, "shear {} (closed form {})", f.shear, -mu * n);
             assert!(v[0].abs() < 1e-12, "normal velocity {} left", v[0]);
             assert!((v[1] - (vt0 + mu * n * dt / m)).abs() < 1e-12);
+            // it slides down the wall at the speed it is left with
+            assert!((f.slip + v[1]).abs() < 1e-12 && f.slip > 0.0, "slip {}", f.slip);
             assert_eq!(c.insert_dvz, None);
         }
         // moving away from the wall: no contact, the velocity kept
         let mut v = [-0.2, -1.0];
-        assert_eq!(b.contact(WALL, [r_wall, 0.5], &mut v, m, dt).wall, None);
+        assert_eq!(b.contact(WALL, [r_wall, 0.5], &mut v, [0.0; 2], m, dt).wall, None);
         assert_eq!(v, [-0.2, -1.0]);
+    }
+
+    /// A friction that decays with the slip (Edinburgh's 0.6 filling, 0.5 discharge, v_c 1 mm/s):
+    /// before the outlet opens the filling's at any speed; once open a wall the solid does not
+    /// slide along keeps 0.6, one it slides along at v_c has 0.5 + 0.1/e, and at 20 v_c the
+    /// discharge's 0.5 within 1e-9; with v_c = 0 the discharge's at any speed.
+    #[test]
+    fn a_decaying_wall_friction_keeps_its_filling_value_where_the_solid_does_not_slide() {
+        let mut scene = resolve_preset("edinburgh-flat").unwrap();
+        scene.bulk.wall_friction_decay_m_s = 1e-3;
+        let mut b = Boundaries::of(&scene, None);
+        assert_eq!(b.wall_mu(1.0, 0.1), 0.6);
+        b.open_outlet(&[0.0, 0.01]);
+        assert_eq!(b.wall_mu(1.0, 0.0), 0.6);
+        assert!((b.wall_mu(1.0, -1e-3) - (0.5 + 0.1 / std::f64::consts::E)).abs() < 1e-12);
+        assert!((b.wall_mu(1.0, 0.02) - 0.5).abs() < 1e-9);
+        scene.bulk.wall_friction_decay_m_s = 0.0;
+        let mut plain = Boundaries::of(&scene, None);
+        plain.open_outlet(&[0.0, 0.01]);
+        assert_eq!(plain.wall_mu(1.0, 0.0), 0.5);
     }
 
     /// On a hopper's cone the wall friction is the hopper's, above the transition the cylinder's
@@ -201,8 +243,8 @@ mod tests {
         let b = Boundaries::of(&scene, None);
         let zt = b.side_wall().transition_z;
         assert!(zt > 0.0);
-        assert_eq!(b.wall_mu(0.5 * zt), scene.bulk.mu_hopper());
-        assert_eq!(b.wall_mu(zt + 0.1), scene.bulk.wall_friction_filling);
+        assert_eq!(b.wall_mu(0.5 * zt, 0.0), scene.bulk.mu_hopper());
+        assert_eq!(b.wall_mu(zt + 0.1, 0.0), scene.bulk.wall_friction_filling);
         assert_eq!(b.floor_mu(), scene.bulk.wall_friction_filling);
     }
 
@@ -214,7 +256,7 @@ mod tests {
         let mut b = Boundaries::of(&scene, None);
         let dt = 1e-3;
         let mut v = [0.0, -0.5];
-        let c = b.contact(OUTLET, [0.005, 1e-4], &mut v, 1.0, dt);
+        let c = b.contact(OUTLET, [0.005, 1e-4], &mut v, [0.0; 2], 1.0, dt);
         assert_eq!(c, NodeContact { wall: None, insert_dvz: None });
         // it ends on the gate, z = 0
         assert!((1e-4 + dt * v[1]).abs() < 1e-15, "v = {v:?}");
@@ -227,7 +269,7 @@ mod tests {
         let delta = crate::analytic::discharge_rate::OLDAL_DELTA;
         for r in [0.0, 0.1 * de, 0.3 * de] {
             let mut v = [0.01, 0.3];
-            b.contact(OUTLET, [r, 0.0], &mut v, 1.0, dt);
+            b.contact(OUTLET, [r, 0.0], &mut v, [0.0; 2], 1.0, dt);
             let arch = s * (2.0 * GRAVITY * delta * de * (1.0 - (2.0 * r / de).powi(2))).sqrt();
             assert!((v[1] + arch).abs() < 1e-12 * arch, "r = {r}: v_z = {} (closed form {})", v[1], -arch);
             assert_eq!(v[0], 0.01);

@@ -35,6 +35,10 @@ pub struct FemOptions {
     pub discharge_hopper_first_row: f64,
     /// Linear and quadratic bulk viscosity coefficients b₁, b₂ (default: (0.06, 1.2)).
     pub bulk_viscosity: (f64, f64),
+    /// Whether the linear bulk viscosity also acts while an element expands, as Abaqus/Explicit
+    /// applies its linear term to either sign of the volumetric strain rate (the quadratic one in
+    /// compression only) (default: false, compression only; docs/validation.md F13).
+    pub bulk_viscosity_in_expansion: bool,
     /// Time-step safety factor α on the stable step L_e / c (L_e = area / longest diagonal, bulk
     /// viscosity included), within the 0.6–0.9 of docs/numerics.md §1.3 (default: `Some(0.8)`);
     /// `None` takes the scene's `time_step_fraction`, a DEM Rayleigh-step figure.
@@ -99,6 +103,7 @@ impl Default for FemOptions {
             hourglass_energy_cap: 0.1,
             stiffness_damping: 0.1,
             bulk_viscosity: (0.06, 1.2),
+            bulk_viscosity_in_expansion: false,
             safety: Some(0.8),
             ale_interval: 5,
             ale_fraction: 0.03,
@@ -139,6 +144,7 @@ impl FemOptions {
         "outlet_elements",
         "discharge_outlet_elements",
         "discharge_hopper_first_row",
+        "bulk_viscosity_in_expansion",
         "safety",
         "ale_interval",
         "ale_fraction",
@@ -175,6 +181,9 @@ impl FemOptions {
             "outlet_elements" => self.outlet_elements = if none { None } else { Some(count()?.max(1)) },
             "discharge_outlet_elements" => self.discharge_outlet_elements = count()?.max(1),
             "discharge_hopper_first_row" => self.discharge_hopper_first_row = num()?,
+            "bulk_viscosity_in_expansion" => {
+                self.bulk_viscosity_in_expansion = value.trim().parse().map_err(|_| bad("true or false"))?
+            }
             "safety" => self.safety = if none { None } else { Some(num()?) },
             "ale_interval" => self.ale_interval = count()?.max(1) as u64,
             "ale_fraction" => self.ale_fraction = num()?,
@@ -211,6 +220,7 @@ mod tests {
         for key in FemOptions::KEYS {
             let value = match *key {
                 "free_fall_zone" => "false",
+                "bulk_viscosity_in_expansion" => "true",
                 "fan_out" => "8,30",
                 "subcycle_levels" => "2",
                 _ => "7",

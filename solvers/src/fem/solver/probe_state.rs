@@ -5,9 +5,14 @@
 
 use std::f64::consts::PI;
 
-use crate::probes::{VelocityAccumulator, WallAverage, WallBands, flow_channel};
+use crate::probes::{
+    SectionAverage, SectionSample, VelocityAccumulator, WallAverage, WallBands, filling_state, flow_channel,
+};
 use crate::scene::Geometry;
-use crate::snapshot::{Snapshot, VelocityGrid, WallHistory, WallProfile};
+use crate::snapshot::{FillingState, Snapshot, VelocityGrid, WallHistory, WallProfile};
+
+/// The discharge's section stress is averaged over every this many wall samples.
+const SECTION_EVERY: u64 = 10;
 
 /// What the FEM's probes have gathered: forces per radian while they accumulate (N/rad), loads of
 /// the full ring (N), pressures (Pa), speeds (m/s), heights (m).
@@ -17,6 +22,8 @@ pub(super) struct ProbeState {
     acc_n: Vec<f64>,
     acc_s: Vec<f64>,
     acc_count: u64,
+    /// Σ normal force × slip speed of each wall node over the same steps, N/rad m/s.
+    acc_slip: Vec<f64>,
     /// Vertical force of the solid on the insert accumulated since the last wall sample, N/rad (the
     /// radial part cancels round the ring).
     insert_force_z: f64,
@@ -32,6 +39,12 @@ pub(super) struct ProbeState {
     /// The wall profile of the last sample, and the one at the end of storage.
     wall_now: WallProfile,
     wall_filling: Option<WallProfile>,
+    /// K and the mobilised wall friction of the stored solid (`probes::filling_state`).
+    filling_state: Option<FillingState>,
+    /// The discharge's mean section stress (beside `discharge_avg`), of every
+    /// `SECTION_EVERY`-th discharge sample, and the discharge samples taken.
+    section_avg: SectionAverage,
+    discharge_samples: u64,
     /// Wall profiles averaged over the end-of-storage capture and over the discharge.
     capture: WallAverage,
     discharge_avg: WallAverage,
@@ -61,6 +74,7 @@ impl ProbeState {
         ProbeState {
             acc_n: vec![0.0; wall_nodes],
             acc_s: vec![0.0; wall_nodes],
+            acc_slip: vec![0.0; wall_nodes],
             acc_count: 0,
             insert_force_z: 0.0,
             support_force: 0.0,
@@ -70,6 +84,9 @@ impl ProbeState {
             insert_load_discharge: (0.0, 0),
             wall_now: WallProfile::default(),
             wall_filling: None,
+            filling_state: None,
+            section_avg: SectionAverage::default(),
+            discharge_samples: 0,
             capture: WallAverage::default(),
             discharge_avg: WallAverage::default(),
             wall_history: WallHistory::default(),
@@ -97,10 +114,11 @@ impl ProbeState {
 
     /// Adds wall node `j`'s contact on a step: its normal force (compression positive) and its
     /// shear force (positive upwards on the solid), N/rad, each already weighted by the fine steps
-    /// the node's step stands for.
+    /// the node's step stands for, and its slip along the wall (m/s, positive downwards).
     #[inline]
-    pub(super) fn add_wall_contact(&mut self, j: usize, normal: f64, shear: f64) {
+    pub(super) fn add_wall_contact(&mut self, j: usize, normal: f64, shear: f64, slip: f64) {
         self.acc_n[j] += normal;
+        self.acc_slip[j] += normal * slip;
         // friction on the wall, positive downwards (the solid drags the wall down)
         self.acc_s[j] -= shear;
     }
@@ -139,7 +157,8 @@ impl ProbeState {
         }
         let inv = 2.0 * PI / self.acc_count as f64;
         for &(j, lo, hi) in stretches {
-            bands.add_spread(lo, hi, self.acc_n[j] * inv, self.acc_s[j] * inv);
+            let slip = if self.acc_n[j] > 0.0 { self.acc_slip[j] / self.acc_n[j] } else { f64::NAN };
+            bands.add_spread(lo, hi, self.acc_n[j] * inv, self.acc_s[j] * inv, slip);
         }
         let mut p = bands.profile();
         p.samples.retain(|s| s.z_m <= top_z + 1e-9 || s.p_normal_pa != 0.0);
@@ -150,6 +169,7 @@ impl ProbeState {
         self.support_force = 0.0;
         self.acc_n.iter_mut().for_each(|x| *x = 0.0);
         self.acc_s.iter_mut().for_each(|x| *x = 0.0);
+        self.acc_slip.iter_mut().for_each(|x| *x = 0.0);
         self.acc_count = 0;
     }
 
@@ -165,15 +185,30 @@ impl ProbeState {
         self.insert_load_fill.1 += 1;
     }
 
-    /// Ends the capture: its mean profile becomes the filling (end-of-storage) wall profile.
-    pub(super) fn end_capture(&mut self) {
+    /// Ends the capture: its mean profile becomes the filling (end-of-storage) wall profile, and
+    /// with the section's mean vertical stress `section` (the wall profile's bands) the filling
+    /// state.
+    pub(super) fn end_capture(&mut self, g: &Geometry, section: &[SectionSample]) {
         self.wall_filling = self.capture.mean();
+        self.filling_state = self.wall_filling.as_ref().and_then(|w| filling_state(g, w, section));
+    }
+
+    /// Whether the next discharge sample should bring the section's stress (every
+    /// `SECTION_EVERY`-th: a time average needs no more, and the section costs a pass over the
+    /// elements).
+    pub(super) fn section_due(&self) -> bool {
+        self.discharge_samples.is_multiple_of(SECTION_EVERY)
     }
 
     /// Adds the last sample, taken `since_open_s` s after the outlet opened, to the discharge's
-    /// average and time history of the wall profile and to its insert load.
-    pub(super) fn add_discharge_sample(&mut self, since_open_s: f64) {
+    /// average and time history of the wall profile, to its insert load and, with the section's
+    /// mean vertical stress `section` then (when it was due), to the discharge's section average.
+    pub(super) fn add_discharge_sample(&mut self, since_open_s: f64, section: Option<&[SectionSample]>) {
         self.discharge_avg.add(&self.wall_now);
+        if let Some(section) = section {
+            self.section_avg.add(section);
+        }
+        self.discharge_samples += 1;
         self.wall_history.add(since_open_s, &self.wall_now);
         self.insert_load_discharge.0 += self.insert_load_now;
         self.insert_load_discharge.1 += 1;
@@ -183,6 +218,7 @@ impl ProbeState {
     pub(super) fn drop_discharge_results(&mut self) {
         self.discharge_avg = WallAverage::default();
         self.wall_history = WallHistory::default();
+        self.section_avg = SectionAverage::default();
     }
 
     /// Adds a velocity sample (r, z in m; v_r, v_z in m/s) of weight `w` (a mass) to the window.
@@ -243,10 +279,14 @@ impl ProbeState {
     }
 
     /// Writes the probes' readings into the snapshot: the wall profiles (now, filling, discharge
-    /// mean, history), the last velocity grid and the flow channel with its windows.
-    pub(super) fn write_snapshot(&self, s: &mut Snapshot) {
+    /// mean, history), the filling and discharge states of the silo `g`, the last velocity grid
+    /// and the flow channel with its windows.
+    pub(super) fn write_snapshot(&self, s: &mut Snapshot, g: &Geometry) {
         s.wall_now = self.wall_now.clone();
         s.wall_filling = self.wall_filling.clone();
+        s.filling_state = self.filling_state.clone();
+        s.discharge_state =
+            self.discharge_avg.mean().and_then(|w| filling_state(g, &w, &self.section_avg.mean()));
         s.wall_discharge_avg = self.discharge_avg.mean();
         s.wall_history = self.wall_history.clone();
         s.velocity = self.velocity.clone();
@@ -319,7 +359,7 @@ mod tests {
         let (f, s, w, u) = (3.0, 0.4, 2.5, 7.0);
         for _ in 0..7 {
             for j in 0..=BANDS {
-                p.add_wall_contact(j, f, s);
+                p.add_wall_contact(j, f, s, 0.0);
             }
             p.add_step_forces(-w, u);
             p.count_step();
@@ -350,12 +390,12 @@ mod tests {
         let mut p = ProbeState::new(BANDS + 1, ProbeState::velocity_grid_for(&g, 5));
         let f = 3.0;
         for j in 0..=BANDS {
-            p.add_wall_contact(j, f, 0.0);
+            p.add_wall_contact(j, f, 0.0, 0.0);
         }
         p.count_step();
         p.take_wall_sample(WallBands::new(&g, BANDS, 1.0), &stretches(BANDS), 1.2);
         for j in 0..=60 {
-            p.add_wall_contact(j, 2.0 * f, 0.0);
+            p.add_wall_contact(j, 2.0 * f, 0.0, 0.0);
         }
         p.count_step();
         p.take_wall_sample(WallBands::new(&g, BANDS, 1.0), &stretches(BANDS)[..=60], 0.6);
@@ -378,14 +418,14 @@ mod tests {
         p.start_capture();
         for _ in 0..2 {
             for j in 0..=BANDS {
-                p.add_wall_contact(j, 3.0, 0.0);
+                p.add_wall_contact(j, 3.0, 0.0, 0.0);
             }
             p.add_step_forces(-1.0, 0.0);
             p.count_step();
             p.take_wall_sample(WallBands::new(&g, BANDS, 1.0), &stretches(BANDS), 1.2);
             p.add_capture_sample();
         }
-        p.end_capture();
+        p.end_capture(&g, &[]);
         let filling = p.wall_filling.clone().unwrap();
         for (a, b) in filling.samples.iter().zip(&p.wall_now.samples) {
             assert!((a.p_normal_pa / b.p_normal_pa - 1.0).abs() < 1e-12 && a.z_m == b.z_m);

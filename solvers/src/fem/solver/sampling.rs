@@ -5,7 +5,7 @@ use super::probe_state::ProbeState;
 use super::{FemSolver, Phase};
 use crate::fem::ale;
 use crate::fem::element::Kinematics;
-use crate::probes::WallBands;
+use crate::probes::{SectionSample, SectionStress, WallBands};
 use crate::scene::GRAVITY;
 use crate::snapshot::{FemMetrics, Material, Rung, RungMetrics, Snapshot};
 use std::f64::consts::PI;
@@ -53,6 +53,25 @@ impl FemSolver {
         // only bands below the solid surface at the wall carry a pressure
         let top = self.top_wall_z();
         self.probes.take_wall_sample(bands, &stretches, top);
+    }
+
+    /// The section's mean vertical stress in the wall profile's bands (`probes::SectionStress`):
+    /// each active element's −σ_zz times its ring volume, spread over the heights it spans.
+    pub(super) fn section_stress(&self) -> Vec<SectionSample> {
+        let mut section = SectionStress::new(&self.scene.geometry, WALL_BANDS, 1.0);
+        for e in 0..self.quads.len() {
+            if !self.elements.active[e] {
+                continue;
+            }
+            let (r, z) = self.coords(e);
+            let volume = 2.0 * PI * Kinematics::of(&r, &z).volume().max(0.0);
+            let (lo, hi) = (
+                z.iter().copied().fold(f64::INFINITY, f64::min),
+                z.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            );
+            section.add_spread(lo, hi, -self.elements.stress[e][1] * volume);
+        }
+        section.profile()
     }
 
     /// The wall nodes that carry solid, each with the stretch of wall it stands for: (row j, z
@@ -124,7 +143,8 @@ impl FemSolver {
         match self.phase {
             Phase::Capturing { .. } => self.probes.add_capture_sample(),
             Phase::Discharging { since } => {
-                self.probes.add_discharge_sample(self.t - since);
+                let section = self.probes.section_due().then(|| self.section_stress());
+                self.probes.add_discharge_sample(self.t - since, section.as_deref());
                 self.discharge.append_sample(self.t - since);
                 self.sample_velocity();
                 self.advect_tracers();
@@ -186,7 +206,7 @@ impl FemSolver {
         s.discharged_fraction = self.discharged_fraction();
         let filled = self.discharge.mass_total();
         s.mass_total_kg = if filled > 0.0 { filled } else { self.mass_in_mesh() };
-        self.probes.write_snapshot(&mut s);
+        self.probes.write_snapshot(&mut s, &self.scene.geometry);
         s.end = self.end;
         let quads: Vec<[u32; 4]> = (0..self.quads.len())
             .filter(|&e| self.elements.active[e])

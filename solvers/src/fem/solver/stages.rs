@@ -64,7 +64,8 @@ impl FemSolver {
             }
             Phase::Capturing { until_step } => {
                 if self.steps >= until_step {
-                    self.probes.end_capture();
+                    let section = self.section_stress();
+                    self.probes.end_capture(&self.scene.geometry, &section);
                     self.discharge.record_filled_mass(2.0 * PI * self.elements.emass.iter().sum::<f64>());
                     if self.until_fraction <= 0.0 {
                         self.end = Some(EndReason::Stored);

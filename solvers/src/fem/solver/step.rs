@@ -9,7 +9,9 @@ use super::probe_state::ProbeState;
 use super::subcycle::Subcycles;
 use super::tied_columns::NOT_TIED;
 use super::{AXIS, FemSolver, OUTLET};
-use crate::fem::element::{Kinematics, bulk_viscosity, critical_step, critical_step_of_transit};
+use crate::fem::element::{
+    Kinematics, bulk_viscosity, bulk_viscosity_in_expansion, critical_step, critical_step_of_transit,
+};
 use crate::fem::filling::smooth_step;
 use crate::fem::mesh::Mesh;
 use crate::scene::GRAVITY;
@@ -103,6 +105,7 @@ impl FemSolver {
         let xi_k = if self.walls.outlet_open() { self.opts.stiffness_damping } else { 0.0 };
         StepConstants {
             bulk_viscosity: self.opts.bulk_viscosity,
+            bulk_viscosity_in_expansion: self.opts.bulk_viscosity_in_expansion,
             m_mod: self.mat.p_wave_modulus(),
             inv_m_mod: 1.0 / self.mat.p_wave_modulus(),
             kappa: self.opts.hourglass,
@@ -415,7 +418,10 @@ impl FemSolver {
         let transit = (le2 * rho * c.inv_m_mod).sqrt();
         let c_le = le2 / transit;
         let dkk = d[0] + d[1] + d[2];
-        let qbv = bulk_viscosity(rho, c_le, le2, dkk, b1, b2);
+        let mut qbv = bulk_viscosity(rho, c_le, le2, dkk, b1, b2);
+        if c.bulk_viscosity_in_expansion {
+            qbv += bulk_viscosity_in_expansion(rho, c_le, dkk, b1);
+        }
         // stiffness-proportional (Rayleigh β) damping of the elastic strain rate, β C:(D − Dᵖ) =
         // β σ̇ (the objective stress rate after the return), β = ξ L / c (ξ of critical at the
         // element's own frequency ω ≈ 2c/L): it damps element-scale waves but not plastic flow,
@@ -508,11 +514,11 @@ fn update_node(
         vn[0] = 0.0;
     }
     let free_vz = vn[1];
-    let contact = walls.contact(role, nodes.x[n], &mut vn, mi, dt);
+    let contact = walls.contact(role, nodes.x[n], &mut vn, nodes.v[n], mi, dt);
     if let Some(cf) = contact.wall {
         let j = n / (mesh.nr + 1);
         if j <= mesh.nz {
-            probes.add_wall_contact(j, w * cf.normal, w * cf.shear);
+            probes.add_wall_contact(j, w * cf.normal, w * cf.shear, cf.slip);
         }
     }
     if let Some(dvz) = contact.insert_dvz {
@@ -549,6 +555,7 @@ const OVERSHOOTS_BEFORE_SINGLE_STEPPING: u64 = 100;
 /// What a step needs of the options and the material, evaluated once per step.
 struct StepConstants {
     bulk_viscosity: (f64, f64),
+    bulk_viscosity_in_expansion: bool,
     m_mod: f64,
     /// 1 / the P-wave modulus, 1/Pa.
     inv_m_mod: f64,
