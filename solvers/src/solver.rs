@@ -68,13 +68,24 @@ pub enum SetupError {
          resolution (numerics.resolution) or a shorter fill (geometry.fill_height_m)"
     )]
     MeshElements { scene: String, elements: usize, cap: usize },
-    /// A particle model over the body cap.
+    /// A particle model over the body cap: `bodies` in a `sector_deg` sector of bodies of
+    /// `diameter_m` (the real grain coarse-grained by `coarse_grain`), so two levels' counts of the
+    /// same scene can be told apart.
     #[error(
-        "{scene}: the DEM would need about {bodies:.2e} bodies, more than its cap of {cap:.0e}: coarse-grain \
-         the particles (numerics.coarse_grain_factor), run a wedge (numerics.sector_angle_deg) or fill less \
-         (geometry.fill_height_m)"
+        "{scene}: the DEM would need about {bodies:.2e} bodies of {:.2} mm (the grain × {coarse_grain:.1}) in a \
+         {sector_deg:.0}° sector, more than its cap of {cap:.0e}: coarse-grain the particles \
+         (numerics.coarse_grain_factor), run a wedge (numerics.sector_angle_deg) or fill less \
+         (geometry.fill_height_m)",
+        1e3 * diameter_m
     )]
-    TooManyBodies { scene: String, bodies: f64, cap: usize },
+    TooManyBodies {
+        scene: String,
+        bodies: f64,
+        diameter_m: f64,
+        coarse_grain: f64,
+        sector_deg: f64,
+        cap: usize,
+    },
     /// The insertion volume could not hold every body.
     #[error("{scene}: could place only {placed} of {wanted} particles in the insertion volume")]
     Placement { scene: String, placed: usize, wanted: usize },

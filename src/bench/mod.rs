@@ -30,6 +30,9 @@ struct Case {
     wedge_cg: Option<(f64, f64)>,
     /// Also runs the scene on the medium mesh and reports the difference (a FEM discharge).
     medium_reference: bool,
+    /// Also runs the scene at this level and reports the difference of the rate and the levels'
+    /// pressures, and the case's pace (the DEM's live level against its coarse level).
+    level_reference: Option<Resolution>,
     /// The FEM at these stiffness factors s (`numerics.fem_stiffness_scale`), each reported against
     /// the same scene at s = 1, run once for all of them (the reduced-stiffness ladder).
     stiffness: &'static [f64],
@@ -49,6 +52,7 @@ impl Case {
             until,
             wedge_cg: None,
             medium_reference: false,
+            level_reference: None,
             stiffness: &[],
             discharge_s: None,
             poured: false,
@@ -86,6 +90,11 @@ fn cases(quick: bool) -> Vec<Case> {
             let case = Case::new("spheres-200-30", Rung::Dem, Coarse, 0.8);
             v.push(Case { wedge_cg: Some(wedge_cg), poured: true, ..case });
         }
+        // the live views' level of the classroom against its coarse level (docs/validation.md D6)
+        let live = Case::new("classroom", Rung::Dem, Live, 0.6);
+        v.push(Case { level_reference: Some(Coarse), ..live });
+        // a clump silo's coarse level through its widened outlet (docs/validation.md D1b)
+        v.push(Case::new("wheat-200-60", Rung::Dem, Coarse, 0.8));
         // the reduced-stiffness ladder of the continuum, each against the same scene at s = 1
         v.push(Case { stiffness: &[0.25, 0.1], ..Case::new("classroom", Rung::Fem, Coarse, 0.3) });
         let corn = Case::new("corn-hopper-insert", Rung::Fem, Coarse, 1.0);
@@ -170,6 +179,29 @@ fn run_case(c: &Case, references: &[Reference]) -> Result<Vec<Row>, String> {
                 "medium run {fine_wall:.1} s wall; flow channel at the wall {} vs {}",
                 fcb(&a),
                 fcb(&b)
+            ),
+        });
+    }
+    if let Some(level) = c.level_reference {
+        let (reference, ref_wall) = simulate(&scene, c.rung, level, c.until, c.discharge_s)?;
+        let (a, b) = (RunFigures::of(&scene, &snap), RunFigures::of(&scene, &reference));
+        let rate_error = a.discharge_rate_kg_s.zip(b.discharge_rate_kg_s).map(|(x, y)| (x / y - 1.0).abs());
+        let rate = |f: &RunFigures| f.discharge_rate_kg_s.map_or("—".to_string(), |r| format!("{r:.3}"));
+        rows.push(Row {
+            label: format!("{label} vs {level:?}"),
+            wall_s,
+            steps: snap.steps,
+            work_per_s,
+            error: level_difference(&a, &b).into_iter().chain(rate_error).reduce(f64::max),
+            reference: format!("the same scene at the {level:?} level (rate, filling and steady discharge pressure at the levels)"),
+            note: format!(
+                "pace {:.2}× real time on {} threads (reference {:.2}×, {ref_wall:.0} s wall); rate {} vs {} kg/s ({:.1} %)",
+                snap.time_s / wall_s,
+                rayon::current_num_threads(),
+                reference.time_s / ref_wall,
+                rate(&a),
+                rate(&b),
+                100.0 * rate_error.unwrap_or(f64::NAN)
             ),
         });
     }

@@ -52,6 +52,10 @@ pub struct ExportMeta {
     pub body_diameter_m: f64,
     pub coarse_grain_factor: f64,
     pub moduli_divisor: f64,
+    /// The outlet diameter the deck's walls leave open, m (absent in decks written before it was
+    /// recorded: the scene's).
+    #[serde(default)]
+    pub outlet_diameter_m: Option<f64>,
     /// The difference from siloscope's own run of the same level, one line each.
     pub differences: Vec<String>,
 }
@@ -102,7 +106,7 @@ fn wall_meshes(
         if stressed { stress_meshes.push(name) } else { plain_meshes.push(name) }
     }
     // the catch disc a little below the outlet, where siloscope counts a body as out
-    let r_catch = 0.5 * g.outlet_diameter() + 4.0 * b;
+    let r_catch = 0.5 * setup.outlet_diameter_m + 4.0 * b;
     files.push(("catch.stl".into(), stl::revolve("catch", [0.0, catch_z], [r_catch, catch_z], 1)));
 
     (files, stress_meshes, plain_meshes)
@@ -259,7 +263,8 @@ pub fn export(
     // unless given: the pour and settling as siloscope's budget estimates them, and the whole bed
     // at Beverloo's rate with half as much again
     let pour = level::expected_filling_time(scene, setup.particle_diameter_m).0;
-    let empty = level::expected_simulated_time(scene, setup.particle_diameter_m, 1.0, None) - pour;
+    let grain = (setup.particle_diameter_m, setup.outlet_diameter_m);
+    let empty = level::expected_simulated_time(scene, grain, 1.0, None) - pour;
     let stages = Stages {
         settle_s: settle_s.unwrap_or(pour.max(0.5)),
         discharge_s: discharge_s.unwrap_or(1.5 * empty),
@@ -455,6 +460,7 @@ pub fn export(
         body_diameter_m: setup.particle_diameter_m,
         coarse_grain_factor: setup.coarse_grain,
         moduli_divisor: divisor,
+        outlet_diameter_m: Some(setup.outlet_diameter_m),
         differences,
     };
     Ok(Export { files, meta })

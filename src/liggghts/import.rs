@@ -237,6 +237,7 @@ pub fn read_run(dir: &Path, scene: &Scene) -> Result<(Snapshot, ExportMeta), Str
         coarse_grain_factor: meta.coarse_grain_factor,
         stiffness_reduction: meta.moduli_divisor,
         sector_angle_deg: 360.0,
+        outlet_diameter_m: meta.outlet_diameter_m.unwrap_or(scene.geometry.outlet_diameter()),
         bulk_density_kg_m3,
     });
     snap.warnings = meta.differences.iter().map(|d| format!("LIGGGHTS deck: {d}")).collect();

@@ -95,7 +95,8 @@ pub struct ContactForce {
 ///
 /// `n`: unit normal from 2 towards 1; `v_rel`: velocity of 1's contact point minus 2's, m/s;
 /// `delta_t`: the contact's accumulated tangential displacement (m), updated in place.
-#[inline(always)]
+#[cfg_attr(feature = "split-kernels", inline(never))]
+#[cfg_attr(not(feature = "split-kernels"), inline(always))]
 #[allow(clippy::too_many_arguments)]
 pub fn hertz_mindlin(
     law: &ContactLaw,
@@ -150,7 +151,8 @@ pub fn hertz_mindlin(
 ///
 /// (Capping it at I* |ω|/Δt to stop the sign flip at rest was tried and rejected: the cap turns
 /// the static resistance into a viscous one and settled bodies creep.)
-#[inline(always)]
+#[cfg_attr(feature = "split-kernels", inline(never))]
+#[cfg_attr(not(feature = "split-kernels"), inline(always))]
 pub fn rolling_torque(law: &ContactLaw, normal_force: f64, r_eff: f64, omega_rel: V3, n: V3) -> V3 {
     let w = omega_rel - n * omega_rel.dot(n);
     let wm = w.norm();
@@ -168,7 +170,8 @@ pub fn rolling_torque(law: &ContactLaw, normal_force: f64, r_eff: f64, omega_rel
 /// component along n is treated alike. `inertia_r` is the
 /// equivalent rolling inertia Iᵣ = [1/(Iᵢ + mᵢ rᵢ²) + 1/(Iⱼ + mⱼ rⱼ²)]⁻¹ (eq. 17), kg m²; Sₙ and Fₙ
 /// come from the contact's `ContactForce`.
-#[inline]
+#[cfg_attr(feature = "split-kernels", inline(never))]
+#[cfg_attr(not(feature = "split-kernels"), inline)]
 pub fn rolling_torque_epsd(
     law: &ContactLaw,
     cf: &ContactForce,
@@ -205,7 +208,8 @@ pub fn rolling_torque_epsd(
 
 /// Rolling resistance of one contact under the law's model, N m (`spring`: the EPSD history,
 /// untouched by the constant-torque model).
-#[inline(always)]
+#[cfg_attr(feature = "split-kernels", inline(never))]
+#[cfg_attr(not(feature = "split-kernels"), inline(always))]
 #[allow(clippy::too_many_arguments)]
 pub fn rolling_resistance(
     law: &ContactLaw,

@@ -72,7 +72,8 @@ impl ForceLoop<'_> {
 
     /// Force and torque on body `i` (of `ns` spheres) into `acc`, its wall-contact histories from
     /// `old` into `acc.hist`, and its owned pairs' reactions and springs into `slots`.
-    #[inline(always)]
+    #[cfg_attr(feature = "split-kernels", inline(never))]
+    #[cfg_attr(not(feature = "split-kernels"), inline(always))]
     pub fn body(&self, i: usize, acc: &mut Accumulator, old: &[History], slots: PairSlots<'_>, ns: usize) {
         acc.hist.clear();
         acc.wall_hits.clear();
@@ -110,7 +111,8 @@ impl ForceLoop<'_> {
     /// The contact of sphere `i` with the partner `n` owned by it: adds its force and torque to
     /// `(f, tq)` and returns the reaction in the partner's frame. `roll` is the pair's EPSD spring
     /// (`None` for the constant-torque law).
-    #[inline(always)]
+    #[cfg_attr(feature = "split-kernels", inline(never))]
+    #[cfg_attr(not(feature = "split-kernels"), inline(always))]
     fn sphere_pair(
         &self,
         i: usize,
@@ -123,7 +125,10 @@ impl ForceLoop<'_> {
         let p = self.params;
         let t = &p.template;
         let (c, s) = self.rot[n.image as usize];
-        let ((xi, vi, wi), (xj, vj, wj)) = ((self.pos[i], self.vel[i], self.omega[i]), self.partner_state(n));
+        // the partner's position first: most listed pairs are a skin apart, and need nothing else
+        let j = n.index as usize;
+        let xi = self.pos[i];
+        let xj = if n.image == 0 { self.pos[j] } else { self.pos[j].rot_z(c, s) };
         // Spheres: the body centres are the sphere centres, so the lever arms lie along n.
         let (ra, rb) = (t.radii[0], t.radii[0]);
         let d = xi - xj;
@@ -136,6 +141,12 @@ impl ForceLoop<'_> {
             }
             return (V3::ZERO, V3::ZERO);
         }
+        let (vi, wi) = (self.vel[i], self.omega[i]);
+        let (vj, wj) = if n.image == 0 {
+            (self.vel[j], self.omega[j])
+        } else {
+            (self.vel[j].rot_z(c, s), self.omega[j].rot_z(c, s))
+        };
         let dist = dist2.sqrt();
         let nrm = d * (1.0 / dist);
         let overlap = rs - dist;
@@ -164,7 +175,8 @@ impl ForceLoop<'_> {
     /// are the pairs' tangential and EPSD rolling springs, `ns²` each (the second empty for the
     /// constant-torque law).
     #[allow(clippy::too_many_arguments)]
-    #[inline(always)]
+    #[cfg_attr(feature = "split-kernels", inline(never))]
+    #[cfg_attr(not(feature = "split-kernels"), inline(always))]
     fn clump_pair(
         &self,
         i: usize,
@@ -181,6 +193,14 @@ impl ForceLoop<'_> {
         let (c, s) = self.rot[n.image as usize];
         let ((xi, vi, wi), (xj, vj, wj)) = ((self.pos[i], self.vel[i], self.omega[i]), self.partner_state(n));
         let (mut f_j, mut t_j) = (V3::ZERO, V3::ZERO);
+        // Bodies whose bounding spheres are apart have no sphere pair in touch: their springs are
+        // cleared without the ns² tests (the neighbour list reaches a skin beyond touch).
+        let reach = 2.0 * t.bounding_radius;
+        if (xi - xj).norm2() >= reach * reach {
+            hist.fill(V3::ZERO);
+            roll.fill(V3::ZERO);
+            return (f_j, t_j);
+        }
         let mut no_spring = V3::ZERO;
         for a in 0..ns {
             let xa = spheres_i[a];
@@ -242,7 +262,8 @@ impl ForceLoop<'_> {
     /// to `(f, tq)`, carries each contact's springs from `old` into `acc.hist`, and on a sampled
     /// step records the silo wall's hits.
     #[allow(clippy::too_many_arguments)]
-    #[inline(always)]
+    #[cfg_attr(feature = "split-kernels", inline(never))]
+    #[cfg_attr(not(feature = "split-kernels"), inline(always))]
     fn wall_contacts(
         &self,
         i: usize,

@@ -10,7 +10,7 @@ use super::level;
 use super::math::{Quat, V3};
 use super::system::{ParticleSystem, SystemParams, Wedge};
 use super::walls::{WallKind, WallSegment, blocked_by_insert};
-use crate::scene::{Bottom, GRAVITY, ParticleMaterial, ParticleShape, Resolution, Scene};
+use crate::scene::{Bottom, CoarseGrainOutlet, GRAVITY, ParticleMaterial, ParticleShape, Resolution, Scene};
 use crate::solver::{RunOptions, SetupError};
 
 /// Requested time steps above this fraction of the Rayleigh time are clamped to it (published silo
@@ -48,6 +48,9 @@ pub struct DemSetup {
     pub sector_fraction: f64,
     /// Volume-equivalent particle diameter, m (coarse).
     pub particle_diameter_m: f64,
+    /// The outlet diameter the walls leave open, m: the scene's, or wider for a coarse grain
+    /// (`level::modelled_outlet`).
+    pub outlet_diameter_m: f64,
     pub seed: u64,
     pub warnings: Vec<String>,
 }
@@ -89,8 +92,10 @@ impl DemSetup {
             .with_rolling(pm.rolling_model);
         let t_r = rayleigh_time(template.min_radius(), pm.density_kg_m3, g_p, pm.poisson_ratio);
         let dt = time_step(num.time_step_s, num.time_step_fraction, f, t_r, &mut warnings);
+        // the outlet the bodies flow through: widened by a coarse grain's annulus (`level`)
+        let outlet_d = level::modelled_outlet(scene, base.volume_equivalent_diameter(), f);
         if let Some(w) = wedge {
-            warn_of_the_wedge_core(w, base.bounding_radius, f, g.outlet_diameter(), &mut warnings);
+            warn_of_the_wedge_core(w, base.bounding_radius, f, outlet_d, &mut warnings);
         }
         let angle = wedge.map(|w| w.angle).unwrap_or(2.0 * std::f64::consts::PI);
         let b = template.bounding_radius;
@@ -99,22 +104,29 @@ impl DemSetup {
         // refused before anything is allocated: a scene of fine grains in a large silo can ask for
         // more bodies than memory holds (each costs some hundreds of bytes with its contacts)
         if bodies > MAX_BODIES as f64 {
-            return Err(SetupError::TooManyBodies { scene: scene.name.clone(), bodies, cap: MAX_BODIES });
+            return Err(SetupError::TooManyBodies {
+                scene: scene.name.clone(),
+                bodies,
+                diameter_m: d_eq,
+                coarse_grain: f,
+                sector_deg: 360.0 * sector_fraction,
+                cap: MAX_BODIES,
+            });
         }
         let count = bodies as usize;
         let insertion =
             InsertionVolume::for_count(g.radius_m, angle, g.transition_z() + b, count, template.volume, b);
-        if g.outlet_diameter() < 6.0 * d_eq {
+        if outlet_d < 6.0 * d_eq {
             warnings.push(format!(
                 "outlet {:.1} mm is under six particle diameters ({:.2} d, d = {:.2} mm): expect arching",
-                1e3 * g.outlet_diameter(),
-                g.outlet_diameter() / d_eq,
+                1e3 * outlet_d,
+                outlet_d / d_eq,
                 1e3 * d_eq
             ));
         }
         // Walls: the silo wall up to above the insertion volume (a virtual extension), the bottom.
         let wall_top = g.top_z().max(insertion.z_hi + 2.0 * b);
-        let walls = silo_walls(g, wall_top);
+        let walls = silo_walls(g, wall_top, outlet_d);
         // Bodies a little below the outlet plane are in free fall: they leave and are counted.
         let catch_z = -2.5 * b;
         // Verlet skin: the cheapest per step measured here (spheres-200-30 90° wedge, 1 thread,
@@ -154,6 +166,7 @@ impl DemSetup {
             rayleigh_time_s: t_r,
             sector_fraction,
             particle_diameter_m: d_eq,
+            outlet_diameter_m: outlet_d,
             seed: num.seed,
             warnings,
         })
@@ -238,12 +251,26 @@ fn coarse_grain(
     let dt1 = num.time_step_s.unwrap_or(num.time_step_fraction * t_r1).min(MAX_RAYLEIGH_FRACTION * t_r1);
     let d1 = base.volume_equivalent_diameter();
     let cost_s = |f: f64| {
-        let t = level::expected_body_time(scene, f * d1, level::BUDGET_FRACTION, None);
+        let grain = (f * d1, level::modelled_outlet(scene, d1, f));
+        let t = level::expected_body_time(scene, grain, level::BUDGET_FRACTION, None);
         bodies_at(scene, pm, base, f, sector_fraction) * t
             / (dt1 * f)
             / level::body_steps_per_s(base.centres.len())
     };
-    let f = level::coarse_grain(num, level, cost_s);
+    let pace = |f: f64| {
+        level::live_pace(bodies_at(scene, pm, base, f, sector_fraction), base.centres.len(), dt1 * f)
+    };
+    let outlet_diameters = |f: f64| level::modelled_outlet(scene, d1, f) / (f * d1);
+    let f = level::coarse_grain(num, level, cost_s, pace, outlet_diameters);
+    if level == Resolution::Live && pace(f) < level::LIVE_PACE {
+        warnings.push(format!(
+            "the live level's estimated pace is {:.2}× real time on {:.0} cores with the bed full, under its \
+             {:.2}×",
+            pace(f),
+            level::LIVE_CORES,
+            level::LIVE_PACE
+        ));
+    }
     if level == Resolution::Coarse && cost_s(f) > level::COARSE_BUDGET_S {
         warnings.push(format!(
             "the coarse level's estimate is {:.0} s of one core to discharge 80 %, over its {:.0} s budget",
@@ -251,7 +278,7 @@ fn coarse_grain(
             level::COARSE_BUDGET_S
         ));
     }
-    if f > 1.0 && num.coarse_grain_factor.is_none() {
+    if f > 1.0 && num.coarse_grain_factor.is_none() && num.coarse_grain_outlet == CoarseGrainOutlet::Real {
         warnings.push(format!(
             "coarse-grained × {f:.1} to fit the coarse level's budget: Beverloo's empty annulus puts the \
              rate {:.0} % under the real grain's (run --resolution medium for real grains)",
@@ -297,10 +324,11 @@ fn warn_of_the_wedge_core(w: Wedge, b: f64, f: f64, outlet_d: f64, warnings: &mu
 }
 
 /// The silo's walls as segments swept about the axis: the cylinder up to `wall_top`, m, the
-/// hopper or the flat floor, the outlet gate, and the insert's outline (`scene::Insert`: the top
+/// hopper or the flat floor round an outlet of diameter `outlet_d`, m (the modelled one:
+/// `level::modelled_outlet`), the outlet gate, and the insert's outline (`scene::Insert`: the top
 /// cone, then its flat underside or the CTC insert's truncated lower cone and the flat below it).
-fn silo_walls(g: &crate::scene::Geometry, wall_top: f64) -> Vec<WallSegment> {
-    let (r_c, z_t, r_out) = (g.radius_m, g.transition_z(), 0.5 * g.outlet_diameter());
+fn silo_walls(g: &crate::scene::Geometry, wall_top: f64, outlet_d: f64) -> Vec<WallSegment> {
+    let (r_c, z_t, r_out) = (g.radius_m, g.transition_z(), 0.5 * outlet_d);
     let mut walls = vec![WallSegment::new(WallKind::Cylinder, [r_c, z_t], [r_c, wall_top])];
     match g.bottom {
         Bottom::Hopper { .. } => walls.push(WallSegment::new(WallKind::Hopper, [r_out, 0.0], [r_c, z_t])),

@@ -487,6 +487,7 @@ impl Solver for DemSolver {
                 coarse_grain_factor: self.setup.coarse_grain,
                 stiffness_reduction: self.setup.stiffness_reduction,
                 sector_angle_deg: 360.0 * self.setup.sector_fraction,
+                outlet_diameter_m: self.setup.outlet_diameter_m,
                 bulk_density_kg_m3: self.bulk_density,
             },
             bodies_inserted: self.setup.count as u64,

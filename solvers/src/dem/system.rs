@@ -677,6 +677,7 @@ impl ParticleSystem {
     }
 
     /// Adds to each body the reactions of the pairs it does not own, in list order.
+    #[cfg_attr(feature = "split-kernels", inline(never))]
     fn gather_reactions(&mut self) {
         let (gather_start, gather, reaction, active) =
             (&self.gather_start, &self.gather, &self.reaction, &self.active);
@@ -693,6 +694,7 @@ impl ParticleSystem {
     }
 
     /// Half a velocity kick: v += dt/2 F/m, and the rotational counterpart.
+    #[cfg_attr(feature = "split-kernels", inline(never))]
     fn half_kick(&mut self) {
         let t = &self.params.template;
         let h = 0.5 * self.params.dt;
@@ -719,6 +721,7 @@ impl ParticleSystem {
     }
 
     /// Drift: x += dt v; orientation turned by ω dt (exact rotation about ω).
+    #[cfg_attr(feature = "split-kernels", inline(never))]
     fn drift(&mut self) {
         let dt = self.params.dt;
         let is_sphere = self.params.template.is_sphere();

@@ -67,7 +67,7 @@ impl MeshSizes {
     /// Coarse: about 7 elements across the radius; medium: 14; fine: 28.
     pub fn of(res: Resolution) -> Self {
         match res {
-            Resolution::Coarse => MeshSizes {
+            Resolution::Coarse | Resolution::Live => MeshSizes {
                 outlet_elements: 1,
                 dr_max_frac: 1.0 / 7.0,
                 dz_over_dr: 2.0,

@@ -313,15 +313,22 @@ pub struct Level {
     pub z_m: f64,
 }
 
-/// Mesh or particle resolution level.
+/// Mesh or particle resolution level (`dem::level` says what each takes for the particles).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Resolution {
+    /// What a what-if answer can afford: a 90° wedge, moduli ÷ 100, a coarse grain to fit three
+    /// minutes of one core; the FEM's coarse mesh.
     #[default]
     Coarse,
+    /// Real grains in the wedge, moduli ÷ 10; the FEM's medium mesh.
     Medium,
+    /// The full model: real grains in the full circle at the scene's moduli; the FEM's fine mesh.
     Fine,
+    /// What the live views run: the coarse level with the grain coarsened, as far as the outlet
+    /// allows, towards a quarter of real time on two cores; the FEM's coarse mesh.
+    Live,
 }
 
 /// Numerical settings shared by the simulated rungs.
@@ -335,6 +342,11 @@ pub struct Numerics {
     /// level's budget at coarse).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coarse_grain_factor: Option<f64>,
+    /// DEM: the outlet a coarse-grained run models (default: `widened`, by the annulus the coarse
+    /// grain adds, so Beverloo's rate is the real grain's; `real`: the scene's outlet, and a rate
+    /// that falls with the factor). See [`CoarseGrainOutlet`].
+    #[serde(default)]
+    pub coarse_grain_outlet: CoarseGrainOutlet,
     /// Time step as a fraction of the stability limit (CFL for FEM, Rayleigh for DEM), (0, 1].
     #[serde(default = "default_dt_fraction")]
     pub time_step_fraction: f64,
@@ -375,6 +387,21 @@ pub struct Numerics {
     /// [`FemOutlet`].
     #[serde(default)]
     pub fem_outlet: FemOutlet,
+}
+
+/// The outlet a coarse-grained DEM run models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CoarseGrainOutlet {
+    /// The outlet widened by the empty annulus a coarse grain adds, D' = D + k (f − 1) d (Beverloo,
+    /// Leniger & van de Velde 1961, Chem. Eng. Sci. 15:260, eq. 1, k = 1.5; d the real grain, f the
+    /// factor): Beverloo's rate of the coarse grain through D' is the real grain's through D. A
+    /// hopper keeps its transition and meets the wider outlet at a slightly smaller half-angle.
+    #[default]
+    Widened,
+    /// The scene's outlet: the coarse grain's annulus takes its share of the rate (−17 % at
+    /// f = 1.4 for 10-diameter outlets; docs/validation.md D1).
+    Real,
 }
 
 /// The FEM's boundary condition on the open outlet.
@@ -435,6 +462,7 @@ impl Default for Numerics {
         Numerics {
             resolution: Resolution::Coarse,
             coarse_grain_factor: None,
+            coarse_grain_outlet: CoarseGrainOutlet::Widened,
             time_step_fraction: default_dt_fraction(),
             time_step_s: None,
             sector_angle_deg: None,

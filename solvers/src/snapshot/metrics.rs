@@ -152,6 +152,9 @@ pub struct ParticleModel {
     pub stiffness_reduction: f64,
     /// Angle of the modelled sector, degrees (360: the full circle).
     pub sector_angle_deg: f64,
+    /// Outlet diameter the bodies flow through, m: the scene's, or widened for a coarse grain
+    /// (`numerics.coarse_grain_outlet`).
+    pub outlet_diameter_m: f64,
     /// Bulk density of the settled bed, kg/m³ (absent before it settled).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bulk_density_kg_m3: Option<f64>,

@@ -168,7 +168,7 @@ impl GuiApp {
             egui::ComboBox::from_label("resolution")
                 .selected_text(format!("{res:?}").to_lowercase())
                 .show_ui(ui, |ui| {
-                    for r in [Resolution::Coarse, Resolution::Medium, Resolution::Fine] {
+                    for r in [Resolution::Live, Resolution::Coarse, Resolution::Medium, Resolution::Fine] {
                         ui.selectable_value(&mut res, r, format!("{r:?}").to_lowercase());
                     }
                 });
@@ -287,6 +287,9 @@ impl GuiApp {
                         ui.label(format!("· {}", crate::tui::pace::pace_label(r)));
                     }
                     if let Some(label) = crate::tui::status::stiffness_label(s) {
+                        ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
+                    }
+                    if let Some(label) = crate::tui::status::level_label(u.rung, &self.model.scene, s, true) {
                         ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
                     }
                     if let Some((label, imposed)) = crate::tui::status::rate_label(u.rung, &self.model.scene)

@@ -12,7 +12,7 @@ use ratatui::crossterm::event::{
 };
 use ratatui::layout::{Position, Rect};
 use siloscope_solvers::engine::{Command, Engine, EngineConfig, Factory, RunCurves, Update, make_solver};
-use siloscope_solvers::scene::{Insert, Scene, insert_edit, preset_names, resolve_preset};
+use siloscope_solvers::scene::{Insert, Resolution, Scene, insert_edit, preset_names, resolve_preset};
 use siloscope_solvers::snapshot::Rung;
 
 use super::curves::Curves;
@@ -80,6 +80,7 @@ impl App {
 
     /// An app whose engine builds its solvers with `factory` (tools and tests; see `make_solver`).
     pub fn with_factory(scene: Scene, rung: Rung, factory: Factory) -> App {
+        let scene = live(scene);
         let engine =
             Engine::start_with(scene.clone(), EngineConfig { rung, ..EngineConfig::default() }, factory);
         let mut app = App::without_engine(scene, rung);
@@ -217,7 +218,7 @@ impl App {
     }
 
     /// Runs the scene at another mesh or particle resolution (the engine restarts on it).
-    pub fn set_resolution(&mut self, resolution: siloscope_solvers::scene::Resolution) {
+    pub fn set_resolution(&mut self, resolution: Resolution) {
         if self.scene.numerics.resolution != resolution {
             self.scene.numerics.resolution = resolution;
             self.note = None;
@@ -282,7 +283,7 @@ impl App {
     pub fn load_preset(&mut self, name: &str) {
         match resolve_preset(name) {
             Ok(s) => {
-                self.scene = s;
+                self.scene = live(s);
                 self.remembered_insert = None;
                 self.note = Some(format!("preset {name}"));
                 self.scene_changed();
@@ -291,6 +292,16 @@ impl App {
             Err(e) => self.note = Some(e.to_string()),
         }
     }
+}
+
+/// The scene as the live views run it: its coarse level becomes the live level (`dem::level`:
+/// the particles paced to a quarter of real time on two cores; the FEM's coarse mesh alike); a
+/// scene that states another level keeps it.
+pub fn live(mut scene: Scene) -> Scene {
+    if scene.numerics.resolution == Resolution::Coarse {
+        scene.numerics.resolution = Resolution::Live;
+    }
+    scene
 }
 
 fn is_ctrl_c(k: &KeyEvent) -> bool {

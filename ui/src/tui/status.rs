@@ -5,7 +5,8 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Style, Stylize};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
-use siloscope_solvers::scene::Scene;
+use siloscope_solvers::dem::level;
+use siloscope_solvers::scene::{Resolution, Scene};
 use siloscope_solvers::snapshot::{RateBasis, Rung, Snapshot, Stage};
 
 use super::app::App;
@@ -63,6 +64,17 @@ fn field(text: String) -> Span<'static> {
 /// so that no figure on screen hides that its continuum is softer than the scene's solid.
 pub fn stiffness_label(snap: &Snapshot) -> Option<String> {
     snap.metrics.fem().map(|m| m.stiffness_scale).filter(|s| *s < 1.0).map(|s| format!("E × {s}"))
+}
+
+/// For the DEM at the live level, what it gives up for its pace: "live: grain × 1.4" (the
+/// short form, for the status line's first row) and, in the long form, the error measured on the
+/// classroom against its coarse level (`dem::level`), so that no figure on screen hides that it
+/// is not the model `run` runs; `None` otherwise.
+pub fn level_label(rung: Rung, scene: &Scene, snap: &Snapshot, long: bool) -> Option<String> {
+    let m =
+        snap.metrics.dem().filter(|_| rung == Rung::Dem && scene.numerics.resolution == Resolution::Live)?;
+    let short = format!("live: grain × {:.1}", m.model.coarse_grain_factor);
+    Some(if long { format!("{short} ({})", level::LIVE_MEASURED_ERROR) } else { short })
 }
 
 /// For the FEM, where its discharge rate comes from ("rate imposed (arch)" under the default
@@ -129,6 +141,10 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         first.push(sep());
         first.push(Span::styled(label, Style::new().fg(theme::WARNING)));
     }
+    if let Some(label) = s.and_then(|s| level_label(app.rung, &app.scene, s, false)) {
+        first.push(sep());
+        first.push(Span::styled(label, Style::new().fg(theme::WARNING)));
+    }
     if let Some((label, imposed)) = rate_label(app.rung, &app.scene) {
         first.push(sep());
         first.push(if imposed {
@@ -153,6 +169,9 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
     }
     if let Some(n) = &app.note {
         warnings.push((n.clone(), theme::NOTE));
+    }
+    if s.and_then(|s| level_label(app.rung, &app.scene, s, false)).is_some() {
+        warnings.push((format!("live level: {}", level::LIVE_MEASURED_ERROR), theme::NOTE));
     }
     if s.is_some_and(Snapshot::jammed) {
         warnings.push(("jammed outlet".into(), theme::ERROR));
