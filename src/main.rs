@@ -80,7 +80,7 @@ enum Command {
     Run(RunArgs),
     /// The native window: the silo with a draggable insert, live plots and the what-if panel
     /// (built with `--features gui`).
-    Gui(Start),
+    Gui(GuiArgs),
     /// Insert what-ifs: run the scene once per insert height (diameter, angle, or a grid of them),
     /// the cases in parallel, and write sweep.csv, sweep.json, sweep.svg and sweep.png.
     Sweep(sweep::SweepArgs),
@@ -292,6 +292,27 @@ struct Start {
     reference: Option<std::path::PathBuf>,
 }
 
+/// The window's options: where it starts, and how it draws.
+#[derive(Debug, Clone, Args)]
+struct GuiArgs {
+    #[command(flatten)]
+    start: Start,
+    /// How the window draws: `glow` (OpenGL) is the fast one on a software renderer (a machine
+    /// without a GPU draws a frame in about a sixth of wgpu's time there) and works on any GPU;
+    /// `wgpu` uses Vulkan, Metal or DirectX.
+    #[arg(long, value_enum, default_value = "glow")]
+    renderer: WindowRenderer,
+}
+
+/// The window's renderer (`gui --renderer`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum WindowRenderer {
+    /// OpenGL through glow (the default).
+    Glow,
+    /// wgpu: Vulkan, Metal, DirectX 12 or OpenGL ES.
+    Wgpu,
+}
+
 impl Start {
     /// The reference run's curves, read once; a one-line error names the file.
     fn reference_curves(&self) -> Result<Option<RunCurves>, String> {
@@ -441,7 +462,8 @@ fn analytic(preset: &str, json: bool, grid: usize) -> ExitCode {
 }
 
 #[cfg(feature = "gui")]
-fn gui(start: &Start) -> ExitCode {
+fn gui(args: &GuiArgs) -> ExitCode {
+    let start = &args.start;
     let reference = match start.reference_curves() {
         Ok(r) => r,
         Err(e) => return fail(e),
@@ -451,6 +473,10 @@ fn gui(start: &Start) -> ExitCode {
         rung: start.rung,
         reference,
         reference_dir: start.reference.clone(),
+        renderer: match args.renderer {
+            WindowRenderer::Glow => siloscope_ui::gui::Renderer::Glow,
+            WindowRenderer::Wgpu => siloscope_ui::gui::Renderer::Wgpu,
+        },
     };
     match siloscope_ui::gui::run_window(&opts) {
         Ok(()) => ExitCode::SUCCESS,
@@ -460,7 +486,7 @@ fn gui(start: &Start) -> ExitCode {
 }
 
 #[cfg(not(feature = "gui"))]
-fn gui(_start: &Start) -> ExitCode {
+fn gui(_args: &GuiArgs) -> ExitCode {
     fail(
         "gui: this siloscope was built without the window; build it with `cargo run --release --features gui -- gui`",
     )

@@ -289,3 +289,26 @@ fn the_w_keys_open_the_what_if_tab_and_run_its_sweep() {
     assert_eq!(h.state().tab, siloscope_ui::gui::Tab::WhatIf);
     assert_eq!(h.state().whatif.rows.len(), 7, "six heights and the silo without the insert");
 }
+
+/// The window redrew thousands of particle quads every frame, which a software renderer sets up
+/// triangle by triangle (50 ms a frame): the material is rasterised into one texture when a new
+/// snapshot arrives, and frames without one draw that texture again.
+#[test]
+fn the_material_is_rasterised_once_per_snapshot_not_once_per_frame() {
+    let mut h = window("classroom", Rung::Fem);
+    let t0 = Instant::now();
+    while h.state().silo.material.rasterised == 0 {
+        assert!(t0.elapsed() < Duration::from_secs(10), "no material drawn in 10 s");
+        h.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    h.state_mut().model.toggle_pause();
+    // let the pause reach the engine and its last update the window
+    for _ in 0..20 {
+        h.step();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let before = h.state().silo.material.rasterised;
+    h.run_steps(10);
+    assert_eq!(h.state().silo.material.rasterised, before, "frames without a new snapshot rasterised again");
+}

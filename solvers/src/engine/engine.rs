@@ -30,8 +30,28 @@ pub enum Command {
     /// insert moved, resized or switched with `insert_edit`, which keeps it valid). The engine
     /// runs the scenes it is given and edits none itself.
     SetScene(Box<Scene>),
+    /// Calls this after each update is sent (a front end that sleeps between frames, as egui's
+    /// does, asks for a frame with it); replaces the one before.
+    WakeOnUpdate(Waker),
     /// Stops the thread.
     Quit,
+}
+
+/// A function the engine calls from its thread when it has sent an update.
+#[derive(Clone)]
+pub struct Waker(pub std::sync::Arc<dyn Fn() + Send + Sync>);
+
+impl std::fmt::Debug for Waker {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Waker")
+    }
+}
+
+/// Two wakers are equal when they are the same function.
+impl PartialEq for Waker {
+    fn eq(&self, other: &Waker) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
 }
 
 /// What the engine tells the front end, at most once per frame period.
@@ -159,6 +179,8 @@ struct Worker {
     last_sent: Option<Instant>,
     out: Sender<Update>,
     drop_rx: Receiver<Update>,
+    /// Called after each update sent (`Command::WakeOnUpdate`).
+    waker: Option<Waker>,
 }
 
 impl Worker {
@@ -182,6 +204,7 @@ impl Worker {
             last_sent: None,
             out,
             drop_rx,
+            waker: None,
         };
         w.restart();
         w
@@ -222,6 +245,10 @@ impl Worker {
             Command::SetScene(s) => {
                 self.scene = *s;
                 *restart = true;
+            }
+            Command::WakeOnUpdate(w) => {
+                self.waker = Some(w);
+                return true;
             }
         }
         self.dirty = true;
@@ -293,8 +320,16 @@ impl Worker {
                 }
             }
             if self.running() {
+                // no longer than until the next update is due, so that updates keep the frame
+                // period instead of its next multiple of the budget
+                let due = self.until_due();
+                let budget = if due.is_zero() {
+                    self.config.advance_budget
+                } else {
+                    due.min(self.config.advance_budget)
+                };
                 if let Some(s) = self.solver.as_mut() {
-                    s.advance(self.config.advance_budget);
+                    s.advance(budget);
                 }
                 self.dirty = true;
             }
@@ -328,7 +363,12 @@ impl Worker {
         // Latest wins: drop an unread older update to make room.
         loop {
             match self.out.try_send(update) {
-                Ok(()) => break,
+                Ok(()) => {
+                    if let Some(w) = &self.waker {
+                        (w.0)();
+                    }
+                    break;
+                }
                 Err(crossbeam_channel::TrySendError::Full(u)) => {
                     let _ = self.drop_rx.try_recv();
                     update = u;

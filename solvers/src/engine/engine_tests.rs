@@ -197,3 +197,57 @@ fn restart_and_scene_switch_start_new_runs() {
     engine.send(Command::Resume);
     wait_for(&engine, |u| !u.paused && u.snapshot.steps > paused.snapshot.steps + 1);
 }
+
+/// A solver that records the budget of each `advance` and takes about 1 ms per call.
+struct BudgetRecorder {
+    snapshot: Snapshot,
+    budgets: std::sync::Arc<std::sync::Mutex<Vec<Duration>>>,
+}
+
+impl Solver for BudgetRecorder {
+    fn advance(&mut self, budget: Duration) {
+        self.budgets.lock().unwrap().push(budget);
+        std::thread::sleep(Duration::from_millis(1));
+        self.snapshot.steps += 1;
+    }
+    fn snapshot(&self) -> Snapshot {
+        self.snapshot.clone()
+    }
+    fn finished(&self) -> bool {
+        false
+    }
+}
+
+static BUDGETS: std::sync::OnceLock<std::sync::Arc<std::sync::Mutex<Vec<Duration>>>> =
+    std::sync::OnceLock::new();
+
+fn recording_factory(rung: Rung, scene: &Scene, _o: &RunOptions) -> Result<Box<dyn Solver>, SetupError> {
+    let budgets = BUDGETS.get_or_init(Default::default).clone();
+    Ok(Box::new(BudgetRecorder { snapshot: Snapshot::empty(rung, &scene.name), budgets }))
+}
+
+/// The window drew a frame every 65 ms although the engine's frame period is 33 ms: each
+/// `advance` took its whole 15 ms budget, so an update went out only at the next multiple of it
+/// past the period, and the window then waited 33 ms more. The engine gives an `advance` no more
+/// than the time left until the next update, and calls the front end's waker after each update,
+/// with the update already in the channel.
+#[test]
+fn an_update_wakes_the_front_end_and_no_advance_outlasts_the_frame_period() {
+    let engine = Engine::start_with(classroom(), config(), recording_factory);
+    let wakes = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let counter = wakes.clone();
+    engine.send(Command::WakeOnUpdate(Waker(std::sync::Arc::new(move || {
+        counter.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    }))));
+    let t0 = Instant::now();
+    while wakes.load(std::sync::atomic::Ordering::SeqCst) < 5 {
+        assert!(t0.elapsed() < Duration::from_secs(5), "no wake in 5 s");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(engine.latest().is_some(), "a wake comes with an update to read");
+    engine.quit();
+    let budgets = BUDGETS.get().unwrap().lock().unwrap().clone();
+    let full = EngineConfig::default().advance_budget;
+    assert!(budgets.iter().all(|b| *b <= full), "{budgets:?}");
+    assert!(budgets.iter().any(|b| *b < full - Duration::from_millis(1)), "{budgets:?}");
+}

@@ -16,7 +16,7 @@ pub use compare::{
     Band, BandFigures, BandRow, CYLINDER_BANDS, HOPPER_BANDS, RunComparison, band_mean, comparison_bands,
     surface_after,
 };
-pub use engine::{Command, Engine, EngineConfig, Factory, Update};
+pub use engine::{Command, Engine, EngineConfig, Factory, Update, Waker};
 pub use factory::make_solver;
 pub use figures::{FlowChannelHeight, LevelFigures, PeakRatio, RunFigures};
 pub use output::{

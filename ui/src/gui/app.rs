@@ -36,6 +36,8 @@ pub struct GuiApp {
     pub zoom: f32,
     /// Frames drawn.
     pub frames: u64,
+    /// Frames that found a new update from the engine.
+    pub updates: u64,
 }
 
 impl GuiApp {
@@ -56,13 +58,16 @@ impl GuiApp {
             dark: true,
             zoom: 1.0,
             frames: 0,
+            updates: 0,
         }
     }
 
     /// Draws one frame into `ui` and applies its input.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         self.frames += 1;
-        self.model.poll_engine();
+        if self.model.poll_engine() {
+            self.updates += 1;
+        }
         self.whatif.poll();
         self.keys(ui);
         let ctx = ui.ctx().clone();
@@ -73,7 +78,10 @@ impl GuiApp {
         egui::Panel::top("top bar").show(ui, |ui| self.top_bar(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
         egui::Panel::left("controls").resizable(true).default_size(250.0).show(ui, |ui| self.controls(ui));
-        egui::Panel::right("plots").resizable(true).default_size(460.0).show(ui, |ui| {
+        // the plots draw no ground of their own (`plots::live`): the panel's is theirs
+        let ground = ui.visuals().extreme_bg_color;
+        let plots_frame = egui::Frame::side_top_panel(ui.style()).fill(ground);
+        egui::Panel::right("plots").resizable(true).default_size(460.0).frame(plots_frame).show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.selectable_value(&mut self.tab, Tab::Live, "live");
                 ui.selectable_value(&mut self.tab, Tab::WhatIf, "what-if");
@@ -84,11 +92,21 @@ impl GuiApp {
                 Tab::WhatIf => self.whatif.ui(ui, &self.model.scene, self.model.reference.as_ref()),
             }
         });
-        egui::CentralPanel::default().show(ui, |ui| self.silo.ui(ui, &mut self.model));
+        // the silo view's dark ground is the panel's own fill: a second full-area fill costs
+        // a software renderer as much as the rest of the frame
+        egui::CentralPanel::default()
+            .frame(egui::Frame::central_panel(ui.style()).fill(ground))
+            .show(ui, |ui| self.silo.ui(ui, &mut self.model));
+
+        // A running engine asks for a frame with each snapshot it sends (`App::wake_on_update`);
+        // the slow poll here only backs that up, and the what-if sweep, which sends nothing, is
+        // polled at 10 Hz. Nothing running, no frames until input.
         let running =
             self.model.current_update().is_some_and(|u| !u.paused && u.snapshot.stage != Stage::Done);
-        if running || self.whatif.running() {
-            ctx.request_repaint_after(Duration::from_millis(33));
+        if self.whatif.running() {
+            ctx.request_repaint_after(Duration::from_millis(100));
+        } else if running {
+            ctx.request_repaint_after(Duration::from_millis(250));
         }
     }
 

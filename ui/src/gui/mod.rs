@@ -5,9 +5,10 @@
 //!   (the eframe window, or egui_kittest's harness in the tests) and takes the input;
 //! - the scene editing and the engine are the terminal UI's ([`crate::tui::App`]): the window adds
 //!   panels, not a second copy of the model;
-//! - [`run_window`] opens it with eframe (wgpu renderer).
+//! - [`run_window`] opens it with eframe (glow by default, or wgpu: [`Renderer`]).
 
 mod app;
+mod material_image;
 mod plots;
 mod silo_view;
 mod theme;
@@ -30,6 +31,20 @@ pub struct WindowOptions {
     pub reference: Option<siloscope_solvers::engine::RunCurves>,
     /// The folder they were read from (the "reload reference" button reads it again).
     pub reference_dir: Option<std::path::PathBuf>,
+    /// How the window draws.
+    pub renderer: Renderer,
+}
+
+/// The window's renderer: both run on any GPU; on a software renderer (Mesa's llvmpipe, where
+/// there is no GPU) glow draws a frame in about a sixth of wgpu's CPU time (docs/validation.md,
+/// the window), so it is the default.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Renderer {
+    /// OpenGL through glow.
+    #[default]
+    Glow,
+    /// wgpu (Vulkan, Metal, DirectX 12, OpenGL ES).
+    Wgpu,
 }
 
 /// Why the window did not run.
@@ -55,13 +70,21 @@ pub fn run_window(opts: &WindowOptions) -> Result<(), WindowError> {
             .with_inner_size([1280.0, 800.0])
             .with_min_inner_size([800.0, 560.0])
             .with_title("siloscope"),
+        renderer: match opts.renderer {
+            Renderer::Glow => eframe::Renderer::Glow,
+            Renderer::Wgpu => eframe::Renderer::Wgpu,
+        },
         ..Default::default()
     };
     eframe::run_native(
         "siloscope",
         native,
-        Box::new(move |_cc| {
+        Box::new(move |cc| {
             let mut app = GuiApp::new(scene, rung);
+            // one frame when a snapshot arrives (the engine's frame period caps them at 30 Hz; a
+            // zero delay would have egui paint two)
+            let ctx = cc.egui_ctx.clone();
+            app.model.wake_on_update(move || ctx.request_repaint_after(std::time::Duration::from_millis(1)));
             app.model.reference = reference;
             app.model.reference_dir = reference_dir;
             Ok(Box::new(Window(app, FrameStats::default())) as Box<dyn eframe::App>)
@@ -71,15 +94,21 @@ pub fn run_window(opts: &WindowOptions) -> Result<(), WindowError> {
 }
 
 /// The eframe shell around [`GuiApp`]; with `SILOSCOPE_FRAME_STATS` set it prints, every 300
-/// frames, the time spent drawing the frame's widgets and the interval between frames (the whole
+/// frames or 10 s, the time spent drawing the frame's widgets and the interval between frames (the whole
 /// frame: widgets, tessellation, the renderer and the wait for the next repaint).
 struct Window(GuiApp, FrameStats);
 
 #[derive(Default)]
 struct FrameStats {
     last: Option<std::time::Instant>,
+    /// When the current batch of figures began (a batch ends at 300 frames or after 10 s).
+    first: Option<std::time::Instant>,
     draw_ms: Vec<f64>,
     interval_ms: Vec<f64>,
+    /// eframe's own figure for the frame before: its widgets, tessellation and rendering.
+    work_ms: Vec<f64>,
+    /// The window's count of updates when the current batch began.
+    updates_before: u64,
 }
 
 fn mean_p99(v: &mut [f64]) -> (f64, f64) {
@@ -89,8 +118,11 @@ fn mean_p99(v: &mut [f64]) -> (f64, f64) {
 }
 
 impl eframe::App for Window {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let start = std::time::Instant::now();
+        if let Some(c) = frame.info().cpu_usage {
+            self.1.work_ms.push(c as f64 * 1e3);
+        }
         self.0.ui(ui);
         if std::env::var_os("SILOSCOPE_FRAME_STATS").is_none() {
             return;
@@ -101,15 +133,21 @@ impl eframe::App for Window {
             s.interval_ms.push((start - last).as_secs_f64() * 1e3);
         }
         s.last = Some(start);
-        if s.draw_ms.len() >= 300 {
+        let flush = s.first.get_or_insert(start).elapsed().as_secs_f64() >= 10.0;
+        if s.draw_ms.len() >= 300 || flush {
+            s.first = Some(start);
             let (d, dp) = mean_p99(&mut s.draw_ms);
             let (i, ip) = mean_p99(&mut s.interval_ms);
+            let (w, wp) = mean_p99(&mut s.work_ms);
             eprintln!(
-                "{} frames: widgets mean {d:.2} ms, p99 {dp:.2} ms; frame interval mean {i:.1} ms, p99 {ip:.1} ms",
-                s.draw_ms.len()
+                "{} frames ({} with a new update): widgets mean {d:.2} ms, p99 {dp:.2} ms; frame work mean {w:.1} ms, p99 {wp:.1} ms; frame interval mean {i:.1} ms, p99 {ip:.1} ms",
+                s.draw_ms.len(),
+                self.0.updates - s.updates_before
             );
+            s.updates_before = self.0.updates;
             s.draw_ms.clear();
             s.interval_ms.clear();
+            s.work_ms.clear();
         }
     }
 }

@@ -72,6 +72,7 @@ pub fn live(ui: &mut egui::Ui, model: &App) {
     };
     ui.label("wall normal pressure");
     Plot::new("pressure")
+        .show_background(false)
         .height(0.55 * h)
         .legend(Legend::default())
         .x_axis_label("p [kPa]")
@@ -84,24 +85,30 @@ pub fn live(ui: &mut egui::Ui, model: &App) {
         });
     let update = model.current_update();
     egui::CollapsingHeader::new("wall shear").default_open(false).show(ui, |ui| {
-        Plot::new("shear").height(0.2 * h).x_axis_label("τ [kPa]").y_axis_label("z [m]").show(ui, |plot| {
-            if let Some(u) = update {
-                let s = &u.snapshot;
-                plot.line(
-                    Line::new("simulated now", PlotPoints::from(profile_points(&s.wall_now, true)))
-                        .color(theme::SIM_NOW),
-                );
-                if let Some(f) = &s.wall_filling {
+        Plot::new("shear")
+            .show_background(false)
+            .height(0.2 * h)
+            .x_axis_label("τ [kPa]")
+            .y_axis_label("z [m]")
+            .show(ui, |plot| {
+                if let Some(u) = update {
+                    let s = &u.snapshot;
                     plot.line(
-                        Line::new("simulated filling", PlotPoints::from(profile_points(f, true)))
-                            .color(theme::SIM_FILL),
+                        Line::new("simulated now", PlotPoints::from(profile_points(&s.wall_now, true)))
+                            .color(theme::SIM_NOW),
                     );
+                    if let Some(f) = &s.wall_filling {
+                        plot.line(
+                            Line::new("simulated filling", PlotPoints::from(profile_points(f, true)))
+                                .color(theme::SIM_FILL),
+                        );
+                    }
                 }
-            }
-        });
+            });
     });
     ui.label("mass out");
     Plot::new("discharge")
+        .show_background(false)
         .legend(Legend::default())
         .x_axis_label("t [s]")
         .y_axis_label("m [kg]")

@@ -5,8 +5,8 @@
 
 use egui::{Align2, Color32, FontId, Mesh, Pos2, Rect, Sense, Shape, Stroke, Vec2, pos2, vec2};
 use siloscope_solvers::scene::Geometry;
-use siloscope_solvers::snapshot::Material;
 
+use super::material_image::MaterialImage;
 use super::theme;
 use crate::tui::App;
 
@@ -22,8 +22,8 @@ pub enum Drag {
     InsertDiameter,
 }
 
-/// The silo view's own state: zoom, pan and the drag in progress.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The silo view's own state: zoom, pan, the drag in progress and the material's image.
+#[derive(Debug, Clone)]
 pub struct SiloView {
     /// Magnification over the fitted view, 0.5–20.
     pub zoom: f32,
@@ -32,11 +32,19 @@ pub struct SiloView {
     pub drag: Drag,
     /// The transform of the last frame drawn (where the silo is on screen), for tools and tests.
     pub last: Option<Transform>,
+    /// The material rasterised for the last snapshot and view.
+    pub material: MaterialImage,
 }
 
 impl Default for SiloView {
     fn default() -> Self {
-        SiloView { zoom: 1.0, pan: Vec2::ZERO, drag: Drag::None, last: None }
+        SiloView {
+            zoom: 1.0,
+            pan: Vec2::ZERO,
+            drag: Drag::None,
+            last: None,
+            material: MaterialImage::default(),
+        }
     }
 }
 
@@ -81,7 +89,7 @@ impl SiloView {
             }
         }
         if response.double_clicked() {
-            *self = SiloView::default();
+            (self.zoom, self.pan, self.drag) = (1.0, Vec2::ZERO, Drag::None);
         }
         if response.dragged_by(egui::PointerButton::Secondary) {
             self.pan += response.drag_delta();
@@ -90,9 +98,8 @@ impl SiloView {
         self.last = Some(t);
         self.drag_insert(&response, &t, model);
         let g = model.scene.geometry.clone();
-        painter.rect_filled(rect, 0.0, ui.visuals().extreme_bg_color);
         let snapshot = model.current_update().map(|u| u.snapshot.clone());
-        let v_max = draw_material(&painter, &t, snapshot.as_ref().map(|s| &s.material));
+        let v_max = self.material.paint(&painter, &t, snapshot.as_ref());
         if let Some(s) = &snapshot {
             for d in &s.tracers {
                 let c = if d.band % 2 == 0 { theme::TRACER_LIGHT } else { theme::TRACER_DARK };
@@ -176,46 +183,6 @@ impl SiloView {
             self.drag = Drag::None;
         }
     }
-}
-
-/// Paints the mesh or the particles coloured by speed; returns the speed of the top of the scale.
-fn draw_material(painter: &egui::Painter, t: &Transform, material: Option<&Material>) -> f64 {
-    let mut mesh = Mesh::default();
-    let v_max = match material {
-        Some(Material::Mesh { nodes, quads, speed_m_s }) => {
-            let v_max = speed_m_s.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
-            for (q, v) in quads.iter().zip(speed_m_s) {
-                let c = theme::speed(*v, v_max);
-                // the right half: the mesh as it is; the left half carries the tracers over it
-                for side in [1.0, -1.0] {
-                    let base = mesh.vertices.len() as u32;
-                    for &n in q {
-                        let p = nodes[n as usize];
-                        let c = if side < 0.0 { c.gamma_multiply(0.45) } else { c };
-                        mesh.colored_vertex(t.to_screen(side * p[0], p[1]), c);
-                    }
-                    mesh.add_triangle(base, base + 1, base + 2);
-                    mesh.add_triangle(base, base + 2, base + 3);
-                }
-            }
-            v_max
-        }
-        Some(Material::Particles(dots)) => {
-            let v_max = dots.iter().map(|d| d.speed_m_s).filter(|v| v.is_finite()).fold(0.0, f64::max);
-            for d in dots {
-                let c = theme::speed(d.speed_m_s, v_max);
-                let half = (d.radius_m as f32 * t.scale).max(0.8);
-                for side in [1.0, -1.0] {
-                    let p = t.to_screen(side * d.r_m, d.z_m);
-                    mesh.add_colored_rect(Rect::from_center_size(p, Vec2::splat(2.0 * half)), c);
-                }
-            }
-            v_max
-        }
-        _ => 0.0,
-    };
-    painter.add(Shape::mesh(mesh));
-    v_max
 }
 
 /// Shades the stagnant solid: between the flow channel's boundary and the wall, up to the surface.

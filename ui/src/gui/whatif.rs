@@ -85,7 +85,8 @@ impl WhatIf {
             let pts: Vec<[f64; 2]> = self.points(panel.value);
             let reference =
                 self.rows.iter().find(|r| !r.case.insert && r.status == CaseStatus::Ok).and_then(panel.value);
-            let mut chart = Plot::new(panel.title).height(h).x_axis_label("insert height [m]");
+            let mut chart =
+                Plot::new(panel.title).show_background(false).height(h).x_axis_label("insert height [m]");
             if let Some(y) = reference {
                 chart = chart.include_y(y);
             }

@@ -11,7 +11,9 @@ use ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
 use ratatui::layout::{Position, Rect};
-use siloscope_solvers::engine::{Command, Engine, EngineConfig, Factory, RunCurves, Update, make_solver};
+use siloscope_solvers::engine::{
+    Command, Engine, EngineConfig, Factory, RunCurves, Update, Waker, make_solver,
+};
 use siloscope_solvers::scene::{Insert, Resolution, Scene, insert_edit, preset_names, resolve_preset};
 use siloscope_solvers::snapshot::Rung;
 
@@ -105,6 +107,14 @@ impl App {
             size: (80, 24),
             whatif: WhatIfView::default(),
             engine: None,
+        }
+    }
+
+    /// Has the engine call `wake` from its thread after each update it sends (the window asks
+    /// egui for a frame with it, so that it draws when a snapshot arrives and sleeps otherwise).
+    pub fn wake_on_update(&self, wake: impl Fn() + Send + Sync + 'static) {
+        if let Some(e) = &self.engine {
+            e.send(Command::WakeOnUpdate(Waker(std::sync::Arc::new(wake))));
         }
     }
 
