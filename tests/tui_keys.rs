@@ -293,3 +293,48 @@ fn the_what_if_table_shows_the_reference_run_at_its_insert_height() {
     let line = text.lines().find(|l| l.contains("│▲ 0.085")).unwrap_or_else(|| panic!("{text}"));
     assert!(line.contains(&format!("{rate:.3}")) && format!("{rate:.3}") == "1.700", "{line}");
 }
+
+/// The crossterm event a key of the key table arrives as (letters as typed, Shift with capitals).
+fn crossterm_event(k: siloscope_ui::keymap::Key) -> KeyEvent {
+    use siloscope_ui::keymap::Key;
+    let code = match k {
+        Key::Char(c) => KeyCode::Char(c),
+        Key::Up => KeyCode::Up,
+        Key::Down => KeyCode::Down,
+        Key::Left => KeyCode::Left,
+        Key::Right => KeyCode::Right,
+        Key::PageUp => KeyCode::PageUp,
+        Key::PageDown => KeyCode::PageDown,
+        Key::Tab => KeyCode::Tab,
+        Key::Esc => KeyCode::Esc,
+        Key::F(n) => KeyCode::F(n),
+    };
+    let shift = matches!(k, Key::Char(c) if c.is_ascii_uppercase());
+    KeyEvent::new(code, if shift { KeyModifiers::SHIFT } else { KeyModifiers::NONE })
+}
+
+/// The terminal and the window answered different keys (the window lacked a/f/d, PgUp/PgDn, +/−
+/// and F5): both now read one table (`keymap::KEYMAP`). Every key of it reaches the terminal as
+/// itself, and does something there: the model's intents change the scene, the rung or the
+/// engine's state, the rest open an overlay, the what-if view, or quit.
+#[test]
+fn every_key_of_the_table_reaches_the_terminal() {
+    use siloscope_ui::keymap::{Intent, KEYMAP, intent};
+    for b in KEYMAP {
+        for &k in b.keys {
+            let ev = crossterm_event(k);
+            let (back, shift) = siloscope_ui::tui::key_of(&ev).expect("a key of the table");
+            assert_eq!(back, k);
+            assert_eq!(
+                intent(back, shift).map(|i| std::mem::discriminant(&i)),
+                Some(std::mem::discriminant(&b.intent))
+            );
+            let mut a = app();
+            let action = handle(&mut a, Event::Key(ev));
+            match b.intent {
+                Intent::Quit => assert_eq!(action, Action::Quit, "{k:?}"),
+                _ => assert_eq!(action, Action::Redraw, "{k:?}"),
+            }
+        }
+    }
+}

@@ -3,6 +3,7 @@
 
 #[cfg(feature = "gui")]
 pub mod gui;
+pub mod keymap;
 pub mod tui;
 pub mod whatif;
 

@@ -312,3 +312,55 @@ fn the_material_is_rasterised_once_per_snapshot_not_once_per_frame() {
     h.run_steps(10);
     assert_eq!(h.state().silo.material.rasterised, before, "frames without a new snapshot rasterised again");
 }
+
+/// The egui event a key of the key table arrives as.
+fn egui_event(k: siloscope_ui::keymap::Key) -> egui::Event {
+    use siloscope_ui::keymap::Key;
+    let key = match k {
+        Key::Up => egui::Key::ArrowUp,
+        Key::Down => egui::Key::ArrowDown,
+        Key::Left => egui::Key::ArrowLeft,
+        Key::Right => egui::Key::ArrowRight,
+        Key::PageUp => egui::Key::PageUp,
+        Key::PageDown => egui::Key::PageDown,
+        Key::Tab => egui::Key::Tab,
+        Key::Esc => egui::Key::Escape,
+        Key::F(n) => egui::Key::from_name(&format!("F{n}")).unwrap(),
+        Key::Char(' ') => egui::Key::Space,
+        Key::Char('+') => egui::Key::Plus,
+        Key::Char('-') => egui::Key::Minus,
+        Key::Char('?') => egui::Key::Questionmark,
+        Key::Char(c) => egui::Key::from_name(&c.to_ascii_uppercase().to_string()).unwrap(),
+    };
+    let shift = matches!(k, Key::Char(c) if c.is_ascii_uppercase());
+    egui::Event::Key {
+        key,
+        physical_key: None,
+        pressed: true,
+        repeat: false,
+        modifiers: if shift { egui::Modifiers::SHIFT } else { egui::Modifiers::NONE },
+    }
+}
+
+/// Every key of the table both front ends read (`keymap::KEYMAP`) reaches the window as itself
+/// (the window lacked a/f/d, PgUp/PgDn, +/− and F5); and in the window `d` picks the DEM rung and
+/// PgUp moves the insert five steps, as in the terminal.
+#[test]
+fn every_key_of_the_table_reaches_the_window() {
+    for b in siloscope_ui::keymap::KEYMAP {
+        for &k in b.keys {
+            assert_eq!(siloscope_ui::gui::key_of(&egui_event(k)).map(|(k, _)| k), Some(k));
+        }
+    }
+    let mut h = window("edinburgh-flat", Rung::Analytic);
+    h.state_mut().model.toggle_insert();
+    h.run_steps(2);
+    let z0 = h.state().model.scene.geometry.insert.as_ref().unwrap().height_m;
+    let step = h.state().model.height_step();
+    h.event(egui_event(siloscope_ui::keymap::Key::PageUp));
+    h.event(egui_event(siloscope_ui::keymap::Key::Char('d')));
+    h.run_steps(2);
+    let z1 = h.state().model.scene.geometry.insert.as_ref().unwrap().height_m;
+    assert!((z1 - z0 - 5.0 * step).abs() < 1e-9, "{z0} → {z1}, step {step}");
+    assert_eq!(h.state().model.rung, Rung::Dem);
+}

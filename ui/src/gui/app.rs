@@ -3,13 +3,14 @@
 
 use std::time::Duration;
 
-use egui::{Key, RichText};
+use egui::RichText;
 use siloscope_solvers::scene::{Resolution, Scene, preset_catalogue, resolve_preset};
 use siloscope_solvers::snapshot::{Rung, Stage};
 
 use super::plots;
 use super::silo_view::SiloView;
 use super::whatif::WhatIf;
+use crate::keymap::{self, Intent, KEYMAP, Key};
 use crate::tui::{App, RUNGS};
 
 /// The right-hand panel's tabs.
@@ -38,6 +39,10 @@ pub struct GuiApp {
     pub frames: u64,
     /// Frames that found a new update from the engine.
     pub updates: u64,
+    /// The keys window is open (`?`).
+    pub show_keys: bool,
+    /// The presets window is open (`p`).
+    pub show_presets: bool,
 }
 
 impl GuiApp {
@@ -59,6 +64,8 @@ impl GuiApp {
             zoom: 1.0,
             frames: 0,
             updates: 0,
+            show_keys: false,
+            show_presets: false,
         }
     }
 
@@ -97,6 +104,7 @@ impl GuiApp {
         egui::CentralPanel::default()
             .frame(egui::Frame::central_panel(ui.style()).fill(ground))
             .show(ui, |ui| self.silo.ui(ui, &mut self.model));
+        self.key_windows(&ctx);
 
         // A running engine asks for a frame with each snapshot it sends (`App::wake_on_update`);
         // the slow poll here only backs that up, and the what-if sweep, which sends nothing, is
@@ -110,52 +118,64 @@ impl GuiApp {
         }
     }
 
-    /// The terminal UI's keys, when no text field has the focus.
+    /// The keys of the key table (`keymap::KEYMAP`, the terminal's), when no text field has the
+    /// focus: the model applies what it can, the window the rest (its keys and presets windows,
+    /// its what-if tab, closing).
     fn keys(&mut self, ui: &egui::Ui) {
         if ui.ctx().memory(|m| m.focused().is_some()) {
             return;
         }
-        let pressed = |k: Key| ui.input(|i| i.key_pressed(k));
-        let shift = ui.input(|i| i.modifiers.shift);
-        let big = if shift { 5.0 } else { 1.0 };
-        if pressed(Key::ArrowUp) || pressed(Key::K) {
-            self.model.move_insert(big);
-        }
-        if pressed(Key::ArrowDown) || pressed(Key::J) {
-            self.model.move_insert(-big);
-        }
-        if pressed(Key::ArrowRight) || pressed(Key::L) {
-            self.model.widen_insert(big);
-        }
-        if pressed(Key::ArrowLeft) || pressed(Key::H) {
-            self.model.widen_insert(-big);
-        }
-        if pressed(Key::I) {
-            self.model.toggle_insert();
-        }
-        if pressed(Key::R) && shift {
-            self.model.restart();
-        } else if pressed(Key::R) || pressed(Key::Tab) {
-            self.model.next_rung();
-        }
-        for (k, rung) in [(Key::Num1, Rung::Analytic), (Key::Num2, Rung::Fem), (Key::Num3, Rung::Dem)] {
-            if pressed(k) {
-                self.model.set_rung(rung);
+        let intents: Vec<Intent> = ui.input(|i| {
+            i.events.iter().filter_map(key_of).filter_map(|(k, shift)| keymap::intent(k, shift)).collect()
+        });
+        for intent in intents {
+            if self.model.apply(intent) {
+                continue;
+            }
+            match intent {
+                Intent::Help => self.show_keys = !self.show_keys,
+                Intent::PickPreset => self.show_presets = !self.show_presets,
+                Intent::Quit => ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close),
+                // the terminal's what-if table is the window's what-if tab: `w` switches to it and
+                // back, `W` runs its sweep
+                Intent::ToggleWhatIf => {
+                    self.tab = if self.tab == Tab::WhatIf { Tab::Live } else { Tab::WhatIf };
+                }
+                Intent::RunWhatIf => {
+                    self.tab = Tab::WhatIf;
+                    self.whatif.start(&self.model.scene);
+                }
+                _ => {}
             }
         }
-        if pressed(Key::Space) {
-            self.model.toggle_pause();
-        }
-        if pressed(Key::O) {
-            self.model.reload_reference();
-        }
-        // the terminal's what-if table is the window's what-if tab: `w` switches to it and back,
-        // `W` runs its sweep
-        if pressed(Key::W) && shift {
-            self.tab = Tab::WhatIf;
-            self.whatif.start(&self.model.scene);
-        } else if pressed(Key::W) {
-            self.tab = if self.tab == Tab::WhatIf { Tab::Live } else { Tab::WhatIf };
+    }
+
+    /// The keys window (`?`) and the presets window (`p`), when open.
+    fn key_windows(&mut self, ctx: &egui::Context) {
+        egui::Window::new("keys").open(&mut self.show_keys).resizable(false).show(ctx, |ui| {
+            egui::Grid::new("key table").striped(true).show(ui, |ui| {
+                for b in KEYMAP.iter().filter(|b| !b.label.is_empty()) {
+                    ui.monospace(b.label);
+                    ui.label(b.help);
+                    ui.end_row();
+                }
+            });
+        });
+        let mut pick = None;
+        egui::Window::new("presets").open(&mut self.show_presets).resizable(false).show(ctx, |ui| {
+            for (name, description) in &self.presets {
+                if ui
+                    .selectable_label(*name == self.model.scene.name, name)
+                    .on_hover_text(description)
+                    .clicked()
+                {
+                    pick = Some(name.clone());
+                }
+            }
+        });
+        if let Some(name) = pick {
+            self.show_presets = false;
+            self.load_preset(&name);
         }
     }
 
@@ -350,4 +370,39 @@ impl Drop for GuiApp {
         self.whatif.cancel_and_join();
         self.model.shutdown();
     }
+}
+
+/// The key of an egui key press as the key table names it, with Shift (for the arrows); letters
+/// are the character typed (Shift+r is `'R'`).
+pub fn key_of(event: &egui::Event) -> Option<(Key, bool)> {
+    let egui::Event::Key { key, pressed: true, modifiers, .. } = event else { return None };
+    let shift = modifiers.shift;
+    let k = match key {
+        egui::Key::ArrowUp => Key::Up,
+        egui::Key::ArrowDown => Key::Down,
+        egui::Key::ArrowLeft => Key::Left,
+        egui::Key::ArrowRight => Key::Right,
+        egui::Key::PageUp => Key::PageUp,
+        egui::Key::PageDown => Key::PageDown,
+        egui::Key::Tab => Key::Tab,
+        egui::Key::Escape => Key::Esc,
+        egui::Key::Space => Key::Char(' '),
+        egui::Key::Plus => Key::Char('+'),
+        egui::Key::Minus => Key::Char('-'),
+        egui::Key::Questionmark => Key::Char('?'),
+        egui::Key::F1 => Key::F(1),
+        egui::Key::F5 => Key::F(5),
+        other => {
+            let name = other.name();
+            let mut chars = name.chars();
+            match (chars.next(), chars.next()) {
+                (Some(c), None) if c.is_ascii_alphabetic() => {
+                    Key::Char(if shift { c.to_ascii_uppercase() } else { c.to_ascii_lowercase() })
+                }
+                (Some(c), None) if c.is_ascii_digit() => Key::Char(c),
+                _ => return None,
+            }
+        }
+    };
+    Some((k, shift))
 }

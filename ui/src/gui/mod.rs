@@ -14,7 +14,7 @@ mod silo_view;
 mod theme;
 mod whatif;
 
-pub use app::{GuiApp, Tab};
+pub use app::{GuiApp, Tab, key_of};
 pub use plots::pressure_curves;
 pub use silo_view::{SiloView, Transform};
 pub use whatif::{PANELS, WhatIf};

@@ -21,6 +21,7 @@ use super::curves::Curves;
 use super::layout::{Areas, slider_bar};
 use super::pace::Pace;
 use super::whatif_view::WhatIfView;
+use crate::keymap::{self, Intent, Key};
 
 /// What the event loop should do after an event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -108,6 +109,26 @@ impl App {
             whatif: WhatIfView::default(),
             engine: None,
         }
+    }
+
+    /// Applies what `intent` asks of the model (the insert, the rung, the run, the reference);
+    /// returns false for the intents each front end answers itself (its overlays, its what-if
+    /// view, quitting).
+    pub fn apply(&mut self, intent: Intent) -> bool {
+        match intent {
+            Intent::MoveInsert(steps) => self.move_insert(steps),
+            Intent::WidenInsert(steps) => self.widen_insert(steps),
+            Intent::ToggleInsert => self.toggle_insert(),
+            Intent::NextRung => self.next_rung(),
+            Intent::SetRung(r) => self.set_rung(r),
+            Intent::TogglePause => self.toggle_pause(),
+            Intent::Restart => self.restart(),
+            Intent::ReloadReference => self.reload_reference(),
+            Intent::PickPreset | Intent::ToggleWhatIf | Intent::RunWhatIf | Intent::Help | Intent::Quit => {
+                return false;
+            }
+        }
+        true
     }
 
     /// Has the engine call `wake` from its thread after each update it sends (the window asks
@@ -366,33 +387,42 @@ fn handle_key(app: &mut App, k: KeyEvent) -> Action {
         }
         Overlay::None => {}
     }
-    let big = if k.modifiers.contains(KeyModifiers::SHIFT) { 5.0 } else { 1.0 };
-    match k.code {
-        KeyCode::Char('q') | KeyCode::Esc => return Action::Quit,
-        KeyCode::Char('?') | KeyCode::F(1) => app.overlay = Overlay::Help,
-        KeyCode::Up | KeyCode::Char('k') => app.move_insert(big),
-        KeyCode::Down | KeyCode::Char('j') => app.move_insert(-big),
-        KeyCode::PageUp => app.move_insert(5.0),
-        KeyCode::PageDown => app.move_insert(-5.0),
-        KeyCode::Right | KeyCode::Char('l') | KeyCode::Char('+') => app.widen_insert(big),
-        KeyCode::Left | KeyCode::Char('h') | KeyCode::Char('-') => app.widen_insert(-big),
-        KeyCode::Char('i') => app.toggle_insert(),
-        KeyCode::Char('r') | KeyCode::Tab => app.next_rung(),
-        KeyCode::Char('1') | KeyCode::Char('a') => app.set_rung(Rung::Analytic),
-        KeyCode::Char('2') | KeyCode::Char('f') => app.set_rung(Rung::Fem),
-        KeyCode::Char('3') | KeyCode::Char('d') => app.set_rung(Rung::Dem),
-        KeyCode::Char('p') => {
-            let selected = preset_names().iter().position(|n| *n == app.scene.name).unwrap_or(0);
-            app.overlay = Overlay::Presets { selected };
+    let Some(intent) = key_of(&k).and_then(|(key, shift)| keymap::intent(key, shift)) else {
+        return Action::None;
+    };
+    if !app.apply(intent) {
+        match intent {
+            Intent::Quit => return Action::Quit,
+            Intent::Help => app.overlay = Overlay::Help,
+            Intent::PickPreset => {
+                let selected = preset_names().iter().position(|n| *n == app.scene.name).unwrap_or(0);
+                app.overlay = Overlay::Presets { selected };
+            }
+            Intent::ToggleWhatIf => app.whatif.toggle(&app.scene, app.rung),
+            Intent::RunWhatIf => app.whatif.run(&app.scene, app.rung),
+            _ => {}
         }
-        KeyCode::Char(' ') => app.toggle_pause(),
-        KeyCode::Char('R') | KeyCode::F(5) => app.restart(),
-        KeyCode::Char('o') => app.reload_reference(),
-        KeyCode::Char('w') => app.whatif.toggle(&app.scene, app.rung),
-        KeyCode::Char('W') => app.whatif.run(&app.scene, app.rung),
-        _ => return Action::None,
     }
     Action::Redraw
+}
+
+/// The key of a crossterm key event as the key table names it, with Shift (for the arrows).
+pub fn key_of(k: &KeyEvent) -> Option<(Key, bool)> {
+    let shift = k.modifiers.contains(KeyModifiers::SHIFT);
+    let key = match k.code {
+        KeyCode::Char(c) => Key::Char(c),
+        KeyCode::Up => Key::Up,
+        KeyCode::Down => Key::Down,
+        KeyCode::Left => Key::Left,
+        KeyCode::Right => Key::Right,
+        KeyCode::PageUp => Key::PageUp,
+        KeyCode::PageDown => Key::PageDown,
+        KeyCode::Tab => Key::Tab,
+        KeyCode::Esc => Key::Esc,
+        KeyCode::F(n) => Key::F(n),
+        _ => return None,
+    };
+    Some((key, shift))
 }
 
 /// Value (0–1) of a click at column x on a slider drawn in `row`.

@@ -57,29 +57,15 @@ fn centered(area: Rect, w: u16, h: u16) -> Rect {
     cell
 }
 
-const KEYS: &[(&str, &str)] = &[
-    ("↑ ↓  k j", "move the insert up / down (Shift: 5 steps, PgUp/PgDn too)"),
-    ("← →  h l", "insert narrower / wider"),
-    ("i", "insert on / off (none in the scene: adds an inverted cone,"),
-    ("", "  ¼ of the silo diameter, at the transition, top angle 60°)"),
-    ("r  Tab", "next rung: analytic → fem → dem   (1 2 3: pick one)"),
-    ("p", "preset picker (↑ ↓ Enter)"),
-    ("Space", "pause / resume"),
-    ("R  F5", "restart the run"),
-    ("o", "read the --reference folder again"),
-    ("w  W", "what-if table of insert heights on this rung / sweep again"),
-    ("mouse", "drag the sliders; wheel over the silo moves the insert"),
-    ("?", "this help (any key closes it)"),
-    ("q Esc ^C", "quit"),
-];
-
 fn draw_help(frame: &mut Frame, area: Rect) {
-    let mut lines: Vec<Line> = KEYS
-        .iter()
+    // the key table both front ends answer (`keymap::KEYMAP`), and the terminal's mouse
+    let rows = crate::keymap::KEYMAP.iter().filter(|b| !b.label.is_empty()).map(|b| (b.label, b.help));
+    let mut lines: Vec<Line> = rows
+        .chain([("mouse", "drag the sliders; wheel over the silo moves the insert")])
         .map(|(k, what)| {
             Line::from(vec![
                 Span::styled(format!(" {k:<10}"), Style::new().fg(theme::KEY).bold()),
-                Span::raw(*what),
+                Span::raw(what),
             ])
         })
         .collect();

@@ -19,7 +19,7 @@ mod terminal;
 pub mod theme;
 mod whatif_view;
 
-pub use app::{Action, App, Overlay, RUNGS, handle};
+pub use app::{Action, App, Overlay, RUNGS, handle, key_of};
 pub use curves::Curves;
 pub use draw::draw;
 pub use headless::{HeadlessError, HeadlessOptions, buffer_text, render_app, run_headless};
