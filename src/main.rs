@@ -156,14 +156,34 @@ pub struct RunArgs {
 }
 
 /// Set by Ctrl-C or SIGTERM during `run`, `sweep` or `bench`: the run loops check it between two
-/// solver advances and write what they have. A second signal exits at once.
+/// solver advances and write what they have. A second signal exits at once, but only one that
+/// comes at least [`SECOND_SIGNAL_GRACE`] after the first was acknowledged.
 pub static STOP: AtomicBool = AtomicBool::new(false);
 
-/// Installs the Ctrl-C / SIGTERM handler that sets [`STOP`].
+/// How long after the first interrupt a second one is taken as "exit now, drop the partial
+/// results": `timeout`, batch schedulers and `kill -INT -<pgid>` deliver one interrupt to the
+/// process and to its group, twice within microseconds, and that pair must still write the run.
+pub const SECOND_SIGNAL_GRACE: std::time::Duration = std::time::Duration::from_secs(1);
+
+/// When the first interrupt came.
+static FIRST_SIGNAL: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
+
+/// Installs the Ctrl-C / SIGTERM handler that sets [`STOP`] (it runs on a thread of its own, so
+/// it may print).
 pub fn catch_interrupts() {
     let _ = ctrlc::set_handler(|| {
-        if STOP.swap(true, Ordering::SeqCst) {
-            std::process::exit(i32::from(run::INTERRUPTED));
+        let now = std::time::Instant::now();
+        match FIRST_SIGNAL.get() {
+            None => {
+                let _ = FIRST_SIGNAL.set(now);
+                STOP.store(true, Ordering::SeqCst);
+                eprintln!("interrupted: writing what was computed (interrupt again to exit at once)");
+            }
+            Some(first) if now.duration_since(*first) >= SECOND_SIGNAL_GRACE => {
+                std::process::exit(i32::from(run::INTERRUPTED));
+            }
+            // the same interrupt delivered to the process and to its group
+            Some(_) => {}
         }
     });
 }

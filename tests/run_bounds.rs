@@ -126,3 +126,34 @@ fn a_killed_rerun_leaves_no_stale_summary() {
         assert!(!dir.join(name).exists(), "{name} of the earlier run is still there");
     }
 }
+
+/// `timeout -s INT 6 siloscope run …` left nothing at all (no folder, no line on stderr) in 4 of
+/// 13 tries: `timeout` and `kill -INT -<pgid>` deliver the interrupt to the process and to its
+/// group, twice within microseconds, and "a second signal exits at once" dropped the partial
+/// run. Two interrupts to the group within the grace second now write the run, marked
+/// unfinished, and exit 130 with the acknowledgement on stderr.
+#[test]
+fn an_interrupt_sent_to_the_process_and_its_group_still_writes_the_run() {
+    use std::os::unix::process::CommandExt;
+    let dir = out_dir("interrupted_by_the_group");
+    let child = Command::new(env!("CARGO_BIN_EXE_siloscope"))
+        .args(["run", "--preset", "edinburgh-flat", "--rung", "fem", "--until", "0.1", "--threads", "1"])
+        .args(["--out", dir.to_str().unwrap()])
+        .process_group(0)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_secs(4));
+    let group = format!("-{}", child.id());
+    for _ in 0..2 {
+        assert!(Command::new("kill").args(["-INT", "--", &group]).status().unwrap().success());
+    }
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("interrupted: writing what was computed"), "{stderr}");
+    let s = json(&dir.join("summary.json"));
+    assert_eq!(s["finished"], false);
+    assert_eq!(s["end_reason"], "interrupted");
+}
