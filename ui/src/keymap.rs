@@ -4,6 +4,7 @@
 //! model applies what it can ([`crate::tui::App::apply`]) and each front end the rest (its
 //! overlays, its what-if view, quitting).
 
+use siloscope_solvers::scene::silo_edit::SiloValue;
 use siloscope_solvers::snapshot::Rung;
 
 /// A key, named as both front ends can produce it. Letters are the character typed (`'R'` is
@@ -44,6 +45,8 @@ pub enum Intent {
     ToggleWhatIf,
     /// Runs the what-if sweep (again).
     RunWhatIf,
+    /// Moves a value of the silo itself by this many of its steps (`scene::silo_edit`).
+    Silo(SiloValue, f64),
     /// The keys' help.
     Help,
     Quit,
@@ -100,6 +103,61 @@ pub const KEYMAP: &[Binding] = &[
     },
     Binding { keys: &[Char('2'), Char('f')], intent: Intent::SetRung(Rung::Fem), label: "", help: "" },
     Binding { keys: &[Char('3'), Char('d')], intent: Intent::SetRung(Rung::Dem), label: "", help: "" },
+    Binding {
+        keys: &[Char(']')],
+        intent: Intent::Silo(SiloValue::OutletDiameter, 1.0),
+        label: "[ ]",
+        help: "outlet narrower / wider",
+    },
+    Binding {
+        keys: &[Char('[')],
+        intent: Intent::Silo(SiloValue::OutletDiameter, -1.0),
+        label: "",
+        help: "",
+    },
+    Binding {
+        keys: &[Char('.')],
+        intent: Intent::Silo(SiloValue::HopperHalfAngle, 1.0),
+        label: ", .",
+        help: "hopper half-angle smaller / larger",
+    },
+    Binding {
+        keys: &[Char(',')],
+        intent: Intent::Silo(SiloValue::HopperHalfAngle, -1.0),
+        label: "",
+        help: "",
+    },
+    Binding {
+        keys: &[Char('}')],
+        intent: Intent::Silo(SiloValue::FillHeight, 1.0),
+        label: "{ }",
+        help: "fill height lower / higher",
+    },
+    Binding { keys: &[Char('{')], intent: Intent::Silo(SiloValue::FillHeight, -1.0), label: "", help: "" },
+    Binding {
+        keys: &[Char('\'')],
+        intent: Intent::Silo(SiloValue::WallFrictionFilling, 1.0),
+        label: "; '",
+        help: "wall friction, filling: lower / higher",
+    },
+    Binding {
+        keys: &[Char(';')],
+        intent: Intent::Silo(SiloValue::WallFrictionFilling, -1.0),
+        label: "",
+        help: "",
+    },
+    Binding {
+        keys: &[Char('"')],
+        intent: Intent::Silo(SiloValue::WallFrictionDischarge, 1.0),
+        label: ": \"",
+        help: "wall friction, discharge: lower / higher",
+    },
+    Binding {
+        keys: &[Char(':')],
+        intent: Intent::Silo(SiloValue::WallFrictionDischarge, -1.0),
+        label: "",
+        help: "",
+    },
     Binding {
         keys: &[Char('p')], intent: Intent::PickPreset, label: "p", help: "preset picker (↑ ↓ Enter)"
     },

@@ -330,9 +330,19 @@ fn egui_event(k: siloscope_ui::keymap::Key) -> egui::Event {
         Key::Char('+') => egui::Key::Plus,
         Key::Char('-') => egui::Key::Minus,
         Key::Char('?') => egui::Key::Questionmark,
+        Key::Char('[') => egui::Key::OpenBracket,
+        Key::Char(']') => egui::Key::CloseBracket,
+        Key::Char('{') => egui::Key::OpenCurlyBracket,
+        Key::Char('}') => egui::Key::CloseCurlyBracket,
+        Key::Char(',') => egui::Key::Comma,
+        Key::Char('.') => egui::Key::Period,
+        Key::Char(';') => egui::Key::Semicolon,
+        Key::Char(':') => egui::Key::Colon,
+        Key::Char('\'') => egui::Key::Quote,
+        Key::Char('"') => egui::Key::Quote,
         Key::Char(c) => egui::Key::from_name(&c.to_ascii_uppercase().to_string()).unwrap(),
     };
-    let shift = matches!(k, Key::Char(c) if c.is_ascii_uppercase());
+    let shift = matches!(k, Key::Char(c) if c.is_ascii_uppercase() || c == '"');
     egui::Event::Key {
         key,
         physical_key: None,
@@ -363,4 +373,25 @@ fn every_key_of_the_table_reaches_the_window() {
     let z1 = h.state().model.scene.geometry.insert.as_ref().unwrap().height_m;
     assert!((z1 - z0 - 5.0 * step).abs() < 1e-9, "{z0} → {z1}, step {step}");
     assert_eq!(h.state().model.rung, Rung::Dem);
+}
+
+/// The silo's own values are edited as the insert is (`scene::silo_edit`): `]` widens the
+/// outlet by a step, the Beverloo rate the curves carry grows as Beverloo's (D − k d)^2.5 says,
+/// and the engine restarts on the edited scene; the outlet slider shows the new value's range.
+#[test]
+fn a_wider_outlet_moves_the_beverloo_line_and_restarts_the_run() {
+    use siloscope_solvers::scene::silo_edit::{self, SiloValue};
+    let mut h = window("classroom", Rung::Fem);
+    let generation = wait_for_restart(&mut h, 0);
+    let (d0, w0) = (h.state().model.scene.geometry.outlet_diameter(), h.state().model.curves.beverloo_kg_s);
+    let step = silo_edit::step(&h.state().model.scene, SiloValue::OutletDiameter).unwrap();
+    h.event(egui_event(siloscope_ui::keymap::Key::Char(']')));
+    h.run_steps(2);
+    let (d1, w1) = (h.state().model.scene.geometry.outlet_diameter(), h.state().model.curves.beverloo_kg_s);
+    assert!((d1 - d0 - step).abs() < 1e-12, "{d0} → {d1}, step {step}");
+    let k_d = 1.5 * h.state().model.scene.bulk.grain_diameter_m;
+    let expected = ((d1 - k_d) / (d0 - k_d)).powf(2.5);
+    assert!((w1 / w0 / expected - 1.0).abs() < 1e-9, "{w0} → {w1}, Beverloo's ratio {expected}");
+    wait_for_restart(&mut h, generation);
+    assert!(h.query_all_by_label_contains("outlet [m]").next().is_some(), "no outlet slider");
 }

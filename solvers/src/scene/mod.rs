@@ -10,6 +10,7 @@ pub mod drucker_prager;
 pub mod insert_edit;
 mod load;
 mod presets;
+pub mod silo_edit;
 mod validate;
 
 pub use calibration::Calibration;

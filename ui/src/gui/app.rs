@@ -12,6 +12,7 @@ use super::silo_view::SiloView;
 use super::whatif::WhatIf;
 use crate::keymap::{self, Intent, KEYMAP, Key};
 use crate::tui::{App, RUNGS};
+use siloscope_solvers::scene::silo_edit::{self, SiloValue};
 
 /// The right-hand panel's tabs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -288,12 +289,35 @@ impl GuiApp {
             };
             row("diameter", format!("{:.3} m", g.diameter()));
             row("cylinder", format!("{:.3} m", g.cylinder_height_m));
-            row("outlet", format!("{:.3} m", g.outlet_diameter()));
             row("φ", format!("{:.1}°", s.bulk.friction_angle_deg));
-            row("μ (filling)", format!("{:.2}", s.bulk.wall_friction_filling));
             row("flow", format!("{:?}", self.model.curves.flow_pattern).to_lowercase());
             row("Beverloo", format!("{:.3} kg/s", self.model.curves.beverloo_kg_s));
         });
+        ui.separator();
+        ui.heading("silo");
+        // each within the range where the scene stays valid (`scene::silo_edit`); a change
+        // redraws the analytic curves at once and restarts the run
+        for v in SiloValue::ALL {
+            let (Some(mut x), Some((lo, hi))) =
+                (silo_edit::value(&self.model.scene, v), silo_edit::range(&self.model.scene, v))
+            else {
+                continue;
+            };
+            let decimals = match v {
+                SiloValue::HopperHalfAngle => 1,
+                SiloValue::WallFrictionFilling | SiloValue::WallFrictionDischarge => 2,
+                _ => 3,
+            };
+            // shown rounded, kept exact (a slider with fixed decimals rounds the value itself,
+            // undoing a key's step)
+            let slider = egui::Slider::new(&mut x, lo..=hi)
+                .text(v.label())
+                .custom_formatter(move |x, _| format!("{x:.decimals$}"));
+            if ui.add(slider).changed() {
+                self.model.set_silo_value(v, x);
+            }
+        }
+        ui.small("the particles' wall friction is their own (particles.*)");
         if let Some(note) = &self.model.note {
             ui.separator();
             ui.colored_label(ui.visuals().warn_fg_color, note);
@@ -390,6 +414,19 @@ pub fn key_of(event: &egui::Event) -> Option<(Key, bool)> {
         egui::Key::Plus => Key::Char('+'),
         egui::Key::Minus => Key::Char('-'),
         egui::Key::Questionmark => Key::Char('?'),
+        egui::Key::OpenBracket if shift => Key::Char('{'),
+        egui::Key::CloseBracket if shift => Key::Char('}'),
+        egui::Key::OpenBracket => Key::Char('['),
+        egui::Key::CloseBracket => Key::Char(']'),
+        egui::Key::OpenCurlyBracket => Key::Char('{'),
+        egui::Key::CloseCurlyBracket => Key::Char('}'),
+        egui::Key::Comma => Key::Char(','),
+        egui::Key::Period => Key::Char('.'),
+        egui::Key::Semicolon if shift => Key::Char(':'),
+        egui::Key::Semicolon => Key::Char(';'),
+        egui::Key::Colon => Key::Char(':'),
+        egui::Key::Quote if shift => Key::Char('"'),
+        egui::Key::Quote => Key::Char('\''),
         egui::Key::F1 => Key::F(1),
         egui::Key::F5 => Key::F(5),
         other => {

@@ -14,6 +14,7 @@ use ratatui::layout::{Position, Rect};
 use siloscope_solvers::engine::{
     Command, Engine, EngineConfig, Factory, RunCurves, Update, Waker, make_solver,
 };
+use siloscope_solvers::scene::silo_edit::{self, SiloValue};
 use siloscope_solvers::scene::{Insert, Resolution, Scene, insert_edit, preset_names, resolve_preset};
 use siloscope_solvers::snapshot::Rung;
 
@@ -124,6 +125,7 @@ impl App {
             Intent::TogglePause => self.toggle_pause(),
             Intent::Restart => self.restart(),
             Intent::ReloadReference => self.reload_reference(),
+            Intent::Silo(v, steps) => self.nudge_silo_value(v, steps),
             Intent::PickPreset | Intent::ToggleWhatIf | Intent::RunWhatIf | Intent::Help | Intent::Quit => {
                 return false;
             }
@@ -202,6 +204,33 @@ impl App {
 
     fn no_insert(&mut self) {
         self.note = Some("no insert: press i to add one".into());
+    }
+
+    /// Sets a value of the silo itself (`scene::silo_edit`: the outlet, the hopper's half-angle,
+    /// the fill height, the wall friction) to `x` in its unit, clamped into its range; the
+    /// analytic curves follow at once and the engine restarts on the edited scene. A value the
+    /// scene does not have (a flat floor's angle) leaves a note instead.
+    pub fn set_silo_value(&mut self, v: SiloValue, x: f64) {
+        if silo_edit::value(&self.scene, v) == Some(x) {
+            return;
+        }
+        if silo_edit::set(&mut self.scene, v, x) {
+            let now = silo_edit::value(&self.scene, v).unwrap_or(x);
+            self.note = Some(format!("{} {now:.3}", v.label()));
+            self.scene_changed();
+            self.send(Command::SetScene(Box::new(self.scene.clone())));
+        } else {
+            self.note = Some(format!("{}: not in this scene", v.label()));
+        }
+    }
+
+    /// Moves a value of the silo by `steps` of its key step (a fiftieth of its range).
+    pub fn nudge_silo_value(&mut self, v: SiloValue, steps: f64) {
+        if let (Some(x), Some(dx)) = (silo_edit::value(&self.scene, v), silo_edit::step(&self.scene, v)) {
+            self.set_silo_value(v, x + steps * dx);
+        } else {
+            self.note = Some(format!("{}: not in this scene", v.label()));
+        }
     }
 
     /// Moves the insert to height z (clamped), m.
