@@ -245,7 +245,7 @@ fn each_bad_field_is_named_with_exit_status_2() {
 #[test]
 fn bad_command_line_arguments_exit_with_status_2() {
     // each bad command line, and the word its error must name ("" for clap's own usage error)
-    let cases: [(&[&str], &str); 13] = [
+    let cases: [(&[&str], &str); 14] = [
         (&["analytic", "--grid", "1"], ""),
         (&["no-such-command"], ""),
         (&["run", "--rung", "fem", "--stiffness-scale", "0", "--out", "unused"], "--stiffness-scale"),
@@ -253,6 +253,7 @@ fn bad_command_line_arguments_exit_with_status_2() {
         (&["run", "--rung", "fem", "--set", "bulk.poisson=0.3", "--out", "unused"], "bulk.poisson"),
         (&["run", "--rung", "fem", "--set", "bulk.poisson_ratio", "--out", "unused"], "PATH=VALUE"),
         (&["validate", "--rung", "fem", "--fem", "hourglas=1", "--out", "unused"], "hourglas"),
+        (&["validate", "--rung", "fem", "--fem", "stiffness_damping=7", "--out", "unused"], "outside 0–1"),
         (&["validate", "--rung", "dem", "--fem", "hourglass=1", "--out", "unused"], "--fem"),
         // calibrate: a scene without particles, a folder that is not there, a bad field
         (&["calibrate", "--preset", "edinburgh-flat", "--out", "unused.toml"], "[particles]"),
