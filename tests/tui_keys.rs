@@ -266,7 +266,7 @@ fn the_w_key_sweeps_the_insert_height_into_a_table_of_the_librarys_figures() {
     assert!(!app.whatif.stale(&app.scene, app.rung));
     // a case that ended before its bound is named under the table with its height
     let s = app.whatif.sweep.as_mut().unwrap();
-    s.rows[2].end_reason = Some("model-limit");
+    s.rows[2].end_reason = Some(siloscope_solvers::snapshot::EndReason::ModelLimit);
     let at = format!("{:.3}", s.rows[2].case.values[0].1);
     let text = siloscope_ui::tui::buffer_text(&render_app(&app, 140, 40));
     assert!(text.contains(&format!("ended early: model-limit at {at} ")), "{text}");

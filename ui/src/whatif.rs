@@ -10,7 +10,7 @@ use std::thread::JoinHandle;
 use crossbeam_channel::{Receiver, unbounded};
 use siloscope_solvers::engine::RunCurves;
 use siloscope_solvers::scene::{Resolution, Scene};
-use siloscope_solvers::snapshot::Rung;
+use siloscope_solvers::snapshot::{EndReason, Rung};
 use siloscope_solvers::solver::RunOptions;
 use siloscope_solvers::sweep::{
     CaseRow, CaseStatus, DISCHARGE_RATE, FLOW_CHANNEL_HEIGHT, Figure, Parameter, ReferenceRow,
@@ -158,11 +158,11 @@ impl WhatIf {
     }
 }
 
-/// Why a case ended before its bound — `"jammed"`, `"diverged"`, or the rung's own `"model-limit"`
-/// (the FEM's free surface reaching the insert, an emptied silo) — or `None` for a case that ran
-/// to its bound (or has not ended).
-pub fn ended_early(row: &CaseRow) -> Option<&'static str> {
-    row.end_reason.filter(|e| matches!(*e, "model-limit" | "jammed" | "diverged"))
+/// Why a case ended before its bound — jammed, diverged, or the rung's own model limit (the
+/// FEM's free surface reaching the insert, an emptied silo) — or `None` for a case that ran to
+/// its bound (or has not ended).
+pub fn ended_early(row: &CaseRow) -> Option<EndReason> {
+    row.end_reason.filter(|e| matches!(e, EndReason::ModelLimit | EndReason::Jammed | EndReason::Diverged))
 }
 
 /// The lowest and highest height of the insert's widest section at which the scene passes its

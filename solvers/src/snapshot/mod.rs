@@ -154,6 +154,13 @@ impl EndReason {
     }
 }
 
+/// The stable name (`EndReason::name`), as `summary.json` and `sweep.csv` write it.
+impl std::fmt::Display for EndReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// Speed of the solid on a regular (r, z) grid, cell centres from 0 to `r_max` and 0 to `z_max`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct VelocityGrid {

@@ -217,8 +217,8 @@ pub struct CaseRow {
     pub status: CaseStatus,
     /// Why a case failed or stopped, in one line; `None` for an ok case.
     pub reason: Option<String>,
-    /// Why the solver ended (`EndReason::name`), if it did.
-    pub end_reason: Option<&'static str>,
+    /// Why the solver ended, if it did (written by its `EndReason::name`).
+    pub end_reason: Option<EndReason>,
     /// Wall-clock time of the case, s.
     pub wall_time_s: f64,
     pub discharged_fraction: f64,
@@ -509,7 +509,7 @@ fn run_case(spec: &SweepSpec, case: &Case, out: Option<&Path>, cancel: &AtomicBo
         case: case.clone(),
         status,
         reason,
-        end_reason: snap.end.map(|e| e.name()),
+        end_reason: snap.end,
         wall_time_s: start.elapsed().as_secs_f64(),
         discharged_fraction: snap.discharged_fraction,
         figures: Some(RunFigures::of(&scene, &snap)),

@@ -109,7 +109,7 @@ fn record(
         num(ratio.map(|p| p.z_m)),
         num(f.and_then(|f| f.insert_load_filling_n)),
         num(f.and_then(|f| f.insert_load_discharge_n)),
-        row.end_reason.unwrap_or_default().to_string(),
+        row.end_reason.map_or("", crate::snapshot::EndReason::name).to_string(),
         row.reason.clone().unwrap_or_default(),
         row.warnings.join(" | "),
         source.to_string(),

@@ -8,7 +8,6 @@ use serde::Serialize;
 
 use super::{Case, CaseRow, CaseStatus, Vary};
 use crate::engine::{RunCurves, RunFileError};
-use crate::snapshot::EndReason;
 
 /// Why a run folder cannot be set beside a sweep; each names the folder.
 #[derive(Debug, thiserror::Error)]
@@ -73,7 +72,7 @@ impl ReferenceRow {
             case: Case { index, values, insert: run.insert.is_some() },
             status: CaseStatus::Ok,
             reason: None,
-            end_reason: run.end.map(EndReason::name),
+            end_reason: run.end,
             wall_time_s: run.wall_time_s.unwrap_or(f64::NAN),
             discharged_fraction: run.discharged_fraction,
             figures: Some(run.figures.clone()),

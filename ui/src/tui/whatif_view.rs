@@ -93,7 +93,7 @@ pub fn draw_whatif(frame: &mut Frame, area: Rect, app: &App) {
         let height = r.case.values.first().map_or("no insert".to_string(), |v| format!("{:.3}", v.1));
         let style = match ended_early(r) {
             Some(e) => {
-                early.entry(e).or_default().push(height.clone());
+                early.entry(e.name()).or_default().push(height.clone());
                 Style::new().fg(theme::WARNING)
             }
             None => Style::new(),
