@@ -58,15 +58,28 @@ impl ForceLoop<'_> {
         1.0 / (1.0 / self.i_roll(ra) + 1.0 / self.i_roll(rb))
     }
 
-    /// Position, velocity and angular velocity of the partner `n`, turned into its image's frame.
+    /// Position of the partner `n`, turned into its image's frame (most listed pairs are a skin
+    /// apart and need nothing more: [`ForceLoop::partner_motion`] only for those in touch).
     #[inline(always)]
-    fn partner_state(&self, n: Neighbour) -> (V3, V3, V3) {
+    fn partner_pos(&self, n: Neighbour) -> V3 {
         let j = n.index as usize;
         if n.image == 0 {
-            (self.pos[j], self.vel[j], self.omega[j])
+            self.pos[j]
         } else {
             let (c, s) = self.rot[n.image as usize];
-            (self.pos[j].rot_z(c, s), self.vel[j].rot_z(c, s), self.omega[j].rot_z(c, s))
+            self.pos[j].rot_z(c, s)
+        }
+    }
+
+    /// Velocity and angular velocity of the partner `n`, turned into its image's frame.
+    #[inline(always)]
+    fn partner_motion(&self, n: Neighbour) -> (V3, V3) {
+        let j = n.index as usize;
+        if n.image == 0 {
+            (self.vel[j], self.omega[j])
+        } else {
+            let (c, s) = self.rot[n.image as usize];
+            (self.vel[j].rot_z(c, s), self.omega[j].rot_z(c, s))
         }
     }
 
@@ -125,10 +138,7 @@ impl ForceLoop<'_> {
         let p = self.params;
         let t = &p.template;
         let (c, s) = self.rot[n.image as usize];
-        // the partner's position first: most listed pairs are a skin apart, and need nothing else
-        let j = n.index as usize;
-        let xi = self.pos[i];
-        let xj = if n.image == 0 { self.pos[j] } else { self.pos[j].rot_z(c, s) };
+        let (xi, xj) = (self.pos[i], self.partner_pos(n));
         // Spheres: the body centres are the sphere centres, so the lever arms lie along n.
         let (ra, rb) = (t.radii[0], t.radii[0]);
         let d = xi - xj;
@@ -141,12 +151,7 @@ impl ForceLoop<'_> {
             }
             return (V3::ZERO, V3::ZERO);
         }
-        let (vi, wi) = (self.vel[i], self.omega[i]);
-        let (vj, wj) = if n.image == 0 {
-            (self.vel[j], self.omega[j])
-        } else {
-            (self.vel[j].rot_z(c, s), self.omega[j].rot_z(c, s))
-        };
+        let ((vi, wi), (vj, wj)) = ((self.vel[i], self.omega[i]), self.partner_motion(n));
         let dist = dist2.sqrt();
         let nrm = d * (1.0 / dist);
         let overlap = rs - dist;
@@ -191,7 +196,7 @@ impl ForceLoop<'_> {
         let t = &p.template;
         let j = n.index as usize;
         let (c, s) = self.rot[n.image as usize];
-        let ((xi, vi, wi), (xj, vj, wj)) = ((self.pos[i], self.vel[i], self.omega[i]), self.partner_state(n));
+        let (xi, xj) = (self.pos[i], self.partner_pos(n));
         let (mut f_j, mut t_j) = (V3::ZERO, V3::ZERO);
         // Bodies whose bounding spheres are apart have no sphere pair in touch: their springs are
         // cleared without the ns² tests (the neighbour list reaches a skin beyond touch).
@@ -201,6 +206,7 @@ impl ForceLoop<'_> {
             roll.fill(V3::ZERO);
             return (f_j, t_j);
         }
+        let ((vi, wi), (vj, wj)) = ((self.vel[i], self.omega[i]), self.partner_motion(n));
         let mut no_spring = V3::ZERO;
         for a in 0..ns {
             let xa = spheres_i[a];

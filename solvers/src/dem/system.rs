@@ -310,22 +310,25 @@ impl ParticleSystem {
     /// neither f_z nor l_z. Wall contacts are left out: their branch is horizontal on the
     /// cylinder, so only the floor's and the hopper's bands lack their share.
     pub fn add_vertical_stress(&self, section: &mut crate::probes::SectionStress) {
-        let listed = self.own_start.len().saturating_sub(1).min(self.pos.len());
-        for i in 0..listed {
-            if !self.active[i] {
+        for (i, e) in self.listed_pairs() {
+            let j = self.own[e].index as usize;
+            // the reaction is the force on the partner: the owner's is its opposite
+            let f_z = -self.reaction[e].0.z;
+            if f_z == 0.0 || !self.active[j] {
                 continue;
             }
-            for e in self.own_start[i] as usize..self.own_start[i + 1] as usize {
-                let j = self.own[e].index as usize;
-                // the reaction is the force on the partner: the owner's is its opposite
-                let f_z = -self.reaction[e].0.z;
-                if f_z == 0.0 || !self.active[j] {
-                    continue;
-                }
-                let (zi, zj) = (self.pos[i].z, self.pos[j].z);
-                section.add(0.5 * (zi + zj), f_z * (zi - zj));
-            }
+            let (zi, zj) = (self.pos[i].z, self.pos[j].z);
+            section.add(0.5 * (zi + zj), f_z * (zi - zj));
         }
+    }
+
+    /// The half neighbour list's entries of the active owners, in list order: (owner, entry),
+    /// the entry indexing `own` and `reaction` (the partner may be inactive: callers check).
+    fn listed_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let listed = self.own_start.len().saturating_sub(1).min(self.pos.len());
+        (0..listed).filter(|&i| self.active[i]).flat_map(move |i| {
+            (self.own_start[i] as usize..self.own_start[i + 1] as usize).map(move |e| (i, e))
+        })
     }
 
     /// Adds every body pair's f ⊗ l of the last force computation to `grid` at the pair's
@@ -333,23 +336,17 @@ impl ParticleSystem {
     /// (in the owner's frame: a periodic image turned back) to the owner's. Wall contacts are
     /// left out.
     pub fn add_pair_stress(&self, grid: &mut super::stress::StressGrid) {
-        let listed = self.own_start.len().saturating_sub(1).min(self.pos.len());
-        for i in 0..listed {
-            if !self.active[i] {
+        for (i, e) in self.listed_pairs() {
+            let n = self.own[e];
+            let j = n.index as usize;
+            let f_partner = self.reaction[e].0;
+            if f_partner == V3::ZERO || !self.active[j] {
                 continue;
             }
-            for e in self.own_start[i] as usize..self.own_start[i + 1] as usize {
-                let n = self.own[e];
-                let j = n.index as usize;
-                let f_partner = self.reaction[e].0;
-                if f_partner == V3::ZERO || !self.active[j] {
-                    continue;
-                }
-                let (c, s) = self.image_rot[n.image as usize];
-                let (xj, f) = (self.pos[j].rot_z(c, s), -f_partner.rot_z(c, s));
-                let xi = self.pos[i];
-                grid.add_pair((xi + xj) * 0.5, f, xi - xj);
-            }
+            let (c, s) = self.image_rot[n.image as usize];
+            let (xj, f) = (self.pos[j].rot_z(c, s), -f_partner.rot_z(c, s));
+            let xi = self.pos[i];
+            grid.add_pair((xi + xj) * 0.5, f, xi - xj);
         }
         grid.count_sample();
     }

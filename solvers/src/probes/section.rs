@@ -34,8 +34,7 @@ impl SectionStress {
     /// the full circle.
     pub fn new(geometry: &Geometry, n: usize, sector_fraction: f64) -> Self {
         let n = n.max(1);
-        let top = geometry.top_z();
-        let edges: Vec<f64> = (0..=n).map(|i| top * i as f64 / n as f64).collect();
+        let edges = super::wall::band_edges(geometry, n);
         let volume = edges
             .windows(2)
             .map(|w| {
@@ -50,13 +49,12 @@ impl SectionStress {
     /// Adds σ_zz V (compression positive, Pa m³) at height `z`, m: an element's stress times its
     /// volume, or a contact's f_z l_z (Love–Weber: σ = (1/V) Σ f ⊗ l).
     pub fn add(&mut self, z: f64, sigma_zz_volume: f64) {
-        let top = *self.edges.last().unwrap_or(&1.0);
-        if !z.is_finite() || !sigma_zz_volume.is_finite() || z < 0.0 || z > top {
+        if !sigma_zz_volume.is_finite() {
             return;
         }
-        let n = self.sum.len();
-        let i = ((z / top * n as f64) as usize).min(n - 1);
-        self.sum[i] += sigma_zz_volume;
+        if let Some(i) = super::wall::band_of(&self.edges, z) {
+            self.sum[i] += sigma_zz_volume;
+        }
     }
 
     /// Adds σ_zz V (Pa m³) that acts over the heights `z_lo`..`z_hi`, m (an element's extent),

@@ -3,6 +3,24 @@
 use crate::scene::Geometry;
 use crate::snapshot::{WallProfile, WallSample};
 
+/// The edges of `n` equal height bands from the outlet plane to the top of the wall, m, increasing
+/// (`WallBands` and `SectionStress` share them, so that a wall band and its section band match).
+pub(super) fn band_edges(geometry: &Geometry, n: usize) -> Vec<f64> {
+    let top = geometry.top_z();
+    (0..=n).map(|i| top * i as f64 / n as f64).collect()
+}
+
+/// The band of `edges` (from [`band_edges`]) that height `z`, m, falls in; `None` outside them.
+#[inline]
+pub(super) fn band_of(edges: &[f64], z: f64) -> Option<usize> {
+    let n = edges.len().checked_sub(1).filter(|&n| n > 0)?;
+    let top = edges[n];
+    if !z.is_finite() || z < 0.0 || z > top {
+        return None;
+    }
+    Some(((z / top * n as f64) as usize).min(n - 1))
+}
+
 /// Height bands along the wall (cylinder and hopper) that collect contact forces.
 #[derive(Debug, Clone)]
 pub struct WallBands {
@@ -23,8 +41,7 @@ impl WallBands {
     /// DEM wedge).
     pub fn new(geometry: &Geometry, n: usize, sector_fraction: f64) -> Self {
         let n = n.max(1);
-        let top = geometry.top_z();
-        let edges: Vec<f64> = (0..=n).map(|i| top * i as f64 / n as f64).collect();
+        let edges = band_edges(geometry, n);
         let area = edges
             .windows(2)
             .map(|w| {
@@ -56,12 +73,7 @@ impl WallBands {
     /// the wall (`WallSample::p_shear_pa`'s sign), N, with the solid's slip speed there, m/s
     /// (positive downwards; NaN when unknown).
     pub fn add(&mut self, z: f64, f_normal: f64, f_shear: f64, slip: f64) {
-        let n = self.normal.len();
-        let top = *self.edges.last().unwrap_or(&1.0);
-        if !(z.is_finite()) || z < 0.0 || z > top {
-            return;
-        }
-        let i = ((z / top * n as f64) as usize).min(n - 1);
+        let Some(i) = band_of(&self.edges, z) else { return };
         self.normal[i] += f_normal;
         self.shear[i] += f_shear;
         self.add_slip(i, f_normal, slip);
