@@ -97,26 +97,28 @@ impl SiloView {
         let t = fit(&g, rect, self.zoom, self.pan);
         self.last = Some(t);
         self.drag_insert(&response, &t, model);
-        let g = model.scene.geometry.clone();
-        let snapshot = model.current_update().map(|u| u.snapshot.clone());
-        let v_max = self.material.paint(&painter, &t, snapshot.as_ref());
-        if let Some(s) = &snapshot {
+        // from here on the model is only read: the snapshot is borrowed, not copied each frame
+        let model: &App = model;
+        let g = &model.scene.geometry;
+        let snapshot = model.current_update().map(|u| &u.snapshot);
+        let v_max = self.material.paint(&painter, &t, snapshot);
+        if let Some(s) = snapshot {
             for d in &s.tracers {
                 let c = if d.band % 2 == 0 { theme::TRACER_LIGHT } else { theme::TRACER_DARK };
                 painter.circle_filled(t.to_screen(-d.r_m, d.z_m), 1.6, c);
             }
         }
-        draw_walls(&painter, &t, &g);
-        let channel = match &snapshot {
-            Some(s) if !s.flow_channel.is_empty() => s.flow_channel.clone(),
-            _ => model.curves.flow_channel.clone(),
+        draw_walls(&painter, &t, g);
+        let channel = match snapshot {
+            Some(s) if !s.flow_channel.is_empty() => &s.flow_channel,
+            _ => &model.curves.flow_channel,
         };
-        stagnant_zone(&painter, &t, &g, &channel);
+        stagnant_zone(&painter, &t, g, channel);
         for side in [-1.0, 1.0] {
             let pts: Vec<Pos2> = channel.iter().map(|p| t.to_screen(side * p[0], p[1])).collect();
             painter.add(Shape::line(pts, Stroke::new(2.0, theme::FLOW_CHANNEL)));
         }
-        draw_insert(&painter, &t, &g, self.drag != Drag::None);
+        draw_insert(&painter, &t, g, self.drag != Drag::None);
         for l in &model.scene.levels {
             let r = g.wall_radius_at(l.z_m);
             let p = t.to_screen(r, l.z_m);

@@ -141,7 +141,8 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         first.push(sep());
         first.push(Span::styled(label, Style::new().fg(theme::WARNING)));
     }
-    if let Some(label) = s.and_then(|s| level_label(app.rung, &app.scene, s, false)) {
+    let level = s.and_then(|s| level_label(app.rung, &app.scene, s, false));
+    if let Some(label) = level.clone() {
         first.push(sep());
         first.push(Span::styled(label, Style::new().fg(theme::WARNING)));
     }
@@ -170,7 +171,7 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
     if let Some(n) = &app.note {
         warnings.push((n.clone(), theme::NOTE));
     }
-    if s.and_then(|s| level_label(app.rung, &app.scene, s, false)).is_some() {
+    if level.is_some() {
         warnings.push((format!("live level: {}", level::LIVE_MEASURED_ERROR), theme::NOTE));
     }
     if s.is_some_and(Snapshot::jammed) {
