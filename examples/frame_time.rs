@@ -147,7 +147,7 @@ fn main() -> Result<(), String> {
     let factory = if particles { particle_factory } else { mesh_factory };
     let mut app = App::with_factory(scene, Rung::Fem, factory);
     app.size = size;
-    app.wait_for_engine(Duration::from_secs(5));
+    app.model.wait_for_engine(Duration::from_secs(5));
     let mut terminal = Terminal::new(TestBackend::new(size.0, size.1)).map_err(|e| e.to_string())?;
     let mut times = Vec::new();
     for _ in 0..frames {

@@ -237,13 +237,13 @@ fn main() -> Result<(), String> {
     if let Some(dir) = &reference {
         let run = siloscope_solvers::engine::RunCurves::read(std::path::Path::new(dir))
             .map_err(|e| format!("--reference {e}"))?;
-        app.reference = Some(run);
+        app.model.reference = Some(run);
     }
-    app.wait_for_engine(Duration::from_secs(5));
+    app.model.wait_for_engine(Duration::from_secs(5));
     for k in keys.split(',').filter(|k| !k.is_empty()) {
         handle(&mut app, Event::Key(KeyEvent::new(key(k)?, KeyModifiers::NONE)));
     }
-    app.wait_for_engine(Duration::from_secs(5));
+    app.model.wait_for_engine(Duration::from_secs(5));
     // A what-if sweep (`w`) fills its table as its cases finish: wait for them (at most five minutes).
     let t0 = std::time::Instant::now();
     while app.whatif.sweep.as_ref().is_some_and(|s| s.running()) && t0.elapsed() < Duration::from_secs(300) {

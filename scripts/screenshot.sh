@@ -12,3 +12,5 @@ cargo run --release --example screenshot -- --preset classroom --rung fem --size
 cargo run --release --example screenshot -- --preset tools/liggghts/results/imported/classroom-insert.toml \
     --rung fem --run-s 0 --size 120x40 --keys w \
     --reference tools/liggghts/results/imported/classroom-insert-np1 --out screenshots/tui-whatif-classroom-insert.png
+cargo run --release --example screenshot -- --preset classroom --rung fem --size 140x40 \
+    --keys c --run-s 8 --out screenshots/tui-compare-classroom.png

@@ -310,6 +310,11 @@ struct Start {
     /// filling and discharge pressure and mass out are drawn beside the live run.
     #[arg(long, value_name = "DIR")]
     reference: Option<std::path::PathBuf>,
+    /// A second simulated rung run beside `--rung` on the same scene, each on its own thread:
+    /// both pressure profiles, both mass-out curves, the silo's halves (the FEM left, the DEM
+    /// right) and both paces (`--rung fem --compare dem`; the key `c` in either front end).
+    #[arg(long, value_enum, value_name = "RUNG")]
+    compare: Option<Rung>,
 }
 
 /// The window's options: where it starts, and how it draws.
@@ -334,6 +339,21 @@ enum WindowRenderer {
 }
 
 impl Start {
+    /// `--compare` names a simulated rung other than `--rung`, or is absent; otherwise the
+    /// one-line error.
+    fn check_compare(&self) -> Result<(), String> {
+        match self.compare {
+            Some(Rung::Analytic) => {
+                Err("--compare analytic: the analytic curves are always drawn; compare fem or dem".into())
+            }
+            Some(r) if r == self.rung => Err(format!(
+                "--compare {}: the same rung as --rung; compare the other simulated rung",
+                r.name()
+            )),
+            _ => Ok(()),
+        }
+    }
+
     /// The reference run's curves, read once; a one-line error names the file.
     fn reference_curves(&self) -> Result<Option<RunCurves>, String> {
         self.reference.as_deref().map(RunCurves::read).transpose().map_err(|e| format!("--reference {e}"))
@@ -364,7 +384,7 @@ struct TuiArgs {
 impl Default for TuiArgs {
     fn default() -> Self {
         TuiArgs {
-            start: Start { preset: "classroom".into(), rung: Rung::Analytic, reference: None },
+            start: Start { preset: "classroom".into(), rung: Rung::Analytic, reference: None, compare: None },
             headless: false,
             frames: 1,
             size: (120, 40),
@@ -385,6 +405,9 @@ fn parse_size(text: &str) -> Result<(u16, u16), String> {
 }
 
 fn headless(args: &TuiArgs, frames: usize) -> ExitCode {
+    if let Err(e) = args.start.check_compare() {
+        return fail(e);
+    }
     let reference = match args.start.reference_curves() {
         Ok(r) => r,
         Err(e) => return fail(e),
@@ -395,6 +418,7 @@ fn headless(args: &TuiArgs, frames: usize) -> ExitCode {
         size: args.size,
         preset: args.start.preset.clone(),
         rung: args.start.rung,
+        compare: args.start.compare,
         frame_period: std::time::Duration::from_millis(args.frame_ms),
     };
     let stdout = std::io::stdout();
@@ -425,6 +449,9 @@ fn tui(args: &TuiArgs) -> ExitCode {
     if let Err(e) = resolve_preset(&args.start.preset) {
         return fail(e);
     }
+    if let Err(e) = args.start.check_compare() {
+        return fail(e);
+    }
     if let Some(reason) = no_tty_reason() {
         println!(
             "siloscope: no terminal ({reason}); printing one headless frame instead (siloscope tui --headless --frames N for more)"
@@ -440,6 +467,7 @@ fn tui(args: &TuiArgs) -> ExitCode {
         rung: args.start.rung,
         reference,
         reference_dir: args.start.reference.clone(),
+        compare: args.start.compare,
     }) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e @ TerminalError::Setup(_)) => {
@@ -484,6 +512,9 @@ fn analytic(preset: &str, json: bool, grid: usize) -> ExitCode {
 #[cfg(feature = "gui")]
 fn gui(args: &GuiArgs) -> ExitCode {
     let start = &args.start;
+    if let Err(e) = start.check_compare() {
+        return fail(e);
+    }
     let reference = match start.reference_curves() {
         Ok(r) => r,
         Err(e) => return fail(e),
@@ -493,6 +524,7 @@ fn gui(args: &GuiArgs) -> ExitCode {
         rung: start.rung,
         reference,
         reference_dir: start.reference.clone(),
+        compare: start.compare,
         renderer: match args.renderer {
             WindowRenderer::Glow => siloscope_ui::gui::Renderer::Glow,
             WindowRenderer::Wgpu => siloscope_ui::gui::Renderer::Wgpu,

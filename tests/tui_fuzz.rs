@@ -75,8 +75,8 @@ proptest! {
             }
             let _ = handle(&mut app, ev);
             let _ = render_app(&app, w, h);
-            if let Some(ins) = &app.scene.geometry.insert {
-                let g = &app.scene.geometry;
+            if let Some(ins) = &app.model.scene.geometry.insert {
+                let g = &app.model.scene.geometry;
                 prop_assert!(ins.height_m > 0.0 && ins.height_m < g.top_z(), "insert at {} m", ins.height_m);
                 prop_assert!(ins.diameter_m > 0.0 && ins.diameter_m < g.diameter(), "insert {} m wide", ins.diameter_m);
             }

@@ -31,7 +31,7 @@ fn app() -> App {
 
 fn app_on(preset: &str) -> App {
     let mut app = App::new(resolve_preset(preset).unwrap(), Rung::Analytic);
-    assert!(app.wait_for_engine(Duration::from_secs(5)));
+    assert!(app.model.wait_for_engine(Duration::from_secs(5)));
     app
 }
 
@@ -42,19 +42,19 @@ fn insert_up_and_down_change_the_drawn_analytic_curve() {
     let mut app = app_on("edinburgh-flat");
     let areas = Areas::of(Rect::new(0, 0, 120, 40));
     assert_eq!(handle(&mut app, key(KeyCode::Char('i'))), Action::Redraw);
-    let z0 = app.scene.geometry.insert.as_ref().expect("insert on").height_m;
-    let curve0 = app.curves.kinematic.clone();
-    let flow0 = app.curves.flow_channel.clone();
+    let z0 = app.model.scene.geometry.insert.as_ref().expect("insert on").height_m;
+    let curve0 = app.model.curves.kinematic.clone();
+    let flow0 = app.model.curves.flow_channel.clone();
     let chart0 = region_text(&render_app(&app, 120, 40), areas.pressure);
     let silo0 = region_text(&render_app(&app, 120, 40), areas.silo);
 
     for _ in 0..4 {
         handle(&mut app, key(KeyCode::Up));
     }
-    let z1 = app.scene.geometry.insert.as_ref().unwrap().height_m;
+    let z1 = app.model.scene.geometry.insert.as_ref().unwrap().height_m;
     assert!(z1 > z0, "Up raises the insert ({z0} → {z1})");
-    assert_ne!(app.curves.kinematic, curve0, "the insert-aware discharge curve follows the insert");
-    assert_ne!(app.curves.flow_channel, flow0, "so does the flow channel");
+    assert_ne!(app.model.curves.kinematic, curve0, "the insert-aware discharge curve follows the insert");
+    assert_ne!(app.model.curves.flow_channel, flow0, "so does the flow channel");
     let buf = render_app(&app, 120, 40);
     assert_ne!(region_text(&buf, areas.pressure), chart0, "the drawn pressure chart changed at once");
     assert_ne!(region_text(&buf, areas.silo), silo0, "the drawn silo changed at once");
@@ -62,53 +62,53 @@ fn insert_up_and_down_change_the_drawn_analytic_curve() {
     for _ in 0..4 {
         handle(&mut app, key(KeyCode::Down));
     }
-    let z2 = app.scene.geometry.insert.as_ref().unwrap().height_m;
+    let z2 = app.model.scene.geometry.insert.as_ref().unwrap().height_m;
     assert!((z2 - z0).abs() < 1e-9, "Down brings it back ({z0} vs {z2})");
-    assert_eq!(app.curves.kinematic, curve0);
+    assert_eq!(app.model.curves.kinematic, curve0);
     assert_eq!(region_text(&render_app(&app, 120, 40), areas.pressure), chart0);
 
     // The engine restarted with the same insert.
-    assert!(app.wait_for_engine(Duration::from_secs(5)), "the engine caught up");
-    let u = app.current_update().unwrap();
-    assert_eq!(u.scene.geometry.insert, app.scene.geometry.insert);
+    assert!(app.model.wait_for_engine(Duration::from_secs(5)), "the engine caught up");
+    let u = app.model.current_update().unwrap();
+    assert_eq!(u.scene.geometry.insert, app.model.scene.geometry.insert);
 }
 
 #[test]
 fn insert_wider_and_narrower_and_clamped() {
     let mut app = app();
     handle(&mut app, key(KeyCode::Char('i')));
-    let d0 = app.scene.geometry.insert.as_ref().unwrap().diameter_m;
+    let d0 = app.model.scene.geometry.insert.as_ref().unwrap().diameter_m;
     handle(&mut app, key(KeyCode::Right));
-    let d1 = app.scene.geometry.insert.as_ref().unwrap().diameter_m;
+    let d1 = app.model.scene.geometry.insert.as_ref().unwrap().diameter_m;
     assert!(d1 > d0);
     for _ in 0..200 {
         handle(&mut app, key(KeyCode::Up));
         handle(&mut app, key(KeyCode::Right));
     }
     assert!(
-        siloscope_solvers::scene::validate_scene(&app.scene).is_ok(),
+        siloscope_solvers::scene::validate_scene(&app.model.scene).is_ok(),
         "clamped moves keep the scene valid"
     );
     for _ in 0..400 {
         handle(&mut app, key(KeyCode::Down));
         handle(&mut app, key(KeyCode::Left));
     }
-    assert!(siloscope_solvers::scene::validate_scene(&app.scene).is_ok());
+    assert!(siloscope_solvers::scene::validate_scene(&app.model.scene).is_ok());
 }
 
 #[test]
 fn rung_switch_shows_why_fem_is_not_there_and_back() {
     let mut app = app();
     handle(&mut app, key(KeyCode::Char('r')));
-    assert_eq!(app.rung, Rung::Fem);
-    assert!(app.wait_for_engine(Duration::from_secs(5)));
-    let u = app.current_update().unwrap();
+    assert_eq!(app.model.rung, Rung::Fem);
+    assert!(app.model.wait_for_engine(Duration::from_secs(5)));
+    let u = app.model.current_update().unwrap();
     if let Some(e) = &u.error {
         let text = siloscope_ui::tui::buffer_text(&render_app(&app, 120, 40));
         assert!(text.contains(e.as_str()), "the status bar shows {e:?}");
     }
     handle(&mut app, key(KeyCode::Char('1')));
-    assert_eq!(app.rung, Rung::Analytic);
+    assert_eq!(app.model.rung, Rung::Analytic);
 }
 
 #[test]
@@ -139,18 +139,18 @@ fn mouse_drags_the_height_slider_and_preset_picker_loads_a_preset() {
     };
     let right_end = areas.height_slider.x + areas.height_slider.width - 10;
     handle(&mut app, click(right_end));
-    let high = app.scene.geometry.insert.as_ref().unwrap().height_m;
+    let high = app.model.scene.geometry.insert.as_ref().unwrap().height_m;
     handle(&mut app, click(areas.height_slider.x + 10));
-    let low = app.scene.geometry.insert.as_ref().unwrap().height_m;
+    let low = app.model.scene.geometry.insert.as_ref().unwrap().height_m;
     assert!(high > low, "clicking the right end of the slider puts the insert higher ({high} vs {low})");
 
     handle(&mut app, key(KeyCode::Char('p')));
     handle(&mut app, key(KeyCode::Down));
     handle(&mut app, key(KeyCode::Enter));
     let second = siloscope_solvers::scene::preset_names()[1];
-    assert_eq!(app.scene.name, second);
-    assert!(app.wait_for_engine(Duration::from_secs(5)), "the engine runs the new preset");
-    assert_eq!(app.current_update().unwrap().scene.name, second);
+    assert_eq!(app.model.scene.name, second);
+    assert!(app.model.wait_for_engine(Duration::from_secs(5)), "the engine runs the new preset");
+    assert_eq!(app.model.current_update().unwrap().scene.name, second);
 }
 
 /// `o` reads the reference folder again: a folder whose mass-out curve grew since the start
@@ -176,19 +176,23 @@ fn the_o_key_reads_the_reference_folder_again() {
     };
     let mut app = app();
     assert_eq!(handle(&mut app, key(KeyCode::Char('o'))), Action::Redraw);
-    assert!(app.note.as_deref().unwrap().contains("no reference folder"), "{:?}", app.note);
+    assert!(app.model.note.as_deref().unwrap().contains("no reference folder"), "{:?}", app.model.note);
     write(3);
-    app.reference_dir = Some(dir.clone());
-    app.reload_reference();
-    assert_eq!(app.reference.as_ref().map(|r| r.mass_out.len()), Some(3));
+    app.model.reference_dir = Some(dir.clone());
+    app.model.reload_reference();
+    assert_eq!(app.model.reference.as_ref().map(|r| r.mass_out.len()), Some(3));
     write(7);
     handle(&mut app, key(KeyCode::Char('o')));
-    assert_eq!(app.reference.as_ref().map(|r| r.mass_out.len()), Some(7));
-    assert!(app.note.as_deref().unwrap().contains("LIGGGHTS, 7 mass-out points"), "{:?}", app.note);
+    assert_eq!(app.model.reference.as_ref().map(|r| r.mass_out.len()), Some(7));
+    assert!(
+        app.model.note.as_deref().unwrap().contains("LIGGGHTS, 7 mass-out points"),
+        "{:?}",
+        app.model.note
+    );
     std::fs::write(dir.join("discharge.csv"), "t_s,mass_out_kg\n1,x\n").unwrap();
     handle(&mut app, key(KeyCode::Char('o')));
-    assert_eq!(app.reference.as_ref().map(|r| r.mass_out.len()), Some(7), "the old curve stays");
-    assert!(app.note.as_deref().unwrap().contains("line 2"), "{:?}", app.note);
+    assert_eq!(app.model.reference.as_ref().map(|r| r.mass_out.len()), Some(7), "the old curve stays");
+    assert!(app.model.note.as_deref().unwrap().contains("line 2"), "{:?}", app.model.note);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -228,7 +232,7 @@ fn the_w_key_sweeps_the_insert_height_into_a_table_of_the_librarys_figures() {
     assert!(text.contains(&format!("{}/{} cases done", s.total, s.total)), "{text}");
     assert!(text.contains("no insert"), "{text}");
     let spec = SweepSpec {
-        scene: app.scene.clone(),
+        scene: app.model.scene.clone(),
         rung: Rung::Analytic,
         run: RunOptions {
             until_fraction: 1.0,
@@ -257,13 +261,16 @@ fn the_w_key_sweeps_the_insert_height_into_a_table_of_the_librarys_figures() {
     assert!(checked >= 2 * s.count, "{checked} figures compared");
 
     handle(&mut app, key(KeyCode::Char('k')));
-    assert!(!app.whatif.stale(&app.scene, app.rung), "moving the insert's height keeps the sweep");
+    assert!(
+        !app.whatif.stale(&app.model.scene, app.model.rung),
+        "moving the insert's height keeps the sweep"
+    );
     handle(&mut app, key(KeyCode::Char('l')));
-    assert!(app.whatif.stale(&app.scene, app.rung), "a wider insert is another scene");
+    assert!(app.whatif.stale(&app.model.scene, app.model.rung), "a wider insert is another scene");
     assert!(siloscope_ui::tui::buffer_text(&render_app(&app, 140, 40)).contains("W runs it again"));
     handle(&mut app, key(KeyCode::Char('W')));
     sweep_done(&mut app);
-    assert!(!app.whatif.stale(&app.scene, app.rung));
+    assert!(!app.whatif.stale(&app.model.scene, app.model.rung));
     // a case that ended before its bound is named under the table with its height
     let s = app.whatif.sweep.as_mut().unwrap();
     s.rows[2].end_reason = Some(siloscope_solvers::snapshot::EndReason::ModelLimit);
@@ -285,7 +292,7 @@ fn the_what_if_table_shows_the_reference_run_at_its_insert_height() {
     let mut app = App::new(scene, Rung::Analytic);
     let run = RunCurves::read(&root.join("classroom-insert-np1")).unwrap();
     let rate = run.figures.discharge_rate_kg_s.unwrap();
-    app.reference = Some(run);
+    app.model.reference = Some(run);
     handle(&mut app, key(KeyCode::Char('w')));
     sweep_done(&mut app);
     let text = siloscope_ui::tui::buffer_text(&render_app(&app, 120, 40));
@@ -337,4 +344,41 @@ fn every_key_of_the_table_reaches_the_terminal() {
             }
         }
     }
+}
+
+/// `c` runs the FEM and the DEM side by side on the classroom scene, each on an engine of its own:
+/// both report runs of the scene shown; an insert switched on restarts both on the edited scene
+/// (later generations, the same scene); picking the DEM swaps the two; `c` again stops the second
+/// engine. Real solvers: both rungs build and run.
+#[test]
+fn c_runs_the_fem_and_the_dem_side_by_side_and_an_edit_restarts_both() {
+    let mut app = App::new(resolve_preset("classroom").unwrap(), Rung::Fem);
+    handle(&mut app, key(KeyCode::Char('c')));
+    assert_eq!(app.model.companion.as_ref().map(|c| c.rung), Some(Rung::Dem));
+    assert!(app.model.wait_for_engine(Duration::from_secs(60)), "both engines report a run");
+    let generations = |app: &App| {
+        (app.model.current_update().map(|u| u.generation), app.model.companion_update().map(|u| u.generation))
+    };
+    let (g_fem, g_dem) = generations(&app);
+    assert!(g_fem.is_some() && g_dem.is_some());
+    assert_eq!(app.model.companion_update().unwrap().scene, app.model.scene);
+
+    handle(&mut app, key(KeyCode::Char('i')));
+    assert!(app.model.scene.geometry.insert.is_some());
+    assert!(app.model.wait_for_engine(Duration::from_secs(60)), "both restart on the edited scene");
+    let (g_fem2, g_dem2) = generations(&app);
+    assert!(g_fem2 > g_fem && g_dem2 > g_dem, "{g_fem:?} → {g_fem2:?}, {g_dem:?} → {g_dem2:?}");
+    for u in [app.model.current_update().unwrap(), app.model.companion_update().unwrap()] {
+        assert_eq!(u.scene, app.model.scene, "{} runs another scene", u.rung.name());
+    }
+    let text = siloscope_ui::tui::buffer_text(&render_app(&app, 140, 40));
+    assert!(text.contains("fem ◂") && text.contains("▸ dem"), "{text}");
+
+    handle(&mut app, key(KeyCode::Char('d')));
+    assert_eq!(app.model.rung, Rung::Dem);
+    assert_eq!(app.model.companion.as_ref().map(|c| c.rung), Some(Rung::Fem), "the two swap");
+    handle(&mut app, key(KeyCode::Char('c')));
+    assert!(app.model.companion.is_none());
+    let text = siloscope_ui::tui::buffer_text(&render_app(&app, 140, 40));
+    assert!(!text.contains("▸ dem"), "{text}");
 }

@@ -2,7 +2,9 @@
 //! enough): `cargo run --release -p siloscope-ui --features gui --example gui_screenshots -- DIR`
 //! writes `gui-fem-classroom.png` (a FEM discharge of the classroom silo with an insert, tracer
 //! layers on the left), `gui-dem-classroom.png` (a DEM discharge) and `gui-whatif-corn.png` (the
-//! what-if tab after an insert-height sweep of the corn silo on the FEM rung), and prints the frame
+//! what-if tab after an insert-height sweep of the corn silo on the FEM rung),
+//! `gui-compare-classroom.png` (the FEM and the DEM side by side; `-- DIR --compare-only` makes
+//! just this one), and prints the frame
 //! times of the first two (the UI thread's draw and the render, while the solver runs flat out).
 
 use std::path::{Path, PathBuf};
@@ -72,6 +74,23 @@ fn discharge_shot(dir: &Path, rung: Rung, out_fraction: f64, name: &str) {
     save(&mut h, dir, name);
 }
 
+/// The continuum and the particles side by side on the classroom silo (the "fem | dem" button),
+/// drawn once the particles, the slower to fill, have let out `out_fraction` of their mass.
+fn compare_shot(dir: &Path, out_fraction: f64, name: &str) {
+    let mut h = harness(GuiApp::new(resolve_preset("classroom").unwrap(), Rung::Fem));
+    h.run_steps(2);
+    h.get_by_label("fem | dem").click();
+    h.run_steps(2);
+    let times = step_until(&mut h, Duration::from_secs(240), |app| {
+        app.model.companion_update().is_some_and(|u| {
+            u.scene == app.model.scene
+                && (u.snapshot.discharged_fraction >= out_fraction || u.snapshot.stage == Stage::Done)
+        })
+    });
+    report(name, &times);
+    save(&mut h, dir, name);
+}
+
 fn main() {
     let dir = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "screenshots".into()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -84,9 +103,14 @@ fn main() {
             started.elapsed().as_secs_f64() * 1e3
         );
     }
-    if std::env::args().nth(2).as_deref() != Some("--whatif-only") {
+    let only = std::env::args().nth(2);
+    if only.as_deref() == Some("--compare-only") {
+        return compare_shot(&dir, 0.3, "gui-compare-classroom.png");
+    }
+    if only.as_deref() != Some("--whatif-only") {
         discharge_shot(&dir, Rung::Fem, 0.15, "gui-fem-classroom.png");
         discharge_shot(&dir, Rung::Dem, 0.3, "gui-dem-classroom.png");
+        compare_shot(&dir, 0.3, "gui-compare-classroom.png");
     }
     let mut h = harness(GuiApp::new(resolve_preset("corn-hopper-insert").unwrap(), Rung::Analytic));
     h.state_mut().tab = Tab::WhatIf;

@@ -1,7 +1,7 @@
 //! The keys both front ends answer, as one table: a [`Key`] as either front end names it, the
 //! [`Intent`] it asks for, and the line the help shows. The terminal translates crossterm's key
 //! events into [`Key`]s and the window egui's; both look the intent up here ([`intent`]), the
-//! model applies what it can ([`crate::tui::App::apply`]) and each front end the rest (its
+//! model applies what it can ([`crate::model::Model::apply`]) and each front end the rest (its
 //! overlays, its what-if view, quitting).
 
 use siloscope_solvers::scene::silo_edit::SiloValue;
@@ -47,6 +47,8 @@ pub enum Intent {
     RunWhatIf,
     /// Moves a value of the silo itself by this many of its steps (`scene::silo_edit`).
     Silo(SiloValue, f64),
+    /// The continuum and the particles side by side on the same scene, on and off.
+    ToggleCompare,
     /// The keys' help.
     Help,
     Quit,
@@ -103,6 +105,12 @@ pub const KEYMAP: &[Binding] = &[
     },
     Binding { keys: &[Char('2'), Char('f')], intent: Intent::SetRung(Rung::Fem), label: "", help: "" },
     Binding { keys: &[Char('3'), Char('d')], intent: Intent::SetRung(Rung::Dem), label: "", help: "" },
+    Binding {
+        keys: &[Char('c')],
+        intent: Intent::ToggleCompare,
+        label: "c",
+        help: "the FEM and the DEM side by side on this scene, on / off",
+    },
     Binding {
         keys: &[Char(']')],
         intent: Intent::Silo(SiloValue::OutletDiameter, 1.0),

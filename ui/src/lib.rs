@@ -1,9 +1,10 @@
-//! siloscope-ui: the terminal front end (`tui`) and, with the feature `gui`, the native window
-//! (`gui`), both reading the engine's `Snapshot`s.
+//! siloscope-ui: the model both front ends edit (`model`), the terminal front end (`tui`) and,
+//! with the feature `gui`, the native window (`gui`), both reading the engine's `Snapshot`s.
 
 #[cfg(feature = "gui")]
 pub mod gui;
 pub mod keymap;
+pub mod model;
 pub mod tui;
 pub mod whatif;
 

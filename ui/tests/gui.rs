@@ -395,3 +395,46 @@ fn a_wider_outlet_moves_the_beverloo_line_and_restarts_the_run() {
     wait_for_restart(&mut h, generation);
     assert!(h.query_all_by_label_contains("outlet [m]").next().is_some(), "no outlet slider");
 }
+
+/// The "fem | dem" button runs the continuum and the particles side by side on the scene shown,
+/// two engines: the pressure plot draws both runs' profiles (named by rung) beside the theory,
+/// the status bar both runs, and an outlet edit restarts both on the edited scene.
+#[test]
+fn the_side_by_side_button_draws_both_runs_and_an_edit_restarts_both() {
+    let mut h = window("classroom", Rung::Fem);
+    h.get_by_label("fem | dem").click();
+    h.run_steps(2);
+    assert_eq!(h.state().model.companion.as_ref().map(|c| c.rung), Some(Rung::Dem));
+    let both_drawn = |h: &Harness<'_, GuiApp>| {
+        let names: Vec<&str> = pressure_curves(&h.state().model).iter().map(|c| c.0).collect();
+        names.iter().any(|n| n.starts_with("FEM")) && names.iter().any(|n| n.starts_with("DEM"))
+    };
+    let t0 = Instant::now();
+    while !both_drawn(&h) && t0.elapsed() < Duration::from_secs(60) {
+        h.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(
+        both_drawn(&h),
+        "{:?}",
+        pressure_curves(&h.state().model).iter().map(|c| c.0).collect::<Vec<_>>()
+    );
+    assert!(h.query_all_by_label_contains("beside it · dem").next().is_some(), "no second status row");
+    let generation = |h: &Harness<'_, GuiApp>| h.state().model.companion_update().map(|u| u.generation);
+    let g_dem = generation(&h);
+    h.event(egui_event(siloscope_ui::keymap::Key::Char(']')));
+    h.run_steps(2);
+    let t0 = Instant::now();
+    while t0.elapsed() < Duration::from_secs(60) {
+        h.step();
+        let m = &h.state().model;
+        if generation(&h) > g_dem && m.companion_update().is_some_and(|u| u.scene == m.scene) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let m = &h.state().model;
+    assert!(generation(&h) > g_dem, "the DEM did not restart");
+    assert_eq!(m.companion_update().unwrap().scene, m.scene);
+    wait_for_restart(&mut h, 0);
+}

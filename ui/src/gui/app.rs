@@ -11,7 +11,9 @@ use super::plots;
 use super::silo_view::SiloView;
 use super::whatif::WhatIf;
 use crate::keymap::{self, Intent, KEYMAP, Key};
-use crate::tui::{App, RUNGS};
+use crate::model::labels::{level_label, rate_label, stiffness_label};
+use crate::model::pace::pace_label;
+use crate::model::{Model, RUNGS};
 use siloscope_solvers::scene::silo_edit::{self, SiloValue};
 
 /// The right-hand panel's tabs.
@@ -26,7 +28,7 @@ pub enum Tab {
 /// The window's state.
 pub struct GuiApp {
     /// Scene, analytic curves, rung, engine: the model both front ends edit the same way.
-    pub model: App,
+    pub model: Model,
     pub tab: Tab,
     pub silo: SiloView,
     pub whatif: WhatIf,
@@ -49,11 +51,11 @@ pub struct GuiApp {
 impl GuiApp {
     /// The window on `scene` and `rung`, its engine started.
     pub fn new(scene: Scene, rung: Rung) -> GuiApp {
-        GuiApp::with_model(App::new(scene, rung))
+        GuiApp::with_model(Model::new(scene, rung))
     }
 
     /// The window around an existing model (tests give one with a chosen solver factory).
-    pub fn with_model(model: App) -> GuiApp {
+    pub fn with_model(model: Model) -> GuiApp {
         let presets = preset_catalogue().iter().map(|(n, d)| (n.to_string(), d.clone())).collect();
         GuiApp {
             whatif: WhatIf::for_scene(&model.scene),
@@ -203,6 +205,14 @@ impl GuiApp {
                     self.model.set_rung(rung);
                 }
             }
+            let mut side_by_side = self.model.companion.is_some();
+            if ui
+                .toggle_value(&mut side_by_side, "fem | dem")
+                .on_hover_text("the continuum and the particles side by side on this scene (c)")
+                .changed()
+            {
+                self.model.toggle_compare();
+            }
             let mut res = self.model.scene.numerics.resolution;
             egui::ComboBox::from_label("resolution")
                 .selected_text(format!("{res:?}").to_lowercase())
@@ -325,66 +335,91 @@ impl GuiApp {
     }
 
     fn status(&mut self, ui: &mut egui::Ui) {
-        let update = self.model.current_update();
-        ui.horizontal_wrapped(|ui| {
-            ui.label(format!("{} · {}", self.model.scene.name, self.model.rung.name()));
-            match update {
-                Some(u) if u.starting => {
-                    ui.label("starting…");
+        let model = &self.model;
+        let companion = model.companion.as_ref().map(|c| (c.rung, model.companion_update(), &c.pace));
+        let rows = std::iter::once((model.rung, model.current_update(), &model.pace)).chain(companion);
+        for (i, (rung, update, pace)) in rows.enumerate() {
+            ui.horizontal_wrapped(|ui| {
+                if i == 0 {
+                    ui.label(format!("{} · {}", model.scene.name, rung.name()));
+                } else {
+                    ui.label(format!("beside it · {}", rung.name()));
                 }
-                Some(u) if u.rung == Rung::Analytic => {
-                    ui.label("closed form: the curves follow every change at once");
-                }
-                Some(u) => {
-                    let s = &u.snapshot;
-                    ui.label(format!(
-                        "{} · t = {:.2} s · {:.1} % out · {:.0} steps/s · Δt = {:.2e} s",
-                        s.stage.name(),
-                        s.time_s,
-                        100.0 * s.discharged_fraction,
-                        s.steps_per_s,
-                        s.time_step_s
-                    ));
-                    if let Some(r) = self.model.pace.ratio() {
-                        ui.label(format!("· {}", crate::tui::pace::pace_label(r)));
-                    }
-                    if let Some(label) = crate::tui::status::stiffness_label(s) {
-                        ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
-                    }
-                    if let Some(label) = crate::tui::status::level_label(u.rung, &self.model.scene, s, true) {
-                        ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
-                    }
-                    if let Some((label, imposed)) = crate::tui::status::rate_label(u.rung, &self.model.scene)
-                    {
-                        if imposed {
-                            ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
-                        } else {
-                            ui.label(format!("· {label}"));
-                        }
-                    }
-                    if let Some(load) = s.metrics.insert_load_n() {
-                        ui.label(format!("· insert load {load:.1} N"));
-                    }
-                    if u.paused {
-                        ui.label(RichText::new("paused").strong());
-                    }
-                    if let Some(e) = &u.error {
-                        ui.colored_label(ui.visuals().error_fg_color, e);
-                    }
-                }
-                None => {
-                    ui.label("waiting for the engine");
-                }
-            }
-        });
-        if let Some(u) = update
-            && !u.snapshot.warnings.is_empty()
-        {
-            egui::CollapsingHeader::new(format!("{} warnings", u.snapshot.warnings.len())).show(ui, |ui| {
-                for w in &u.snapshot.warnings {
+                run_status(ui, model, update, pace);
+            });
+        }
+        let warnings: Vec<String> = std::iter::once(model.current_update())
+            .chain(model.companion.as_ref().map(|_| model.companion_update()))
+            .flatten()
+            .flat_map(|u| {
+                let prefix =
+                    if model.companion.is_some() { format!("{}: ", u.rung.name()) } else { String::new() };
+                u.snapshot.warnings.iter().map(move |w| format!("{prefix}{w}"))
+            })
+            .collect();
+        if !warnings.is_empty() {
+            egui::CollapsingHeader::new(format!("{} warnings", warnings.len())).show(ui, |ui| {
+                for w in &warnings {
                     ui.label(w);
                 }
             });
+        }
+    }
+}
+
+/// One run's figures on the status bar: its stage, time, mass out, steps per second, time step,
+/// pace and the labels that say what it gives up.
+fn run_status(
+    ui: &mut egui::Ui,
+    model: &Model,
+    update: Option<&siloscope_solvers::engine::Update>,
+    pace: &crate::model::Pace,
+) {
+    match update {
+        Some(u) if u.starting => {
+            ui.label("starting…");
+        }
+        Some(u) if u.rung == Rung::Analytic => {
+            ui.label("closed form: the curves follow every change at once");
+        }
+        Some(u) => {
+            let s = &u.snapshot;
+            ui.label(format!(
+                "{} · t = {:.2} s · {:.1} % out · {:.0} steps/s · Δt = {:.2e} s",
+                s.stage.name(),
+                s.time_s,
+                100.0 * s.discharged_fraction,
+                s.steps_per_s,
+                s.time_step_s
+            ));
+            if let Some(r) = pace.ratio() {
+                ui.label(format!("· {}", pace_label(r)));
+            }
+            if let Some(label) = stiffness_label(s) {
+                ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
+            }
+            if let Some(label) = level_label(u.rung, &model.scene, s, true) {
+                ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
+            }
+            if let Some((label, imposed)) = rate_label(u.rung, &model.scene) {
+                if imposed {
+                    ui.colored_label(ui.visuals().warn_fg_color, format!("· {label}"));
+                } else {
+                    ui.label(format!("· {label}"));
+                }
+            }
+            if let Some(load) = s.metrics.insert_load_n() {
+                ui.label(format!("· insert load {load:.1} N"));
+            }
+            if u.paused {
+                ui.label(RichText::new("paused").strong());
+            }
+            if let Some(e) = &u.error {
+                ui.colored_label(ui.visuals().error_fg_color, e);
+            }
+        }
+        None => {
+            ui.label("waiting for the engine");
         }
     }
 }

@@ -1,5 +1,5 @@
 //! `MaterialImage`: the material of the silo view — the DEM's particles as discs, the FEM's
-//! cells as quads, coloured by speed — rasterised once per snapshot (and per change of the view)
+//! cells as quads, coloured by speed; one run mirrored about the axis, or two side by side — rasterised once per snapshot (and per change of the view)
 //! into one texture, which each frame draws as a single quad.
 //!
 //! A software renderer (Mesa's llvmpipe, the usual renderer of a classroom laptop without a GPU,
@@ -12,16 +12,49 @@ use siloscope_solvers::snapshot::{Material, Snapshot};
 use super::silo_view::Transform;
 use super::theme;
 
-/// What a rasterised image was made from: a new snapshot or another view makes a new one.
+/// A snapshot as an image's key knows it: its steps, its time's bits and its material's size.
+type RunKey = Option<(u64, u64, usize)>;
+
+/// What a rasterised image was made from: a new snapshot on either half or another view makes
+/// a new one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Key {
-    steps: u64,
-    time_bits: u64,
-    material_len: usize,
+    /// Per half shown (one when mirrored): the snapshot's steps, time bits and material size.
+    runs: [RunKey; 2],
+    split: bool,
     origin: [f32; 2],
     scale: f32,
     clip: [f32; 4],
     pixels_per_point: f32,
+}
+
+/// What the silo view's two halves show.
+#[derive(Debug, Clone, Copy)]
+pub enum Halves<'a> {
+    /// One run, mirrored about the axis (a mesh's left half dimmed under its tracers).
+    One(Option<&'a Snapshot>),
+    /// Two runs side by side, the left half's and the right half's, on one speed scale.
+    Two(Option<&'a Snapshot>, Option<&'a Snapshot>),
+}
+
+impl Halves<'_> {
+    fn key_of(s: Option<&Snapshot>) -> RunKey {
+        s.map(|s| {
+            let len = match &s.material {
+                Material::Particles(d) => d.len(),
+                Material::Mesh { quads, .. } => quads.len(),
+                _ => 0,
+            };
+            (s.steps, s.time_s.to_bits(), len)
+        })
+    }
+
+    fn runs(&self) -> ([RunKey; 2], bool) {
+        match self {
+            Halves::One(s) => ([Halves::key_of(*s), None], false),
+            Halves::Two(l, r) => ([Halves::key_of(*l), Halves::key_of(*r)], true),
+        }
+    }
 }
 
 /// The texture of the last material drawn, and the key it was made for.
@@ -47,21 +80,18 @@ impl std::fmt::Debug for MaterialImage {
 }
 
 impl MaterialImage {
-    /// Draws `snapshot`'s material with `painter` at `t`, rasterising it again only when the
+    /// Draws the halves' material with `painter` at `t`, rasterising it again only when a
     /// snapshot or the view changed; returns the top of its speed scale, m/s (0 without material).
-    pub fn paint(&mut self, painter: &egui::Painter, t: &Transform, snapshot: Option<&Snapshot>) -> f64 {
-        let Some(s) = snapshot else { return 0.0 };
+    pub fn paint(&mut self, painter: &egui::Painter, t: &Transform, halves: Halves) -> f64 {
+        if matches!(halves, Halves::One(None) | Halves::Two(None, None)) {
+            return 0.0;
+        }
         let clip = painter.clip_rect();
         let ppp = painter.ctx().pixels_per_point();
-        let material_len = match &s.material {
-            Material::Particles(d) => d.len(),
-            Material::Mesh { quads, .. } => quads.len(),
-            _ => 0,
-        };
+        let (runs, split) = halves.runs();
         let key = Key {
-            steps: s.steps,
-            time_bits: s.time_s.to_bits(),
-            material_len,
+            runs,
+            split,
             origin: [t.origin.x, t.origin.y],
             scale: t.scale,
             clip: [clip.min.x, clip.min.y, clip.max.x, clip.max.y],
@@ -70,7 +100,7 @@ impl MaterialImage {
         if self.key != Some(key) {
             self.key = Some(key);
             self.rasterised += 1;
-            match rasterise(&s.material, t, clip, ppp) {
+            match rasterise(halves, t, clip, ppp) {
                 Some((image, rect, v_max)) => {
                     match &mut self.texture {
                         Some(tex) => tex.set(image, TextureOptions::NEAREST),
@@ -105,39 +135,72 @@ enum Piece {
     Quad { corners: [[f32; 2]; 4], colour: Color32 },
 }
 
-/// The material as an image over the part of `clip` it covers: the image, its place on screen in
-/// points, and the top of the speed scale, m/s; `None` when there is nothing to draw.
-fn rasterise(material: &Material, t: &Transform, clip: Rect, ppp: f32) -> Option<(ColorImage, Rect, f64)> {
-    let mut pieces = Vec::new();
-    let v_max = match material {
+/// The top of the speed scale of a material, m/s (0 without one).
+fn speed_max(material: &Material) -> f64 {
+    let max = |v: &mut dyn Iterator<Item = f64>| v.filter(|v| v.is_finite()).fold(0.0, f64::max);
+    match material {
+        Material::Particles(dots) => max(&mut dots.iter().map(|d| d.speed_m_s)),
+        Material::Mesh { speed_m_s, .. } => max(&mut speed_m_s.iter().copied()),
+        _ => 0.0,
+    }
+}
+
+/// The pieces of `material` on the given sides of the axis (−1 left, +1 right), each with the
+/// factor its colours are multiplied by (1: as they are), coloured by speed against `v_max`.
+fn pieces_of(material: &Material, v_max: f64, sides: &[(f64, f32)], t: &Transform, pieces: &mut Vec<Piece>) {
+    match material {
         Material::Particles(dots) => {
-            let v_max = dots.iter().map(|d| d.speed_m_s).filter(|v| v.is_finite()).fold(0.0, f64::max);
             for d in dots {
                 let colour = theme::speed(d.speed_m_s, v_max);
                 let radius = (d.radius_m as f32 * t.scale).max(0.8);
-                for side in [1.0, -1.0] {
+                for &(side, dim) in sides {
                     let p = t.to_screen(side * d.r_m, d.z_m);
-                    pieces.push(Piece::Disc { centre: [p.x, p.y], radius, colour });
+                    pieces.push(Piece::Disc {
+                        centre: [p.x, p.y],
+                        radius,
+                        colour: colour.gamma_multiply(dim),
+                    });
                 }
             }
-            v_max
         }
         Material::Mesh { nodes, quads, speed_m_s } => {
-            let v_max = speed_m_s.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
             for (q, v) in quads.iter().zip(speed_m_s) {
                 let c = theme::speed(*v, v_max);
-                // the right half: the mesh as it is; the left half, dimmed, carries the tracers
-                for (side, colour) in [(1.0, c), (-1.0, c.gamma_multiply(0.45))] {
+                for &(side, dim) in sides {
                     let corners = q.map(|n| {
                         let p = t.to_screen(side * nodes[n as usize][0], nodes[n as usize][1]);
                         [p.x, p.y]
                     });
-                    pieces.push(Piece::Quad { corners, colour });
+                    pieces.push(Piece::Quad { corners, colour: c.gamma_multiply(dim) });
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The material as an image over the part of `clip` it covers: the image, its place on screen in
+/// points, and the top of the speed scale, m/s; `None` when there is nothing to draw.
+fn rasterise(halves: Halves, t: &Transform, clip: Rect, ppp: f32) -> Option<(ColorImage, Rect, f64)> {
+    let mut pieces = Vec::new();
+    let v_max = match halves {
+        Halves::One(Some(s)) => {
+            let v_max = speed_max(&s.material);
+            // a mesh's left half, dimmed, carries the tracers
+            let left = if matches!(s.material, Material::Mesh { .. }) { 0.45 } else { 1.0 };
+            pieces_of(&s.material, v_max, &[(1.0, 1.0), (-1.0, left)], t, &mut pieces);
+            v_max
+        }
+        Halves::Two(l, r) => {
+            let v_max = [l, r].iter().flatten().map(|s| speed_max(&s.material)).fold(0.0, f64::max);
+            for (s, side) in [(l, -1.0), (r, 1.0)] {
+                if let Some(s) = s {
+                    pieces_of(&s.material, v_max, &[(side, 1.0)], t, &mut pieces);
                 }
             }
             v_max
         }
-        _ => return None,
+        Halves::One(None) => return None,
     };
     let bounds = pieces.iter().fold(Rect::NOTHING, |r, p| match p {
         Piece::Disc { centre, radius, .. } => {

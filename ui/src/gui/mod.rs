@@ -3,8 +3,8 @@
 //!
 //! - [`GuiApp`] holds the window's state; its [`GuiApp::ui`] draws one frame into any `egui::Ui`
 //!   (the eframe window, or egui_kittest's harness in the tests) and takes the input;
-//! - the scene editing and the engine are the terminal UI's ([`crate::tui::App`]): the window adds
-//!   panels, not a second copy of the model;
+//! - the scene editing and the engines are the model both front ends share
+//!   ([`crate::model::Model`]): the window adds panels, not a second copy of the model;
 //! - [`run_window`] opens it with eframe (glow by default, or wgpu: [`Renderer`]).
 
 mod app;
@@ -15,7 +15,7 @@ mod theme;
 mod whatif;
 
 pub use app::{GuiApp, Tab, key_of};
-pub use plots::pressure_curves;
+pub use plots::{mass_out_curves, pressure_curves};
 pub use silo_view::{SiloView, Transform};
 pub use whatif::{PANELS, WhatIf};
 
@@ -31,6 +31,8 @@ pub struct WindowOptions {
     pub reference: Option<siloscope_solvers::engine::RunCurves>,
     /// The folder they were read from (the "reload reference" button reads it again).
     pub reference_dir: Option<std::path::PathBuf>,
+    /// A second rung run beside `rung` on the same scene (`--compare`).
+    pub compare: Option<Rung>,
     /// How the window draws.
     pub renderer: Renderer,
 }
@@ -65,6 +67,7 @@ pub fn run_window(opts: &WindowOptions) -> Result<(), WindowError> {
     let rung = opts.rung;
     let reference = opts.reference.clone();
     let reference_dir = opts.reference_dir.clone();
+    let compare = opts.compare;
     let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
@@ -87,6 +90,7 @@ pub fn run_window(opts: &WindowOptions) -> Result<(), WindowError> {
             app.model.wake_on_update(move || ctx.request_repaint_after(std::time::Duration::from_millis(1)));
             app.model.reference = reference;
             app.model.reference_dir = reference_dir;
+            app.model.compare_with(compare);
             Ok(Box::new(Window(app, FrameStats::default())) as Box<dyn eframe::App>)
         }),
     )

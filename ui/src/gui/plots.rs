@@ -3,10 +3,11 @@
 //! read-out is in kPa (or kg) and m (or s).
 
 use egui_plot::{HoverPosition, Legend, Line, Plot, PlotPoints};
-use siloscope_solvers::snapshot::WallProfile;
+use siloscope_solvers::engine::Update;
+use siloscope_solvers::snapshot::{Rung, Stage, WallProfile};
 
 use super::theme;
-use crate::tui::App;
+use crate::model::Model;
 
 /// A profile as plot points (p kPa, z m), normal or shear.
 fn profile_points(p: &WallProfile, shear: bool) -> Vec<[f64; 2]> {
@@ -23,7 +24,7 @@ fn curve(c: &[(f64, f64)]) -> Vec<[f64; 2]> {
 
 /// The pressure curves drawn, by legend name, as (p kPa, z m): the analytic ones always, the
 /// simulation's when the engine has them. Tests read the same list the plot draws.
-pub fn pressure_curves(model: &App) -> Vec<(&'static str, egui::Color32, Vec<[f64; 2]>)> {
+pub fn pressure_curves(model: &Model) -> Vec<(&'static str, egui::Color32, Vec<[f64; 2]>)> {
     let c = &model.curves;
     let mut v = vec![
         ("Janssen", theme::JANSSEN, curve(&c.janssen)),
@@ -31,16 +32,43 @@ pub fn pressure_curves(model: &App) -> Vec<(&'static str, egui::Color32, Vec<[f6
         ("EN 1991-4 discharge", theme::EN_DISCHARGE, curve(&c.en_discharge)),
         ("kinematic (insert-aware)", theme::KINEMATIC, curve(&c.kinematic)),
     ];
-    if let Some(u) = model.current_update().filter(|u| u.rung != siloscope_solvers::snapshot::Rung::Analytic)
-    {
-        let s = &u.snapshot;
-        if let Some(f) = &s.wall_filling {
-            v.push(("simulated filling", theme::SIM_FILL, profile_points(f, false)));
+    match model.sides() {
+        // side by side: each run's filling and discharge average once it discharges, its profile
+        // now before, named by its rung
+        Some(sides) => {
+            for (rung, u) in sides {
+                let Some(s) = u.map(|u| &u.snapshot) else { continue };
+                let (names, colour, fill_colour) = match rung {
+                    Rung::Dem => {
+                        (["DEM now", "DEM filling", "DEM discharge (average)"], theme::DEM, theme::DEM_FILL)
+                    }
+                    _ => (["FEM now", "FEM filling", "FEM discharge (average)"], theme::FEM, theme::FEM_FILL),
+                };
+                let discharging = matches!(s.stage, Stage::Discharge | Stage::Done);
+                match (&s.wall_filling, &s.wall_discharge_avg) {
+                    (Some(f), avg) if discharging => {
+                        v.push((names[1], fill_colour, profile_points(f, false)));
+                        match avg {
+                            Some(a) => v.push((names[2], colour, profile_points(a, false))),
+                            None => v.push((names[0], colour, profile_points(&s.wall_now, false))),
+                        }
+                    }
+                    _ => v.push((names[0], colour, profile_points(&s.wall_now, false))),
+                }
+            }
         }
-        if let Some(a) = &s.wall_discharge_avg {
-            v.push(("simulated discharge (average)", theme::SIM_AVG, profile_points(a, false)));
+        None => {
+            if let Some(u) = model.current_update().filter(|u| u.rung != Rung::Analytic) {
+                let s = &u.snapshot;
+                if let Some(f) = &s.wall_filling {
+                    v.push(("simulated filling", theme::SIM_FILL, profile_points(f, false)));
+                }
+                if let Some(a) = &s.wall_discharge_avg {
+                    v.push(("simulated discharge (average)", theme::SIM_AVG, profile_points(a, false)));
+                }
+                v.push(("simulated now", theme::SIM_NOW, profile_points(&s.wall_now, false)));
+            }
         }
-        v.push(("simulated now", theme::SIM_NOW, profile_points(&s.wall_now, false)));
     }
     if let Some(r) = &model.reference {
         let liggghts = r.solver == "liggghts";
@@ -55,8 +83,29 @@ pub fn pressure_curves(model: &App) -> Vec<(&'static str, egui::Color32, Vec<[f6
     v
 }
 
+/// The mass-out curves drawn, by legend name, as (t s, m kg): the run shown, or side by side
+/// both runs, each once it has discharged anything. Tests read the same list the plot draws.
+pub fn mass_out_curves(model: &Model) -> Vec<(&'static str, egui::Color32, Vec<[f64; 2]>)> {
+    let series =
+        |u: &Update| -> Vec<[f64; 2]> { u.snapshot.discharge_series.iter().map(|&(t, m)| [t, m]).collect() };
+    let runs: Vec<(&'static str, egui::Color32, Option<&Update>)> = match model.sides() {
+        Some(sides) => sides
+            .into_iter()
+            .map(|(r, u)| match r {
+                Rung::Dem => ("DEM", theme::DEM, u),
+                _ => ("FEM", theme::FEM, u),
+            })
+            .collect(),
+        None => vec![("simulated", theme::SIM_NOW, model.current_update())],
+    };
+    runs.into_iter()
+        .filter_map(|(n, c, u)| u.filter(|u| u.rung != Rung::Analytic).map(|u| (n, c, series(u))))
+        .filter(|c| !c.2.is_empty())
+        .collect()
+}
+
 /// The live tab: pressure, shear and mass-out plots stacked.
-pub fn live(ui: &mut egui::Ui, model: &App) {
+pub fn live(ui: &mut egui::Ui, model: &Model) {
     let h = ui.available_height();
     let hover = |x: &'static str, y: &'static str| {
         move |h: &HoverPosition<'_>| {
@@ -114,18 +163,20 @@ pub fn live(ui: &mut egui::Ui, model: &App) {
         .y_axis_label("m [kg]")
         .label_formatter(hover("s", "kg"))
         .show(ui, |plot| {
-            let series: Vec<[f64; 2]> = update
-                .filter(|u| u.rung != siloscope_solvers::snapshot::Rung::Analytic)
-                .map(|u| u.snapshot.discharge_series.iter().map(|&(t, m)| [t, m]).collect())
-                .unwrap_or_default();
-            let t_end = series.last().map_or(model.curves.t_empty_s.min(60.0), |p| p[0].max(1e-3));
+            let curves = mass_out_curves(model);
+            let t_end = curves
+                .iter()
+                .filter_map(|c| c.2.last())
+                .map(|p| p[0].max(1e-3))
+                .reduce(f64::max)
+                .unwrap_or(model.curves.t_empty_s.min(60.0));
             let b = model.curves.beverloo_kg_s;
             plot.line(
                 Line::new("Beverloo", PlotPoints::from(vec![[0.0, 0.0], [t_end, b * t_end]]))
                     .color(theme::BEVERLOO),
             );
-            if !series.is_empty() {
-                plot.line(Line::new("simulated", PlotPoints::from(series)).color(theme::SIM_NOW).width(2.0));
+            for (name, colour, series) in curves {
+                plot.line(Line::new(name, PlotPoints::from(series)).color(colour).width(2.0));
             }
             if let Some(r) = &model.reference {
                 let pts: Vec<[f64; 2]> = r.mass_out.iter().map(|&(t, m)| [t, m]).collect();

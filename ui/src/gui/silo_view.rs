@@ -1,14 +1,16 @@
 //! `SiloView`: the silo's cross-section to scale — walls, hopper, outlet, the insert (drag it up and
 //! down; its rim handle sets the diameter), the material coloured by speed with a colour bar, FEM
 //! tracer layers on the left half, the flow channel and the stagnant zone beside it (shaded), the
-//! named levels. Wheel: zoom; right drag: pan; double click: reset.
+//! named levels. Side by side (`--compare`), the lower rung's run on the left of the axis and the
+//! higher's on the right (the FEM left, the DEM right), each with its own flow channel. Wheel: zoom; right drag: pan; double click: reset.
 
 use egui::{Align2, Color32, FontId, Mesh, Pos2, Rect, Sense, Shape, Stroke, Vec2, pos2, vec2};
 use siloscope_solvers::scene::Geometry;
+use siloscope_solvers::snapshot::Snapshot;
 
-use super::material_image::MaterialImage;
+use super::material_image::{Halves, MaterialImage};
 use super::theme;
-use crate::tui::App;
+use crate::model::Model;
 
 /// What the pointer is dragging in the silo view.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,7 +80,7 @@ pub fn fit(g: &Geometry, rect: Rect, zoom: f32, pan: Vec2) -> Transform {
 
 impl SiloView {
     /// Draws the view into the rest of `ui` and applies drags to `model`'s insert.
-    pub fn ui(&mut self, ui: &mut egui::Ui, model: &mut App) {
+    pub fn ui(&mut self, ui: &mut egui::Ui, model: &mut Model) {
         let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
         let rect = response.rect;
         let g = model.scene.geometry.clone();
@@ -98,25 +100,53 @@ impl SiloView {
         self.last = Some(t);
         self.drag_insert(&response, &t, model);
         // from here on the model is only read: the snapshot is borrowed, not copied each frame
-        let model: &App = model;
+        let model: &Model = model;
         let g = &model.scene.geometry;
         let snapshot = model.current_update().map(|u| &u.snapshot);
-        let v_max = self.material.paint(&painter, &t, snapshot);
-        if let Some(s) = snapshot {
+        let sides = model.sides();
+        let snap_of = |i: usize| sides.and_then(|s| s[i].1).map(|u| &u.snapshot);
+        let halves = match sides {
+            Some(_) => Halves::Two(snap_of(0), snap_of(1)),
+            None => Halves::One(snapshot),
+        };
+        let v_max = self.material.paint(&painter, &t, halves);
+        if let (Some(s), None) = (snapshot, sides) {
             for d in &s.tracers {
                 let c = if d.band % 2 == 0 { theme::TRACER_LIGHT } else { theme::TRACER_DARK };
                 painter.circle_filled(t.to_screen(-d.r_m, d.z_m), 1.6, c);
             }
         }
         draw_walls(&painter, &t, g);
-        let channel = match snapshot {
-            Some(s) if !s.flow_channel.is_empty() => &s.flow_channel,
-            _ => &model.curves.flow_channel,
+        // each half its run's flow channel (the analytic one until the run has its own)
+        let analytic = &model.curves.flow_channel;
+        fn channel_of<'a>(s: Option<&'a Snapshot>, analytic: &'a Vec<[f64; 2]>) -> &'a Vec<[f64; 2]> {
+            match s {
+                Some(s) if !s.flow_channel.is_empty() => &s.flow_channel,
+                _ => analytic,
+            }
+        }
+        let channels = match sides {
+            Some(_) => [channel_of(snap_of(0), analytic), channel_of(snap_of(1), analytic)],
+            None => [channel_of(snapshot, analytic), channel_of(snapshot, analytic)],
         };
-        stagnant_zone(&painter, &t, g, channel);
-        for side in [-1.0, 1.0] {
+        for (channel, side) in channels.iter().zip([-1.0, 1.0]) {
+            stagnant_zone(&painter, &t, g, channel, side);
             let pts: Vec<Pos2> = channel.iter().map(|p| t.to_screen(side * p[0], p[1])).collect();
             painter.add(Shape::line(pts, Stroke::new(2.0, theme::FLOW_CHANNEL)));
+        }
+        if let Some([(l, _), (r, _)]) = sides {
+            let top = t.to_screen(0.0, g.top_z());
+            let font = FontId::proportional(14.0);
+            let c = ui.visuals().strong_text_color();
+            painter.text(
+                top + vec2(-12.0, -6.0),
+                Align2::RIGHT_BOTTOM,
+                l.name().to_uppercase(),
+                font.clone(),
+                c,
+            );
+            painter.text(top + vec2(12.0, -6.0), Align2::LEFT_BOTTOM, r.name().to_uppercase(), font, c);
+            painter.line_segment([top, t.to_screen(0.0, 0.0)], Stroke::new(1.0, theme::WALL));
         }
         draw_insert(&painter, &t, g, self.drag != Drag::None);
         for l in &model.scene.levels {
@@ -146,7 +176,7 @@ impl SiloView {
         }
     }
 
-    fn drag_insert(&mut self, response: &egui::Response, t: &Transform, model: &mut App) {
+    fn drag_insert(&mut self, response: &egui::Response, t: &Transform, model: &mut Model) {
         let Some(ins) = model.scene.geometry.insert.clone() else {
             self.drag = Drag::None;
             return;
@@ -187,8 +217,9 @@ impl SiloView {
     }
 }
 
-/// Shades the stagnant solid: between the flow channel's boundary and the wall, up to the surface.
-fn stagnant_zone(painter: &egui::Painter, t: &Transform, g: &Geometry, channel: &[[f64; 2]]) {
+/// Shades the stagnant solid on one side of the axis (`side` −1 left, +1 right): between the
+/// flow channel's boundary and the wall, up to the surface.
+fn stagnant_zone(painter: &egui::Painter, t: &Transform, g: &Geometry, channel: &[[f64; 2]], side: f64) {
     let mut mesh = Mesh::default();
     let top = g.surface_z();
     for w in channel.windows(2) {
@@ -200,14 +231,12 @@ fn stagnant_zone(painter: &egui::Painter, t: &Transform, g: &Geometry, channel: 
         if a[0] >= wa - 1e-9 && b[0] >= wb - 1e-9 {
             continue;
         }
-        for side in [-1.0, 1.0] {
-            let base = mesh.vertices.len() as u32;
-            for (r, z) in [(a[0], a[1]), (wa, a[1]), (wb, b[1]), (b[0], b[1])] {
-                mesh.colored_vertex(t.to_screen(side * r, z), theme::STAGNANT);
-            }
-            mesh.add_triangle(base, base + 1, base + 2);
-            mesh.add_triangle(base, base + 2, base + 3);
+        let base = mesh.vertices.len() as u32;
+        for (r, z) in [(a[0], a[1]), (wa, a[1]), (wb, b[1]), (b[0], b[1])] {
+            mesh.colored_vertex(t.to_screen(side * r, z), theme::STAGNANT);
         }
+        mesh.add_triangle(base, base + 1, base + 2);
+        mesh.add_triangle(base, base + 2, base + 3);
     }
     painter.add(Shape::mesh(mesh));
 }

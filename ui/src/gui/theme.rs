@@ -10,6 +10,14 @@ pub const KINEMATIC: Color32 = Color32::from_rgb(200, 80, 200);
 pub const SIM_NOW: Color32 = Color32::from_rgb(230, 180, 0);
 pub const SIM_AVG: Color32 = Color32::from_rgb(40, 160, 60);
 pub const SIM_FILL: Color32 = Color32::from_rgb(140, 140, 140);
+/// Side by side (`--compare`): the FEM's pressure now or its discharge average, and its mass out.
+pub const FEM: Color32 = Color32::from_rgb(90, 200, 110);
+/// Side by side: the FEM's pressure at the end of storage.
+pub const FEM_FILL: Color32 = Color32::from_rgb(50, 120, 60);
+/// Side by side: the DEM's pressure now or its discharge average, and its mass out.
+pub const DEM: Color32 = Color32::from_rgb(240, 170, 30);
+/// Side by side: the DEM's pressure at the end of storage.
+pub const DEM_FILL: Color32 = Color32::from_rgb(150, 105, 20);
 pub const BEVERLOO: Color32 = EN_FILL;
 /// Another run's curves drawn beside the live one (`--reference`, e.g. a LIGGGHTS run).
 pub const REFERENCE: Color32 = Color32::from_rgb(240, 110, 90);

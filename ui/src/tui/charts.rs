@@ -7,14 +7,18 @@ use ratatui::style::{Color, Style};
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType};
+use siloscope_solvers::engine::Update;
 use siloscope_solvers::snapshot::{Rung, Stage, WallProfile};
 
-use super::app::App;
+use crate::model::Model;
 
 use super::theme::{
-    BEVERLOO, EN_DISCHARGE, EN_FILL, JANSSEN, KINEMATIC, REFERENCE, REFERENCE_FILL, SIM_AVG, SIM_FILL,
-    SIM_NOW,
+    BEVERLOO, DEM, DEM_FILL, EN_DISCHARGE, EN_FILL, FEM, FEM_FILL, JANSSEN, KINEMATIC, REFERENCE,
+    REFERENCE_FILL, SIM_AVG, SIM_FILL, SIM_NOW,
 };
+
+/// A run's mass-out curve: its legend name, its (t s, m kg) points, its colour.
+type MassOut = (&'static str, Vec<(f64, f64)>, Color);
 
 /// A named, coloured curve of (x, y) points.
 type Curve<'a> = (&'static str, &'a [(f64, f64)], Color);
@@ -47,49 +51,94 @@ fn legend(items: &[(&'static str, Color)]) -> Line<'static> {
     Line::from(spans)
 }
 
-/// Wall normal pressure (kPa) against height (m).
-pub fn draw_pressure(frame: &mut Frame, area: Rect, app: &App) {
-    let c = &app.curves;
-    let sim = app.current_update().filter(|u| u.rung != Rung::Analytic).map(|u| &u.snapshot);
-    let now = sim.map(|s| profile_kpa(&s.wall_now)).unwrap_or_default();
-    let avg = sim.and_then(|s| s.wall_discharge_avg.as_ref()).map(profile_kpa).unwrap_or_default();
-    let discharging = sim.is_some_and(|s| matches!(s.stage, Stage::Discharge | Stage::Done));
-    let kept = sim
-        .filter(|_| discharging)
-        .and_then(|s| s.wall_filling.as_ref())
-        .map(profile_kpa)
-        .unwrap_or_default();
-    let p_max = [&now, &avg, &kept]
-        .iter()
+/// A run's wall pressure curves, kPa against m: now, its discharge average and, once it
+/// discharges, its profile at the end of storage.
+struct SimCurves {
+    now: Vec<(f64, f64)>,
+    avg: Vec<(f64, f64)>,
+    kept: Vec<(f64, f64)>,
+    discharging: bool,
+}
+
+impl SimCurves {
+    fn of(u: Option<&Update>) -> SimCurves {
+        let sim = u.filter(|u| u.rung != Rung::Analytic).map(|u| &u.snapshot);
+        let discharging = sim.is_some_and(|s| matches!(s.stage, Stage::Discharge | Stage::Done));
+        SimCurves {
+            now: sim.map(|s| profile_kpa(&s.wall_now)).unwrap_or_default(),
+            avg: sim.and_then(|s| s.wall_discharge_avg.as_ref()).map(profile_kpa).unwrap_or_default(),
+            kept: sim
+                .filter(|_| discharging)
+                .and_then(|s| s.wall_filling.as_ref())
+                .map(profile_kpa)
+                .unwrap_or_default(),
+            discharging,
+        }
+    }
+}
+
+/// A rung's legend names and colours side by side: (now, average, filling).
+fn side_names(rung: Rung) -> ([&'static str; 3], Color, Color) {
+    match rung {
+        Rung::Dem => (["dem now", "dem avg", "dem fill"], DEM, DEM_FILL),
+        _ => (["fem now", "fem avg", "fem fill"], FEM, FEM_FILL),
+    }
+}
+
+/// Wall normal pressure (kPa) against height (m): the theory, the run shown and, side by side,
+/// the other rung's run; each run's filling profile and discharge average once it discharges,
+/// its profile now before.
+pub fn draw_pressure(frame: &mut Frame, area: Rect, model: &Model) {
+    let c = &model.curves;
+    let main = SimCurves::of(model.current_update());
+    let sides: Vec<(Rung, SimCurves)> = match model.sides() {
+        Some(sides) => sides.into_iter().map(|(r, u)| (r, SimCurves::of(u))).collect(),
+        None => Vec::new(),
+    };
+    let p_max = std::iter::once(&main)
+        .chain(sides.iter().map(|(_, s)| s))
+        .flat_map(|s| [&s.now, &s.avg, &s.kept])
         .flat_map(|v| v.iter().map(|p| p.0))
         .filter(|p| p.is_finite())
         .fold(c.p_max_kpa, f64::max)
         .max(1e-3)
         * 1.05;
-    let z_max = app.scene.geometry.top_z();
-    let (ref_fill, ref_avg) = app
+    let z_max = model.scene.geometry.top_z();
+    let (ref_fill, ref_avg) = model
         .reference
         .as_ref()
         .map(|r| (profile_kpa(&r.filling), profile_kpa(&r.discharge)))
         .unwrap_or_default();
-    let liggghts = app.reference.as_ref().is_some_and(|r| r.solver == "liggghts");
+    let liggghts = model.reference.as_ref().is_some_and(|r| r.solver == "liggghts");
     let ref_names = if liggghts { ("LIGGGHTS fill", "LIGGGHTS avg") } else { ("ref fill", "ref avg") };
     let p_max = [&ref_fill, &ref_avg]
         .iter()
         .flat_map(|v| v.iter().map(|p| p.0))
         .filter(|p| p.is_finite())
         .fold(p_max, f64::max);
-    let all: [Curve; 9] = [
+    let mut all: Vec<Curve> = vec![
         ("Janssen", &c.janssen, JANSSEN),
         ("EN fill", &c.en_fill, EN_FILL),
         ("EN disch", &c.en_discharge, EN_DISCHARGE),
         ("kinematic", &c.kinematic, KINEMATIC),
-        ("sim fill", &kept, SIM_FILL),
-        ("sim avg", &avg, SIM_AVG),
-        ("sim now", &now, SIM_NOW),
-        (ref_names.0, &ref_fill, REFERENCE_FILL),
-        (ref_names.1, &ref_avg, REFERENCE),
     ];
+    if sides.is_empty() {
+        all.extend([
+            ("sim fill", &main.kept[..], SIM_FILL),
+            ("sim avg", &main.avg[..], SIM_AVG),
+            ("sim now", &main.now[..], SIM_NOW),
+        ]);
+    }
+    for (rung, s) in &sides {
+        let ([now, avg, fill], colour, fill_colour) = side_names(*rung);
+        if s.discharging {
+            all.push((fill, &s.kept[..], fill_colour));
+            all.push(if s.avg.is_empty() { (now, &s.now[..], colour) } else { (avg, &s.avg[..], colour) });
+        } else {
+            all.push((now, &s.now[..], colour));
+        }
+    }
+    all.extend([(ref_names.0, &ref_fill[..], REFERENCE_FILL), (ref_names.1, &ref_avg[..], REFERENCE)]);
     let datasets: Vec<Dataset> = all
         .iter()
         .filter(|(_, d, _)| !d.is_empty())
@@ -126,17 +175,29 @@ pub fn draw_pressure(frame: &mut Frame, area: Rect, app: &App) {
     frame.render_widget(chart, area);
 }
 
-/// Mass discharged (kg) against time (s), with the Beverloo line.
-pub fn draw_discharge(frame: &mut Frame, area: Rect, app: &App) {
-    let c = &app.curves;
-    let series: Vec<(f64, f64)> = app
-        .current_update()
-        .filter(|u| u.rung != Rung::Analytic)
-        .map(|u| u.snapshot.discharge_series.clone())
-        .unwrap_or_default();
-    let reference = app.reference.as_ref().map(|r| r.mass_out.clone()).unwrap_or_default();
-    let t_max = series.last().map_or(0.0, |p| p.0).max(c.t_empty_s).max(1e-3);
-    let m_max = series.iter().map(|p| p.1).fold(c.mass_total_kg, f64::max).max(1e-6) * 1.05;
+/// Mass discharged (kg) against time (s), with the Beverloo line: the run shown or, side by side,
+/// both runs.
+pub fn draw_discharge(frame: &mut Frame, area: Rect, model: &Model) {
+    let c = &model.curves;
+    let series_of = |u: Option<&Update>| -> Vec<(f64, f64)> {
+        u.filter(|u| u.rung != Rung::Analytic)
+            .map(|u| u.snapshot.discharge_series.clone())
+            .unwrap_or_default()
+    };
+    let runs: Vec<MassOut> = match model.sides() {
+        Some(sides) => sides
+            .into_iter()
+            .map(|(r, u)| {
+                let (names, colour, _) = side_names(r);
+                (names[0].split(' ').next().unwrap_or("sim"), series_of(u), colour)
+            })
+            .collect(),
+        None => vec![("sim", series_of(model.current_update()), SIM_NOW)],
+    };
+    let reference = model.reference.as_ref().map(|r| r.mass_out.clone()).unwrap_or_default();
+    let t_max = runs.iter().filter_map(|r| r.1.last()).map(|p| p.0).fold(c.t_empty_s, f64::max).max(1e-3);
+    let m_max =
+        runs.iter().flat_map(|r| r.1.iter().map(|p| p.1)).fold(c.mass_total_kg, f64::max).max(1e-6) * 1.05;
     let beverloo = [(0.0, 0.0), (c.t_empty_s, c.mass_total_kg)];
     let mut datasets = vec![
         Dataset::default()
@@ -147,18 +208,18 @@ pub fn draw_discharge(frame: &mut Frame, area: Rect, app: &App) {
             .data(&beverloo),
     ];
     let mut shown = vec![("Beverloo", BEVERLOO)];
-    if !series.is_empty() {
+    for (name, series, colour) in runs.iter().filter(|r| !r.1.is_empty()) {
         datasets.push(
             Dataset::default()
-                .name("sim")
+                .name(*name)
                 .marker(Marker::Braille)
                 .graph_type(GraphType::Line)
-                .style(Style::new().fg(SIM_NOW))
-                .data(&series),
+                .style(Style::new().fg(*colour))
+                .data(series),
         );
-        shown.push(("sim", SIM_NOW));
+        shown.push((*name, *colour));
     }
-    if let Some(r) = app.reference.as_ref().filter(|_| !reference.is_empty()) {
+    if let Some(r) = model.reference.as_ref().filter(|_| !reference.is_empty()) {
         let name = if r.solver == "liggghts" { "LIGGGHTS" } else { "ref" };
         datasets.push(
             Dataset::default()

@@ -23,14 +23,14 @@ pub fn draw(frame: &mut Frame, app: &App) {
         return draw_too_small(frame, area);
     }
     let areas = Areas::of(area);
-    draw_silo(frame, areas.silo, app);
-    draw_pressure(frame, areas.pressure, app);
-    draw_discharge(frame, areas.discharge, app);
+    draw_silo(frame, areas.silo, &app.model);
+    draw_pressure(frame, areas.pressure, &app.model);
+    draw_discharge(frame, areas.discharge, &app.model);
     if app.whatif.shown {
-        draw_whatif(frame, areas.pressure.union(areas.discharge), app);
+        draw_whatif(frame, areas.pressure.union(areas.discharge), &app.whatif, &app.model);
     }
-    draw_controls(frame, &areas, app);
-    draw_status(frame, areas.status, app);
+    draw_controls(frame, &areas, &app.model);
+    draw_status(frame, areas.status, &app.model);
     match app.overlay {
         Overlay::None => {}
         Overlay::Help => draw_help(frame, area),
@@ -69,12 +69,16 @@ fn draw_help(frame: &mut Frame, area: Rect) {
             ])
         })
         .collect();
-    lines.push(Line::from(""));
-    lines.push(Line::from(" Pressures in kPa, heights in m above the outlet plane.".dark_gray()));
-    lines.push(Line::from(
-        " Curves: Janssen, EN 1991-4 filling / discharge, kinematic (insert-aware);".dark_gray(),
-    ));
-    lines.push(Line::from(" sim now / avg / fill: the running FEM or DEM.".dark_gray()));
+    // the legend's notes, where the terminal has the rows for them after every key
+    let notes = [
+        "",
+        " Pressures in kPa, heights in m above the outlet plane.",
+        " Curves: Janssen, EN 1991-4 filling / discharge, kinematic (insert-aware);",
+        " sim now / avg / fill: the running FEM or DEM (fem / dem side by side).",
+    ];
+    if area.height as usize >= lines.len() + notes.len() + 2 {
+        lines.extend(notes.iter().map(|n| Line::from(n.dark_gray())));
+    }
     let h = lines.len() as u16 + 2;
     let rect = centered(area, 76, h);
     frame.render_widget(Clear, rect);

@@ -25,6 +25,8 @@ pub struct HeadlessOptions {
     pub frame_period: Duration,
     /// Another run's curves to draw beside the live one.
     pub reference: Option<siloscope_solvers::engine::RunCurves>,
+    /// A second rung run beside `rung` on the same scene (`--compare`).
+    pub compare: Option<Rung>,
 }
 
 /// Timings of a headless run.
@@ -74,9 +76,10 @@ pub fn run_headless(opts: &HeadlessOptions, out: &mut dyn Write) -> Result<Headl
     let t0 = Instant::now();
     let scene = resolve_preset(&opts.preset)?;
     let mut app = App::new(scene, opts.rung);
-    app.reference = opts.reference.clone();
+    app.model.reference = opts.reference.clone();
+    app.model.compare_with(opts.compare);
     app.size = opts.size;
-    app.wait_for_engine(Duration::from_secs(2));
+    app.model.wait_for_engine(Duration::from_secs(2));
     let (w, h) = opts.size;
     let mut terminal = Terminal::new(TestBackend::new(w, h)).expect("TestBackend never fails");
     let mut stats = HeadlessStats::default();
@@ -92,7 +95,7 @@ pub fn run_headless(opts: &HeadlessOptions, out: &mut dyn Write) -> Result<Headl
             stats.first_frame = t0.elapsed();
         }
         let text = buffer_text(terminal.backend().buffer());
-        let sim_t = app.current_update().map_or(0.0, |u| u.snapshot.time_s);
+        let sim_t = app.model.current_update().map_or(0.0, |u| u.snapshot.time_s);
         writeln!(out, "── frame {}/{} ({w}×{h}, simulated t {sim_t:.3} s) ──", i + 1, opts.frames)
             .and_then(|_| out.write_all(text.as_bytes()))?;
     }

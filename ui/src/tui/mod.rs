@@ -8,19 +8,17 @@
 
 mod app;
 mod charts;
-mod curves;
 mod draw;
 mod headless;
 mod layout;
-pub mod pace;
 mod silo_view;
 pub(crate) mod status;
 mod terminal;
 pub mod theme;
 mod whatif_view;
 
-pub use app::{Action, App, Overlay, RUNGS, handle, key_of};
-pub use curves::Curves;
+pub use crate::model::{Curves, Model, RUNGS};
+pub use app::{Action, App, Overlay, handle, key_of};
 pub use draw::draw;
 pub use headless::{HeadlessError, HeadlessOptions, buffer_text, render_app, run_headless};
 pub use layout::{Areas, MIN_SIZE};

@@ -2,7 +2,9 @@
 //! (FEM mesh or DEM particles coloured by speed, or the analytic zones; during a FEM discharge the
 //! left half shows the tracers' layers instead, the flow pattern); the flow channel boundary;
 //! the stagnant zone shaded; the measurement levels marked and named. A full cross-section: the
-//! axisymmetric (r, z) fields are mirrored about the axis.
+//! axisymmetric (r, z) fields are mirrored about the axis. Side by side (`--compare`), the lower
+//! rung's run fills the left half and the higher's the right (the FEM left, the DEM right), each
+//! with its own flow channel, on one speed scale.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -11,10 +13,11 @@ use ratatui::symbols::Marker;
 use ratatui::text::Line as TextLine;
 use ratatui::widgets::Block;
 use ratatui::widgets::canvas::{Canvas, Context, Line, Points};
+use siloscope_solvers::engine::Update;
 use siloscope_solvers::scene::Geometry;
-use siloscope_solvers::snapshot::Material;
+use siloscope_solvers::snapshot::{Material, ParticleDot, Rung};
 
-use super::app::App;
+use crate::model::Model;
 
 use super::theme::{CHANNEL, FLOWING, INSERT, LEVEL, OUTLET, SPEED, STAGNANT, TRACER_BANDS, WALL};
 
@@ -58,28 +61,98 @@ fn speed_bin(v: f64, v_max: f64) -> usize {
     ((v / v_max * SPEED.len() as f64) as usize).min(SPEED.len() - 1)
 }
 
-fn draw_material(ctx: &mut Context, app: &App, flow_channel: &[[f64; 2]], s: f64) {
-    let g = &app.scene.geometry;
-    let material = app.current_update().map(|u| &u.snapshot.material);
+/// The top of the speed scale of a material, m/s (0 without one).
+fn speed_max(material: &Material) -> f64 {
+    let max = |v: &mut dyn Iterator<Item = f64>| v.filter(|v| v.is_finite()).fold(0.0, f64::max);
     match material {
-        Some(Material::Particles(dots)) => {
-            let v_max = dots.iter().map(|d| d.speed_m_s).fold(0.0, f64::max);
-            let mut bins: Vec<Vec<(f64, f64)>> = vec![Vec::new(); SPEED.len()];
-            for d in dots {
-                let b = &mut bins[speed_bin(d.speed_m_s, v_max)];
-                b.push((d.r_m, d.z_m));
-                b.push((-d.r_m, d.z_m));
-            }
-            for (pts, c) in bins.iter().zip(SPEED) {
-                ctx.draw(&Points::new(pts, c));
+        Material::Particles(dots) => max(&mut dots.iter().map(|d| d.speed_m_s)),
+        Material::Mesh { speed_m_s, .. } => max(&mut speed_m_s.iter().copied()),
+        _ => 0.0,
+    }
+}
+
+/// Draws the DEM's particles on the given sides of the axis (−1 left, +1 right), coloured by
+/// speed against `v_max`.
+fn draw_particles(ctx: &mut Context, dots: &[ParticleDot], v_max: f64, sides: &[f64]) {
+    let mut bins: Vec<Vec<(f64, f64)>> = vec![Vec::new(); SPEED.len()];
+    for d in dots {
+        let b = &mut bins[speed_bin(d.speed_m_s, v_max)];
+        for side in sides {
+            b.push((side * d.r_m, d.z_m));
+        }
+    }
+    for (pts, c) in bins.iter().zip(SPEED) {
+        ctx.draw(&Points::new(pts, c));
+    }
+}
+
+/// Draws the FEM's mesh on the given sides of the axis, coloured by speed against `v_max`:
+/// its edges where a quad spans a few dots, its centre dot where the mesh is finer than that.
+fn draw_mesh(
+    ctx: &mut Context,
+    (nodes, quads, speed_m_s): (&[[f64; 2]], &[[u32; 4]], &[f64]),
+    v_max: f64,
+    sides: &[f64],
+    g: &Geometry,
+    s: f64,
+) {
+    let node = |i: u32| nodes.get(i as usize).copied().unwrap_or([0.0, 0.0]);
+    let area_dots = 2.0 * g.radius_m * g.surface_z() / (s * s);
+    if (quads.len() as f64) * 12.0 <= area_dots {
+        for (q, v) in quads.iter().zip(speed_m_s) {
+            let c = SPEED[speed_bin(*v, v_max)];
+            for k in 0..4 {
+                let (a, b) = (node(q[k]), node(q[(k + 1) % 4]));
+                for side in sides {
+                    ctx.draw(&Line::new(side * a[0], a[1], side * b[0], b[1], c));
+                }
             }
         }
-        Some(Material::Mesh { nodes, quads, speed_m_s }) => {
+    } else {
+        let mut bins: Vec<Vec<(f64, f64)>> = vec![Vec::new(); SPEED.len()];
+        for (q, v) in quads.iter().zip(speed_m_s) {
+            let c = q.iter().map(|&i| node(i)).fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]]);
+            let b = &mut bins[speed_bin(*v, v_max)];
+            for side in sides {
+                b.push((side * 0.25 * c[0], 0.25 * c[1]));
+            }
+        }
+        for (pts, c) in bins.iter().zip(SPEED) {
+            ctx.draw(&Points::new(pts, c));
+        }
+    }
+}
+
+/// Side by side: the lower rung's material left of the axis, the higher's right, on one speed
+/// scale so that their colours compare.
+fn draw_sides(ctx: &mut Context, sides: &[(Rung, Option<&Update>); 2], g: &Geometry, s: f64) {
+    let materials: Vec<Option<&Material>> =
+        sides.iter().map(|(_, u)| u.map(|u| &u.snapshot.material)).collect();
+    let v_max = materials.iter().flatten().map(|m| speed_max(m)).fold(0.0, f64::max);
+    for (m, side) in materials.iter().zip([-1.0, 1.0]) {
+        match m {
+            Some(Material::Particles(dots)) => draw_particles(ctx, dots, v_max, &[side]),
+            Some(Material::Mesh { nodes, quads, speed_m_s }) => {
+                draw_mesh(ctx, (nodes, quads, speed_m_s), v_max, &[side], g, s)
+            }
+            _ => {}
+        }
+    }
+}
+
+fn draw_material(ctx: &mut Context, model: &Model, flow_channel: &[[f64; 2]], s: f64) {
+    let g = &model.scene.geometry;
+    if let Some(sides) = model.sides() {
+        return draw_sides(ctx, &sides, g, s);
+    }
+    let material = model.current_update().map(|u| &u.snapshot.material);
+    match material {
+        Some(m @ Material::Particles(dots)) => draw_particles(ctx, dots, speed_max(m), &[-1.0, 1.0]),
+        Some(m @ Material::Mesh { nodes, quads, speed_m_s }) => {
             // during a discharge the left half shows the tracers' layers (the flow pattern),
             // the right half the speed
-            let tracers = app.current_update().map(|u| u.snapshot.tracers.as_slice()).unwrap_or(&[]);
-            let mirror = tracers.is_empty();
-            if !mirror {
+            let tracers = model.current_update().map(|u| u.snapshot.tracers.as_slice()).unwrap_or(&[]);
+            if !tracers.is_empty() {
                 let mut bands: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
                 for t in tracers {
                     bands[usize::from(t.band % 2)].push((-t.r_m, t.z_m));
@@ -88,36 +161,8 @@ fn draw_material(ctx: &mut Context, app: &App, flow_channel: &[[f64; 2]], s: f64
                     ctx.draw(&Points::new(pts, c));
                 }
             }
-            let v_max = speed_m_s.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
-            let node = |i: u32| nodes.get(i as usize).copied().unwrap_or([0.0, 0.0]);
-            // Edges where a quad spans a few dots; its centre dot where the mesh is finer than that.
-            let area_dots = 2.0 * g.radius_m * g.surface_z() / (s * s);
-            if (quads.len() as f64) * 12.0 <= area_dots {
-                for (q, v) in quads.iter().zip(speed_m_s) {
-                    let c = SPEED[speed_bin(*v, v_max)];
-                    for k in 0..4 {
-                        let (a, b) = (node(q[k]), node(q[(k + 1) % 4]));
-                        if mirror {
-                            mirrored_line(ctx, a, b, c);
-                        } else {
-                            ctx.draw(&Line::new(a[0], a[1], b[0], b[1], c));
-                        }
-                    }
-                }
-            } else {
-                let mut bins: Vec<Vec<(f64, f64)>> = vec![Vec::new(); SPEED.len()];
-                for (q, v) in quads.iter().zip(speed_m_s) {
-                    let c = q.iter().map(|&i| node(i)).fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]]);
-                    let b = &mut bins[speed_bin(*v, v_max)];
-                    b.push((0.25 * c[0], 0.25 * c[1]));
-                    if mirror {
-                        b.push((-0.25 * c[0], 0.25 * c[1]));
-                    }
-                }
-                for (pts, c) in bins.iter().zip(SPEED) {
-                    ctx.draw(&Points::new(pts, c));
-                }
-            }
+            let sides: &[f64] = if tracers.is_empty() { &[-1.0, 1.0] } else { &[1.0] };
+            draw_mesh(ctx, (nodes, quads, speed_m_s), speed_max(m), sides, g, s);
         }
         _ => {
             // The analytic zones: stagnant solid shaded densely, flowing solid sparsely.
@@ -186,9 +231,15 @@ fn draw_insert(ctx: &mut Context, g: &Geometry) {
 }
 
 /// Draws the silo view into `area`.
-pub fn draw_silo(frame: &mut Frame, area: Rect, app: &App) {
-    let g = &app.scene.geometry;
-    let title = format!(" silo {:.2} × {:.2} m ", g.diameter(), g.top_z());
+pub fn draw_silo(frame: &mut Frame, area: Rect, model: &Model) {
+    let g = &model.scene.geometry;
+    let sides = model.sides();
+    let title = match &sides {
+        Some([(l, _), (r, _)]) => {
+            format!(" {} ◂ silo {:.2} × {:.2} m ▸ {} ", l.name(), g.diameter(), g.top_z(), r.name())
+        }
+        None => format!(" silo {:.2} × {:.2} m ", g.diameter(), g.top_z()),
+    };
     let block = Block::bordered().title(title).title_bottom(TextLine::from(vec![
         " ".into(),
         "━".fg(CHANNEL),
@@ -198,21 +249,36 @@ pub fn draw_silo(frame: &mut Frame, area: Rect, app: &App) {
     ]));
     let inner = block.inner(area);
     let (xb, yb, s) = view_bounds(g, inner);
-    // The simulated flow channel when the run has one, else the analytic one.
-    let sim = app.current_update().map(|u| &u.snapshot.flow_channel).filter(|f| f.len() >= 2);
-    let channel: Vec<[f64; 2]> = sim.cloned().unwrap_or_else(|| app.curves.flow_channel.clone());
+    // The simulated flow channel when the run has one, else the analytic one; side by side, each
+    // half its own run's.
+    let channel_of = |u: Option<&Update>| -> Vec<[f64; 2]> {
+        u.map(|u| &u.snapshot.flow_channel)
+            .filter(|f| f.len() >= 2)
+            .cloned()
+            .unwrap_or_else(|| model.curves.flow_channel.clone())
+    };
+    let channels: [Vec<[f64; 2]>; 2] = match &sides {
+        Some([(_, l), (_, r)]) => [channel_of(*l), channel_of(*r)],
+        None => {
+            let c = channel_of(model.current_update());
+            [c.clone(), c]
+        }
+    };
+    let channel = &channels[1];
     let canvas =
         Canvas::default().block(block).marker(Marker::Braille).x_bounds(xb).y_bounds(yb).paint(|ctx| {
-            draw_material(ctx, app, &channel, s);
+            draw_material(ctx, model, channel, s);
             ctx.layer();
-            for w in channel.windows(2) {
-                mirrored_line(ctx, w[0], w[1], CHANNEL);
+            for (c, side) in channels.iter().zip([-1.0, 1.0]) {
+                for w in c.windows(2) {
+                    ctx.draw(&Line::new(side * w[0][0], w[0][1], side * w[1][0], w[1][1], CHANNEL));
+                }
             }
             ctx.layer();
             draw_walls(ctx, g);
             draw_insert(ctx, g);
             ctx.layer();
-            for l in &app.scene.levels {
+            for l in &model.scene.levels {
                 let r = g.wall_radius_at(l.z_m);
                 ctx.draw(&Line::new(r, l.z_m, r + 3.0 * s, l.z_m, LEVEL));
                 ctx.print(r + 4.0 * s, l.z_m, TextLine::styled(l.name.clone(), Style::new().fg(LEVEL)));

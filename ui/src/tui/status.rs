@@ -6,13 +6,14 @@ use ratatui::style::{Color, Style, Stylize};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 use siloscope_solvers::dem::level;
-use siloscope_solvers::scene::{Resolution, Scene};
-use siloscope_solvers::snapshot::{RateBasis, Rung, Snapshot, Stage};
+use siloscope_solvers::engine::Update;
+use siloscope_solvers::snapshot::{Rung, Snapshot, Stage};
 
-use super::app::App;
 use super::layout::{Areas, SLIDER_LABEL, SLIDER_VALUE, slider_bar};
-use super::pace::pace_label;
 use super::theme;
+use crate::model::Model;
+use crate::model::labels::{level_label, rate_label, stiffness_label};
+use crate::model::pace::pace_label;
 
 fn slider(frame: &mut Frame, row: Rect, label: &str, value: Option<f64>, range: (f64, f64)) {
     let bar = slider_bar(row);
@@ -41,15 +42,15 @@ fn slider(frame: &mut Frame, row: Rect, label: &str, value: Option<f64>, range: 
 }
 
 /// The controls row.
-pub fn draw_controls(frame: &mut Frame, areas: &Areas, app: &App) {
-    let ins = app.scene.geometry.insert.as_ref();
+pub fn draw_controls(frame: &mut Frame, areas: &Areas, model: &Model) {
+    let ins = model.scene.geometry.insert.as_ref();
     let toggle = match ins {
         Some(_) => Line::from(vec![" insert ".bold(), "ON ".fg(theme::INSERT).bold()]),
         None => Line::from(vec![" insert ".bold(), "off".dark_gray()]),
     };
     frame.render_widget(Paragraph::new(toggle), areas.insert_toggle);
-    slider(frame, areas.height_slider, " height↕", ins.map(|i| i.height_m), app.height_range());
-    slider(frame, areas.diameter_slider, " diam ↔", ins.map(|i| i.diameter_m), app.diameter_range());
+    slider(frame, areas.height_slider, " height↕", ins.map(|i| i.height_m), model.height_range());
+    slider(frame, areas.diameter_slider, " diam ↔", ins.map(|i| i.diameter_m), model.diameter_range());
     frame.render_widget(
         Paragraph::new(Line::from(vec![" ".into(), "?".bold().fg(theme::KEY), " help ".into()])),
         areas.hint,
@@ -60,53 +61,65 @@ fn field(text: String) -> Span<'static> {
     Span::raw(text)
 }
 
-/// "E × s" when the FEM runs with a reduced stiffness (`numerics.fem_stiffness_scale` below 1),
-/// so that no figure on screen hides that its continuum is softer than the scene's solid.
-pub fn stiffness_label(snap: &Snapshot) -> Option<String> {
-    snap.metrics.fem().map(|m| m.stiffness_scale).filter(|s| *s < 1.0).map(|s| format!("E × {s}"))
+/// What a run is doing, in a word or two: "starting", "not running", its stage (paused).
+fn stage_text(upd: Option<&Update>, paused: bool) -> String {
+    match upd {
+        Some(u) if u.starting => "starting".to_string(),
+        Some(u) if u.error.is_some() => "not running".to_string(),
+        Some(u) if paused && u.snapshot.stage != Stage::Done => {
+            format!("{} (paused)", u.snapshot.stage.name())
+        }
+        Some(u) => u.snapshot.stage.name().to_string(),
+        None => "starting".to_string(),
+    }
 }
 
-/// For the DEM at the live level, what it gives up for its pace: "live: grain × 1.4" (the
-/// short form, for the status line's first row) and, in the long form, the error measured on the
-/// classroom against its coarse level (`dem::level`), so that no figure on screen hides that it
-/// is not the model `run` runs; `None` otherwise.
-pub fn level_label(rung: Rung, scene: &Scene, snap: &Snapshot, long: bool) -> Option<String> {
-    let m =
-        snap.metrics.dem().filter(|_| rung == Rung::Dem && scene.numerics.resolution == Resolution::Live)?;
-    let short = format!("live: grain × {:.1}", m.model.coarse_grain_factor);
-    Some(if long { format!("{short} ({})", level::LIVE_MEASURED_ERROR) } else { short })
+/// The first line side by side: the scene, then each run's rung, stage, time, mass out and pace,
+/// the left half's first.
+fn compare_line(model: &Model, sides: &[(Rung, Option<&Update>); 2]) -> Vec<Span<'static>> {
+    let mut line = vec![Span::styled(
+        format!(" {} ", model.scene.name),
+        Style::new().bold().fg(theme::BADGE_TEXT).bg(theme::SCENE_BADGE),
+    )];
+    for (i, (rung, upd)) in sides.iter().enumerate() {
+        let colour = if *rung == Rung::Dem { theme::DEM } else { theme::FEM };
+        line.push(Span::raw(if i == 0 { " " } else { " │ " }));
+        line.push(Span::styled(
+            format!(" {} ", rung.name()),
+            Style::new().bold().fg(theme::BADGE_TEXT).bg(colour),
+        ));
+        line.push(Span::raw(" "));
+        line.push(Span::styled(stage_text(*upd, model.paused), Style::new().bold()));
+        if let Some(s) = upd.filter(|u| !u.starting && u.error.is_none()).map(|u| &u.snapshot) {
+            line.push(field(format!(" t {:.3} s · {:.1} % out", s.time_s, 100.0 * s.discharged_fraction)));
+            let pace = if *rung == model.rung {
+                model.pace.ratio()
+            } else {
+                model.companion.as_ref().and_then(|c| c.pace.ratio())
+            };
+            if let Some(r) = pace {
+                line.push(field(format!(" · {}", pace_label(r))));
+            }
+        }
+    }
+    line
 }
 
-/// For the FEM, where its discharge rate comes from ("rate imposed (arch)" under the default
-/// outlet, "rate predicted" with `numerics.fem_outlet = "free"`), so that an imposed rate is never
-/// read as a prediction; `None` for the other rungs, whose basis does not change.
-pub fn rate_label(rung: Rung, scene: &Scene) -> Option<(&'static str, bool)> {
-    (rung == Rung::Fem).then(|| {
-        let basis = rung.rate_basis(scene);
-        (basis.label(), basis == RateBasis::ImposedArch)
-    })
-}
-
-/// The status bar: figures on the first line, warnings on the second.
-pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
-    let upd = app.current_update();
+/// The status bar: figures on the first line, warnings on the second; side by side, both runs'
+/// figures and both runs' warnings.
+pub fn draw_status(frame: &mut Frame, area: Rect, model: &Model) {
+    let upd = model.current_update();
     let snap = upd.map(|u| &u.snapshot);
     let sep = || Span::styled(" │ ", Style::new().dark_gray());
-    let stage = match (upd, snap) {
-        (Some(u), _) if u.starting => "starting".to_string(),
-        (Some(u), _) if u.error.is_some() => "not running".to_string(),
-        (_, Some(s)) if app.paused && s.stage != Stage::Done => format!("{} (paused)", s.stage.name()),
-        (_, Some(s)) => s.stage.name().to_string(),
-        (_, None) => "starting".to_string(),
-    };
-    let simulated = app.rung != Rung::Analytic && snap.is_some();
+    let stage = stage_text(upd, model.paused);
+    let simulated = model.rung != Rung::Analytic && snap.is_some();
     let mut first = vec![
         Span::styled(
-            format!(" {} ", app.scene.name),
+            format!(" {} ", model.scene.name),
             Style::new().bold().fg(theme::BADGE_TEXT).bg(theme::SCENE_BADGE),
         ),
         Span::styled(
-            format!(" {} ", app.rung.name()),
+            format!(" {} ", model.rung.name()),
             Style::new().bold().fg(theme::BADGE_TEXT).bg(theme::RUNG_BADGE),
         ),
         Span::raw(" "),
@@ -133,7 +146,7 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         Some(s) if s.time_step_s > 0.0 => format!("dt {:.2e} s", s.time_step_s),
         _ => "dt —".into(),
     }));
-    if let Some(r) = app.pace.ratio().filter(|_| s.is_some()) {
+    if let Some(r) = model.pace.ratio().filter(|_| s.is_some()) {
         first.push(sep());
         first.push(field(pace_label(r)));
     }
@@ -141,12 +154,12 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         first.push(sep());
         first.push(Span::styled(label, Style::new().fg(theme::WARNING)));
     }
-    let level = s.and_then(|s| level_label(app.rung, &app.scene, s, false));
+    let level = s.and_then(|s| level_label(model.rung, &model.scene, s, false));
     if let Some(label) = level.clone() {
         first.push(sep());
         first.push(Span::styled(label, Style::new().fg(theme::WARNING)));
     }
-    if let Some((label, imposed)) = rate_label(app.rung, &app.scene) {
+    if let Some((label, imposed)) = rate_label(model.rung, &model.scene) {
         first.push(sep());
         first.push(if imposed {
             Span::styled(label, Style::new().fg(theme::WARNING))
@@ -164,22 +177,33 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         }));
     }
 
+    let sides = model.sides();
+    if let Some(sides) = &sides {
+        first = compare_line(model, sides);
+    }
     let mut warnings: Vec<(String, Color)> = Vec::new();
     if let Some(e) = upd.and_then(|u| u.error.as_ref()) {
         warnings.push((e.clone(), theme::ERROR));
     }
-    if let Some(n) = &app.note {
+    let companion = model.companion_update();
+    if let Some(e) = companion.and_then(|u| u.error.as_ref()) {
+        warnings.push((format!("{}: {e}", companion.map_or("", |u| u.rung.name())), theme::ERROR));
+    }
+    if let Some(n) = &model.note {
         warnings.push((n.clone(), theme::NOTE));
     }
-    if level.is_some() {
+    let companion_level = companion.and_then(|u| level_label(u.rung, &model.scene, &u.snapshot, false));
+    if level.is_some() || companion_level.is_some() {
         warnings.push((format!("live level: {}", level::LIVE_MEASURED_ERROR), theme::NOTE));
     }
-    if s.is_some_and(Snapshot::jammed) {
+    if s.is_some_and(Snapshot::jammed) || companion.is_some_and(|u| u.snapshot.jammed()) {
         warnings.push(("jammed outlet".into(), theme::ERROR));
     }
-    if let Some(s) = snap {
-        for w in &s.warnings {
-            warnings.push((w.clone(), theme::WARNING));
+    // side by side, each warning names the run it is from
+    let prefix = |u: &Update| if sides.is_some() { format!("{}: ", u.rung.name()) } else { String::new() };
+    for u in upd.into_iter().chain(companion) {
+        for w in &u.snapshot.warnings {
+            warnings.push((format!("{}{w}", prefix(u)), theme::WARNING));
         }
     }
     let second = if warnings.is_empty() {
@@ -195,23 +219,4 @@ pub fn draw_status(frame: &mut Frame, area: Rect, app: &App) {
         Line::from(spans)
     };
     frame.render_widget(Paragraph::new(vec![Line::from(first), second]), area);
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use siloscope_solvers::scene::{FemOutlet, resolve_preset};
-
-    /// The FEM's status names where its rate comes from: imposed (and marked) under the default
-    /// arch outlet, predicted with a free outlet; the other rungs' basis never changes, so they
-    /// show nothing.
-    #[test]
-    fn the_fem_status_says_whether_its_rate_is_imposed() {
-        let mut scene = resolve_preset("classroom").unwrap();
-        assert_eq!(rate_label(Rung::Fem, &scene), Some(("rate imposed (arch)", true)));
-        assert_eq!(rate_label(Rung::Dem, &scene), None);
-        assert_eq!(rate_label(Rung::Analytic, &scene), None);
-        scene.numerics.fem_outlet = FemOutlet::Free;
-        assert_eq!(rate_label(Rung::Fem, &scene), Some(("rate predicted", false)));
-    }
 }

@@ -26,6 +26,8 @@ pub struct TerminalOptions {
     pub reference: Option<siloscope_solvers::engine::RunCurves>,
     /// The folder it was read from (the `o` key reads it again).
     pub reference_dir: Option<std::path::PathBuf>,
+    /// A second rung run beside `rung` on the same scene (`--compare`).
+    pub compare: Option<Rung>,
 }
 
 /// Time between two frames.
@@ -96,8 +98,9 @@ pub fn run_terminal(opts: &TerminalOptions) -> Result<(), TerminalError> {
     let _restore = Restore;
     let mut terminal = setup().map_err(TerminalError::Setup)?;
     let mut app = App::new(scene, opts.rung);
-    app.reference = opts.reference.clone();
-    app.reference_dir = opts.reference_dir.clone();
+    app.model.reference = opts.reference.clone();
+    app.model.compare_with(opts.compare);
+    app.model.reference_dir = opts.reference_dir.clone();
     let result = event_loop(&mut terminal, &mut app);
     app.shutdown();
     result.map_err(TerminalError::Io)

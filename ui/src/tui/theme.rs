@@ -18,6 +18,14 @@ pub const SIM_NOW: Color = Color::Yellow;
 pub const SIM_AVG: Color = Color::Green;
 /// The simulated pressure at the end of storage.
 pub const SIM_FILL: Color = Color::Gray;
+/// Side by side (`--compare`): the FEM's pressure now or its discharge average, and its mass out.
+pub const FEM: Color = Color::LightGreen;
+/// Side by side: the FEM's pressure at the end of storage.
+pub const FEM_FILL: Color = Color::Rgb(60, 130, 60);
+/// Side by side: the DEM's pressure now or its discharge average, and its mass out.
+pub const DEM: Color = Color::Yellow;
+/// Side by side: the DEM's pressure at the end of storage.
+pub const DEM_FILL: Color = Color::Rgb(150, 125, 30);
 /// Beverloo's discharge line.
 pub const BEVERLOO: Color = Color::Cyan;
 /// Another run's curves drawn beside the live one (`--reference`, e.g. a LIGGGHTS run).

@@ -11,8 +11,8 @@ use siloscope_solvers::scene::Scene;
 use siloscope_solvers::snapshot::Rung;
 use siloscope_solvers::sweep::{CaseRow, CaseStatus};
 
-use super::app::App;
 use super::theme;
+use crate::model::Model;
 use crate::whatif::{PANELS, WhatIf, ended_early};
 
 /// The what-if view's state: whether it is shown, and the sweep with the scene and rung it ran on.
@@ -78,8 +78,7 @@ impl WhatIfView {
 
 /// The table of the sweep over `area` (the two charts): its progress line, one row per finished
 /// case by height, the silo without the insert, and the reference run.
-pub fn draw_whatif(frame: &mut Frame, area: Rect, app: &App) {
-    let view = &app.whatif;
+pub fn draw_whatif(frame: &mut Frame, area: Rect, view: &WhatIfView, model: &Model) {
     let Some(sweep) = &view.sweep else { return };
     let mut rows: Vec<Row> = Vec::new();
     let mut cases: Vec<&CaseRow> = sweep.rows.iter().collect();
@@ -100,7 +99,7 @@ pub fn draw_whatif(frame: &mut Frame, area: Rect, app: &App) {
         };
         rows.push(table_row(height, r, style));
     }
-    let other = app.reference.as_ref().and_then(|run| sweep.reference_row(run, &app.scene));
+    let other = model.reference.as_ref().and_then(|run| sweep.reference_row(run, &model.scene));
     if let Some(other) = &other {
         let at = other.row.case.values.first().map_or("no insert".to_string(), |v| format!("{:.3}", v.1));
         rows.push(table_row(format!("▲ {at}"), &other.row, Style::new().fg(theme::REFERENCE)));
@@ -126,7 +125,7 @@ pub fn draw_whatif(frame: &mut Frame, area: Rect, app: &App) {
     }
     let bottom = match &sweep.error {
         Some(e) => Line::from(format!(" {e} ")).fg(theme::ERROR),
-        None if view.stale(&app.scene, app.rung) => {
+        None if view.stale(&model.scene, model.rung) => {
             Line::from(" the insert or the rung changed since: W runs it again · w closes ")
                 .fg(theme::WARNING)
         }
