@@ -10,6 +10,7 @@
 // The numerical kernels index several parallel arrays (nodes, elements, spheres) by one counter;
 // clippy's iterator rewrite would hide which arrays move together.
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 pub mod analytic;
 pub mod calibrate;

@@ -5,7 +5,9 @@
 /// Linear Drucker–Prager parameters: friction angle β in the p–q plane (degrees) and cohesion d.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DruckerPrager {
+    /// Friction angle β of the cone in the p–q plane, degrees.
     pub beta_deg: f64,
+    /// Cohesion d of the cone, in the unit of the Mohr–Coulomb cohesion c (Pa in a scene).
     pub d: f64,
 }
 
@@ -29,7 +31,10 @@ pub enum Match {
     /// Inscribed cone (= plane strain with associated flow).
     Inscribed,
     /// Abaqus plane-strain match with a DP dilation angle ψ (degrees).
-    PlaneStrain { dilation_deg: f64 },
+    PlaneStrain {
+        /// The dilation angle ψ, degrees.
+        dilation_deg: f64,
+    },
 }
 
 /// Mohr–Coulomb (φ, c) → Drucker–Prager (β, d) by the chosen match (docs/theory.md §4.1–4.2).

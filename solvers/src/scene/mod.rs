@@ -42,7 +42,9 @@ pub struct Scene {
     /// The paper or source the parameters come from.
     #[serde(default)]
     pub source: String,
+    /// The silo's shape and size.
     pub geometry: Geometry,
+    /// The bulk solid as a continuum.
     pub bulk: BulkMaterial,
     /// Particle material for the DEM rung (optional: analytic and FEM scenes may omit it).
     #[serde(default)]
@@ -54,6 +56,7 @@ pub struct Scene {
     #[serde(default)]
     pub levels: Vec<Level>,
     #[serde(default)]
+    /// Resolution, time step and the other numerical settings (defaults when the table is absent).
     pub numerics: Numerics,
     /// Where the `[bulk]` values came from when `siloscope calibrate` derived them from the
     /// `[particles]` (absent for a scene whose bulk values are given).
@@ -73,8 +76,10 @@ pub struct Geometry {
     /// Defaults to the cylinder height (silo full to the brim).
     #[serde(default)]
     pub fill_height_m: Option<f64>,
+    /// The silo's bottom: a flat floor or a conical hopper, each with its outlet.
     pub bottom: Bottom,
     #[serde(default)]
+    /// A flow-correcting insert above the outlet (none by default).
     pub insert: Option<Insert>,
 }
 
@@ -118,6 +123,7 @@ pub enum InsertKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "load::InsertFields", into = "load::InsertFields")]
 pub struct Insert {
+    /// Shape of the insert, with what that shape needs.
     pub kind: InsertKind,
     /// Diameter of the widest section, m.
     pub diameter_m: f64,
@@ -228,12 +234,16 @@ pub type ClumpSphere = [f64; 4];
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum ParticleShape {
+    /// A single sphere.
     Sphere {
         /// Sphere radius, m.
         radius_m: f64,
     },
     /// A rigid multi-sphere clump, spheres given as `[x, y, z, r]` in m.
-    Clump { spheres: Vec<ClumpSphere> },
+    Clump {
+        /// The clump's spheres in its own frame, m.
+        spheres: Vec<ClumpSphere>,
+    },
 }
 
 /// Contact parameters of one pair (particle–particle or particle–wall).
@@ -252,6 +262,7 @@ pub struct ContactPair {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ParticleMaterial {
+    /// Shape of one particle: a sphere or a rigid clump of spheres.
     pub shape: ParticleShape,
     /// Particle (solid) density, kg/m³.
     pub density_kg_m3: f64,
@@ -263,7 +274,9 @@ pub struct ParticleMaterial {
     pub wall_shear_modulus_pa: f64,
     /// Wall Poisson's ratio ν.
     pub wall_poisson_ratio: f64,
+    /// Contact parameters between two particles.
     pub particle_particle: ContactPair,
+    /// Contact parameters between a particle and the wall.
     pub particle_wall: ContactPair,
     /// Number of particles to fill with (before any wedge reduction).
     #[serde(default)]
@@ -309,6 +322,7 @@ pub struct Wall {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Level {
+    /// Name of the level (as printed in tables and figures).
     pub name: String,
     /// Height above the outlet plane, m.
     pub z_m: f64,
@@ -337,6 +351,7 @@ pub enum Resolution {
 #[serde(deny_unknown_fields)]
 pub struct Numerics {
     #[serde(default)]
+    /// Mesh or particle resolution level (default: coarse).
     pub resolution: Resolution,
     /// DEM coarse-graining factor f in [1, 100] (particle radius × f); unset, the resolution
     /// level chooses it (`dem::level`: 1 at fine and medium, the least that fits the coarse

@@ -14,8 +14,11 @@ pub enum FieldCells {
 /// One named quantity per point or per cell, `components` values each, flattened.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FieldArray {
+    /// The array's name in the viewer (`velocity`, `radius`, ...).
     pub name: &'static str,
+    /// Values per point or cell: 1 for a scalar, 3 for a vector.
     pub components: usize,
+    /// The values, SI, `components` per point or cell in their order.
     pub values: Vec<f64>,
 }
 
@@ -27,8 +30,11 @@ pub struct FieldFrame {
     /// Point coordinates (x, y, z), m: the DEM's sphere centres in its modelled sector; the FEM's
     /// nodes in the (r, z) half-plane as (r, 0, z).
     pub points: Vec<[f64; 3]>,
+    /// The cells over the points.
     pub cells: FieldCells,
+    /// Quantities per point, each one value set per entry of `points`.
     pub point_data: Vec<FieldArray>,
+    /// Quantities per cell, each one value set per cell of `cells`.
     pub cell_data: Vec<FieldArray>,
 }
 

@@ -10,8 +10,9 @@ pub struct FillingBand {
     pub z_m: f64,
     /// Section mean vertical stress σ̄_v, Pa.
     pub sigma_v_pa: f64,
-    /// Wall normal pressure p_h and wall friction traction p_w, Pa.
+    /// Wall normal pressure p_h, Pa.
     pub p_normal_pa: f64,
+    /// Wall friction traction p_w, Pa.
     pub p_shear_pa: f64,
 }
 

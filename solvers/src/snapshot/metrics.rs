@@ -12,26 +12,32 @@ pub enum RungMetrics {
     /// None yet (a snapshot before its solver filled one in).
     #[default]
     None,
+    /// The analytic rung's figures.
     Analytic(AnalyticMetrics),
+    /// The FEM rung's figures.
     Fem(Box<FemMetrics>),
+    /// The DEM rung's figures.
     Dem(Box<DemMetrics>),
     /// A particle run of another code read back (`import liggghts`): its model only.
     Imported(ParticleModel),
 }
 
 impl RungMetrics {
+    /// The analytic rung's figures, if these are its.
     pub fn analytic(&self) -> Option<&AnalyticMetrics> {
         match self {
             RungMetrics::Analytic(m) => Some(m),
             _ => None,
         }
     }
+    /// The FEM rung's figures, if these are its.
     pub fn fem(&self) -> Option<&FemMetrics> {
         match self {
             RungMetrics::Fem(m) => Some(m),
             _ => None,
         }
     }
+    /// The DEM rung's figures, if these are its (not an imported run's).
     pub fn dem(&self) -> Option<&DemMetrics> {
         match self {
             RungMetrics::Dem(m) => Some(m),
@@ -92,29 +98,37 @@ pub struct FemMetrics {
     pub time_step_limit_s: f64,
     /// Safety factor on the stable step.
     pub time_step_safety: f64,
-    /// Column and row of the element that set the stable step.
+    /// Column (radial index) of the element that set the stable step.
     pub dt_element_i: u64,
+    /// Row (vertical index) of the element that set the stable step.
     pub dt_element_j: u64,
-    /// That element's density, kg/m³, and characteristic length, m.
+    /// That element's density, kg/m³.
     pub dt_element_density: f64,
+    /// That element's characteristic length, m.
     pub dt_element_length_m: f64,
     /// That element's volumetric strain rate d_kk (which sets its bulk viscosity), 1/s.
     pub dt_element_dkk: f64,
-    /// Kinetic, elastic energy of the solid, J; hourglass energy over elastic energy.
+    /// Kinetic energy of the solid, J (full circle).
     pub kinetic_energy_j: f64,
+    /// Elastic energy of the solid, J (full circle).
     pub elastic_energy_j: f64,
+    /// Hourglass energy over elastic energy (0 where there is no elastic energy).
     pub hourglass_energy_ratio: f64,
-    /// Mass in the mesh and out through the outlet, kg; their sum's error against the filled mass
-    /// as a fraction of it (absent before the silo was filled).
+    /// Mass in the mesh, kg (full circle).
     pub mass_in_mesh_kg: f64,
+    /// Mass out through the outlet, kg.
     pub mass_out_kg: f64,
+    /// The error of mass in the mesh plus mass out against the filled mass, as a fraction of it
+    /// (absent before the silo was filled).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mass_balance_error: Option<f64>,
     /// Largest face Courant number of an ALE remap.
     pub remap_courant_max: f64,
-    /// Remaps the free surface's avalanche forced, remaps made, remaps split into pieces.
+    /// Remaps the free surface's avalanche forced.
     pub surface_avalanche_remaps: u64,
+    /// ALE remaps made.
     pub ale_remaps: u64,
+    /// ALE remaps split into pieces (a face Courant number too large for one).
     pub ale_remaps_split: u64,
     /// Element steps that found an inverted element.
     pub inverted_element_steps: u64,
@@ -122,15 +136,17 @@ pub struct FemMetrics {
     pub tracers: u64,
     /// Elements now cut off from the bulk.
     pub disconnected_elements: u64,
-    /// Vertical load on the floor or hopper and the solid's weight, N.
+    /// Vertical load on the floor or hopper, N.
     pub support_load_n: f64,
+    /// The solid's weight in the mesh, N (full circle).
     pub weight_n: f64,
-    /// Vertical load on the insert now, its mean through filling and storage and through the
-    /// discharge, N (a scene with an insert).
+    /// Vertical load on the insert now, N (a scene with an insert).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub insert_load_n: Option<f64>,
+    /// Mean vertical load on the insert through filling and storage, N (a scene with an insert).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub insert_load_filling_n: Option<f64>,
+    /// Mean vertical load on the insert through the discharge, N (a scene with an insert).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub insert_load_discharge_n: Option<f64>,
     /// Last time material left through the outlet, s of simulated time.
@@ -164,22 +180,28 @@ pub struct ParticleModel {
 /// its stiffness.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct DemMetrics {
+    /// What the run simulated (written flat beside the other figures).
     #[serde(flatten)]
     pub model: ParticleModel,
-    /// Bodies inserted; in the silo, out below the catch plane, escaped elsewhere (none should).
+    /// Bodies inserted.
     pub bodies_inserted: u64,
+    /// Bodies in the silo.
     pub bodies_in_silo: u64,
+    /// Bodies out below the catch plane.
     pub bodies_out: u64,
+    /// Bodies escaped elsewhere (none should).
     pub bodies_escaped: u64,
     /// Bodies the full circle would hold (the sector's count over its share).
     pub particles_full_silo: f64,
     /// Body updates per second of solver wall time.
     pub particle_steps_per_s: f64,
-    /// Mean and largest contact overlap over the body radius.
+    /// Mean contact overlap over the body radius.
     pub mean_overlap_ratio: f64,
+    /// Largest contact overlap over the body radius.
     pub max_overlap_ratio: f64,
-    /// Rayleigh time of a body, s, and the time step as a fraction of it.
+    /// Rayleigh time of a body, s.
     pub rayleigh_time_s: f64,
+    /// The time step as a fraction of the Rayleigh time.
     pub time_step_rayleigh_fraction: f64,
     /// Kinetic energy of the full circle's bodies, J.
     pub kinetic_energy_j: f64,
@@ -189,9 +211,10 @@ pub struct DemMetrics {
     /// criterion, `probes::flow_channel`), m³ (full circle; absent before the discharge).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stagnant_volume_m3: Option<f64>,
-    /// The steady discharge rate, kg/s, and its fit's R² (absent before the discharge).
+    /// The steady discharge rate, kg/s (absent before the discharge).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub discharge_rate_kg_s: Option<f64>,
+    /// R² of the steady discharge rate's fit (absent before the discharge).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub r_squared: Option<f64>,
 }

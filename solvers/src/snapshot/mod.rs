@@ -20,12 +20,16 @@ pub use wall::{PEAK_WINDOW_S, SteadyWindow, WallHistory, WallProfile, WallSample
 #[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Rung {
+    /// The closed forms (Janssen, EN 1991-4, Beverloo).
     Analytic,
+    /// The axisymmetric finite-element continuum.
     Fem,
+    /// The discrete-element particles.
     Dem,
 }
 
 impl Rung {
+    /// The name used in output folders and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             Rung::Analytic => "analytic",
@@ -61,6 +65,7 @@ pub enum RateBasis {
 }
 
 impl RateBasis {
+    /// The stable name written into `summary.json` and `sweep.csv`.
     pub fn name(self) -> &'static str {
         match self {
             RateBasis::ClosedForm => "closed-form",
@@ -83,14 +88,18 @@ impl RateBasis {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Stage {
+    /// The solid is being poured in.
     Filling,
+    /// The silo is full and the outlet closed: the bed settles at rest.
     Storage,
+    /// The outlet is open and the solid flows out.
     Discharge,
     /// The run reached its end (discharged to the requested fraction, or the analytic rung).
     Done,
 }
 
 impl Stage {
+    /// The stage's name, as a status line and the outputs write it.
     pub fn name(self) -> &'static str {
         match self {
             Stage::Filling => "filling",
@@ -164,14 +173,18 @@ impl std::fmt::Display for EndReason {
 /// Speed of the solid on a regular (r, z) grid, cell centres from 0 to `r_max` and 0 to `z_max`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct VelocityGrid {
+    /// Number of cells across the radius.
     pub nr: usize,
+    /// Number of cells up the height.
     pub nz: usize,
-    /// Extent of the grid, m.
+    /// Radial extent of the grid, m (from the axis).
     pub r_max: f64,
+    /// Vertical extent of the grid, m (from the outlet plane).
     pub z_max: f64,
-    /// Radial and vertical velocity, m/s, row-major by z then r (index `iz * nr + ir`); NaN where
-    /// there is no material.
+    /// Radial velocity, m/s, row-major by z then r (index `iz * nr + ir`); NaN where there is no
+    /// material.
     pub v_r: Vec<f64>,
+    /// Vertical velocity, m/s (upwards positive), laid out as `v_r`; NaN where there is no material.
     pub v_z: Vec<f64>,
 }
 
@@ -179,7 +192,9 @@ pub struct VelocityGrid {
 /// that sat at the seeding point when the outlet opened is now.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TracerDot {
+    /// Radius from the axis, m.
     pub r_m: f64,
+    /// Height above the outlet plane, m.
     pub z_m: f64,
     /// The horizontal band it was seeded in, counted from the bottom (for colouring layers).
     pub band: u8,
@@ -190,29 +205,43 @@ pub struct TracerDot {
 /// One particle projected onto the (r, z) half-plane for drawing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ParticleDot {
+    /// Radius of the particle's centre from the axis, m.
     pub r_m: f64,
+    /// Height of the particle's centre above the outlet plane, m.
     pub z_m: f64,
+    /// Radius to draw it with, m (half the DEM's particle diameter, the same for every dot).
     pub radius_m: f64,
+    /// Magnitude of the particle's velocity, m/s.
     pub speed_m_s: f64,
 }
 
 /// The material as the solver holds it, for drawing.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub enum Material {
+    /// Nothing to draw (the analytic rung, or before the first fill).
     #[default]
     None,
     /// DEM particles.
     Particles(Vec<ParticleDot>),
     /// FEM mesh: node positions (r, z) in m, quadrilaterals as node indices, speed per element m/s.
-    Mesh { nodes: Vec<[f64; 2]>, quads: Vec<[u32; 4]>, speed_m_s: Vec<f64> },
+    Mesh {
+        /// Node positions (r, z), m.
+        nodes: Vec<[f64; 2]>,
+        /// The active elements' quadrilaterals, as four indices into `nodes`.
+        quads: Vec<[u32; 4]>,
+        /// Speed of each quadrilateral (the mean of its nodes' velocities), m/s, one per `quads`.
+        speed_m_s: Vec<f64>,
+    },
 }
 
 /// Everything a front end needs to draw one frame of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Snapshot {
+    /// The rung that produced it.
     pub rung: Rung,
     /// The scene's name.
     pub preset: String,
+    /// The stage of the silo's life the run is in.
     pub stage: Stage,
     /// Simulated time, s.
     pub time_s: f64,
@@ -242,7 +271,10 @@ pub struct Snapshot {
     /// Wall normal pressure through the discharge, binned in time (for the steady window's mean
     /// and peak, `probes::steady_window`).
     pub wall_history: WallHistory,
+    /// Velocity of the solid on the (r, z) grid (`None` for the analytic rung, and until a
+    /// simulated rung has sampled one).
     pub velocity: Option<VelocityGrid>,
+    /// The material as the solver holds it, for drawing.
     pub material: Material,
     /// Flow channel boundary as an (r, z) polyline, m, bottom to top.
     pub flow_channel: Vec<[f64; 2]>,

@@ -17,7 +17,9 @@ const MAX_BINS: usize = 256;
 /// The part of a discharge that the steady figures are taken over, s after the outlet opened.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SteadyWindow {
+    /// Start of the window, s after the outlet opened.
     pub start_s: f64,
+    /// End of the window, s after the outlet opened.
     pub end_s: f64,
 }
 
@@ -47,6 +49,7 @@ pub struct WallSample {
 /// Wall loads along the wall, ordered by height.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct WallProfile {
+    /// The wall loads, one per height, increasing in height.
     pub samples: Vec<WallSample>,
 }
 
