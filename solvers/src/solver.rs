@@ -52,22 +52,42 @@ pub enum SetupError {
     Scene(#[from] crate::scene::SceneError),
     /// A particle rung for a scene without `[particles]`.
     #[error("{scene}: scene has no [particles] section")]
-    NoParticles { scene: String },
+    NoParticles {
+        /// The scene's name.
+        scene: String,
+    },
     /// A clump the DEM cannot build.
     #[error("{scene}: particles.shape: a clump needs 1 to 8 spheres")]
-    Clump { scene: String },
+    Clump {
+        /// The scene's name.
+        scene: String,
+    },
     /// A FEM mesh whose rows alone pass the element cap (checked before the mesh is built).
     #[error(
         "{scene}: the FEM mesh would have at least {rows:.2e} rows, more than its cap of {cap} elements: \
          use a shorter fill (geometry.fill_height_m)"
     )]
-    MeshRows { scene: String, rows: f64, cap: usize },
+    MeshRows {
+        /// The scene's name.
+        scene: String,
+        /// The least number of rows the mesh would have (its fill height over the tallest row).
+        rows: f64,
+        /// The element cap.
+        cap: usize,
+    },
     /// A FEM mesh over the element cap that bounds a run's memory and time.
     #[error(
         "{scene}: the FEM mesh would have {elements} elements, more than its cap of {cap}: use a coarser \
          resolution (numerics.resolution) or a shorter fill (geometry.fill_height_m)"
     )]
-    MeshElements { scene: String, elements: usize, cap: usize },
+    MeshElements {
+        /// The scene's name.
+        scene: String,
+        /// The elements the mesh would have.
+        elements: usize,
+        /// The element cap.
+        cap: usize,
+    },
     /// A particle model over the body cap: `bodies` in a `sector_deg` sector of bodies of
     /// `diameter_m` (the real grain coarse-grained by `coarse_grain`), so two levels' counts of the
     /// same scene can be told apart.
@@ -79,14 +99,28 @@ pub enum SetupError {
         1e3 * diameter_m
     )]
     TooManyBodies {
+        /// The scene's name.
         scene: String,
+        /// The bodies the modelled sector would need (the scene's count, or its bed at a solid
+        /// fraction of 0.6).
         bodies: f64,
+        /// Volume-equivalent diameter of a body, m.
         diameter_m: f64,
+        /// The coarse-graining factor on the real grain.
         coarse_grain: f64,
+        /// Angle of the modelled sector, degrees.
         sector_deg: f64,
+        /// The body cap.
         cap: usize,
     },
     /// The insertion volume could not hold every body.
     #[error("{scene}: could place only {placed} of {wanted} particles in the insertion volume")]
-    Placement { scene: String, placed: usize, wanted: usize },
+    Placement {
+        /// The scene's name.
+        scene: String,
+        /// The bodies placed.
+        placed: usize,
+        /// The bodies asked for.
+        wanted: usize,
+    },
 }

@@ -43,7 +43,9 @@ impl Slenderness {
 /// Discharge factors C_h (normal) and C_w (friction) for centric discharge from the bottom.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DischargeFactors {
+    /// Discharge factor C_h on the filling normal pressure, p_he = C_h p_hf (≥ 1).
     pub c_h: f64,
+    /// Discharge factor C_w on the filling wall friction, p_we = C_w p_wf (≥ 1).
     pub c_w: f64,
 }
 
@@ -112,8 +114,11 @@ pub fn reimbert(
 /// Filling pressures on the vertical wall by the EN 1991-4 form for the slenderness class.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WallFilling {
+    /// Wall normal pressure p_hf (Pa in SI).
     pub p_hf: f64,
+    /// Wall friction p_wf (Pa in SI).
     pub p_wf: f64,
+    /// Mean vertical stress in the solid p_vf (Pa in SI).
     pub p_vf: f64,
 }
 

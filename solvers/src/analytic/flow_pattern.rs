@@ -10,6 +10,7 @@ pub enum FlowPattern {
 }
 
 impl FlowPattern {
+    /// Lower-case name for tables and JSON.
     pub fn name(self) -> &'static str {
         match self {
             FlowPattern::Mass => "mass",

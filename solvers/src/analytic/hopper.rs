@@ -7,7 +7,9 @@
 /// pattern).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum HopperClass {
+    /// tan β < (1 − K) / (2 μ_h): the wall friction is fully mobilised.
     Steep,
+    /// Otherwise: the wall friction is only partly mobilised (μ_heff).
     Shallow,
 }
 
@@ -20,6 +22,7 @@ impl HopperClass {
             HopperClass::Shallow
         }
     }
+    /// Lower-case name for tables and JSON.
     pub fn name(self) -> &'static str {
         match self {
             HopperClass::Steep => "steep",

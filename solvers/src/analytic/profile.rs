@@ -17,7 +17,9 @@ use crate::scene::Scene;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Region {
+    /// In the hopper, below the transition.
     Hopper,
+    /// On the vertical wall (or over a flat floor), up to the solid surface.
     Cylinder,
     /// Above the solid surface: no pressure.
     AboveSolid,
@@ -28,6 +30,7 @@ pub enum Region {
 pub struct WallPoint {
     /// Height above the outlet plane, m.
     pub z: f64,
+    /// Where the height lies: hopper, cylinder or above the solid.
     pub region: Region,
     /// Janssen with the scene's K and filling μ (cylinder only).
     pub janssen: Option<JanssenPressures>,
@@ -54,6 +57,7 @@ pub struct WallPoint {
 /// The hopper part of the analytic model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HopperModel {
+    /// Steep or shallow, EN 1991-4 (6.1).
     pub class: HopperClass,
     /// Apex half-angle β, degrees.
     pub beta_deg: f64,
@@ -63,7 +67,10 @@ pub struct HopperModel {
     pub x_outlet: f64,
     /// Mean vertical stress at the transition p_vft = C_b p_vf(h_c), Pa (C_b = 1.0).
     pub p_vft: f64,
+    /// Pressure ratio F_f and exponent n of filling, EN 1991-4 §6.3.2 / §6.4.
     pub filling: HopperState,
+    /// Pressure ratio F_e and exponent n of discharge, EN 1991-4 §6.3.3 (a shallow hopper's is
+    /// its filling state, §6.4.3).
     pub discharge: HopperState,
 }
 
@@ -71,24 +78,44 @@ pub struct HopperModel {
 /// factors), so that the curves compare directly with the simulated rungs.
 #[derive(Debug, Clone)]
 pub struct AnalyticModel {
+    /// The scene it was set up for.
     pub scene: Scene,
+    /// Bulk unit weight γ, N/m³.
     pub gamma: f64,
+    /// Cross-section area over perimeter A/U of the cylinder, m (d_c / 4).
     pub a_over_u: f64,
+    /// Lateral pressure ratio K of filling (the scene's, or EN 1991-4 (4.7)).
     pub k: f64,
+    /// Wall friction coefficient μ of filling on the vertical wall.
     pub mu: f64,
+    /// Aspect ratio h_c / d_c: fill height over cylinder diameter.
     pub hc_over_dc: f64,
+    /// EN 1991-4 §5.1 slenderness class by `hc_over_dc`.
     pub slenderness: Slenderness,
+    /// EN 1991-4 discharge factors C_h and C_w for the slenderness.
     pub factors: DischargeFactors,
+    /// Janssen characteristic depth z_o = A / (K μ U), m, EN 1991-4 (5.5).
     pub z_o: f64,
+    /// Janssen asymptotic horizontal pressure p_ho = γ K z_o, Pa, EN 1991-4 (5.4).
     pub p_ho: f64,
+    /// The hopper's model (`None` for a flat floor).
     pub hopper: Option<HopperModel>,
+    /// Mass or funnel flow by the Jenike boundary (Leung et al. 2019).
     pub flow_pattern: FlowPattern,
     /// Jenike critical half-angle θ_c, degrees.
     pub critical_half_angle_deg: f64,
+    /// Beverloo's discharge rate with the Rose–Tanaka factor, kg/s (Beverloo et al. 1961, C 0.58,
+    /// k 1.5).
     pub beverloo_kg_s: f64,
+    /// Rose–Tanaka factor on Beverloo's rate (Rose & Tanaka 1959): 1 for a flat floor or a hopper
+    /// half-angle of at least 90° − φ_d (45°).
     pub rose_tanaka: f64,
+    /// Oldal's free-fall arch discharge rate, kg/s (Oldal et al. 2012, Adv. Powder Technol. 23).
     pub oldal_kg_s: f64,
+    /// The bulk's Mohr–Coulomb φ, c matched to Drucker–Prager (Abaqus plane strain with the
+    /// scene's dilation angle).
     pub drucker_prager: DruckerPrager,
+    /// EN 1991-4 patch loads, where the scene gives a patch load factor C_op.
     pub patch: Option<PatchLoads>,
     /// Kinematic-model flow channel boundary (r, z), m, bottom to top.
     pub flow_channel: Vec<[f64; 2]>,
@@ -96,6 +123,8 @@ pub struct AnalyticModel {
     pub effective_transition: Option<f64>,
     /// Kinematic constant B used, m.
     pub kinematic_b: f64,
+    /// Where the scene leaves the closed forms' range (a narrow outlet, a narrow silo, an insert),
+    /// in words.
     pub warnings: Vec<String>,
 }
 
