@@ -10,15 +10,20 @@ use super::math::{V3, V3Ext};
 /// k: rotated by k × the sector angle about the axis).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Neighbour {
+    /// Index of the other body.
     pub index: u32,
+    /// Which periodic image of it (0: itself, k: rotated by k × the sector angle).
     pub image: u8,
 }
 
 /// A uniform grid of cubic cells over a box.
 #[derive(Debug, Clone)]
 pub struct CellGrid {
+    /// The box's lower corner, m.
     pub lo: V3,
+    /// Cell edge, m (at least the edge asked for; the cells tile the box exactly).
     pub cell: f64,
+    /// Cells along x, y and z (1 to 4096 each).
     pub dims: [usize; 3],
 }
 
@@ -42,15 +47,18 @@ impl CellGrid {
         [f(p.x, self.lo.x, self.dims[0]), f(p.y, self.lo.y, self.dims[1]), f(p.z, self.lo.z, self.dims[2])]
     }
 
+    /// Flat index of the cell at coordinates `c`, x fastest, then y, then z.
     #[inline]
     pub fn index(&self, c: [usize; 3]) -> usize {
         (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
     }
 
+    /// Number of cells.
     pub fn len(&self) -> usize {
         self.dims[0] * self.dims[1] * self.dims[2]
     }
 
+    /// Whether the grid has no cells (never, as built: at least one cell per axis).
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -58,11 +66,16 @@ impl CellGrid {
 
 /// Entries of the grid: (position, body index, image), bucketed by cell (counting sort).
 pub struct CellList {
+    /// Offsets into `entries` per cell (CSR): cell c holds `entries[start[c]..start[c + 1]]`;
+    /// one more than the cells.
     pub start: Vec<u32>,
+    /// The entries (position m, body and image), cell by cell.
     pub entries: Vec<(V3, Neighbour)>,
 }
 
 impl CellList {
+    /// Buckets `items` (position m, body and image) into the cells of `grid`, keeping their order
+    /// within a cell.
     pub fn build(grid: &CellGrid, items: &[(V3, Neighbour)]) -> Self {
         let mut count = vec![0u32; grid.len() + 1];
         let cells: Vec<usize> = items.iter().map(|(p, _)| grid.index(grid.coords(*p))).collect();

@@ -21,9 +21,10 @@ pub struct ContactLaw {
     pub mu_r: f64,
     /// Restitution coefficient e the damping was made from.
     pub restitution: f64,
-    /// Precomputed 2√(5/6)(−β)·√(2E*) and 2√(5/6)(−β)·√(8G*), so that the damping of one contact
-    /// needs the single root √(m* √(R*δ)): Pa^½.
+    /// Precomputed normal damping 2√(5/6)(−β)·√(2E*), Pa^½, so that the damping of one contact
+    /// needs the single root √(m* √(R*δ)).
     pub damping_n: f64,
+    /// Precomputed tangential damping 2√(5/6)(−β)·√(8G*), Pa^½, likewise.
     pub damping_t: f64,
     /// Rolling resistance model.
     pub rolling: RollingModel,

@@ -13,9 +13,13 @@ pub const FILL_FRACTION: f64 = 0.28;
 /// A vertical cylinder sector 0 ≤ r ≤ `r_max`, 0 ≤ azimuth < `angle`, `z_lo` ≤ z ≤ `z_hi` (m, rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InsertionVolume {
+    /// Outer radius, m.
     pub r_max: f64,
+    /// Sector angle, rad (2π: the full circle).
     pub angle: f64,
+    /// Bottom of the volume, m above the outlet plane.
     pub z_lo: f64,
+    /// Top of the volume, m above the outlet plane.
     pub z_hi: f64,
 }
 

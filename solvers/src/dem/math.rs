@@ -117,9 +117,11 @@ pub fn quat_from_frame(e: [V3; 3]) -> Quat {
 pub struct SplitMix64(u64);
 
 impl SplitMix64 {
+    /// The stream of `seed` (any value).
     pub fn new(seed: u64) -> Self {
         SplitMix64(seed ^ 0x9E37_79B9_7F4A_7C15)
     }
+    /// The next number, uniform over all of `u64`.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;

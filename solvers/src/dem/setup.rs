@@ -29,10 +29,14 @@ pub const MAX_BODIES: usize = 2_000_000;
 /// Everything derived from a scene before the run: particles, laws, step, walls, volumes.
 #[derive(Debug, Clone)]
 pub struct DemSetup {
+    /// The particle system's parameters: step, gravity, contact laws, the body template.
     pub params: SystemParams,
+    /// The walls of revolution the bodies meet (the silo wall, the floor or hopper, the gate, the
+    /// insert).
     pub walls: Vec<WallSegment>,
     /// Bodies in the modelled sector.
     pub count: usize,
+    /// The volume above the bed the bodies are placed in before they fall.
     pub insertion: InsertionVolume,
     /// Coarse-graining factor f actually used (radius × f).
     pub coarse_grain: f64,
@@ -51,7 +55,9 @@ pub struct DemSetup {
     /// The outlet diameter the walls leave open, m: the scene's, or wider for a coarse grain
     /// (`level::modelled_outlet`).
     pub outlet_diameter_m: f64,
+    /// Random seed of the filling (the scene's `numerics.seed`).
     pub seed: u64,
+    /// The shortcuts of the setup that bias a result, in words.
     pub warnings: Vec<String>,
 }
 

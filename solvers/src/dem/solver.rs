@@ -77,6 +77,8 @@ pub struct DemSolver {
 }
 
 impl DemSolver {
+    /// A run of `scene` as `opts` asks, its bodies placed in the insertion volume; an error names
+    /// what makes the scene unrunnable.
     pub fn new(scene: &Scene, opts: &RunOptions) -> Result<DemSolver, SetupError> {
         Self::from_setup(scene, opts, DemSetup::from_scene(scene, opts)?)
     }
@@ -139,15 +141,20 @@ impl DemSolver {
         })
     }
 
+    /// What the run derived from its scene.
     pub fn setup(&self) -> &DemSetup {
         &self.setup
     }
+    /// The bodies and their state.
     pub fn system(&self) -> &ParticleSystem {
         &self.sys
     }
+    /// The bodies and their state, to step or change them outside the stage logic (the
+    /// calibration's tests).
     pub fn system_mut(&mut self) -> &mut ParticleSystem {
         &mut self.sys
     }
+    /// The stage of the silo's life the run is in.
     pub fn stage(&self) -> Stage {
         self.stage
     }
@@ -160,6 +167,7 @@ impl DemSolver {
         let v = SETTLED_SPEED_RATIO * (GRAVITY * self.setup.particle_diameter_m).sqrt();
         0.5 * self.sys.len() as f64 * self.setup.params.template.mass * v * v
     }
+    /// Mass out against time: (t s after the outlet opened, kg, full circle).
     pub fn discharge_series(&self) -> &[(f64, f64)] {
         &self.series
     }

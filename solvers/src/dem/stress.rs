@@ -12,9 +12,13 @@ pub type CylStress = [f64; 4];
 /// Σ f ⊗ l (N m) and the samples summed, for a model of `sector_fraction` of the full circle.
 #[derive(Debug, Clone)]
 pub struct StressGrid {
+    /// Number of rings across the radius.
     pub nr: usize,
+    /// Number of rings up the height.
     pub nz: usize,
+    /// Radial extent of the grid, m (from the axis).
     pub r_max: f64,
+    /// Vertical extent of the grid, m (from the outlet plane).
     pub z_max: f64,
     sector_fraction: f64,
     sum: Vec<CylStress>,
@@ -22,6 +26,8 @@ pub struct StressGrid {
 }
 
 impl StressGrid {
+    /// An empty grid of `nr` × `nz` rings (at least one each) over 0 ≤ r ≤ `r_max`,
+    /// 0 ≤ z ≤ `z_max` (m), for a model of `sector_fraction` of the full circle.
     pub fn new(nr: usize, nz: usize, r_max: f64, z_max: f64, sector_fraction: f64) -> Self {
         let (nr, nz) = (nr.max(1), nz.max(1));
         StressGrid { nr, nz, r_max, z_max, sector_fraction, sum: vec![[0.0; 4]; nr * nz], samples: 0 }

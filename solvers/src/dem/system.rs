@@ -107,8 +107,11 @@ impl Wedge {
 /// Contact statistics sampled on a step with `sample` set.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct OverlapStats {
+    /// Sum over the contacts of the overlap over the smaller sphere radius.
     pub sum_ratio: f64,
+    /// Largest overlap over the smaller sphere radius.
     pub max_ratio: f64,
+    /// Contacts counted.
     pub contacts: u64,
 }
 
@@ -142,8 +145,11 @@ pub(super) struct Accumulator {
 /// Everything the time step needs besides the bodies.
 #[derive(Debug, Clone)]
 pub struct SystemParams {
+    /// Shape and mass properties of every body (all bodies are alike).
     pub template: BodyTemplate,
+    /// Contact law between two bodies.
     pub particle_particle: ContactLaw,
+    /// Contact law between a body and a wall.
     pub particle_wall: ContactLaw,
     /// Time step, s.
     pub dt: f64,
@@ -151,9 +157,11 @@ pub struct SystemParams {
     pub gravity: V3,
     /// Verlet skin, m.
     pub skin: f64,
+    /// The periodic wedge (`None`: the full circle).
     pub wedge: Option<Wedge>,
-    /// Box for the cell grid, m (bodies outside are kept in its border cells).
+    /// Lower corner of the box for the cell grid, m (bodies outside are kept in its border cells).
     pub grid_lo: V3,
+    /// Upper corner of the box for the cell grid, m.
     pub grid_hi: V3,
     /// Bodies whose centre falls below this height leave the system and are counted, m.
     pub catch_z: f64,
@@ -161,17 +169,23 @@ pub struct SystemParams {
 
 /// The bodies and their state.
 pub struct ParticleSystem {
+    /// The step's parameters.
     pub params: SystemParams,
+    /// The walls of revolution.
     pub walls: Vec<WallSegment>,
     /// Persistent body ids (indices change when bodies are sorted by cell).
     pub id: Vec<u32>,
+    /// Centre of mass of each body, m.
     pub pos: Vec<V3>,
+    /// Velocity of each body's centre of mass, m/s.
     pub vel: Vec<V3>,
     /// Angular velocity in the world frame, rad/s.
     pub omega: Vec<V3>,
     /// Angular momentum in the world frame, kg m²/s (clumps only).
     pub angmom: Vec<V3>,
+    /// Orientation of each body (body frame → world frame).
     pub quat: Vec<Quat>,
+    /// Whether each body is still in the system (false once caught below the catch plane).
     pub active: Vec<bool>,
     acc: Vec<Accumulator>,
     /// Wall-contact histories of the previous step (pair histories live in `pair_hist`).
@@ -191,12 +205,15 @@ pub struct ParticleSystem {
     wall_near: Vec<u32>,
     grid: CellGrid,
     next_id: u32,
-    /// Steps taken, simulated time (s), neighbour-list builds.
+    /// Steps taken.
     pub steps: u64,
+    /// Simulated time, s.
     pub time: f64,
+    /// Neighbour-list builds.
     pub rebuilds: u64,
-    /// Bodies that have left below the catch plane, and their mass (kg, modelled sector).
+    /// Bodies that have left below the catch plane.
     pub caught: u64,
+    /// Mass of the bodies that have left below the catch plane, kg (modelled sector).
     pub caught_mass: f64,
     /// Set before a step to collect wall hits and overlap statistics on it.
     pub sample: bool,
@@ -208,6 +225,7 @@ pub struct ParticleSystem {
 }
 
 impl ParticleSystem {
+    /// An empty system with `params` and `walls` (bodies are added by `add_body`).
     pub fn new(params: SystemParams, walls: Vec<WallSegment>) -> Self {
         let cell = 2.0 * params.template.bounding_radius + params.skin;
         let grid = CellGrid::new(params.grid_lo, params.grid_hi, cell);
@@ -272,6 +290,7 @@ impl ParticleSystem {
         self.active.iter().filter(|a| **a).count()
     }
 
+    /// Whether no body is left in the system.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }

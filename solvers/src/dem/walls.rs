@@ -12,20 +12,28 @@ use super::math::V3;
 /// Which physical wall a segment is; the silo wall (cylinder and hopper) collects wall pressure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WallKind {
+    /// The vertical wall.
     Cylinder,
+    /// The hopper cone.
     Hopper,
+    /// The flat floor's annulus around the outlet.
     Floor,
     /// The outlet gate: removed to start discharge.
     Gate,
+    /// A surface of the insert (its cones and underside).
     Insert,
 }
 
 /// A wall of revolution: the segment from `a` to `b`, (r, z) in m, swept about the z axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WallSegment {
+    /// Which physical wall it is.
     pub kind: WallKind,
+    /// One end of the segment, (r, z) m (the lower end of the silo wall's segments).
     pub a: [f64; 2],
+    /// The other end, (r, z) m.
     pub b: [f64; 2],
+    /// Whether bodies touch it (false once the gate is removed).
     pub active: bool,
 }
 
@@ -41,6 +49,7 @@ pub struct WallTouch {
 }
 
 impl WallSegment {
+    /// The segment of `kind` from `a` to `b`, (r, z) m, active.
     pub fn new(kind: WallKind, a: [f64; 2], b: [f64; 2]) -> Self {
         WallSegment { kind, a, b, active: true }
     }
