@@ -28,6 +28,9 @@ pub struct ContactForce {
 }
 
 impl SideWall {
+    /// The side wall of `g`: a hopper's cone, extended a little below the outlet plane so that the
+    /// outlet rim's nodes meet it (a flat bottom's cylinder, one radius below the floor), then the
+    /// cylinder up to one radius above its top.
     pub fn of(g: &Geometry) -> SideWall {
         let top = g.top_z() + g.radius_m;
         let mut points = Vec::new();

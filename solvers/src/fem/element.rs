@@ -11,11 +11,13 @@ pub struct Kinematics {
     pub area: f64,
     /// Centroid radius r̄ = ¼ Σ r_a, m.
     pub r_bar: f64,
-    /// 1 / A, 1/m², and 1 / r̄, 1/m (0 where A or r̄ is 0).
+    /// 1 / A, 1/m² (0 where A is 0).
     pub inv_area: f64,
+    /// 1 / r̄, 1/m (0 where r̄ is 0).
     pub inv_r_bar: f64,
-    /// ∂N_a/∂r and ∂N_a/∂z at the centroid, 1/m.
+    /// ∂N_a/∂r at the centroid, 1/m, one per node.
     pub br: [f64; 4],
+    /// ∂N_a/∂z at the centroid, 1/m, one per node.
     pub bz: [f64; 4],
 }
 

@@ -35,6 +35,7 @@ pub struct DruckerPragerMaterial {
 /// What the return mapping did to a trial stress.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Return {
+    /// The trial stress was inside the cone: no plastic flow.
     Elastic,
     /// Returned to the cone along the non-associated flow direction.
     Cone,

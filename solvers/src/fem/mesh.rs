@@ -17,11 +17,13 @@ use crate::scene::{Bottom, Geometry, Resolution};
 /// i < `column` and `row_bottom` ≤ j < `row_top`.
 #[derive(Debug, Clone)]
 pub struct InsertCut {
+    /// The insert's section in (r, z) as meshed.
     pub outline: InsertOutline,
     /// The node column along the insert's outside (ξ_k R_wall(z_underside) = underside radius).
     pub column: usize,
-    /// The node rows of the flat underside and of the flat top.
+    /// The node row of the insert's flat underside.
     pub row_bottom: usize,
+    /// The node row of the insert's flat top.
     pub row_top: usize,
     /// Height over which column k returns from the top's rim to its regular radius ξ_k R_wall, m
     /// (the row above the top).
@@ -98,7 +100,9 @@ impl MeshSizes {
 /// The logical grid and its reference (stress-free, as-filled) coordinates.
 #[derive(Debug, Clone)]
 pub struct Mesh {
+    /// Element columns, axis to wall.
     pub nr: usize,
+    /// Element rows, outlet plane up.
     pub nz: usize,
     /// Radial fractions ξ_i of the wall radius at the floor, 0 = axis … 1 = wall (nr + 1 values).
     pub xi: Vec<f64>,
@@ -191,15 +195,19 @@ impl Mesh {
         Mesh { nr, nz, xi, xi_top, fan_z, z_ref, layer_rows, cut }
     }
 
+    /// Index of node (i, j): column i from the axis, row j from the bottom.
     pub fn node(&self, i: usize, j: usize) -> usize {
         j * (self.nr + 1) + i
     }
+    /// Index of element (i, j): column i from the axis, row j from the bottom.
     pub fn element(&self, i: usize, j: usize) -> usize {
         j * self.nr + i
     }
+    /// Number of nodes, (nr + 1) × (nz + 1).
     pub fn n_nodes(&self) -> usize {
         (self.nr + 1) * (self.nz + 1)
     }
+    /// Number of elements, nr × nz (void ones of an insert included).
     pub fn n_elements(&self) -> usize {
         self.nr * self.nz
     }

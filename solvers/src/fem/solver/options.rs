@@ -127,13 +127,30 @@ impl Default for FemOptions {
 pub enum FemOptionError {
     /// No option has this name.
     #[error("{key}: not a FEM option (known: {})", FemOptions::KEYS.join(", "))]
-    UnknownKey { key: String },
+    UnknownKey {
+        /// The name given.
+        key: String,
+    },
     /// The text is not a value of the option's kind.
     #[error("{key}: {value:?} is not {expected}")]
-    BadValue { key: String, value: String, expected: &'static str },
+    BadValue {
+        /// The option's name.
+        key: String,
+        /// The text given.
+        value: String,
+        /// What the option takes, in words (`a number`, `a whole number`, ...).
+        expected: &'static str,
+    },
     /// The value lies outside the option's documented range.
     #[error("{key}: {value} is outside {range}")]
-    OutOfRange { key: String, value: String, range: &'static str },
+    OutOfRange {
+        /// The option's name.
+        key: String,
+        /// The value given, as text.
+        value: String,
+        /// The option's range, as text (`0–1`, `(0, ∞)`, ...).
+        range: &'static str,
+    },
 }
 
 impl FemOptions {
