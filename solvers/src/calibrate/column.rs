@@ -101,8 +101,9 @@ pub struct FlowFigures {
     /// Per band: (z m, slip m/s, p_w / p_h), the whole wall.
     pub bands: Vec<(f64, f64, f64)>,
     /// The friction angle the flowing bed mobilises (`flowing_friction`), degrees (NaN where no
-    /// ring flows), and the rings it was read in.
+    /// ring flows).
     pub internal_friction_deg: f64,
+    /// The rings the friction angle was read in.
     pub flowing_cells: usize,
 }
 

@@ -28,7 +28,10 @@ pub enum CalibrateError {
     Scene(#[from] SceneError),
     /// The scene has no particles to calibrate from.
     #[error("{scene}: scene has no [particles] section to calibrate from")]
-    NoParticles { scene: String },
+    NoParticles {
+        /// The scene's name.
+        scene: String,
+    },
     /// A rung could not run the column.
     #[error("{0}")]
     Setup(SetupError),
@@ -39,7 +42,12 @@ pub enum CalibrateError {
     #[error(
         "the compaction test found no compression (strain {strain:.2e}, stress change {stress_change_pa:.1} Pa)"
     )]
-    Compaction { strain: f64, stress_change_pa: f64 },
+    Compaction {
+        /// The vertical strain measured (compression positive).
+        strain: f64,
+        /// The change of the section's mean vertical stress, Pa.
+        stress_change_pa: f64,
+    },
     /// The wall-in-flow test saw no solid slide along the wall.
     #[error(
         "the column's outlet opened, but no solid slid along its wall: no discharge wall friction to read"
@@ -47,7 +55,12 @@ pub enum CalibrateError {
     NoFlow,
     /// The heap test left too little on the floor for a slope.
     #[error("the heap test left {bodies} bodies on the floor, {bins} surface bins to fit: no slope")]
-    Heap { bins: usize, bodies: u64 },
+    Heap {
+        /// The radial bins of the surface with bodies in them, within the fitted span.
+        bins: usize,
+        /// The bodies left on the floor.
+        bodies: u64,
+    },
     /// Cancelled by the caller.
     #[error("interrupted")]
     Interrupted,
@@ -60,8 +73,11 @@ pub struct Calibrated {
     pub scene: Scene,
     /// The column's figures (with its filling state's bands).
     pub column: ColumnFigures,
+    /// The compaction test's figures.
     pub compaction: CompactionFigures,
+    /// The wall-in-flow test's figures.
     pub flow: FlowFigures,
+    /// The heap test's figures.
     pub heap: HeapFigures,
 }
 

@@ -20,6 +20,8 @@ pub struct AnalyticSolver {
 }
 
 impl AnalyticSolver {
+    /// The analytic rung of `scene`, finished at once: its snapshot holds the EN 1991-4 wall
+    /// profiles, the kinematic flow channel and Beverloo's rate.
     pub fn new(scene: &Scene) -> Self {
         let model = AnalyticModel::new(scene);
         let heights = model.grid_heights(PROFILE_POINTS);

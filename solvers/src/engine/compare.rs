@@ -12,13 +12,17 @@ use crate::snapshot::WallProfile;
 /// How many bands a comparison splits the cylinder's fill into by default (bands as tall as a
 /// radius on the flat model silo: about ten 2 d particle bands each); a hopper's wall gets two.
 pub const CYLINDER_BANDS: usize = 4;
+/// How many bands a comparison splits a hopper's wall into.
 pub const HOPPER_BANDS: usize = 2;
 
 /// A band of the wall, (name, lowest z, highest z), m: `H1`… up the hopper, `C1`… up the cylinder.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Band {
+    /// The band's name: `H1`… up the hopper, `C1`… up the cylinder.
     pub name: String,
+    /// Lowest height of the band, m above the outlet plane (included).
     pub z_lo: f64,
+    /// Highest height of the band, m above the outlet plane (excluded).
     pub z_hi: f64,
 }
 
@@ -61,7 +65,9 @@ pub fn surface_after(g: &Geometry, fraction: f64) -> f64 {
 /// One run's figures in one band, Pa.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BandFigures {
+    /// Mean wall normal pressure at the end of filling and storage, Pa (`None`: no sample there).
     pub fill_pa: Option<f64>,
+    /// Mean wall normal pressure of the steady discharge, Pa (`None`: no sample there).
     pub steady_pa: Option<f64>,
 }
 
@@ -78,8 +84,11 @@ impl BandFigures {
 /// A band of both runs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandRow {
+    /// The band of the wall.
     pub band: Band,
+    /// The compared run's figures in it.
     pub a: BandFigures,
+    /// The reference run's figures in it.
     pub b: BandFigures,
     /// Whether the sinking surface passes through the band before either run ends
     /// ([`surface_after`]): its steady figures are shown but not compared.
@@ -99,6 +108,7 @@ fn rel(a: Option<f64>, b: Option<f64>) -> Option<f64> {
 pub struct RunComparison {
     /// The runs' labels (their rung, or "LIGGGHTS").
     pub labels: [String; 2],
+    /// The wall bands, bottom up.
     pub rows: Vec<BandRow>,
     /// Where the flow channel meets the wall (steady median, or once), m.
     pub flow_channel_m: [Option<f64>; 2],

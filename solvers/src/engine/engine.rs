@@ -20,7 +20,9 @@ use crate::solver::{RunOptions, SetupError, Solver};
 /// What a front end can ask of the engine.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Command {
+    /// Stops advancing the run where it is.
     Pause,
+    /// Advances the run again from where it was paused.
     Resume,
     /// Starts the run again from the beginning with the current parameters.
     Restart,
@@ -59,7 +61,9 @@ impl PartialEq for Waker {
 pub struct Update {
     /// Counts restarts: every new run has a larger number.
     pub generation: u64,
+    /// The rung being run.
     pub rung: Rung,
+    /// Whether the run is paused.
     pub paused: bool,
     /// True while the new run's solver is being built.
     pub starting: bool,
@@ -67,13 +71,16 @@ pub struct Update {
     pub error: Option<String>,
     /// The scene being run (with the insert as the engine clamped it).
     pub scene: Scene,
+    /// The run's latest state.
     pub snapshot: Snapshot,
 }
 
 /// Settings of an engine.
 #[derive(Debug, Clone)]
 pub struct EngineConfig {
+    /// The rung to run first (default: the analytic one).
     pub rung: Rung,
+    /// How far and how finely to run it.
     pub options: RunOptions,
     /// Shortest time between two updates (the front end's frame period).
     pub frame_period: Duration,

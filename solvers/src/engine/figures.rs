@@ -18,6 +18,7 @@ const RATIO_FLOOR: f64 = 0.25;
 /// Wall normal pressure at one named level, kPa.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LevelFigures {
+    /// The level's name, as the scene gives it.
     pub name: String,
     /// Height above the outlet plane, m.
     pub z_m: f64,
@@ -32,6 +33,8 @@ pub struct LevelFigures {
 /// The largest ratio of steady discharge to filling pressure along the wall, and where.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PeakRatio {
+    /// Steady discharge over filling wall normal pressure, at heights where the filling pressure
+    /// is at least a quarter of its peak.
     pub ratio: f64,
     /// Height of the ratio, m above the outlet plane.
     pub z_m: f64,
@@ -40,8 +43,11 @@ pub struct PeakRatio {
 /// The flow channel's meeting with the wall over the steady windows, m.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FlowChannelHeight {
+    /// Median height over the windows, m above the outlet plane.
     pub median_m: f64,
+    /// Least height over the windows, m above the outlet plane.
     pub min_m: f64,
+    /// Greatest height over the windows, m above the outlet plane.
     pub max_m: f64,
 }
 
@@ -62,6 +68,8 @@ pub struct RunFigures {
     pub levels: Vec<LevelFigures>,
     /// The named level nearest the transition (the hopper's top, or a flat floor), by name.
     pub transition_level: Option<String>,
+    /// The largest ratio of steady discharge to filling pressure along the wall, and its height
+    /// (`None` without a steady discharge profile or a filling one).
     pub peak_ratio: Option<PeakRatio>,
     /// Where the flow channel meets the wall: the steady median and range of the FEM's velocity
     /// windows, or the one figure of a rung without windows (min = max = median).

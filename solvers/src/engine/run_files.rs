@@ -16,13 +16,30 @@ use crate::snapshot::{EndReason, Rung, SteadyWindow, WallProfile, WallSample};
 pub enum RunFileError {
     /// The file is missing or unreadable.
     #[error("{}: {source}", path.display())]
-    Read { path: PathBuf, source: std::io::Error },
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// What reading it answered.
+        source: std::io::Error,
+    },
     /// `summary.json` is not JSON, or a field has the wrong type.
     #[error("{}: {message}", path.display())]
-    Summary { path: PathBuf, message: String },
+    Summary {
+        /// The `summary.json` file.
+        path: PathBuf,
+        /// The JSON parser's message (with its line and column).
+        message: String,
+    },
     /// A CSV line without the columns it needs (`line` from 1, the header being line 1).
     #[error("{}: line {line}: not {expected}", path.display())]
-    Line { path: PathBuf, line: usize, expected: &'static str },
+    Line {
+        /// The CSV file.
+        path: PathBuf,
+        /// The line's number, from 1 (the header).
+        line: usize,
+        /// The columns the line should hold (the file's header).
+        expected: &'static str,
+    },
 }
 
 /// What a run folder holds.

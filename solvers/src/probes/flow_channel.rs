@@ -65,12 +65,15 @@ pub fn flow_channel(grid: &VelocityGrid, rcv: f64, min_ref_speed: f64) -> FlowCh
 /// Where the flow channel met the wall over a run's velocity windows once the flow was steady.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyWallIntersection {
-    /// Median, least and greatest height over the windows whose channel met the wall, m.
+    /// Median height over the windows whose channel met the wall, m.
     pub median_m: f64,
+    /// Least height over those windows, m.
     pub min_m: f64,
+    /// Greatest height over those windows, m.
     pub max_m: f64,
-    /// Windows counted (from the steady start on), and how many of them met the wall.
+    /// Windows counted (from the steady start on).
     pub windows: usize,
+    /// Windows counted whose channel met the wall.
     pub met: usize,
 }
 

@@ -22,9 +22,15 @@ pub enum Outflow {
     /// At least [`THROTTLED_SHARE`] of the reference rate.
     Flowing,
     /// Between [`JAMMED_SHARE`] and [`THROTTLED_SHARE`] of it (`share`: the measured share).
-    Throttled { share: f64 },
+    Throttled {
+        /// Mass out over the window as a share of the reference rate's, 0–1.
+        share: f64,
+    },
     /// Under [`JAMMED_SHARE`] of it.
-    Jammed { share: f64 },
+    Jammed {
+        /// Mass out over the window as a share of the reference rate's, 0–1.
+        share: f64,
+    },
     /// Under [`JAMMED_SHARE`] of it past [`EMPTYING_FRACTION`] discharged: the silo has emptied.
     Emptied,
 }
