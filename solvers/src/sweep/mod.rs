@@ -118,9 +118,13 @@ pub enum VaryError {
 /// One varied parameter: `count` values from `from` to `to`, both included.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Vary {
+    /// The insert parameter varied.
     pub parameter: Parameter,
+    /// First value, in the parameter's unit (m, or degrees for the angle).
     pub from: f64,
+    /// Last value, in the parameter's unit (m, or degrees for the angle).
     pub to: f64,
+    /// Number of values, 1–100 (1: `from` alone).
     pub count: usize,
 }
 
@@ -163,6 +167,7 @@ impl Vary {
 pub struct SweepSpec {
     /// The scene with its insert (the values replace the insert's).
     pub scene: Scene,
+    /// The rung every case runs on.
     pub rung: Rung,
     /// The bound of every case (fraction, discharge time, resolution).
     pub run: RunOptions,
@@ -200,6 +205,7 @@ pub enum CaseStatus {
 }
 
 impl CaseStatus {
+    /// The stable name written into `sweep.csv` and `sweep.json`.
     pub fn name(self) -> &'static str {
         match self {
             CaseStatus::Ok => "ok",
@@ -213,7 +219,9 @@ impl CaseStatus {
 /// A case's result: one row of `sweep.csv`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CaseRow {
+    /// The case the row is of.
     pub case: Case,
+    /// How the case ended.
     pub status: CaseStatus,
     /// Why a case failed or stopped, in one line; `None` for an ok case.
     pub reason: Option<String>,
@@ -221,9 +229,11 @@ pub struct CaseRow {
     pub end_reason: Option<EndReason>,
     /// Wall-clock time of the case, s.
     pub wall_time_s: f64,
+    /// Fraction of the filled mass discharged, 0–1.
     pub discharged_fraction: f64,
     /// The run's figures; `None` when the case never started a solver.
     pub figures: Option<RunFigures>,
+    /// The run's warnings, in words.
     pub warnings: Vec<String>,
     /// The case's own run folder (`summary.json` and the CSVs), when the sweep writes one.
     pub folder: Option<PathBuf>,
@@ -236,6 +246,7 @@ pub struct Figure {
     pub title: &'static str,
     /// A table column's heading: a few words.
     pub short: &'static str,
+    /// The figure's unit as tables and plots write it (`kPa`, `m`, `-` for a ratio).
     pub unit: &'static str,
     /// Decimals a table shows of it (its values' resolution in `unit`).
     pub decimals: usize,
@@ -294,16 +305,21 @@ pub const DISCHARGE_RATE: Figure = Figure {
 /// A whole sweep's result.
 #[derive(Debug, Clone, Serialize)]
 pub struct SweepReport {
+    /// The swept scene's name.
     pub preset: String,
     /// The rung every case ran on (`"solver"` in sweep.json).
     #[serde(rename = "solver")]
     pub rung: Rung,
+    /// The varied parameters, as given.
     pub vary: Vec<Vary>,
-    /// The bound each case ran to.
+    /// The discharged mass fraction each case ran to (0: filling and storage only).
     pub until_fraction: f64,
+    /// The simulated discharge time each case was bounded by, s after the outlet opened (`None`:
+    /// no bound but the fraction).
     pub discharge_time_s: Option<f64>,
     /// False when the sweep was cancelled before every case ended.
     pub finished: bool,
+    /// Wall-clock time of the whole sweep, s.
     pub wall_time_s: f64,
     /// The cases in order.
     pub rows: Vec<CaseRow>,

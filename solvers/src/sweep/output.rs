@@ -123,7 +123,12 @@ fn record(
 pub enum SweepOutputError {
     /// The folder or a file could not be created or written.
     #[error("{}: {source}", path.display())]
-    Write { path: PathBuf, source: std::io::Error },
+    Write {
+        /// The folder or file.
+        path: PathBuf,
+        /// What creating or writing it answered.
+        source: std::io::Error,
+    },
     /// A row could not be written as CSV.
     #[error("sweep.csv: {0}")]
     Csv(#[from] csv::Error),

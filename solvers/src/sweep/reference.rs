@@ -17,14 +17,24 @@ pub enum ReferenceError {
     Run(#[from] RunFileError),
     /// A run of another scene.
     #[error("{}: a run of {found:?}, not of the swept scene {swept:?}", dir.display())]
-    OtherScene { dir: PathBuf, found: String, swept: String },
+    OtherScene {
+        /// The run folder.
+        dir: PathBuf,
+        /// The scene the folder's run is of.
+        found: String,
+        /// The swept scene.
+        swept: String,
+    },
     /// A folder whose `summary.json` does not say which insert the run had.
     #[error(
         "{}: its summary.json does not say which insert the run had (written before siloscope recorded \
          it: run or import it again)",
         dir.display()
     )]
-    InsertUnknown { dir: PathBuf },
+    InsertUnknown {
+        /// The run folder.
+        dir: PathBuf,
+    },
 }
 
 /// A run set beside a sweep's cases.
