@@ -1,8 +1,8 @@
 //! Opt-in (minutes): the particle rung against LIGGGHTS on the same scene. `spheres-200-30`, the
 //! full circle, discharged to 80 % through `siloscope run`; its steady rate (least squares of mass
 //! out against time between 20 % and 80 % discharged, `probes::steady_rate`) against the same fit
-//! of the mass-out curve LIGGGHTS 3.8.0 recorded (`tools/liggghts/results`: 1.1879 kg/s). The
-//! README states 0.6 %; the bench measures 0.34 %. Run it with
+//! of the mass-out curve LIGGGHTS 3.8.0 recorded (`tools/liggghts/results`: 1.1879 kg/s), within the
+//! 0.6 % docs/validation.md states (D1); the bench measures 0.34 %. Run it with
 //! `cargo test --release --test dem_reference -- --ignored` (7 min on one core here).
 
 use std::path::PathBuf;

@@ -1,5 +1,5 @@
-//! `siloscope run`: the output folder described in README.md ("Commands"), and clear refusals of
-//! bad arguments.
+//! `siloscope run`: the output folder described in docs/commands.md ("The output folder"), and clear
+//! refusals of bad arguments.
 
 mod common;
 use common::siloscope;

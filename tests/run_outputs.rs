@@ -1,8 +1,8 @@
-//! `siloscope run`'s output folder checked by content, for each rung on a small scene: the README
-//! ("Commands") documents these files, and a header with `null`s or NaNs under it would pass a
-//! check of the headers alone. Each number is checked against what it must be: the Janssen column
-//! against the analytic model, the mass-out curve against the summary's discharged fraction, the
-//! steady window against the run's bound.
+//! `siloscope run`'s output folder checked by content, for each rung on a small scene:
+//! docs/commands.md ("The output folder") documents these files, and a header with `null`s or NaNs
+//! under it would pass a check of the headers alone. Each number is checked against what it must
+//! be: the Janssen column against the analytic model, the mass-out curve against the summary's
+//! discharged fraction, the steady window against the run's bound.
 
 use std::path::{Path, PathBuf};
 

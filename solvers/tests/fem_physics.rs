@@ -86,8 +86,9 @@ fn a_frictionless_column_carries_the_oedometric_stress() {
 
 /// Layered filling of the Edinburgh silo at the coarse level reproduces Janssen (the scene's K
 /// and μ) within 5 % between 1 and 3 m (a quarter to three quarters of the fill height), the
-/// figure the README states: the bench measures 4.2 % coarse and 3.7 % medium, the coarse mesh's
-/// own discretisation error. Broke when wall contact forces were taken at the wrong sign or height.
+/// figure docs/validation.md states (F1): the bench measures 4.2 % coarse and 3.7 % medium, the
+/// coarse mesh's own discretisation error. Broke when wall contact forces were taken at the wrong
+/// sign or height.
 #[test]
 fn edinburgh_coarse_filling_matches_janssen_within_5_percent() {
     let scene = resolve_preset("edinburgh-flat").unwrap();
