@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The window's screenshots from real runs (screenshots/gui-*.png):
-# - gui-fem-classroom.png, gui-dem-classroom.png, gui-whatif-corn.png: drawn by egui_kittest with
+# - gui-fem-classroom.png, gui-dem-classroom.png, gui-compare-classroom.png, gui-whatif-corn.png: drawn by egui_kittest with
 #   wgpu (a software adapter is enough: Debian's mesa-vulkan-drivers + libvulkan1, or Mesa's GL);
 # - gui-window-xvfb-fem.png: the real eframe window under Xvfb (needs xvfb, xdotool, imagemagick),
 #   the classroom silo on the FEM rung with the insert switched on (key i), 12 s after.
