@@ -382,3 +382,38 @@ fn c_runs_the_fem_and_the_dem_side_by_side_and_an_edit_restarts_both() {
     let text = siloscope_ui::tui::buffer_text(&render_app(&app, 140, 40));
     assert!(!text.contains("▸ dem"), "{text}");
 }
+
+/// `b` gives the classroom hopper a flat floor and back, `m` the next bulk solid: the analytic
+/// curves follow in the same frame and the engine restarts on the edited scene. Against the
+/// closed forms: a flat floor takes away the Rose–Tanaka hopper factor (tan 30° tan 45°)^−0.35 of
+/// Beverloo's rate; sand (Wang, Lu & Ooi 2015: γ 14.2 kN/m³, d 0.5 mm) scales it by the density
+/// and by (D − 1.5 d)^2.5.
+#[test]
+fn b_gives_a_flat_floor_and_m_the_next_bulk_solid() {
+    let mut app = app();
+    let base = app.model.scene.clone();
+    let w0 = app.model.curves.beverloo_kg_s;
+    handle(&mut app, key(KeyCode::Char('b')));
+    assert_eq!(app.model.scene.geometry.hopper_half_angle(), None, "a flat floor");
+    assert_eq!(app.model.scene.geometry.transition_z(), 0.0);
+    let hopper_factor = (30f64.to_radians().tan() * 45f64.to_radians().tan()).powf(-0.35);
+    let w1 = app.model.curves.beverloo_kg_s;
+    assert!((w1 * hopper_factor / w0 - 1.0).abs() < 1e-9, "{w0} → {w1}");
+    assert!(app.model.wait_for_engine(Duration::from_secs(10)), "the engine runs the flat floor");
+    handle(&mut app, key(KeyCode::Char('b')));
+    assert_eq!(app.model.scene, base, "the hopper and its levels come back");
+
+    handle(&mut app, key(KeyCode::Char('m')));
+    let s = &app.model.scene;
+    assert_eq!(s.bulk.unit_weight(), 14200.0, "sand, first in the list");
+    let (g, d0, d1) = (9.81, base.bulk.grain_diameter_m, s.bulk.grain_diameter_m);
+    let rho = |w: f64| w / g;
+    let d = s.geometry.outlet_diameter();
+    let expected = rho(s.bulk.unit_weight()) / rho(base.bulk.unit_weight())
+        * ((d - 1.5 * d1) / (d - 1.5 * d0)).powf(2.5);
+    let w2 = app.model.curves.beverloo_kg_s;
+    assert!((w2 / w0 / expected - 1.0).abs() < 1e-9, "{w0} → {w2}, the closed form's ratio {expected}");
+    assert!(app.model.wait_for_engine(Duration::from_secs(10)), "the engine runs the sand");
+    handle(&mut app, key(KeyCode::Char('m')));
+    assert_eq!(app.model.scene.bulk.grain_diameter_m, 0.00325, "then wheat (Houhamdi et al. 2021)");
+}

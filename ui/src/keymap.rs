@@ -49,6 +49,10 @@ pub enum Intent {
     Silo(SiloValue, f64),
     /// The continuum and the particles side by side on the same scene, on and off.
     ToggleCompare,
+    /// A flat floor instead of the hopper, or the hopper back.
+    ToggleFlatFloor,
+    /// The next bulk solid of the list (`scene::solid_edit::BULK_SOLIDS`).
+    NextBulkSolid,
     /// The keys' help.
     Help,
     Quit,
@@ -145,8 +149,8 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         keys: &[Char('\'')],
         intent: Intent::Silo(SiloValue::WallFrictionFilling, 1.0),
-        label: "; '",
-        help: "wall friction, filling: lower / higher",
+        label: "; ' : \"",
+        help: "wall friction, filling · discharge: lower / higher",
     },
     Binding {
         keys: &[Char(';')],
@@ -157,8 +161,8 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         keys: &[Char('"')],
         intent: Intent::Silo(SiloValue::WallFrictionDischarge, 1.0),
-        label: ": \"",
-        help: "wall friction, discharge: lower / higher",
+        label: "",
+        help: "",
     },
     Binding {
         keys: &[Char(':')],
@@ -166,6 +170,13 @@ pub const KEYMAP: &[Binding] = &[
         label: "",
         help: "",
     },
+    Binding {
+        keys: &[Char('b')],
+        intent: Intent::ToggleFlatFloor,
+        label: "b  m",
+        help: "flat floor / hopper · next bulk solid: sand, wheat, maize",
+    },
+    Binding { keys: &[Char('m')], intent: Intent::NextBulkSolid, label: "", help: "" },
     Binding {
         keys: &[Char('p')], intent: Intent::PickPreset, label: "p", help: "preset picker (↑ ↓ Enter)"
     },

@@ -11,6 +11,7 @@ pub mod insert_edit;
 mod load;
 mod presets;
 pub mod silo_edit;
+pub mod solid_edit;
 mod validate;
 
 pub use calibration::Calibration;

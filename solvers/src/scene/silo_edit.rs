@@ -1,6 +1,6 @@
 //! Editing the silo itself from a front end: the outlet, the hopper's half-angle, the fill height
 //! and the wall friction, each within a range where the scene stays valid (as `insert_edit` does
-//! for the insert).
+//! for the insert), and the bottom switched between a flat floor and a hopper.
 //!
 //! A change of the outlet or of the half-angle moves the transition; the named levels move with
 //! it (a level in the hopper keeps its share of the hopper's height, one in the cylinder its
@@ -8,7 +8,79 @@
 //! setter returns false and leaves the scene unchanged when no valid scene results.
 
 use super::insert_edit;
-use crate::scene::{Bottom, Scene};
+use crate::scene::{Bottom, Level, Scene};
+
+/// Half-angle from the vertical of the hopper a flat-floored silo gets when it has had none,
+/// degrees: 30°, the classroom silo's, steep enough for mass flow of most solids (Jenike's chart,
+/// docs/theory.md §3).
+pub const DEFAULT_HALF_ANGLE_DEG: f64 = 30.0;
+
+/// The hopper a flat floor replaced: its half-angle, degrees, and the named levels that were in
+/// it, each with its share of the hopper's height (0–1), put back when the hopper returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RememberedHopper {
+    /// The hopper's half-angle from the vertical, degrees.
+    pub half_angle_deg: f64,
+    /// The levels below the transition, with their height as a share of the hopper's.
+    pub levels: Vec<(Level, f64)>,
+}
+
+/// Switches the bottom to a flat floor (`flat`) or to a hopper: the outlet keeps its diameter,
+/// the cylinder and the fill keep their heights above the transition and so do the named levels
+/// there; the hopper's levels go with it into `remembered` and come back with it (a hopper that
+/// was never there gets [`DEFAULT_HALF_ANGLE_DEG`] and no levels). False, and the scene
+/// unchanged, when the bottom already is what is asked or no valid scene results.
+pub fn set_flat_floor(scene: &mut Scene, flat: bool, remembered: &mut Option<RememberedHopper>) -> bool {
+    let outlet = scene.geometry.outlet_diameter();
+    let mut trial = scene.clone();
+    let old_transition = trial.geometry.transition_z();
+    let mut kept = None;
+    match (&trial.geometry.bottom, flat) {
+        (Bottom::Hopper { half_angle_deg, .. }, true) => {
+            let hopper_levels = trial
+                .levels
+                .iter()
+                .filter(|l| l.z_m < old_transition)
+                .map(|l| (l.clone(), l.z_m / old_transition))
+                .collect();
+            kept = Some(RememberedHopper { half_angle_deg: *half_angle_deg, levels: hopper_levels });
+            trial.levels.retain(|l| l.z_m >= old_transition);
+            trial.geometry.bottom = Bottom::Flat { outlet_diameter_m: outlet };
+        }
+        (Bottom::Flat { .. }, false) => {
+            let angle = remembered.as_ref().map_or(DEFAULT_HALF_ANGLE_DEG, |h| h.half_angle_deg);
+            trial.geometry.bottom =
+                Bottom::Hopper { half_angle_deg: angle.clamp(10.0, 70.0), outlet_diameter_m: outlet };
+        }
+        _ => return false,
+    }
+    let shift = trial.geometry.transition_z() - old_transition;
+    for l in &mut trial.levels {
+        l.z_m += shift;
+    }
+    if !flat && let Some(h) = remembered.as_ref() {
+        let zt = trial.geometry.transition_z();
+        trial
+            .levels
+            .extend(h.levels.iter().map(|(l, share)| Level { name: l.name.clone(), z_m: share * zt }));
+        trial.levels.sort_by(|a, b| a.z_m.total_cmp(&b.z_m));
+    }
+    if let Some(z) = trial.geometry.insert.as_ref().map(|i| i.height_m)
+        && !insert_edit::set_insert_height(&mut trial, z + shift)
+    {
+        return false;
+    }
+    if !insert_edit::scene_is_valid(&trial) {
+        return false;
+    }
+    *scene = trial;
+    if flat {
+        *remembered = kept;
+    } else {
+        *remembered = None;
+    }
+    true
+}
 
 /// A value a front end offers for editing, with its range and a step for the keys.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -135,6 +207,36 @@ fn move_levels(scene: &mut Scene, old: f64) {
 mod tests {
     use super::*;
     use crate::scene::{preset_names, resolve_preset};
+
+    /// Every preset's bottom switches to the other kind and back: the scene stays valid each way,
+    /// the outlet keeps its diameter, the fill its height above the transition, and a hopper that
+    /// comes back has its half-angle and its levels where they were (to 1e-12 m).
+    #[test]
+    fn a_flat_floor_and_back_restores_the_hopper_and_its_levels() {
+        for name in preset_names() {
+            let base = resolve_preset(name).unwrap();
+            let was_flat = matches!(base.geometry.bottom, Bottom::Flat { .. });
+            let mut s = base.clone();
+            let mut memory = None;
+            assert!(set_flat_floor(&mut s, !was_flat, &mut memory), "{name}");
+            assert!(insert_edit::scene_is_valid(&s), "{name}");
+            assert_eq!(s.geometry.outlet_diameter(), base.geometry.outlet_diameter(), "{name}");
+            let above = |s: &Scene| s.geometry.surface_z() - s.geometry.transition_z();
+            assert!((above(&s) - above(&base)).abs() < 1e-12, "{name}: the fill above the transition");
+            assert!(!set_flat_floor(&mut s, !was_flat, &mut memory), "{name}: already so");
+            assert!(set_flat_floor(&mut s, was_flat, &mut memory), "{name}: back");
+            if !was_flat {
+                assert_eq!(s.geometry.bottom, base.geometry.bottom, "{name}");
+                assert_eq!(s.levels.len(), base.levels.len(), "{name}");
+                for (a, b) in s.levels.iter().zip(&base.levels) {
+                    assert!(a.name == b.name && (a.z_m - b.z_m).abs() < 1e-12, "{name}: {a:?} against {b:?}");
+                }
+            }
+        }
+        let mut s = resolve_preset("edinburgh-flat").unwrap();
+        assert!(set_flat_floor(&mut s, false, &mut None));
+        assert_eq!(s.geometry.hopper_half_angle(), Some(DEFAULT_HALF_ANGLE_DEG));
+    }
 
     /// Every value of every preset can be taken to both ends of its range and stays valid; a
     /// hopper's transition level stays at the transition as the outlet and the angle move it.

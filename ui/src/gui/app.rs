@@ -15,6 +15,7 @@ use crate::model::labels::{level_label, rate_label, stiffness_label};
 use crate::model::pace::pace_label;
 use crate::model::{Model, RUNGS};
 use siloscope_solvers::scene::silo_edit::{self, SiloValue};
+use siloscope_solvers::scene::solid_edit::{self, BULK_SOLIDS};
 
 /// The right-hand panel's tabs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -305,6 +306,28 @@ impl GuiApp {
         });
         ui.separator();
         ui.heading("silo");
+        let mut flat = self.model.scene.geometry.hopper_half_angle().is_none();
+        if ui.checkbox(&mut flat, "flat floor").on_hover_text("a flat floor or a hopper (b)").changed() {
+            self.model.set_flat_floor(flat);
+        }
+        let shown = solid_edit::bulk_solid_of(&self.model.scene);
+        let mut pick = None;
+        egui::ComboBox::from_label("bulk solid")
+            .selected_text(shown.map_or("the scene's own", |s| s.name))
+            .show_ui(ui, |ui| {
+                for solid in BULK_SOLIDS {
+                    if ui
+                        .selectable_label(shown == Some(solid), solid.name)
+                        .on_hover_text(solid.source)
+                        .clicked()
+                    {
+                        pick = Some(solid);
+                    }
+                }
+            });
+        if let Some(solid) = pick {
+            self.model.set_bulk_solid(solid);
+        }
         // each within the range where the scene stays valid (`scene::silo_edit`); a change
         // redraws the analytic curves at once and restarts the run
         for v in SiloValue::ALL {
@@ -327,7 +350,7 @@ impl GuiApp {
                 self.model.set_silo_value(v, x);
             }
         }
-        ui.small("the particles' wall friction is their own (particles.*)");
+        ui.small("the particles' solid and wall friction are their own (particles.*)");
         if let Some(note) = &self.model.note {
             ui.separator();
             ui.colored_label(ui.visuals().warn_fg_color, note);

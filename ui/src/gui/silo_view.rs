@@ -131,7 +131,10 @@ impl SiloView {
         };
         for (channel, side) in channels.iter().zip([-1.0, 1.0]) {
             stagnant_zone(&painter, &t, g, channel, side);
-            let pts: Vec<Pos2> = channel.iter().map(|p| t.to_screen(side * p[0], p[1])).collect();
+            // a channel that reaches the wall is drawn along it (a probe's band edge may lie
+            // beyond a hopper's sloping wall)
+            let pts: Vec<Pos2> =
+                channel.iter().map(|p| t.to_screen(side * p[0].min(g.wall_radius_at(p[1])), p[1])).collect();
             painter.add(Shape::line(pts, Stroke::new(2.0, theme::FLOW_CHANNEL)));
         }
         if let Some([(l, _), (r, _)]) = sides {

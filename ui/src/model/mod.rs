@@ -17,7 +17,8 @@ use std::time::Duration;
 use siloscope_solvers::engine::{
     Command, Engine, EngineConfig, Factory, RunCurves, Update, Waker, make_solver,
 };
-use siloscope_solvers::scene::silo_edit::{self, SiloValue};
+use siloscope_solvers::scene::silo_edit::{self, RememberedHopper, SiloValue};
+use siloscope_solvers::scene::solid_edit::{self, BULK_SOLIDS, BulkSolid};
 use siloscope_solvers::scene::{Insert, Resolution, Scene, insert_edit, resolve_preset};
 use siloscope_solvers::snapshot::Rung;
 
@@ -42,6 +43,8 @@ pub struct Model {
     pub paused: bool,
     /// The insert last switched off, restored when switched on again.
     pub remembered_insert: Option<Insert>,
+    /// The hopper a flat floor replaced, restored when the hopper comes back.
+    pub remembered_hopper: Option<RememberedHopper>,
     /// What the main engine last sent.
     pub update: Option<Update>,
     /// How fast the run shown advances (simulated s per wall s), from the engine's updates.
@@ -89,6 +92,7 @@ impl Model {
             rung,
             paused: false,
             remembered_insert: None,
+            remembered_hopper: None,
             update: None,
             pace: Pace::default(),
             reference: None,
@@ -116,6 +120,8 @@ impl Model {
             Intent::ReloadReference => self.reload_reference(),
             Intent::Silo(v, steps) => self.nudge_silo_value(v, steps),
             Intent::ToggleCompare => self.toggle_compare(),
+            Intent::ToggleFlatFloor => self.toggle_flat_floor(),
+            Intent::NextBulkSolid => self.next_bulk_solid(),
             Intent::PickPreset | Intent::ToggleWhatIf | Intent::RunWhatIf | Intent::Help | Intent::Quit => {
                 return false;
             }
@@ -291,6 +297,46 @@ impl Model {
         }
     }
 
+    /// Gives the silo a flat floor (`flat`) or a hopper (`scene::silo_edit::set_flat_floor`: the
+    /// hopper's half-angle and levels come back as they were); the curves follow at once and the
+    /// engines restart.
+    pub fn set_flat_floor(&mut self, flat: bool) {
+        if silo_edit::set_flat_floor(&mut self.scene, flat, &mut self.remembered_hopper) {
+            self.note = Some(if flat { "flat floor".into() } else { "hopper".into() });
+            self.scene_changed();
+            self.send(Command::SetScene(Box::new(self.scene.clone())));
+        } else if self.scene.geometry.hopper_half_angle().is_none() != flat {
+            self.note = Some("that bottom does not fit this silo".into());
+        }
+    }
+
+    /// Switches between a flat floor and a hopper.
+    pub fn toggle_flat_floor(&mut self) {
+        self.set_flat_floor(self.scene.geometry.hopper_half_angle().is_some());
+    }
+
+    /// Gives the scene the continuum of `solid` (`scene::solid_edit`); the curves follow at once
+    /// and the engines restart. The particles stay the scene's own.
+    pub fn set_bulk_solid(&mut self, solid: BulkSolid) {
+        if solid_edit::bulk_solid_of(&self.scene) == Some(solid) {
+            return;
+        }
+        if solid_edit::set_bulk_solid(&mut self.scene, solid) {
+            self.note = Some(format!("bulk solid: {} ({})", solid.name, solid.source));
+            self.scene_changed();
+            self.send(Command::SetScene(Box::new(self.scene.clone())));
+        } else {
+            self.note = Some(format!("{} does not fit this silo", solid.name));
+        }
+    }
+
+    /// The next solid of the list after the scene's (the first if the scene's is not listed).
+    pub fn next_bulk_solid(&mut self) {
+        let now =
+            solid_edit::bulk_solid_of(&self.scene).and_then(|s| BULK_SOLIDS.iter().position(|b| *b == s));
+        self.set_bulk_solid(BULK_SOLIDS[now.map_or(0, |i| (i + 1) % BULK_SOLIDS.len())]);
+    }
+
     /// Moves a value of the silo by `steps` of its key step (a fiftieth of its range).
     pub fn nudge_silo_value(&mut self, v: SiloValue, steps: f64) {
         if let (Some(x), Some(dx)) = (silo_edit::value(&self.scene, v), silo_edit::step(&self.scene, v)) {
@@ -424,6 +470,7 @@ impl Model {
             Ok(s) => {
                 self.scene = live(s);
                 self.remembered_insert = None;
+                self.remembered_hopper = None;
                 self.note = Some(format!("preset {name}"));
                 self.scene_changed();
                 self.send(Command::SetScene(Box::new(self.scene.clone())));

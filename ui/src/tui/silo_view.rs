@@ -270,8 +270,11 @@ pub fn draw_silo(frame: &mut Frame, area: Rect, model: &Model) {
             draw_material(ctx, model, channel, s);
             ctx.layer();
             for (c, side) in channels.iter().zip([-1.0, 1.0]) {
+                // a channel that reaches the wall is drawn along it (a probe's band edge may lie
+                // beyond a hopper's sloping wall)
+                let r = |p: [f64; 2]| side * p[0].min(g.wall_radius_at(p[1]));
                 for w in c.windows(2) {
-                    ctx.draw(&Line::new(side * w[0][0], w[0][1], side * w[1][0], w[1][1], CHANNEL));
+                    ctx.draw(&Line::new(r(w[0]), w[0][1], r(w[1]), w[1][1], CHANNEL));
                 }
             }
             ctx.layer();
