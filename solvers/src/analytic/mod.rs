@@ -10,6 +10,8 @@ pub mod flow_pattern;
 pub mod hopper;
 pub mod janssen;
 pub mod kinematic;
+pub mod load_case_report;
+pub mod load_cases;
 mod profile;
 pub mod report;
 pub mod wall_stress;

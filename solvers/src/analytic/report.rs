@@ -100,6 +100,8 @@ impl AnalyticModel {
             "kinematic_flow_channel": {"b_m": self.kinematic_b, "rcv": s.numerics.rcv,
                                        "effective_transition_m": self.effective_transition},
             "warnings": self.warnings,
+            "stored_solid": super::load_case_report::stored_solid_json(s),
+            "load_cases": super::load_case_report::load_cases_json(s, &self.grid_heights(grid_points)),
         })
     }
 
@@ -152,6 +154,7 @@ impl AnalyticModel {
         for z in self.grid_heights(grid_points) {
             row(&mut o, "", &self.at(z));
         }
+        super::load_case_report::write_load_cases(&mut o, s);
         for w in &self.warnings {
             let _ = writeln!(o, "warning: {w}");
         }

@@ -93,6 +93,16 @@ pub fn parse_scene(text: &str, source: &str) -> Result<Scene, SceneError> {
     if text.trim().is_empty() {
         return Err(with_source(SceneError::new("", "file is empty")));
     }
+    // a [bulk] that names a stored solid takes what it does not state from EN 1991-4 Table E.1
+    let filled;
+    let text = match with_stored_solid(text) {
+        Ok(Some(t)) => {
+            filled = t;
+            filled.as_str()
+        }
+        Ok(None) => text,
+        Err((field, message)) => return Err(with_source(SceneError::new(field, message))),
+    };
     let deserializer =
         toml::Deserializer::parse(text).map_err(|e| with_source(toml_error(&e, text, String::new())))?;
     let scene: Scene = serde_path_to_error::deserialize(deserializer).map_err(|e| {
@@ -102,6 +112,18 @@ pub fn parse_scene(text: &str, source: &str) -> Result<Scene, SceneError> {
     })?;
     super::validate::validate(&scene).map_err(with_source)?;
     Ok(scene)
+}
+
+/// The scene text with its `[bulk]` filled from the stored solid it names; `None` when it names
+/// none (or is not valid TOML, which the deserializer then reports with its line).
+fn with_stored_solid(text: &str) -> Result<Option<String>, super::stored_solids::FillError> {
+    let Ok(mut root) = text.parse::<toml::Table>() else { return Ok(None) };
+    let Some(toml::Value::Table(bulk)) = root.get_mut("bulk") else { return Ok(None) };
+    if !bulk.contains_key("solid") && !bulk.contains_key("wall_type") {
+        return Ok(None);
+    }
+    super::stored_solids::fill_bulk(bulk)?;
+    toml::to_string(&root).map(Some).map_err(|e| ("bulk".into(), format!("cannot write the scene: {e}")))
 }
 
 fn toml_error(e: &toml::de::Error, text: &str, field: String) -> SceneError {
@@ -162,6 +184,48 @@ mod tests {
             let scene = resolve_preset(name).unwrap();
             let text = toml::to_string(&toml::Table::try_from(&scene).unwrap()).unwrap();
             assert_eq!(parse_scene(&text, name).unwrap(), scene, "{name}");
+        }
+    }
+
+    /// A 6 m maize silo that names its solid and wall type takes φ_im, K_m, μ_m (D2), γ and C_op
+    /// from EN 1991-4 Table E.1 (maize: 31°, 0.53, 0.36, (7 + 8)/2 kN/m³, 0.9) and keeps the
+    /// modulus its file states; the summary of sources says which is which. An unknown solid or
+    /// wall type is refused naming its field.
+    #[test]
+    fn a_scene_that_names_a_stored_solid_takes_the_table_s_values() {
+        use crate::scene::stored_solids::{BulkOrigin, bulk_sources};
+        let text = |bulk: &str| {
+            format!(
+                "name = \"maize-6m\"\ndescription = \"d\"\n[geometry]\nradius_m = 2.0\ncylinder_height_m = 6.0\n\
+                 bottom = {{ kind = \"hopper\", half_angle_deg = 30.0, outlet_diameter_m = 0.3 }}\n[bulk]\n{bulk}\n"
+            )
+        };
+        let s = parse_scene(&text("solid = \"maize\"\nwall_type = \"D2\"\nyoungs_modulus_pa = 8.0e6"), "m")
+            .unwrap();
+        let b = &s.bulk;
+        assert_eq!(
+            (b.friction_angle_deg, b.lateral_pressure_ratio, b.wall_friction_filling),
+            (31.0, Some(0.53), 0.36)
+        );
+        assert_eq!(
+            (b.unit_weight(), b.patch_load_factor, b.repose_angle_deg),
+            (7500.0, Some(0.9), Some(35.0))
+        );
+        assert_eq!((b.youngs_modulus_pa, b.grain_diameter_m), (8.0e6, 0.0035));
+        let sources = bulk_sources(&s);
+        let origin = |f: &str| sources.iter().find(|x| x.field == f).map(|x| x.origin.clone()).unwrap();
+        assert_eq!(origin("youngs_modulus_pa"), BulkOrigin::File);
+        assert!(matches!(origin("lateral_pressure_ratio"), BulkOrigin::Table { .. }));
+        assert!(matches!(origin("poisson_ratio"), BulkOrigin::Rule { .. }));
+        let d3 = parse_scene(&text("solid = \"maize\"\nwall_type = \"D3\""), "m").unwrap();
+        assert_eq!(d3.bulk.wall_friction_discharge, 0.53);
+        for (bulk, field) in [
+            ("solid = \"marzipan\"", "bulk.solid"),
+            ("solid = \"maize\"\nwall_type = \"D9\"", "bulk.wall_type"),
+            ("solid = \"coal\"", "bulk.grain_diameter_m"),
+        ] {
+            let e = parse_scene(&text(bulk), "m").unwrap_err();
+            assert_eq!(e.field, field, "{e}");
         }
     }
 

@@ -12,6 +12,7 @@ mod load;
 mod presets;
 pub mod silo_edit;
 pub mod solid_edit;
+pub mod stored_solids;
 mod validate;
 
 pub use calibration::Calibration;
@@ -188,6 +189,14 @@ pub struct BulkMaterial {
     /// EN 1991-4 Annex E patch load reference factor C_op (wheat 0.5, maize 0.9, sand 0.4).
     #[serde(default)]
     pub patch_load_factor: Option<f64>,
+    /// A stored solid of EN 1991-4 Table E.1 (`siloscope materials`: "maize", "wheat", …) that
+    /// gives every value above the file does not state (`stored_solids::fill_bulk`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solid: Option<String>,
+    /// The wall's surface category for the solid's wall friction, EN 1991-4 Table 4.1 (default
+    /// D2, smooth steel; only with `solid`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_type: Option<stored_solids::WallType>,
 }
 
 impl BulkMaterial {
