@@ -123,6 +123,12 @@ fn with_stored_solid(text: &str) -> Result<Option<String>, super::stored_solids:
         return Ok(None);
     }
     super::stored_solids::fill_bulk(bulk)?;
+    if !root.contains_key("particles")
+        && let Some(toml::Value::Table(bulk)) = root.get("bulk")
+        && let Some(particles) = super::stored_solids::first_guess_particles(bulk)
+    {
+        root.insert("particles".into(), toml::Value::Table(particles));
+    }
     toml::to_string(&root).map(Some).map_err(|e| ("bulk".into(), format!("cannot write the scene: {e}")))
 }
 

@@ -9,6 +9,7 @@ mod calibration;
 pub mod drucker_prager;
 pub mod insert_edit;
 mod load;
+pub mod new_scene;
 mod presets;
 pub mod silo_edit;
 pub mod solid_edit;
@@ -298,6 +299,11 @@ pub struct ParticleMaterial {
     /// `cdt`, which the EDEM papers of docs/theory.md §5(c)–(d) and the LIGGGHTS comparison use).
     #[serde(default)]
     pub rolling_model: RollingModel,
+    /// Why these values are a first guess rather than a calibrated material (set by the loader
+    /// for a stored solid without `[particles]`: `stored_solids::first_guess_particles`); the DEM
+    /// reports it among its warnings. Absent for a measured material.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_guess: Option<String>,
 }
 
 /// How rolling resistance acts at a contact.

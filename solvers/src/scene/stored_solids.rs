@@ -242,6 +242,44 @@ fn derived(solid: &StoredSolid, wall: WallType) -> Vec<(&'static str, f64, BulkO
     v
 }
 
+/// Solid fraction of a random packing of grains: the particles' density is the bulk's over it.
+pub const PACKING_FRACTION: f64 = 0.6;
+
+/// A `[particles]` table for a scene whose `[bulk]` names a stored solid and which has none: a
+/// first guess for the DEM, not a calibrated material (`siloscope calibrate` measures what it
+/// gives). Spheres of the bulk's grain diameter; their density the bulk's over a random
+/// packing's solid fraction 0.6; the wheat papers' grain stiffness (G 358 MPa, ν 0.4, Houhamdi
+/// et al. 2021) against steel walls (G 80 GPa, ν 0.3); between particles a restitution of 0.5
+/// and a sliding friction tan φ_r (the angle the solid stands at), against the wall 0.6 and
+/// the table's μ_m on the wall type; rolling friction 0.01 (EDEM's type A, as the classroom's).
+pub fn first_guess_particles(bulk: &toml::Table) -> Option<toml::Table> {
+    let solid = bulk.get("solid")?.as_str().and_then(stored_solid)?;
+    let wall = bulk
+        .get("wall_type")
+        .and_then(|v| v.as_str())
+        .and_then(|s| WallType::ALL.into_iter().find(|w| w.name() == s))
+        .unwrap_or(DEFAULT_WALL_TYPE);
+    let num = |k: &str| bulk.get(k).and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)));
+    let rho_b = num("density_kg_m3").or_else(|| num("unit_weight_n_m3").map(|w| w / GRAVITY))?;
+    let d = num("grain_diameter_m")?;
+    let repose = num("repose_angle_deg").unwrap_or(solid.repose_angle_deg);
+    let text = format!(
+        "shape = {{ kind = \"sphere\", radius_m = {r} }}\n\
+         density_kg_m3 = {rho}\nshear_modulus_pa = 3.58e8\npoisson_ratio = 0.4\n\
+         wall_shear_modulus_pa = 8.0e10\nwall_poisson_ratio = 0.3\n\
+         particle_particle = {{ restitution = 0.5, sliding_friction = {mu_pp}, rolling_friction = 0.01 }}\n\
+         particle_wall = {{ restitution = 0.6, sliding_friction = {mu_pw}, rolling_friction = 0.01 }}\n\
+         first_guess = \"a first guess from EN 1991-4 Table E.1's {name} (its bulk density and angle of repose), \
+         not calibrated: siloscope calibrate measures what it gives\"\n",
+        r = 0.5 * d,
+        rho = rho_b / PACKING_FRACTION,
+        mu_pp = repose.to_radians().tan(),
+        mu_pw = solid.wall_friction(wall),
+        name = solid.name,
+    );
+    text.parse::<toml::Table>().ok()
+}
+
 /// Why a `[bulk]` that names a solid cannot be filled: the field and what is wrong.
 pub type FillError = (String, String);
 
