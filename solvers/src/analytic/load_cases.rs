@@ -205,6 +205,32 @@ pub struct LoadCases {
 }
 
 impl LoadCases {
+    /// The envelope of the normal pressures over every case, filling and discharge, at the
+    /// requested heights: (z m, p Pa), bottom to top — on the vertical wall the largest p_he or
+    /// p_hf of the three cases, in the hopper the larger p_n of its two.
+    pub fn normal_pressure_envelope(&self) -> Vec<(f64, f64)> {
+        let mut v: Vec<(f64, f64)> = Vec::new();
+        if let Some(first) = self.hopper.first() {
+            for (i, l) in first.profile.iter().enumerate() {
+                let p =
+                    self.hopper.iter().filter_map(|c| c.profile.get(i)).map(|x| x.p_n).fold(0.0, f64::max);
+                v.push((l.z_m, p));
+            }
+        }
+        if let Some(first) = self.wall.first() {
+            for (i, l) in first.profile.iter().enumerate() {
+                let p = self
+                    .wall
+                    .iter()
+                    .filter_map(|c| c.profile.get(i))
+                    .map(|x| x.p_he.max(x.p_hf))
+                    .fold(0.0, f64::max);
+                v.push((l.z_m, p));
+            }
+        }
+        v
+    }
+
     /// The case of the given name ("max_normal_pressure", …, "hopper_discharge").
     pub fn wall_case(&self, name: &str) -> Option<&WallCase> {
         self.wall.iter().find(|c| c.spec.name == name)

@@ -32,6 +32,9 @@ pub fn pressure_curves(model: &Model) -> Vec<(&'static str, egui::Color32, Vec<[
         ("EN 1991-4 discharge", theme::EN_DISCHARGE, curve(&c.en_discharge)),
         ("kinematic (insert-aware)", theme::KINEMATIC, curve(&c.kinematic)),
     ];
+    if !c.en_envelope.is_empty() {
+        v.push(("EN 1991-4 characteristic envelope", theme::EN_ENVELOPE, curve(&c.en_envelope)));
+    }
     match model.sides() {
         // side by side: each run's filling and discharge average once it discharges, its profile
         // now before, named by its rung

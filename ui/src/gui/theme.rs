@@ -6,6 +6,8 @@ use egui::Color32;
 pub const JANSSEN: Color32 = Color32::from_rgb(70, 110, 230);
 pub const EN_FILL: Color32 = Color32::from_rgb(0, 170, 190);
 pub const EN_DISCHARGE: Color32 = Color32::from_rgb(210, 50, 50);
+/// EN 1991-4's characteristic envelope over its load cases (a scene with a stored solid).
+pub const EN_ENVELOPE: Color32 = Color32::from_rgb(150, 40, 40);
 pub const KINEMATIC: Color32 = Color32::from_rgb(200, 80, 200);
 pub const SIM_NOW: Color32 = Color32::from_rgb(230, 180, 0);
 pub const SIM_AVG: Color32 = Color32::from_rgb(40, 160, 60);

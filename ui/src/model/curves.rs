@@ -5,6 +5,7 @@
 
 use siloscope_solvers::analytic::AnalyticModel;
 use siloscope_solvers::analytic::flow_pattern::FlowPattern;
+use siloscope_solvers::analytic::load_cases::load_cases;
 use siloscope_solvers::scene::Scene;
 
 /// Number of heights of each pressure curve.
@@ -19,6 +20,9 @@ pub struct Curves {
     pub en_fill: Vec<(f64, f64)>,
     /// EN 1991-4 discharge normal pressure (p_he, p_ne).
     pub en_discharge: Vec<(f64, f64)>,
+    /// EN 1991-4's characteristic envelope of the normal pressure over its load cases, for a
+    /// scene that names a stored solid (`analytic::load_cases`); empty otherwise.
+    pub en_envelope: Vec<(f64, f64)>,
     /// Insert-aware discharge pressure from the kinematic flow-channel model.
     pub kinematic: Vec<(f64, f64)>,
     /// Analytic flow channel boundary, (r, z) m, bottom to top.
@@ -45,10 +49,14 @@ impl Curves {
         let en_fill: Vec<_> = points.iter().map(|p| (p.en_fill * kpa, p.z)).collect();
         let en_discharge: Vec<_> = points.iter().map(|p| (p.en_discharge * kpa, p.z)).collect();
         let kinematic: Vec<_> = points.iter().map(|p| (p.kinematic_discharge * kpa, p.z)).collect();
+        let en_envelope: Vec<_> = load_cases(scene, &heights)
+            .map(|lc| lc.normal_pressure_envelope().into_iter().map(|(z, p)| (p * kpa, z)).collect())
+            .unwrap_or_default();
         let p_max_kpa = en_fill
             .iter()
             .chain(&en_discharge)
             .chain(&kinematic)
+            .chain(&en_envelope)
             .map(|p| p.0)
             .filter(|p| p.is_finite())
             .fold(0.0, f64::max);
@@ -58,6 +66,7 @@ impl Curves {
             janssen,
             en_fill,
             en_discharge,
+            en_envelope,
             kinematic,
             flow_channel: model.flow_channel(),
             effective_transition_z: model.effective_transition_z(),

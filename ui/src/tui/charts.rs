@@ -13,8 +13,8 @@ use siloscope_solvers::snapshot::{Rung, Stage, WallProfile};
 use crate::model::Model;
 
 use super::theme::{
-    BEVERLOO, DEM, DEM_FILL, EN_DISCHARGE, EN_FILL, FEM, FEM_FILL, JANSSEN, KINEMATIC, REFERENCE,
-    REFERENCE_FILL, SIM_AVG, SIM_FILL, SIM_NOW,
+    BEVERLOO, DEM, DEM_FILL, EN_DISCHARGE, EN_ENVELOPE, EN_FILL, FEM, FEM_FILL, JANSSEN, KINEMATIC,
+    REFERENCE, REFERENCE_FILL, SIM_AVG, SIM_FILL, SIM_NOW,
 };
 
 /// A run's mass-out curve: its legend name, its (t s, m kg) points, its colour.
@@ -120,6 +120,7 @@ pub fn draw_pressure(frame: &mut Frame, area: Rect, model: &Model) {
         ("Janssen", &c.janssen, JANSSEN),
         ("EN fill", &c.en_fill, EN_FILL),
         ("EN disch", &c.en_discharge, EN_DISCHARGE),
+        ("EN char.", &c.en_envelope, EN_ENVELOPE),
         ("kinematic", &c.kinematic, KINEMATIC),
     ];
     if sides.is_empty() {

@@ -10,6 +10,8 @@ pub const JANSSEN: Color = Color::Blue;
 pub const EN_FILL: Color = Color::Cyan;
 /// EN 1991-4's discharge pressure.
 pub const EN_DISCHARGE: Color = Color::Red;
+/// EN 1991-4's characteristic envelope over its load cases (a scene with a stored solid).
+pub const EN_ENVELOPE: Color = Color::Rgb(170, 60, 60);
 /// The insert-aware kinematic discharge curve.
 pub const KINEMATIC: Color = Color::LightMagenta;
 /// The simulated wall pressure now.
