@@ -3,15 +3,25 @@
 //! leaves for its partners (docs/numerics.md §2.2–§2.8).
 
 use super::broad_phase::Neighbour;
+use super::clump::BodyTemplate;
 use super::contact::{ContactLaw, hertz_mindlin, rolling_resistance};
+use super::contact_state::{Accumulator, History, OverlapStats, WALL_PARTNER, WallHit, key};
 use super::math::{V3, V3Ext};
-use super::system::{Accumulator, History, OverlapStats, SystemParams, WALL_PARTNER, WallHit, key};
 use super::walls::WallSegment;
 
 /// What every body's force computation reads on one step: the bodies' state, the neighbour and
 /// wall lists of the last rebuild, and the constants of the contact laws.
 pub(super) struct ForceLoop<'a> {
-    pub params: &'a SystemParams,
+    /// Shape and mass properties of every body.
+    pub template: &'a BodyTemplate,
+    /// Contact law between two bodies.
+    pub particle_particle: &'a ContactLaw,
+    /// Contact law between a body and a wall.
+    pub particle_wall: &'a ContactLaw,
+    /// Time step, s.
+    pub dt: f64,
+    /// Gravity, m/s².
+    pub gravity: V3,
     pub pos: &'a [V3],
     pub vel: &'a [V3],
     pub omega: &'a [V3],
@@ -49,7 +59,7 @@ impl ForceLoop<'_> {
     /// plus m r² (Ai et al. 2011, Powder Technol. 206:269, eq. 17).
     #[inline(always)]
     fn i_roll(&self, r: f64) -> f64 {
-        self.i_min + self.params.template.mass * r * r
+        self.i_min + self.template.mass * r * r
     }
 
     /// Equivalent rolling inertia of a sphere pair, kg m² (Ai et al. 2011, eq. 17).
@@ -96,8 +106,8 @@ impl ForceLoop<'_> {
             acc.torque = V3::ZERO;
             return;
         }
-        let t = &self.params.template;
-        let mut f = self.params.gravity * t.mass;
+        let t = &self.template;
+        let mut f = self.gravity * t.mass;
         let mut tq = V3::ZERO;
         let spheres_i: &[V3] =
             if ns == 1 { std::slice::from_ref(&self.pos[i]) } else { &self.sphere_pos[i * ns..(i + 1) * ns] };
@@ -135,8 +145,7 @@ impl ForceLoop<'_> {
         hist: &mut V3,
         roll: Option<&mut V3>,
     ) -> (V3, V3) {
-        let p = self.params;
-        let t = &p.template;
+        let t = self.template;
         let (c, s) = self.rot[n.image as usize];
         let (xi, xj) = (self.pos[i], self.partner_pos(n));
         // Spheres: the body centres are the sphere centres, so the lever arms lie along n.
@@ -159,11 +168,12 @@ impl ForceLoop<'_> {
         let (arm_i, arm_j) = (ra - 0.5 * overlap, rb - 0.5 * overlap);
         let v_rel = (vi - vj) - (wi * arm_i + wj * arm_j).cross(nrm);
         let r_eff = ra * rb / rs;
-        let law = &p.particle_particle;
-        let cf = hertz_mindlin(law, r_eff, self.m_pair, overlap, nrm, v_rel, p.dt, hist);
+        let law = self.particle_particle;
+        let cf = hertz_mindlin(law, r_eff, self.m_pair, overlap, nrm, v_rel, self.dt, hist);
         let mut no_spring = V3::ZERO;
         let spring = roll.unwrap_or(&mut no_spring);
-        let roll = rolling_resistance(law, &cf, r_eff, self.inertia_pair(ra, rb), wi - wj, nrm, p.dt, spring);
+        let roll =
+            rolling_resistance(law, &cf, r_eff, self.inertia_pair(ra, rb), wi - wj, nrm, self.dt, spring);
         // (cp − xᵢ) × F = −arm_i n × Fₜ; the reaction's lever is +arm_j n.
         let nxf = nrm.cross(cf.tangential);
         *f += cf.force;
@@ -192,8 +202,7 @@ impl ForceLoop<'_> {
         (hist, roll): (&mut [V3], &mut [V3]),
         ns: usize,
     ) -> (V3, V3) {
-        let p = self.params;
-        let t = &p.template;
+        let t = self.template;
         let j = n.index as usize;
         let (c, s) = self.rot[n.image as usize];
         let (xi, xj) = (self.pos[i], self.partner_pos(n));
@@ -236,8 +245,8 @@ impl ForceLoop<'_> {
                 let cp = (xa + xb) * 0.5 - nrm * (0.5 * (ra - rb));
                 let v_rel = (vi + wi.cross(cp - xi)) - (vj + wj.cross(cp - xj));
                 let r_eff = ra * rb / rs;
-                let law = &p.particle_particle;
-                let cf = hertz_mindlin(law, r_eff, self.m_pair, overlap, nrm, v_rel, p.dt, &mut hist[k]);
+                let law = self.particle_particle;
+                let cf = hertz_mindlin(law, r_eff, self.m_pair, overlap, nrm, v_rel, self.dt, &mut hist[k]);
                 *f += cf.force;
                 *tq += (cp - xi).cross(cf.force);
                 let spring = if self.epsd { &mut roll[k] } else { &mut no_spring };
@@ -248,7 +257,7 @@ impl ForceLoop<'_> {
                     self.inertia_pair(ra, rb),
                     wi - wj,
                     nrm,
-                    p.dt,
+                    self.dt,
                     spring,
                 );
                 *tq += roll;
@@ -280,13 +289,12 @@ impl ForceLoop<'_> {
         (f, tq): (&mut V3, &mut V3),
         ns: usize,
     ) {
-        let p = self.params;
-        let t = &p.template;
+        let t = self.template;
         let (xi, vi, wi) = (self.pos[i], self.vel[i], self.omega[i]);
         let find = |k: u64| {
             old.iter().find(|h| h.key == k).map(|h| (h.delta_t, h.m_roll)).unwrap_or((V3::ZERO, V3::ZERO))
         };
-        let law: &ContactLaw = &p.particle_wall;
+        let law: &ContactLaw = self.particle_wall;
         for (w, seg) in self.walls.iter().enumerate() {
             if mask & (1 << w) == 0 || !seg.active {
                 continue;
@@ -299,10 +307,10 @@ impl ForceLoop<'_> {
                 let v_rel = vi + wi.cross(cp - xi);
                 let k = key(WALL_PARTNER, w as u8, a, 0);
                 let (mut dt_hist, mut m_roll) = find(k);
-                let cf = hertz_mindlin(law, ra, t.mass, touch.overlap, nrm, v_rel, p.dt, &mut dt_hist);
+                let cf = hertz_mindlin(law, ra, t.mass, touch.overlap, nrm, v_rel, self.dt, &mut dt_hist);
                 *f += cf.force;
                 *tq += (cp - xi).cross(cf.force);
-                *tq += rolling_resistance(law, &cf, ra, self.i_roll(ra), wi, nrm, p.dt, &mut m_roll);
+                *tq += rolling_resistance(law, &cf, ra, self.i_roll(ra), wi, nrm, self.dt, &mut m_roll);
                 acc.hist.push(History { key: k, delta_t: dt_hist, m_roll });
                 if self.sample {
                     count_overlap(&mut acc.stats, touch.overlap / ra);

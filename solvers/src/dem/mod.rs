@@ -5,7 +5,7 @@
 //!
 //! Shape: `contact` (Hertz–Mindlin, rolling resistance: constant torque or EPSD) → `clump` (mass
 //! and inertia of a union of spheres) → `walls` (analytic segments swept about the axis) →
-//! `broad_phase` (cell list, Verlet skin) → `force_loop` (one body's pairs, walls and gravity) →
+//! `broad_phase` (cell list, Verlet skin) → `contact_state` (springs kept between steps, per-body sums) → `force_loop` (one body's pairs, walls and gravity) →
 //! `system` (bodies, half neighbour list with history slots, one step of velocity Verlet) →
 //! `level` and `setup` (what a resolution level models; the template, laws, step, count and walls
 //! a run derives from its scene) → `solver` (filling, storage, discharge, probes); `stress` (the
@@ -19,6 +19,7 @@
 pub mod broad_phase;
 pub mod clump;
 pub mod contact;
+pub mod contact_state;
 pub mod filling;
 mod force_loop;
 pub mod level;

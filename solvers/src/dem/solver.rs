@@ -3,10 +3,11 @@
 
 use std::time::{Duration, Instant};
 
+use super::contact_state::OverlapStats;
 use super::filling::{LAYER_RELEASE_SPEED_RATIO, LayeredFill};
 use super::math::{QuatExt, V3, V3Ext};
 use super::setup::DemSetup;
-use super::system::{OverlapStats, ParticleSystem};
+use super::system::ParticleSystem;
 use super::walls::WallKind;
 use crate::analytic::AnalyticModel;
 use crate::probes::{

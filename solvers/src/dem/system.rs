@@ -6,21 +6,11 @@ use rayon::prelude::*;
 use super::broad_phase::{CellGrid, CellList, Neighbour};
 use super::clump::BodyTemplate;
 use super::contact::ContactLaw;
+use super::contact_state::{Accumulator, History, OverlapStats, WALL_PARTNER, WallHit, key};
 use super::force_loop::{ForceLoop, PairSlots};
 use super::math::{Quat, QuatExt, V3, V3Ext};
 use super::walls::WallSegment;
 use crate::scene::RollingModel;
-
-/// Tangential history of one contact, keyed by (partner, image, my sphere, partner sphere).
-#[derive(Debug, Clone, Copy)]
-pub(super) struct History {
-    pub key: u64,
-    pub delta_t: V3,
-    /// EPSD rolling spring torque, N m (zero for the constant-torque model).
-    pub m_roll: V3,
-}
-
-pub(super) const WALL_PARTNER: u64 = 0xFFFF_FFFF;
 
 /// Mutable views of disjoint ranges of one slice, handed out to parallel tasks (each body owns
 /// the contiguous range of its pairs in the half list).
@@ -47,13 +37,6 @@ impl<'a, T> Ranges<'a, T> {
         // SAFETY: in bounds (asserted), disjoint by the caller's contract.
         unsafe { std::slice::from_raw_parts_mut(self.ptr.add(a), b - a) }
     }
-}
-
-/// The key of a contact's history: its partner's id (or `WALL_PARTNER`), the partner's periodic
-/// image (or the wall's index), and the two spheres.
-#[inline]
-pub(super) fn key(partner: u64, image: u8, a: usize, b: usize) -> u64 {
-    (partner << 32) | ((image as u64) << 16) | ((a as u64 & 0xFF) << 8) | (b as u64 & 0xFF)
 }
 
 /// A rotationally periodic wedge 0 ≤ azimuth < angle about the z axis (docs/numerics.md §2.8).
@@ -102,44 +85,6 @@ impl Wedge {
         };
         ray(0.0).min(ray(self.angle))
     }
-}
-
-/// Contact statistics sampled on a step with `sample` set.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct OverlapStats {
-    /// Sum over the contacts of the overlap over the smaller sphere radius.
-    pub sum_ratio: f64,
-    /// Largest overlap over the smaller sphere radius.
-    pub max_ratio: f64,
-    /// Contacts counted.
-    pub contacts: u64,
-}
-
-/// A contact with the silo wall, for the wall-pressure probe.
-#[derive(Debug, Clone, Copy)]
-pub struct WallHit {
-    /// Height of the contact point, m.
-    pub z: f64,
-    /// Normal force, N (compression positive).
-    pub normal: f64,
-    /// Friction force on the wall along its meridian, N: positive down the wall (the solid
-    /// hangs on it), the sign convention of the FEM's wall traction.
-    pub shear: f64,
-    /// Sliding speed of the body's contact point along the wall's meridian, m/s, positive
-    /// downwards.
-    pub slip: f64,
-}
-
-/// Per-body output of the force loop.
-#[derive(Debug, Clone, Default)]
-pub(super) struct Accumulator {
-    /// Force, N, and torque, N m, on the body.
-    pub force: V3,
-    pub torque: V3,
-    /// Its wall-contact histories (and, during a rebuild, its pair histories by key).
-    pub hist: Vec<History>,
-    pub wall_hits: Vec<WallHit>,
-    pub stats: OverlapStats,
 }
 
 /// Everything the time step needs besides the bodies.
@@ -649,7 +594,11 @@ impl ParticleSystem {
         }
         let epsd = !self.pair_roll.is_empty();
         let forces = ForceLoop {
-            params: &self.params,
+            template: &self.params.template,
+            particle_particle: &self.params.particle_particle,
+            particle_wall: &self.params.particle_wall,
+            dt: self.params.dt,
+            gravity: self.params.gravity,
             pos: &self.pos,
             vel: &self.vel,
             omega: &self.omega,
