@@ -79,16 +79,16 @@ fn head_on_restitution(e: f64, v: f64) -> f64 {
     let mut touched = false;
     for _ in 0..200_000 {
         sys.step();
-        let gap = (sys.pos[1] - sys.pos[0]).norm() - 2.0 * r;
+        let gap = (sys.position(1) - sys.position(0)).norm() - 2.0 * r;
         touched |= gap < 0.0;
         if touched && gap > 0.0 {
             break;
         }
     }
     assert!(touched);
-    let i0 = sys.id.iter().position(|&i| i == 0).unwrap();
+    let i0 = sys.index_of(0).unwrap();
     let i1 = 1 - i0;
-    (sys.vel[i1].x - sys.vel[i0].x) / (2.0 * v)
+    (sys.velocity(i1).x - sys.velocity(i0).x) / (2.0 * v)
 }
 
 #[test]
@@ -125,12 +125,12 @@ fn incline_displacement(theta_deg: f64, mu: f64, t_end: f64) -> (f64, f64) {
     let e_star = 1.0 / (2.0 * (1.0 - 0.16) / 5.0e6);
     let delta = (3.0 * 0.5 * clump.mass * G / (4.0 * e_star * r.sqrt())).powf(2.0 / 3.0);
     sys.add_body(V3::new(0.5, 0.0, r - delta), q, V3::ZERO, V3::ZERO);
-    let x0 = sys.pos[0].x;
+    let x0 = sys.position(0).x;
     let steps = (t_end / dt) as usize;
     for _ in 0..steps {
         sys.step();
     }
-    (sys.pos[0].x - x0, sys.vel[0].x)
+    (sys.position(0).x - x0, sys.velocity(0).x)
 }
 
 #[test]
@@ -176,11 +176,11 @@ fn a_rolling_sphere_stops_within_five_percent_of_the_rolling_friction_distance()
     let mut x_max: f64 = 0.0;
     for _ in 0..((1.5 * t_stop / dt) as usize) {
         sys.step();
-        x_max = x_max.max(sys.pos[0].x - 0.3);
+        x_max = x_max.max(sys.position(0).x - 0.3);
     }
     eprintln!("rolling: stopped after {x_max:.5} m, expected {expect:.5} m");
     assert!((x_max / expect - 1.0).abs() < 0.05, "stopped after {x_max} m, expected {expect} m");
-    assert!(sys.vel[0].norm() < 0.01 * v0, "still moving at {} m/s", sys.vel[0].norm());
+    assert!(sys.velocity(0).norm() < 0.01 * v0, "still moving at {} m/s", sys.velocity(0).norm());
 }
 
 #[test]
@@ -237,10 +237,10 @@ fn epsd_incline(theta_deg: f64, mu_r: f64, t_end: f64) -> (f64, f64, f64) {
     for k in 0..steps {
         sys.step();
         if k + 1 == steps / 2 {
-            x_half = sys.pos[0].x - 0.3;
+            x_half = sys.position(0).x - 0.3;
         }
     }
-    (x_half, sys.pos[0].x - 0.3, sys.vel[0].x)
+    (x_half, sys.position(0).x - 0.3, sys.velocity(0).x)
 }
 
 #[test]

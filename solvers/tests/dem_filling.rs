@@ -53,7 +53,7 @@ fn stored(scene: &Scene) -> DemSolver {
     let opts = RunOptions { resolution: None, until_fraction: 0.0, discharge_time_s: None };
     let mut dem = DemSolver::new(scene, &opts).unwrap();
     dem.run_to_end(30.0);
-    assert_eq!(dem.stage(), Stage::Done, "stored by t = {} s", dem.system().time);
+    assert_eq!(dem.stage(), Stage::Done, "stored by t = {} s", dem.system().time());
     dem
 }
 
@@ -94,12 +94,11 @@ fn the_section_stress_balances_the_weight_less_the_wall_friction_above() {
     let st = state(&dem);
     let s = dem.system();
     let (r, sector) = (0.06, dem.setup().sector_fraction);
-    let m = s.params.template.mass;
+    let m = s.params().template.mass;
     let band_h = st.bands[1].z_m - st.bands[0].z_m;
     let mut checked = 0;
     for b in st.bands.iter().filter(|b| b.z_m > 0.05 && b.z_m < 0.15) {
-        let weight =
-            (0..s.pos.len()).filter(|&i| s.active[i] && s.pos[i].z > b.z_m).count() as f64 * m * 9.81;
+        let weight = s.bodies().filter(|body| body.pos.z > b.z_m).count() as f64 * m * 9.81;
         // the friction of the bands above, and half of this band's
         let wall_area = 2.0 * std::f64::consts::PI * r * band_h * sector;
         let friction: f64 = st

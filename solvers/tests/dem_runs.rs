@@ -54,10 +54,8 @@ seed = 7
 
 fn state(dem: &DemSolver) -> Vec<[u64; 3]> {
     let s = dem.system();
-    let mut v: Vec<(u32, [u64; 3])> = (0..s.pos.len())
-        .filter(|&i| s.active[i])
-        .map(|i| (s.id[i], [s.pos[i].x.to_bits(), s.pos[i].y.to_bits(), s.pos[i].z.to_bits()]))
-        .collect();
+    let mut v: Vec<(u32, [u64; 3])> =
+        s.bodies().map(|b| (b.id, [b.pos.x.to_bits(), b.pos.y.to_bits(), b.pos.z.to_bits()])).collect();
     v.sort_by_key(|(id, _)| *id);
     v.into_iter().map(|(_, p)| p).collect()
 }
@@ -99,7 +97,7 @@ fn a_settled_bed_with_epsd_rolling_never_gains_kinetic_energy_over_1e5_steps() {
             .unwrap();
     dem.run_to_end(10.0);
     assert_eq!(dem.stage(), Stage::Done, "bed settled and run stopped after storage");
-    let sys = dem.system_mut();
+    let mut sys = dem.into_system();
     let n = sys.len();
     assert!(n > 80, "{n} bodies");
     // a settled bed still rings: its kinetic energy swaps with the contacts' elastic energy, so
@@ -137,7 +135,7 @@ fn a_settled_bed_with_constant_torque_rolling_stays_settled_over_1e5_steps() {
     dem.run_to_end(10.0);
     assert_eq!(dem.stage(), Stage::Done, "bed settled and run stopped after storage");
     let settled = dem.settled_kinetic_energy();
-    let sys = dem.system_mut();
+    let mut sys = dem.into_system();
     let n = sys.len();
     assert!(n > 80, "{n} bodies");
     let ke0 = sys.kinetic_energy();

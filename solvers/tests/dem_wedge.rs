@@ -38,16 +38,16 @@ fn a_head_on_collision_across_the_cut_plane_of_a_90_degree_wedge_keeps_its_resti
     let mut sep = 0.0;
     for _ in 0..100_000 {
         sys.step();
-        let (a, b) =
-            (sys.id.iter().position(|&i| i == 0).unwrap(), sys.id.iter().position(|&i| i == 1).unwrap());
+        let (a, b) = (sys.index_of(0).unwrap(), sys.index_of(1).unwrap());
         // distance between A and the image of B nearest to it
         let img = |p: V3| [p, p.rot_z(0.0, -1.0), p.rot_z(0.0, 1.0), p.rot_z(-1.0, 0.0)];
         let d =
-            img(sys.pos[b]).iter().map(|q| (*q - sys.pos[a]).norm()).fold(f64::INFINITY, f64::min) - 2.0 * r;
+            img(sys.position(b)).iter().map(|q| (*q - sys.position(a)).norm()).fold(f64::INFINITY, f64::min)
+                - 2.0 * r;
         touched |= d < 0.0;
         if touched && d > 1e-4 {
             // separation speed from A's and B's speeds (both move away from the cut)
-            sep = sys.vel[a].norm() + sys.vel[b].norm();
+            sep = sys.velocity(a).norm() + sys.velocity(b).norm();
             break;
         }
     }
@@ -97,8 +97,8 @@ fn a_body_overlapping_its_own_images_near_the_axis_moves_as_its_four_copies_do()
         wedge.step();
         full.step();
     }
-    let first = full.id.iter().position(|&i| i == 0).unwrap();
-    let (vw, vf) = (wedge.vel[0], full.vel[first]);
+    let first = full.index_of(0).unwrap();
+    let (vw, vf) = (wedge.velocity(0), full.velocity(first));
     assert!(vf.norm() > 0.05, "the copies push each other apart: {vf:?}");
     let rel = (vw - vf).norm() / vf.norm();
     assert!(rel < 1e-6, "wedge {vw:?} against the full circle {vf:?}: {rel:.2e}");

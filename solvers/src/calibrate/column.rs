@@ -161,10 +161,11 @@ pub fn run(
     let every = ((0.005 / dem.setup().params.dt).round() as u64).max(1);
     let model = (dem.setup().coarse_grain, 360.0 * sector);
     progress("compaction: gravity × 1.5");
-    let compaction = compaction(dem.system_mut(), &g, (bands, sector), d, every, stop)?;
+    let mut sys = dem.into_system();
+    let compaction = compaction(&mut sys, &g, (bands, sector), d, every, stop)?;
     progress("the wall in flow: the outlet opened");
-    let flow = wall_in_flow(dem.system_mut(), &g, (bands, sector), d, every, stop)?;
-    drop(dem);
+    let flow = wall_in_flow(&mut sys, &g, (bands, sector), d, every, stop)?;
+    drop(sys);
     progress("heap: poured onto a floor without wall");
     let heap = heap(&col, &opts, model, d, stop)?;
     Ok((column, compaction, flow, heap))
@@ -203,7 +204,7 @@ fn settle(
 ) -> Result<bool, CalibrateError> {
     use crate::dem::solver::{SETTLED_FOR_S, SETTLED_SPEED_RATIO};
     let v_settled = SETTLED_SPEED_RATIO * (GRAVITY * d).sqrt();
-    let t0 = sys.time;
+    let t0 = sys.time();
     let mut since: Option<f64> = None;
     loop {
         for _ in 0..every {
@@ -213,8 +214,8 @@ fn settle(
             return Err(CalibrateError::Interrupted);
         }
         let n = sys.len().max(1) as f64;
-        let v_rms = (2.0 * sys.kinetic_energy() / (n * sys.params.template.mass)).sqrt();
-        let t = sys.time;
+        let v_rms = (2.0 * sys.kinetic_energy() / (n * sys.params().template.mass)).sqrt();
+        let t = sys.time();
         if v_rms >= v_settled {
             since = None;
         } else if since.is_none() {
@@ -255,26 +256,22 @@ fn compaction(
     let (z_t, h) = (g.transition_z(), g.fill_height());
     let (lo, hi) = (z_t + FILL_WINDOW.0 * h, z_t + FILL_WINDOW.1 * h);
     let layer = |sys: &ParticleSystem, z: f64| -> Vec<u32> {
-        (0..sys.pos.len())
-            .filter(|&i| sys.active[i] && (sys.pos[i].z - z).abs() <= d)
-            .map(|i| sys.id[i])
-            .collect()
+        sys.bodies().filter(|b| (b.pos.z - z).abs() <= d).map(|b| b.id).collect()
     };
     let (low, high) = (layer(sys, lo), layer(sys, hi));
     let mean_z = |sys: &ParticleSystem, ids: &[u32]| {
-        let at: HashMap<u32, usize> =
-            (0..sys.pos.len()).filter(|&i| sys.active[i]).map(|i| (sys.id[i], i)).collect();
-        let z: Vec<f64> = ids.iter().filter_map(|id| at.get(id)).map(|&i| sys.pos[i].z).collect();
+        let at: HashMap<u32, f64> = sys.bodies().map(|b| (b.id, b.pos.z)).collect();
+        let z: Vec<f64> = ids.iter().filter_map(|id| at.get(id).copied()).collect();
         z.iter().sum::<f64>() / z.len().max(1) as f64
     };
     let (z_low0, z_high0) = (mean_z(sys, &low), mean_z(sys, &high));
     let sigma0 = middle_stress(sys, g, bands);
-    let g0 = sys.params.gravity;
-    sys.params.gravity = g0 * GRAVITY_STEP;
+    let g0 = sys.params().gravity;
+    sys.set_gravity(g0 * GRAVITY_STEP);
     settle(sys, d, every, 0.1, stop)?;
     let (z_low1, z_high1) = (mean_z(sys, &low), mean_z(sys, &high));
     let sigma1 = middle_stress(sys, g, bands);
-    sys.params.gravity = g0;
+    sys.set_gravity(g0);
     settle(sys, d, every, 0.1, stop)?;
     // compression shortens the span between the layers
     let strain = ((z_high0 - z_low0) - (z_high1 - z_low1)) / (z_high0 - z_low0).max(1e-12);
@@ -298,14 +295,10 @@ fn wall_in_flow(
     every: u64,
     stop: &AtomicBool,
 ) -> Result<FlowFigures, CalibrateError> {
-    for w in &mut sys.walls {
-        if w.kind == WallKind::Gate {
-            w.active = false;
-        }
-    }
+    sys.open_gate();
     let top = g.top_z();
     let (mut n, mut t, mut nv) = (vec![0.0; bands], vec![0.0; bands], vec![0.0; bands]);
-    let (t0, n0) = (sys.time, sys.len() as f64);
+    let (t0, n0) = (sys.time(), sys.len() as f64);
     // the bed's stress and speed in rings about two bodies wide
     let (nr, nz) = (
         ((g.radius_m / (2.0 * d)).round() as usize).max(2),
@@ -313,24 +306,24 @@ fn wall_in_flow(
     );
     let mut stress = StressGrid::new(nr, nz, g.radius_m, g.fill_height(), sector);
     let mut speed = vec![(0.0, 0u64); nr * nz];
-    while sys.time - t0 < FLOW_MAX_S && (1.0 - sys.len() as f64 / n0) < FLOW_UNTIL_FRACTION {
+    while sys.time() - t0 < FLOW_MAX_S && (1.0 - sys.len() as f64 / n0) < FLOW_UNTIL_FRACTION {
         for _ in 0..every - 1 {
             sys.step();
         }
-        sys.sample = true;
+        sys.set_sampling(true);
         sys.step();
-        sys.sample = false;
+        sys.set_sampling(false);
         if stop.load(Ordering::Relaxed) {
             return Err(CalibrateError::Interrupted);
         }
-        if sys.time - t0 < FLOW_FROM_S {
+        if sys.time() - t0 < FLOW_FROM_S {
             continue;
         }
         sys.add_pair_stress(&mut stress);
-        for i in 0..sys.pos.len() {
-            let p = sys.pos[i];
-            if let (true, Some(c)) = (sys.active[i], stress.cell((p.x * p.x + p.y * p.y).sqrt(), p.z)) {
-                speed[c].0 += sys.vel[i].length();
+        for b in sys.bodies() {
+            let p = b.pos;
+            if let Some(c) = stress.cell((p.x * p.x + p.y * p.y).sqrt(), p.z) {
+                speed[c].0 += b.vel.length();
                 speed[c].1 += 1;
             }
         }
@@ -438,9 +431,8 @@ fn heap(
     let bins = ((r_base / width).floor() as usize).max(1);
     let mut top = vec![f64::NEG_INFINITY; bins];
     let mut bodies = 0u64;
-    for i in 0..sys.pos.len() {
-        let p = sys.pos[i];
-        if !sys.active[i] || p.z < 0.0 {
+    for p in sys.bodies().map(|b| b.pos) {
+        if p.z < 0.0 {
             continue;
         }
         let r = (p.x * p.x + p.y * p.y).sqrt();

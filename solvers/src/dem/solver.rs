@@ -8,7 +8,6 @@ use super::filling::{LAYER_RELEASE_SPEED_RATIO, LayeredFill};
 use super::math::{QuatExt, V3, V3Ext};
 use super::setup::DemSetup;
 use super::system::ParticleSystem;
-use super::walls::WallKind;
 use crate::analytic::AnalyticModel;
 use crate::probes::{
     JAMMED_SHARE, Outflow, OutflowWatch, SectionAverage, SectionStress, THROTTLED_SHARE, VelocityAccumulator,
@@ -150,10 +149,10 @@ impl DemSolver {
     pub fn system(&self) -> &ParticleSystem {
         &self.sys
     }
-    /// The bodies and their state, to step or change them outside the stage logic (the
-    /// calibration's tests).
-    pub fn system_mut(&mut self) -> &mut ParticleSystem {
-        &mut self.sys
+    /// The bodies and their state, handed over to be stepped or changed outside the stage logic
+    /// (the calibration's tests after storage): the run ends with it.
+    pub fn into_system(self) -> ParticleSystem {
+        self.sys
     }
     /// The stage of the silo's life the run is in.
     pub fn stage(&self) -> Stage {
@@ -174,7 +173,7 @@ impl DemSolver {
     }
     /// Discharged fraction of the full mass.
     pub fn discharged_fraction(&self) -> f64 {
-        self.sys.caught_mass / self.setup.sector_fraction / self.mass_total
+        self.sys.caught_mass() / self.setup.sector_fraction / self.mass_total
     }
 
     /// Runs one step and the stage logic.
@@ -182,8 +181,8 @@ impl DemSolver {
         if self.finished {
             return;
         }
-        let sample = self.sys.steps.is_multiple_of(self.sample_every);
-        self.sys.sample = sample;
+        let sample = self.sys.steps().is_multiple_of(self.sample_every);
+        self.sys.set_sampling(sample);
         self.sys.step();
         if sample {
             self.after_sample();
@@ -197,10 +196,12 @@ impl DemSolver {
         let d = self.setup.particle_diameter_m;
         let r_m = g.radius_m - 3.0 * d;
         let (z0, z1) = (g.transition_z() + 0.2 * g.fill_height(), g.transition_z() + 0.7 * g.fill_height());
-        let n = (0..self.sys.pos.len())
-            .filter(|&i| {
-                let p = self.sys.pos[i];
-                self.sys.active[i] && p.z >= z0 && p.z <= z1 && p.x * p.x + p.y * p.y <= r_m * r_m
+        let n = self
+            .sys
+            .bodies()
+            .filter(|b| {
+                let p = b.pos;
+                p.z >= z0 && p.z <= z1 && p.x * p.x + p.y * p.y <= r_m * r_m
             })
             .count();
         let vol = std::f64::consts::PI * r_m * r_m * (z1 - z0) * self.setup.sector_fraction;
@@ -212,7 +213,7 @@ impl DemSolver {
     /// rest (the outlet opens), the discharge's bounds, a jam or a throttled outlet.
     fn after_sample(&mut self) {
         let ke = self.take_samples();
-        let t = self.sys.time;
+        let t = self.sys.time();
         match self.stage {
             Stage::Filling => {
                 let n = self.sys.len().max(1) as f64;
@@ -220,8 +221,7 @@ impl DemSolver {
                 let calm =
                     v_rms < LAYER_RELEASE_SPEED_RATIO * (GRAVITY * self.setup.particle_diameter_m).sqrt();
                 if self.fill.pending() > 0 {
-                    let bed_top = self.sys.pos.iter().zip(&self.sys.active).filter(|(_, a)| **a);
-                    let bed_top = bed_top.map(|(p, _)| p.z).fold(f64::NEG_INFINITY, f64::max);
+                    let bed_top = self.sys.bodies().map(|b| b.pos.z).fold(f64::NEG_INFINITY, f64::max);
                     for (p, q) in self.fill.release(t, calm, Some(bed_top)).unwrap_or_default() {
                         self.sys.add_body(p, q, V3::ZERO, V3::ZERO);
                     }
@@ -255,11 +255,8 @@ impl DemSolver {
         let (nr, nz) = velocity_grid_dims(&self.scene);
         let g = &self.scene.geometry;
         let mut acc = VelocityAccumulator::new(nr, nz, g.radius_m, g.top_z());
-        for i in 0..self.sys.pos.len() {
-            if !self.sys.active[i] {
-                continue;
-            }
-            let (p, v) = (self.sys.pos[i], self.sys.vel[i]);
+        for b in self.sys.bodies() {
+            let (p, v) = (b.pos, b.vel);
             let r = (p.x * p.x + p.y * p.y).sqrt();
             let v_r = if r > 0.0 { (p.x * v.x + p.y * v.y) / r } else { 0.0 };
             acc.add(r, p.z, v_r, v.z, 1.0);
@@ -305,11 +302,7 @@ impl DemSolver {
                 self.end = Some(EndReason::Stored);
                 return;
             }
-            for w in &mut self.sys.walls {
-                if w.kind == WallKind::Gate {
-                    w.active = false;
-                }
-            }
+            self.sys.open_gate();
             self.stage = Stage::Discharge;
             self.discharge_start = Some(t);
             self.series.push((0.0, 0.0));
@@ -320,7 +313,7 @@ impl DemSolver {
     /// bounds (fraction, simulated time), a jammed or emptied outlet, a throttled one (a warning).
     fn discharge_sample(&mut self, t: f64) {
         let t0 = self.discharge_start.unwrap_or(t);
-        let out = self.sys.caught_mass / self.setup.sector_fraction;
+        let out = self.sys.caught_mass() / self.setup.sector_fraction;
         self.series.push((t - t0, out));
         if t - t0 > 0.2 {
             self.wall_avg.add(&self.wall_now);
@@ -377,11 +370,11 @@ impl DemSolver {
     /// Runs until the run is finished or `max_time_s` of simulated time has passed.
     pub fn run_to_end(&mut self, max_time_s: f64) {
         let start = Instant::now();
-        let s0 = self.sys.steps;
-        while !self.finished && self.sys.time < max_time_s {
+        let s0 = self.sys.steps();
+        while !self.finished && self.sys.time() < max_time_s {
             self.step();
         }
-        self.account(start.elapsed(), self.sys.steps - s0);
+        self.account(start.elapsed(), self.sys.steps() - s0);
     }
 
     fn account(&mut self, spent: Duration, steps: u64) {
@@ -407,21 +400,21 @@ fn velocity_grid_dims(scene: &Scene) -> (usize, usize) {
 impl Solver for DemSolver {
     fn advance(&mut self, budget: Duration) {
         let start = Instant::now();
-        let s0 = self.sys.steps;
+        let s0 = self.sys.steps();
         loop {
             self.step();
-            if self.finished || ((self.sys.steps - s0).is_multiple_of(8) && start.elapsed() >= budget) {
+            if self.finished || ((self.sys.steps() - s0).is_multiple_of(8) && start.elapsed() >= budget) {
                 break;
             }
         }
-        self.account(start.elapsed(), self.sys.steps - s0);
+        self.account(start.elapsed(), self.sys.steps() - s0);
     }
 
     fn snapshot(&self) -> Snapshot {
         let mut s = Snapshot::empty(Rung::Dem, &self.scene.name);
         s.stage = self.stage;
-        s.time_s = self.sys.time;
-        s.steps = self.sys.steps;
+        s.time_s = self.sys.time();
+        s.steps = self.sys.steps();
         s.wall_time_s = self.wall_time.as_secs_f64();
         s.steps_per_s = self.steps_per_s;
         s.time_step_s = self.setup.params.dt;
@@ -444,16 +437,13 @@ impl Solver for DemSolver {
         s.velocity = Some(grid);
         let r_dot = 0.5 * self.setup.particle_diameter_m;
         s.material = Material::Particles(
-            (0..self.sys.pos.len())
-                .filter(|&i| self.sys.active[i])
-                .map(|i| {
-                    let p = self.sys.pos[i];
-                    ParticleDot {
-                        r_m: (p.x * p.x + p.y * p.y).sqrt(),
-                        z_m: p.z,
-                        radius_m: r_dot,
-                        speed_m_s: self.sys.vel[i].norm(),
-                    }
+            self.sys
+                .bodies()
+                .map(|b| ParticleDot {
+                    r_m: (b.pos.x * b.pos.x + b.pos.y * b.pos.y).sqrt(),
+                    z_m: b.pos.z,
+                    radius_m: r_dot,
+                    speed_m_s: b.vel.norm(),
                 })
                 .collect(),
         );
@@ -478,14 +468,12 @@ impl Solver for DemSolver {
         let reach = g.radius_m + 2.0 * self.setup.params.template.bounding_radius;
         let z_top = g.top_z().max(self.setup.insertion.z_hi) + reach;
         let (mut inside, mut escaped) = (0u64, 0u64);
-        for (p, &on) in self.sys.pos.iter().zip(&self.sys.active) {
-            if on {
-                let r = (p.x * p.x + p.y * p.y).sqrt();
-                if r <= reach && p.z >= self.setup.params.catch_z && p.z <= z_top {
-                    inside += 1;
-                } else {
-                    escaped += 1;
-                }
+        for p in self.sys.bodies().map(|b| b.pos) {
+            let r = (p.x * p.x + p.y * p.y).sqrt();
+            if r <= reach && p.z >= self.setup.params.catch_z && p.z <= z_top {
+                inside += 1;
+            } else {
+                escaped += 1;
             }
         }
         let fit = self.steady_rate();
@@ -501,7 +489,7 @@ impl Solver for DemSolver {
             },
             bodies_inserted: self.setup.count as u64,
             bodies_in_silo: inside,
-            bodies_out: self.sys.caught,
+            bodies_out: self.sys.caught(),
             bodies_escaped: escaped,
             particles_full_silo: n / self.setup.sector_fraction,
             particle_steps_per_s: self.steps_per_s * n,
@@ -510,7 +498,7 @@ impl Solver for DemSolver {
             rayleigh_time_s: self.setup.rayleigh_time_s,
             time_step_rayleigh_fraction: self.setup.params.dt / self.setup.rayleigh_time_s,
             kinetic_energy_j: self.ke_last / self.setup.sector_fraction,
-            neighbour_rebuilds: self.sys.rebuilds,
+            neighbour_rebuilds: self.sys.rebuilds(),
             stagnant_volume_m3: (self.vel_avg_samples > 0).then_some(fc.stagnant_volume_m3),
             discharge_rate_kg_s: fit.map(|f| f.rate_kg_s),
             r_squared: fit.map(|f| f.r_squared),
@@ -523,7 +511,7 @@ impl Solver for DemSolver {
     }
 
     fn time_s(&self) -> f64 {
-        self.sys.time
+        self.sys.time()
     }
 
     /// Every sphere of every body in the modelled sector (a wedge's bodies only): its centre, its
@@ -532,20 +520,19 @@ impl Solver for DemSolver {
         use crate::snapshot::{FieldArray, FieldCells, FieldFrame};
         let t = &self.setup.params.template;
         let s = &self.sys;
-        let bodies: Vec<usize> = (0..s.pos.len()).filter(|&i| s.active[i]).collect();
-        let mut points = Vec::with_capacity(bodies.len() * t.centres.len());
+        let mut points = Vec::with_capacity(s.len() * t.centres.len());
         let (mut vel, mut radius, mut id) = (Vec::new(), Vec::new(), Vec::new());
-        for &i in &bodies {
+        for b in s.bodies() {
             for (c, r) in t.centres.iter().zip(&t.radii) {
-                let p = s.pos[i] + s.quat[i].rotate(*c);
+                let p = b.pos + b.quat.rotate(*c);
                 points.push([p.x, p.y, p.z]);
-                vel.extend([s.vel[i].x, s.vel[i].y, s.vel[i].z]);
+                vel.extend([b.vel.x, b.vel.y, b.vel.z]);
                 radius.push(*r);
-                id.push(s.id[i] as f64);
+                id.push(b.id as f64);
             }
         }
         Some(FieldFrame {
-            time_s: s.time,
+            time_s: s.time(),
             points,
             cells: FieldCells::Points,
             point_data: vec![

@@ -9,7 +9,7 @@ use super::contact::ContactLaw;
 use super::contact_state::{Accumulator, History, OverlapStats, WALL_PARTNER, WallHit, key};
 use super::force_loop::{ForceLoop, PairSlots};
 use super::math::{Quat, QuatExt, V3, V3Ext};
-use super::walls::WallSegment;
+use super::walls::{WallKind, WallSegment};
 use crate::scene::RollingModel;
 
 /// Mutable views of disjoint ranges of one slice, handed out to parallel tasks (each body owns
@@ -112,26 +112,44 @@ pub struct SystemParams {
     pub catch_z: f64,
 }
 
-/// The bodies and their state.
+/// A copy of one body's state in the system, as `ParticleSystem::bodies` hands it out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyState {
+    /// The body's slot in the system (changes when a rebuild sorts the bodies by cell).
+    pub index: usize,
+    /// Persistent body id, 0 for the first body added.
+    pub id: u32,
+    /// Centre of mass, m.
+    pub pos: V3,
+    /// Velocity of the centre of mass, m/s.
+    pub vel: V3,
+    /// Angular velocity in the world frame, rad/s.
+    pub omega: V3,
+    /// Orientation (body frame → world frame).
+    pub quat: Quat,
+}
+
+/// The bodies and their state: parallel arrays indexed by body slot, kept in step by the methods
+/// (a slot's body is dropped or moved only by a rebuild; read bodies through `bodies` or by slot).
 pub struct ParticleSystem {
     /// The step's parameters.
-    pub params: SystemParams,
+    params: SystemParams,
     /// The walls of revolution.
-    pub walls: Vec<WallSegment>,
+    walls: Vec<WallSegment>,
     /// Persistent body ids (indices change when bodies are sorted by cell).
-    pub id: Vec<u32>,
+    id: Vec<u32>,
     /// Centre of mass of each body, m.
-    pub pos: Vec<V3>,
+    pos: Vec<V3>,
     /// Velocity of each body's centre of mass, m/s.
-    pub vel: Vec<V3>,
+    vel: Vec<V3>,
     /// Angular velocity in the world frame, rad/s.
-    pub omega: Vec<V3>,
+    omega: Vec<V3>,
     /// Angular momentum in the world frame, kg m²/s (clumps only).
-    pub angmom: Vec<V3>,
+    angmom: Vec<V3>,
     /// Orientation of each body (body frame → world frame).
-    pub quat: Vec<Quat>,
+    quat: Vec<Quat>,
     /// Whether each body is still in the system (false once caught below the catch plane).
-    pub active: Vec<bool>,
+    active: Vec<bool>,
     acc: Vec<Accumulator>,
     /// Wall-contact histories of the previous step (pair histories live in `pair_hist`).
     hist_old: Vec<Vec<History>>,
@@ -151,17 +169,17 @@ pub struct ParticleSystem {
     grid: CellGrid,
     next_id: u32,
     /// Steps taken.
-    pub steps: u64,
+    steps: u64,
     /// Simulated time, s.
-    pub time: f64,
+    time: f64,
     /// Neighbour-list builds.
-    pub rebuilds: u64,
+    rebuilds: u64,
     /// Bodies that have left below the catch plane.
-    pub caught: u64,
+    caught: u64,
     /// Mass of the bodies that have left below the catch plane, kg (modelled sector).
-    pub caught_mass: f64,
+    caught_mass: f64,
     /// Set before a step to collect wall hits and overlap statistics on it.
-    pub sample: bool,
+    sample: bool,
     sphere_pos: Vec<V3>,
     /// The force and torque each owned pair leaves for its partner (partner's frame), N, N m.
     reaction: Vec<(V3, V3)>,
@@ -228,6 +246,87 @@ impl ParticleSystem {
         self.acc.push(Accumulator::default());
         self.hist_old.push(Vec::new());
         self.pos_at_build.push(V3::new(f64::INFINITY, 0.0, 0.0));
+    }
+
+    /// The step's parameters.
+    pub fn params(&self) -> &SystemParams {
+        &self.params
+    }
+
+    /// Sets gravity, m/s² (the calibration's compaction steps it up and back).
+    pub fn set_gravity(&mut self, gravity: V3) {
+        self.params.gravity = gravity;
+    }
+
+    /// The walls of revolution.
+    pub fn walls(&self) -> &[WallSegment] {
+        &self.walls
+    }
+
+    /// Opens the outlet: every gate segment stops touching the bodies.
+    pub fn open_gate(&mut self) {
+        for w in &mut self.walls {
+            if w.kind == WallKind::Gate {
+                w.active = false;
+            }
+        }
+    }
+
+    /// Every body still in the system, in slot order.
+    pub fn bodies(&self) -> impl Iterator<Item = BodyState> + '_ {
+        (0..self.pos.len()).filter(|&i| self.active[i]).map(|i| BodyState {
+            index: i,
+            id: self.id[i],
+            pos: self.pos[i],
+            vel: self.vel[i],
+            omega: self.omega[i],
+            quat: self.quat[i],
+        })
+    }
+
+    /// The slot of the body with id `id`, if it is still in the system.
+    pub fn index_of(&self, id: u32) -> Option<usize> {
+        (0..self.id.len()).find(|&i| self.id[i] == id && self.active[i])
+    }
+
+    /// Centre of mass of the body in slot `i`, m.
+    pub fn position(&self, i: usize) -> V3 {
+        self.pos[i]
+    }
+
+    /// Velocity of the body in slot `i`, m/s.
+    pub fn velocity(&self, i: usize) -> V3 {
+        self.vel[i]
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Neighbour-list builds so far.
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// Bodies that have left below the catch plane so far.
+    pub fn caught(&self) -> u64 {
+        self.caught
+    }
+
+    /// Mass of the bodies that have left below the catch plane so far, kg (modelled sector).
+    pub fn caught_mass(&self) -> f64 {
+        self.caught_mass
+    }
+
+    /// Whether the next steps collect wall hits and overlap statistics (`sampled`).
+    pub fn set_sampling(&mut self, on: bool) {
+        self.sample = on;
     }
 
     /// Number of bodies still in the system.
