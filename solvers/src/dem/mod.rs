@@ -5,11 +5,12 @@
 //!
 //! Shape: `contact` (Hertz–Mindlin, rolling resistance: constant torque or EPSD) → `clump` (mass
 //! and inertia of a union of spheres) → `walls` (analytic segments swept about the axis) →
-//! `broad_phase` (cell list, Verlet skin) → `contact_state` (springs kept between steps, per-body sums) → `force_loop` (one body's pairs, walls and gravity) →
-//! `system` (bodies, half neighbour list with history slots, one step of velocity Verlet) →
-//! `level` and `setup` (what a resolution level models; the template, laws, step, count and walls
-//! a run derives from its scene) → `solver` (filling, storage, discharge, probes); `stress` (the
-//! bed's Love–Weber stress on a grid of rings, for the calibration).
+//! `broad_phase` (cell list, Verlet skin) → `contact_state` (the springs a contact keeps between
+//! steps, each body's sums) → `force_loop` (one body's pairs, walls and gravity) → `system`
+//! (bodies, half neighbour list with history slots, one step of velocity Verlet; its events in
+//! `counters`) → `level` and `setup` (what a resolution level models; the template, laws, step,
+//! count and walls a run derives from its scene) → `solver` (filling, storage, discharge,
+//! probes); `stress` (the bed's Love–Weber stress on a grid of rings, for the calibration).
 //!
 //! Each pair is computed once by its owner (the lower id) and the reaction gathered by the
 //! partner through a precomputed list, so no thread writes another body's sums and a run is
@@ -20,6 +21,7 @@ pub mod broad_phase;
 pub mod clump;
 pub mod contact;
 pub mod contact_state;
+pub mod counters;
 pub mod filling;
 mod force_loop;
 pub mod level;
@@ -30,5 +32,6 @@ pub mod stress;
 pub mod system;
 pub mod walls;
 
+pub use counters::DemCounters;
 pub use setup::{DemSetup, wall_band_count};
 pub use solver::DemSolver;

@@ -4,6 +4,7 @@
 use std::time::{Duration, Instant};
 
 use super::contact_state::OverlapStats;
+use super::counters::DemCounters;
 use super::filling::{LAYER_RELEASE_SPEED_RATIO, LayeredFill};
 use super::math::{QuatExt, V3, V3Ext};
 use super::setup::DemSetup;
@@ -94,8 +95,11 @@ impl DemSolver {
         if placed < setup.count {
             return Err(SetupError::Placement { scene: scene.name.clone(), placed, wanted: setup.count });
         }
-        for (p, q) in fill.release(0.0, true, None).unwrap_or_default() {
-            sys.add_body(p, q, V3::ZERO, V3::ZERO);
+        if let Some(slab) = fill.release(0.0, true, None) {
+            sys.counters_mut().layer_released();
+            for (p, q) in slab {
+                sys.add_body(p, q, V3::ZERO, V3::ZERO);
+            }
         }
         let g = &scene.geometry;
         let mass_total = placed as f64 * setup.params.template.mass / setup.sector_fraction;
@@ -158,6 +162,11 @@ impl DemSolver {
     pub fn stage(&self) -> Stage {
         self.stage
     }
+    /// What the run has counted: steps, neighbour-list builds, bodies added, the fill's layers,
+    /// bodies caught below the outlet.
+    pub fn counters(&self) -> &DemCounters {
+        self.sys.counters()
+    }
     /// Settled bulk density (kg/m³), once storage has ended.
     pub fn bulk_density(&self) -> Option<f64> {
         self.bulk_density
@@ -181,7 +190,7 @@ impl DemSolver {
         if self.finished {
             return;
         }
-        let sample = self.sys.steps().is_multiple_of(self.sample_every);
+        let sample = self.sys.counters().steps().is_multiple_of(self.sample_every);
         self.sys.set_sampling(sample);
         self.sys.step();
         if sample {
@@ -222,8 +231,11 @@ impl DemSolver {
                     v_rms < LAYER_RELEASE_SPEED_RATIO * (GRAVITY * self.setup.particle_diameter_m).sqrt();
                 if self.fill.pending() > 0 {
                     let bed_top = self.sys.bodies().map(|b| b.pos.z).fold(f64::NEG_INFINITY, f64::max);
-                    for (p, q) in self.fill.release(t, calm, Some(bed_top)).unwrap_or_default() {
-                        self.sys.add_body(p, q, V3::ZERO, V3::ZERO);
+                    if let Some(slab) = self.fill.release(t, calm, Some(bed_top)) {
+                        self.sys.counters_mut().layer_released();
+                        for (p, q) in slab {
+                            self.sys.add_body(p, q, V3::ZERO, V3::ZERO);
+                        }
                     }
                 } else if self.fill.landed(t) {
                     self.stage = Stage::Storage;
@@ -370,11 +382,11 @@ impl DemSolver {
     /// Runs until the run is finished or `max_time_s` of simulated time has passed.
     pub fn run_to_end(&mut self, max_time_s: f64) {
         let start = Instant::now();
-        let s0 = self.sys.steps();
+        let s0 = self.sys.counters().steps();
         while !self.finished && self.sys.time() < max_time_s {
             self.step();
         }
-        self.account(start.elapsed(), self.sys.steps() - s0);
+        self.account(start.elapsed(), self.sys.counters().steps() - s0);
     }
 
     fn account(&mut self, spent: Duration, steps: u64) {
@@ -400,21 +412,23 @@ fn velocity_grid_dims(scene: &Scene) -> (usize, usize) {
 impl Solver for DemSolver {
     fn advance(&mut self, budget: Duration) {
         let start = Instant::now();
-        let s0 = self.sys.steps();
+        let s0 = self.sys.counters().steps();
         loop {
             self.step();
-            if self.finished || ((self.sys.steps() - s0).is_multiple_of(8) && start.elapsed() >= budget) {
+            if self.finished
+                || ((self.sys.counters().steps() - s0).is_multiple_of(8) && start.elapsed() >= budget)
+            {
                 break;
             }
         }
-        self.account(start.elapsed(), self.sys.steps() - s0);
+        self.account(start.elapsed(), self.sys.counters().steps() - s0);
     }
 
     fn snapshot(&self) -> Snapshot {
         let mut s = Snapshot::empty(Rung::Dem, &self.scene.name);
         s.stage = self.stage;
         s.time_s = self.sys.time();
-        s.steps = self.sys.steps();
+        s.steps = self.sys.counters().steps();
         s.wall_time_s = self.wall_time.as_secs_f64();
         s.steps_per_s = self.steps_per_s;
         s.time_step_s = self.setup.params.dt;
@@ -489,7 +503,7 @@ impl Solver for DemSolver {
             },
             bodies_inserted: self.setup.count as u64,
             bodies_in_silo: inside,
-            bodies_out: self.sys.caught(),
+            bodies_out: self.sys.counters().bodies_caught(),
             bodies_escaped: escaped,
             particles_full_silo: n / self.setup.sector_fraction,
             particle_steps_per_s: self.steps_per_s * n,
@@ -498,7 +512,7 @@ impl Solver for DemSolver {
             rayleigh_time_s: self.setup.rayleigh_time_s,
             time_step_rayleigh_fraction: self.setup.params.dt / self.setup.rayleigh_time_s,
             kinetic_energy_j: self.ke_last / self.setup.sector_fraction,
-            neighbour_rebuilds: self.sys.rebuilds(),
+            neighbour_rebuilds: self.sys.counters().rebuilds(),
             stagnant_volume_m3: (self.vel_avg_samples > 0).then_some(fc.stagnant_volume_m3),
             discharge_rate_kg_s: fit.map(|f| f.rate_kg_s),
             r_squared: fit.map(|f| f.r_squared),

@@ -7,6 +7,7 @@ use super::broad_phase::{CellGrid, CellList, Neighbour};
 use super::clump::BodyTemplate;
 use super::contact::ContactLaw;
 use super::contact_state::{Accumulator, History, OverlapStats, WALL_PARTNER, WallHit, key};
+use super::counters::DemCounters;
 use super::force_loop::{ForceLoop, PairSlots};
 use super::math::{Quat, QuatExt, V3, V3Ext};
 use super::walls::{WallKind, WallSegment};
@@ -168,14 +169,10 @@ pub struct ParticleSystem {
     wall_near: Vec<u32>,
     grid: CellGrid,
     next_id: u32,
-    /// Steps taken.
-    steps: u64,
     /// Simulated time, s.
     time: f64,
-    /// Neighbour-list builds.
-    rebuilds: u64,
-    /// Bodies that have left below the catch plane.
-    caught: u64,
+    /// Steps, neighbour-list builds, bodies added and caught.
+    counters: DemCounters,
     /// Mass of the bodies that have left below the catch plane, kg (modelled sector).
     caught_mass: f64,
     /// Set before a step to collect wall hits and overlap statistics on it.
@@ -218,10 +215,8 @@ impl ParticleSystem {
             wall_near: Vec::new(),
             grid,
             next_id: 0,
-            steps: 0,
             time: 0.0,
-            rebuilds: 0,
-            caught: 0,
+            counters: DemCounters::default(),
             caught_mass: 0.0,
             sample: false,
             sphere_pos: Vec::new(),
@@ -234,6 +229,7 @@ impl ParticleSystem {
     pub fn add_body(&mut self, pos: V3, quat: Quat, vel: V3, omega: V3) {
         self.id.push(self.next_id);
         self.next_id += 1;
+        self.counters.body_added();
         self.pos.push(pos);
         self.vel.push(vel);
         self.omega.push(omega);
@@ -299,24 +295,19 @@ impl ParticleSystem {
         self.vel[i]
     }
 
-    /// Steps taken.
-    pub fn steps(&self) -> u64 {
-        self.steps
-    }
-
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
         self.time
     }
 
-    /// Neighbour-list builds so far.
-    pub fn rebuilds(&self) -> u64 {
-        self.rebuilds
+    /// What the system has counted: steps, neighbour-list builds, bodies added and caught.
+    pub fn counters(&self) -> &DemCounters {
+        &self.counters
     }
 
-    /// Bodies that have left below the catch plane so far.
-    pub fn caught(&self) -> u64 {
-        self.caught
+    /// The counters, for the solver's own events (the fill's layers).
+    pub(super) fn counters_mut(&mut self) -> &mut DemCounters {
+        &mut self.counters
     }
 
     /// Mass of the bodies that have left below the catch plane so far, kg (modelled sector).
@@ -428,12 +419,13 @@ impl ParticleSystem {
     /// Neighbour list rebuild: periodic wrap, removal of caught bodies, sort by cell, lists.
     #[inline(never)]
     fn rebuild(&mut self) {
-        self.rebuilds += 1;
+        let resort = (self.counters.rebuilds() + 1) % 16 == 1;
+        self.counters.rebuilt(resort);
         self.stash_pair_histories();
         if let Some(w) = self.params.wedge {
             self.wrap_into_wedge(w);
         }
-        if self.rebuilds % 16 == 1 {
+        if resort {
             self.compact_by_cell();
         }
         self.pos_at_build = self.pos.clone();
@@ -817,7 +809,7 @@ impl ParticleSystem {
     }
 
     fn step_on_worker(&mut self) {
-        if self.steps == 0 && self.own_start.len() != self.pos.len() + 1 {
+        if self.counters.steps() == 0 && self.own_start.len() != self.pos.len() + 1 {
             self.compute_forces();
         }
         self.half_kick();
@@ -830,13 +822,13 @@ impl ParticleSystem {
                 // Parked far away (no contacts) until the next rebuild drops it.
                 self.pos[i] = V3::new(0.0, 0.0, -1.0e6 - i as f64);
                 self.vel[i] = V3::ZERO;
-                self.caught += 1;
+                self.counters.body_caught();
                 self.caught_mass += self.params.template.mass;
             }
         }
         self.compute_forces();
         self.half_kick();
-        self.steps += 1;
+        self.counters.step(self.sample);
         self.time += self.params.dt;
     }
 }
