@@ -26,6 +26,7 @@ pub mod filling;
 mod force_loop;
 pub mod level;
 pub mod math;
+mod probe_state;
 pub mod setup;
 pub mod solver;
 pub mod stress;

@@ -3,21 +3,20 @@
 
 use std::time::{Duration, Instant};
 
-use super::contact_state::OverlapStats;
 use super::counters::DemCounters;
 use super::filling::{LAYER_RELEASE_SPEED_RATIO, LayeredFill};
 use super::math::{QuatExt, V3, V3Ext};
+use super::probe_state::ProbeState;
 use super::setup::DemSetup;
 use super::system::ParticleSystem;
 use crate::analytic::AnalyticModel;
 use crate::probes::{
-    JAMMED_SHARE, Outflow, OutflowWatch, SectionAverage, SectionStress, THROTTLED_SHARE, VelocityAccumulator,
-    WallAverage, WallBands, filling_state, flow_channel, steady_rate,
+    JAMMED_SHARE, Outflow, OutflowWatch, SectionStress, THROTTLED_SHARE, VelocityAccumulator, WallBands,
+    steady_rate,
 };
 use crate::scene::{GRAVITY, Scene};
 use crate::snapshot::{
-    DemMetrics, EndReason, FillingState, Material, ParticleDot, ParticleModel, Rung, RungMetrics, Snapshot,
-    Stage, VelocityGrid, WallHistory, WallProfile,
+    DemMetrics, EndReason, Material, ParticleDot, ParticleModel, Rung, RungMetrics, Snapshot, Stage,
 };
 use crate::solver::{RunOptions, SetupError, Solver};
 
@@ -41,17 +40,11 @@ pub struct DemSolver {
     discharge_time_s: Option<f64>,
     /// Why the run ended.
     end: Option<EndReason>,
-    /// Wall normal pressure through the discharge, binned in time.
-    wall_history: WallHistory,
     /// Full-silo mass at the start, kg.
     mass_total: f64,
     sample_every: u64,
     /// The slabs of bodies still to pour, and when the pour has landed.
     fill: LayeredFill,
-    /// K and the mobilised wall friction of the stored bed (`probes::filling_state`).
-    filling_state: Option<FillingState>,
-    /// The discharge's mean section stress (beside `wall_avg`).
-    section_avg: SectionAverage,
     storage_start: f64,
     discharge_start: Option<f64>,
     /// Whether the open outlet flows (jammed, throttled), against Beverloo's rate.
@@ -59,21 +52,13 @@ pub struct DemSolver {
     /// Whether the outflow was reported throttled.
     throttle_warned: bool,
     series: Vec<(f64, f64)>,
-    bands: WallBands,
-    wall_now: WallProfile,
-    wall_filling: Option<WallProfile>,
-    wall_avg: WallAverage,
-    vel_now: VelocityGrid,
-    vel_avg: VelocityAccumulator,
-    vel_avg_samples: usize,
-    overlap: OverlapStats,
-    overlap_max_seen: f64,
+    /// The wall's, the section's, the overlaps' and the velocity's readings.
+    probes: ProbeState,
     bulk_density: Option<f64>,
     finished: bool,
     warnings: Vec<String>,
     wall_time: Duration,
     steps_per_s: f64,
-    ke_last: f64,
     settled_since: Option<f64>,
 }
 
@@ -114,32 +99,20 @@ impl DemSolver {
             until_fraction: opts.until_fraction,
             discharge_time_s: opts.discharge_time_s,
             end: None,
-            wall_history: WallHistory::default(),
             mass_total,
             sample_every,
             fill,
-            filling_state: None,
-            section_avg: SectionAverage::default(),
             storage_start: 0.0,
             discharge_start: None,
             outflow: OutflowWatch::new(JAM_WINDOW_S, AnalyticModel::new(scene).beverloo_kg_s),
             throttle_warned: false,
             series: Vec::new(),
-            bands,
-            wall_now: WallProfile::default(),
-            wall_filling: None,
-            wall_avg: WallAverage::default(),
-            vel_now: VelocityGrid::default(),
-            vel_avg: VelocityAccumulator::new(nr, nz, g.radius_m, g.top_z()),
-            vel_avg_samples: 0,
-            overlap: OverlapStats::default(),
-            overlap_max_seen: 0.0,
+            probes: ProbeState::new(bands, VelocityAccumulator::new(nr, nz, g.radius_m, g.top_z())),
             bulk_density: None,
             finished: false,
             warnings,
             wall_time: Duration::ZERO,
             steps_per_s: 0.0,
-            ke_last: 0.0,
             settled_since: None,
             setup,
         })
@@ -253,33 +226,12 @@ impl DemSolver {
     /// returns the kinetic energy, J.
     fn take_samples(&mut self) -> f64 {
         let (hits, stats) = self.sys.sampled();
-        self.bands.clear();
-        for h in &hits {
-            self.bands.add(h.z, h.normal, h.shear, h.slip);
-        }
-        self.wall_now = self.bands.profile();
-        self.overlap.sum_ratio += stats.sum_ratio;
-        self.overlap.contacts += stats.contacts;
-        self.overlap.max_ratio = stats.max_ratio;
-        self.overlap_max_seen = self.overlap_max_seen.max(stats.max_ratio);
         let ke = self.sys.kinetic_energy();
-        self.ke_last = ke;
         let (nr, nz) = velocity_grid_dims(&self.scene);
         let g = &self.scene.geometry;
-        let mut acc = VelocityAccumulator::new(nr, nz, g.radius_m, g.top_z());
-        for b in self.sys.bodies() {
-            let (p, v) = (b.pos, b.vel);
-            let r = (p.x * p.x + p.y * p.y).sqrt();
-            let v_r = if r > 0.0 { (p.x * v.x + p.y * v.y) / r } else { 0.0 };
-            acc.add(r, p.z, v_r, v.z, 1.0);
-            if self.stage == Stage::Discharge {
-                self.vel_avg.add(r, p.z, v_r, v.z, 1.0);
-            }
-        }
-        if self.stage == Stage::Discharge {
-            self.vel_avg_samples += 1;
-        }
-        self.vel_now = acc.grid();
+        let grid = VelocityAccumulator::new(nr, nz, g.radius_m, g.top_z());
+        let discharging = self.stage == Stage::Discharge;
+        self.probes.take_sample(&hits, stats, ke, self.sys.bodies(), grid, discharging);
         ke
     }
 
@@ -306,8 +258,8 @@ impl DemSolver {
                 ));
             }
             self.bulk_density = Some(self.measure_bulk_density());
-            self.wall_filling = Some(self.wall_now.clone());
-            self.filling_state = filling_state(&self.scene.geometry, &self.wall_now, &self.section_stress());
+            let section = self.section_stress();
+            self.probes.end_storage(&self.scene.geometry, &section);
             if self.until_fraction <= 0.0 {
                 self.stage = Stage::Done;
                 self.finished = true;
@@ -327,11 +279,8 @@ impl DemSolver {
         let t0 = self.discharge_start.unwrap_or(t);
         let out = self.sys.caught_mass() / self.setup.sector_fraction;
         self.series.push((t - t0, out));
-        if t - t0 > 0.2 {
-            self.wall_avg.add(&self.wall_now);
-            self.section_avg.add(&self.section_stress());
-        }
-        self.wall_history.add(t - t0, &self.wall_now);
+        let section = ProbeState::averages_due(t - t0).then(|| self.section_stress());
+        self.probes.add_discharge_sample(t - t0, section.as_deref());
         let frac = self.discharged_fraction();
         let outflow = self.outflow.observe(t - t0, out, frac);
         if frac >= self.until_fraction.min(1.0) - 1e-12 || self.sys.is_empty() {
@@ -434,21 +383,9 @@ impl Solver for DemSolver {
         s.time_step_s = self.setup.params.dt;
         s.discharged_fraction = self.discharged_fraction();
         s.mass_total_kg = self.mass_total;
-        s.wall_now = self.wall_now.clone();
-        s.wall_filling = self.wall_filling.clone();
-        s.wall_discharge_avg = self.wall_avg.mean();
-        s.filling_state = self.filling_state.clone();
-        s.discharge_state = s
-            .wall_discharge_avg
-            .as_ref()
-            .and_then(|w| filling_state(&self.scene.geometry, w, &self.section_avg.mean()));
-        s.wall_history = self.wall_history.clone();
+        let stagnant_volume_m3 =
+            self.probes.write_snapshot(&mut s, &self.scene.geometry, self.scene.numerics.rcv);
         s.end = self.end;
-        let grid = if self.vel_avg_samples > 0 { self.vel_avg.grid() } else { self.vel_now.clone() };
-        let fc = flow_channel(&grid, self.scene.numerics.rcv, 1e-3);
-        s.flow_channel = fc.boundary;
-        s.fcb_wall_z_m = fc.wall_intersection_z;
-        s.velocity = Some(grid);
         let r_dot = 0.5 * self.setup.particle_diameter_m;
         s.material = Material::Particles(
             self.sys
@@ -463,16 +400,12 @@ impl Solver for DemSolver {
         );
         s.discharge_series = self.series.clone();
         s.warnings = self.warnings.clone();
-        let mean_overlap = if self.overlap.contacts > 0 {
-            self.overlap.sum_ratio / self.overlap.contacts as f64
-        } else {
-            0.0
-        };
-        if mean_overlap > 0.01 || self.overlap_max_seen > 0.1 {
+        let mean_overlap = self.probes.mean_overlap();
+        if mean_overlap > 0.01 || self.probes.overlap_max_seen() > 0.1 {
             s.warnings.push(format!(
                 "overlap large for the reduced stiffness: mean {:.2} %, max {:.1} % of the radius",
                 100.0 * mean_overlap,
-                100.0 * self.overlap_max_seen
+                100.0 * self.probes.overlap_max_seen()
             ));
         }
         let n = self.sys.len() as f64;
@@ -508,12 +441,12 @@ impl Solver for DemSolver {
             particles_full_silo: n / self.setup.sector_fraction,
             particle_steps_per_s: self.steps_per_s * n,
             mean_overlap_ratio: mean_overlap,
-            max_overlap_ratio: self.overlap_max_seen,
+            max_overlap_ratio: self.probes.overlap_max_seen(),
             rayleigh_time_s: self.setup.rayleigh_time_s,
             time_step_rayleigh_fraction: self.setup.params.dt / self.setup.rayleigh_time_s,
-            kinetic_energy_j: self.ke_last / self.setup.sector_fraction,
+            kinetic_energy_j: self.probes.ke_last() / self.setup.sector_fraction,
             neighbour_rebuilds: self.sys.counters().rebuilds(),
-            stagnant_volume_m3: (self.vel_avg_samples > 0).then_some(fc.stagnant_volume_m3),
+            stagnant_volume_m3,
             discharge_rate_kg_s: fit.map(|f| f.rate_kg_s),
             r_squared: fit.map(|f| f.r_squared),
         }));
