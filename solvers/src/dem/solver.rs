@@ -29,37 +29,61 @@ pub const SETTLED_SPEED_RATIO: f64 = 0.01;
 /// ... for this long without a break, s.
 pub const SETTLED_FOR_S: f64 = 0.1;
 
+/// Where a run stands in the silo's life: its stage, when the storage and the discharge began
+/// (s simulated), since when the stored bed has been still, and whether and why it ended.
+struct StageClock {
+    stage: Stage,
+    storage_start: f64,
+    discharge_start: Option<f64>,
+    /// Since when the bed's r.m.s. speed has stayed under the settled speed, s.
+    settled_since: Option<f64>,
+    finished: bool,
+    /// Why the run ended.
+    end: Option<EndReason>,
+}
+
+/// The bounds a run's options set: the discharged fraction (0: filling and storage only) and
+/// the simulated discharge time, s after the gate opened.
+struct RunBounds {
+    until_fraction: f64,
+    discharge_time_s: Option<f64>,
+}
+
+/// The discharge's outflow: mass out against time (s after the outlet opened, kg, full circle)
+/// and the watch on it against Beverloo's rate (jammed, throttled).
+struct OutflowRecord {
+    series: Vec<(f64, f64)>,
+    watch: OutflowWatch,
+    /// Whether the outflow was reported throttled.
+    throttle_warned: bool,
+}
+
+/// The run's cost: wall-clock time spent stepping, and the step rate of the last stretch, 1/s.
+struct RunTiming {
+    wall_time: Duration,
+    steps_per_s: f64,
+}
+
 /// The particle rung on one scene.
 pub struct DemSolver {
     setup: DemSetup,
     scene: Scene,
     sys: ParticleSystem,
-    stage: Stage,
-    until_fraction: f64,
-    /// The run's bound on simulated discharge time, s after the gate opened.
-    discharge_time_s: Option<f64>,
-    /// Why the run ended.
-    end: Option<EndReason>,
+    clock: StageClock,
+    bounds: RunBounds,
     /// Full-silo mass at the start, kg.
     mass_total: f64,
+    /// The probes sample every this many steps (5 ms of simulated time).
     sample_every: u64,
     /// The slabs of bodies still to pour, and when the pour has landed.
     fill: LayeredFill,
-    storage_start: f64,
-    discharge_start: Option<f64>,
-    /// Whether the open outlet flows (jammed, throttled), against Beverloo's rate.
-    outflow: OutflowWatch,
-    /// Whether the outflow was reported throttled.
-    throttle_warned: bool,
-    series: Vec<(f64, f64)>,
+    outflow: OutflowRecord,
     /// The wall's, the section's, the overlaps' and the velocity's readings.
     probes: ProbeState,
+    /// Settled bulk density, kg/m³, once storage has ended.
     bulk_density: Option<f64>,
-    finished: bool,
     warnings: Vec<String>,
-    wall_time: Duration,
-    steps_per_s: f64,
-    settled_since: Option<f64>,
+    timing: RunTiming,
 }
 
 impl DemSolver {
@@ -95,25 +119,30 @@ impl DemSolver {
         Ok(DemSolver {
             scene: scene.clone(),
             sys,
-            stage: Stage::Filling,
-            until_fraction: opts.until_fraction,
-            discharge_time_s: opts.discharge_time_s,
-            end: None,
+            clock: StageClock {
+                stage: Stage::Filling,
+                storage_start: 0.0,
+                discharge_start: None,
+                settled_since: None,
+                finished: false,
+                end: None,
+            },
+            bounds: RunBounds {
+                until_fraction: opts.until_fraction,
+                discharge_time_s: opts.discharge_time_s,
+            },
             mass_total,
             sample_every,
             fill,
-            storage_start: 0.0,
-            discharge_start: None,
-            outflow: OutflowWatch::new(JAM_WINDOW_S, AnalyticModel::new(scene).beverloo_kg_s),
-            throttle_warned: false,
-            series: Vec::new(),
+            outflow: OutflowRecord {
+                series: Vec::new(),
+                watch: OutflowWatch::new(JAM_WINDOW_S, AnalyticModel::new(scene).beverloo_kg_s),
+                throttle_warned: false,
+            },
             probes: ProbeState::new(bands, VelocityAccumulator::new(nr, nz, g.radius_m, g.top_z())),
             bulk_density: None,
-            finished: false,
             warnings,
-            wall_time: Duration::ZERO,
-            steps_per_s: 0.0,
-            settled_since: None,
+            timing: RunTiming { wall_time: Duration::ZERO, steps_per_s: 0.0 },
             setup,
         })
     }
@@ -133,7 +162,7 @@ impl DemSolver {
     }
     /// The stage of the silo's life the run is in.
     pub fn stage(&self) -> Stage {
-        self.stage
+        self.clock.stage
     }
     /// What the run has counted: steps, neighbour-list builds, bodies added, the fill's layers,
     /// bodies caught below the outlet.
@@ -151,7 +180,7 @@ impl DemSolver {
     }
     /// Mass out against time: (t s after the outlet opened, kg, full circle).
     pub fn discharge_series(&self) -> &[(f64, f64)] {
-        &self.series
+        &self.outflow.series
     }
     /// Discharged fraction of the full mass.
     pub fn discharged_fraction(&self) -> f64 {
@@ -160,7 +189,7 @@ impl DemSolver {
 
     /// Runs one step and the stage logic.
     pub fn step(&mut self) {
-        if self.finished {
+        if self.clock.finished {
             return;
         }
         let sample = self.sys.counters().steps().is_multiple_of(self.sample_every);
@@ -196,7 +225,7 @@ impl DemSolver {
     fn after_sample(&mut self) {
         let ke = self.take_samples();
         let t = self.sys.time();
-        match self.stage {
+        match self.clock.stage {
             Stage::Filling => {
                 let n = self.sys.len().max(1) as f64;
                 let v_rms = (2.0 * ke / (n * self.setup.params.template.mass)).sqrt();
@@ -211,8 +240,8 @@ impl DemSolver {
                         }
                     }
                 } else if self.fill.landed(t) {
-                    self.stage = Stage::Storage;
-                    self.storage_start = t;
+                    self.clock.stage = Stage::Storage;
+                    self.clock.storage_start = t;
                 }
             }
             Stage::Storage => self.storage_sample(t, ke),
@@ -230,7 +259,7 @@ impl DemSolver {
         let (nr, nz) = velocity_grid_dims(&self.scene);
         let g = &self.scene.geometry;
         let grid = VelocityAccumulator::new(nr, nz, g.radius_m, g.top_z());
-        let discharging = self.stage == Stage::Discharge;
+        let discharging = self.clock.stage == Stage::Discharge;
         self.probes.take_sample(&hits, stats, ke, self.sys.bodies(), grid, discharging);
         ke
     }
@@ -243,14 +272,14 @@ impl DemSolver {
         let d = self.setup.particle_diameter_m;
         let v_settled = SETTLED_SPEED_RATIO * (GRAVITY * d).sqrt();
         let v_rms = (2.0 * ke / (n * self.setup.params.template.mass)).sqrt();
-        let waited = t - self.storage_start;
+        let waited = t - self.clock.storage_start;
         if v_rms >= v_settled {
-            self.settled_since = None;
-        } else if self.settled_since.is_none() {
-            self.settled_since = Some(t);
+            self.clock.settled_since = None;
+        } else if self.clock.settled_since.is_none() {
+            self.clock.settled_since = Some(t);
         }
         // Settled: below the threshold without a break for SETTLED_FOR_S.
-        let settled = self.settled_since.is_some_and(|t0| t - t0 >= SETTLED_FOR_S);
+        let settled = self.clock.settled_since.is_some_and(|t0| t - t0 >= SETTLED_FOR_S);
         if settled || waited > 3.0 {
             if v_rms >= v_settled {
                 self.warnings.push(format!(
@@ -260,44 +289,44 @@ impl DemSolver {
             self.bulk_density = Some(self.measure_bulk_density());
             let section = self.section_stress();
             self.probes.end_storage(&self.scene.geometry, &section);
-            if self.until_fraction <= 0.0 {
-                self.stage = Stage::Done;
-                self.finished = true;
-                self.end = Some(EndReason::Stored);
+            if self.bounds.until_fraction <= 0.0 {
+                self.clock.stage = Stage::Done;
+                self.clock.finished = true;
+                self.clock.end = Some(EndReason::Stored);
                 return;
             }
             self.sys.open_gate();
-            self.stage = Stage::Discharge;
-            self.discharge_start = Some(t);
-            self.series.push((0.0, 0.0));
+            self.clock.stage = Stage::Discharge;
+            self.clock.discharge_start = Some(t);
+            self.outflow.series.push((0.0, 0.0));
         }
     }
 
     /// A sample of the discharge: the outflow series and the wall's averages, then the run's
     /// bounds (fraction, simulated time), a jammed or emptied outlet, a throttled one (a warning).
     fn discharge_sample(&mut self, t: f64) {
-        let t0 = self.discharge_start.unwrap_or(t);
+        let t0 = self.clock.discharge_start.unwrap_or(t);
         let out = self.sys.caught_mass() / self.setup.sector_fraction;
-        self.series.push((t - t0, out));
+        self.outflow.series.push((t - t0, out));
         let section = ProbeState::averages_due(t - t0).then(|| self.section_stress());
         self.probes.add_discharge_sample(t - t0, section.as_deref());
         let frac = self.discharged_fraction();
-        let outflow = self.outflow.observe(t - t0, out, frac);
-        if frac >= self.until_fraction.min(1.0) - 1e-12 || self.sys.is_empty() {
-            self.stage = Stage::Done;
-            self.finished = true;
-            self.end = Some(if self.sys.is_empty() && frac < self.until_fraction - 1e-12 {
+        let outflow = self.outflow.watch.observe(t - t0, out, frac);
+        if frac >= self.bounds.until_fraction.min(1.0) - 1e-12 || self.sys.is_empty() {
+            self.clock.stage = Stage::Done;
+            self.clock.finished = true;
+            self.clock.end = Some(if self.sys.is_empty() && frac < self.bounds.until_fraction - 1e-12 {
                 EndReason::ModelLimit
             } else {
                 EndReason::Fraction
             });
-        } else if self.discharge_time_s.is_some_and(|d| t - t0 >= d) {
-            self.stage = Stage::Done;
-            self.finished = true;
-            self.end = Some(EndReason::DischargeTime);
+        } else if self.bounds.discharge_time_s.is_some_and(|d| t - t0 >= d) {
+            self.clock.stage = Stage::Done;
+            self.clock.finished = true;
+            self.clock.end = Some(EndReason::DischargeTime);
         } else if let Outflow::Jammed { .. } | Outflow::Emptied = outflow {
             let emptied = outflow == Outflow::Emptied;
-            self.end = Some(if emptied { EndReason::ModelLimit } else { EndReason::Jammed });
+            self.clock.end = Some(if emptied { EndReason::ModelLimit } else { EndReason::Jammed });
             if !emptied {
                 self.warnings.push(format!(
                     "jammed: outflow below {:.0} % of Beverloo's rate for {JAM_WINDOW_S} s at {:.1} % discharged (an arch over the outlet)",
@@ -305,12 +334,12 @@ impl DemSolver {
                     100.0 * frac
                 ));
             }
-            self.stage = Stage::Done;
-            self.finished = true;
+            self.clock.stage = Stage::Done;
+            self.clock.finished = true;
         } else if let Outflow::Throttled { share } = outflow
-            && !self.throttle_warned
+            && !self.outflow.throttle_warned
         {
-            self.throttle_warned = true;
+            self.outflow.throttle_warned = true;
             self.warnings.push(format!(
                 "outflow {:.1} % of Beverloo's rate over {JAM_WINDOW_S} s (under {:.0} %): something throttles the outlet (an insert close over it, or a partial arch) at {:.1} % discharged",
                 100.0 * share,
@@ -332,22 +361,22 @@ impl DemSolver {
     pub fn run_to_end(&mut self, max_time_s: f64) {
         let start = Instant::now();
         let s0 = self.sys.counters().steps();
-        while !self.finished && self.sys.time() < max_time_s {
+        while !self.clock.finished && self.sys.time() < max_time_s {
             self.step();
         }
         self.account(start.elapsed(), self.sys.counters().steps() - s0);
     }
 
     fn account(&mut self, spent: Duration, steps: u64) {
-        self.wall_time += spent;
+        self.timing.wall_time += spent;
         if spent.as_secs_f64() > 0.0 {
-            self.steps_per_s = steps as f64 / spent.as_secs_f64();
+            self.timing.steps_per_s = steps as f64 / spent.as_secs_f64();
         }
     }
 
     /// The steady discharge rate fit (20–80 % discharged), if there are enough samples.
     pub fn steady_rate(&self) -> Option<crate::probes::SteadyRate> {
-        steady_rate(&self.series, self.mass_total, 0.2, 0.8)
+        steady_rate(&self.outflow.series, self.mass_total, 0.2, 0.8)
     }
 }
 
@@ -364,7 +393,7 @@ impl Solver for DemSolver {
         let s0 = self.sys.counters().steps();
         loop {
             self.step();
-            if self.finished
+            if self.clock.finished
                 || ((self.sys.counters().steps() - s0).is_multiple_of(8) && start.elapsed() >= budget)
             {
                 break;
@@ -375,17 +404,17 @@ impl Solver for DemSolver {
 
     fn snapshot(&self) -> Snapshot {
         let mut s = Snapshot::empty(Rung::Dem, &self.scene.name);
-        s.stage = self.stage;
+        s.stage = self.clock.stage;
         s.time_s = self.sys.time();
         s.steps = self.sys.counters().steps();
-        s.wall_time_s = self.wall_time.as_secs_f64();
-        s.steps_per_s = self.steps_per_s;
+        s.wall_time_s = self.timing.wall_time.as_secs_f64();
+        s.steps_per_s = self.timing.steps_per_s;
         s.time_step_s = self.setup.params.dt;
         s.discharged_fraction = self.discharged_fraction();
         s.mass_total_kg = self.mass_total;
         let stagnant_volume_m3 =
             self.probes.write_snapshot(&mut s, &self.scene.geometry, self.scene.numerics.rcv);
-        s.end = self.end;
+        s.end = self.clock.end;
         let r_dot = 0.5 * self.setup.particle_diameter_m;
         s.material = Material::Particles(
             self.sys
@@ -398,7 +427,7 @@ impl Solver for DemSolver {
                 })
                 .collect(),
         );
-        s.discharge_series = self.series.clone();
+        s.discharge_series = self.outflow.series.clone();
         s.warnings = self.warnings.clone();
         let mean_overlap = self.probes.mean_overlap();
         if mean_overlap > 0.01 || self.probes.overlap_max_seen() > 0.1 {
@@ -439,7 +468,7 @@ impl Solver for DemSolver {
             bodies_out: self.sys.counters().bodies_caught(),
             bodies_escaped: escaped,
             particles_full_silo: n / self.setup.sector_fraction,
-            particle_steps_per_s: self.steps_per_s * n,
+            particle_steps_per_s: self.timing.steps_per_s * n,
             mean_overlap_ratio: mean_overlap,
             max_overlap_ratio: self.probes.overlap_max_seen(),
             rayleigh_time_s: self.setup.rayleigh_time_s,
@@ -454,7 +483,7 @@ impl Solver for DemSolver {
     }
 
     fn finished(&self) -> bool {
-        self.finished
+        self.clock.finished
     }
 
     fn time_s(&self) -> f64 {
