@@ -70,6 +70,10 @@ impl DemSetup {
         let g = &scene.geometry;
         let num = &scene.numerics;
         let mut warnings = Vec::new();
+        // a stored solid's first guess is not a measured material: every result says so
+        if let Some(why) = &pm.first_guess {
+            warnings.push(format!("particles: {why}"));
+        }
         let level = opts.resolution.unwrap_or(num.resolution);
         let base = body_template(scene, pm)?;
         // The level's shortcuts where the scene leaves them open (`level`): the sector, the

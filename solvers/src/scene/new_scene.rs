@@ -222,6 +222,17 @@ mod tests {
             assert!(n == wn && (z - wz).abs() < 1e-4, "{n} {z} against {wn} {wz}");
         }
         assert!(s.particles.as_ref().is_some_and(|p| p.first_guess.is_some()), "the DEM's first guess");
+        // a first guess of maize: ρ_p = 7500 / 9.81 / 0.6, sliding friction tan 35°, spheres of 3.5 mm
+        let p = s.particles.as_ref().unwrap();
+        assert!((p.density_kg_m3 - 7500.0 / 9.81 / 0.6).abs() < 1e-9);
+        assert!((p.particle_particle.sliding_friction - 35f64.to_radians().tan()).abs() < 1e-12);
+        assert_eq!(p.particle_wall.sliding_friction, 0.36);
+        // and the DEM's setup of a classroom-sized one says so among its warnings
+        let small = NewSilo { diameter_m: 0.2, height_m: 0.3, outlet_m: 0.06, ..maize() };
+        let (_, small) = new_scene_text(&small).unwrap();
+        let setup =
+            crate::dem::setup::DemSetup::from_scene(&small, &crate::solver::RunOptions::default()).unwrap();
+        assert!(setup.warnings.iter().any(|w| w.contains("first guess")), "{:?}", setup.warnings);
     }
 
     /// Impossible combinations are refused with the loader's field: an outlet as wide as the silo,
