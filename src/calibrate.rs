@@ -1,14 +1,14 @@
 //! `siloscope calibrate`: a scene's continuum material derived from its particles
 //! (`siloscope_solvers::calibrate`), written as a scene file with a comment on each derived value.
 
-use std::process::ExitCode;
-use std::sync::atomic::Ordering;
-
 use clap::Args;
 use siloscope_solvers::calibrate::{CalibrateError, calibrate, calibrated_toml};
 use siloscope_solvers::scene::Resolution;
 
-use crate::{STOP, catch_interrupts, fail, run, set_threads};
+use crate::args::set_threads;
+use crate::error::CliError;
+use crate::interrupt::Interrupt;
+use crate::run::{Overrides, scene_from};
 
 #[derive(Debug, Clone, Args)]
 pub struct CalibrateArgs {
@@ -29,52 +29,40 @@ pub struct CalibrateArgs {
     pub out: std::path::PathBuf,
 }
 
-/// Runs the calibration and writes the scene; prints what each test measured.
-pub fn calibrate_command(args: &CalibrateArgs) -> ExitCode {
-    let scene = match run::scene_from(&args.preset, &args.set, run::Overrides::default()) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
+/// Runs the calibration and writes the scene; prints what each test measured. An interrupt
+/// writes nothing.
+pub fn calibrate_command(args: &CalibrateArgs, stop: &Interrupt) -> Result<(), CliError> {
+    let scene = scene_from(&args.preset, &args.set, Overrides::default()).map_err(CliError::BadInput)?;
     if scene.particles.is_none() {
-        return fail(format!(
+        return Err(CliError::BadInput(format!(
             "--preset {}: the scene has no [particles] section to calibrate from",
             args.preset
-        ));
+        )));
     }
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty())
         && !dir.is_dir()
     {
-        return fail(format!("--out: the folder {} does not exist", dir.display()));
+        return Err(CliError::BadInput(format!("--out: the folder {} does not exist", dir.display())));
     }
-    if let Err(e) = set_threads(args.threads) {
-        return fail(e);
-    }
-    catch_interrupts();
-    let result = calibrate(&scene, args.resolution, &STOP, |stage| eprintln!("calibrate: {stage}"));
+    set_threads(args.threads)?;
+    stop.catch();
+    let result = calibrate(&scene, args.resolution, stop.flag(), |stage| eprintln!("calibrate: {stage}"));
     let c = match result {
         Ok(c) => c,
-        Err(e @ (CalibrateError::Scene(_) | CalibrateError::NoParticles { .. })) => return fail(e),
-        Err(CalibrateError::Interrupted) if STOP.load(Ordering::SeqCst) => {
+        Err(e @ (CalibrateError::Scene(_) | CalibrateError::NoParticles { .. })) => {
+            return Err(CliError::BadInput(e.to_string()));
+        }
+        Err(CalibrateError::Interrupted) if stop.is_set() => {
             eprintln!("calibrate: interrupted; nothing written");
-            return ExitCode::from(run::INTERRUPTED);
+            return Err(CliError::Interrupted(None));
         }
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(1);
-        }
+        Err(e) => return Err(CliError::Failed(e.to_string())),
     };
-    let text = match calibrated_toml(&c) {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(1);
-        }
-    };
+    let text = calibrated_toml(&c).map_err(|e| CliError::Failed(e.to_string()))?;
     let part = args.out.with_extension("toml.part");
-    if let Err(e) = std::fs::write(&part, &text).and_then(|()| std::fs::rename(&part, &args.out)) {
-        eprintln!("error: --out {}: {e}", args.out.display());
-        return ExitCode::from(1);
-    }
+    std::fs::write(&part, &text)
+        .and_then(|()| std::fs::rename(&part, &args.out))
+        .map_err(|e| CliError::Failed(format!("--out {}: {e}", args.out.display())))?;
     let cal = c.scene.calibration.as_ref().expect("calibrated");
     let b = &c.scene.bulk;
     println!(
@@ -111,5 +99,5 @@ pub fn calibrate_command(args: &CalibrateArgs) -> ExitCode {
         b.wall_friction_discharge
     );
     println!("wrote {}", args.out.display());
-    ExitCode::SUCCESS
+    Ok(())
 }

@@ -3,7 +3,6 @@
 //! runs' filling and steady-discharge profiles with their costs (`compare.svg`, `compare.png`).
 
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
 use clap::Args;
 use plotters::coord::Shift;
@@ -11,7 +10,7 @@ use plotters::prelude::*;
 use siloscope_solvers::engine::{CYLINDER_BANDS, RunComparison, RunCurves};
 use siloscope_solvers::scene::{Scene, resolve_preset};
 
-use crate::fail;
+use crate::error::CliError;
 
 #[derive(Debug, Clone, Args)]
 pub struct CompareArgs {
@@ -30,17 +29,16 @@ pub struct CompareArgs {
     pub out: Option<PathBuf>,
 }
 
-pub fn compare_command(args: &CompareArgs) -> ExitCode {
+/// `siloscope compare A B`: the table on stdout and, with `--out`, its files; bad input for a
+/// folder or a preset that cannot be read, a failure for an output that cannot be written.
+pub fn compare_command(args: &CompareArgs) -> Result<(), CliError> {
     let read = |p: &PathBuf, name: &str| RunCurves::read(p).map_err(|e| format!("{name} {e}"));
     let (a, b) = match (read(&args.a, "A:"), read(&args.b, "B:")) {
         (Ok(a), Ok(b)) => (a, b),
-        (Err(e), _) | (_, Err(e)) => return fail(e),
+        (Err(e), _) | (_, Err(e)) => return Err(CliError::BadInput(e)),
     };
     let name = args.preset.clone().unwrap_or_else(|| a.preset.clone());
-    let scene = match resolve_preset(&name) {
-        Ok(s) => s,
-        Err(e) => return fail(format!("--preset: {e}")),
-    };
+    let scene = resolve_preset(&name).map_err(|e| CliError::BadInput(format!("--preset: {e}")))?;
     let c = RunComparison::of(&scene.geometry, &a, &b, usize::from(args.bands));
     println!(
         "{} ({}) against {} ({}) on {}:\n",
@@ -52,19 +50,15 @@ pub fn compare_command(args: &CompareArgs) -> ExitCode {
     );
     print!("{}", c.table());
     if let Some(dir) = &args.out {
-        if let Err(e) = std::fs::create_dir_all(dir) {
-            return fail(format!("--out {}: {e}", dir.display()));
-        }
-        let written = std::fs::write(dir.join("compare.csv"), c.csv())
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::BadInput(format!("--out {}: {e}", dir.display())))?;
+        std::fs::write(dir.join("compare.csv"), c.csv())
             .map_err(|e| e.to_string())
-            .and_then(|()| compare_plots(&scene, &a, &b, &c, dir));
-        if let Err(e) = written {
-            eprintln!("error: --out {}: {e}", dir.display());
-            return ExitCode::from(1);
-        }
+            .and_then(|()| compare_plots(&scene, &a, &b, &c, dir))
+            .map_err(|e| CliError::Failed(format!("--out {}: {e}", dir.display())))?;
         println!("\nwrote {}", dir.join("compare.csv").display());
     }
-    ExitCode::SUCCESS
+    Ok(())
 }
 
 /// Writes `compare.svg` and `compare.png` into `dir`: both runs' filling and steady-discharge

@@ -2,9 +2,12 @@
 //!
 //! The command line is the headless surface that scripts and tests rely on (see `--help`).
 
+mod args;
 mod bench;
 mod calibrate;
 mod compare;
+mod error;
+mod interrupt;
 mod liggghts;
 mod plot;
 mod run;
@@ -13,17 +16,18 @@ mod validate;
 mod vtk;
 
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Args, Parser, Subcommand};
 use siloscope_solvers::analytic::AnalyticModel;
-use siloscope_solvers::engine::{RunCurves, make_solver};
-use siloscope_solvers::scene::{FemOutlet, Resolution, Scene, preset_names, resolve_preset};
-use siloscope_solvers::snapshot::{Rung, Snapshot};
-use siloscope_solvers::solver::{RunOptions, SetupError, Solver};
+use siloscope_solvers::engine::RunCurves;
+use siloscope_solvers::scene::{preset_names, resolve_preset};
+use siloscope_solvers::snapshot::Rung;
 use siloscope_ui::tui::{
     HeadlessError, HeadlessOptions, TerminalError, TerminalOptions, no_tty_reason, run_headless, run_terminal,
 };
+
+use crate::error::{CliError, bad_input, failed};
+use crate::interrupt::Interrupt;
 
 /// siloscope — silo filling and discharge, from the textbook formula to a particle simulation.
 ///
@@ -77,7 +81,7 @@ enum Command {
     },
     /// Run one simulated rung headless (filling, storage, discharge) and write summary.json,
     /// wall_pressure.csv and discharge.csv into an output folder.
-    Run(RunArgs),
+    Run(run::RunArgs),
     /// The native window: the silo with a draggable insert, live plots and the what-if panel
     /// (built with `--features gui`).
     Gui(GuiArgs),
@@ -106,188 +110,6 @@ enum Command {
         #[command(subcommand)]
         target: liggghts::ImportTarget,
     },
-}
-
-#[derive(Debug, Clone, Args)]
-pub struct RunArgs {
-    /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
-    #[arg(long, short, default_value = "classroom")]
-    pub preset: String,
-    /// The rung to run.
-    #[arg(long = "rung", short = 'r', alias = "solver", short_alias = 's', value_enum)]
-    pub rung: Rung,
-    /// Mesh or particle resolution (overrides the scene's).
-    #[arg(long, value_enum)]
-    pub resolution: Option<Resolution>,
-    /// Height of the insert's widest section above the outlet plane, m (moves the scene's insert).
-    #[arg(long)]
-    pub insert_height: Option<f64>,
-    /// FEM: factor s on the bulk's Young's modulus, 0.001–1 (overrides the scene's
-    /// `numerics.fem_stiffness_scale`); the stable step grows as 1/√s.
-    #[arg(long, value_parser = parse_stiffness)]
-    pub stiffness_scale: Option<f64>,
-    /// FEM: the open outlet's boundary condition (overrides the scene's `numerics.fem_outlet`):
-    /// `arch` imposes the free-fall arch's speed (the rate is an input), `free` leaves the outlet
-    /// stress-free (the rate is predicted).
-    #[arg(long, value_enum)]
-    pub outlet: Option<FemOutlet>,
-    /// Stop once this fraction of the mass has been discharged (0: filling and storage only).
-    #[arg(long, default_value_t = 0.3, value_parser = parse_fraction)]
-    pub until: f64,
-    /// Stop the discharge after this much simulated time, s after the outlet opened (whichever of
-    /// this and --until comes first).
-    #[arg(long, value_parser = parse_seconds)]
-    pub discharge_s: Option<f64>,
-    /// Threads of the solver's parallel loops (default: all cores).
-    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
-    pub threads: Option<u16>,
-    /// A scene field set as a scene file would, PATH=VALUE with PATH its dotted path (repeatable;
-    /// e.g. bulk.wall_friction_discharge=0.6, geometry.bottom.outlet_diameter_m=0.08).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
-    /// Write the run's field for ParaView every S s of simulated time: OUT/vtk/run.pvd over
-    /// frame_NNNNN.vtu (DEM spheres with velocity, radius and body id; the FEM mesh with stress,
-    /// pressure, plastic strain, density and velocity) and walls.vtu.
-    #[arg(long, value_name = "S", value_parser = parse_seconds)]
-    pub vtk_every: Option<f64>,
-    /// Output folder (created if needed).
-    #[arg(long)]
-    pub out: std::path::PathBuf,
-}
-
-/// Set by Ctrl-C or SIGTERM during `run`, `sweep` or `bench`: the run loops check it between two
-/// solver advances and write what they have. A second signal exits at once, but only one that
-/// comes at least [`SECOND_SIGNAL_GRACE`] after the first was acknowledged.
-pub static STOP: AtomicBool = AtomicBool::new(false);
-
-/// How long after the first interrupt a second one is taken as "exit now, drop the partial
-/// results": `timeout`, batch schedulers and `kill -INT -<pgid>` deliver one interrupt to the
-/// process and to its group, twice within microseconds, and that pair must still write the run.
-pub const SECOND_SIGNAL_GRACE: std::time::Duration = std::time::Duration::from_secs(1);
-
-/// When the first interrupt came.
-static FIRST_SIGNAL: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
-
-/// Installs the Ctrl-C / SIGTERM handler that sets [`STOP`] (it runs on a thread of its own, so
-/// it may print).
-pub fn catch_interrupts() {
-    let _ = ctrlc::set_handler(|| {
-        let now = std::time::Instant::now();
-        match FIRST_SIGNAL.get() {
-            None => {
-                let _ = FIRST_SIGNAL.set(now);
-                STOP.store(true, Ordering::SeqCst);
-                eprintln!("interrupted: writing what was computed (interrupt again to exit at once)");
-            }
-            Some(first) if now.duration_since(*first) >= SECOND_SIGNAL_GRACE => {
-                std::process::exit(i32::from(run::INTERRUPTED));
-            }
-            // the same interrupt delivered to the process and to its group
-            Some(_) => {}
-        }
-    });
-}
-
-/// Sets the size of rayon's global pool; an error names the option.
-pub fn set_threads(threads: Option<u16>) -> Result<(), String> {
-    match threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(usize::from(n))
-            .build_global()
-            .map_err(|e| format!("--threads: {e}")),
-        None => Ok(()),
-    }
-}
-
-/// A simulated time in seconds: finite and positive.
-pub fn parse_seconds(text: &str) -> Result<f64, String> {
-    let t: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
-    if !(t.is_finite() && t > 0.0) {
-        return Err(format!("the time must be a positive number of seconds, got {t}"));
-    }
-    Ok(t)
-}
-
-/// The FEM's stiffness factor: a number in [0.001, 1].
-pub fn parse_stiffness(text: &str) -> Result<f64, String> {
-    let s: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
-    if !(1e-3..=1.0).contains(&s) {
-        return Err(format!("the stiffness factor must lie in [0.001, 1], got {s}"));
-    }
-    Ok(s)
-}
-
-pub fn parse_fraction(text: &str) -> Result<f64, String> {
-    let f: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
-    if !(0.0..=1.0).contains(&f) {
-        return Err(format!("the fraction must lie in [0, 1], got {f}"));
-    }
-    Ok(f)
-}
-
-/// The scene of a `run` (or `validate`) command line: the preset, its `--set` fields, then the
-/// named overrides; a one-line error names what is wrong.
-pub fn scene_of(args: &RunArgs) -> Result<Scene, String> {
-    if let Some(h) = args.insert_height
-        && !h.is_finite()
-    {
-        return Err(format!("--insert-height: must be a finite number, got {h}"));
-    }
-    run::scene_from(
-        &args.preset,
-        &args.set,
-        run::Overrides {
-            resolution: args.resolution,
-            insert_height: args.insert_height,
-            stiffness_scale: args.stiffness_scale,
-            outlet: args.outlet,
-        },
-    )
-}
-
-fn run(args: &RunArgs) -> ExitCode {
-    drive(args, |scene, opts| make_solver(args.rung, scene, opts)).0
-}
-
-/// Runs a `run` (or `validate`) command line with the solver `build` makes for its scene: to its
-/// end, writing the output folder. The exit status, and the scene with its last snapshot once the
-/// run went through.
-pub fn drive(
-    args: &RunArgs,
-    build: impl FnOnce(&Scene, &RunOptions) -> Result<Box<dyn Solver>, SetupError>,
-) -> (ExitCode, Option<(Scene, Snapshot)>) {
-    let scene = match scene_of(args) {
-        Ok(s) => s,
-        Err(e) => return (fail(e), None),
-    };
-    if let Err(e) = set_threads(args.threads) {
-        return (fail(e), None);
-    }
-    let opts = RunOptions {
-        resolution: args.resolution,
-        until_fraction: args.until,
-        discharge_time_s: args.discharge_s,
-    };
-    let solver = match build(&scene, &opts) {
-        Ok(s) => s,
-        // an invalid scene names its field; the rest say which rung could not run it
-        Err(SetupError::Scene(e)) => return (fail(e), None),
-        Err(e) => return (fail(format!("--rung {}: {e}", args.rung.name())), None),
-    };
-    catch_interrupts();
-    match run::run_to_end(&scene, args.rung, solver, &opts, &args.out, args.vtk_every, &STOP) {
-        Ok((end, snap)) => {
-            let code = match end {
-                run::RunEnd::Finished => ExitCode::SUCCESS,
-                run::RunEnd::Interrupted => ExitCode::from(run::INTERRUPTED),
-            };
-            (code, Some((scene, snap)))
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            (ExitCode::from(1), None)
-        }
-    }
 }
 
 /// The scene and the rung a front end (the terminal UI, the window) starts on.
@@ -404,14 +226,9 @@ fn parse_size(text: &str) -> Result<(u16, u16), String> {
     Ok((w, h))
 }
 
-fn headless(args: &TuiArgs, frames: usize) -> ExitCode {
-    if let Err(e) = args.start.check_compare() {
-        return fail(e);
-    }
-    let reference = match args.start.reference_curves() {
-        Ok(r) => r,
-        Err(e) => return fail(e),
-    };
+fn headless(args: &TuiArgs, frames: usize) -> Result<(), CliError> {
+    args.start.check_compare().map_err(CliError::BadInput)?;
+    let reference = args.start.reference_curves().map_err(CliError::BadInput)?;
     let opts = HeadlessOptions {
         reference,
         frames,
@@ -423,45 +240,36 @@ fn headless(args: &TuiArgs, frames: usize) -> ExitCode {
     };
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    match run_headless(&opts, &mut out) {
-        Ok(stats) => {
-            if args.timing {
-                let ms: Vec<f64> = stats.draw_times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
-                let max = ms.iter().copied().fold(0.0, f64::max);
-                let mean = ms.iter().sum::<f64>() / ms.len().max(1) as f64;
-                eprintln!(
-                    "first frame {:.1} ms after start; draw time per frame: mean {mean:.2} ms, max {max:.2} ms over {} frames",
-                    stats.first_frame.as_secs_f64() * 1e3,
-                    ms.len()
-                );
-            }
-            ExitCode::SUCCESS
-        }
-        Err(e @ HeadlessError::Scene(_)) => fail(e),
-        Err(e @ HeadlessError::Write(_)) => run_failed(e),
+    let stats = run_headless(&opts, &mut out).map_err(|e| match e {
+        HeadlessError::Scene(_) => bad_input(e),
+        HeadlessError::Write(_) => failed(e),
+    })?;
+    if args.timing {
+        let ms: Vec<f64> = stats.draw_times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
+        let max = ms.iter().copied().fold(0.0, f64::max);
+        let mean = ms.iter().sum::<f64>() / ms.len().max(1) as f64;
+        eprintln!(
+            "first frame {:.1} ms after start; draw time per frame: mean {mean:.2} ms, max {max:.2} ms over {} frames",
+            stats.first_frame.as_secs_f64() * 1e3,
+            ms.len()
+        );
     }
+    Ok(())
 }
 
-fn tui(args: &TuiArgs) -> ExitCode {
+fn tui(args: &TuiArgs) -> Result<(), CliError> {
     if args.headless {
         return headless(args, args.frames as usize);
     }
-    if let Err(e) = resolve_preset(&args.start.preset) {
-        return fail(e);
-    }
-    if let Err(e) = args.start.check_compare() {
-        return fail(e);
-    }
+    resolve_preset(&args.start.preset).map_err(bad_input)?;
+    args.start.check_compare().map_err(CliError::BadInput)?;
     if let Some(reason) = no_tty_reason() {
         println!(
             "siloscope: no terminal ({reason}); printing one headless frame instead (siloscope tui --headless --frames N for more)"
         );
         return headless(args, 1);
     }
-    let reference = match args.start.reference_curves() {
-        Ok(r) => r,
-        Err(e) => return fail(e),
-    };
+    let reference = args.start.reference_curves().map_err(CliError::BadInput)?;
     match run_terminal(&TerminalOptions {
         preset: args.start.preset.clone(),
         rung: args.start.rung,
@@ -469,56 +277,43 @@ fn tui(args: &TuiArgs) -> ExitCode {
         reference_dir: args.start.reference.clone(),
         compare: args.start.compare,
     }) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => Ok(()),
         Err(e @ TerminalError::Setup(_)) => {
             println!("siloscope: {e}; printing one headless frame instead");
             headless(args, 1)
         }
-        Err(e @ TerminalError::Scene(_)) => fail(e),
-        Err(e @ TerminalError::Io(_)) => run_failed(e),
+        Err(e @ TerminalError::Scene(_)) => Err(bad_input(e)),
+        Err(e @ TerminalError::Io(_)) => Err(failed(e)),
     }
 }
 
-/// Bad input (a field, a file, an option): the one-line message on stderr and exit status 2.
-pub fn fail(message: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {message}");
-    ExitCode::from(2)
-}
-
-/// A run that failed on its own (no display, a closed output) rather than on its input: the
-/// message on stderr and exit status 1.
-fn run_failed(message: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {message}");
-    ExitCode::from(1)
-}
-
-fn analytic(preset: &str, json: bool, grid: usize) -> ExitCode {
-    let scene = match resolve_preset(preset) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
+fn analytic(preset: &str, json: bool, grid: usize) -> Result<(), CliError> {
+    let scene = resolve_preset(preset).map_err(bad_input)?;
     let model = AnalyticModel::new(&scene);
     if json {
-        match serde_json::to_string_pretty(&model.to_json(grid)) {
-            Ok(text) => println!("{text}"),
-            Err(e) => return fail(format!("cannot write JSON: {e}")),
-        }
+        let text = serde_json::to_string_pretty(&model.to_json(grid))
+            .map_err(|e| CliError::BadInput(format!("cannot write JSON: {e}")))?;
+        println!("{text}");
     } else {
         print!("{}", model.to_table(grid));
     }
-    ExitCode::SUCCESS
+    Ok(())
+}
+
+/// `siloscope presets`: a line per built-in scene, its name and description.
+fn presets() -> Result<(), CliError> {
+    for name in preset_names() {
+        let scene = resolve_preset(name).map_err(bad_input)?;
+        println!("{name:<20} {}", scene.description);
+    }
+    Ok(())
 }
 
 #[cfg(feature = "gui")]
-fn gui(args: &GuiArgs) -> ExitCode {
+fn gui(args: &GuiArgs) -> Result<(), CliError> {
     let start = &args.start;
-    if let Err(e) = start.check_compare() {
-        return fail(e);
-    }
-    let reference = match start.reference_curves() {
-        Ok(r) => r,
-        Err(e) => return fail(e),
-    };
+    start.check_compare().map_err(CliError::BadInput)?;
+    let reference = start.reference_curves().map_err(CliError::BadInput)?;
     let opts = siloscope_ui::gui::WindowOptions {
         preset: start.preset.clone(),
         rung: start.rung,
@@ -530,56 +325,52 @@ fn gui(args: &GuiArgs) -> ExitCode {
             WindowRenderer::Wgpu => siloscope_ui::gui::Renderer::Wgpu,
         },
     };
-    match siloscope_ui::gui::run_window(&opts) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e @ siloscope_ui::gui::WindowError::Scene(_)) => fail(e),
-        Err(e @ siloscope_ui::gui::WindowError::Open(_)) => run_failed(e),
-    }
+    siloscope_ui::gui::run_window(&opts).map_err(|e| match e {
+        siloscope_ui::gui::WindowError::Scene(_) => bad_input(e),
+        siloscope_ui::gui::WindowError::Open(_) => failed(e),
+    })
 }
 
 #[cfg(not(feature = "gui"))]
-fn gui(_args: &GuiArgs) -> ExitCode {
-    fail(
-        "gui: this siloscope was built without the window; build it with `cargo run --release --features gui -- gui`",
-    )
+fn gui(_args: &GuiArgs) -> Result<(), CliError> {
+    Err(CliError::BadInput(
+        "gui: this siloscope was built without the window; build it with `cargo run --release --features gui -- gui`"
+            .into(),
+    ))
 }
 
-fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match cli.command {
+/// Runs the command line's subcommand; `stop` is the cancel flag the long ones install the
+/// interrupt handler for and check.
+fn dispatch(command: Option<Command>, stop: &Interrupt) -> Result<(), CliError> {
+    match command {
         None => tui(&TuiArgs::default()),
         Some(Command::Tui(args)) => tui(&args),
-        Some(Command::Presets) => {
-            for name in preset_names() {
-                match resolve_preset(name) {
-                    Ok(s) => println!("{name:<20} {}", s.description),
-                    Err(e) => return fail(e),
-                }
-            }
-            ExitCode::SUCCESS
-        }
+        Some(Command::Presets) => presets(),
         Some(Command::Analytic { preset, json, grid }) => analytic(&preset, json, grid as usize),
-        Some(Command::Run(args)) => run(&args),
-        Some(Command::Sweep(args)) => sweep::sweep(&args),
-        Some(Command::Validate(args)) => validate::validate(&args),
-        Some(Command::Calibrate(args)) => calibrate::calibrate_command(&args),
+        Some(Command::Run(args)) => run::run(&args, stop),
+        Some(Command::Sweep(args)) => sweep::sweep(&args, stop),
+        Some(Command::Validate(args)) => validate::validate(&args, stop),
+        Some(Command::Calibrate(args)) => calibrate::calibrate_command(&args, stop),
         Some(Command::Compare(args)) => compare::compare_command(&args),
         Some(Command::Export { target }) => liggghts::export(&target),
         Some(Command::Import { target }) => liggghts::import(&target),
         Some(Command::Gui(s)) => gui(&s),
         Some(Command::Bench { quick, only, references, out }) => {
-            let plan = match bench::plan(quick, &references) {
-                Ok(p) => p,
-                Err(e) => return fail(e),
-            };
-            catch_interrupts();
-            match bench::bench(plan, only.as_deref(), &out) {
-                Ok(()) => ExitCode::SUCCESS,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(if STOP.load(Ordering::SeqCst) { run::INTERRUPTED } else { 1 })
-                }
-            }
+            let plan = bench::plan(quick, &references).map_err(CliError::BadInput)?;
+            bench::bench(plan, only.as_deref(), &out, stop)
+        }
+    }
+}
+
+/// The one place an error becomes its line on stderr and the exit status.
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let stop = Interrupt::new();
+    match dispatch(cli.command, &stop) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            e.report();
+            e.exit_code()
         }
     }
 }

@@ -1,27 +1,80 @@
 //! `siloscope run`: one simulated rung on one scene, headless, to its bound (a discharged fraction
 //! or a simulated discharge time); a progress bar on a terminal, a progress line every 10 s
 //! without one; Ctrl-C or SIGTERM ends it within one solver advance and writes what was computed,
-//! marked unfinished.
+//! marked unfinished. Also the loop that advances a solver until it is done, which the bench
+//! shares.
 
 use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use siloscope_solvers::engine::{clear_run_outputs, write_run_outputs};
-use siloscope_solvers::snapshot::{Rung, Snapshot};
-use siloscope_solvers::solver::{RunOptions, Solver};
-
-use crate::vtk::VtkSeries;
+use clap::Args;
+use siloscope_solvers::engine::{clear_run_outputs, make_solver, write_run_outputs};
 use siloscope_solvers::scene::{
     FemOutlet, Resolution, Scene, SceneError, resolve_preset, set_scene_field, validate_scene,
 };
+use siloscope_solvers::snapshot::{Rung, Snapshot};
+use siloscope_solvers::solver::{RunOptions, SetupError, Solver};
+
+use crate::args::{parse_fraction, parse_seconds, parse_stiffness, set_threads};
+use crate::error::CliError;
+use crate::interrupt::Interrupt;
+use crate::vtk::VtkSeries;
+
+/// The options of `siloscope run`, which `validate` takes too.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
+    /// A preset name (see `siloscope presets`) or the path of a scene TOML file.
+    #[arg(long, short, default_value = "classroom")]
+    pub preset: String,
+    /// The rung to run.
+    #[arg(long = "rung", short = 'r', alias = "solver", short_alias = 's', value_enum)]
+    pub rung: Rung,
+    /// Mesh or particle resolution (overrides the scene's).
+    #[arg(long, value_enum)]
+    pub resolution: Option<Resolution>,
+    /// Height of the insert's widest section above the outlet plane, m (moves the scene's insert).
+    #[arg(long)]
+    pub insert_height: Option<f64>,
+    /// FEM: factor s on the bulk's Young's modulus, 0.001–1 (overrides the scene's
+    /// `numerics.fem_stiffness_scale`); the stable step grows as 1/√s.
+    #[arg(long, value_parser = parse_stiffness)]
+    pub stiffness_scale: Option<f64>,
+    /// FEM: the open outlet's boundary condition (overrides the scene's `numerics.fem_outlet`):
+    /// `arch` imposes the free-fall arch's speed (the rate is an input), `free` leaves the outlet
+    /// stress-free (the rate is predicted).
+    #[arg(long, value_enum)]
+    pub outlet: Option<FemOutlet>,
+    /// Stop once this fraction of the mass has been discharged (0: filling and storage only).
+    #[arg(long, default_value_t = 0.3, value_parser = parse_fraction)]
+    pub until: f64,
+    /// Stop the discharge after this much simulated time, s after the outlet opened (whichever of
+    /// this and --until comes first).
+    #[arg(long, value_parser = parse_seconds)]
+    pub discharge_s: Option<f64>,
+    /// Threads of the solver's parallel loops (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub threads: Option<u16>,
+    /// A scene field set as a scene file would, PATH=VALUE with PATH its dotted path (repeatable;
+    /// e.g. bulk.wall_friction_discharge=0.6, geometry.bottom.outlet_diameter_m=0.08).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Write the run's field for ParaView every S s of simulated time: OUT/vtk/run.pvd over
+    /// frame_NNNNN.vtu (DEM spheres with velocity, radius and body id; the FEM mesh with stress,
+    /// pressure, plastic strain, density and velocity) and walls.vtu.
+    #[arg(long, value_name = "S", value_parser = parse_seconds)]
+    pub vtk_every: Option<f64>,
+    /// Output folder (created if needed).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+}
 
 /// Time between two progress lines without a terminal.
 const LINE_EVERY: Duration = Duration::from_secs(10);
 
-/// Exit status of a run or sweep stopped by Ctrl-C / SIGTERM (128 + SIGINT, as a shell reports it).
-pub const INTERRUPTED: u8 = 130;
+/// Wall-clock time of one solver advance of `run` between two checks of the cancel flag.
+const RUN_SLICE: Duration = Duration::from_millis(100);
 
 /// The command line's changes to a scene; `None` keeps the scene's own.
 #[derive(Debug, Clone, Copy, Default)]
@@ -116,6 +169,36 @@ pub enum RunEnd {
     Interrupted,
 }
 
+impl RunEnd {
+    /// The command's outcome: success for a finished run, [`CliError::Interrupted`] (the run's
+    /// own line has said what was written) for an interrupted one.
+    pub fn outcome(&self) -> Result<(), CliError> {
+        match self {
+            RunEnd::Finished => Ok(()),
+            RunEnd::Interrupted => Err(CliError::Interrupted(None)),
+        }
+    }
+}
+
+/// Advances `solver` in slices of about `slice` of wall-clock time until it finishes or `stop`
+/// is set, the one loop of every headless run (`run`, `validate`, the bench's cases): `before`
+/// runs ahead of each advance (its error ends the loop with it), `after` follows each. True when
+/// the solver finished, false when `stop` ended it first.
+pub fn advance_until_done(
+    solver: &mut dyn Solver,
+    slice: Duration,
+    stop: &AtomicBool,
+    mut before: impl FnMut(&dyn Solver) -> Result<(), String>,
+    mut after: impl FnMut(&dyn Solver),
+) -> Result<bool, String> {
+    while !solver.finished() && !stop.load(Ordering::SeqCst) {
+        before(&*solver)?;
+        solver.advance(slice);
+        after(&*solver);
+    }
+    Ok(solver.finished())
+}
+
 /// Drives `solver` to its end (or until `stop` is set), reporting progress, then writes the
 /// outputs; how it ended and its last snapshot.
 pub fn run_to_end(
@@ -144,11 +227,11 @@ pub fn run_to_end(
     let mut vtk = vtk_every.map(|every| VtkSeries::new(out, every, scene)).transpose()?;
     let start = Instant::now();
     let mut last_line = Instant::now();
-    while !solver.finished() && !stop.load(Ordering::SeqCst) {
-        if let Some(series) = vtk.as_mut() {
-            series.offer(solver.time_s(), solver.as_ref())?;
-        }
-        solver.advance(Duration::from_millis(100));
+    let offer = |solver: &dyn Solver| match vtk.as_mut() {
+        Some(series) => series.offer(solver.time_s(), solver),
+        None => Ok(()),
+    };
+    let report = |solver: &dyn Solver| {
         if let Some(bar) = &bar {
             let s = solver.snapshot();
             bar.set_position((progress(&s, opts) * 1000.0) as u64);
@@ -158,12 +241,13 @@ pub fn run_to_end(
             eprintln!("{} ({:.0} % of the bound)", progress_line(rung, &s), 100.0 * progress(&s, opts));
             last_line = Instant::now();
         }
-    }
+    };
+    let finished = advance_until_done(solver.as_mut(), RUN_SLICE, stop, offer, report)?;
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
     let snap = solver.snapshot();
-    let interrupted = !solver.finished();
+    let interrupted = !finished;
     let frames = vtk.map(|series| series.finish(solver.as_ref())).transpose()?;
     write_run_outputs(out, scene, &snap, interrupted.then_some("interrupted"))
         .map_err(|e| format!("{}: cannot write outputs: {e}", out.display()))?;
@@ -185,4 +269,57 @@ pub fn run_to_end(
         eprintln!("warning: {w}");
     }
     Ok((if interrupted { RunEnd::Interrupted } else { RunEnd::Finished }, snap))
+}
+
+/// The scene of a `run` (or `validate`) command line: the preset, its `--set` fields, then the
+/// named overrides; a one-line error names what is wrong.
+pub fn scene_of(args: &RunArgs) -> Result<Scene, String> {
+    if let Some(h) = args.insert_height
+        && !h.is_finite()
+    {
+        return Err(format!("--insert-height: must be a finite number, got {h}"));
+    }
+    scene_from(
+        &args.preset,
+        &args.set,
+        Overrides {
+            resolution: args.resolution,
+            insert_height: args.insert_height,
+            stiffness_scale: args.stiffness_scale,
+            outlet: args.outlet,
+        },
+    )
+}
+
+/// `siloscope run`: the rung's solver on the command line's scene, to its end.
+pub fn run(args: &RunArgs, stop: &Interrupt) -> Result<(), CliError> {
+    let (_, _, end) = drive(args, stop, |scene, opts| make_solver(args.rung, scene, opts))?;
+    end.outcome()
+}
+
+/// Runs a `run` (or `validate`) command line with the solver `build` makes for its scene: to its
+/// end (or `stop`), writing the output folder. The scene, its last snapshot and how the run
+/// ended, once the run went through; bad input for the scene or the rung, a failure for an
+/// output that could not be written.
+pub fn drive(
+    args: &RunArgs,
+    stop: &Interrupt,
+    build: impl FnOnce(&Scene, &RunOptions) -> Result<Box<dyn Solver>, SetupError>,
+) -> Result<(Scene, Snapshot, RunEnd), CliError> {
+    let scene = scene_of(args).map_err(CliError::BadInput)?;
+    set_threads(args.threads)?;
+    let opts = RunOptions {
+        resolution: args.resolution,
+        until_fraction: args.until,
+        discharge_time_s: args.discharge_s,
+    };
+    let solver = build(&scene, &opts).map_err(|e| match e {
+        // an invalid scene names its field; the rest say which rung could not run it
+        SetupError::Scene(e) => CliError::BadInput(e.to_string()),
+        e => CliError::BadInput(format!("--rung {}: {e}", args.rung.name())),
+    })?;
+    stop.catch();
+    let (end, snap) = run_to_end(&scene, args.rung, solver, &opts, &args.out, args.vtk_every, stop.flag())
+        .map_err(CliError::Failed)?;
+    Ok((scene, snap, end))
 }

@@ -3,7 +3,6 @@
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::process::ExitCode;
 use std::sync::Mutex;
 
 use clap::Args;
@@ -14,7 +13,10 @@ use siloscope_solvers::sweep::{
     CaseRow, CaseStatus, SweepReport, SweepSpec, Vary, reference_row, run_sweep, write_sweep_outputs,
 };
 
-use crate::{STOP, fail, parse_fraction, parse_seconds, parse_stiffness};
+use crate::args::{parse_fraction, parse_seconds, parse_stiffness};
+use crate::error::CliError;
+use crate::interrupt::Interrupt;
+use crate::run::{Overrides, scene_from};
 
 #[derive(Debug, Clone, Args)]
 pub struct SweepArgs {
@@ -71,19 +73,16 @@ const DEFAULT_DISCHARGE_S: f64 = 10.0;
 
 /// `siloscope sweep`: the cases of the scene over the varied parameters, run `--jobs` at a time
 /// with a line (or a progress bar on a terminal) per finished case, set beside the `--reference`
-/// runs, written as sweep.csv, sweep.json and the plots. Exit status 0, 1 when a case failed or an
-/// output could not be written, 2 for bad input, `run::INTERRUPTED` when interrupted.
-pub fn sweep(args: &SweepArgs) -> ExitCode {
-    let overrides = crate::run::Overrides {
+/// runs, written as sweep.csv, sweep.json and the plots. An error when a case failed or an output
+/// could not be written, for bad input, and when `stop` ended it.
+pub fn sweep(args: &SweepArgs, stop: &Interrupt) -> Result<(), CliError> {
+    let overrides = Overrides {
         resolution: args.resolution,
         insert_height: None,
         stiffness_scale: args.stiffness_scale,
         outlet: args.outlet,
     };
-    let scene = match crate::run::scene_from(&args.preset, &args.set, overrides) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
+    let scene = scene_from(&args.preset, &args.set, overrides).map_err(CliError::BadInput)?;
     let (until, discharge_s) = match (args.until, args.discharge_s) {
         (None, None) => (1.0, Some(DEFAULT_DISCHARGE_S)),
         (u, d) => (u.unwrap_or(1.0), d),
@@ -98,21 +97,17 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
         no_insert_case: args.no_insert_case,
         jobs,
     };
-    let n_cases = match siloscope_solvers::sweep::cases(&spec) {
-        Ok(c) => c.len(),
-        Err(e) => return fail(e),
-    };
+    let n_cases =
+        siloscope_solvers::sweep::cases(&spec).map_err(|e| CliError::BadInput(e.to_string()))?.len();
     let mut references = Vec::with_capacity(args.references.len());
     for (i, dir) in args.references.iter().enumerate() {
-        match reference_row(dir, i, &scene.name, &spec.vary) {
-            Ok(r) => references.push(r),
-            Err(e) => return fail(format!("--reference {e}")),
-        }
+        let row = reference_row(dir, i, &scene.name, &spec.vary)
+            .map_err(|e| CliError::BadInput(format!("--reference {e}")))?;
+        references.push(row);
     }
-    if let Err(e) = std::fs::create_dir_all(&args.out) {
-        return fail(format!("--out {}: {e}", args.out.display()));
-    }
-    crate::catch_interrupts();
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| CliError::BadInput(format!("--out {}: {e}", args.out.display())))?;
+    stop.catch();
     let bar = progress_bar(n_cases);
     let done = Mutex::new(0usize);
     let on_finished = |row: &CaseRow| {
@@ -129,22 +124,15 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
             None => eprintln!("[{}/{n_cases}] {line}", k.unwrap_or(0)),
         }
     };
-    let mut report = match run_sweep(&spec, Some(&args.out), &STOP, &on_finished) {
-        Ok(r) => r,
-        Err(e) => return fail(e),
-    };
+    let mut report = run_sweep(&spec, Some(&args.out), stop.flag(), &on_finished)
+        .map_err(|e| CliError::BadInput(e.to_string()))?;
     report.references = references;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    if let Err(e) = write_sweep_outputs(&args.out, &report, &scene) {
-        eprintln!("error: {e}");
-        return ExitCode::from(1);
-    }
-    if let Err(e) = crate::plot::sweep_plots(&report, &args.out) {
-        eprintln!("error: cannot draw the sweep's plots: {e}");
-        return ExitCode::from(1);
-    }
+    write_sweep_outputs(&args.out, &report, &scene).map_err(|e| CliError::Failed(e.to_string()))?;
+    crate::plot::sweep_plots(&report, &args.out)
+        .map_err(|e| CliError::Failed(format!("cannot draw the sweep's plots: {e}")))?;
     let failed = report.rows.iter().filter(|r| r.status == CaseStatus::Failed).count();
     eprintln!(
         "sweep of {} on {}: {} cases in {:.1} s wall ({} jobs), {} failed{}{}; wrote {}",
@@ -162,11 +150,11 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
         args.out.display()
     );
     if !report.finished {
-        ExitCode::from(crate::run::INTERRUPTED)
+        Err(CliError::Interrupted(None))
     } else if failed > 0 {
-        ExitCode::from(1)
+        Err(CliError::CasesFailed)
     } else {
-        ExitCode::SUCCESS
+        Ok(())
     }
 }
 

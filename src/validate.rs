@@ -5,7 +5,6 @@
 //! balance and the cost. The FEM's numerical options can be changed with `--fem KEY=VALUE`.
 
 use std::fmt::Write as _;
-use std::process::ExitCode;
 
 use clap::Args;
 use siloscope_solvers::analytic::AnalyticModel;
@@ -16,7 +15,9 @@ use siloscope_solvers::scene::Scene;
 use siloscope_solvers::snapshot::{Rung, Snapshot};
 use siloscope_solvers::solver::Solver;
 
-use crate::{RunArgs, drive, fail};
+use crate::error::CliError;
+use crate::interrupt::Interrupt;
+use crate::run::{RunArgs, drive};
 
 #[derive(Debug, Clone, Args)]
 pub struct ValidateArgs {
@@ -31,31 +32,32 @@ pub struct ValidateArgs {
     pub grid: u16,
 }
 
-pub fn validate(args: &ValidateArgs) -> ExitCode {
+/// `siloscope validate`: the run, then its report on stdout (an interrupted run's too, before
+/// the interrupt's exit status).
+pub fn validate(args: &ValidateArgs, stop: &Interrupt) -> Result<(), CliError> {
     let rung = args.run.rung;
     if rung != Rung::Fem && !args.fem.is_empty() {
-        return fail(format!("--fem: FEM options do not apply to the {} rung", rung.name()));
+        return Err(CliError::BadInput(format!(
+            "--fem: FEM options do not apply to the {} rung",
+            rung.name()
+        )));
     }
     let mut fem = FemOptions::default();
     for kv in &args.fem {
         let Some((k, v)) = kv.split_once('=') else {
-            return fail(format!("--fem {kv:?}: must be KEY=VALUE"));
+            return Err(CliError::BadInput(format!("--fem {kv:?}: must be KEY=VALUE")));
         };
-        if let Err(e) = fem.set(k.trim(), v) {
-            return fail(format!("--fem {e}"));
-        }
+        fem.set(k.trim(), v).map_err(|e| CliError::BadInput(format!("--fem {e}")))?;
     }
-    let (code, ran) = drive(&args.run, |scene, opts| {
+    let (scene, snap, end) = drive(&args.run, stop, |scene, opts| {
         if rung == Rung::Fem {
             FemSolver::with_options(scene, opts, fem).map(|s| Box::new(s) as Box<dyn Solver>)
         } else {
             make_solver(rung, scene, opts)
         }
-    });
-    if let Some((scene, snap)) = ran {
-        print!("{}", report(&scene, rung, &snap, args.grid));
-    }
-    code
+    })?;
+    print!("{}", report(&scene, rung, &snap, args.grid));
+    end.outcome()
 }
 
 /// The percentage difference of `a` from the reference `b`, or a dash.

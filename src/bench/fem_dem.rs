@@ -3,6 +3,8 @@
 //! to the same discharged fraction, band by band (`engine::RunComparison`), both costs beside the
 //! differences.
 
+use std::sync::atomic::AtomicBool;
+
 use siloscope_solvers::calibrate::calibrate;
 use siloscope_solvers::engine::{CYLINDER_BANDS, RunComparison, RunCurves};
 use siloscope_solvers::scene::resolve_preset;
@@ -21,13 +23,13 @@ pub fn label(preset: &str, until: f64) -> String {
 /// The rows of one scene: the largest filling difference and the largest difference of the
 /// discharge/filling ratio over the bands, each with the band, the steady discharge difference,
 /// the flow channels and the three costs (the calibration's DEM tests, the FEM, the DEM).
-pub fn rows(preset: &str, until: f64) -> Result<Vec<Row>, String> {
+pub fn rows(preset: &str, until: f64, stop: &AtomicBool) -> Result<Vec<Row>, String> {
     let scene = resolve_preset(preset).map_err(|e| e.to_string())?;
     let level = scene.numerics.resolution;
-    let cal = calibrate(&scene, None, &crate::STOP, |_| {}).map_err(|e| e.to_string())?;
+    let cal = calibrate(&scene, None, stop, |_| {}).map_err(|e| e.to_string())?;
     let cal_s = cal.scene.calibration.as_ref().map_or(f64::NAN, |c| c.wall_time_s);
-    let (fem, fem_s) = simulate(&cal.scene, Rung::Fem, level, until, None)?;
-    let (dem, dem_s) = simulate(&scene, Rung::Dem, level, until, None)?;
+    let (fem, fem_s) = simulate(&cal.scene, Rung::Fem, level, until, None, stop)?;
+    let (dem, dem_s) = simulate(&scene, Rung::Dem, level, until, None, stop)?;
     let (a, b) = (RunCurves::of(&cal.scene, &fem), RunCurves::of(&scene, &dem));
     let c = RunComparison::of(&scene.geometry, &a, &b, CYLINDER_BANDS);
     let m = |x: Option<f64>| x.map_or("—".to_string(), |x| format!("{x:.3} m"));

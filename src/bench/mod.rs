@@ -6,6 +6,7 @@ mod fem_dem;
 mod reference;
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use plotters::prelude::*;
@@ -17,6 +18,10 @@ use siloscope_solvers::snapshot::{Rung, Snapshot};
 
 use reference::Reference;
 use siloscope_solvers::solver::RunOptions;
+
+use crate::error::CliError;
+use crate::interrupt::Interrupt;
+use crate::run::advance_until_done;
 
 /// One benchmark case: a rung on a scene at a resolution, run to a discharged fraction.
 #[derive(Clone)]
@@ -130,7 +135,7 @@ fn filling_error(scene: &Scene, snap: &Snapshot) -> Option<f64> {
         .reduce(f64::max)
 }
 
-fn run_case(c: &Case, references: &[Reference]) -> Result<Vec<Row>, String> {
+fn run_case(c: &Case, references: &[Reference], stop: &AtomicBool) -> Result<Vec<Row>, String> {
     let mut scene = resolve_preset(&c.preset).map_err(|e| e.to_string())?;
     scene.numerics.resolution = c.resolution;
     if let Some((wedge, cg)) = c.wedge_cg {
@@ -141,9 +146,9 @@ fn run_case(c: &Case, references: &[Reference]) -> Result<Vec<Row>, String> {
         scene.numerics.dem_fill_layers = 1;
     }
     if !c.stiffness.is_empty() {
-        return stiffness_rows(c, scene);
+        return stiffness_rows(c, scene, stop);
     }
-    let (snap, wall_s) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s)?;
+    let (snap, wall_s) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s, stop)?;
     // a scene whose own FEM stiffness is reduced says so in the label, as a ladder rung does
     let own = scene.numerics.fem_stiffness();
     let label = match c.rung {
@@ -158,7 +163,7 @@ fn run_case(c: &Case, references: &[Reference]) -> Result<Vec<Row>, String> {
     if c.medium_reference {
         // the quick case already has this run against Beverloo: keep only the comparison
         rows.clear();
-        let (fine, fine_wall) = simulate(&scene, c.rung, Resolution::Medium, c.until, None)?;
+        let (fine, fine_wall) = simulate(&scene, c.rung, Resolution::Medium, c.until, None, stop)?;
         let (a, b) = (RunFigures::of(&scene, &snap), RunFigures::of(&scene, &fine));
         let error = a
             .levels
@@ -183,7 +188,7 @@ fn run_case(c: &Case, references: &[Reference]) -> Result<Vec<Row>, String> {
         });
     }
     if let Some(level) = c.level_reference {
-        let (reference, ref_wall) = simulate(&scene, c.rung, level, c.until, c.discharge_s)?;
+        let (reference, ref_wall) = simulate(&scene, c.rung, level, c.until, c.discharge_s, stop)?;
         let (a, b) = (RunFigures::of(&scene, &snap), RunFigures::of(&scene, &reference));
         let rate_error = a.discharge_rate_kg_s.zip(b.discharge_rate_kg_s).map(|(x, y)| (x / y - 1.0).abs());
         let rate = |f: &RunFigures| f.discharge_rate_kg_s.map_or("—".to_string(), |r| format!("{r:.3}"));
@@ -319,9 +324,9 @@ fn label_of(c: &Case) -> String {
 /// The reduced-stiffness ladder of a scene: the scene at s = 1 once, then a row per s with the
 /// levels' filling and steady discharge pressures against it, the speed-up, the rates and the flow
 /// channels in the note.
-fn stiffness_rows(c: &Case, mut scene: Scene) -> Result<Vec<Row>, String> {
+fn stiffness_rows(c: &Case, mut scene: Scene, stop: &AtomicBool) -> Result<Vec<Row>, String> {
     scene.numerics.fem_stiffness_scale = Some(1.0);
-    let (stiff, stiff_wall) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s)?;
+    let (stiff, stiff_wall) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s, stop)?;
     let b = RunFigures::of(&scene, &stiff);
     let rate = |f: &RunFigures| f.discharge_rate_kg_s.map_or("—".to_string(), |r| format!("{r:.3}"));
     let fcb = |f: &RunFigures| f.flow_channel.map_or("none".to_string(), |c| format!("{:.2} m", c.median_m));
@@ -329,7 +334,7 @@ fn stiffness_rows(c: &Case, mut scene: Scene) -> Result<Vec<Row>, String> {
     let mut rows = Vec::new();
     for &s in c.stiffness {
         scene.numerics.fem_stiffness_scale = Some(s);
-        let (soft, wall_s) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s)?;
+        let (soft, wall_s) = simulate(&scene, c.rung, c.resolution, c.until, c.discharge_s, stop)?;
         let a = RunFigures::of(&scene, &soft);
         rows.push(Row {
             label: format!("{base} E×{s}"),
@@ -352,23 +357,21 @@ fn stiffness_rows(c: &Case, mut scene: Scene) -> Result<Vec<Row>, String> {
 }
 
 /// Runs `rung` on `scene` at `resolution` to the discharged fraction `until` (or `discharge_s`
-/// of discharge); the final snapshot and the wall time, s. Ctrl-C stops it with an error.
+/// of discharge); the final snapshot and the wall time, s. `stop` ends it with an error.
 fn simulate(
     scene: &Scene,
     rung: Rung,
     resolution: Resolution,
     until: f64,
     discharge_s: Option<f64>,
+    stop: &AtomicBool,
 ) -> Result<(Snapshot, f64), String> {
     let opts =
         RunOptions { resolution: Some(resolution), until_fraction: until, discharge_time_s: discharge_s };
     let mut solver = make_solver(rung, scene, &opts).map_err(|e| e.to_string())?;
     let start = Instant::now();
-    while !solver.finished() {
-        if crate::STOP.load(std::sync::atomic::Ordering::SeqCst) {
-            return Err("interrupted".into());
-        }
-        solver.advance(Duration::from_millis(200));
+    if !advance_until_done(solver.as_mut(), CASE_SLICE, stop, |_| Ok(()), |_| {})? {
+        return Err("interrupted".into());
     }
     Ok((solver.snapshot(), start.elapsed().as_secs_f64()))
 }
@@ -550,9 +553,19 @@ pub fn plan(quick: bool, folders: &[PathBuf]) -> Result<Plan, String> {
     Ok(Plan { references: refs, cases, fem_dem })
 }
 
-/// Runs the benchmark and writes `bench.csv`, `bench.svg` and `bench.png` into `out`; an error
-/// when a case failed (its row is left out, the others are written), or when Ctrl-C stopped it.
-pub fn bench(plan: Plan, only: Option<&str>, out: &Path) -> Result<(), String> {
+/// Wall-clock time of one solver advance of a case between two checks of the cancel flag.
+const CASE_SLICE: Duration = Duration::from_millis(200);
+
+/// `siloscope bench`: runs the plan and writes `bench.csv`, `bench.svg` and `bench.png` into
+/// `out`; an error when a case failed (its row is left out, the others are written), an
+/// interrupt's when `stop` ended it.
+pub fn bench(plan: Plan, only: Option<&str>, out: &Path, stop: &Interrupt) -> Result<(), CliError> {
+    stop.catch();
+    run_bench(plan, only, out, stop.flag())
+        .map_err(|e| if stop.is_set() { CliError::Interrupted(Some(e)) } else { CliError::Failed(e) })
+}
+
+fn run_bench(plan: Plan, only: Option<&str>, out: &Path, stop: &AtomicBool) -> Result<(), String> {
     let Plan { references, cases, fem_dem } = plan;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let machine = machine();
@@ -563,11 +576,11 @@ pub fn bench(plan: Plan, only: Option<&str>, out: &Path) -> Result<(), String> {
         if only.is_some_and(|o| !label_of(&c).contains(o)) {
             continue;
         }
-        if crate::STOP.load(std::sync::atomic::Ordering::SeqCst) {
+        if stop.load(Ordering::SeqCst) {
             failed.push(format!("{} {}: not run (interrupted)", c.rung.name(), c.preset));
             continue;
         }
-        match run_case(&c, &references) {
+        match run_case(&c, &references, stop) {
             Ok(r) => rows.extend(r),
             Err(e) => {
                 eprintln!("failed: {} {}: {e}", c.rung.name(), c.preset);
@@ -579,11 +592,11 @@ pub fn bench(plan: Plan, only: Option<&str>, out: &Path) -> Result<(), String> {
         if only.is_some_and(|o| !fem_dem::label(preset, until).contains(o)) {
             continue;
         }
-        if crate::STOP.load(std::sync::atomic::Ordering::SeqCst) {
+        if stop.load(Ordering::SeqCst) {
             failed.push(format!("{}: not run (interrupted)", fem_dem::label(preset, until)));
             continue;
         }
-        match fem_dem::rows(preset, until) {
+        match fem_dem::rows(preset, until, stop) {
             Ok(r) => rows.extend(r),
             Err(e) => {
                 eprintln!("failed: {}: {e}", fem_dem::label(preset, until));

@@ -8,7 +8,6 @@ pub mod import;
 pub mod stl;
 
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
 use siloscope_solvers::engine::{
@@ -17,7 +16,7 @@ use siloscope_solvers::engine::{
 use siloscope_solvers::scene::Resolution;
 use siloscope_solvers::solver::RunOptions;
 
-use crate::fail;
+use crate::error::CliError;
 use crate::run::{Overrides, scene_from};
 
 /// What `export` writes for.
@@ -93,43 +92,34 @@ fn write_all(dir: &Path, files: &[(String, String)]) -> std::io::Result<()> {
     files.iter().try_for_each(|(name, text)| write_atomically(dir, name, text))
 }
 
-/// `siloscope export liggghts`.
-pub fn export(target: &ExportTarget) -> ExitCode {
+/// `siloscope export liggghts`; every error, a file that cannot be written too, is bad input.
+pub fn export(target: &ExportTarget) -> Result<(), CliError> {
     let ExportTarget::Liggghts(a) = target;
     let mut sets = a.set.clone();
     if let Some(f) = a.cg {
         if !(f.is_finite() && (1.0..=100.0).contains(&f)) {
-            return fail(format!("--cg: must lie in [1, 100], got {f}"));
+            return Err(CliError::BadInput(format!("--cg: must lie in [1, 100], got {f}")));
         }
         sets.push(format!("numerics.coarse_grain_factor={f}"));
     }
-    if let Err(e) = positive("--settle-s", a.settle_s).and(positive("--discharge-s", a.discharge_s)) {
-        return fail(e);
-    }
-    let scene =
-        match scene_from(&a.preset, &sets, Overrides { resolution: a.resolution, ..Overrides::default() }) {
-            Ok(s) => s,
-            Err(e) => return fail(e),
-        };
+    positive("--settle-s", a.settle_s)
+        .and(positive("--discharge-s", a.discharge_s))
+        .map_err(CliError::BadInput)?;
+    let overrides = Overrides { resolution: a.resolution, ..Overrides::default() };
+    let scene = scene_from(&a.preset, &sets, overrides).map_err(CliError::BadInput)?;
     if scene.particles.is_none() {
-        return fail(format!(
+        return Err(CliError::BadInput(format!(
             "{}: the scene has no [particles] section: nothing for LIGGGHTS to run",
             scene.name
-        ));
+        )));
     }
     let opts = RunOptions { resolution: a.resolution, until_fraction: 1.0, discharge_time_s: None };
-    let export = match deck::export(&scene, &opts, a.settle_s, a.discharge_s) {
-        Ok(e) => e,
-        Err(e) => return fail(e),
-    };
+    let export = deck::export(&scene, &opts, a.settle_s, a.discharge_s).map_err(CliError::BadInput)?;
     let mut files = export.files;
-    match serde_json::to_string_pretty(&export.meta) {
-        Ok(t) => files.push((deck::META.to_string(), t)),
-        Err(e) => return fail(format!("cannot write {}: {e}", deck::META)),
-    }
-    if let Err(e) = write_all(&a.out, &files) {
-        return fail(format!("{}: {e}", a.out.display()));
-    }
+    let meta = serde_json::to_string_pretty(&export.meta)
+        .map_err(|e| CliError::BadInput(format!("cannot write {}: {e}", deck::META)))?;
+    files.push((deck::META.to_string(), meta));
+    write_all(&a.out, &files).map_err(|e| CliError::BadInput(format!("{}: {e}", a.out.display())))?;
     println!(
         "wrote {} ({} bodies, dt {:.3e} s, gate at {:.3} s, {:.2} s of discharge) and {} wall meshes into {}\nrun: cd {} && liggghts -in {}",
         deck::DECK,
@@ -142,20 +132,14 @@ pub fn export(target: &ExportTarget) -> ExitCode {
         a.out.display(),
         deck::DECK
     );
-    ExitCode::SUCCESS
+    Ok(())
 }
 
-/// `siloscope import liggghts`.
-pub fn import(target: &ImportTarget) -> ExitCode {
+/// `siloscope import liggghts`; every error, a file that cannot be written too, is bad input.
+pub fn import(target: &ImportTarget) -> Result<(), CliError> {
     let ImportTarget::Liggghts(a) = target;
-    let scene = match scene_from(&a.preset, &a.set, Overrides::default()) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
-    let (snap, meta) = match import::read_run(&a.dir, &scene) {
-        Ok(r) => r,
-        Err(e) => return fail(e),
-    };
+    let scene = scene_from(&a.preset, &a.set, Overrides::default()).map_err(CliError::BadInput)?;
+    let (snap, meta) = import::read_run(&a.dir, &scene).map_err(CliError::BadInput)?;
     let mut summary = summary_json(&scene, &snap, None);
     summary["solver"] = "liggghts".into();
     summary["source"] = serde_json::json!({
@@ -170,9 +154,7 @@ pub fn import(target: &ImportTarget) -> ExitCode {
     ];
     let written = clear_run_outputs(&a.out)
         .and_then(|_| files.iter().try_for_each(|(name, text)| write_atomically(&a.out, name, text)));
-    if let Err(e) = written {
-        return fail(format!("{}: {e}", a.out.display()));
-    }
+    written.map_err(|e| CliError::BadInput(format!("{}: {e}", a.out.display())))?;
     println!(
         "read the LIGGGHTS run ({:.2} s simulated, {:.1} % out, rate {}) into {}",
         snap.time_s,
@@ -180,5 +162,5 @@ pub fn import(target: &ImportTarget) -> ExitCode {
         summary["discharge_rate_kg_s"].as_f64().map_or("—".to_string(), |r| format!("{r:.4} kg/s")),
         a.out.display()
     );
-    ExitCode::SUCCESS
+    Ok(())
 }
