@@ -9,7 +9,9 @@ mod compare;
 mod error;
 mod interrupt;
 mod liggghts;
+mod new;
 mod plot;
+mod report;
 mod run;
 mod sweep;
 mod validate;
@@ -105,6 +107,14 @@ enum Command {
         #[command(subcommand)]
         target: liggghts::ExportTarget,
     },
+    /// The stored solids of EN 1991-4 Annex E, Table E.1 (a scene's `bulk.solid`), one line each.
+    Materials,
+    /// A scene file from a few numbers: the silo's sizes, bottom, outlet, a stored solid and an
+    /// optional insert, commented, ready for every rung.
+    New(new::NewArgs),
+    /// One self-contained HTML file to hand on: the scene, EN 1991-4's load cases, a run's
+    /// profiles against the theory, its flow, warnings and cost, a bench's rows, a sweep.
+    Report(report::ReportArgs),
     /// Bring another tool's run back: `import liggghts DIR` writes siloscope's run files from it.
     Import {
         #[command(subcommand)]
@@ -302,11 +312,20 @@ fn analytic(preset: &str, json: bool, grid: usize) -> Result<(), CliError> {
 
 /// `siloscope presets`: a line per built-in scene, its name and description.
 fn presets() -> Result<(), CliError> {
+    let mut text = String::new();
     for name in preset_names() {
         let scene = resolve_preset(name).map_err(bad_input)?;
-        println!("{name:<20} {}", scene.description);
+        text.push_str(&format!("{name:<20} {}\n", scene.description));
     }
+    print_listing(&text);
     Ok(())
+}
+
+/// Prints a listing to stdout; a reader that stops early (`| head`) ends it quietly instead of
+/// the process panicking on the closed pipe.
+fn print_listing(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
 }
 
 #[cfg(feature = "gui")]
@@ -339,6 +358,52 @@ fn gui(_args: &GuiArgs) -> Result<(), CliError> {
     ))
 }
 
+/// `siloscope materials`: Table E.1, one solid a line, with the key a scene names it by.
+fn materials() -> Result<(), CliError> {
+    use siloscope_solvers::scene::stored_solids::stored_solids;
+    let mut o = String::new();
+    o.push_str("EN 1991-4:2006 Annex E, Table E.1 (a scene's bulk.solid is the key; wall types D1 slippery, D2 smooth, D3 rough)\n");
+    o.push_str(&format!(
+        "{:<20} {:<22} {:>5} {:>5} {:>5} {:>6} {:>5} {:>6} {:>5} {:>5} {:>5} {:>5} {:>5} {:>5}\n",
+        "key",
+        "solid",
+        "γ_l",
+        "γ_u",
+        "φ_r",
+        "φ_im",
+        "a_φ",
+        "K_m",
+        "a_K",
+        "μ_D1",
+        "μ_D2",
+        "μ_D3",
+        "a_μ",
+        "C_op"
+    ));
+    for s in stored_solids() {
+        o.push_str(&format!(
+            "{:<20} {:<22} {:>5.1} {:>5.1} {:>5.0} {:>6.0} {:>5.2} {:>6.2} {:>5.2} {:>5.2} {:>5.2} {:>5.2} {:>5.2} {:>5.1}\n",
+            s.key,
+            s.name,
+            s.gamma_lower_kn_m3,
+            s.gamma_upper_kn_m3,
+            s.repose_angle_deg,
+            s.friction_angle_deg,
+            s.a_phi,
+            s.k_mean,
+            s.a_k,
+            s.mu_d1,
+            s.mu_d2,
+            s.mu_d3,
+            s.a_mu,
+            s.c_op
+        ));
+    }
+    o.push_str("units: γ kN/m³, angles degrees; characteristic values: upper = a × mean, lower = mean / a (EN 1991-4 §4.2.3)\n");
+    print_listing(&o);
+    Ok(())
+}
+
 /// Runs the command line's subcommand; `stop` is the cancel flag the long ones install the
 /// interrupt handler for and check.
 fn dispatch(command: Option<Command>, stop: &Interrupt) -> Result<(), CliError> {
@@ -352,6 +417,16 @@ fn dispatch(command: Option<Command>, stop: &Interrupt) -> Result<(), CliError> 
         Some(Command::Validate(args)) => validate::validate(&args, stop),
         Some(Command::Calibrate(args)) => calibrate::calibrate_command(&args, stop),
         Some(Command::Compare(args)) => compare::compare_command(&args),
+        Some(Command::Materials) => materials(),
+        Some(Command::New(args)) => new::new_command(&args),
+        Some(Command::Report(args)) => match report::report_command(&args) {
+            Ok(path) => {
+                println!("wrote {}", path.display());
+                Ok(())
+            }
+            Err(e @ report::ReportError::BadInput(_)) => Err(bad_input(e)),
+            Err(e @ report::ReportError::Write(_)) => Err(failed(e)),
+        },
         Some(Command::Export { target }) => liggghts::export(&target),
         Some(Command::Import { target }) => liggghts::import(&target),
         Some(Command::Gui(s)) => gui(&s),
