@@ -46,7 +46,11 @@ impl FemSolver {
         }
         // the step's smallest stable step starts from the tied blocks' (their elements' own
         // narrow ones do not count)
-        let block_dt_min = if self.tied.is_empty() { f64::INFINITY } else { self.block_steps(c.damp_dt) };
+        let block_dt_min = if self.tied.is_empty() {
+            f64::INFINITY
+        } else {
+            self.tied.block_steps(&self.mesh, &self.nodes, &self.elements, &c)
+        };
         let mut sums = StepSums { dt_min: block_dt_min, ..StepSums::default() };
         let kmax = self.sub.max_level;
         if kmax == 0 || self.sub.single_steps_left > 0 {
@@ -68,7 +72,7 @@ impl FemSolver {
             self.sub.nodes = nodes;
             // at the cycle's end every node is in step: the tied ones go back onto their masters
             if !self.tied.is_empty() {
-                self.follow_masters();
+                self.tied.follow_masters(&mut self.nodes);
             }
             if sums.dt_min < self.dt {
                 // an element's stable step fell below the step in use during the cycle (a burst of
@@ -145,7 +149,7 @@ impl FemSolver {
         }
         let damp = 1.0 / (1.0 + self.damping * dt);
         if !self.tied.is_empty() {
-            self.tie_forces(None);
+            self.tied.tie_forces(&mut self.nodes.f, None);
         }
         for n in 0..self.nodes.x.len() {
             if self.tied.tie_of[n] == NOT_TIED {
@@ -162,7 +166,7 @@ impl FemSolver {
             }
         }
         if !self.tied.is_empty() {
-            self.follow_masters();
+            self.tied.follow_masters(&mut self.nodes);
         }
         self.probes.count_step();
         self.t += dt;
@@ -232,9 +236,7 @@ impl FemSolver {
         // coarse node's own force is sampled at its steps)
         for k in 0..nodes.len() {
             if Subcycles::due(s, k as u8) && !self.sub.tied[k].is_empty() {
-                let tied = std::mem::take(&mut self.sub.tied[k]);
-                self.tie_forces(Some(&tied));
-                self.sub.tied[k] = tied;
+                self.tied.tie_forces(&mut self.nodes.f, Some(&self.sub.tied[k]));
             }
         }
         for (k, list) in nodes.iter().enumerate() {
@@ -553,18 +555,21 @@ const SINGLE_STEPS_AFTER_OVERSHOOT: u32 = 64;
 const OVERSHOOTS_BEFORE_SINGLE_STEPPING: u64 = 100;
 
 /// What a step needs of the options and the material, evaluated once per step.
-struct StepConstants {
-    bulk_viscosity: (f64, f64),
+pub(super) struct StepConstants {
+    /// The bulk viscosity's linear and quadratic coefficients (`FemOptions::bulk_viscosity`).
+    pub(super) bulk_viscosity: (f64, f64),
     bulk_viscosity_in_expansion: bool,
     m_mod: f64,
     /// 1 / the P-wave modulus, 1/Pa.
-    inv_m_mod: f64,
+    pub(super) inv_m_mod: f64,
     kappa: f64,
     free_fall_zone: bool,
     hg_cap: f64,
     xi_k: f64,
-    damp_dt: f64,
-    rho_bulk: f64,
+    /// The stable step's factor for the stiffness damping ξ, √(1 + ξ²) − ξ (1 without it).
+    pub(super) damp_dt: f64,
+    /// The bulk density, kg/m³.
+    pub(super) rho_bulk: f64,
     /// 1 / the fine step, 1/s.
     inv_fine_dt: f64,
 }

@@ -28,7 +28,9 @@
 //! radii, the blocks sit in the converging flow, the outlet's bursts overshoot and the run
 //! single-steps.
 
-use super::FemSolver;
+use super::element_state::ElementState;
+use super::node_state::NodeState;
+use super::step::StepConstants;
 use crate::fem::element::{Kinematics, critical_step_of_transit};
 use crate::fem::mesh::Mesh;
 
@@ -126,67 +128,74 @@ impl TiedColumns {
     }
 }
 
-impl FemSolver {
-    /// Moves the tied nodes' inertial mass onto their masters (after the lumped masses are built).
-    pub(super) fn tie_masses(&mut self) {
-        for t in &self.tied.nodes {
-            let m = self.nodes.imass[t.node];
-            self.nodes.imass[t.lo] += (1.0 - t.w) * m;
-            self.nodes.imass[t.hi] += t.w * m;
-            self.nodes.imass[t.node] = 0.0;
+impl TiedColumns {
+    /// Moves the tied nodes' inertial mass `imass` (by node, kg/rad) onto their masters (after
+    /// the lumped masses are built).
+    pub(super) fn tie_masses(&self, imass: &mut [f64]) {
+        for t in &self.nodes {
+            let m = imass[t.node];
+            imass[t.lo] += (1.0 - t.w) * m;
+            imass[t.hi] += t.w * m;
+            imass[t.node] = 0.0;
         }
     }
 
-    /// Moves the forces of the tied nodes `which` (indices into `tied.nodes`; `None`: all) onto
-    /// their masters.
-    pub(super) fn tie_forces(&mut self, which: Option<&[usize]>) {
-        let n = self.tied.nodes.len();
+    /// Moves the forces `f` (by node, N/rad) of the tied nodes `which` (indices into `nodes`;
+    /// `None`: all) onto their masters.
+    pub(super) fn tie_forces(&self, f: &mut [[f64; 2]], which: Option<&[usize]>) {
         let mut move_force = |k: usize| {
-            let t = self.tied.nodes[k];
-            let f = std::mem::take(&mut self.nodes.f[t.node]);
-            self.nodes.f[t.lo][0] += (1.0 - t.w) * f[0];
-            self.nodes.f[t.lo][1] += (1.0 - t.w) * f[1];
-            self.nodes.f[t.hi][0] += t.w * f[0];
-            self.nodes.f[t.hi][1] += t.w * f[1];
+            let t = self.nodes[k];
+            let ft = std::mem::take(&mut f[t.node]);
+            f[t.lo][0] += (1.0 - t.w) * ft[0];
+            f[t.lo][1] += (1.0 - t.w) * ft[1];
+            f[t.hi][0] += t.w * ft[0];
+            f[t.hi][1] += t.w * ft[1];
         };
         match which {
             Some(w) => w.iter().for_each(|&k| move_force(k)),
-            None => (0..n).for_each(move_force),
+            None => (0..self.nodes.len()).for_each(move_force),
         }
     }
 
-    /// Puts the tied nodes back on their masters' line, with their masters' interpolated
-    /// velocity.
-    pub(super) fn follow_masters(&mut self) {
-        self.tied.follow(&mut self.nodes.x);
-        self.tied.follow(&mut self.nodes.v);
+    /// Puts the tied nodes of `nodes` back on their masters' line, with their masters'
+    /// interpolated velocity.
+    pub(super) fn follow_masters(&self, nodes: &mut NodeState) {
+        self.follow(&mut nodes.x);
+        self.follow(&mut nodes.v);
     }
 
-    /// The blocks' stable steps (their corners' quadrilateral, its mean density, its own rate of
-    /// volume change for the bulk viscosity, the stiffness damping), written for each element of a
-    /// block; returns the smallest, s.
-    pub(super) fn block_steps(&mut self, damp_dt: f64) -> f64 {
-        let (b1, b2) = self.opts.bulk_viscosity;
-        let inv_m = 1.0 / self.mat.p_wave_modulus();
-        let rho_bulk = self.scene.bulk.density();
+    /// The blocks' stable steps (their corners' quadrilateral in `mesh` at the positions of
+    /// `nodes`, its mean density from `elements`, its own rate of volume change for the bulk
+    /// viscosity, the stiffness damping factor `c.damp_dt`), written into `block_dt` for each
+    /// element of a block; returns the smallest, s (infinite without a block of active elements).
+    pub(super) fn block_steps(
+        &mut self,
+        mesh: &Mesh,
+        nodes: &NodeState,
+        elements: &ElementState,
+        c: &StepConstants,
+    ) -> f64 {
+        let (b1, b2) = c.bulk_viscosity;
+        let inv_m = c.inv_m_mod;
+        let rho_bulk = c.rho_bulk;
         let mut dt_min = f64::INFINITY;
-        for &(j, lo, hi) in &self.tied.blocks {
-            let m = &self.mesh;
+        for &(j, lo, hi) in &self.blocks {
+            let m = mesh;
             let corners = [m.node(lo, j), m.node(hi, j), m.node(hi, j + 1), m.node(lo, j + 1)];
-            let r = corners.map(|n| self.nodes.x[n][0]);
-            let z = corners.map(|n| self.nodes.x[n][1]);
+            let r = corners.map(|n| nodes.x[n][0]);
+            let z = corners.map(|n| nodes.x[n][1]);
             let k = Kinematics::of(&r, &z);
-            let elements = (lo..hi).map(|i| m.element(i, j));
-            if k.area <= 0.0 || elements.clone().any(|e| !self.elements.active[e]) {
+            let block = (lo..hi).map(|i| m.element(i, j));
+            if k.area <= 0.0 || block.clone().any(|e| !elements.active[e]) {
                 continue;
             }
-            let mass: f64 = elements.clone().map(|e| self.elements.emass[e]).sum();
+            let mass: f64 = block.clone().map(|e| elements.emass[e]).sum();
             let rho = (mass / k.volume()).max(0.05 * rho_bulk);
-            let (d, _) = k.rates(&corners.map(|n| self.nodes.v[n][0]), &corners.map(|n| self.nodes.v[n][1]));
+            let (d, _) = k.rates(&corners.map(|n| nodes.v[n][0]), &corners.map(|n| nodes.v[n][1]));
             let transit = (k.characteristic_length_sq(&r, &z) * rho * inv_m).sqrt();
-            let dt = damp_dt * critical_step_of_transit(transit, d[0] + d[1] + d[2], b1, b2);
-            for e in elements {
-                self.tied.block_dt[e] = dt;
+            let dt = c.damp_dt * critical_step_of_transit(transit, d[0] + d[1] + d[2], b1, b2);
+            for e in block {
+                self.block_dt[e] = dt;
             }
             dt_min = dt_min.min(dt);
         }
@@ -196,8 +205,8 @@ impl FemSolver {
 
 #[cfg(test)]
 mod tests {
+    use super::super::FemSolver;
     use super::super::options::FemOptions;
-    use super::*;
     use crate::scene::{Resolution, resolve_preset};
     use crate::solver::{RunOptions, Solver};
 
@@ -245,7 +254,7 @@ mod tests {
             s.nodes.f.iter().zip(&s.nodes.v).map(|(f, v)| f[0] * v[0] + f[1] * v[1]).sum::<f64>()
         };
         let (f0, p0) = (total(&s), power(&s));
-        s.tie_forces(None);
+        s.tied.tie_forces(&mut s.nodes.f, None);
         let (f1, p1) = (total(&s), power(&s));
         assert!((f1[0] - f0[0]).abs() < 1e-9 && (f1[1] - f0[1]).abs() < 1e-9, "{f0:?} → {f1:?}");
         assert!((p1 - p0).abs() < 1e-9 * p0.abs().max(1.0), "{p0} → {p1}");
