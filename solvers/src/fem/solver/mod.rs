@@ -254,11 +254,7 @@ impl FemSolver {
 
     #[inline]
     fn coords(&self, e: usize) -> ([f64; 4], [f64; 4]) {
-        let q = self.quads[e];
-        (
-            [self.nodes.x[q[0]][0], self.nodes.x[q[1]][0], self.nodes.x[q[2]][0], self.nodes.x[q[3]][0]],
-            [self.nodes.x[q[0]][1], self.nodes.x[q[1]][1], self.nodes.x[q[2]][1], self.nodes.x[q[3]][1]],
-        )
+        quad_coords(self.quads[e], &self.nodes.x)
     }
 
     /// Activates filling layer k stress-free on top of the settled ones: its nodes are placed on
@@ -395,6 +391,12 @@ impl FemSolver {
             })
             .collect()
     }
+}
+
+/// The radii and heights of the four nodes `q` of a quadrilateral at the node positions `x`, m.
+#[inline]
+fn quad_coords(q: [usize; 4], x: &[[f64; 2]]) -> ([f64; 4], [f64; 4]) {
+    ([x[q[0]][0], x[q[1]][0], x[q[2]][0], x[q[3]][0]], [x[q[0]][1], x[q[1]][1], x[q[2]][1], x[q[3]][1]])
 }
 
 /// Every this many ALE steps the whole mesh is remapped, the others remap only its Eulerian lower
