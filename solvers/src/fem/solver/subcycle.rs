@@ -10,7 +10,9 @@
 //! nodes since its last update, (x − x_last) / h: its true mean rate over its own interval.
 
 use super::FemSolver;
-use super::tied_columns::NOT_TIED;
+use super::element_state::ElementState;
+use super::node_state::NodeState;
+use super::tied_columns::{NOT_TIED, TiedColumns};
 
 /// Per element and node: the subcycling levels and what an element holds between its updates.
 #[derive(Debug, Clone)]
@@ -66,23 +68,30 @@ impl Subcycles {
     }
 }
 
-impl FemSolver {
-    /// The subcycling levels of the next cycle: a node gets the highest L with 2^L Δt ≤ α Δt_e
-    /// for all its active elements (Δt the fine step, α the safety factor, Δt_e an element's
-    /// stable step), an element the lowest level of its nodes.
-    pub(super) fn assign_levels(&mut self) {
-        let kmax = self.sub.max_level;
-        let dt = self.dt;
-        let safety = self.safety;
-        let sub = &mut self.sub;
+impl Subcycles {
+    /// The subcycling levels of the next cycle at the fine step `dt`, s: a node gets the highest
+    /// L with 2^L Δt ≤ α Δt_e (α the `safety` factor) for all its active `elements` (Δt_e an
+    /// element's stable step, a `tied` block's for its elements), an element of `quads` the lowest
+    /// level of its nodes; the lists of each level's elements, `nodes` (those with mass, untied)
+    /// and tied nodes are rebuilt.
+    pub(super) fn assign_levels(
+        &mut self,
+        dt: f64,
+        safety: f64,
+        quads: &[[usize; 4]],
+        nodes: &NodeState,
+        elements: &ElementState,
+        tied: &TiedColumns,
+    ) {
+        let kmax = self.max_level;
+        let sub = self;
         sub.node_level.clear();
-        sub.node_level.resize(self.nodes.x.len(), kmax);
+        sub.node_level.resize(nodes.x.len(), kmax);
         for list in sub.elements.iter_mut().chain(sub.nodes.iter_mut()).chain(sub.tied.iter_mut()) {
             list.clear();
         }
-        let tied = &self.tied;
-        for e in 0..self.quads.len() {
-            if !self.elements.active[e] {
+        for e in 0..quads.len() {
+            if !elements.active[e] {
                 continue;
             }
             // the highest level whose step fits (a tied block's step for its elements)
@@ -96,7 +105,7 @@ impl FemSolver {
             while l < kmax && ratio >= f64::from(2u32 << l) {
                 l += 1;
             }
-            for n in self.quads[e] {
+            for n in quads[e] {
                 sub.node_level[n] = sub.node_level[n].min(l);
             }
         }
@@ -106,15 +115,15 @@ impl FemSolver {
             let l = sub.node_level[t.lo].min(sub.node_level[t.hi]);
             sub.node_level[t.node] = sub.node_level[t.node].min(l);
         }
-        for e in 0..self.quads.len() {
-            if self.elements.active[e] {
-                let l = self.quads[e].iter().map(|&n| sub.node_level[n]).min().unwrap_or(0);
+        for e in 0..quads.len() {
+            if elements.active[e] {
+                let l = quads[e].iter().map(|&n| sub.node_level[n]).min().unwrap_or(0);
                 sub.level[e] = l;
                 sub.elements[l as usize].push(e);
             }
         }
-        for n in 0..self.nodes.x.len() {
-            if self.nodes.mass[n] > 0.0 && tied.tie_of[n] == NOT_TIED {
+        for n in 0..nodes.x.len() {
+            if nodes.mass[n] > 0.0 && tied.tie_of[n] == NOT_TIED {
                 sub.nodes[sub.node_level[n] as usize].push(n);
             }
         }
@@ -123,31 +132,58 @@ impl FemSolver {
         }
     }
 
-    /// After single steps (every element updated from its nodes' velocities over the last step),
-    /// each element's history is that last step.
-    pub(super) fn resync_element_history(&mut self) {
-        let last = self.t - self.dt;
-        self.sub.t_last.iter_mut().for_each(|t| *t = last);
-        self.reset_element_history(0..self.quads.len());
+    /// After single steps of `dt` s ending at time `t`, s (every element of `quads` updated from
+    /// the velocities of `nodes` over the last step), each element's history is that last step.
+    pub(super) fn resync_history(&mut self, t: f64, dt: f64, quads: &[[usize; 4]], nodes: &NodeState) {
+        let last = t - dt;
+        self.t_last.iter_mut().for_each(|tl| *tl = last);
+        self.reset_history(0..quads.len(), t, dt, quads, nodes);
     }
 
-    /// After the nodes were moved other than by the integration (ALE remap, a new layer), each
-    /// element's last-update positions are set back along the nodes' present velocities, so that
-    /// its next strain increment comes from those velocities (as without subcycling).
-    pub(super) fn reset_element_history(&mut self, elements: std::ops::Range<usize>) {
-        if self.sub.max_level == 0 {
+    /// After `nodes` were moved other than by the integration (ALE remap, a new layer), the
+    /// last-update positions of the `elements` (of `quads`) are set back from time `t`, s, along
+    /// the nodes' present velocities over the time since their last update (`dt`, s, for one
+    /// never updated), so that its next strain increment comes from those velocities (as without
+    /// subcycling). Nothing to do without subcycling.
+    pub(super) fn reset_history(
+        &mut self,
+        elements: std::ops::Range<usize>,
+        t: f64,
+        dt: f64,
+        quads: &[[usize; 4]],
+        nodes: &NodeState,
+    ) {
+        if self.max_level == 0 {
             return;
         }
         for e in elements {
-            let h = (self.t - self.sub.t_last[e]).max(0.0);
-            let h = if h > 0.0 { h } else { self.dt };
-            self.sub.t_last[e] = self.t - h;
-            for (a, &n) in self.quads[e].iter().enumerate() {
-                self.sub.x_last[e][a] = [
-                    self.nodes.x[n][0] - h * self.nodes.v[n][0],
-                    self.nodes.x[n][1] - h * self.nodes.v[n][1],
-                ];
+            let h = (t - self.t_last[e]).max(0.0);
+            let h = if h > 0.0 { h } else { dt };
+            self.t_last[e] = t - h;
+            for (a, &n) in quads[e].iter().enumerate() {
+                self.x_last[e][a] = [nodes.x[n][0] - h * nodes.v[n][0], nodes.x[n][1] - h * nodes.v[n][1]];
             }
         }
+    }
+}
+
+impl FemSolver {
+    /// The subcycling levels of the next cycle (`Subcycles::assign_levels`).
+    pub(super) fn assign_levels(&mut self) {
+        let FemSolver { sub, dt, safety, quads, nodes, elements, tied, .. } = self;
+        sub.assign_levels(*dt, *safety, quads, nodes, elements, tied);
+    }
+
+    /// After single steps, each element's history is the last step (`Subcycles::resync_history`).
+    pub(super) fn resync_element_history(&mut self) {
+        let FemSolver { sub, t, dt, quads, nodes, .. } = self;
+        sub.resync_history(*t, *dt, quads, nodes);
+    }
+
+    /// After the nodes were moved other than by the integration, the `elements`' last-update
+    /// positions are set back along the nodes' present velocities (`Subcycles::reset_history`).
+    pub(super) fn reset_element_history(&mut self, elements: std::ops::Range<usize>) {
+        let FemSolver { sub, t, dt, quads, nodes, .. } = self;
+        sub.reset_history(elements, *t, *dt, quads, nodes);
     }
 }
