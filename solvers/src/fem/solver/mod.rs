@@ -307,12 +307,6 @@ impl FemSolver {
         self.phase = Phase::Filling { layer: k, since: self.t };
     }
 
-    fn active_layer(&self, l: usize) -> bool {
-        // the wall column: never inside an insert
-        let e = self.mesh.element(self.mesh.nr - 1, self.mesh.layer_rows[l]);
-        self.elements.active[e]
-    }
-
     /// The current stage.
     pub fn stage(&self) -> Stage {
         match self.phase {

@@ -4,15 +4,20 @@
 //! docs/numerics.md §1.3, §1.7).
 
 use super::boundaries::Boundaries;
+use super::counters::FemCounters;
+use super::element_state::ElementState;
 use super::node_state::NodeState;
+use super::options::FemOptions;
 use super::probe_state::ProbeState;
 use super::subcycle::Subcycles;
 use super::tied_columns::NOT_TIED;
+use super::tied_columns::TiedColumns;
 use super::{AXIS, FemSolver, OUTLET};
 use crate::fem::element::{
     Kinematics, bulk_viscosity, bulk_viscosity_in_expansion, critical_step, critical_step_of_transit,
 };
 use crate::fem::filling::smooth_step;
+use crate::fem::material::DruckerPragerMaterial;
 use crate::fem::mesh::Mesh;
 use crate::scene::GRAVITY;
 
@@ -37,13 +42,7 @@ impl FemSolver {
     #[inline(always)]
     fn step_inlined(&mut self) {
         let c = self.step_constants();
-        for l in 0..self.elements.gravity_scale.len() {
-            self.elements.gravity_scale[l] = if self.elements.layer_ramp[l] > 0.0 && self.active_layer(l) {
-                smooth_step((self.t - self.elements.layer_start[l]) / self.elements.layer_ramp[l])
-            } else {
-                0.0
-            };
-        }
+        ramp_gravity(&mut self.elements, &self.mesh, self.t);
         // the step's smallest stable step starts from the tied blocks' (their elements' own
         // narrow ones do not count)
         let block_dt_min = if self.tied.is_empty() {
@@ -63,13 +62,7 @@ impl FemSolver {
             }
         } else {
             self.assign_levels();
-            let elements = std::mem::take(&mut self.sub.elements);
-            let nodes = std::mem::take(&mut self.sub.nodes);
-            for s in 0..(1u32 << kmax) {
-                self.fine_step_levels(s, &elements, &nodes, &c, &mut sums);
-            }
-            self.sub.elements = elements;
-            self.sub.nodes = nodes;
+            self.subcycled_cycle(kmax, &c, &mut sums);
             // at the cycle's end every node is in step: the tied ones go back onto their masters
             if !self.tied.is_empty() {
                 self.tied.follow_masters(&mut self.nodes);
@@ -123,157 +116,308 @@ impl FemSolver {
         }
     }
 
-    /// A fine step without subcycling: every element, then every node.
+    /// A fine step without subcycling (`fine_step_all`), and the clock advanced by it.
     #[inline(always)]
     fn fine_step_all(&mut self, c: &StepConstants, sums: &mut StepSums) {
-        let dt = self.dt;
-        for f in self.nodes.f.iter_mut() {
-            *f = [0.0; 2];
-        }
-        for e in 0..self.quads.len() {
-            if !self.elements.active[e] {
-                continue;
-            }
-            let q = self.quads[e];
-            let vr =
-                [self.nodes.v[q[0]][0], self.nodes.v[q[1]][0], self.nodes.v[q[2]][0], self.nodes.v[q[3]][0]];
-            let vz =
-                [self.nodes.v[q[0]][1], self.nodes.v[q[1]][1], self.nodes.v[q[2]][1], self.nodes.v[q[3]][1]];
-            let p = [self.nodes.x[q[0]], self.nodes.x[q[1]], self.nodes.x[q[2]], self.nodes.x[q[3]]];
-            if let Some((fr, fz)) = self.update_element(e, &p, dt, c.inv_fine_dt, &vr, &vz, c, sums) {
-                for a in 0..4 {
-                    self.nodes.f[q[a]][0] += fr[a];
-                    self.nodes.f[q[a]][1] += fz[a];
-                }
-            }
-        }
-        let damp = 1.0 / (1.0 + self.damping * dt);
-        if !self.tied.is_empty() {
-            self.tied.tie_forces(&mut self.nodes.f, None);
-        }
-        for n in 0..self.nodes.x.len() {
-            if self.tied.tie_of[n] == NOT_TIED {
-                update_node(
-                    &mut self.nodes,
-                    &self.walls,
-                    &mut self.probes,
-                    &self.mesh,
-                    n,
-                    (dt, 1.0, damp),
-                    c,
-                    sums,
-                );
-            }
-        }
-        if !self.tied.is_empty() {
-            self.tied.follow_masters(&mut self.nodes);
-        }
-        self.probes.count_step();
-        self.t += dt;
+        let FemSolver {
+            nodes,
+            elements,
+            counters,
+            mat,
+            opts,
+            mesh,
+            quads,
+            tied,
+            walls,
+            probes,
+            sub,
+            ale,
+            ..
+        } = self;
+        let mut pass = ElementPass {
+            elements,
+            dt_stable: &mut sub.dt_stable,
+            counters,
+            mat,
+            opts,
+            mesh,
+            in_block: &tied.in_block,
+            eulerian_rows: ale.eulerian_rows(),
+            outlet_open: walls.outlet_open(),
+            ceilings_fall: self.ceilings_fall,
+            subcycled: sub.max_level > 0,
+        };
+        let contact = NodeContact { walls, probes, mesh };
+        fine_step_all(nodes, &mut pass, quads, tied, contact, (self.dt, self.damping), c, sums);
+        self.t += self.dt;
         self.steps += 1;
     }
 
-    /// Fine step `s` of a subcycled cycle: the elements and nodes of the levels due at s. An
-    /// element due at s reads a node of a coarser level at its position interpolated to the
-    /// present time (linear: the node's velocity is constant over its step).
+    /// The 2^`kmax` fine steps of a subcycled cycle (`fine_step_levels`, on the levels that
+    /// `Subcycles::assign_levels` set), and the clock advanced by each.
     #[inline(always)]
-    fn fine_step_levels(
-        &mut self,
-        s: u32,
-        elements: &[Vec<usize>],
-        nodes: &[Vec<usize>],
-        c: &StepConstants,
-        sums: &mut StepSums,
-    ) {
-        let dt = self.dt;
-        for f in self.nodes.f.iter_mut() {
-            *f = [0.0; 2];
+    fn subcycled_cycle(&mut self, kmax: u8, c: &StepConstants, sums: &mut StepSums) {
+        let FemSolver {
+            nodes,
+            elements,
+            counters,
+            mat,
+            opts,
+            mesh,
+            quads,
+            tied,
+            walls,
+            probes,
+            sub,
+            ale,
+            ..
+        } = self;
+        let Subcycles {
+            max_level,
+            elements: level_elements,
+            nodes: level_nodes,
+            tied: level_tied,
+            node_level,
+            x_last,
+            t_last,
+            dt_stable,
+            ..
+        } = sub;
+        let mut pass = ElementPass {
+            elements,
+            dt_stable,
+            counters,
+            mat,
+            opts,
+            mesh,
+            in_block: &tied.in_block,
+            eulerian_rows: ale.eulerian_rows(),
+            outlet_open: walls.outlet_open(),
+            ceilings_fall: self.ceilings_fall,
+            subcycled: *max_level > 0,
+        };
+        let mut cycle = Cycle {
+            elements: level_elements,
+            nodes: level_nodes,
+            tied: level_tied,
+            node_level,
+            x_last,
+            t_last,
+        };
+        for s in 0..(1u32 << kmax) {
+            let contact = NodeContact { walls, probes: &mut *probes, mesh };
+            let clock = (self.t, self.dt, self.damping);
+            fine_step_levels(s, nodes, &mut pass, &mut cycle, quads, tied, contact, clock, c, sums);
+            self.t += self.dt;
+            self.steps += 1;
         }
-        for (k, list) in elements.iter().enumerate() {
-            if !Subcycles::due(s, k as u8) {
-                continue;
+    }
+}
+
+/// Sets each filling layer's share of gravity in `elements` at time `t`, s: the smooth ramp
+/// over the layer's ramp time since it was placed once its wall-column element of `mesh` is
+/// active (the wall column is never inside an insert), 0 before.
+#[inline(always)]
+fn ramp_gravity(elements: &mut ElementState, mesh: &Mesh, t: f64) {
+    for l in 0..elements.gravity_scale.len() {
+        elements.gravity_scale[l] = if elements.layer_ramp[l] > 0.0
+            && elements.active[mesh.element(mesh.nr - 1, mesh.layer_rows[l])]
+        {
+            smooth_step((t - elements.layer_start[l]) / elements.layer_ramp[l])
+        } else {
+            0.0
+        };
+    }
+}
+
+/// What the nodes' update meets: the `walls` they touch, and the `probes` that gather the side
+/// wall's contact forces by row of `mesh`.
+struct NodeContact<'a> {
+    walls: &'a Boundaries,
+    probes: &'a mut ProbeState,
+    mesh: &'a Mesh,
+}
+
+/// A subcycled cycle's levels as a fine step reads them (`Subcycles`: the active elements, the
+/// nodes and the tied nodes of each level, the nodes' levels) and the elements' held state it
+/// writes (the node positions, m, and the time, s, of each element's last update).
+struct Cycle<'a> {
+    elements: &'a [Vec<usize>],
+    nodes: &'a [Vec<usize>],
+    tied: &'a [Vec<usize>],
+    node_level: &'a [u8],
+    x_last: &'a mut [[[f64; 2]; 4]],
+    t_last: &'a mut [f64],
+}
+
+/// A fine step of `dt` s without subcycling (mass-proportional `damping`, 1/s): every active
+/// element of `quads` (`pass`), the tied nodes' forces onto their masters, every untied node of
+/// `nodes` against the `contact`'s walls, then the tied ones back onto their masters' line.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn fine_step_all(
+    nodes: &mut NodeState,
+    pass: &mut ElementPass<'_>,
+    quads: &[[usize; 4]],
+    tied: &TiedColumns,
+    contact: NodeContact<'_>,
+    (dt, damping): (f64, f64),
+    c: &StepConstants,
+    sums: &mut StepSums,
+) {
+    let NodeContact { walls, probes, mesh } = contact;
+    for f in nodes.f.iter_mut() {
+        *f = [0.0; 2];
+    }
+    for e in 0..quads.len() {
+        if !pass.elements.active[e] {
+            continue;
+        }
+        let q = quads[e];
+        let vr = [nodes.v[q[0]][0], nodes.v[q[1]][0], nodes.v[q[2]][0], nodes.v[q[3]][0]];
+        let vz = [nodes.v[q[0]][1], nodes.v[q[1]][1], nodes.v[q[2]][1], nodes.v[q[3]][1]];
+        let p = [nodes.x[q[0]], nodes.x[q[1]], nodes.x[q[2]], nodes.x[q[3]]];
+        if let Some((fr, fz)) = pass.update_element(e, &p, dt, c.inv_fine_dt, &vr, &vz, c, sums) {
+            for a in 0..4 {
+                nodes.f[q[a]][0] += fr[a];
+                nodes.f[q[a]][1] += fz[a];
             }
-            for &e in list {
-                let q = self.quads[e];
-                let mut p = [[0.0; 2]; 4];
-                for a in 0..4 {
-                    let n = q[a];
-                    p[a] = match self.tied.tie_of[n] {
-                        NOT_TIED => self.position_now(n, s, dt),
-                        // a tied node is where its masters are now
-                        k => {
-                            let t = self.tied.nodes[k as usize];
-                            let (lo, hi) = (self.position_now(t.lo, s, dt), self.position_now(t.hi, s, dt));
-                            [lo[0] + t.w * (hi[0] - lo[0]), lo[1] + t.w * (hi[1] - lo[1])]
-                        }
-                    };
-                }
-                let h = self.t - self.sub.t_last[e];
-                let (mut vr, mut vz) = ([0.0; 4], [0.0; 4]);
-                let (h, inv_h) = if h > 0.0 {
-                    // the nodes' mean velocity since the element's last update
-                    let inv_h = 1.0 / h;
-                    for a in 0..4 {
-                        vr[a] = (p[a][0] - self.sub.x_last[e][a][0]) * inv_h;
-                        vz[a] = (p[a][1] - self.sub.x_last[e][a][1]) * inv_h;
+        }
+    }
+    let damp = 1.0 / (1.0 + damping * dt);
+    if !tied.is_empty() {
+        tied.tie_forces(&mut nodes.f, None);
+    }
+    for n in 0..nodes.x.len() {
+        if tied.tie_of[n] == NOT_TIED {
+            update_node(nodes, walls, probes, mesh, n, (dt, 1.0, damp), c, sums);
+        }
+    }
+    if !tied.is_empty() {
+        tied.follow_masters(nodes);
+    }
+    probes.count_step();
+}
+
+/// Fine step `s` of a subcycled cycle, at time `t` of the `clock` (t, s; the fine step dt, s;
+/// the mass-proportional damping, 1/s): the elements and nodes of the `cycle`'s levels due at
+/// s. An element due at s reads a node of a coarser level at its position interpolated to the
+/// present time (linear: the node's velocity is constant over its step).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn fine_step_levels(
+    s: u32,
+    nodes: &mut NodeState,
+    pass: &mut ElementPass<'_>,
+    cycle: &mut Cycle<'_>,
+    quads: &[[usize; 4]],
+    tied: &TiedColumns,
+    contact: NodeContact<'_>,
+    (t, dt, damping): (f64, f64, f64),
+    c: &StepConstants,
+    sums: &mut StepSums,
+) {
+    let NodeContact { walls, probes, mesh } = contact;
+    for f in nodes.f.iter_mut() {
+        *f = [0.0; 2];
+    }
+    for (k, list) in cycle.elements.iter().enumerate() {
+        if !Subcycles::due(s, k as u8) {
+            continue;
+        }
+        for &e in list {
+            let q = quads[e];
+            let mut p = [[0.0; 2]; 4];
+            for a in 0..4 {
+                let n = q[a];
+                p[a] = match tied.tie_of[n] {
+                    NOT_TIED => position_now(nodes, cycle.node_level, n, s, dt),
+                    // a tied node is where its masters are now
+                    k => {
+                        let tn = tied.nodes[k as usize];
+                        let (lo, hi) = (
+                            position_now(nodes, cycle.node_level, tn.lo, s, dt),
+                            position_now(nodes, cycle.node_level, tn.hi, s, dt),
+                        );
+                        [lo[0] + tn.w * (hi[0] - lo[0]), lo[1] + tn.w * (hi[1] - lo[1])]
                     }
-                    (h, inv_h)
-                } else {
-                    (dt, c.inv_fine_dt)
                 };
-                if let Some((fr, fz)) = self.update_element(e, &p, h, inv_h, &vr, &vz, c, sums) {
-                    for a in 0..4 {
-                        self.nodes.f[q[a]][0] += fr[a];
-                        self.nodes.f[q[a]][1] += fz[a];
-                    }
+            }
+            let h = t - cycle.t_last[e];
+            let (mut vr, mut vz) = ([0.0; 4], [0.0; 4]);
+            let (h, inv_h) = if h > 0.0 {
+                // the nodes' mean velocity since the element's last update
+                let inv_h = 1.0 / h;
+                for a in 0..4 {
+                    vr[a] = (p[a][0] - cycle.x_last[e][a][0]) * inv_h;
+                    vz[a] = (p[a][1] - cycle.x_last[e][a][1]) * inv_h;
                 }
-                self.sub.x_last[e] = p;
-                self.sub.t_last[e] = self.t;
+                (h, inv_h)
+            } else {
+                (dt, c.inv_fine_dt)
+            };
+            if let Some((fr, fz)) = pass.update_element(e, &p, h, inv_h, &vr, &vz, c, sums) {
+                for a in 0..4 {
+                    nodes.f[q[a]][0] += fr[a];
+                    nodes.f[q[a]][1] += fz[a];
+                }
             }
+            cycle.x_last[e] = p;
+            cycle.t_last[e] = t;
         }
-        // the tied nodes' forces go to their masters before any master moves (a master may be
-        // finer than its tied node: it then takes the force at the tied node's steps only, as a
-        // coarse node's own force is sampled at its steps)
-        for k in 0..nodes.len() {
-            if Subcycles::due(s, k as u8) && !self.sub.tied[k].is_empty() {
-                self.tied.tie_forces(&mut self.nodes.f, Some(&self.sub.tied[k]));
-            }
-        }
-        for (k, list) in nodes.iter().enumerate() {
-            if !Subcycles::due(s, k as u8) {
-                continue;
-            }
-            let w = (1u32 << k) as f64;
-            let h = w * dt;
-            let damp = 1.0 / (1.0 + self.damping * h);
-            for &n in list {
-                update_node(
-                    &mut self.nodes,
-                    &self.walls,
-                    &mut self.probes,
-                    &self.mesh,
-                    n,
-                    (h, w, damp),
-                    c,
-                    sums,
-                );
-            }
-        }
-        self.probes.count_step();
-        self.t += dt;
-        self.steps += 1;
     }
-
-    /// Node n's position at fine step `s` of a cycle: x is its position at the end of its own
-    /// step, so back along its (constant) velocity to now.
-    #[inline(always)]
-    fn position_now(&self, n: usize, s: u32, dt: f64) -> [f64; 2] {
-        // the fine steps to the end of the node's period 2^L: (−s) mod 2^L
-        let ahead = s.wrapping_neg() & ((1u32 << self.sub.node_level[n]) - 1);
-        let back = ahead as f64 * dt;
-        [self.nodes.x[n][0] - back * self.nodes.v[n][0], self.nodes.x[n][1] - back * self.nodes.v[n][1]]
+    // the tied nodes' forces go to their masters before any master moves (a master may be
+    // finer than its tied node: it then takes the force at the tied node's steps only, as a
+    // coarse node's own force is sampled at its steps)
+    for k in 0..cycle.nodes.len() {
+        if Subcycles::due(s, k as u8) && !cycle.tied[k].is_empty() {
+            tied.tie_forces(&mut nodes.f, Some(&cycle.tied[k]));
+        }
     }
+    for (k, list) in cycle.nodes.iter().enumerate() {
+        if !Subcycles::due(s, k as u8) {
+            continue;
+        }
+        let w = (1u32 << k) as f64;
+        let h = w * dt;
+        let damp = 1.0 / (1.0 + damping * h);
+        for &n in list {
+            update_node(nodes, walls, probes, mesh, n, (h, w, damp), c, sums);
+        }
+    }
+    probes.count_step();
+}
 
+/// Node n's position at fine step `s` of a cycle of fine steps `dt`, s (the nodes' levels
+/// `node_level`): x is its position at the end of its own step, so back along its (constant)
+/// velocity to now, m.
+#[inline(always)]
+fn position_now(nodes: &NodeState, node_level: &[u8], n: usize, s: u32, dt: f64) -> [f64; 2] {
+    // the fine steps to the end of the node's period 2^L: (−s) mod 2^L
+    let ahead = s.wrapping_neg() & ((1u32 << node_level[n]) - 1);
+    let back = ahead as f64 * dt;
+    [nodes.x[n][0] - back * nodes.v[n][0], nodes.x[n][1] - back * nodes.v[n][1]]
+}
+
+/// An element update's parts: the `elements` it advances, the stable step it records for each
+/// (`Subcycles::dt_stable`, s), the `counters` of inverted elements, and what it reads — the
+/// material, the options, the mesh, which elements lie in a tied block, the Eulerian rows,
+/// whether the outlet is open, whether emptied cells' ceilings fall, whether the run subcycles.
+struct ElementPass<'a> {
+    elements: &'a mut ElementState,
+    dt_stable: &'a mut [f64],
+    counters: &'a mut FemCounters,
+    mat: &'a DruckerPragerMaterial,
+    opts: &'a FemOptions,
+    mesh: &'a Mesh,
+    in_block: &'a [bool],
+    eulerian_rows: usize,
+    outlet_open: bool,
+    ceilings_fall: bool,
+    subcycled: bool,
+}
+
+impl ElementPass<'_> {
     /// Updates element e's stress over h seconds from its nodes' velocities (Jaumann rate,
     /// Drucker–Prager return, bulk viscosity, stiffness damping, hourglass control) and returns its
     /// nodal forces (gravity included), N/rad; `None` for an inverted element.
@@ -314,8 +458,8 @@ impl FemSolver {
         }
         let (b1, b2) = c.bulk_viscosity;
         let dt_e = c.damp_dt * critical_step_of_transit(transit, dkk, b1, b2);
-        self.sub.dt_stable[e] = dt_e;
-        if dt_e < sums.dt_min && !self.tied.in_block[e] {
+        self.dt_stable[e] = dt_e;
+        if dt_e < sums.dt_min && !self.in_block[e] {
             sums.dt_min = dt_e;
             sums.dt_arg = e;
             sums.dt_dkk = dkk;
@@ -333,8 +477,8 @@ impl FemSolver {
         // only in the Eulerian lower part of the mesh (fixed control volumes, whose density is
         // the packing's): in the Lagrangian upper part an element's density also reflects the
         // mesh motion, and a loosened free-surface element would let its nodes fall freely
-        let eulerian = e < self.ale.eulerian_rows() * self.mesh.nr;
-        let disconnected = self.walls.outlet_open()
+        let eulerian = e < self.eulerian_rows * self.mesh.nr;
+        let disconnected = self.outlet_open
             && self.opts.disconnect_density_fraction > 0.0
             && eulerian
             && self.elements.emass[e] < self.opts.disconnect_density_fraction * rho_bulk * k.volume();
@@ -376,13 +520,13 @@ impl FemSolver {
         // only their weight acts on the nodes (and they set no stable-step limit)
         self.elements.stress[e] = [0.0; 4];
         self.elements.hg[e] = [0.0; 2];
-        if self.sub.max_level > 0 {
+        if self.subcycled {
             // it may carry stress again within the cycle: its level is that of the loosest
             // density at which it does
             let rho_min = self.opts.disconnect_density_fraction.clamp(0.05, 1.0) * c.rho_bulk;
             let cw = (c.m_mod / rho_min).sqrt();
             let le = k.characteristic_length(r, z);
-            self.sub.dt_stable[e] = c.damp_dt * critical_step(le, cw, 0.0, c.bulk_viscosity.0, 0.0);
+            self.dt_stable[e] = c.damp_dt * critical_step(le, cw, 0.0, c.bulk_viscosity.0, 0.0);
         }
     }
 
