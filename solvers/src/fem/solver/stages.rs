@@ -1,11 +1,14 @@
 //! The stages of a run — layered filling, storage to a quasi-static state, the wall-load capture,
 //! discharge — and the health checks that end a run that went wrong.
 
+use super::element_state::ElementState;
+use super::node_state::NodeState;
 use super::{EULERIAN_HEIGHT_FRACTION, FemSolver, JAM_WINDOW_S, OUTLET, Phase, ale_map};
 use crate::fem::ale;
 use crate::fem::filling::is_quasi_static;
+use crate::fem::mesh::Mesh;
 use crate::probes::{JAMMED_SHARE, Outflow, THROTTLED_SHARE};
-use crate::scene::{GRAVITY, Scene};
+use crate::scene::{GRAVITY, Geometry, Scene};
 use crate::snapshot::EndReason;
 use std::f64::consts::PI;
 
@@ -77,9 +80,7 @@ impl FemSolver {
             }
             Phase::Discharging { since } => {
                 let frac = self.discharged_fraction();
-                let z_surface_min = (0..=self.mesh.nr)
-                    .map(|i| self.nodes.x[self.mesh.node(i, self.mesh.nz)][1])
-                    .fold(f64::INFINITY, f64::min);
+                let z_surface_min = lowest_surface_z(&self.mesh, &self.nodes);
                 if frac >= self.until_fraction {
                     self.finish(EndReason::Fraction);
                 } else if self.discharge_time_s.is_some_and(|t| self.t - since >= t) {
@@ -161,10 +162,8 @@ impl FemSolver {
     /// disconnection density (`FemOptions::disconnect_density_fraction` of the bulk's).
     fn loosened_mean_density(&self) -> Option<f64> {
         let f = self.opts.disconnect_density_fraction;
-        let volume: f64 = (0..self.quads.len())
-            .filter(|&e| self.elements.active[e] && !self.mesh.is_void(e))
-            .map(|e| ale::element_volume(&self.mesh, &self.nodes.x, e).max(0.0))
-            .sum();
+        let FemSolver { quads, mesh, nodes, elements, .. } = self;
+        let volume = solid_volume(quads.len(), mesh, nodes, elements);
         let rho_mean = self.mass_in_mesh() / (2.0 * PI * volume).max(1e-300);
         (f > 0.0 && rho_mean < f * self.scene.bulk.density()).then_some(rho_mean)
     }
@@ -173,10 +172,7 @@ impl FemSolver {
         let arch = cohesive_arch_span(&self.scene);
         let d0 = self.scene.geometry.outlet_diameter();
         self.ceilings_fall = self.opts.ceiling_fraction > 0.0 && arch.is_none_or(|(bc, _)| bc <= d0);
-        for e in 0..self.quads.len() {
-            let vol = ale::element_volume(&self.mesh, &self.nodes.x, e);
-            self.elements.cell_density[e] = if vol > 0.0 { self.elements.emass[e] / vol } else { 0.0 };
-        }
+        set_cell_densities(&mut self.elements, &self.mesh, &self.nodes);
         if let Some((bc, sigma_c)) = arch
             && bc > d0
         {
@@ -188,20 +184,7 @@ impl FemSolver {
                 d0
             ));
         }
-        let mut r: Vec<f64> = (0..=self.mesh.nr)
-            .map(|i| self.mesh.node(i, 0))
-            .filter(|&n| self.nodes.role[n] & OUTLET != 0)
-            .map(|n| self.nodes.x[n][0])
-            .collect();
-        if let Some(&rim) = (0..=self.mesh.nr)
-            .map(|i| self.mesh.node(i, 0))
-            .find(|&n| self.nodes.role[n] & OUTLET == 0)
-            .map(|n| self.nodes.x[n][0])
-            .as_ref()
-        {
-            r.push(rim);
-        }
-        self.walls.open_outlet(&r);
+        self.walls.open_outlet(&outlet_radii(&self.mesh, &self.nodes));
         // the smallest grid spacing at the outlet, vertical or radial
         let dr0 = self.mesh.xi[1] * self.scene.geometry.wall_radius_at(0.0);
         let min_row_height = (self.mesh.z_ref[1] - self.mesh.z_ref[0]).min(dr0);
@@ -221,18 +204,8 @@ impl FemSolver {
         if self.opts.free_fall_zone {
             // the Eulerian elements whose centroid lies below Oldal's arch z < δ D_e (1 − (2r/D_e)²),
             // and at least those on the outlet face
-            let g = self.scene.geometry.clone();
             let (de, delta) = (self.walls.outlet().effective_diameter, self.walls.outlet().delta);
-            let mut n = 0;
-            for e in 0..self.quads.len() {
-                let (i, j) = (e % self.mesh.nr, e / self.mesh.nr);
-                let a = self.mesh.reference_position(&g, i, j);
-                let b = self.mesh.reference_position(&g, i + 1, j + 1);
-                let (rc, zc) = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
-                let h = delta * de * (1.0 - (2.0 * rc / de.max(1e-12)).powi(2));
-                self.elements.free_fall[e] = (j == 0 && self.elements.outlet_face[i]) || zc < h;
-                n += self.elements.free_fall[e] as usize;
-            }
+            let n = mark_free_fall(&mut self.elements, &self.mesh, &self.scene.geometry, de, delta);
             self.warn(format!(
                 "free-fall zone: {n} elements under the Oldal arch (apex {:.1} mm) over the outlet carry no stress",
                 1e3 * delta * de
@@ -286,8 +259,7 @@ impl FemSolver {
     }
 
     pub(super) fn healthy(&mut self) -> bool {
-        let nan =
-            self.nodes.x.iter().chain(self.nodes.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()));
+        let nan = any_non_finite(&self.nodes);
         // blow-up: speeds far beyond free fall over the silo's height, or a collapsed time step
         let v_cap = self.speed_cap();
         let runaway = self.runaway_speed();
@@ -348,4 +320,69 @@ pub(super) fn cohesive_arch_span(scene: &Scene) -> Option<(f64, f64)> {
     let sigma_c = 2.0 * b.cohesion_pa * phi.cos() / (1.0 - phi.sin());
     let theta = scene.geometry.hopper_half_angle().unwrap_or(0.0);
     Some(((2.0 + theta / 60.0) * sigma_c / (b.density() * GRAVITY), sigma_c))
+}
+
+/// The lowest height of the free surface (the top node row of `mesh`), m.
+fn lowest_surface_z(mesh: &Mesh, nodes: &NodeState) -> f64 {
+    (0..=mesh.nr).map(|i| nodes.x[mesh.node(i, mesh.nz)][1]).fold(f64::INFINITY, f64::min)
+}
+
+/// The volume of the solid per radian: the active `elements` of the first `n_elements` of
+/// `mesh` outside the insert at the positions of `nodes` (inverted ones counted 0), m³/rad.
+fn solid_volume(n_elements: usize, mesh: &Mesh, nodes: &NodeState, elements: &ElementState) -> f64 {
+    (0..n_elements)
+        .filter(|&e| elements.active[e] && !mesh.is_void(e))
+        .map(|e| ale::element_volume(mesh, &nodes.x, e).max(0.0))
+        .sum()
+}
+
+/// Sets each element's cell density to its density at the positions of `nodes` in `mesh`,
+/// kg/m³ (0 for a cell of no volume): the fill of the cells when the outlet opens.
+fn set_cell_densities(elements: &mut ElementState, mesh: &Mesh, nodes: &NodeState) {
+    for e in 0..mesh.n_elements() {
+        let vol = ale::element_volume(mesh, &nodes.x, e);
+        elements.cell_density[e] = if vol > 0.0 { elements.emass[e] / vol } else { 0.0 };
+    }
+}
+
+/// The radii of the bottom row's outlet nodes of `mesh`, and of the first node beyond them (the
+/// outlet's rim), m.
+fn outlet_radii(mesh: &Mesh, nodes: &NodeState) -> Vec<f64> {
+    let mut r: Vec<f64> = (0..=mesh.nr)
+        .map(|i| mesh.node(i, 0))
+        .filter(|&n| nodes.role[n] & OUTLET != 0)
+        .map(|n| nodes.x[n][0])
+        .collect();
+    if let Some(&rim) = (0..=mesh.nr)
+        .map(|i| mesh.node(i, 0))
+        .find(|&n| nodes.role[n] & OUTLET == 0)
+        .map(|n| nodes.x[n][0])
+        .as_ref()
+    {
+        r.push(rim);
+    }
+    r
+}
+
+/// Marks the `elements` of `mesh` (in the silo `g`) inside the free-fall zone: those whose
+/// reference centroid lies below Oldal's arch z < δ D_e (1 − (2r/D_e)²) over the outlet (of
+/// effective diameter `de`, m, and arch height factor `delta`), and at least those on the outlet
+/// face; returns how many.
+fn mark_free_fall(elements: &mut ElementState, mesh: &Mesh, g: &Geometry, de: f64, delta: f64) -> usize {
+    let mut n = 0;
+    for e in 0..mesh.n_elements() {
+        let (i, j) = (e % mesh.nr, e / mesh.nr);
+        let a = mesh.reference_position(g, i, j);
+        let b = mesh.reference_position(g, i + 1, j + 1);
+        let (rc, zc) = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
+        let h = delta * de * (1.0 - (2.0 * rc / de.max(1e-12)).powi(2));
+        elements.free_fall[e] = (j == 0 && elements.outlet_face[i]) || zc < h;
+        n += elements.free_fall[e] as usize;
+    }
+    n
+}
+
+/// Whether a position or a velocity of `nodes` is NaN or infinite.
+fn any_non_finite(nodes: &NodeState) -> bool {
+    nodes.x.iter().chain(nodes.v.iter()).any(|p| !(p[0].is_finite() && p[1].is_finite()))
 }
