@@ -4,6 +4,7 @@
 //! model applies what it can ([`crate::model::Model::apply`]) and each front end the rest (its
 //! overlays, its what-if view, quitting).
 
+use siloscope_solvers::scene::Resolution;
 use siloscope_solvers::scene::silo_edit::SiloValue;
 use siloscope_solvers::snapshot::Rung;
 
@@ -25,7 +26,9 @@ pub enum Key {
     F(u8),
 }
 
-/// What a key asks for.
+/// What an input asks of the model or of a front end: a key of [`KEYMAP`], or a slider, a click
+/// or a drag (the intents that carry a value), which both front ends' mouse handling produces and
+/// [`crate::model::Model::apply`] applies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Intent {
     /// Moves the insert by this many height steps (`App::height_step`); Shift: five times as many.
@@ -53,6 +56,22 @@ pub enum Intent {
     ToggleFlatFloor,
     /// The next bulk solid of the list (`scene::solid_edit::BULK_SOLIDS`).
     NextBulkSolid,
+    /// Sets the insert's height to this, m (a slider; a drag in the silo view).
+    SetInsertHeight(f64),
+    /// Sets the insert's diameter to this, m.
+    SetInsertDiameter(f64),
+    /// Sets the insert's top cone angle to the horizontal to this, degrees.
+    SetInsertAngle(f64),
+    /// Sets a value of the silo itself to this, in its unit (a slider).
+    SetSilo(SiloValue, f64),
+    /// A flat floor (true) or a hopper (false).
+    SetFlatFloor(bool),
+    /// The bulk solid of this index in `scene::solid_edit::BULK_SOLIDS`.
+    SetBulkSolid(usize),
+    /// Runs the scene at another resolution level.
+    SetResolution(Resolution),
+    /// Loads the preset of this index in `scene::preset_names()`.
+    LoadPreset(usize),
     /// The keys' help.
     Help,
     Quit,

@@ -110,9 +110,9 @@ impl Stage {
     }
 }
 
-/// Why a run ended: the bound it reached or the trouble that stopped it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+/// Why a run ended: the bound it reached or the trouble that stopped it. Serialised by its
+/// [`EndReason::name`], the one table of its names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EndReason {
     /// The requested discharged fraction left the silo (`until_fraction`).
     Fraction,
@@ -160,6 +160,13 @@ impl EndReason {
             EndReason::ModelLimit => "model-limit",
             EndReason::Diverged => "diverged",
         }
+    }
+}
+
+/// By its stable name ([`EndReason::name`]).
+impl Serialize for EndReason {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 

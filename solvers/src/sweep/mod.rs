@@ -190,9 +190,8 @@ pub struct Case {
     pub insert: bool,
 }
 
-/// How a case ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+/// How a case ended. Serialised by its [`CaseStatus::name`], the one table of its names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CaseStatus {
     /// Ran to its bound.
     Ok,
@@ -213,6 +212,20 @@ impl CaseStatus {
             CaseStatus::Interrupted => "interrupted",
             CaseStatus::NotRun => "not-run",
         }
+    }
+}
+
+/// By its stable name ([`CaseStatus::name`]).
+impl Serialize for CaseStatus {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+/// The stable name ([`CaseStatus::name`]), as `sweep.csv` and `sweep.json` write it.
+impl std::fmt::Display for CaseStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

@@ -4,7 +4,7 @@
 use std::time::Duration;
 
 use egui::RichText;
-use siloscope_solvers::scene::{Resolution, Scene, preset_catalogue, resolve_preset};
+use siloscope_solvers::scene::{Resolution, Scene, preset_catalogue, preset_names, resolve_preset};
 use siloscope_solvers::snapshot::{Rung, Stage};
 
 use super::plots;
@@ -203,7 +203,7 @@ impl GuiApp {
                 if ui.selectable_label(self.model.rung == rung, rung.name()).clicked()
                     && self.model.rung != rung
                 {
-                    self.model.set_rung(rung);
+                    self.model.apply(Intent::SetRung(rung));
                 }
             }
             let mut side_by_side = self.model.companion.is_some();
@@ -212,7 +212,7 @@ impl GuiApp {
                 .on_hover_text("the continuum and the particles side by side on this scene (c)")
                 .changed()
             {
-                self.model.toggle_compare();
+                self.model.apply(Intent::ToggleCompare);
             }
             let mut res = self.model.scene.numerics.resolution;
             egui::ComboBox::from_label("resolution")
@@ -223,19 +223,19 @@ impl GuiApp {
                     }
                 });
             if res != self.model.scene.numerics.resolution {
-                self.model.set_resolution(res);
+                self.model.apply(Intent::SetResolution(res));
             }
             ui.separator();
             if ui.button(if self.model.paused { "resume" } else { "pause" }).clicked() {
-                self.model.toggle_pause();
+                self.model.apply(Intent::TogglePause);
             }
             if ui.button("restart").clicked() {
-                self.model.restart();
+                self.model.apply(Intent::Restart);
             }
             if self.model.reference_dir.is_some()
                 && ui.button("reload reference").on_hover_text("read the --reference folder again").clicked()
             {
-                self.model.reload_reference();
+                self.model.apply(Intent::ReloadReference);
             }
             ui.separator();
             if ui.button("A-").on_hover_text("smaller type").clicked() {
@@ -252,7 +252,13 @@ impl GuiApp {
 
     /// Loads a preset; one that fails shows its one-line error and keeps the scene shown.
     pub fn load_preset(&mut self, name: &str) {
-        self.model.load_preset(name);
+        match preset_names().iter().position(|n| *n == name) {
+            Some(i) => {
+                self.model.apply(Intent::LoadPreset(i));
+            }
+            // a name that is not a preset: the model says why it could not load it
+            None => self.model.load_preset(name),
+        }
         if self.model.scene.name == name || resolve_preset(name).is_ok() {
             self.whatif = WhatIf::for_scene(&self.model.scene);
         }
@@ -262,7 +268,7 @@ impl GuiApp {
         ui.heading("insert");
         let mut on = self.model.scene.geometry.insert.is_some();
         if ui.checkbox(&mut on, "insert in the silo").changed() {
-            self.model.toggle_insert();
+            self.model.apply(Intent::ToggleInsert);
         }
         if let Some(ins) = self.model.scene.geometry.insert.clone() {
             let (lo, hi) = self.model.height_range();
@@ -271,19 +277,19 @@ impl GuiApp {
                 && hi > lo
                 && ui.add(egui::Slider::new(&mut h, lo..=hi).text("height [m]").fixed_decimals(3)).changed()
             {
-                self.model.set_insert_height(h);
+                self.model.apply(Intent::SetInsertHeight(h));
             }
             let (dlo, dhi) = self.model.diameter_range();
             let mut d = ins.diameter_m;
             if ui.add(egui::Slider::new(&mut d, dlo..=dhi).text("diameter [m]").fixed_decimals(3)).changed() {
-                self.model.set_insert_diameter(d);
+                self.model.apply(Intent::SetInsertDiameter(d));
             }
             let mut a = ins.top_angle_deg;
             if ui
                 .add(egui::Slider::new(&mut a, 10.0..=80.0).text("top angle [°]").fixed_decimals(0))
                 .changed()
             {
-                self.model.set_insert_angle(a);
+                self.model.apply(Intent::SetInsertAngle(a));
             }
             ui.small("drag the insert in the silo; its rim handle sets the diameter");
         }
@@ -308,25 +314,25 @@ impl GuiApp {
         ui.heading("silo");
         let mut flat = self.model.scene.geometry.hopper_half_angle().is_none();
         if ui.checkbox(&mut flat, "flat floor").on_hover_text("a flat floor or a hopper (b)").changed() {
-            self.model.set_flat_floor(flat);
+            self.model.apply(Intent::SetFlatFloor(flat));
         }
         let shown = solid_edit::bulk_solid_of(&self.model.scene);
         let mut pick = None;
         egui::ComboBox::from_label("bulk solid")
             .selected_text(shown.map_or("the scene's own", |s| s.name))
             .show_ui(ui, |ui| {
-                for solid in BULK_SOLIDS {
+                for (i, solid) in BULK_SOLIDS.into_iter().enumerate() {
                     if ui
                         .selectable_label(shown == Some(solid), solid.name)
                         .on_hover_text(solid.source)
                         .clicked()
                     {
-                        pick = Some(solid);
+                        pick = Some(i);
                     }
                 }
             });
         if let Some(solid) = pick {
-            self.model.set_bulk_solid(solid);
+            self.model.apply(Intent::SetBulkSolid(solid));
         }
         // each within the range where the scene stays valid (`scene::silo_edit`); a change
         // redraws the analytic curves at once and restarts the run
@@ -347,7 +353,7 @@ impl GuiApp {
                 .text(v.label())
                 .custom_formatter(move |x, _| format!("{x:.decimals$}"));
             if ui.add(slider).changed() {
-                self.model.set_silo_value(v, x);
+                self.model.apply(Intent::SetSilo(v, x));
             }
         }
         ui.small("the particles' solid and wall friction are their own (particles.*)");

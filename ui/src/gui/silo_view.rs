@@ -10,6 +10,7 @@ use siloscope_solvers::snapshot::Snapshot;
 
 use super::material_image::{Halves, MaterialImage};
 use super::theme;
+use crate::keymap::Intent;
 use crate::model::Model;
 
 /// What the pointer is dragging in the silo view.
@@ -209,8 +210,12 @@ impl SiloView {
         {
             let (r, z) = t.to_world(p);
             match self.drag {
-                Drag::InsertHeight { grab_dz } => model.set_insert_height(z - grab_dz),
-                Drag::InsertDiameter => model.set_insert_diameter(2.0 * r.abs()),
+                Drag::InsertHeight { grab_dz } => {
+                    model.apply(Intent::SetInsertHeight(z - grab_dz));
+                }
+                Drag::InsertDiameter => {
+                    model.apply(Intent::SetInsertDiameter(2.0 * r.abs()));
+                }
                 Drag::None => {}
             }
         }

@@ -105,7 +105,8 @@ impl Model {
         }
     }
 
-    /// Applies what `intent` asks of the model (the insert, the rung, the run, the reference);
+    /// Applies what `intent` asks of the model (the insert, the silo, the rung, the run, the
+    /// reference, the preset) — the one place input changes the model;
     /// returns false for the intents each front end answers itself (its overlays, its what-if
     /// view, quitting).
     pub fn apply(&mut self, intent: Intent) -> bool {
@@ -122,6 +123,22 @@ impl Model {
             Intent::ToggleCompare => self.toggle_compare(),
             Intent::ToggleFlatFloor => self.toggle_flat_floor(),
             Intent::NextBulkSolid => self.next_bulk_solid(),
+            Intent::SetInsertHeight(z) => self.set_insert_height(z),
+            Intent::SetInsertDiameter(d) => self.set_insert_diameter(d),
+            Intent::SetInsertAngle(a) => self.set_insert_angle(a),
+            Intent::SetSilo(v, x) => self.set_silo_value(v, x),
+            Intent::SetFlatFloor(flat) => self.set_flat_floor(flat),
+            Intent::SetBulkSolid(i) => {
+                if let Some(solid) = BULK_SOLIDS.get(i) {
+                    self.set_bulk_solid(*solid);
+                }
+            }
+            Intent::SetResolution(r) => self.set_resolution(r),
+            Intent::LoadPreset(i) => {
+                if let Some(name) = siloscope_solvers::scene::preset_names().get(i) {
+                    self.load_preset(name);
+                }
+            }
             Intent::PickPreset | Intent::ToggleWhatIf | Intent::RunWhatIf | Intent::Help | Intent::Quit => {
                 return false;
             }

@@ -121,8 +121,8 @@ fn handle_key(app: &mut App, k: KeyEvent) -> Action {
                 }
                 KeyCode::Enter => {
                     app.overlay = Overlay::None;
-                    if let Some(name) = names.get(selected) {
-                        app.model.load_preset(name);
+                    if selected < names.len() {
+                        app.model.apply(Intent::LoadPreset(selected));
                     }
                 }
                 KeyCode::Char('q') => return Action::Quit,
@@ -191,27 +191,27 @@ fn handle_mouse(app: &mut App, m: MouseEvent) -> Action {
             if areas.height_slider.contains(pos) {
                 if let Some(f) = slider_fraction(areas.height_slider, m.column) {
                     let (lo, hi) = app.model.height_range();
-                    app.model.set_insert_height(lo + f * (hi - lo));
+                    app.model.apply(Intent::SetInsertHeight(lo + f * (hi - lo)));
                     return Action::Redraw;
                 }
             } else if areas.diameter_slider.contains(pos) {
                 if let Some(f) = slider_fraction(areas.diameter_slider, m.column) {
                     let (lo, hi) = app.model.diameter_range();
-                    app.model.set_insert_diameter(lo + f * (hi - lo));
+                    app.model.apply(Intent::SetInsertDiameter(lo + f * (hi - lo)));
                     return Action::Redraw;
                 }
             } else if areas.insert_toggle.contains(pos) && matches!(m.kind, MouseEventKind::Down(_)) {
-                app.model.toggle_insert();
+                app.model.apply(Intent::ToggleInsert);
                 return Action::Redraw;
             }
             Action::None
         }
         MouseEventKind::ScrollUp if areas.silo.contains(pos) => {
-            app.model.move_insert(1.0);
+            app.model.apply(Intent::MoveInsert(1.0));
             Action::Redraw
         }
         MouseEventKind::ScrollDown if areas.silo.contains(pos) => {
-            app.model.move_insert(-1.0);
+            app.model.apply(Intent::MoveInsert(-1.0));
             Action::Redraw
         }
         _ => Action::None,

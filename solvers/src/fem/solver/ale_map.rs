@@ -7,6 +7,7 @@ use super::counters::FemCounters;
 use super::element_state::ElementState;
 use super::node_state::NodeState;
 use super::tied_columns::TiedColumns;
+use super::warnings::FemWarning;
 use super::{EULERIAN_HEIGHT_FRACTION, FemSolver, OUTLET};
 use crate::fem::ale;
 use crate::fem::contact::SideWall;
@@ -318,11 +319,14 @@ impl FemSolver {
         self.reset_element_history(0..moved_elements);
         self.discharge.record_outflow(self.t, 2.0 * PI * rep.mass_out);
         if rep.courant > ale::PIECE_COURANT {
-            self.warn(format!(
-                "ALE remap Courant number {:.2} > {} in 64 pieces: remap more often",
-                rep.courant,
-                ale::PIECE_COURANT
-            ));
+            self.warn(
+                FemWarning::RemapCourant,
+                format!(
+                    "ALE remap Courant number {:.2} > {} in 64 pieces: remap more often",
+                    rep.courant,
+                    ale::PIECE_COURANT
+                ),
+            );
         }
     }
 }

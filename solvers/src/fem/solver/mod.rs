@@ -4,6 +4,7 @@
 
 use std::f64::consts::PI;
 use std::time::{Duration, Instant};
+use warnings::{FemWarning, Warnings};
 
 use super::ale;
 use super::element::Kinematics;
@@ -40,6 +41,7 @@ mod subcycle;
 mod tests;
 mod tied_columns;
 mod tracers;
+mod warnings;
 
 use ale_map::AleRemapper;
 use boundaries::Boundaries;
@@ -124,7 +126,7 @@ pub struct FemSolver {
     /// The mass out of the outlet and whether it flows.
     discharge: DischargeRecord,
     dt_element_dkk: f64,
-    warnings: Vec<String>,
+    warnings: Warnings,
     tracers: Vec<tracers::Tracer>,
     /// When the tracers last moved, s.
     tracer_t: f64,
@@ -197,7 +199,7 @@ impl FemSolver {
             dt_element: 0,
             discharge: DischargeRecord::new(),
             dt_element_dkk: 0.0,
-            warnings,
+            warnings: Warnings::from_notes(warnings),
             tracers: Vec::new(),
             tracer_t: 0.0,
             sub: Subcycles::new(subcycle_levels, mesh.n_elements()),
@@ -235,9 +237,12 @@ impl FemSolver {
     fn choose_dt(&mut self, limit: f64) -> f64 {
         match self.requested_dt {
             Some(req) if req > limit => {
-                self.warn(format!(
-                    "requested time step {req:.3e} s is above the stability limit {limit:.3e} s: clamped"
-                ));
+                self.warn(
+                    FemWarning::StepClamped,
+                    format!(
+                        "requested time step {req:.3e} s is above the stability limit {limit:.3e} s: clamped"
+                    ),
+                );
                 limit
             }
             Some(req) => req,
@@ -245,11 +250,8 @@ impl FemSolver {
         }
     }
 
-    fn warn(&mut self, w: String) {
-        let key: String = w.chars().take(24).collect();
-        if !self.warnings.iter().any(|x| x.starts_with(&key)) {
-            self.warnings.push(w);
-        }
+    fn warn(&mut self, kind: FemWarning, text: String) {
+        self.warnings.raise(kind, text);
     }
 
     #[inline]

@@ -90,7 +90,7 @@ impl FemSolver {
         s.material = mesh_material(&self.quads, &self.nodes, &self.elements);
         s.tracers = self.tracers();
         s.discharge_series = self.discharge.series().to_vec();
-        s.warnings = self.warnings.clone();
+        s.warnings = self.warnings.texts().to_vec();
         if self.counters.surface_avalanches() > 0 {
             s.warnings.push(format!(
                 "free surface steeper than the angle of repose ({:.0}°) evened out in {} of {} ALE remaps (mass-conserving avalanche)",

@@ -3,6 +3,7 @@
 
 use super::element_state::ElementState;
 use super::node_state::NodeState;
+use super::warnings::FemWarning;
 use super::{EULERIAN_HEIGHT_FRACTION, FemSolver, JAM_WINDOW_S, OUTLET, Phase, ale_map};
 use crate::fem::ale;
 use crate::fem::filling::is_quasi_static;
@@ -54,7 +55,7 @@ impl FemSolver {
                     || elapsed > STORAGE_MAX_PERIODS * t1
                 {
                     if elapsed > STORAGE_MAX_PERIODS * t1 {
-                        self.warn(format!(
+                        self.warn(FemWarning::StorageByTime, format!(
                             "storage ended by time before the kinetic-energy criterion (KE/E_el = {:.1e})",
                             ke / el.max(1e-300)
                         ));
@@ -87,7 +88,7 @@ impl FemSolver {
                     self.finish(EndReason::DischargeTime);
                 } else if !ale_map::insert_has_room(&self.mesh, z_surface_min) {
                     // the ALE map keeps the rows round the insert fixed; those above are squeezed
-                    self.warn(format!(
+                    self.warn(FemWarning::SurfaceAtInsert, format!(
                         "discharge stopped at {:.1} % discharged: the free surface came down to the insert ({:.2} m), which the FEM mesh cannot follow",
                         100.0 * frac,
                         z_surface_min
@@ -99,18 +100,21 @@ impl FemSolver {
                     // near the end of a discharge the solid left in the mesh loosens as a whole
                     // (a hopper empties into a granular gas): the continuum has nothing left to
                     // carry stress, and its remap runs away (classroom: NaN at 92.7 %)
-                    self.warn(format!(
+                    self.warn(FemWarning::LoosenedRemainder, format!(
                         "discharge ended at {:.1} % discharged: the solid left in the mesh has loosened to {:.0} % of the bulk density on average (disconnected), which the continuum does not model",
                         100.0 * frac,
                         100.0 * rho_mean / rho
                     ));
                     self.finish(EndReason::ModelLimit);
                 } else if self.t - since > self.opts.max_discharge_time_s {
-                    self.warn(format!(
-                        "discharge stopped after {:.0} s simulated at {:.1} % discharged",
-                        self.opts.max_discharge_time_s,
-                        100.0 * frac
-                    ));
+                    self.warn(
+                        FemWarning::DischargeTimeLimit,
+                        format!(
+                            "discharge stopped after {:.0} s simulated at {:.1} % discharged",
+                            self.opts.max_discharge_time_s,
+                            100.0 * frac
+                        ),
+                    );
                     self.finish(EndReason::ModelLimit);
                 } else {
                     self.judge_outflow(self.t - since, frac);
@@ -126,14 +130,14 @@ impl FemSolver {
     fn judge_outflow(&mut self, t: f64, frac: f64) {
         match self.discharge.judge(t) {
             Some(Outflow::Emptied) => {
-                self.warn(format!(
+                self.warn(FemWarning::Emptied, format!(
                     "outflow stopped at {:.1} % discharged: the silo has emptied to what stays on the floor",
                     100.0 * frac
                 ));
                 self.finish(EndReason::ModelLimit);
             }
             Some(Outflow::Jammed { .. }) => {
-                self.warn(format!(
+                self.warn(FemWarning::Jammed, format!(
                     "outflow below {:.0} % of the free-fall arch rate for {JAM_WINDOW_S:.0} s: the mesh holds an arch over the outlet (jammed) at {:.2} % discharged",
                     100.0 * JAMMED_SHARE,
                     100.0 * frac
@@ -147,7 +151,7 @@ impl FemSolver {
                 } else {
                     ""
                 };
-                self.warn(format!(
+                self.warn(FemWarning::Throttled, format!(
                     "outflow {:.1} % of the free-fall arch rate over {JAM_WINDOW_S:.0} s (under {:.0} %): something throttles the outlet (an insert close over it, or an arch) at {:.2} % discharged{insert}",
                     100.0 * share,
                     100.0 * THROTTLED_SHARE,
@@ -176,7 +180,7 @@ impl FemSolver {
         if let Some((bc, sigma_c)) = arch
             && bc > d0
         {
-            self.warn(format!(
+            self.warn(FemWarning::CohesiveArch, format!(
                 "the bulk's cohesion {:.0} Pa can hold an arch over the outlet (Jenike: unconfined strength {:.1} kPa, critical outlet {:.2} m > {:.3} m): the continuum may jam",
                 self.scene.bulk.cohesion_pa,
                 1e-3 * sigma_c,
@@ -195,7 +199,7 @@ impl FemSolver {
         let eulerian_rows = (0..self.mesh.nz).take_while(|&j| self.mesh.z_ref[j + 1] <= z_fix).count();
         self.ale.open(min_row_height, eulerian_rows);
         if self.opts.disconnect_density_fraction > 0.0 {
-            self.warn(format!(
+            self.warn(FemWarning::Disconnected, format!(
                 "elements below {:.0} % of the bulk density in the lowest {:.2} m carry no stress (disconnected granular state)",
                 100.0 * self.opts.disconnect_density_fraction,
                 self.mesh.z_ref[eulerian_rows]
@@ -206,7 +210,7 @@ impl FemSolver {
             // and at least those on the outlet face
             let (de, delta) = (self.walls.outlet().effective_diameter, self.walls.outlet().delta);
             let n = mark_free_fall(&mut self.elements, &self.mesh, &self.scene.geometry, de, delta);
-            self.warn(format!(
+            self.warn(FemWarning::FreeFall, format!(
                 "free-fall zone: {n} elements under the Oldal arch (apex {:.1} mm) over the outlet carry no stress",
                 1e3 * delta * de
             ));
@@ -228,7 +232,7 @@ impl FemSolver {
             self.close_velocity_window();
         }
         if self.counters.ceiling_updates() > 0 {
-            self.warn(format!(
+            self.warn(FemWarning::CavityCeiling, format!(
                 "{} element updates over a cell emptied below {:.0} % of the bulk density carried no stress (a cohesionless solid holds no cavity ceiling)",
                 self.counters.ceiling_updates(),
                 100.0 * self.opts.ceiling_fraction
@@ -271,37 +275,52 @@ impl FemSolver {
         let lost_mass = balance.is_nan() || balance.abs() > 1e-6;
         let bad = nan || fast || collapsed || lost_mass;
         if nan {
-            self.warn("the solution turned NaN/infinite: run stopped".to_string());
+            self.warn(FemWarning::NonFinite, "the solution turned NaN/infinite: run stopped".to_string());
         } else if fast {
-            self.warn(format!(
-                "node speed {:.1} m/s > {v_cap:.0} m/s: the solution diverged, run stopped",
-                runaway.unwrap_or(f64::NAN)
-            ));
+            self.warn(
+                FemWarning::Runaway,
+                format!(
+                    "node speed {:.1} m/s > {v_cap:.0} m/s: the solution diverged, run stopped",
+                    runaway.unwrap_or(f64::NAN)
+                ),
+            );
         } else if lost_mass {
-            self.warn(format!(
-                "mass balance off by {:.1e} of the total: the ALE remap ran away, run stopped",
-                balance
-            ));
+            self.warn(
+                FemWarning::MassBalance,
+                format!(
+                    "mass balance off by {:.1e} of the total: the ALE remap ran away, run stopped",
+                    balance
+                ),
+            );
         } else if collapsed {
-            self.warn(format!(
-                "stable time step collapsed to {:.2e} s: the mesh is degenerate, run stopped",
-                self.dt_limit
-            ));
+            self.warn(
+                FemWarning::StepCollapsed,
+                format!(
+                    "stable time step collapsed to {:.2e} s: the mesh is degenerate, run stopped",
+                    self.dt_limit
+                ),
+            );
         }
         if bad {
             self.end = Some(EndReason::Diverged);
             // what was averaged while the solution ran away is not a result
             if matches!(self.phase, Phase::Discharging { .. }) {
                 self.probes.drop_discharge_results();
-                self.warn("discharge results dropped: the run diverged".to_string());
+                self.warn(
+                    FemWarning::ResultsDropped,
+                    "discharge results dropped: the run diverged".to_string(),
+                );
             }
             self.phase = Phase::Done;
         }
         if self.counters.inverted_element_steps() > 0 {
-            self.warn(format!(
-                "{} inverted element-steps (skipped): mesh distorted",
-                self.counters.inverted_element_steps()
-            ));
+            self.warn(
+                FemWarning::InvertedElements,
+                format!(
+                    "{} inverted element-steps (skipped): mesh distorted",
+                    self.counters.inverted_element_steps()
+                ),
+            );
         }
         !bad
     }

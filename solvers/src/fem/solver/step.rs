@@ -12,6 +12,7 @@ use super::probe_state::ProbeState;
 use super::subcycle::Subcycles;
 use super::tied_columns::NOT_TIED;
 use super::tied_columns::TiedColumns;
+use super::warnings::FemWarning;
 use super::{AXIS, FemSolver, OUTLET};
 use crate::fem::element::{
     Kinematics, bulk_viscosity, bulk_viscosity_in_expansion, critical_step, critical_step_of_transit,
@@ -77,7 +78,7 @@ impl FemSolver {
                     // bursts keep coming (corn's hopper outlet: 74 000 in 40 s, and once a
                     // divergence), every step is a single one from here on
                     self.sub.max_level = 0;
-                    self.warn(format!(
+                    self.warn(FemWarning::SubcyclingOff, format!(
                         "subcycling switched off after {} cycles overshot an element's stable step (bursts of compression at the outlet)",
                         self.sub.overshoots
                     ));

@@ -43,8 +43,8 @@ fn the_free_fall_zone_is_the_elements_under_the_oldal_arch() {
         let (r, z) = s.coords(e);
         assert!(r.iter().all(|&r| r <= r_out + 1e-12) && z.iter().copied().fold(0.0, f64::max) < 2.0 * apex);
     }
-    assert!(s.warnings.iter().any(|w| w.contains("free-fall zone")));
-    assert!(s.warnings.iter().any(|w| w.contains("disconnected")));
+    assert!(s.warnings.texts().iter().any(|w| w.contains("free-fall zone")));
+    assert!(s.warnings.texts().iter().any(|w| w.contains("disconnected")));
 }
 
 /// Regression: the step collapse near 10 % discharged of edinburgh-flat coarse. The refined
