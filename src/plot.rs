@@ -59,6 +59,11 @@ fn value_range(ys: impl Iterator<Item = f64>) -> (f64, f64, f64) {
     (y0, y1, ypad)
 }
 
+/// The report's rows with an insert, for the plots.
+fn insert_rows(report: &SweepReport) -> impl Iterator<Item = &CaseRow> {
+    report.rows.iter().filter(|r| r.case.insert)
+}
+
 fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
     root.fill(&WHITE).map_err(e)?;
@@ -86,14 +91,12 @@ fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, S
     let pad = if hi > lo { 0.05 * (hi - lo) } else { 0.05 * hi.abs().max(0.1) };
     let (x0, x1) = (lo - pad, hi + pad);
     for (area, panel) in body.split_evenly((2, 2)).iter().zip(PANELS) {
-        let pts: Vec<(f64, f64)> = crate::sweep::insert_rows(report)
+        let pts: Vec<(f64, f64)> = insert_rows(report)
             .filter(|r| r.status == CaseStatus::Ok)
             .filter_map(|r| Some((x_of(r)?, (panel.value)(r)?)))
             .collect();
-        let failed: Vec<f64> = crate::sweep::insert_rows(report)
-            .filter(|r| r.status != CaseStatus::Ok)
-            .filter_map(x_of)
-            .collect();
+        let failed: Vec<f64> =
+            insert_rows(report).filter(|r| r.status != CaseStatus::Ok).filter_map(x_of).collect();
         let ref_y = reference.and_then(|r| (panel.value)(r));
         // the reference runs (`--reference`): a marker at their insert's value, a dashed line for
         // one without insert
@@ -162,5 +165,63 @@ fn draw_sweep<DB: DrawingBackend>(report: &SweepReport, root: &DrawingArea<DB, S
             .draw()
             .map_err(e)?;
     }
+    Ok(())
+}
+
+/// A labelled point of the bench's chart: a row with an error.
+pub struct BenchPoint<'a> {
+    /// The row's wall time, s (drawn at no less than 1 µs).
+    pub wall_s: f64,
+    /// Its relative error against its reference, a fraction (drawn at no less than 1e-4).
+    pub error: f64,
+    /// The row's label, written beside the point.
+    pub label: &'a str,
+}
+
+/// Size of the bench's chart, pixels.
+const BENCH_SIZE: (u32, u32) = (800, 500);
+
+/// Writes the bench's speed-against-error chart of `points` as `bench.svg` and `bench.png` into
+/// `dir`: a log–log plot of wall time against error.
+pub fn bench_plots(points: &[BenchPoint], dir: &Path) -> Result<(), String> {
+    register_fonts();
+    let (svg, png) = (dir.join("bench.svg"), dir.join("bench.png"));
+    {
+        let root = SVGBackend::new(&svg, BENCH_SIZE).into_drawing_area();
+        draw_bench(points, &root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    let root = BitMapBackend::new(&png, BENCH_SIZE).into_drawing_area();
+    draw_bench(points, &root)?;
+    root.present().map_err(|e| e.to_string())
+}
+
+fn draw_bench<DB: DrawingBackend>(
+    points: &[BenchPoint],
+    root: &DrawingArea<DB, Shift>,
+) -> Result<(), String> {
+    let pts: Vec<(f64, f64, &str)> =
+        points.iter().map(|p| (p.wall_s.max(1e-6), p.error.max(1e-4), p.label)).collect();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let x_max = pts.iter().map(|p| p.0).fold(1.0, f64::max) * 3.0;
+    let mut chart = ChartBuilder::on(root)
+        .caption("siloscope bench: wall time against error", ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d((1e-3..x_max).log_scale(), (1e-4..1.0).log_scale())
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("wall time [s]")
+        .y_desc("relative error against the reference")
+        .draw()
+        .map_err(|e| e.to_string())?;
+    chart
+        .draw_series(pts.iter().map(|(x, y, _)| Circle::new((*x, *y), 5, BLUE.filled())))
+        .map_err(|e| e.to_string())?;
+    chart
+        .draw_series(pts.iter().map(|(x, y, l)| Text::new(l.to_string(), (*x, *y), ("sans-serif", 12))))
+        .map_err(|e| e.to_string())?;
     Ok(())
 }

@@ -10,7 +10,7 @@ use siloscope_solvers::scene::{FemOutlet, Resolution};
 use siloscope_solvers::snapshot::Rung;
 use siloscope_solvers::solver::RunOptions;
 use siloscope_solvers::sweep::{
-    CaseRow, CaseStatus, SweepReport, SweepSpec, Vary, reference_row, run_sweep, write_sweep_outputs,
+    CaseRow, CaseStatus, SweepSpec, Vary, reference_row, run_sweep, write_sweep_outputs,
 };
 
 use crate::args::{parse_fraction, parse_seconds, parse_stiffness};
@@ -193,9 +193,4 @@ fn case_line(row: &CaseRow) -> String {
         p.unwrap_or_default(),
         rate.unwrap_or_default(),
     )
-}
-
-/// The report's rows with an insert, for the plots.
-pub fn insert_rows(report: &SweepReport) -> impl Iterator<Item = &CaseRow> {
-    report.rows.iter().filter(|r| r.case.insert)
 }

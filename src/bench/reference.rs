@@ -9,7 +9,7 @@ use siloscope_solvers::engine::{RunCurves, RunFigures};
 use siloscope_solvers::scene::Scene;
 use siloscope_solvers::snapshot::Snapshot;
 
-use super::{Row, level_difference};
+use super::row::{Row, level_difference};
 
 /// A reference run and the particle model it ran.
 pub struct Reference {
