@@ -9,8 +9,8 @@
 use egui::{Color32, ColorImage, Rect, TextureHandle, TextureOptions, pos2, vec2};
 use siloscope_solvers::snapshot::{Material, Snapshot};
 
-use super::silo_view::Transform;
 use super::theme;
+use super::transform::Transform;
 
 /// A snapshot as an image's key knows it: its steps, its time's bits and its material's size.
 type RunKey = Option<(u64, u64, usize)>;

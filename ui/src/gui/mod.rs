@@ -12,11 +12,13 @@ mod material_image;
 mod plots;
 mod silo_view;
 mod theme;
+mod transform;
 mod whatif;
 
 pub use app::{GuiApp, Tab, key_of};
 pub use plots::{mass_out_curves, pressure_curves};
-pub use silo_view::{SiloView, Transform};
+pub use silo_view::SiloView;
+pub use transform::Transform;
 pub use whatif::{PANELS, WhatIf};
 
 use siloscope_solvers::snapshot::Rung;

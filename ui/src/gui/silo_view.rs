@@ -10,6 +10,7 @@ use siloscope_solvers::snapshot::Snapshot;
 
 use super::material_image::{Halves, MaterialImage};
 use super::theme;
+use super::transform::{Transform, fit};
 use crate::keymap::Intent;
 use crate::model::Model;
 
@@ -49,34 +50,6 @@ impl Default for SiloView {
             material: MaterialImage::default(),
         }
     }
-}
-
-/// Metres to screen points: x = centre + r·s, y = bottom − z·s.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Transform {
-    pub origin: Pos2,
-    /// Points per metre.
-    pub scale: f32,
-}
-
-impl Transform {
-    pub fn to_screen(&self, r: f64, z: f64) -> Pos2 {
-        pos2(self.origin.x + r as f32 * self.scale, self.origin.y - z as f32 * self.scale)
-    }
-    pub fn to_world(&self, p: Pos2) -> (f64, f64) {
-        (((p.x - self.origin.x) / self.scale) as f64, ((self.origin.y - p.y) / self.scale) as f64)
-    }
-}
-
-/// The transform that fits the silo into `rect` at `zoom`, shifted by `pan`.
-pub fn fit(g: &Geometry, rect: Rect, zoom: f32, pan: Vec2) -> Transform {
-    let margin = 24.0;
-    let w = (rect.width() - 2.0 * margin).max(10.0);
-    let h = (rect.height() - 2.0 * margin).max(10.0);
-    let top = g.top_z().max(g.surface_z()) as f32;
-    let scale = (w / (2.0 * g.radius_m as f32)).min(h / top.max(1e-3)) * zoom;
-    let origin = pos2(rect.center().x, rect.center().y + 0.5 * top * scale) + pan;
-    Transform { origin, scale }
 }
 
 impl SiloView {

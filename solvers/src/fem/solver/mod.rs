@@ -36,6 +36,7 @@ mod sampling;
 mod setup;
 mod stages;
 mod step;
+mod step_constants;
 mod subcycle;
 #[cfg(test)]
 mod tests;

@@ -9,6 +9,7 @@ use super::element_state::ElementState;
 use super::node_state::NodeState;
 use super::options::FemOptions;
 use super::probe_state::ProbeState;
+use super::step_constants::StepConstants;
 use super::subcycle::Subcycles;
 use super::tied_columns::NOT_TIED;
 use super::tied_columns::TiedColumns;
@@ -698,26 +699,6 @@ const SINGLE_STEPS_AFTER_OVERSHOOT: u32 = 64;
 
 /// Subcycle overshoots after which a run takes single steps only.
 const OVERSHOOTS_BEFORE_SINGLE_STEPPING: u64 = 100;
-
-/// What a step needs of the options and the material, evaluated once per step.
-pub(super) struct StepConstants {
-    /// The bulk viscosity's linear and quadratic coefficients (`FemOptions::bulk_viscosity`).
-    pub(super) bulk_viscosity: (f64, f64),
-    bulk_viscosity_in_expansion: bool,
-    m_mod: f64,
-    /// 1 / the P-wave modulus, 1/Pa.
-    pub(super) inv_m_mod: f64,
-    kappa: f64,
-    free_fall_zone: bool,
-    hg_cap: f64,
-    xi_k: f64,
-    /// The stable step's factor for the stiffness damping ξ, √(1 + ξ²) − ξ (1 without it).
-    pub(super) damp_dt: f64,
-    /// The bulk density, kg/m³.
-    pub(super) rho_bulk: f64,
-    /// 1 / the fine step, 1/s.
-    inv_fine_dt: f64,
-}
 
 /// What a step accumulates over its elements and nodes.
 #[derive(Default)]

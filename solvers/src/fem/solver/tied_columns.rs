@@ -30,7 +30,7 @@
 
 use super::element_state::ElementState;
 use super::node_state::NodeState;
-use super::step::StepConstants;
+use super::step_constants::StepConstants;
 use crate::fem::element::{Kinematics, critical_step_of_transit};
 use crate::fem::mesh::Mesh;
 
