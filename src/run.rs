@@ -6,7 +6,7 @@
 
 use std::io::IsTerminal;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 use clap::Args;
@@ -15,7 +15,7 @@ use siloscope_solvers::scene::{
     FemOutlet, Resolution, Scene, SceneError, resolve_preset, set_scene_field, validate_scene,
 };
 use siloscope_solvers::snapshot::{Rung, Snapshot};
-use siloscope_solvers::solver::{RunOptions, SetupError, Solver};
+use siloscope_solvers::solver::{RunOptions, SetupError, Solver, advance_until_done};
 
 use crate::args::{parse_fraction, parse_seconds, parse_stiffness, set_threads};
 use crate::error::CliError;
@@ -178,25 +178,6 @@ impl RunEnd {
             RunEnd::Interrupted => Err(CliError::Interrupted(None)),
         }
     }
-}
-
-/// Advances `solver` in slices of about `slice` of wall-clock time until it finishes or `stop`
-/// is set, the one loop of every headless run (`run`, `validate`, the bench's cases): `before`
-/// runs ahead of each advance (its error ends the loop with it), `after` follows each. True when
-/// the solver finished, false when `stop` ended it first.
-pub fn advance_until_done(
-    solver: &mut dyn Solver,
-    slice: Duration,
-    stop: &AtomicBool,
-    mut before: impl FnMut(&dyn Solver) -> Result<(), String>,
-    mut after: impl FnMut(&dyn Solver),
-) -> Result<bool, String> {
-    while !solver.finished() && !stop.load(Ordering::SeqCst) {
-        before(&*solver)?;
-        solver.advance(slice);
-        after(&*solver);
-    }
-    Ok(solver.finished())
 }
 
 /// Drives `solver` to its end (or until `stop` is set), reporting progress, then writes the

@@ -24,6 +24,26 @@ pub trait Solver: Send {
     }
 }
 
+/// Advances `solver` in slices of about `slice` of wall-clock time until it finishes or `stop`
+/// is set — the one loop of every headless run (`run`, `validate`, the bench's cases, a sweep's
+/// cases, the calibration's FEM fillings): `before` runs ahead of each advance (its error ends the
+/// loop with it), `after` follows each. True when the solver finished, false when `stop` ended it
+/// first.
+pub fn advance_until_done<E>(
+    solver: &mut dyn Solver,
+    slice: Duration,
+    stop: &std::sync::atomic::AtomicBool,
+    mut before: impl FnMut(&dyn Solver) -> Result<(), E>,
+    mut after: impl FnMut(&dyn Solver),
+) -> Result<bool, E> {
+    while !solver.finished() && !stop.load(std::sync::atomic::Ordering::SeqCst) {
+        before(&*solver)?;
+        solver.advance(slice);
+        after(&*solver);
+    }
+    Ok(solver.finished())
+}
+
 /// How far and how finely to run a simulated rung.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunOptions {

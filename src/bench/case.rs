@@ -14,7 +14,7 @@ use siloscope_solvers::solver::RunOptions;
 
 use super::reference::Reference;
 use super::row::Row;
-use crate::run::advance_until_done;
+use siloscope_solvers::solver::advance_until_done;
 
 /// A case of the bench: its name, how it runs and what its rows are set against. Each family's
 /// file (`fem`, `dem`, `fem_dem`) defines its kinds of case; the bench's registry lists them in
@@ -144,7 +144,7 @@ pub fn simulate(
         RunOptions { resolution: Some(resolution), until_fraction: until, discharge_time_s: discharge_s };
     let mut solver = make_solver(rung, scene, &opts).map_err(|e| e.to_string())?;
     let start = Instant::now();
-    if !advance_until_done(solver.as_mut(), CASE_SLICE, stop, |_| Ok(()), |_| {})? {
+    if !advance_until_done::<String>(solver.as_mut(), CASE_SLICE, stop, |_| Ok(()), |_| {})? {
         return Err("interrupted".into());
     }
     Ok((solver.snapshot(), start.elapsed().as_secs_f64()))

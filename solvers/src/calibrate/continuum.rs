@@ -3,7 +3,7 @@
 //! the elastic K₀ = ν / (1 − ν) of a laterally confined column, moved a little by the wall's
 //! friction and by yield), and E from the constrained modulus.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
 use crate::scene::{Resolution, Scene};
 use crate::solver::{RunOptions, Solver};
@@ -38,11 +38,10 @@ pub fn fem_lateral_ratio(
     s.bulk.poisson_ratio = nu;
     let opts = RunOptions { resolution: Some(level), until_fraction: 0.0, discharge_time_s: None };
     let mut fem = crate::fem::FemSolver::new(&s, &opts).map_err(CalibrateError::Setup)?;
-    while !fem.finished() {
-        fem.advance(std::time::Duration::from_millis(200));
-        if stop.load(Ordering::Relaxed) {
-            return Err(CalibrateError::Interrupted);
-        }
+    let slice = std::time::Duration::from_millis(200);
+    let done = crate::solver::advance_until_done::<()>(&mut fem, slice, stop, |_| Ok(()), |_| {});
+    if done != Ok(true) {
+        return Err(CalibrateError::Interrupted);
     }
     fem.snapshot().filling_state.map(|f| f.lateral_ratio).ok_or(CalibrateError::NoFillingState)
 }

@@ -512,9 +512,13 @@ fn run_case(spec: &SweepSpec, case: &Case, out: Option<&Path>, cancel: &AtomicBo
         Ok(s) => s,
         Err(e) => return failed(e.to_string()),
     };
-    while !solver.finished() && !cancel.load(Ordering::SeqCst) {
-        solver.advance(Duration::from_millis(200));
-    }
+    let _ = crate::solver::advance_until_done::<()>(
+        solver.as_mut(),
+        Duration::from_millis(200),
+        cancel,
+        |_| Ok(()),
+        |_| {},
+    );
     let snap = solver.snapshot();
     let interrupted = !solver.finished();
     let folder = out.map(|o| case_folder(o, case.index));
