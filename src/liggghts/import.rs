@@ -9,7 +9,8 @@ use siloscope_solvers::dem::wall_band_count;
 use siloscope_solvers::probes::{WallAverage, WallBands};
 use siloscope_solvers::scene::Scene;
 use siloscope_solvers::snapshot::{
-    EndReason, ParticleModel, Rung, RungMetrics, Snapshot, Stage, WallHistory, WallProfile,
+    EndReason, ParticleModel, Rung, RungMetrics, Snapshot, Stage, WallHistory, WallProfile, WarningKind,
+    Warnings,
 };
 
 use super::deck::{ExportMeta, META};
@@ -240,7 +241,10 @@ pub fn read_run(dir: &Path, scene: &Scene) -> Result<(Snapshot, ExportMeta), Str
         outlet_diameter_m: meta.outlet_diameter_m.unwrap_or(scene.geometry.outlet_diameter()),
         bulk_density_kg_m3,
     });
-    snap.warnings = meta.differences.iter().map(|d| format!("LIGGGHTS deck: {d}")).collect();
+    snap.warnings = Warnings::notes(
+        meta.differences.iter().map(|d| format!("LIGGGHTS deck: {d}")),
+        WarningKind::DeckDifference,
+    );
     Ok((snap, meta))
 }
 

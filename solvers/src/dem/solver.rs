@@ -17,6 +17,7 @@ use crate::probes::{
 use crate::scene::{GRAVITY, Scene};
 use crate::snapshot::{
     DemMetrics, EndReason, Material, ParticleDot, ParticleModel, Rung, RungMetrics, Snapshot, Stage,
+    WarningKind, Warnings,
 };
 use crate::solver::{RunOptions, SetupError, Solver};
 
@@ -82,7 +83,7 @@ pub struct DemSolver {
     probes: ProbeState,
     /// Settled bulk density, kg/m³, once storage has ended.
     bulk_density: Option<f64>,
-    warnings: Vec<String>,
+    warnings: Warnings,
     timing: RunTiming,
 }
 
@@ -115,7 +116,7 @@ impl DemSolver {
         let bands = WallBands::new(g, setup.wall_band_count(g), setup.sector_fraction);
         let (nr, nz) = velocity_grid_dims(scene);
         let sample_every = ((0.005 / setup.params.dt).round() as u64).max(1);
-        let warnings = setup.warnings.clone();
+        let warnings = Warnings::notes(setup.warnings.clone(), WarningKind::Setup);
         Ok(DemSolver {
             scene: scene.clone(),
             sys,
@@ -282,7 +283,7 @@ impl DemSolver {
         let settled = self.clock.settled_since.is_some_and(|t0| t - t0 >= SETTLED_FOR_S);
         if settled || waited > 3.0 {
             if v_rms >= v_settled {
-                self.warnings.push(format!(
+                self.warnings.raise(WarningKind::BedNotSettled, format!(
                     "bed not settled after 3 s of storage (r.m.s. speed {v_rms:.2e} m/s): discharging anyway"
                 ));
             }
@@ -328,7 +329,7 @@ impl DemSolver {
             let emptied = outflow == Outflow::Emptied;
             self.clock.end = Some(if emptied { EndReason::ModelLimit } else { EndReason::Jammed });
             if !emptied {
-                self.warnings.push(format!(
+                self.warnings.raise(WarningKind::Jammed, format!(
                     "jammed: outflow below {:.0} % of Beverloo's rate for {JAM_WINDOW_S} s at {:.1} % discharged (an arch over the outlet)",
                     100.0 * JAMMED_SHARE,
                     100.0 * frac
@@ -340,7 +341,7 @@ impl DemSolver {
             && !self.outflow.throttle_warned
         {
             self.outflow.throttle_warned = true;
-            self.warnings.push(format!(
+            self.warnings.raise(WarningKind::Throttled, format!(
                 "outflow {:.1} % of Beverloo's rate over {JAM_WINDOW_S} s (under {:.0} %): something throttles the outlet (an insert close over it, or a partial arch) at {:.1} % discharged",
                 100.0 * share,
                 100.0 * THROTTLED_SHARE,
@@ -431,11 +432,14 @@ impl Solver for DemSolver {
         s.warnings = self.warnings.clone();
         let mean_overlap = self.probes.mean_overlap();
         if mean_overlap > 0.01 || self.probes.overlap_max_seen() > 0.1 {
-            s.warnings.push(format!(
-                "overlap large for the reduced stiffness: mean {:.2} %, max {:.1} % of the radius",
-                100.0 * mean_overlap,
-                100.0 * self.probes.overlap_max_seen()
-            ));
+            s.warnings.raise(
+                WarningKind::OverlapLarge,
+                format!(
+                    "overlap large for the reduced stiffness: mean {:.2} %, max {:.1} % of the radius",
+                    100.0 * mean_overlap,
+                    100.0 * self.probes.overlap_max_seen()
+                ),
+            );
         }
         let n = self.sys.len() as f64;
         // where every inserted body is: in the silo (within its wall, above the catch plane), out

@@ -9,6 +9,7 @@ use crate::scene::Scene;
 use crate::snapshot::{
     AnalyticMetrics, EndReason, Rung, RungMetrics, Snapshot, Stage, WallProfile, WallSample,
 };
+use crate::snapshot::{WarningKind, Warnings};
 use crate::solver::Solver;
 
 /// Number of heights of the analytic wall profiles.
@@ -55,7 +56,7 @@ impl AnalyticSolver {
                 (t, model.beverloo_kg_s * t)
             })
             .collect();
-        s.warnings = model.warnings.clone();
+        s.warnings = Warnings::notes(model.warnings.clone(), WarningKind::ClosedFormRange);
         s.metrics = RungMetrics::Analytic(AnalyticMetrics {
             beverloo_kg_s: model.beverloo_kg_s,
             surface_z_m: g.surface_z(),

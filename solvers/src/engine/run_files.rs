@@ -233,7 +233,7 @@ impl RunCurves {
             discharged_fraction: snap.discharged_fraction,
             wall_time_s: Some(snap.wall_time_s),
             end: snap.end,
-            warnings: snap.warnings.clone(),
+            warnings: snap.warnings.texts(),
             filling: snap.wall_filling.clone().unwrap_or_default(),
             discharge: snap.wall_discharge_avg.clone().unwrap_or_default(),
             steady,

@@ -9,11 +9,13 @@ mod field;
 mod filling;
 mod metrics;
 mod wall;
+mod warning;
 
 pub use field::{FieldArray, FieldCells, FieldFrame};
 pub use filling::{FillingBand, FillingState};
 pub use metrics::{AnalyticMetrics, DemMetrics, FemMetrics, ParticleModel, RungMetrics};
 pub use wall::{PEAK_WINDOW_S, SteadyWindow, WallHistory, WallProfile, WallSample, interpolate_by};
+pub use warning::{Warning, WarningKind, Warnings};
 
 /// Which rung of the model ladder produced a snapshot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -294,8 +296,9 @@ pub struct Snapshot {
     pub tracers: Vec<TracerDot>,
     /// Mass out against time: (t s, kg).
     pub discharge_series: Vec<(f64, f64)>,
-    /// Numerical trouble, in words (clamped time step, jammed outlet, distorted mesh, ...).
-    pub warnings: Vec<String>,
+    /// Numerical trouble, one line per kind with its figures (clamped time step, jammed outlet,
+    /// distorted mesh, ...), and the setup's notes.
+    pub warnings: Warnings,
     /// Why the run ended; `None` while it runs.
     pub end: Option<EndReason>,
     /// The rung's own figures (`summary.json` carries them flat).
@@ -336,7 +339,7 @@ impl Snapshot {
             fcb_windows: Vec::new(),
             tracers: Vec::new(),
             discharge_series: Vec::new(),
-            warnings: Vec::new(),
+            warnings: Warnings::default(),
             end: None,
             metrics: RungMetrics::None,
         }

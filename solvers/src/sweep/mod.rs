@@ -522,7 +522,7 @@ fn run_case(spec: &SweepSpec, case: &Case, out: Option<&Path>, cancel: &AtomicBo
     let snap = solver.snapshot();
     let interrupted = !solver.finished();
     let folder = out.map(|o| case_folder(o, case.index));
-    let mut warnings = snap.warnings.clone();
+    let mut warnings = snap.warnings.texts();
     if let Some(dir) = &folder
         && let Err(e) = write_run_outputs(dir, &scene, &snap, interrupted.then_some("interrupted"))
     {
@@ -534,7 +534,7 @@ fn run_case(spec: &SweepSpec, case: &Case, out: Option<&Path>, cancel: &AtomicBo
         }
         Some(EndReason::Jammed | EndReason::Diverged) => (
             CaseStatus::Failed,
-            Some(snap.warnings.last().cloned().unwrap_or_else(|| "the run stopped early".into())),
+            Some(snap.warnings.last().map_or_else(|| "the run stopped early".into(), |w| w.to_string())),
         ),
         _ => (CaseStatus::Ok, None),
     };

@@ -7,11 +7,11 @@ use super::counters::FemCounters;
 use super::element_state::ElementState;
 use super::node_state::NodeState;
 use super::tied_columns::TiedColumns;
-use super::warnings::FemWarning;
 use super::{EULERIAN_HEIGHT_FRACTION, FemSolver, OUTLET};
 use crate::fem::ale;
 use crate::fem::contact::SideWall;
 use crate::fem::mesh::Mesh;
+use crate::snapshot::WarningKind;
 use std::f64::consts::PI;
 
 /// The parts of the rung a remap reads and does not change: the grid, the side wall its wall
@@ -320,7 +320,7 @@ impl FemSolver {
         self.discharge.record_outflow(self.t, 2.0 * PI * rep.mass_out);
         if rep.courant > ale::PIECE_COURANT {
             self.warn(
-                FemWarning::RemapCourant,
+                WarningKind::RemapCourant,
                 format!(
                     "ALE remap Courant number {:.2} > {} in 64 pieces: remap more often",
                     rep.courant,

@@ -2,9 +2,9 @@
 //! quasi-static state, discharge through the released outlet with uncoupled ALE — driving the
 //! shared probes and filling a `Snapshot`.
 
+use crate::snapshot::{WarningKind, Warnings};
 use std::f64::consts::PI;
 use std::time::{Duration, Instant};
-use warnings::{FemWarning, Warnings};
 
 use super::ale;
 use super::element::Kinematics;
@@ -42,7 +42,6 @@ mod subcycle;
 mod tests;
 mod tied_columns;
 mod tracers;
-mod warnings;
 
 use ale_map::AleRemapper;
 use boundaries::Boundaries;
@@ -200,7 +199,7 @@ impl FemSolver {
             dt_element: 0,
             discharge: DischargeRecord::new(),
             dt_element_dkk: 0.0,
-            warnings: Warnings::from_notes(warnings),
+            warnings: Warnings::notes(warnings, WarningKind::Setup),
             tracers: Vec::new(),
             tracer_t: 0.0,
             sub: Subcycles::new(subcycle_levels, mesh.n_elements()),
@@ -239,7 +238,7 @@ impl FemSolver {
         match self.requested_dt {
             Some(req) if req > limit => {
                 self.warn(
-                    FemWarning::StepClamped,
+                    WarningKind::StepClamped,
                     format!(
                         "requested time step {req:.3e} s is above the stability limit {limit:.3e} s: clamped"
                     ),
@@ -251,7 +250,7 @@ impl FemSolver {
         }
     }
 
-    fn warn(&mut self, kind: FemWarning, text: String) {
+    fn warn(&mut self, kind: WarningKind, text: String) {
         self.warnings.raise(kind, text);
     }
 

@@ -11,6 +11,7 @@ use crate::fem::material::DruckerPragerMaterial;
 use crate::fem::mesh::Mesh;
 use crate::probes::{SectionSample, SectionStress, WallBands};
 use crate::scene::{GRAVITY, Geometry};
+use crate::snapshot::WarningKind;
 use crate::snapshot::{FemMetrics, Material, Rung, RungMetrics, Snapshot};
 use std::f64::consts::PI;
 
@@ -90,9 +91,9 @@ impl FemSolver {
         s.material = mesh_material(&self.quads, &self.nodes, &self.elements);
         s.tracers = self.tracers();
         s.discharge_series = self.discharge.series().to_vec();
-        s.warnings = self.warnings.texts().to_vec();
+        s.warnings = self.warnings.clone();
         if self.counters.surface_avalanches() > 0 {
-            s.warnings.push(format!(
+            s.warnings.raise(WarningKind::SurfaceAvalanche, format!(
                 "free surface steeper than the angle of repose ({:.0}°) evened out in {} of {} ALE remaps (mass-conserving avalanche)",
                 self.scene.bulk.repose_angle(),
                 self.counters.surface_avalanches(),
@@ -100,7 +101,7 @@ impl FemSolver {
             ));
         }
         if self.counters.split_remaps() > 0 {
-            s.warnings.push(format!(
+            s.warnings.raise(WarningKind::SplitRemaps, format!(
                 "{} of {} ALE remaps split into pieces: a face swept more than {} of its donor element (a squashed element)",
                 self.counters.split_remaps(),
                 self.counters.remaps(),

@@ -3,7 +3,6 @@
 
 use super::element_state::ElementState;
 use super::node_state::NodeState;
-use super::warnings::FemWarning;
 use super::{EULERIAN_HEIGHT_FRACTION, FemSolver, JAM_WINDOW_S, OUTLET, Phase, ale_map};
 use crate::fem::ale;
 use crate::fem::filling::is_quasi_static;
@@ -11,6 +10,7 @@ use crate::fem::mesh::Mesh;
 use crate::probes::{JAMMED_SHARE, Outflow, THROTTLED_SHARE};
 use crate::scene::{GRAVITY, Geometry, Scene};
 use crate::snapshot::EndReason;
+use crate::snapshot::WarningKind;
 use std::f64::consts::PI;
 
 /// A filling layer ends at the latest this many of its gravity ramp times after it was placed,
@@ -55,7 +55,7 @@ impl FemSolver {
                     || elapsed > STORAGE_MAX_PERIODS * t1
                 {
                     if elapsed > STORAGE_MAX_PERIODS * t1 {
-                        self.warn(FemWarning::StorageByTime, format!(
+                        self.warn(WarningKind::StorageByTime, format!(
                             "storage ended by time before the kinetic-energy criterion (KE/E_el = {:.1e})",
                             ke / el.max(1e-300)
                         ));
@@ -88,7 +88,7 @@ impl FemSolver {
                     self.finish(EndReason::DischargeTime);
                 } else if !ale_map::insert_has_room(&self.mesh, z_surface_min) {
                     // the ALE map keeps the rows round the insert fixed; those above are squeezed
-                    self.warn(FemWarning::SurfaceAtInsert, format!(
+                    self.warn(WarningKind::SurfaceAtInsert, format!(
                         "discharge stopped at {:.1} % discharged: the free surface came down to the insert ({:.2} m), which the FEM mesh cannot follow",
                         100.0 * frac,
                         z_surface_min
@@ -100,7 +100,7 @@ impl FemSolver {
                     // near the end of a discharge the solid left in the mesh loosens as a whole
                     // (a hopper empties into a granular gas): the continuum has nothing left to
                     // carry stress, and its remap runs away (classroom: NaN at 92.7 %)
-                    self.warn(FemWarning::LoosenedRemainder, format!(
+                    self.warn(WarningKind::LoosenedRemainder, format!(
                         "discharge ended at {:.1} % discharged: the solid left in the mesh has loosened to {:.0} % of the bulk density on average (disconnected), which the continuum does not model",
                         100.0 * frac,
                         100.0 * rho_mean / rho
@@ -108,7 +108,7 @@ impl FemSolver {
                     self.finish(EndReason::ModelLimit);
                 } else if self.t - since > self.opts.max_discharge_time_s {
                     self.warn(
-                        FemWarning::DischargeTimeLimit,
+                        WarningKind::DischargeTimeLimit,
                         format!(
                             "discharge stopped after {:.0} s simulated at {:.1} % discharged",
                             self.opts.max_discharge_time_s,
@@ -130,14 +130,14 @@ impl FemSolver {
     fn judge_outflow(&mut self, t: f64, frac: f64) {
         match self.discharge.judge(t) {
             Some(Outflow::Emptied) => {
-                self.warn(FemWarning::Emptied, format!(
+                self.warn(WarningKind::Emptied, format!(
                     "outflow stopped at {:.1} % discharged: the silo has emptied to what stays on the floor",
                     100.0 * frac
                 ));
                 self.finish(EndReason::ModelLimit);
             }
             Some(Outflow::Jammed { .. }) => {
-                self.warn(FemWarning::Jammed, format!(
+                self.warn(WarningKind::Jammed, format!(
                     "outflow below {:.0} % of the free-fall arch rate for {JAM_WINDOW_S:.0} s: the mesh holds an arch over the outlet (jammed) at {:.2} % discharged",
                     100.0 * JAMMED_SHARE,
                     100.0 * frac
@@ -151,7 +151,7 @@ impl FemSolver {
                 } else {
                     ""
                 };
-                self.warn(FemWarning::Throttled, format!(
+                self.warn(WarningKind::Throttled, format!(
                     "outflow {:.1} % of the free-fall arch rate over {JAM_WINDOW_S:.0} s (under {:.0} %): something throttles the outlet (an insert close over it, or an arch) at {:.2} % discharged{insert}",
                     100.0 * share,
                     100.0 * THROTTLED_SHARE,
@@ -180,7 +180,7 @@ impl FemSolver {
         if let Some((bc, sigma_c)) = arch
             && bc > d0
         {
-            self.warn(FemWarning::CohesiveArch, format!(
+            self.warn(WarningKind::CohesiveArch, format!(
                 "the bulk's cohesion {:.0} Pa can hold an arch over the outlet (Jenike: unconfined strength {:.1} kPa, critical outlet {:.2} m > {:.3} m): the continuum may jam",
                 self.scene.bulk.cohesion_pa,
                 1e-3 * sigma_c,
@@ -199,7 +199,7 @@ impl FemSolver {
         let eulerian_rows = (0..self.mesh.nz).take_while(|&j| self.mesh.z_ref[j + 1] <= z_fix).count();
         self.ale.open(min_row_height, eulerian_rows);
         if self.opts.disconnect_density_fraction > 0.0 {
-            self.warn(FemWarning::Disconnected, format!(
+            self.warn(WarningKind::Disconnected, format!(
                 "elements below {:.0} % of the bulk density in the lowest {:.2} m carry no stress (disconnected granular state)",
                 100.0 * self.opts.disconnect_density_fraction,
                 self.mesh.z_ref[eulerian_rows]
@@ -210,7 +210,7 @@ impl FemSolver {
             // and at least those on the outlet face
             let (de, delta) = (self.walls.outlet().effective_diameter, self.walls.outlet().delta);
             let n = mark_free_fall(&mut self.elements, &self.mesh, &self.scene.geometry, de, delta);
-            self.warn(FemWarning::FreeFall, format!(
+            self.warn(WarningKind::FreeFall, format!(
                 "free-fall zone: {n} elements under the Oldal arch (apex {:.1} mm) over the outlet carry no stress",
                 1e3 * delta * de
             ));
@@ -232,7 +232,7 @@ impl FemSolver {
             self.close_velocity_window();
         }
         if self.counters.ceiling_updates() > 0 {
-            self.warn(FemWarning::CavityCeiling, format!(
+            self.warn(WarningKind::CavityCeiling, format!(
                 "{} element updates over a cell emptied below {:.0} % of the bulk density carried no stress (a cohesionless solid holds no cavity ceiling)",
                 self.counters.ceiling_updates(),
                 100.0 * self.opts.ceiling_fraction
@@ -275,10 +275,10 @@ impl FemSolver {
         let lost_mass = balance.is_nan() || balance.abs() > 1e-6;
         let bad = nan || fast || collapsed || lost_mass;
         if nan {
-            self.warn(FemWarning::NonFinite, "the solution turned NaN/infinite: run stopped".to_string());
+            self.warn(WarningKind::NonFinite, "the solution turned NaN/infinite: run stopped".to_string());
         } else if fast {
             self.warn(
-                FemWarning::Runaway,
+                WarningKind::Runaway,
                 format!(
                     "node speed {:.1} m/s > {v_cap:.0} m/s: the solution diverged, run stopped",
                     runaway.unwrap_or(f64::NAN)
@@ -286,7 +286,7 @@ impl FemSolver {
             );
         } else if lost_mass {
             self.warn(
-                FemWarning::MassBalance,
+                WarningKind::MassBalance,
                 format!(
                     "mass balance off by {:.1e} of the total: the ALE remap ran away, run stopped",
                     balance
@@ -294,7 +294,7 @@ impl FemSolver {
             );
         } else if collapsed {
             self.warn(
-                FemWarning::StepCollapsed,
+                WarningKind::StepCollapsed,
                 format!(
                     "stable time step collapsed to {:.2e} s: the mesh is degenerate, run stopped",
                     self.dt_limit
@@ -307,7 +307,7 @@ impl FemSolver {
             if matches!(self.phase, Phase::Discharging { .. }) {
                 self.probes.drop_discharge_results();
                 self.warn(
-                    FemWarning::ResultsDropped,
+                    WarningKind::ResultsDropped,
                     "discharge results dropped: the run diverged".to_string(),
                 );
             }
@@ -315,7 +315,7 @@ impl FemSolver {
         }
         if self.counters.inverted_element_steps() > 0 {
             self.warn(
-                FemWarning::InvertedElements,
+                WarningKind::InvertedElements,
                 format!(
                     "{} inverted element-steps (skipped): mesh distorted",
                     self.counters.inverted_element_steps()

@@ -13,7 +13,6 @@ use super::step_constants::StepConstants;
 use super::subcycle::Subcycles;
 use super::tied_columns::NOT_TIED;
 use super::tied_columns::TiedColumns;
-use super::warnings::FemWarning;
 use super::{AXIS, FemSolver, OUTLET};
 use crate::fem::element::{
     Kinematics, bulk_viscosity, bulk_viscosity_in_expansion, critical_step, critical_step_of_transit,
@@ -22,6 +21,7 @@ use crate::fem::filling::smooth_step;
 use crate::fem::material::DruckerPragerMaterial;
 use crate::fem::mesh::Mesh;
 use crate::scene::GRAVITY;
+use crate::snapshot::WarningKind;
 
 /// The FEM's step compiled twice — for the x86-64 baseline and for processors with AVX2 and FMA
 /// (chosen once at run time, `multiversion`) — so one portable binary runs the hot loop with the
@@ -79,7 +79,7 @@ impl FemSolver {
                     // bursts keep coming (corn's hopper outlet: 74 000 in 40 s, and once a
                     // divergence), every step is a single one from here on
                     self.sub.max_level = 0;
-                    self.warn(FemWarning::SubcyclingOff, format!(
+                    self.warn(WarningKind::SubcyclingOff, format!(
                         "subcycling switched off after {} cycles overshot an element's stable step (bursts of compression at the outlet)",
                         self.sub.overshoots
                     ));
