@@ -438,3 +438,34 @@ fn the_side_by_side_button_draws_both_runs_and_an_edit_restarts_both() {
     assert_eq!(m.companion_update().unwrap().scene, m.scene);
     wait_for_restart(&mut h, 0);
 }
+
+/// The silo's own controls in the window: the outlet slider sets the outlet (Beverloo's rate
+/// follows as (D − 1.5 d)^2.5 in the same frame), the "flat floor" box takes the hopper away
+/// (Beverloo loses the Rose–Tanaka factor (tan 30° tan 45°)^−0.35) and brings it back, and each
+/// restarts the run on the edited scene.
+#[test]
+fn the_outlet_slider_and_the_flat_floor_box_edit_the_silo_and_restart_the_run() {
+    let mut h = window("classroom", Rung::Fem);
+    let g0 = wait_for_restart(&mut h, 0);
+    let (d0, w0) = (h.state().model.scene.geometry.outlet_diameter(), h.state().model.curves.beverloo_kg_s);
+    h.get_by_role_and_label(Role::Slider, "outlet [m]").set_value_accesskit(0.09);
+    h.run_steps(2);
+    let m = &h.state().model;
+    let d1 = m.scene.geometry.outlet_diameter();
+    assert!((d1 - 0.09).abs() < 1e-9, "{d0} → {d1}");
+    let k_d = 1.5 * m.scene.bulk.grain_diameter_m;
+    let ratio = ((d1 - k_d) / (d0 - k_d)).powf(2.5);
+    assert!((m.curves.beverloo_kg_s / w0 / ratio - 1.0).abs() < 1e-9);
+    let g1 = wait_for_restart(&mut h, g0);
+    let w1 = h.state().model.curves.beverloo_kg_s;
+    h.get_by_role_and_label(Role::CheckBox, "flat floor").click();
+    h.run_steps(2);
+    let m = &h.state().model;
+    assert_eq!(m.scene.geometry.hopper_half_angle(), None);
+    let rose_tanaka = (30f64.to_radians().tan() * 45f64.to_radians().tan()).powf(-0.35);
+    assert!((m.curves.beverloo_kg_s * rose_tanaka / w1 - 1.0).abs() < 1e-9);
+    wait_for_restart(&mut h, g1);
+    h.get_by_role_and_label(Role::CheckBox, "flat floor").click();
+    h.run_steps(2);
+    assert_eq!(h.state().model.scene.geometry.hopper_half_angle(), Some(30.0), "the hopper comes back");
+}
