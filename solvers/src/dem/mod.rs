@@ -14,8 +14,8 @@
 //!
 //! Each pair is computed once by its owner (the lower id) and the reaction gathered by the
 //! partner through a precomputed list, so no thread writes another body's sums and a run is
-//! bitwise identical for any rayon pool size (`tests/dem_runs.rs`). Measured figures: README.md
-//! ("Speed against error") and `tools/liggghts/` (commands in its README, logs in `results/`).
+//! bitwise identical for any rayon pool size (`tests/dem_runs.rs`). Measured figures: docs/validation.md
+//! ("The bench", D5) and `tools/liggghts/` (commands in its README, logs in `results/`).
 
 pub mod broad_phase;
 pub mod clump;

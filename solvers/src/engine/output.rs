@@ -1,6 +1,6 @@
 //! The files `siloscope run` writes: `summary.json`, `wall_pressure.csv`, `discharge.csv`,
 //! `tracers.csv`, `bed_state.csv`
-//! (names and columns are a stable interface for scripts, listed in README.md, "Commands").
+//! (names and columns are a stable interface for scripts, listed in docs/commands.md, "The output folder").
 //!
 //! Each file is written under a temporary name (`NAME.part`) and renamed into place, and
 //! `summary.json` — the file that says whether the run finished — comes last, so a run killed while
