@@ -69,7 +69,7 @@ pub struct Update {
     pub starting: bool,
     /// Why the rung could not run (e.g. "the scene has no particles for the DEM").
     pub error: Option<String>,
-    /// The scene being run (with the insert as the engine clamped it).
+    /// The scene being run, as the front end last sent it (the engine edits no scene).
     pub scene: Scene,
     /// The run's latest state.
     pub snapshot: Snapshot,

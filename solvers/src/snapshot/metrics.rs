@@ -195,9 +195,9 @@ pub struct DemMetrics {
     pub particles_full_silo: f64,
     /// Body updates per second of solver wall time.
     pub particle_steps_per_s: f64,
-    /// Mean contact overlap over the body radius.
+    /// Mean contact overlap over the smaller contacting sphere's radius (its own at a wall).
     pub mean_overlap_ratio: f64,
-    /// Largest contact overlap over the body radius.
+    /// Largest contact overlap over the smaller contacting sphere's radius.
     pub max_overlap_ratio: f64,
     /// Rayleigh time of a body, s.
     pub rayleigh_time_s: f64,
