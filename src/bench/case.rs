@@ -20,14 +20,23 @@ use siloscope_solvers::solver::advance_until_done;
 /// file (`fem`, `dem`, `fem_dem`) defines its kinds of case; the bench's registry lists them in
 /// the table's order.
 pub trait Case {
+    /// The one simulated run the case is made of, where it is (the FEM against the DEM is not):
+    /// the default name, failure name and preset are the run's.
+    fn run(&self) -> Option<&Run>;
     /// The case's name in the table, the text `--only` matches.
-    fn name(&self) -> String;
+    fn name(&self) -> String {
+        self.run().map(Run::label).unwrap_or_default()
+    }
     /// What a failure line calls the case.
-    fn failure_name(&self) -> String;
+    fn failure_name(&self) -> String {
+        self.run().map(Run::failure_name).unwrap_or_default()
+    }
     /// The preset a `--reference` folder needs no DEM case of its own beside, because this case
     /// runs it; `None` for a case that is not set against such folders' preset list (the FEM
     /// against the DEM).
-    fn preset(&self) -> Option<&str>;
+    fn preset(&self) -> Option<&str> {
+        self.run().map(|r| r.preset.as_str())
+    }
     /// Runs the case: its rows, each a cost and an error against a reference; `references` are the
     /// other codes' runs (a case of their preset adds their rows), `stop` ends it with an error.
     fn rows(&self, references: &[Reference], stop: &AtomicBool) -> Result<Vec<Row>, String>;

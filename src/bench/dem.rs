@@ -38,16 +38,8 @@ impl DemCase {
 }
 
 impl Case for DemCase {
-    fn name(&self) -> String {
-        self.run.label()
-    }
-
-    fn failure_name(&self) -> String {
-        self.run.failure_name()
-    }
-
-    fn preset(&self) -> Option<&str> {
-        Some(&self.run.preset)
+    fn run(&self) -> Option<&Run> {
+        Some(&self.run)
     }
 
     fn rows(&self, references: &[Reference], stop: &AtomicBool) -> Result<Vec<Row>, String> {

@@ -57,16 +57,8 @@ impl FemCase {
 }
 
 impl Case for FemCase {
-    fn name(&self) -> String {
-        self.run.label()
-    }
-
-    fn failure_name(&self) -> String {
-        self.run.failure_name()
-    }
-
-    fn preset(&self) -> Option<&str> {
-        Some(&self.run.preset)
+    fn run(&self) -> Option<&Run> {
+        Some(&self.run)
     }
 
     fn rows(&self, references: &[Reference], stop: &AtomicBool) -> Result<Vec<Row>, String> {
@@ -191,16 +183,12 @@ pub struct Ladder {
 }
 
 impl Case for Ladder {
+    fn run(&self) -> Option<&Run> {
+        Some(&self.run)
+    }
+
     fn name(&self) -> String {
         format!("{}{}", self.run.label(), self.factors.iter().map(|s| format!(" E×{s}")).collect::<String>())
-    }
-
-    fn failure_name(&self) -> String {
-        self.run.failure_name()
-    }
-
-    fn preset(&self) -> Option<&str> {
-        Some(&self.run.preset)
     }
 
     fn rows(&self, _references: &[Reference], stop: &AtomicBool) -> Result<Vec<Row>, String> {

@@ -10,7 +10,7 @@ use siloscope_solvers::engine::{CYLINDER_BANDS, RunComparison, RunCurves};
 use siloscope_solvers::scene::resolve_preset;
 use siloscope_solvers::snapshot::Rung;
 
-use super::case::{Case, simulate};
+use super::case::{Case, Run, simulate};
 use super::reference::Reference;
 use super::row::Row;
 
@@ -27,6 +27,10 @@ pub const CASES: [FemAgainstDem; 2] =
     [FemAgainstDem { preset: "flat-model", until: 0.3 }, FemAgainstDem { preset: "classroom", until: 0.3 }];
 
 impl Case for FemAgainstDem {
+    fn run(&self) -> Option<&Run> {
+        None
+    }
+
     fn name(&self) -> String {
         format!("fem against dem on {} to {:.0} %", self.preset, 100.0 * self.until)
     }
