@@ -243,6 +243,19 @@ pub enum Material {
     },
 }
 
+impl Material {
+    /// The largest finite speed of the material, m/s, the top of a speed scale (0 without
+    /// material).
+    pub fn speed_max(&self) -> f64 {
+        let max = |v: &mut dyn Iterator<Item = f64>| v.filter(|v| v.is_finite()).fold(0.0, f64::max);
+        match self {
+            Material::Particles(dots) => max(&mut dots.iter().map(|d| d.speed_m_s)),
+            Material::Mesh { speed_m_s, .. } => max(&mut speed_m_s.iter().copied()),
+            Material::None => 0.0,
+        }
+    }
+}
+
 /// Everything a front end needs to draw one frame of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Snapshot {

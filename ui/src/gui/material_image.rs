@@ -135,16 +135,6 @@ enum Piece {
     Quad { corners: [[f32; 2]; 4], colour: Color32 },
 }
 
-/// The top of the speed scale of a material, m/s (0 without one).
-fn speed_max(material: &Material) -> f64 {
-    let max = |v: &mut dyn Iterator<Item = f64>| v.filter(|v| v.is_finite()).fold(0.0, f64::max);
-    match material {
-        Material::Particles(dots) => max(&mut dots.iter().map(|d| d.speed_m_s)),
-        Material::Mesh { speed_m_s, .. } => max(&mut speed_m_s.iter().copied()),
-        _ => 0.0,
-    }
-}
-
 /// The pieces of `material` on the given sides of the axis (−1 left, +1 right), each with the
 /// factor its colours are multiplied by (1: as they are), coloured by speed against `v_max`.
 fn pieces_of(material: &Material, v_max: f64, sides: &[(f64, f32)], t: &Transform, pieces: &mut Vec<Piece>) {
@@ -185,14 +175,14 @@ fn rasterise(halves: Halves, t: &Transform, clip: Rect, ppp: f32) -> Option<(Col
     let mut pieces = Vec::new();
     let v_max = match halves {
         Halves::One(Some(s)) => {
-            let v_max = speed_max(&s.material);
+            let v_max = s.material.speed_max();
             // a mesh's left half, dimmed, carries the tracers
             let left = if matches!(s.material, Material::Mesh { .. }) { 0.45 } else { 1.0 };
             pieces_of(&s.material, v_max, &[(1.0, 1.0), (-1.0, left)], t, &mut pieces);
             v_max
         }
         Halves::Two(l, r) => {
-            let v_max = [l, r].iter().flatten().map(|s| speed_max(&s.material)).fold(0.0, f64::max);
+            let v_max = [l, r].iter().flatten().map(|s| s.material.speed_max()).fold(0.0, f64::max);
             for (s, side) in [(l, -1.0), (r, 1.0)] {
                 if let Some(s) = s {
                     pieces_of(&s.material, v_max, &[(side, 1.0)], t, &mut pieces);

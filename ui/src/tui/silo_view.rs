@@ -61,16 +61,6 @@ fn speed_bin(v: f64, v_max: f64) -> usize {
     ((v / v_max * SPEED.len() as f64) as usize).min(SPEED.len() - 1)
 }
 
-/// The top of the speed scale of a material, m/s (0 without one).
-fn speed_max(material: &Material) -> f64 {
-    let max = |v: &mut dyn Iterator<Item = f64>| v.filter(|v| v.is_finite()).fold(0.0, f64::max);
-    match material {
-        Material::Particles(dots) => max(&mut dots.iter().map(|d| d.speed_m_s)),
-        Material::Mesh { speed_m_s, .. } => max(&mut speed_m_s.iter().copied()),
-        _ => 0.0,
-    }
-}
-
 /// Draws the DEM's particles on the given sides of the axis (−1 left, +1 right), coloured by
 /// speed against `v_max`.
 fn draw_particles(ctx: &mut Context, dots: &[ParticleDot], v_max: f64, sides: &[f64]) {
@@ -128,7 +118,7 @@ fn draw_mesh(
 fn draw_sides(ctx: &mut Context, sides: &[(Rung, Option<&Update>); 2], g: &Geometry, s: f64) {
     let materials: Vec<Option<&Material>> =
         sides.iter().map(|(_, u)| u.map(|u| &u.snapshot.material)).collect();
-    let v_max = materials.iter().flatten().map(|m| speed_max(m)).fold(0.0, f64::max);
+    let v_max = materials.iter().flatten().map(|m| m.speed_max()).fold(0.0, f64::max);
     for (m, side) in materials.iter().zip([-1.0, 1.0]) {
         match m {
             Some(Material::Particles(dots)) => draw_particles(ctx, dots, v_max, &[side]),
@@ -147,7 +137,7 @@ fn draw_material(ctx: &mut Context, model: &Model, flow_channel: &[[f64; 2]], s:
     }
     let material = model.current_update().map(|u| &u.snapshot.material);
     match material {
-        Some(m @ Material::Particles(dots)) => draw_particles(ctx, dots, speed_max(m), &[-1.0, 1.0]),
+        Some(m @ Material::Particles(dots)) => draw_particles(ctx, dots, m.speed_max(), &[-1.0, 1.0]),
         Some(m @ Material::Mesh { nodes, quads, speed_m_s }) => {
             // during a discharge the left half shows the tracers' layers (the flow pattern),
             // the right half the speed
@@ -162,7 +152,7 @@ fn draw_material(ctx: &mut Context, model: &Model, flow_channel: &[[f64; 2]], s:
                 }
             }
             let sides: &[f64] = if tracers.is_empty() { &[-1.0, 1.0] } else { &[1.0] };
-            draw_mesh(ctx, (nodes, quads, speed_m_s), speed_max(m), sides, g, s);
+            draw_mesh(ctx, (nodes, quads, speed_m_s), m.speed_max(), sides, g, s);
         }
         _ => {
             // The analytic zones: stagnant solid shaded densely, flowing solid sparsely.
