@@ -117,6 +117,10 @@ pub fn parse_scene(text: &str, source: &str) -> Result<Scene, SceneError> {
 /// The scene text with its `[bulk]` filled from the stored solid it names; `None` when it names
 /// none (or is not valid TOML, which the deserializer then reports with its line).
 fn with_stored_solid(text: &str) -> Result<Option<String>, super::stored_solids::FillError> {
+    // most scenes state their [bulk]: they are read once, not parsed here first
+    if !text.contains("solid") && !text.contains("wall_type") {
+        return Ok(None);
+    }
     let Ok(mut root) = text.parse::<toml::Table>() else { return Ok(None) };
     let Some(toml::Value::Table(bulk)) = root.get_mut("bulk") else { return Ok(None) };
     if !bulk.contains_key("solid") && !bulk.contains_key("wall_type") {

@@ -2,9 +2,11 @@
 //! continuum of the paper that measured it (its preset's `[bulk]`). The particles of a scene's
 //! DEM are their own (`[particles]`) and do not change with it.
 
+use std::sync::OnceLock;
+
 use super::insert_edit;
 use super::silo_edit::{self, SiloValue};
-use crate::scene::{Scene, resolve_preset};
+use crate::scene::{BulkMaterial, Scene, resolve_preset};
 
 /// A bulk solid a front end offers, named with the preset whose `[bulk]` it takes and the
 /// paper that preset's values come from.
@@ -37,9 +39,19 @@ pub const BULK_SOLIDS: [BulkSolid; 3] = [
     },
 ];
 
+/// The `[bulk]` of a listed solid, read from its preset once per process (a front end asks which
+/// solid a scene has in every frame); `None` for a solid not in the list or a preset that cannot
+/// be read.
+fn bulk_of(solid: BulkSolid) -> Option<&'static BulkMaterial> {
+    static BULKS: OnceLock<Vec<Option<BulkMaterial>>> = OnceLock::new();
+    let bulks = BULKS
+        .get_or_init(|| BULK_SOLIDS.iter().map(|b| resolve_preset(b.preset).ok().map(|p| p.bulk)).collect());
+    BULK_SOLIDS.iter().position(|b| *b == solid).and_then(|i| bulks[i].as_ref())
+}
+
 /// The listed solid whose `[bulk]` the scene has, if it is one of them.
 pub fn bulk_solid_of(scene: &Scene) -> Option<BulkSolid> {
-    BULK_SOLIDS.into_iter().find(|b| resolve_preset(b.preset).is_ok_and(|p| p.bulk == scene.bulk))
+    BULK_SOLIDS.into_iter().find(|&b| bulk_of(b) == Some(&scene.bulk))
 }
 
 /// Gives the scene `solid`'s `[bulk]` (its density, stiffness, friction, K, wall friction and
@@ -47,9 +59,9 @@ pub fn bulk_solid_of(scene: &Scene) -> Option<BulkSolid> {
 /// scene's calibration, which named where its old `[bulk]` came from, is dropped. False, and the
 /// scene unchanged, when the solid's preset cannot be read or no valid scene results.
 pub fn set_bulk_solid(scene: &mut Scene, solid: BulkSolid) -> bool {
-    let Ok(from) = resolve_preset(solid.preset) else { return false };
+    let Some(bulk) = bulk_of(solid) else { return false };
     let mut trial = scene.clone();
-    trial.bulk = from.bulk;
+    trial.bulk = bulk.clone();
     trial.calibration = None;
     let outlet = trial.geometry.outlet_diameter();
     if let Some((lo, hi)) = silo_edit::range(&trial, SiloValue::OutletDiameter)
