@@ -70,11 +70,13 @@ pub fn html(input: &ReportInput) -> String {
         "<p class=\"note\">siloscope {}; heights in m above the outlet plane, pressures in kPa.</p>",
         env!("CARGO_PKG_VERSION")
     );
+    // the mean-value theory, once: its figures, the load cases' plot and the run's plot use it
+    let (model, curves) = theory_curves(s);
     scene_section(&mut o, s);
-    theory_section(&mut o, s);
-    load_case_section(&mut o, s);
+    theory_section(&mut o, &model);
+    load_case_section(&mut o, s, &model, &curves);
     if let Some(r) = &input.run {
-        run_section(&mut o, s, r);
+        run_section(&mut o, r, &model, &curves);
     }
     if let Some(b) = &input.bench {
         bench_section(&mut o, b);
@@ -179,8 +181,7 @@ fn theory_curves(s: &Scene) -> (AnalyticModel, Vec<Series>) {
     (m, series)
 }
 
-fn theory_section(o: &mut String, s: &Scene) {
-    let (m, _) = theory_curves(s);
+fn theory_section(o: &mut String, m: &AnalyticModel) {
     let _ = writeln!(o, "<section id=\"theory\"><h2>The theory at mean values</h2>");
     let rows = vec![
         vec![txt("slenderness h_c/d_c"), num(m.hc_over_dc, 2), txt(m.slenderness.name())],
@@ -197,9 +198,9 @@ fn theory_section(o: &mut String, s: &Scene) {
     let _ = writeln!(o, "</section>");
 }
 
-fn load_case_section(o: &mut String, s: &Scene) {
+fn load_case_section(o: &mut String, s: &Scene, m: &AnalyticModel, theory: &[Series]) {
     let _ = writeln!(o, "<section id=\"load-cases\"><h2>EN 1991-4 load cases</h2>");
-    let (m, mut series) = theory_curves(s);
+    let mut series = theory.to_vec();
     let grid = m.grid_heights(61);
     let Some(lc) = load_cases(s, &grid) else {
         let _ = writeln!(
@@ -297,7 +298,7 @@ fn load_case_section(o: &mut String, s: &Scene) {
     let _ = writeln!(o, "</section>");
 }
 
-fn run_section(o: &mut String, s: &Scene, r: &RunInput) {
+fn run_section(o: &mut String, r: &RunInput, m: &AnalyticModel, theory: &[Series]) {
     let c = &r.curves;
     let f = &c.figures;
     let sum = &r.summary;
@@ -307,7 +308,7 @@ fn run_section(o: &mut String, s: &Scene, r: &RunInput) {
         esc(&c.solver.to_uppercase()),
         esc(&r.dir.display().to_string())
     );
-    let (m, mut series) = theory_curves(s);
+    let mut series = theory.to_vec();
     series.push(Series {
         name: format!("{} filling", c.solver),
         colour: GREY,

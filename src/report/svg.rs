@@ -3,7 +3,8 @@
 
 use plotters::prelude::*;
 
-/// One curve of a plot: its legend name, colour, dashed or not, and its points (x, y).
+/// One curve of a plot: its legend name, colour, line or points, and its points (x, y).
+#[derive(Clone)]
 pub struct Series {
     /// The legend's name.
     pub name: String,
